@@ -1,0 +1,6 @@
+# Warnings are the project's own business: set them PRIVATE on each target, never on consumers.
+function(haptic_exploration_set_warnings target)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  endif()
+endfunction()

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds the package inside a catkin workspace (ROS from Debian, in /usr) and runs its tests.
+# Usage: scripts/catkin_build.sh WORKSPACE_DIR
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/env.sh
+root=$(pwd)
+ws=${1:-$root/build/catkin_ws}
+mkdir -p "$ws/src"
+ln -sfn "$root" "$ws/src/haptic_exploration"
+cmake -S "$ws/src" -B "$ws/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_DEVEL_PREFIX="$ws/devel" \
+  -DCATKIN_ENABLE_TESTING=ON -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF \
+  -DHAPTIC_EXPLORATION_BUILD_TESTS=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF
+cmake --build "$ws/build" -j "$HAPTIC_EXPLORATION_JOBS"
+(cd "$ws/build" && ctest --output-on-failure)

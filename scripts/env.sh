@@ -1,0 +1,6 @@
+# Sourced by the other scripts. Debian's ROS lives in /usr and needs Debian's python3 (with
+# catkin_pkg), not a pyenv python3 that may come first on PATH.
+export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
+export PYTHON_EXECUTABLE=/usr/bin/python3
+export HAPTIC_EXPLORATION_JOBS="${HAPTIC_EXPLORATION_JOBS:-2}"
+export CCACHE_DIR="${CCACHE_DIR:-$HOME/.ccache}"

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs what is needed, then builds and runs every test: the ROS-free core (plain CMake), the
+# installed CMake package through examples/consumer, an ASan+UBSan build of the unit tests, and
+# the catkin build of the whole package with its rostests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/env.sh
+bash scripts/install_deps.sh
+
+root=$(pwd)
+build=${HAPTIC_EXPLORATION_BUILD_DIR:-$root/build}
+jobs=$HAPTIC_EXPLORATION_JOBS
+start=$(date +%s)
+stage() { echo; echo "=== [$(( $(date +%s) - start ))s] $*"; }
+
+stage "core without ROS: configure, build, unit tests"
+cmake -S . -B "$build/core" -G Ninja -DCMAKE_DISABLE_FIND_PACKAGE_catkin=ON \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$build/install"
+cmake --build "$build/core" -j "$jobs"
+(cd "$build/core" && ctest --output-on-failure -j "$jobs")
+
+stage "installed CMake package: install, then build and run examples/consumer against it"
+rm -rf "$build/install"
+cmake --install "$build/core" > /dev/null
+cmake -S examples/consumer -B "$build/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$build/install"
+cmake --build "$build/consumer" -j "$jobs"
+"$build/consumer/consumer"
+
+stage "sanitizers: ASan + UBSan build of the unit tests"
+cmake -S . -B "$build/asan" -G Ninja -DCMAKE_DISABLE_FIND_PACKAGE_catkin=ON \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTIC_EXPLORATION_SANITIZE=ON \
+  -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF
+cmake --build "$build/asan" -j "$jobs"
+(cd "$build/asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --output-on-failure -j "$jobs")
+
+stage "catkin: the package inside a catkin workspace"
+bash scripts/catkin_build.sh "$build/catkin_ws"
+
+stage "all tests passed"
