@@ -43,14 +43,14 @@ find_package(Threads REQUIRED)
 find_package(catkin QUIET)
 set(HAPTIC_EXPLORATION_ROS_COMPONENTS
     roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen sensor_msgs nav_msgs geometry_msgs
-    visualization_msgs std_msgs std_srvs message_filters message_generation message_runtime)
+    visualization_msgs std_msgs std_srvs message_filters)
 if(catkin_FOUND)
   find_package(catkin REQUIRED COMPONENTS ${HAPTIC_EXPLORATION_ROS_COMPONENTS})
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES haptic_exploration_core haptic_exploration_sim
     CATKIN_DEPENDS roscpp nodelet tf2_ros sensor_msgs nav_msgs geometry_msgs visualization_msgs
-                   std_msgs std_srvs message_runtime
+                   std_msgs std_srvs
     DEPENDS EIGEN3)
 endif()
 

@@ -8,6 +8,8 @@ root=$(pwd)
 ws=${1:-$root/build/catkin_ws}
 mkdir -p "$ws/src"
 ln -sfn "$root" "$ws/src/haptic_exploration"
+# What catkin_init_workspace does: the workspace top level is catkin's toplevel.cmake.
+ln -sfn /usr/share/catkin/cmake/toplevel.cmake "$ws/src/CMakeLists.txt"
 cmake -S "$ws/src" -B "$ws/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_DEVEL_PREFIX="$ws/devel" \
   -DCATKIN_ENABLE_TESTING=ON -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF \

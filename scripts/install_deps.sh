@@ -8,8 +8,14 @@ packages=(
   libeigen3-dev libopencv-dev liboctomap-dev libbullet-dev libbullet-extras-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev libboost-graph-dev
   ros-core-dev ros-message-generation rosbash python3-rostest python3-roslaunch
-  libtf2-ros-dev libtf2-eigen-dev libnodelet-dev librviz-dev
-  libdynamic-reconfigure-config-init-mutex-dev
+  libtf2-ros-dev libtf2-eigen-dev libtf2-sensor-msgs-dev libtf2-geometry-msgs-dev
+  libnodelet-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+  libimage-transport-dev libcv-bridge-dev libmessage-filters-dev
+  libstd-srvs-dev libnav-msgs-dev libvisualization-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev
+  python3-rostopic python3-rosnode python3-rosbag librosbag-dev
+  python3-std-srvs python3-nav-msgs python3-sensor-msgs python3-visualization-msgs python3-geometry-msgs
+  librviz-dev rviz xvfb
   python3-numpy python3-sklearn python3-matplotlib
 )
 
