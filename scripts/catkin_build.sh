@@ -15,4 +15,4 @@ cmake -S "$ws/src" -B "$ws/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCATKIN_ENABLE_TESTING=ON -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF \
   -DHAPTIC_EXPLORATION_BUILD_TESTS=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF
 cmake --build "$ws/build" -j "$HAPTIC_EXPLORATION_JOBS"
-(cd "$ws/build" && ctest --output-on-failure)
+(cd "$ws/build" && ctest --output-on-failure --no-tests=ignore)

@@ -12,12 +12,16 @@ build=${HAPTIC_EXPLORATION_BUILD_DIR:-$root/build}
 jobs=$HAPTIC_EXPLORATION_JOBS
 start=$(date +%s)
 stage() { echo; echo "=== [$(( $(date +%s) - start ))s] $*"; }
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+# Runs ctest in a build dir, keeping its summary for the closing line.
+run_ctest() { (cd "$1" && shift && ctest --output-on-failure "$@") 2>&1 | tee -a "$log"; }
 
 stage "core without ROS: configure, build, unit tests"
 cmake -S . -B "$build/core" -G Ninja -DCMAKE_DISABLE_FIND_PACKAGE_catkin=ON \
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$build/install"
 cmake --build "$build/core" -j "$jobs"
-(cd "$build/core" && ctest --output-on-failure -j "$jobs")
+run_ctest "$build/core" -j "$jobs"
 
 stage "installed CMake package: install, then build and run examples/consumer against it"
 rm -rf "$build/install"
@@ -31,10 +35,15 @@ cmake -S . -B "$build/asan" -G Ninja -DCMAKE_DISABLE_FIND_PACKAGE_catkin=ON \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTIC_EXPLORATION_SANITIZE=ON \
   -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF
 cmake --build "$build/asan" -j "$jobs"
-(cd "$build/asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --output-on-failure -j "$jobs")
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 run_ctest "$build/asan" -j "$jobs"
 
 stage "catkin: the package inside a catkin workspace"
-bash scripts/catkin_build.sh "$build/catkin_ws"
+bash scripts/catkin_build.sh "$build/catkin_ws" 2>&1 | tee -a "$log"
 
-stage "all tests passed"
+# One closing line over all the ctest runs above (each of which already failed the script on error).
+passed=0; failed=0
+while read -r total_failed total; do
+  passed=$((passed + total - total_failed)); failed=$((failed + total_failed))
+done < <(sed -n 's/.*tests passed, \([0-9]*\) tests failed out of \([0-9]*\).*/\1 \2/p' "$log")
+stage "done"
+echo "tests: $passed passed, $failed failed"
