@@ -89,6 +89,18 @@ target_link_libraries(haptic_exploration_sim
     PRIVATE ${BULLET_LIBRARIES} yaml-cpp ${OpenCV_LIBS})
 haptic_exploration_set_warnings(haptic_exploration_sim)
 
+# ---- tools_common: code the tools share (figures, reports, argument parsing) -------------------
+find_package(nlohmann_json 3 REQUIRED)
+file(GLOB HAPTIC_EXPLORATION_TOOL_COMMON_SOURCES CONFIGURE_DEPENDS tools/common/*.cpp)
+add_library(haptic_exploration_tools_common STATIC ${HAPTIC_EXPLORATION_TOOL_COMMON_SOURCES}
+            tools/common/tool_common.hpp)
+set_target_properties(haptic_exploration_tools_common PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      LINKER_LANGUAGE CXX)
+target_include_directories(haptic_exploration_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+target_link_libraries(haptic_exploration_tools_common PUBLIC haptic_exploration_core
+                      haptic_exploration_sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+haptic_exploration_set_warnings(haptic_exploration_tools_common)
+
 # ---- tools: one program per tools/*.cpp ----------------------------------------------------------
 if(HAPTIC_EXPLORATION_BUILD_TOOLS)
   file(GLOB HAPTIC_EXPLORATION_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
@@ -96,7 +108,7 @@ if(HAPTIC_EXPLORATION_BUILD_TOOLS)
     get_filename_component(tool_name ${tool_source} NAME_WE)
     add_executable(${tool_name} ${tool_source})
     target_link_libraries(${tool_name} PRIVATE haptic_exploration_core haptic_exploration_sim
-                          ${OpenCV_LIBS} yaml-cpp)
+                          haptic_exploration_tools_common ${OpenCV_LIBS} yaml-cpp)
     haptic_exploration_set_warnings(${tool_name})
     set_target_properties(${tool_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
     list(APPEND HAPTIC_EXPLORATION_TOOLS ${tool_name})
@@ -124,6 +136,7 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
     target_link_libraries(test_${module} PRIVATE haptic_exploration_core haptic_exploration_sim
                           GTest::gtest GTest::gtest_main ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS}
                           yaml-cpp ${BULLET_LIBRARIES})
+    target_link_libraries(test_${module} PRIVATE haptic_exploration_tools_common)
     target_compile_definitions(test_${module} PRIVATE
         HAPTIC_EXPLORATION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     haptic_exploration_set_warnings(test_${module})

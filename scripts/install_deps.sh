@@ -16,7 +16,7 @@ packages=(
   python3-rostopic python3-rosnode python3-rosbag librosbag-dev
   python3-std-srvs python3-nav-msgs python3-sensor-msgs python3-visualization-msgs python3-geometry-msgs
   librviz-dev rviz xvfb
-  python3-numpy python3-sklearn python3-matplotlib
+  nlohmann-json3-dev python3-numpy python3-sklearn python3-matplotlib
 )
 
 missing=()
