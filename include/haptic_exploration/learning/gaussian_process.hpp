@@ -1,0 +1,113 @@
+#pragma once
+// Gaussian Process regression of the force to pass through an obstacle from its appearance
+// (paper Sec. 4.4): exponential kernel eq. (19), prior mean = mean of the training targets,
+// latent predictive variance, differential entropy eq. (13).
+//
+// The Cholesky factor L of K + sigma_n^2 I is kept incrementally: `add` appends one row
+// (a triangular solve, O(n^2)); `setTarget` re-solves the weights with the existing factor
+// (O(n^2)); `fit` factorises from scratch with Eigen's LLT. All three give the same model to
+// rounding (tests check 1e-9).
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+
+namespace haptic_exploration {
+
+/// Fixed hyper-parameters (Table 3); the paper does not optimise them online.
+struct GaussianProcessParams {
+  double noise_variance = 0.1;  ///< sigma_n^2 [N^2], added to the training diagonal only
+  double signal_stddev = 1.0;   ///< sigma_exp [N]
+  double lengthscale = 1.0;     ///< l_exp; K = sigma_exp^2 * exp(-||x - x'|| / l_exp^2)  (eq. 19)
+
+  /// Empty if valid, else a message naming the bad field (all must be finite and > 0).
+  std::string validate() const;
+};
+
+/// Predictive distribution of the latent force at one input.
+struct Prediction {
+  double mean = 0.0;      ///< mu_F [N]
+  double variance = 0.0;  ///< sigma_F^2 [N^2], latent (without sigma_n^2)
+  /// Differential entropy eq. (13): 0.5 * log(2 pi e variance) [nat]; -inf for variance 0.
+  double entropy() const;
+};
+
+class GaussianProcess {
+ public:
+  /// @throw std::invalid_argument if input_dim < 1 or params.validate() fails.
+  explicit GaussianProcess(int input_dim, GaussianProcessParams params = {});
+
+  /// Appends the sample (x, y): one new row of the Cholesky factor, O(n^2).
+  /// @throw std::invalid_argument if x has the wrong dimension or x / y is not finite.
+  /// @throw std::runtime_error if the extended factor has a non-positive pivot (the model is
+  ///        left unchanged).
+  void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
+
+  /// Replaces the target of sample i (its cell's fused force changed); the factor is kept, the
+  /// prior mean and weights are re-solved, O(n^2).
+  /// @throw std::invalid_argument if i >= size() or y is not finite.
+  void setTarget(std::size_t i, double y);
+
+  /// Replaces the training set with X (n x d, one sample a row) and y; factorises with LLT.
+  /// @throw std::invalid_argument on a dimension mismatch or non-finite values.
+  /// @throw std::runtime_error if LLT fails (the model is left unchanged).
+  void fit(const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::VectorXd>& y);
+
+  /// Number of training samples n.
+  std::size_t size() const;
+
+  /// Posterior at x. With no data: mean 0, variance sigma_exp^2.
+  /// @throw std::invalid_argument if x has the wrong dimension or is not finite.
+  Prediction predict(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+
+  /// Posterior at every row of Xq (m x d); mean and variance are resized to m. Blocked, so the
+  /// memory is O(n * block) whatever m is.
+  /// @throw std::invalid_argument if Xq has the wrong number of columns or non-finite entries.
+  void predict(const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,
+               Eigen::VectorXd& variance) const;
+
+  // ---- read-only internals, for IncrementalPosterior and tests --------------------------------
+  int inputDim() const { return input_dim_; }
+  const GaussianProcessParams& params() const { return params_; }
+  /// Prior mean m = mean of the training targets (0 with no data) [N].
+  double priorMean() const { return prior_mean_; }
+  /// Kernel eq. (19) between two inputs (no checks).
+  double kernel(const Eigen::Ref<const Eigen::VectorXd>& a,
+                const Eigen::Ref<const Eigen::VectorXd>& b) const;
+  /// Training inputs, row i = sample i (n x d view).
+  Eigen::Ref<const Eigen::MatrixXd> inputs() const;
+  /// Training targets (n).
+  Eigen::Ref<const Eigen::VectorXd> targets() const;
+  /// Lower Cholesky factor L of K + sigma_n^2 I (n x n view; only the lower triangle is valid).
+  Eigen::Ref<const Eigen::MatrixXd> choleskyLower() const;
+  /// L^-1 y and L^-1 1 (n each): the mean at a query q is m + v_q.(L^-1 y) - m v_q.(L^-1 1)
+  /// with v_q = L^-1 k_q, so both are kept up to date.
+  Eigen::Ref<const Eigen::VectorXd> whitenedTargets() const;
+  Eigen::Ref<const Eigen::VectorXd> whitenedOnes() const;
+  /// Weights alpha = (K + sigma_n^2 I)^-1 (y - m 1) (n).
+  Eigen::Ref<const Eigen::VectorXd> weights() const;
+
+  /// Removes the most recently added sample in O(n) (the factor's last row is dropped; the
+  /// others do not depend on it). Used to undo an `add`.
+  /// @throw std::logic_error if size() == 0.
+  void removeLast();
+
+ private:
+  void reserve(std::size_t n);
+  void resolveWeights();
+  void checkInput(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const;
+
+  int input_dim_;
+  GaussianProcessParams params_;
+  double inv_length2_;  // 1 / l_exp^2
+  double signal_var_;   // sigma_exp^2
+  std::size_t n_ = 0;
+  // Storage with capacity (amortised doubling); only the leading n rows / columns are valid.
+  Eigen::MatrixXd X_;  // capacity x d
+  Eigen::VectorXd y_;
+  Eigen::MatrixXd L_;  // capacity x capacity, lower triangle
+  Eigen::VectorXd zy_, z1_, alpha_;
+  double prior_mean_ = 0.0;
+};
+
+}  // namespace haptic_exploration

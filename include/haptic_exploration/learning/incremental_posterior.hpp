@@ -1,0 +1,80 @@
+#pragma once
+// The GP posterior of a changing set of query inputs, kept fresh after every training update
+// without re-predicting (issue 3: predictions must stay fresh after every new haptic cell).
+//
+// For a query q let v_q = L^-1 k_q (L: Cholesky factor of K + sigma_n^2 I). Then
+//   variance_q = sigma_exp^2 - |v_q|^2,   mean_q = m + v_q.(L^-1 y) - m v_q.(L^-1 1).
+// Appending a training sample appends one row (l^T, pivot) to L, so each v_q gains exactly one
+// entry, (k(x_q, x_new) - l.v_q) / pivot: the variance drops by its square (a rank-one term) and
+// the two dot products gain one product each. All queries together cost one matrix-vector
+// product V l, O(m n), instead of the O(m n^2) of a fresh predict. Changing a target changes only
+// L^-1 y, by delta * L^-1 e_i: again one V u product.
+//
+// Memory: V is m x n doubles (100k queries x 200 samples = 160 MB); queries are meant to be
+// distinct appearance descriptors (ForcePredictor de-duplicates cells), not cells.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "haptic_exploration/learning/gaussian_process.hpp"
+
+namespace haptic_exploration {
+
+class IncrementalPosterior {
+ public:
+  /// @throw std::invalid_argument as GaussianProcess's constructor.
+  explicit IncrementalPosterior(int input_dim, GaussianProcessParams params = {});
+
+  const GaussianProcess& gp() const { return gp_; }
+
+  // ---- training set --------------------------------------------------------------------------
+  /// gp().add(x, y) and the rank-one refresh of every query, O(n^2 + m n).
+  /// @throw as GaussianProcess::add (the posterior is left unchanged).
+  void addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
+  /// gp().setTarget(i, y) and the refresh of every mean, O(n^2 + m n); variances do not change.
+  void setTarget(std::size_t i, double y);
+  /// Undo the last addSample, O(m) (used by benchmarks and what-if queries).
+  void removeLastSample();
+
+  // ---- queries -------------------------------------------------------------------------------
+  /// Adds a query and returns its slot (slots of removed queries are reused), O(n^2).
+  /// @throw std::invalid_argument if x has the wrong dimension or is not finite.
+  std::size_t addQuery(const Eigen::Ref<const Eigen::VectorXd>& x);
+  /// Frees a slot; its values become meaningless. @throw std::invalid_argument if not in use.
+  void removeQuery(std::size_t slot);
+  /// Replaces all queries by the rows of Xq (slots 0..m-1), O(m n^2) (blocked triangular solve).
+  void setQueries(const Eigen::Ref<const Eigen::MatrixXd>& Xq);
+  /// Pre-allocates room for this many queries and samples (avoids copies while growing).
+  void reserve(std::size_t queries, std::size_t samples);
+
+  /// Number of slots in use, and the slot range (in use or free) [0, slotCount()).
+  std::size_t queryCount() const { return slots_in_use_; }
+  std::size_t slotCount() const { return used_.size(); }
+  bool inUse(std::size_t slot) const { return slot < used_.size() && used_[slot]; }
+
+  /// Posterior of a slot in use (no checks beyond an assert).
+  Prediction prediction(std::size_t slot) const;
+  double mean(std::size_t slot) const;
+  double variance(std::size_t slot) const;
+  Eigen::VectorXd queryInput(std::size_t slot) const { return Q_.row(static_cast<Eigen::Index>(slot)).transpose(); }
+
+ private:
+  void growRows(std::size_t rows);
+  void growCols(std::size_t cols);
+  void computeSlot(std::size_t slot);
+
+  GaussianProcess gp_;
+  // V: row q = v_q^T (slots x capacity, column-major so each training sample's column is
+  // contiguous and V l streams through memory once).
+  Eigen::MatrixXd V_;
+  Eigen::VectorXd var_;  // sigma_exp^2 - |v_q|^2
+  Eigen::VectorXd ay_;   // v_q . (L^-1 y)
+  Eigen::VectorXd a1_;   // v_q . (L^-1 1)
+  Eigen::MatrixXd Q_;    // query inputs, one a row (slot capacity x d)
+  std::vector<char> used_;
+  std::vector<std::size_t> free_slots_;
+  std::size_t slots_in_use_ = 0;
+};
+
+}  // namespace haptic_exploration

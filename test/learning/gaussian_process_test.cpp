@@ -1,0 +1,253 @@
+#include "haptic_exploration/learning/gaussian_process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "haptic_exploration/learning/incremental_posterior.hpp"
+
+namespace haptic_exploration {
+namespace {
+
+Eigen::MatrixXd randomMatrix(std::mt19937& rng, Eigen::Index rows, Eigen::Index cols,
+                             double lo = -1.0, double hi = 1.0) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  Eigen::MatrixXd M(rows, cols);
+  for (Eigen::Index i = 0; i < M.size(); ++i) M.data()[i] = u(rng);
+  return M;
+}
+
+double kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const GaussianProcessParams& p) {
+  return p.signal_stddev * p.signal_stddev *
+         std::exp(-(a - b).norm() / (p.lengthscale * p.lengthscale));
+}
+
+// Reference: the textbook formulas with a dense inverse-free LDLT solve.
+void densePosterior(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Xq,
+                    const GaussianProcessParams& p, Eigen::VectorXd& mean,
+                    Eigen::VectorXd& var) {
+  const Eigen::Index n = X.rows();
+  Eigen::MatrixXd K(n, n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) K(i, j) = kernel(X.row(i), X.row(j), p);
+  K += p.noise_variance * Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd Ks(n, Xq.rows());
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < Xq.rows(); ++j) Ks(i, j) = kernel(X.row(i), Xq.row(j), p);
+  const double m = y.mean();
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(K);
+  const Eigen::VectorXd alpha = lu.solve((y.array() - m).matrix());
+  mean = (Ks.transpose() * alpha).array() + m;
+  const Eigen::MatrixXd W = lu.solve(Ks);
+  var = (p.signal_stddev * p.signal_stddev - (Ks.array() * W.array()).colwise().sum()).transpose();
+}
+
+class GaussianProcessRandom : public ::testing::TestWithParam<std::tuple<int, double>> {};
+
+TEST_P(GaussianProcessRandom, BatchPredictMatchesDirectDenseSolve) {
+  const auto [dim, lengthscale] = GetParam();
+  std::mt19937 rng(42);
+  GaussianProcessParams params;
+  params.lengthscale = lengthscale;
+  const Eigen::MatrixXd X = randomMatrix(rng, 60, dim);
+  const Eigen::VectorXd y = randomMatrix(rng, 60, 1, 0.0, 14.0);
+  const Eigen::MatrixXd Xq = randomMatrix(rng, 700, dim, -1.5, 1.5);
+  GaussianProcess gp(dim, params);
+  gp.fit(X, y);
+  Eigen::VectorXd mean, var, mean_ref, var_ref;
+  gp.predict(Xq, mean, var);
+  densePosterior(X, y, Xq, params, mean_ref, var_ref);
+  EXPECT_LT((mean - mean_ref).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((var - var_ref).cwiseAbs().maxCoeff(), 1e-9);
+  for (Eigen::Index j = 0; j < 20; ++j) {
+    const Prediction p = gp.predict(Xq.row(j).transpose());
+    EXPECT_NEAR(p.mean, mean_ref[j], 1e-9);
+    EXPECT_NEAR(p.variance, var_ref[j], 1e-9);
+  }
+}
+
+TEST_P(GaussianProcessRandom, IncrementalAddAndSetTargetEqualBatchFit) {
+  const auto [dim, lengthscale] = GetParam();
+  std::mt19937 rng(42);
+  GaussianProcessParams params;
+  params.lengthscale = lengthscale;
+  const Eigen::MatrixXd X = randomMatrix(rng, 80, dim);
+  Eigen::VectorXd y = randomMatrix(rng, 80, 1, 0.0, 14.0);
+  GaussianProcess incremental(dim, params);
+  for (Eigen::Index i = 0; i < X.rows(); ++i) incremental.add(X.row(i).transpose(), y[i]);
+  y[3] = 7.5;
+  y[79] = -2.0;
+  incremental.setTarget(3, 7.5);
+  incremental.setTarget(79, -2.0);
+  GaussianProcess batch(dim, params);
+  batch.fit(X, y);
+  ASSERT_EQ(incremental.size(), 80u);
+  EXPECT_NEAR(incremental.priorMean(), y.mean(), 1e-12);
+  EXPECT_LT((incremental.choleskyLower().triangularView<Eigen::Lower>().toDenseMatrix() -
+             batch.choleskyLower().triangularView<Eigen::Lower>().toDenseMatrix())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9);
+  EXPECT_LT((incremental.weights() - batch.weights()).cwiseAbs().maxCoeff(), 1e-9);
+  const Eigen::MatrixXd Xq = randomMatrix(rng, 300, dim, -1.5, 1.5);
+  Eigen::VectorXd m1, v1, m2, v2;
+  incremental.predict(Xq, m1, v1);
+  batch.predict(Xq, m2, v2);
+  EXPECT_LT((m1 - m2).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((v1 - v2).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST_P(GaussianProcessRandom, PosteriorVarianceNeverExceedsPrior) {
+  const auto [dim, lengthscale] = GetParam();
+  std::mt19937 rng(42);
+  GaussianProcessParams params;
+  params.lengthscale = lengthscale;
+  params.signal_stddev = 1.3;
+  GaussianProcess gp(dim, params);
+  gp.fit(randomMatrix(rng, 40, dim), randomMatrix(rng, 40, 1, 0.0, 14.0));
+  Eigen::VectorXd mean, var;
+  gp.predict(randomMatrix(rng, 2000, dim, -3.0, 3.0), mean, var);
+  EXPECT_LE(var.maxCoeff(), 1.3 * 1.3 + 1e-12);
+  EXPECT_GE(var.minCoeff(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(DimsAndLengthscales, GaussianProcessRandom,
+                         ::testing::Combine(::testing::Values(2, 8),
+                                            ::testing::Values(0.4, 1.0)));
+
+TEST(GaussianProcess, FarFromDataPredictsTrainingMeanWithPriorEntropy) {
+  GaussianProcess gp(2);
+  gp.add(Eigen::Vector2d(0.0, 0.0), 1.1);
+  gp.add(Eigen::Vector2d(0.1, 0.0), 2.5);
+  gp.add(Eigen::Vector2d(0.0, 0.1), 13.9);
+  const Prediction far = gp.predict(Eigen::Vector2d(60.0, -40.0));
+  EXPECT_NEAR(far.mean, (1.1 + 2.5 + 13.9) / 3.0, 1e-9);
+  EXPECT_NEAR(far.variance, 1.0, 1e-12);
+  // 0.5 * log(2 pi e * 1) = 1.4189 nat: the entropy of the Table 5 columns never sampled.
+  EXPECT_NEAR(far.entropy(), 1.418939, 1e-6);
+}
+
+TEST(GaussianProcess, EmptyModelReturnsPrior) {
+  GaussianProcessParams params;
+  params.signal_stddev = 2.0;
+  const GaussianProcess gp(3, params);
+  const Prediction p = gp.predict(Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(p.mean, 0.0);
+  EXPECT_EQ(p.variance, 4.0);
+}
+
+TEST(GaussianProcess, SingleSampleMatchesHandComputedPosterior) {
+  GaussianProcess gp(1);
+  gp.add(Eigen::VectorXd::Constant(1, 0.0), 3.0);
+  // k = exp(-0.5), var = 1 - k^2 / 1.1, mean = prior mean 3 (y - m = 0).
+  const Prediction p = gp.predict(Eigen::VectorXd::Constant(1, 0.5));
+  EXPECT_NEAR(p.mean, 3.0, 1e-12);
+  EXPECT_NEAR(p.variance, 1.0 - std::exp(-1.0) / 1.1, 1e-12);
+}
+
+TEST(GaussianProcess, NearDuplicateInputsStayPositiveDefinite) {
+  GaussianProcess gp(2);
+  for (int i = 0; i < 500; ++i) gp.add(Eigen::Vector2d(0.3, 0.3 + 1e-13 * i), 2.0 + 0.01 * (i % 3));
+  const Prediction p = gp.predict(Eigen::Vector2d(0.3, 0.3));
+  EXPECT_NEAR(p.mean, 2.01, 1e-3);
+  EXPECT_LT(p.variance, 1e-3);
+}
+
+TEST(GaussianProcess, FailedFactorisationThrowsRuntimeError) {
+  // A noise variance far below the rounding of the kernel makes duplicates singular.
+  GaussianProcessParams params;
+  params.noise_variance = 1e-300;
+  GaussianProcess gp(1, params);
+  gp.add(Eigen::VectorXd::Constant(1, 0.0), 1.0);
+  EXPECT_THROW(gp.add(Eigen::VectorXd::Constant(1, 0.0), 1.0), std::runtime_error);
+  EXPECT_EQ(gp.size(), 1u);  // unchanged by the failure
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(3, 1);
+  EXPECT_THROW(gp.fit(X, Eigen::VectorXd::Ones(3)), std::runtime_error);
+  EXPECT_EQ(gp.size(), 1u);
+}
+
+TEST(GaussianProcess, BadArgumentsThrowInvalidArgumentNamingThem) {
+  GaussianProcessParams bad;
+  bad.lengthscale = 0.0;
+  try {
+    GaussianProcess gp(2, bad);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lengthscale"), std::string::npos);
+  }
+  EXPECT_THROW(GaussianProcess(0), std::invalid_argument);
+  GaussianProcess gp(2);
+  EXPECT_THROW(gp.add(Eigen::Vector3d(1, 2, 3), 1.0), std::invalid_argument);
+  EXPECT_THROW(gp.add(Eigen::Vector2d(NAN, 0), 1.0), std::invalid_argument);
+  EXPECT_THROW(gp.add(Eigen::Vector2d(0, 0), NAN), std::invalid_argument);
+  EXPECT_THROW(gp.setTarget(0, 1.0), std::invalid_argument);
+  EXPECT_THROW(gp.predict(Eigen::Vector3d(1, 2, 3)), std::invalid_argument);
+  Eigen::VectorXd m, v;
+  EXPECT_THROW(gp.predict(Eigen::MatrixXd::Zero(4, 3), m, v), std::invalid_argument);
+  EXPECT_THROW(gp.fit(Eigen::MatrixXd::Zero(4, 2), Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {
+  std::mt19937 rng(42);
+  for (const int dim : {2, 8}) {
+    GaussianProcessParams params;
+    params.lengthscale = dim == 2 ? 1.0 : 0.4;
+    IncrementalPosterior post(dim, params);
+    const Eigen::MatrixXd Xq = randomMatrix(rng, 400, dim, -1.5, 1.5);
+    post.setQueries(Xq.topRows(200));  // queries before any data
+    const Eigen::MatrixXd X = randomMatrix(rng, 60, dim);
+    const Eigen::VectorXd y = randomMatrix(rng, 60, 1, 0.0, 14.0);
+    for (Eigen::Index i = 0; i < 30; ++i) post.addSample(X.row(i).transpose(), y[i]);
+    for (Eigen::Index j = 200; j < 400; ++j) post.addQuery(Xq.row(j).transpose());  // mid-way
+    for (Eigen::Index i = 30; i < 60; ++i) post.addSample(X.row(i).transpose(), y[i]);
+    post.setTarget(5, 9.0);
+    post.setTarget(59, 0.5);
+    post.removeQuery(17);
+    Eigen::VectorXd mean, var;
+    post.gp().predict(Xq, mean, var);
+    double max_mean = 0.0, max_var = 0.0;
+    for (std::size_t s = 0; s < post.slotCount(); ++s) {
+      if (!post.inUse(s)) continue;
+      max_mean = std::max(max_mean, std::abs(post.mean(s) - mean[static_cast<Eigen::Index>(s)]));
+      max_var = std::max(max_var, std::abs(post.variance(s) - var[static_cast<Eigen::Index>(s)]));
+    }
+    EXPECT_LT(max_mean, 1e-9) << "dim " << dim;
+    EXPECT_LT(max_var, 1e-9) << "dim " << dim;
+    EXPECT_EQ(post.queryCount(), 399u);
+    // A re-used slot is computed afresh.
+    const std::size_t slot = post.addQuery(Eigen::VectorXd::Zero(dim));
+    EXPECT_EQ(slot, 17u);
+    const Prediction fresh = post.gp().predict(Eigen::VectorXd::Zero(dim));
+    EXPECT_NEAR(post.mean(slot), fresh.mean, 1e-9);
+    EXPECT_NEAR(post.variance(slot), fresh.variance, 1e-9);
+    // Undo of the last sample restores the previous posterior.
+    const Prediction before = post.prediction(3);
+    post.addSample(Eigen::VectorXd::Constant(dim, 0.2), 4.0);
+    post.removeLastSample();
+    EXPECT_NEAR(post.mean(3), before.mean, 1e-9);
+    EXPECT_NEAR(post.variance(3), before.variance, 1e-9);
+  }
+}
+
+TEST(IncrementalPosterior, SetQueriesEqualsAddQuery) {
+  std::mt19937 rng(42);
+  IncrementalPosterior a(2), b(2);
+  const Eigen::MatrixXd X = randomMatrix(rng, 20, 2);
+  for (Eigen::Index i = 0; i < 20; ++i) {
+    a.addSample(X.row(i).transpose(), static_cast<double>(i));
+    b.addSample(X.row(i).transpose(), static_cast<double>(i));
+  }
+  const Eigen::MatrixXd Xq = randomMatrix(rng, 1100, 2);
+  a.setQueries(Xq);
+  for (Eigen::Index j = 0; j < Xq.rows(); ++j) b.addQuery(Xq.row(j).transpose());
+  for (std::size_t s = 0; s < 1100; ++s) {
+    ASSERT_NEAR(a.mean(s), b.mean(s), 1e-9);
+    ASSERT_NEAR(a.variance(s), b.variance(s), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace haptic_exploration
