@@ -1,0 +1,107 @@
+#pragma once
+// The haptic model of Sec. 4.2: per-cell fused force (eq. 9) from bumper readings, and the
+// ground-truth traversability p_haptic of eq. (2).
+//
+// Bumper frame (`bumper_link`): x forward (the pushing direction), y left, z up, origin at the
+// centre of the bumper's front edge. A reading belongs to every grid cell the front edge covers:
+// the segment from -bumper_width/2 to +bumper_width/2 along the bumper's y axis through its
+// origin, projected onto the map's x-y plane (cell (i, j) covers [i, i+1) x [j, j+1) cell sizes,
+// as CellIndex documents).
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "haptic_exploration/haptic/kalman_force_fuser.hpp"
+#include "haptic_exploration/map/cell_index.hpp"
+
+namespace haptic_exploration {
+
+struct HapticMapParams {
+  double cell_size_m = 0.05;          ///< d_nu (Table 3); must equal the elevation map's
+  double bumper_width_m = 0.30;       ///< front-edge width (r_hist = half of it, Table 3)
+  double traversable_force_N = 2.0;   ///< F_trav of eq. (2) (Table 3)
+  KalmanForceFuserParams fuser;       ///< eq. (9) variances (Table 3)
+  /// Empty if valid, else a message naming the bad field.
+  std::string validate() const;
+};
+
+/// The haptic state of one cell.
+struct HapticCell {
+  double force_N = 0.0;            ///< fused force F_k [N], eq. (9)
+  double variance = 0.0;           ///< sigma_k^2 [N^2]
+  std::uint32_t measurements = 0;  ///< k
+  double last_stamp_s = 0.0;       ///< time of the latest reading [s]
+};
+
+class HapticMap {
+ public:
+  /// @throw std::invalid_argument if params.validate() fails.
+  explicit HapticMap(HapticMapParams params = {});
+
+  /// Fuses one calibrated bumper reading (force_N, e.g. BumperCalibration::force) into every
+  /// cell under the bumper's front edge; returns the number of cells updated. A reading without
+  /// a pose cannot be placed: the caller must drop it. Costs ~1 us (7 cells at defaults).
+  /// @throw std::invalid_argument if the pose or stamp is not finite or force_N is NaN/negative.
+  std::size_t addReading(const Eigen::Isometry3d& T_map_bumper, double force_N, double stamp_s);
+
+  /// Fuses a reading into one cell (for replay/tests); same throws as addReading.
+  void addCellReading(CellIndex cell, double force_N, double stamp_s);
+
+  /// The cells under the front edge of a bumper at T_map_bumper, in order along +y.
+  /// @throw std::invalid_argument if the pose is not finite.
+  std::vector<CellIndex> bumperCells(const Eigen::Isometry3d& T_map_bumper) const;
+
+  /// The cell containing map point (x, y) [m].
+  CellIndex cellAt(double x_m, double y_m) const;
+
+  /// The cell's haptic state, or nullptr if it was never touched.
+  const HapticCell* find(CellIndex cell) const;
+
+  /// p_haptic of eq. (2): true if the fused force <= F_trav, false if above, nullopt if no
+  /// haptic measurement.
+  std::optional<bool> traversable(CellIndex cell) const;
+
+  /// f(CellIndex, const HapticCell&) for every touched cell (unspecified order).
+  template <class F>
+  void forEachCell(F&& f) const {
+    for (const auto& kv : cells_) f(kv.first, kv.second.cell);
+  }
+
+  std::size_t size() const { return cells_.size(); }
+  bool empty() const { return cells_.empty(); }
+  void clear();
+
+  /// Cells whose fused force changed (or appeared) since the last call, each once, in the order
+  /// of their first change; clears the list. Drives ForcePredictor's incremental update.
+  std::vector<CellIndex> takeChangedCells();
+  bool hasChangedCells() const { return !changed_.empty(); }
+
+  /// Plain-text round trip (full double precision). load throws std::invalid_argument naming
+  /// the line on malformed input.
+  void save(std::ostream& out) const;
+  static HapticMap load(std::istream& in, HapticMapParams params = {});
+
+  const HapticMapParams& params() const { return params_; }
+
+ private:
+  struct Entry {
+    HapticCell cell;
+    bool changed = false;
+  };
+  void fuseInto(CellIndex cell, double force_N, double stamp_s);
+  static void checkReading(double force_N, double stamp_s);
+
+  HapticMapParams params_;
+  KalmanForceFuser fuser_;
+  std::unordered_map<CellIndex, Entry, CellIndexHash> cells_;
+  std::vector<CellIndex> changed_;
+  mutable std::vector<CellIndex> scratch_;
+};
+
+}  // namespace haptic_exploration
