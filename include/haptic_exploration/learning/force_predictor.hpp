@@ -1,0 +1,172 @@
+#pragma once
+// The learning module of Sec. 4.3: learns the force to pass through an obstacle from its
+// appearance (eq. 11) and keeps the prediction (eq. 12), p_predict (eq. 2 on mu_F) and
+// I_predict (eq. 13) of every apparent-obstacle cell fresh after every training change.
+//
+// The GP input is the appearance descriptor, snapped to a grid of `descriptor_quantum`, so all
+// cells with the same snapped descriptor share one GP query: the work scales with the number of
+// distinct descriptors (a few thousand), not with the map. The posterior of those queries is kept
+// by IncrementalPosterior: one new haptic cell costs O(m n) for all m queries (a rank-one
+// refresh), a re-fused force O(m n) too, a new obstacle descriptor O(n^2).
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "haptic_exploration/learning/gaussian_process.hpp"
+#include "haptic_exploration/learning/incremental_posterior.hpp"
+#include "haptic_exploration/map/cell_index.hpp"
+
+namespace haptic_exploration {
+
+enum class DescriptorKind {
+  kAb,         ///< A^AB, eq. (10): 2-D (abDescriptor)
+  kHistogram,  ///< A^hist, Sec. 5.3: 8-D (histogramDescriptor)
+};
+
+struct ForcePredictorParams {
+  DescriptorKind descriptor = DescriptorKind::kAb;  ///< which appearance descriptor feeds the GP
+  /// sigma_n^2 = 0.1, sigma_exp = 1, l_exp = 1 (Table 3, simple features); use histogram()
+  /// for l_exp = 0.4.
+  GaussianProcessParams gp{};
+  double traversable_force_N = 2.0;     ///< F_trav: p_predict = mu_F <= F_trav (eq. 2, Table 3)
+  double entropy_threshold_nat = 0.26;  ///< I_thr (Table 3): below it a prediction is "known"
+  /// Descriptor grid step [descriptor units]. Snapping moves an input by <= quantum/2 per
+  /// dimension: 0.01 changes the kernel by < 10% even at l_exp = 0.4 in 8-D, while merging
+  /// identical colours / histograms exactly.
+  double descriptor_quantum = 0.01;
+
+  /// Table 3 defaults for A^hist: l_exp = 0.4.
+  static ForcePredictorParams histogram();
+  int descriptorDim() const { return descriptor == DescriptorKind::kAb ? 2 : 8; }
+  /// Empty if valid, else a message naming the bad field.
+  std::string validate() const;
+};
+
+/// What the learning module reports for one cell.
+struct ForcePrediction {
+  double mean_N = 0.0;      ///< mu_F [N] (haptic cells: the fused force)
+  double variance = 0.0;    ///< sigma_F^2 [N^2], latent (haptic cells: 0)
+  double entropy_nat = 0.0; ///< I_predict, eq. (13) [nat] (haptic cells: -inf, "undefined")
+  bool traversable = false; ///< p_predict (haptic cells: p_haptic); false until learned()
+  bool from_haptics = false;///< true if the cell carries haptic ground truth
+};
+
+class ForcePredictor {
+ public:
+  /// @throw std::invalid_argument if params.validate() fails.
+  explicit ForcePredictor(ForcePredictorParams params = {});
+
+  // ---- training: one sample per haptic cell with p_geom = 0 (eq. 11) -------------------------
+  /// Adds the cell as a training sample (descriptor, force) or, if it already is one, updates
+  /// its target to the new fused force (the descriptor of a training cell is kept from its first
+  /// call: a GP sample cannot move). Returns true if a new sample was added.
+  /// @throw std::invalid_argument on a wrong dimension / non-finite value;
+  ///        std::runtime_error if the GP factorisation fails (the predictor is unchanged).
+  bool addOrUpdateTraining(CellIndex cell, const Eigen::Ref<const Eigen::VectorXd>& descriptor,
+                           double force_N);
+
+  /// Feeds haptic cells (e.g. HapticMap::takeChangedCells()) into the training set:
+  /// for each cell with is_obstacle(cell) (p_geom = 0) and a descriptor (descriptor_of(cell) ->
+  /// std::optional<Eigen::VectorXd>), addOrUpdateTraining with force_of(cell) (the fused force).
+  /// Returns the number of cells used.
+  template <class Cells, class IsObstacle, class DescriptorOf, class ForceOf>
+  std::size_t updateTraining(const Cells& cells, IsObstacle&& is_obstacle,
+                             DescriptorOf&& descriptor_of, ForceOf&& force_of) {
+    std::size_t used = 0;
+    for (const CellIndex c : cells) {
+      if (!is_obstacle(c)) continue;
+      const std::optional<Eigen::VectorXd> d = descriptor_of(c);
+      if (!d) continue;
+      addOrUpdateTraining(c, *d, force_of(c));
+      ++used;
+    }
+    return used;
+  }
+
+  // ---- apparent obstacles (p_geom = 0) whose prediction is kept ------------------------------
+  /// Adds the cell or changes its descriptor. O(1) if its snapped descriptor is already
+  /// queried, else O(n^2). @throw std::invalid_argument on a wrong dimension / non-finite value.
+  void setObstacle(CellIndex cell, const Eigen::Ref<const Eigen::VectorXd>& descriptor);
+  /// Forgets the cell (no-op if unknown).
+  void removeObstacle(CellIndex cell);
+  /// Batch form of setObstacle / removeObstacle.
+  void updateObstacles(const std::vector<std::pair<CellIndex, Eigen::VectorXd>>& added_or_changed,
+                       const std::vector<CellIndex>& removed);
+  /// Replaces the whole obstacle set.
+  void setObstacleCells(const std::vector<std::pair<CellIndex, Eigen::VectorXd>>& cells);
+
+  // ---- results -------------------------------------------------------------------------------
+  /// True once at least one training sample exists; before that every apparent obstacle is
+  /// untraversable (Sec. 4.3).
+  bool learned() const { return posterior_.gp().size() > 0; }
+  /// Haptic ground truth for training cells, the shared prediction for obstacle cells, nullopt
+  /// for any other cell.
+  std::optional<ForcePrediction> prediction(CellIndex cell) const;
+  /// The prediction at an arbitrary descriptor (snapped like the cells'), O(n^2).
+  ForcePrediction predict(const Eigen::Ref<const Eigen::VectorXd>& descriptor) const;
+  /// f(CellIndex, const ForcePrediction&) for every obstacle cell and every training cell
+  /// (each once; unspecified order).
+  template <class F>
+  void forEachPrediction(F&& f) const {
+    for (const auto& kv : obstacles_) {
+      const auto t = training_.find(kv.first);
+      f(kv.first, t != training_.end() ? hapticPrediction(t->second.force_N)
+                                       : slotPrediction(kv.second->second.slot));
+    }
+    for (const auto& kv : training_) {
+      if (obstacles_.count(kv.first) == 0) f(kv.first, hapticPrediction(kv.second.force_N));
+    }
+  }
+
+  std::size_t trainingSize() const { return training_.size(); }
+  std::size_t obstacleCount() const { return obstacles_.size(); }
+  /// Number of distinct snapped descriptors among the obstacle cells (= GP queries kept).
+  std::size_t distinctDescriptorCount() const { return groups_.size(); }
+  const ForcePredictorParams& params() const { return params_; }
+  const GaussianProcess& gp() const { return posterior_.gp(); }
+  /// Pre-allocates the posterior for this many distinct descriptors and training samples.
+  void reserve(std::size_t descriptors, std::size_t samples) {
+    posterior_.reserve(descriptors, samples);
+  }
+
+ private:
+  struct Key {
+    std::array<std::int32_t, 8> q{};
+    bool operator==(const Key& o) const { return q == o.q; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const noexcept;
+  };
+  struct Group {
+    std::size_t slot = 0;   // IncrementalPosterior query slot
+    std::size_t cells = 0;  // obstacle cells sharing it
+  };
+  using GroupMap = std::unordered_map<Key, Group, KeyHash>;
+  struct TrainingSample {
+    std::size_t index = 0;  // GP sample index
+    double force_N = 0.0;
+  };
+
+  Key quantise(const Eigen::Ref<const Eigen::VectorXd>& descriptor, Eigen::VectorXd& snapped,
+               const char* who) const;
+  void release(GroupMap::value_type* group);
+  ForcePrediction hapticPrediction(double force_N) const;
+  ForcePrediction slotPrediction(std::size_t slot) const;
+  ForcePrediction fromPosterior(const Prediction& p) const;
+
+  ForcePredictorParams params_;
+  IncrementalPosterior posterior_;
+  GroupMap groups_;  // node-based: element pointers stay valid across rehashes
+  std::unordered_map<CellIndex, GroupMap::value_type*, CellIndexHash> obstacles_;
+  std::unordered_map<CellIndex, TrainingSample, CellIndexHash> training_;
+};
+
+}  // namespace haptic_exploration

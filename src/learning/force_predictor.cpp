@@ -1,0 +1,201 @@
+#include "haptic_exploration/learning/force_predictor.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace haptic_exploration {
+namespace {
+constexpr double kTwoPiE = 2.0 * 3.14159265358979323846 * 2.71828182845904523536;
+}  // namespace
+
+ForcePredictorParams ForcePredictorParams::histogram() {
+  ForcePredictorParams p;
+  p.descriptor = DescriptorKind::kHistogram;
+  p.gp.lengthscale = 0.4;  // Table 3, histogram features
+  return p;
+}
+
+std::string ForcePredictorParams::validate() const {
+  if (descriptor != DescriptorKind::kAb && descriptor != DescriptorKind::kHistogram) {
+    return "ForcePredictorParams.descriptor is not a DescriptorKind";
+  }
+  const std::string gp_error = gp.validate();
+  if (!gp_error.empty()) return "ForcePredictorParams.gp: " + gp_error;
+  if (!std::isfinite(traversable_force_N) || traversable_force_N < 0.0) {
+    return "ForcePredictorParams.traversable_force_N must be finite and >= 0, got " +
+           std::to_string(traversable_force_N);
+  }
+  if (!std::isfinite(entropy_threshold_nat)) {
+    return "ForcePredictorParams.entropy_threshold_nat must be finite";
+  }
+  if (!std::isfinite(descriptor_quantum) || descriptor_quantum <= 0.0) {
+    return "ForcePredictorParams.descriptor_quantum must be finite and > 0, got " +
+           std::to_string(descriptor_quantum);
+  }
+  return {};
+}
+
+namespace {
+ForcePredictorParams checked(const ForcePredictorParams& p) {
+  const std::string error = p.validate();
+  if (!error.empty()) throw std::invalid_argument("ForcePredictor: " + error);
+  return p;
+}
+}  // namespace
+
+ForcePredictor::ForcePredictor(ForcePredictorParams params)
+    : params_(checked(params)), posterior_(params.descriptorDim(), params.gp) {}
+
+std::size_t ForcePredictor::KeyHash::operator()(const Key& k) const noexcept {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the 32-bit words
+  for (const std::int32_t v : k.q) {
+    h ^= static_cast<std::uint32_t>(v);
+    h *= 1099511628211ull;
+  }
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+ForcePredictor::Key ForcePredictor::quantise(const Eigen::Ref<const Eigen::VectorXd>& descriptor,
+                                             Eigen::VectorXd& snapped, const char* who) const {
+  const int d = params_.descriptorDim();
+  if (descriptor.size() != d) {
+    throw std::invalid_argument(std::string("ForcePredictor::") + who + ": descriptor has " +
+                                std::to_string(descriptor.size()) + " entries, expected " +
+                                std::to_string(d));
+  }
+  Key key;
+  snapped.resize(d);
+  for (int i = 0; i < d; ++i) {
+    const double v = std::round(descriptor[i] / params_.descriptor_quantum);
+    if (!std::isfinite(v) || std::abs(v) > 2e9) {
+      throw std::invalid_argument(std::string("ForcePredictor::") + who + ": descriptor[" +
+                                  std::to_string(i) + "] = " + std::to_string(descriptor[i]) +
+                                  " is not finite or out of range");
+    }
+    key.q[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(v);
+    snapped[i] = v * params_.descriptor_quantum;
+  }
+  return key;
+}
+
+bool ForcePredictor::addOrUpdateTraining(CellIndex cell,
+                                         const Eigen::Ref<const Eigen::VectorXd>& descriptor,
+                                         double force_N) {
+  if (!std::isfinite(force_N)) {
+    throw std::invalid_argument("ForcePredictor::addOrUpdateTraining: force_N is not finite");
+  }
+  const auto it = training_.find(cell);
+  if (it != training_.end()) {
+    if (it->second.force_N != force_N) {
+      posterior_.setTarget(it->second.index, force_N);
+      it->second.force_N = force_N;
+    }
+    return false;
+  }
+  Eigen::VectorXd snapped;
+  quantise(descriptor, snapped, "addOrUpdateTraining");
+  posterior_.addSample(snapped, force_N);  // throws with the predictor unchanged
+  training_.emplace(cell, TrainingSample{posterior_.gp().size() - 1, force_N});
+  return true;
+}
+
+void ForcePredictor::release(GroupMap::value_type* group) {
+  if (--group->second.cells == 0) {
+    posterior_.removeQuery(group->second.slot);
+    groups_.erase(group->first);
+  }
+}
+
+void ForcePredictor::setObstacle(CellIndex cell,
+                                 const Eigen::Ref<const Eigen::VectorXd>& descriptor) {
+  Eigen::VectorXd snapped;
+  const Key key = quantise(descriptor, snapped, "setObstacle");
+  const auto existing = obstacles_.find(cell);
+  if (existing != obstacles_.end() && existing->second->first == key) return;
+  auto g = groups_.find(key);
+  if (g == groups_.end()) {
+    const std::size_t slot = posterior_.addQuery(snapped);
+    g = groups_.emplace(key, Group{slot, 0}).first;
+  }
+  ++g->second.cells;
+  GroupMap::value_type* group = &*g;
+  if (existing != obstacles_.end()) {
+    release(existing->second);
+    existing->second = group;
+  } else {
+    obstacles_.emplace(cell, group);
+  }
+}
+
+void ForcePredictor::removeObstacle(CellIndex cell) {
+  const auto it = obstacles_.find(cell);
+  if (it == obstacles_.end()) return;
+  release(it->second);
+  obstacles_.erase(it);
+}
+
+void ForcePredictor::updateObstacles(
+    const std::vector<std::pair<CellIndex, Eigen::VectorXd>>& added_or_changed,
+    const std::vector<CellIndex>& removed) {
+  for (const CellIndex c : removed) removeObstacle(c);
+  for (const auto& [c, d] : added_or_changed) setObstacle(c, d);
+}
+
+void ForcePredictor::setObstacleCells(
+    const std::vector<std::pair<CellIndex, Eigen::VectorXd>>& cells) {
+  std::vector<CellIndex> all;
+  all.reserve(obstacles_.size());
+  for (const auto& kv : obstacles_) all.push_back(kv.first);
+  // Add first so shared descriptors keep their query (no re-solve), then drop the rest.
+  std::unordered_map<CellIndex, bool, CellIndexHash> keep;
+  for (const auto& [c, d] : cells) {
+    setObstacle(c, d);
+    keep[c] = true;
+  }
+  for (const CellIndex c : all) {
+    if (keep.count(c) == 0) removeObstacle(c);
+  }
+}
+
+ForcePrediction ForcePredictor::hapticPrediction(double force_N) const {
+  ForcePrediction p;
+  p.mean_N = force_N;
+  p.variance = 0.0;
+  p.entropy_nat = -std::numeric_limits<double>::infinity();  // undefined (Sec. 4.3): no gain
+  p.traversable = force_N <= params_.traversable_force_N;
+  p.from_haptics = true;
+  return p;
+}
+
+ForcePrediction ForcePredictor::fromPosterior(const Prediction& post) const {
+  ForcePrediction p;
+  p.mean_N = post.mean;
+  p.variance = post.variance;
+  p.entropy_nat = post.variance > 0.0 ? 0.5 * std::log(kTwoPiE * post.variance)
+                                      : -std::numeric_limits<double>::infinity();
+  // Not learned yet: every apparent obstacle is untraversable (Sec. 4.3).
+  p.traversable = learned() && post.mean <= params_.traversable_force_N;
+  p.from_haptics = false;
+  return p;
+}
+
+ForcePrediction ForcePredictor::slotPrediction(std::size_t slot) const {
+  return fromPosterior(posterior_.prediction(slot));
+}
+
+std::optional<ForcePrediction> ForcePredictor::prediction(CellIndex cell) const {
+  const auto t = training_.find(cell);
+  if (t != training_.end()) return hapticPrediction(t->second.force_N);
+  const auto o = obstacles_.find(cell);
+  if (o == obstacles_.end()) return std::nullopt;
+  return slotPrediction(o->second->second.slot);
+}
+
+ForcePrediction ForcePredictor::predict(const Eigen::Ref<const Eigen::VectorXd>& descriptor) const {
+  Eigen::VectorXd snapped;
+  quantise(descriptor, snapped, "predict");
+  return fromPosterior(posterior_.gp().predict(snapped));
+}
+
+}  // namespace haptic_exploration

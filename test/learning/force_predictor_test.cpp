@@ -1,0 +1,155 @@
+#include "haptic_exploration/learning/force_predictor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+#include "haptic_exploration/haptic/haptic_map.hpp"
+
+namespace haptic_exploration {
+namespace {
+
+Eigen::VectorXd ab(double a, double b) { return Eigen::Vector2d(a, b); }
+
+TEST(ForcePredictor, BeforeLearningEveryObstacleIsUntraversable) {
+  ForcePredictor p;
+  p.setObstacle({0, 0}, ab(0.0, 0.0));
+  p.setObstacle({1, 0}, ab(3.0, -3.0));
+  EXPECT_FALSE(p.learned());
+  int seen = 0;
+  p.forEachPrediction([&](CellIndex, const ForcePrediction& f) {
+    ++seen;
+    EXPECT_FALSE(f.traversable);
+    EXPECT_FALSE(f.from_haptics);
+    EXPECT_NEAR(f.entropy_nat, 1.418939, 1e-6);  // prior: sigma_exp = 1
+  });
+  EXPECT_EQ(seen, 2);
+  EXPECT_FALSE(p.prediction({5, 5}).has_value());
+}
+
+TEST(ForcePredictor, LearnsTraversableFabricAndRigidWood) {
+  ForcePredictor p;
+  const Eigen::VectorXd fabric = ab(3.8, -3.5), wood = ab(1.5, 2.8), wall = ab(0.0, 0.0);
+  for (int i = 0; i < 5; ++i) {
+    p.setObstacle({i, 0}, fabric);
+    p.setObstacle({i, 1}, wood);
+    p.setObstacle({i, 2}, wall);
+  }
+  EXPECT_EQ(p.distinctDescriptorCount(), 3u);
+  for (int k = 0; k < 4; ++k) p.addOrUpdateTraining({100 + k, 0}, fabric, 1.1);
+  for (int k = 0; k < 4; ++k) p.addOrUpdateTraining({100 + k, 1}, wood, 13.0);
+  ASSERT_TRUE(p.learned());
+  const auto f = p.prediction({2, 0});
+  const auto w = p.prediction({2, 1});
+  const auto u = p.prediction({2, 2});
+  ASSERT_TRUE(f && w && u);
+  EXPECT_TRUE(f->traversable);
+  EXPECT_LT(f->entropy_nat, 0.26);  // known
+  EXPECT_FALSE(w->traversable);
+  EXPECT_LT(w->entropy_nat, 0.26);
+  EXPECT_GT(u->entropy_nat, 1.0);  // the wall has not been touched: uncertain
+  EXPECT_NEAR(u->mean_N, (4 * 1.1 + 4 * 13.0) / 8.0, 0.5);  // ~ the training mean far away
+  const auto h = p.prediction({100, 0});  // haptic ground truth
+  ASSERT_TRUE(h);
+  EXPECT_TRUE(h->from_haptics);
+  EXPECT_EQ(h->variance, 0.0);
+  EXPECT_DOUBLE_EQ(h->mean_N, 1.1);
+  EXPECT_TRUE(std::isinf(h->entropy_nat));
+}
+
+TEST(ForcePredictor, IncrementalPredictionsEqualAFreshGpAfterEveryChange) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-4.0, 4.0), force(0.5, 14.0);
+  ForcePredictor p;
+  std::map<CellIndex, Eigen::VectorXd> obstacles;
+  for (int i = 0; i < 300; ++i) {
+    const CellIndex c{i % 20, i / 20};
+    // descriptors on a coarse grid so many cells share one
+    obstacles[c] = ab(std::round(u(rng)), std::round(u(rng)));
+    p.setObstacle(c, obstacles[c]);
+  }
+  EXPECT_LT(p.distinctDescriptorCount(), 82u);
+  Eigen::MatrixXd X(0, 2);
+  std::vector<double> y;
+  GaussianProcess reference(2);
+  for (int step = 0; step < 40; ++step) {
+    const Eigen::VectorXd d = ab(u(rng), u(rng));
+    const double f = force(rng);
+    p.addOrUpdateTraining({1000 + step, 0}, d, f);
+    Eigen::VectorXd snapped = (d / 0.01).array().round() * 0.01;
+    reference.add(snapped, f);
+    if (step % 7 == 3) {  // a re-fused force of an older cell
+      const double f2 = force(rng);
+      p.addOrUpdateTraining({1000 + step / 2, 0}, d, f2);
+      reference.setTarget(static_cast<std::size_t>(step / 2), f2);
+    }
+    if (step % 5 == 0) {  // the map changes too
+      const CellIndex c{step % 20, 3};
+      obstacles[c] = ab(u(rng), u(rng));
+      p.setObstacle(c, obstacles[c]);
+      p.removeObstacle({step % 20, 7});
+      obstacles.erase({step % 20, 7});
+    }
+    double worst_mean = 0.0, worst_var = 0.0;
+    for (const auto& [c, desc] : obstacles) {
+      const auto got = p.prediction(c);
+      ASSERT_TRUE(got);
+      const Prediction want = reference.predict((desc / 0.01).array().round() * 0.01);
+      worst_mean = std::max(worst_mean, std::abs(got->mean_N - want.mean));
+      worst_var = std::max(worst_var, std::abs(got->variance - want.variance));
+      EXPECT_EQ(got->traversable, want.mean <= 2.0);
+    }
+    ASSERT_LT(worst_mean, 1e-9) << "step " << step;
+    ASSERT_LT(worst_var, 1e-9) << "step " << step;
+  }
+  EXPECT_EQ(p.obstacleCount(), obstacles.size());
+}
+
+TEST(ForcePredictor, CellsSharingADescriptorShareOneQuery) {
+  ForcePredictor p;
+  for (int i = 0; i < 1000; ++i) p.setObstacle({i, 0}, ab(1.0 + 0.001 * (i % 3), 2.0));
+  EXPECT_EQ(p.obstacleCount(), 1000u);
+  EXPECT_EQ(p.distinctDescriptorCount(), 1u);  // within the 0.01 quantum
+  for (int i = 0; i < 999; ++i) p.removeObstacle({i, 0});
+  EXPECT_EQ(p.distinctDescriptorCount(), 1u);
+  p.removeObstacle({999, 0});
+  EXPECT_EQ(p.distinctDescriptorCount(), 0u);
+}
+
+TEST(ForcePredictor, TrainingFollowsTheHapticMapForObstacleCellsOnly) {
+  HapticMap map;
+  ForcePredictor p;
+  // Cells x >= 10 are apparent obstacles with fabric colour; x < 10 is floor.
+  auto is_obstacle = [](CellIndex c) { return c.x >= 10; };
+  auto descriptor = [](CellIndex) -> std::optional<Eigen::VectorXd> { return ab(3.8, -3.5); };
+  auto force = [&](CellIndex c) { return map.find(c)->force_N; };
+  for (int x = 8; x <= 12; ++x) map.addCellReading({x, 0}, 1.2, 0.0);
+  EXPECT_EQ(p.updateTraining(map.takeChangedCells(), is_obstacle, descriptor, force), 3u);
+  EXPECT_EQ(p.trainingSize(), 3u);
+  map.addCellReading({11, 0}, 3.0, 0.1);  // re-fused: target changes, no new sample
+  p.updateTraining(map.takeChangedCells(), is_obstacle, descriptor, force);
+  EXPECT_EQ(p.trainingSize(), 3u);
+  EXPECT_DOUBLE_EQ(p.gp().targets()[1], map.find({11, 0})->force_N);
+  EXPECT_EQ(p.prediction({11, 0})->mean_N, map.find({11, 0})->force_N);
+}
+
+TEST(ForcePredictor, HistogramDefaultsAndBadInput) {
+  const ForcePredictorParams hist = ForcePredictorParams::histogram();
+  EXPECT_EQ(hist.descriptorDim(), 8);
+  EXPECT_DOUBLE_EQ(hist.gp.lengthscale, 0.4);
+  ForcePredictor p(hist);
+  EXPECT_THROW(p.setObstacle({0, 0}, ab(0, 0)), std::invalid_argument);
+  Eigen::VectorXd bad = Eigen::VectorXd::Zero(8);
+  bad[3] = NAN;
+  EXPECT_THROW(p.setObstacle({0, 0}, bad), std::invalid_argument);
+  EXPECT_THROW(p.addOrUpdateTraining({0, 0}, Eigen::VectorXd::Zero(8), NAN), std::invalid_argument);
+  ForcePredictorParams q;
+  q.descriptor_quantum = 0.0;
+  EXPECT_THROW(ForcePredictor{q}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace haptic_exploration
