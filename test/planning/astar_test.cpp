@@ -1,0 +1,244 @@
+#include "haptic_exploration/planning/astar.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "haptic_exploration/map/grid_layer.hpp"
+
+namespace haptic_exploration {
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730951;
+
+// Brute force reference: Bellman-Ford style relaxation until nothing changes, on the same
+// eq. (20) edges and corner rule, written independently of the planner.
+std::vector<double> bruteForceCosts(const GridLayer<std::uint8_t>& free,
+                                    const GridLayer<float>& penalty, CellIndex start,
+                                    double res) {
+  const int w = free.width(), h = free.height();
+  std::vector<double> cost(free.size(), std::numeric_limits<double>::infinity());
+  cost[free.offset(start)] = 0.0;
+  const auto isFree = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < w && y < h && free[CellIndex{x, y}] != 0;
+  };
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const double c = cost[free.offset({x, y})];
+        if (!std::isfinite(c)) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (dx == 0 && dy == 0) continue;
+            if (!isFree(x + dx, y + dy)) continue;
+            if (dx != 0 && dy != 0 && !(isFree(x + dx, y) && isFree(x, y + dy))) continue;
+            const double len = (dx != 0 && dy != 0) ? kSqrt2 * res : res;
+            const double nc = c + len + penalty[CellIndex{x + dx, y + dy}];
+            double& target = cost[free.offset({x + dx, y + dy})];
+            if (nc < target - 1e-12) {
+              target = nc;
+              changed = true;
+            }
+          }
+        }
+      }
+    }
+  }
+  return cost;
+}
+
+struct RandomGrid {
+  GridLayer<std::uint8_t> free;
+  GridLayer<float> penalty;
+};
+
+RandomGrid makeRandomGrid(std::mt19937& rng, int w, int h, double obstacle_fraction) {
+  RandomGrid g{GridLayer<std::uint8_t>({0, 0}, w, h, 1), GridLayer<float>({0, 0}, w, h, 0.f)};
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (auto& v : g.free.data()) v = u(rng) < obstacle_fraction ? 0 : 1;
+  for (auto& v : g.penalty.data()) v = static_cast<float>(u(rng) * 0.3);
+  return g;
+}
+
+double pathCost(const std::vector<CellIndex>& cells, const GridLayer<float>& penalty, double res) {
+  double cost = 0.0;
+  for (std::size_t i = 1; i < cells.size(); ++i) {
+    const int dx = std::abs(cells[i].x - cells[i - 1].x);
+    const int dy = std::abs(cells[i].y - cells[i - 1].y);
+    EXPECT_LE(std::max(dx, dy), 1);
+    EXPECT_GE(dx + dy, 1);
+    cost += (dx + dy == 2 ? kSqrt2 : 1.0) * res + penalty[cells[i]];
+  }
+  return cost;
+}
+
+TEST(PlanPath, CostEqualsBruteForceDijkstraOnRandomSeededGrids) {
+  std::mt19937 rng(42);
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = 5 + static_cast<int>(rng() % 20), h = 5 + static_cast<int>(rng() % 20);
+    const RandomGrid g = makeRandomGrid(rng, w, h, 0.3);
+    const CellIndex start{static_cast<int>(rng() % w), static_cast<int>(rng() % h)};
+    const CellIndex goal{static_cast<int>(rng() % w), static_cast<int>(rng() % h)};
+    const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 0) != 0; };
+    const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty[c]); };
+    const PlanResult r = planPath(start, goal, 0.05, passable, penalty);
+    if (!passable(start)) {
+      EXPECT_EQ(r.status, PlanStatus::kStartBlocked);
+      continue;
+    }
+    if (!passable(goal)) {
+      EXPECT_EQ(r.status, PlanStatus::kGoalBlocked);
+      continue;
+    }
+    const std::vector<double> ref = bruteForceCosts(g.free, g.penalty, start, 0.05);
+    const double expected = ref[g.free.offset(goal)];
+    if (!std::isfinite(expected)) {
+      EXPECT_EQ(r.status, PlanStatus::kNoPath);
+      continue;
+    }
+    ASSERT_EQ(r.status, PlanStatus::kOk) << "trial " << trial;
+    EXPECT_NEAR(r.cost, expected, 1e-9) << "trial " << trial;
+    ASSERT_FALSE(r.cells.empty());
+    EXPECT_EQ(r.cells.front(), start);
+    EXPECT_EQ(r.cells.back(), goal);
+    EXPECT_NEAR(pathCost(r.cells, g.penalty, 0.05), r.cost, 1e-9);
+    for (const CellIndex c : r.cells) EXPECT_TRUE(passable(c));
+    ++compared;
+  }
+  EXPECT_GT(compared, 20);
+}
+
+TEST(PlanPath, BoundedWindowMatchesBruteForceAndReusesTheWorkspace) {
+  std::mt19937 rng(42);
+  GridAStar astar;
+  for (int trial = 0; trial < 30; ++trial) {
+    const RandomGrid g = makeRandomGrid(rng, 18, 14, 0.25);
+    const CellIndex start{static_cast<int>(rng() % 18), static_cast<int>(rng() % 14)};
+    const CellIndex goal{static_cast<int>(rng() % 18), static_cast<int>(rng() % 14)};
+    const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 1) != 0; };  // open outside
+    const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty.valueOr(c, 0)); };
+    const PlanResult r = astar.plan(start, goal, 0.1, passable, penalty, SearchWindow{{0, 0}, 18, 14});
+    if (!passable(start) || !passable(goal)) continue;
+    const double expected = bruteForceCosts(g.free, g.penalty, start, 0.1)[g.free.offset(goal)];
+    if (!std::isfinite(expected)) {
+      EXPECT_EQ(r.status, PlanStatus::kNoPath);
+    } else {
+      ASSERT_EQ(r.status, PlanStatus::kOk);
+      EXPECT_NEAR(r.cost, expected, 1e-9);
+      for (const CellIndex c : r.cells) EXPECT_TRUE(g.free.contains(c));
+    }
+  }
+}
+
+TEST(PlanPath, NeverCutsCorners) {
+  // . #      Start (0,0), goal (1,1): the diagonal is forbidden because (1,0) is blocked,
+  // S .      so the path must go via (0,1): cost 2 cells.
+  const auto passable = [](CellIndex c) {
+    return c.x >= 0 && c.y >= 0 && c.x <= 1 && c.y <= 1 && !(c.x == 1 && c.y == 0);
+  };
+  const auto zero = [](CellIndex) { return 0.0; };
+  const PlanResult r = planPath({0, 0}, {1, 1}, 1.0, passable, zero);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_DOUBLE_EQ(r.cost, 2.0);
+  ASSERT_EQ(r.cells.size(), 3u);
+  EXPECT_EQ(r.cells[1], (CellIndex{0, 1}));
+
+  // Both side cells blocked: no path at all (diagonal squeeze is not allowed).
+  const auto squeeze = [](CellIndex c) {
+    return (c.x == 0 && c.y == 0) || (c.x == 1 && c.y == 1);
+  };
+  EXPECT_EQ(planPath({0, 0}, {1, 1}, 1.0, squeeze, zero).status, PlanStatus::kNoPath);
+}
+
+TEST(PlanPath, FreeSpaceCostIsOctileDistanceAsEq20) {
+  const auto open = [](CellIndex) { return true; };
+  const auto zero = [](CellIndex) { return 0.0; };
+  const PlanResult r = planPath({-3, 7}, {7, 2}, 0.05, open, zero);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_NEAR(r.cost, 0.05 * (5.0 + 5.0 * kSqrt2), 1e-12);
+  EXPECT_EQ(r.cells.size(), 11u);
+}
+
+TEST(PlanPath, PenaltyIsPaidOnEnteringEachCell) {
+  const auto open = [](CellIndex c) { return c.y == 0 && c.x >= 0 && c.x <= 3; };
+  const auto penalty = [](CellIndex c) { return 0.5 * c.x; };
+  const PlanResult r = planPath({0, 0}, {3, 0}, 1.0, open, penalty);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_DOUBLE_EQ(r.cost, 3.0 + 0.5 + 1.0 + 1.5);
+}
+
+TEST(PlanPath, BlockedEndpointsAreReported) {
+  const auto open = [](CellIndex c) { return !(c.x == 5 && c.y == 5); };
+  const auto zero = [](CellIndex) { return 0.0; };
+  EXPECT_EQ(planPath({5, 5}, {0, 0}, 1.0, open, zero).status, PlanStatus::kStartBlocked);
+  EXPECT_EQ(planPath({0, 0}, {5, 5}, 1.0, open, zero).status, PlanStatus::kGoalBlocked);
+  const PlanResult same = planPath({1, 1}, {1, 1}, 1.0, open, zero);
+  EXPECT_EQ(same.status, PlanStatus::kOk);
+  EXPECT_EQ(same.cells.size(), 1u);
+  EXPECT_EQ(same.cost, 0.0);
+}
+
+TEST(PlanPath, EndpointsOutsideTheWindowAreBlocked) {
+  const auto open = [](CellIndex) { return true; };
+  const auto zero = [](CellIndex) { return 0.0; };
+  const SearchWindow window{{0, 0}, 10, 10};
+  EXPECT_EQ(planPath({-1, 0}, {3, 3}, 1.0, open, zero, window).status, PlanStatus::kStartBlocked);
+  EXPECT_EQ(planPath({3, 3}, {10, 3}, 1.0, open, zero, window).status, PlanStatus::kGoalBlocked);
+}
+
+TEST(PlanPath, EnclosedGoalOnUnboundedGridEndsWithNoPath) {
+  // Goal walled in by a ring; the start side is unbounded and open: must terminate.
+  const auto passable = [](CellIndex c) {
+    const int r = std::max(std::abs(c.x - 100), std::abs(c.y));
+    return r != 3;
+  };
+  const auto zero = [](CellIndex) { return 0.0; };
+  AStarLimits limits;
+  limits.max_window_cells = 512 * 512;
+  GridAStar astar;
+  const PlanResult r = astar.plan({0, 0}, {100, 0}, 0.05, passable, zero, limits);
+  EXPECT_EQ(r.status, PlanStatus::kNoPath);
+}
+
+TEST(PlanPath, DetourOutsideTheFirstWindowIsStillOptimal) {
+  // A wall x == 5 for |y| < 200 forces a detour far outside the initial window.
+  const auto passable = [](CellIndex c) { return !(c.x == 5 && std::abs(c.y) < 200); };
+  const auto zero = [](CellIndex) { return 0.0; };
+  const PlanResult r = planPath({0, 0}, {10, 0}, 1.0, passable, zero);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  // The optimum rounds the wall's end through (4,200) -> (5,200) -> (6,200): the diagonal steps
+  // (4,199) -> (5,200) and (5,200) -> (6,199) would cut the corner of (5,199).
+  // octile((0,0),(4,200)) = 196 + 4 sqrt2 on each side, plus the two straight steps.
+  EXPECT_NEAR(r.cost, 2.0 * (196.0 + 4.0 * kSqrt2) + 2.0, 1e-9);
+}
+
+TEST(PlanPath, InfinitePenaltyActsAsBlockedAndNegativePenaltyThrows) {
+  const auto corridor = [](CellIndex c) { return c.y >= 0 && c.y <= 1 && c.x >= 0 && c.x <= 4; };
+  const auto wall = [](CellIndex c) {
+    return c.x == 2 && c.y == 0 ? std::numeric_limits<double>::infinity() : 0.0;
+  };
+  const PlanResult r = planPath({0, 0}, {4, 0}, 1.0, corridor, wall);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  for (const CellIndex c : r.cells) EXPECT_FALSE(c.x == 2 && c.y == 0);
+  const auto negative = [](CellIndex) { return -1.0; };
+  EXPECT_THROW(planPath({0, 0}, {4, 0}, 1.0, corridor, negative), std::invalid_argument);
+  const auto nan = [](CellIndex) { return std::nan(""); };
+  EXPECT_THROW(planPath({0, 0}, {4, 0}, 1.0, corridor, nan), std::invalid_argument);
+  const auto zero = [](CellIndex) { return 0.0; };
+  EXPECT_THROW(planPath({0, 0}, {4, 0}, 0.0, corridor, zero), std::invalid_argument);
+  EXPECT_THROW(planPath({0, 0}, {4, 0}, std::nan(""), corridor, zero), std::invalid_argument);
+}
+
+TEST(PlanPath, StatusNamesAreStable) {
+  EXPECT_STREQ(toString(PlanStatus::kOk), "ok");
+  EXPECT_STREQ(toString(PlanStatus::kNoPath), "no_path");
+}
+
+}  // namespace
+}  // namespace haptic_exploration
