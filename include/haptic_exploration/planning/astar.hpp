@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "haptic_exploration/map/cell_index.hpp"
+#include "haptic_exploration/planning/radix_heap.hpp"
 
 namespace haptic_exploration {
 
@@ -104,18 +105,6 @@ class GridAStar {
                   Penalty&& penalty, const AStarLimits& limits = {});
 
  private:
-  struct Node {
-    double f;
-    double g;
-    std::uint32_t xy;  // local x | local y << 16 (window sides <= 65534)
-  };
-  // Min-heap on f; among equal f the larger g first (deeper nodes: fewer expansions).
-  struct NodeAfter {
-    bool operator()(const Node& a, const Node& b) const {
-      return a.f > b.f || (a.f == b.f && a.g < b.g);
-    }
-  };
-
   enum : std::uint8_t {
     kKnown = 1,     // passability asked of the functor
     kPassable = 2,  // functor said passable
@@ -130,7 +119,7 @@ class GridAStar {
 
   std::vector<double> g_;
   std::vector<std::uint8_t> state_;
-  std::vector<Node> heap_;
+  RadixHeap<std::uint32_t> heap_;  // local x | local y << 16 (window sides <= 65534)
 };
 
 /// The contract: A* on an unbounded grid with the default AStarLimits, using a
@@ -324,18 +313,17 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   g_[sp] = 0.0;
   state_[sp] = static_cast<std::uint8_t>((state_[sp] & 0x0F) | kKnown | kPassable);
   state_[gp] |= kKnown | kPassable;
-  heap_.push_back(Node{heuristic(sx, sy), 0.0,
-                       static_cast<std::uint32_t>(sx) | (static_cast<std::uint32_t>(sy) << 16)});
-  const NodeAfter after;
+  heap_.push(heuristic(sx, sy),
+             static_cast<std::uint32_t>(sx) | (static_cast<std::uint32_t>(sy) << 16));
   bool found = false;
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), after);
-    const Node node = heap_.back();
-    heap_.pop_back();
-    const int lx = static_cast<int>(node.xy & 0xFFFFu);
-    const int ly = static_cast<int>(node.xy >> 16);
+    const std::uint32_t xy = heap_.pop();
+    const int lx = static_cast<int>(xy & 0xFFFFu);
+    const int ly = static_cast<int>(xy >> 16);
     const std::size_t p = index(lx, ly);
-    if ((state_[p] & kClosed) || node.g > g_[p]) continue;  // stale duplicate
+    // With a consistent heuristic a cell's best entry pops first; later duplicates are stale.
+    if (state_[p] & kClosed) continue;
+    const double g = g_[p];
     state_[p] |= kClosed;
     ++result.expansions;
     if (p == gp) {
@@ -368,14 +356,12 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
                                     std::to_string(c) + " at cell (" + std::to_string(ox + nx) +
                                     ", " + std::to_string(oy + ny) + ")");
       }
-      const double ng = node.g + (d < 4 ? resolution_m : diag) + c;
+      const double ng = g + (d < 4 ? resolution_m : diag) + c;
       if (ng < g_[q]) {
         g_[q] = ng;
         state_[q] = static_cast<std::uint8_t>((s & 0x0F) | (d << kDirShift));
-        heap_.push_back(Node{ng + heuristic(nx, ny), ng,
-                             static_cast<std::uint32_t>(nx) |
-                                 (static_cast<std::uint32_t>(ny) << 16)});
-        std::push_heap(heap_.begin(), heap_.end(), after);
+        heap_.push(ng + heuristic(nx, ny),
+                   static_cast<std::uint32_t>(nx) | (static_cast<std::uint32_t>(ny) << 16));
       }
     }
   }

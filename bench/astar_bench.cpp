@@ -1,0 +1,204 @@
+// A* on a 1000 x 1000 grid (~20 % random obstacles, penalty c_d from the obstacle distance),
+// corner to corner; anchor: Boost Graph Library's astar_search on the same graph, costs and
+// octile heuristic, measured in the same run. Both report the path cost; the program fails the
+// benchmark if they differ.
+//
+//   ./build/bench/astar_bench --benchmark_min_time=2
+
+#include <benchmark/benchmark.h>
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/astar_search.hpp>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <random>
+#include <vector>
+
+#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/planning/astar.hpp"
+#include "haptic_exploration/planning/dijkstra.hpp"
+
+namespace {
+
+using haptic_exploration::CellIndex;
+using haptic_exploration::GridLayer;
+
+constexpr int kSide = 1000;
+constexpr double kResolution = 0.05;      // d_nu [m], Table 3
+constexpr double kPenaltyRange_m = 0.25;  // c_d falls to 0 at this obstacle distance
+constexpr double kPenaltyMax = 0.05;      // c_d next to an obstacle [cost units]
+
+struct World {
+  GridLayer<std::uint8_t> free;
+  GridLayer<float> penalty;
+  CellIndex start{0, 0};
+  CellIndex goal{kSide - 1, kSide - 1};
+};
+
+const World& world() {
+  static const World w = [] {
+    World out{GridLayer<std::uint8_t>({0, 0}, kSide, kSide, 1),
+              GridLayer<float>({0, 0}, kSide, kSide, 0.f)};
+    std::mt19937 rng(42);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (auto& v : out.free.data()) v = u(rng) < 0.2 ? 0 : 1;
+    for (int dy = 0; dy < 3; ++dy) {
+      for (int dx = 0; dx < 3; ++dx) {
+        out.free[CellIndex{dx, dy}] = 1;
+        out.free[CellIndex{kSide - 1 - dx, kSide - 1 - dy}] = 1;
+      }
+    }
+    // Obstacle distance (exact Euclidean distance transform) -> linearly decreasing c_d.
+    cv::Mat free_mask(kSide, kSide, CV_8U, out.free.data().data());
+    cv::Mat distance;
+    cv::distanceTransform(free_mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    for (int y = 0; y < kSide; ++y) {
+      for (int x = 0; x < kSide; ++x) {
+        const double d_m = distance.at<float>(y, x) * kResolution;
+        out.penalty[CellIndex{x, y}] =
+            static_cast<float>(kPenaltyMax * std::max(0.0, 1.0 - d_m / kPenaltyRange_m));
+      }
+    }
+    return out;
+  }();
+  return w;
+}
+
+// ---- Boost Graph Library anchor ------------------------------------------------------------------
+using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
+                                    boost::property<boost::edge_weight_t, double>>;
+using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
+
+const Graph& boostGraph() {
+  static const Graph g = [] {
+    const World& w = world();
+    Graph graph(static_cast<std::size_t>(kSide) * kSide);
+    const auto isFree = [&](int x, int y) {
+      return x >= 0 && y >= 0 && x < kSide && y < kSide && w.free[CellIndex{x, y}] != 0;
+    };
+    for (int y = 0; y < kSide; ++y) {
+      for (int x = 0; x < kSide; ++x) {
+        if (!isFree(x, y)) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if ((dx == 0 && dy == 0) || !isFree(x + dx, y + dy)) continue;
+            if (dx != 0 && dy != 0 && !(isFree(x + dx, y) && isFree(x, y + dy))) continue;
+            const double len = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * kResolution;
+            boost::add_edge(static_cast<Vertex>(y * kSide + x),
+                            static_cast<Vertex>((y + dy) * kSide + x + dx),
+                            len + w.penalty[CellIndex{x + dx, y + dy}], graph);
+          }
+        }
+      }
+    }
+    return graph;
+  }();
+  return g;
+}
+
+class OctileHeuristic : public boost::astar_heuristic<Graph, double> {
+ public:
+  explicit OctileHeuristic(CellIndex goal) : goal_(goal) {}
+  double operator()(Vertex v) const {
+    const CellIndex c{static_cast<int>(v % kSide), static_cast<int>(v / kSide)};
+    return kResolution * haptic_exploration::octileDistanceCells(c, goal_);
+  }
+
+ private:
+  CellIndex goal_;
+};
+
+struct FoundGoal {};
+class GoalVisitor : public boost::default_astar_visitor {
+ public:
+  explicit GoalVisitor(Vertex goal) : goal_(goal) {}
+  void examine_vertex(Vertex u, const Graph&) {
+    if (u == goal_) throw FoundGoal{};
+  }
+
+ private:
+  Vertex goal_;
+};
+
+double boostAStarCost() {
+  const Graph& g = boostGraph();
+  const World& w = world();
+  const Vertex s = static_cast<Vertex>(w.start.y * kSide + w.start.x);
+  const Vertex t = static_cast<Vertex>(w.goal.y * kSide + w.goal.x);
+  const std::size_t n = boost::num_vertices(g);
+  std::vector<Vertex> pred(n);
+  std::vector<double> dist(n);
+  std::vector<double> rank(n);
+  std::vector<boost::default_color_type> color(n);
+  try {
+    boost::astar_search(
+        g, s, OctileHeuristic(w.goal),
+        boost::predecessor_map(boost::make_iterator_property_map(pred.begin(),
+                                                                 boost::get(boost::vertex_index, g)))
+            .distance_map(
+                boost::make_iterator_property_map(dist.begin(), boost::get(boost::vertex_index, g)))
+            .rank_map(
+                boost::make_iterator_property_map(rank.begin(), boost::get(boost::vertex_index, g)))
+            .color_map(boost::make_iterator_property_map(color.begin(),
+                                                         boost::get(boost::vertex_index, g)))
+            .visitor(GoalVisitor(t)));
+  } catch (const FoundGoal&) {
+    return dist[t];
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+double ourAStarCost(std::size_t* expansions = nullptr) {
+  const World& w = world();
+  const auto passable = [&](CellIndex c) { return w.free.valueOr(c, 0) != 0; };
+  const auto penalty = [&](CellIndex c) { return static_cast<double>(w.penalty[c]); };
+  const haptic_exploration::PlanResult r = haptic_exploration::planPath(
+      w.start, w.goal, kResolution, passable, penalty,
+      haptic_exploration::SearchWindow{{0, 0}, kSide, kSide});
+  if (expansions) *expansions = r.expansions;
+  return r.status == haptic_exploration::PlanStatus::kOk ? r.cost
+                                                         : std::numeric_limits<double>::infinity();
+}
+
+void BM_AStar_Ours(benchmark::State& state) {
+  const double reference = boostAStarCost();
+  double cost = 0.0;
+  std::size_t expansions = 0;
+  for (auto _ : state) {
+    cost = ourAStarCost(&expansions);
+    benchmark::DoNotOptimize(cost);
+  }
+  if (std::abs(cost - reference) > 1e-9 * reference) {
+    state.SkipWithError("path cost differs from Boost astar_search");
+  }
+  state.counters["cost"] = cost;
+  state.counters["boost_cost"] = reference;
+  state.counters["expansions"] = static_cast<double>(expansions);
+}
+BENCHMARK(BM_AStar_Ours)->Unit(benchmark::kMillisecond);
+
+void BM_AStar_Boost(benchmark::State& state) {
+  boostGraph();  // built once, outside the timing
+  double cost = 0.0;
+  for (auto _ : state) {
+    cost = boostAStarCost();
+    benchmark::DoNotOptimize(cost);
+  }
+  state.counters["cost"] = cost;
+}
+BENCHMARK(BM_AStar_Boost)->Unit(benchmark::kMillisecond);
+
+// One-to-many: the Dijkstra cost field of the whole grid (for eq. 23/26 goal choices).
+void BM_Dijkstra_CostToAll(benchmark::State& state) {
+  const World& w = world();
+  for (auto _ : state) {
+    const haptic_exploration::CostField field =
+        haptic_exploration::costToAllFrom(w.start, w.free, w.penalty, kResolution);
+    benchmark::DoNotOptimize(field.costTo(w.goal));
+  }
+}
+BENCHMARK(BM_Dijkstra_CostToAll)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
