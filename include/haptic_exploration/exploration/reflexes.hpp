@@ -1,0 +1,90 @@
+#pragma once
+// The two reflexes of Section 5.1 as a behaviour state machine on an injected clock (sim time or
+// wall time, seconds as a double passed to every update):
+//  1. within 0.25 m of an apparent obstacle on the path, walk forward through it; the push stops
+//     10 s after leaving the obstacle's vicinity;
+//  2. when the bumper force exceeds F_trav = 2 N, sample the obstacle for 2 s (the readings go to
+//     the haptic model), then walk backwards for 8 s to clear it, then replan.
+
+#include <limits>
+#include <string>
+
+#include "haptic_exploration/planning/velocity_command.hpp"
+
+namespace haptic_exploration {
+
+struct ReflexParams {
+  /// Reflex 1 starts this close to an apparent obstacle on the path [m] (Sec. 5.1: 0.25 m).
+  double obstacle_approach_distance_m = 0.25;
+  /// The push stops this long after leaving the obstacle's vicinity [s] (Sec. 5.1: 10 s).
+  double push_timeout_s = 10.0;
+  /// F_trav: bumper forces above it trigger reflex 2 [N] (Table 3: 2 N).
+  double traversable_force_n = 2.0;
+  /// Sampling time after the trigger [s] (Sec. 5.1: 2 s).
+  double sampling_duration_s = 2.0;
+  /// Backward walk after sampling [s] (Sec. 5.1: 8 s).
+  double backoff_duration_s = 8.0;
+  /// Forward speed while pushing through [m/s].
+  double push_speed_mps = 0.05;
+  /// Forward speed while sampling [m/s]: keeps the bumper loaded, so a reading is not an
+  /// outlier of the bumper swinging back.
+  double sampling_speed_mps = 0.05;
+  /// Backward speed while clearing the obstacle [m/s] (> 0; the command is negative).
+  double backoff_speed_mps = 0.05;
+
+  /// Empty when valid, else a message naming the bad field.
+  std::string validate() const;
+};
+
+enum class ReflexMode { kFollowPath, kPushThrough, kSampling, kBackingOff };
+
+/// Name of a mode ("follow_path", "push_through", "sampling", "backing_off").
+const char* toString(ReflexMode mode);
+
+struct ReflexInputs {
+  double now_s = 0.0;  ///< injected clock [s]
+  /// Distance from the robot to the nearest apparent obstacle cell on the current path [m];
+  /// +inf (or NaN) when there is none.
+  double obstacle_distance_m = std::numeric_limits<double>::infinity();
+  /// Calibrated bumper force [N]; NaN when there is no reading this step.
+  double bumper_force_n = 0.0;
+};
+
+struct ReflexOutput {
+  ReflexMode mode = ReflexMode::kFollowPath;
+  /// True: drive `command` instead of the path follower's command.
+  bool override_velocity = false;
+  VelocityCommand command;
+  /// True while sampling: this step's bumper readings go to the haptic model.
+  bool sampling = false;
+  /// One-shot: a reflex just ended (or the clock was reset); plan a new path now.
+  bool request_replan = false;
+  /// The clock went backwards (e.g. a simulation reset): the state machine was reset.
+  bool clock_reset = false;
+};
+
+class Reflexes {
+ public:
+  /// @throw std::invalid_argument naming the bad field of `params`.
+  explicit Reflexes(ReflexParams params = {});
+
+  /// Advances the state machine to `in.now_s`.
+  /// @throw std::invalid_argument if in.now_s is not finite.
+  ReflexOutput update(const ReflexInputs& in);
+  /// Back to kFollowPath, forgetting all timers.
+  void reset();
+  ReflexMode mode() const { return mode_; }
+  const ReflexParams& params() const { return params_; }
+
+ private:
+  ReflexOutput output(bool replan) const;
+
+  ReflexParams params_;
+  ReflexMode mode_ = ReflexMode::kFollowPath;
+  bool has_time_ = false;
+  double last_now_s_ = 0.0;
+  double mode_since_s_ = 0.0;    // entry time of sampling / backing off
+  double last_near_s_ = 0.0;     // last time within the obstacle vicinity while pushing
+};
+
+}  // namespace haptic_exploration

@@ -1,0 +1,131 @@
+#include "haptic_exploration/exploration/reflexes.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace haptic_exploration {
+namespace {
+
+bool nonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+std::string ReflexParams::validate() const {
+  if (!nonNegativeFinite(obstacle_approach_distance_m)) {
+    return "ReflexParams.obstacle_approach_distance_m must be finite and >= 0";
+  }
+  if (!nonNegativeFinite(push_timeout_s)) return "ReflexParams.push_timeout_s must be >= 0";
+  if (!(std::isfinite(traversable_force_n) && traversable_force_n > 0.0)) {
+    return "ReflexParams.traversable_force_n must be finite and > 0";
+  }
+  if (!nonNegativeFinite(sampling_duration_s)) {
+    return "ReflexParams.sampling_duration_s must be >= 0";
+  }
+  if (!nonNegativeFinite(backoff_duration_s)) return "ReflexParams.backoff_duration_s must be >= 0";
+  if (!nonNegativeFinite(push_speed_mps)) return "ReflexParams.push_speed_mps must be >= 0";
+  if (!nonNegativeFinite(sampling_speed_mps)) return "ReflexParams.sampling_speed_mps must be >= 0";
+  if (!nonNegativeFinite(backoff_speed_mps)) return "ReflexParams.backoff_speed_mps must be >= 0";
+  return {};
+}
+
+const char* toString(ReflexMode mode) {
+  switch (mode) {
+    case ReflexMode::kFollowPath:
+      return "follow_path";
+    case ReflexMode::kPushThrough:
+      return "push_through";
+    case ReflexMode::kSampling:
+      return "sampling";
+    case ReflexMode::kBackingOff:
+      return "backing_off";
+  }
+  return "unknown";
+}
+
+Reflexes::Reflexes(ReflexParams params) : params_(params) {
+  if (const std::string error = params_.validate(); !error.empty()) {
+    throw std::invalid_argument(error);
+  }
+}
+
+void Reflexes::reset() {
+  mode_ = ReflexMode::kFollowPath;
+  has_time_ = false;
+  last_now_s_ = mode_since_s_ = last_near_s_ = 0.0;
+}
+
+ReflexOutput Reflexes::output(bool replan) const {
+  ReflexOutput out;
+  out.mode = mode_;
+  out.request_replan = replan;
+  switch (mode_) {
+    case ReflexMode::kFollowPath:
+      break;
+    case ReflexMode::kPushThrough:
+      out.override_velocity = true;
+      out.command.vx_mps = params_.push_speed_mps;
+      break;
+    case ReflexMode::kSampling:
+      out.override_velocity = true;
+      out.sampling = true;
+      out.command.vx_mps = params_.sampling_speed_mps;
+      break;
+    case ReflexMode::kBackingOff:
+      out.override_velocity = true;
+      out.command.vx_mps = -params_.backoff_speed_mps;
+      break;
+  }
+  return out;
+}
+
+ReflexOutput Reflexes::update(const ReflexInputs& in) {
+  if (!std::isfinite(in.now_s)) {
+    throw std::invalid_argument("Reflexes::update: now_s must be finite, got " +
+                                std::to_string(in.now_s));
+  }
+  bool clock_reset = false;
+  if (has_time_ && in.now_s < last_now_s_) {
+    reset();  // simulation reset or clock jump: no timer can be trusted
+    clock_reset = true;
+  }
+  has_time_ = true;
+  last_now_s_ = in.now_s;
+  const double now = in.now_s;
+  // NaN distance / force: no obstacle / no reading (comparisons with NaN are false).
+  const bool near = in.obstacle_distance_m <= params_.obstacle_approach_distance_m;
+  const bool pushed_hard = in.bumper_force_n > params_.traversable_force_n;
+  bool replan = clock_reset;
+
+  switch (mode_) {
+    case ReflexMode::kFollowPath:
+    case ReflexMode::kPushThrough:
+      if (pushed_hard) {  // reflex 2 pre-empts reflex 1
+        mode_ = ReflexMode::kSampling;
+        mode_since_s_ = now;
+      } else if (near) {
+        mode_ = ReflexMode::kPushThrough;
+        last_near_s_ = now;
+      } else if (mode_ == ReflexMode::kPushThrough && now - last_near_s_ >= params_.push_timeout_s) {
+        mode_ = ReflexMode::kFollowPath;
+        replan = true;
+      }
+      break;
+    case ReflexMode::kSampling:
+      if (now - mode_since_s_ >= params_.sampling_duration_s) {
+        mode_ = ReflexMode::kBackingOff;
+        mode_since_s_ = now;
+      }
+      break;
+    case ReflexMode::kBackingOff:
+      if (now - mode_since_s_ >= params_.backoff_duration_s) {
+        mode_ = ReflexMode::kFollowPath;
+        replan = true;
+      }
+      break;
+  }
+  ReflexOutput out = output(replan);
+  out.clock_reset = clock_reset;
+  return out;
+}
+
+}  // namespace haptic_exploration

@@ -1,0 +1,102 @@
+#include "haptic_exploration/exploration/reflexes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace haptic_exploration {
+namespace {
+
+constexpr double kNone = std::numeric_limits<double>::infinity();
+
+ReflexOutput step(Reflexes& r, double t, double distance = kNone, double force = 0.0) {
+  ReflexInputs in;
+  in.now_s = t;
+  in.obstacle_distance_m = distance;
+  in.bumper_force_n = force;
+  return r.update(in);
+}
+
+TEST(Reflexes, WalksForwardWithinQuarterMetreOfAnObstacleAsSection51) {
+  Reflexes r;
+  EXPECT_EQ(step(r, 0.0, 0.30).mode, ReflexMode::kFollowPath);
+  EXPECT_FALSE(step(r, 0.1, 0.30).override_velocity);
+  const ReflexOutput push = step(r, 0.2, 0.25);
+  EXPECT_EQ(push.mode, ReflexMode::kPushThrough);
+  EXPECT_TRUE(push.override_velocity);
+  EXPECT_GT(push.command.vx_mps, 0.0);
+  EXPECT_DOUBLE_EQ(push.command.yaw_rate_rps, 0.0);
+}
+
+TEST(Reflexes, PushStopsTenSecondsAfterLeavingTheVicinity) {
+  Reflexes r;
+  step(r, 0.0, 0.1);
+  step(r, 4.0, 0.0);      // inside the obstacle
+  step(r, 5.0, 0.2);      // last time in the vicinity
+  EXPECT_EQ(step(r, 6.0, 0.5).mode, ReflexMode::kPushThrough);
+  EXPECT_EQ(step(r, 14.9, 0.8).mode, ReflexMode::kPushThrough);
+  const ReflexOutput end = step(r, 15.0, 0.9);
+  EXPECT_EQ(end.mode, ReflexMode::kFollowPath);
+  EXPECT_TRUE(end.request_replan);
+  EXPECT_FALSE(end.override_velocity);
+  EXPECT_FALSE(step(r, 15.1).request_replan);  // one-shot
+}
+
+TEST(Reflexes, ForceAboveFtravSamplesTwoSecondsThenBacksOffEight) {
+  Reflexes r;
+  step(r, 0.0, 0.2);
+  EXPECT_EQ(step(r, 1.0, 0.1, 2.0).mode, ReflexMode::kPushThrough);  // 2 N does not exceed F_trav
+  const ReflexOutput trigger = step(r, 2.0, 0.1, 2.5);
+  EXPECT_EQ(trigger.mode, ReflexMode::kSampling);
+  EXPECT_TRUE(trigger.sampling);  // the triggering reading is a sample too
+  EXPECT_TRUE(step(r, 3.9, 0.1, 0.0).sampling);
+  const ReflexOutput back = step(r, 4.0, 0.1, 3.0);
+  EXPECT_EQ(back.mode, ReflexMode::kBackingOff);
+  EXPECT_FALSE(back.sampling);
+  EXPECT_LT(back.command.vx_mps, 0.0);
+  EXPECT_EQ(step(r, 11.9, 0.1, 5.0).mode, ReflexMode::kBackingOff);  // force ignored meanwhile
+  const ReflexOutput done = step(r, 12.0, 0.1);
+  EXPECT_EQ(done.mode, ReflexMode::kFollowPath);
+  EXPECT_TRUE(done.request_replan);
+}
+
+TEST(Reflexes, ForceTriggersSamplingEvenWithoutAnObstacleOnThePath) {
+  Reflexes r;
+  EXPECT_EQ(step(r, 0.0, kNone, 2.1).mode, ReflexMode::kSampling);
+}
+
+TEST(Reflexes, ClockGoingBackwardsResetsCleanly) {
+  Reflexes r;
+  step(r, 100.0, 0.1, 3.0);
+  ASSERT_EQ(r.mode(), ReflexMode::kSampling);
+  const ReflexOutput out = step(r, 5.0);
+  EXPECT_TRUE(out.clock_reset);
+  EXPECT_TRUE(out.request_replan);
+  EXPECT_EQ(out.mode, ReflexMode::kFollowPath);
+  // Timers restart from the new clock: a push at t = 6 lasts until 10 s after leaving.
+  step(r, 6.0, 0.1);
+  EXPECT_EQ(step(r, 15.9, kNone).mode, ReflexMode::kPushThrough);
+  EXPECT_EQ(step(r, 16.0, kNone).mode, ReflexMode::kFollowPath);
+}
+
+TEST(Reflexes, MissingReadingsAreIgnoredAndBadClockThrows) {
+  Reflexes r;
+  EXPECT_EQ(step(r, 0.0, std::nan(""), std::nan("")).mode, ReflexMode::kFollowPath);
+  EXPECT_THROW(step(r, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(step(r, std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_STREQ(toString(ReflexMode::kBackingOff), "backing_off");
+}
+
+TEST(ReflexParams, ValidationNamesTheField) {
+  ReflexParams p;
+  p.traversable_force_n = 0.0;
+  EXPECT_NE(p.validate().find("traversable_force_n"), std::string::npos);
+  EXPECT_THROW(Reflexes{p}, std::invalid_argument);
+  p = ReflexParams{};
+  p.backoff_duration_s = -1.0;
+  EXPECT_NE(p.validate().find("backoff_duration_s"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace haptic_exploration
