@@ -87,6 +87,10 @@ target_include_directories(haptic_exploration_sim SYSTEM PRIVATE ${BULLET_INCLUD
 target_link_libraries(haptic_exploration_sim
     PUBLIC haptic_exploration_core
     PRIVATE ${BULLET_LIBRARIES} yaml-cpp ${OpenCV_LIBS})
+# Where loadWorld("<name>") finds worlds/<name>.yaml without an environment variable.
+target_compile_definitions(haptic_exploration_sim PRIVATE
+    HAPTIC_EXPLORATION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    HAPTIC_EXPLORATION_SHARE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/haptic_exploration")
 haptic_exploration_set_warnings(haptic_exploration_sim)
 
 # ---- tools: one program per tools/*.cpp ----------------------------------------------------------

@@ -1,0 +1,157 @@
+#pragma once
+// The Bullet hexapod world: the robot of Section 5.1 (Fig. 5) with its haptic bumper, in a world
+// loaded from worlds/*.yaml (rigid walls and boxes, cloth curtains, compliant stalks).
+// Headless, deterministic for a seed, as fast as the CPU allows or locked to a real-time factor.
+// Bullet stays behind the pimpl: including this header pulls in Eigen only.
+//
+// Frames (REP-103/105): world (z up, floor z = 0); odom = the base pose at start (T265 style);
+// base_link = trunk centre, x forward, y left, z up; bumper = front face centre of the bumper
+// plate, x forward, y left; camera optical = REP-103 (z forward, x right, y down).
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "haptic_exploration/sim/scene_mesh.hpp"
+#include "haptic_exploration/sim/world_description.hpp"
+
+namespace haptic_exploration::sim {
+
+/// How the robot body is simulated.
+enum class RobotModel {
+  /// A dynamic trunk box driven towards the commanded velocity by a horizontal force bounded by
+  /// the traction limit mu * m * g (so whether it pushes through an obstacle is decided by
+  /// physics); the legs only appear in the scene meshes, animated by a tripod gait.
+  kFast,
+};
+
+struct SimulatorParams {
+  // ---- time ----
+  /// Physics step [s]. The cloth forces depend on it; the calibration (tests, docs) is at 1/300 s.
+  double physics_step_s = 1.0 / 300.0;
+  double bumper_rate_hz = 300.0;            ///< bumper servo torque sampling rate (paper: 300 Hz)
+  double odometry_rate_hz = 200.0;          ///< T265 pose rate
+  double real_time_factor = 0.0;            ///< 0 = as fast as possible; else sim s per wall s
+  std::uint32_t seed = 1;                   ///< seeds every random source (sensor noise, stalks)
+  RobotModel robot_model = RobotModel::kFast;
+
+  // ---- sensors ----
+  double bumper_torque_noise_Nm = 0.005;    ///< std dev of the Gaussian torque reading noise
+  double odom_scale_drift = 0.0;            ///< relative error of odometry translation (0.01 = 1 %)
+  double odom_yaw_drift_rad_per_m = 0.0;    ///< yaw error accumulated per metre travelled
+  double odom_noise_m = 0.0;                ///< std dev of per-sample translation random walk [m]
+
+  // ---- robot (paper: fits a 40 cm square, ~2 kg) ----
+  double robot_mass_kg = 2.0;               ///< trunk + legs (the bumper plate comes on top)
+  double trunk_height_m = 0.12;             ///< height of base_link (trunk centre) above the floor
+  /// Traction coefficient mu: the legs can push at most mu * m * g horizontally (13.7 N at the
+  /// defaults, what the bumper reads against the rigid outdoor obstacles of Table 5).
+  double traction_coefficient = 0.7;
+  double velocity_time_constant_s = 0.2;    ///< settling time of the gait's velocity tracking
+  double max_speed_mps = 0.3;               ///< commands are clamped to this speed
+  double max_yaw_rate_rps = 1.0;            ///< and this yaw rate
+  double gait_cycle_s = 0.8;                ///< tripod gait period (leg animation only)
+
+  // ---- haptic bumper (parallelogram hinge approximated by one hinge, see simulator.cpp) ----
+  /// Hinge-to-plate lever arm [m]: torque = F * arm, so 0.165 m reproduces Table 4's slope
+  /// (0.17 N m -> 1.05 N, 0.34 -> 2.02, 0.51 -> 3.10).
+  double bumper_arm_length_m = 0.165;
+  double bumper_kp_Nm_per_rad = 25.0;       ///< servo position gain (explicit PD torque)
+  double bumper_kd_Nms_per_rad = 0.15;      ///< servo damping
+  double bumper_torque_limit_Nm = 3.0;      ///< servo torque limit (XM430 current limit)
+  double bumper_max_deflection_deg = 25.0;  ///< mechanical stop of the hinge
+
+  // ---- camera mount (forward D435) ----
+  double camera_height_m = 0.25;            ///< above the floor
+  double camera_forward_m = 0.12;           ///< ahead of base_link
+  double camera_pitch_down_deg = 15.0;      ///< tilt below the horizon
+
+  bool include_robot_in_scene = false;      ///< collectSceneMeshes also emits trunk/legs/bumper
+
+  /// Empty when valid, else a message naming the first bad field.
+  std::string validate() const;
+};
+
+/// Commanded body velocity in base_link (what /cmd_vel carries).
+struct BaseVelocity {
+  double vx_mps = 0.0;
+  double vy_mps = 0.0;
+  double yaw_rate_rps = 0.0;
+};
+
+/// One bumper servo reading (what /bumper/joint_states carries as effort).
+struct BumperSample {
+  double stamp_s = 0.0;     ///< sim time
+  double torque_Nm = 0.0;   ///< servo torque holding the plate, + noise; > 0 when pushed back
+  Eigen::Isometry3d T_odom_bumper = Eigen::Isometry3d::Identity();  ///< plate pose at the sample
+};
+
+/// One odometry reading (T265 style).
+struct OdometrySample {
+  double stamp_s = 0.0;
+  Eigen::Isometry3d T_odom_base = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d linear_velocity_base_mps = Eigen::Vector3d::Zero();  ///< in base_link
+  double yaw_rate_rps = 0.0;
+};
+
+class Simulator {
+ public:
+  /// Builds the Bullet world. Throws std::invalid_argument when params.validate() fails or the
+  /// world is unusable (e.g. an object with non-positive size).
+  explicit Simulator(const WorldDescription& world, SimulatorParams params = {});
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  /// Sets the body velocity command (held until the next call). Non-finite values throw
+  /// std::invalid_argument; magnitudes beyond max_speed_mps / max_yaw_rate_rps are clamped.
+  void setCommand(const BaseVelocity& command);
+  const BaseVelocity& command() const;
+
+  /// Steps physics by duration_s (rounded to whole steps), queues bumper samples at
+  /// bumper_rate_hz and odometry at odometry_rate_hz. With real_time_factor > 0, sleeps to keep
+  /// sim time / wall time at that factor. Throws std::invalid_argument if duration_s < 0.
+  void advance(double duration_s);
+  double time() const;  ///< sim time [s]
+
+  /// Samples queued since the last call, oldest first.
+  std::vector<BumperSample> takeBumperSamples();
+  std::vector<OdometrySample> takeOdometrySamples();
+
+  Eigen::Isometry3d T_world_base() const;  ///< ground truth
+  Eigen::Isometry3d T_world_odom() const;  ///< ground truth: the start pose of base_link
+  /// Latest odometry sample (updated at odometry_rate_hz), with the configured drift.
+  Eigen::Isometry3d T_odom_base() const;
+  Eigen::Isometry3d T_base_camera_optical() const;  ///< fixed mount
+  /// Current pose of the bumper plate front face (deflects with the hinge).
+  Eigen::Isometry3d T_base_bumper() const;
+  /// Ground-truth camera pose in the world (T_world_base * T_base_camera_optical).
+  Eigen::Isometry3d cameraPose() const;
+
+  /// Servo torque now [N m], without noise (for tests). > 0 when the plate is pushed back.
+  double bumperTorqueNow() const;
+  /// Hinge deflection from the preset position [rad], > 0 pushed back.
+  double bumperDeflectionRad() const;
+  /// Ground-truth velocity of base_link in the world [m/s].
+  Eigen::Vector3d baseVelocityWorld() const;
+
+  /// Appends the scene's triangles in the world frame: ground, rigid objects (boxes, cylinders),
+  /// each cloth as its current deformed mesh, every stalk as a thin box along its segments; the
+  /// robot only if include_robot_in_scene.
+  void collectSceneMeshes(std::vector<ColoredMesh>& out) const;
+
+  const WorldDescription& world() const;
+  const SimulatorParams& params() const;
+
+  /// Largest displacement of a node of the named cloth from its rest position [m] (diagnostics
+  /// for tests). Throws std::invalid_argument if no cloth has that name.
+  double clothMaxDisplacement_m(const std::string& name) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace haptic_exploration::sim
