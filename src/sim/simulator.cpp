@@ -105,7 +105,17 @@ struct Cloth {
   btSoftBody* body = nullptr;
   Rgb8 color;
   std::vector<Eigen::Vector3d> rest_positions;
+  Eigen::Vector2d aabb_min = Eigen::Vector2d::Zero();  // floor footprint at rest [m]
+  Eigen::Vector2d aabb_max = Eigen::Vector2d::Zero();
+  bool sleeping = false;
 };
+
+// A settled curtain far from the robot is put to sleep (Bullet then skips its integration,
+// like rigid-body island sleeping); it wakes well before the robot can reach it.
+constexpr double kClothWakeDistance_m = 0.7;   // robot centre to the curtain's rest footprint
+constexpr double kClothSleepDistance_m = 1.0;
+constexpr double kClothSleepSpeed_mps = 0.01;  // every node slower than this to sleep
+// (and never in the first simulated second, in which the freshly built sheet settles)
 
 struct Stalk {
   std::vector<btRigidBody*> segments;  // root first
@@ -328,8 +338,11 @@ struct Simulator::Impl {
     cloth.name = o.name;
     cloth.body = sb;
     cloth.color = o.color;
+    cloth.aabb_min = cloth.aabb_max = toEigen(sb->m_nodes[0].m_x).head<2>();
     for (int i = 0; i < sb->m_nodes.size(); ++i) {
       cloth.rest_positions.push_back(toEigen(sb->m_nodes[i].m_x));
+      cloth.aabb_min = cloth.aabb_min.cwiseMin(cloth.rest_positions.back().head<2>());
+      cloth.aabb_max = cloth.aabb_max.cwiseMax(cloth.rest_positions.back().head<2>());
     }
     cloths.push_back(std::move(cloth));
   }
@@ -463,7 +476,34 @@ struct Simulator::Impl {
     servo_torque_Nm = -servo;
   }
 
+  void updateClothSleep() {
+    const Eigen::Vector2d robot = toEigen(trunk->getWorldTransform().getOrigin()).head<2>();
+    for (Cloth& cloth : cloths) {
+      const Eigen::Vector2d outside =
+          (cloth.aabb_min - robot).cwiseMax(robot - cloth.aabb_max).cwiseMax(0.0);
+      const double distance = outside.norm();
+      if (cloth.sleeping && distance < kClothWakeDistance_m) {
+        cloth.sleeping = false;
+        cloth.body->forceActivationState(DISABLE_DEACTIVATION);
+      } else if (!cloth.sleeping && distance > kClothSleepDistance_m && time() > 1.0) {
+        bool settled = true;
+        for (int i = 0; i < cloth.body->m_nodes.size() && settled; ++i) {
+          settled = cloth.body->m_nodes[i].m_v.length2() <
+                    kClothSleepSpeed_mps * kClothSleepSpeed_mps;
+        }
+        if (settled) {
+          cloth.sleeping = true;
+          for (int i = 0; i < cloth.body->m_nodes.size(); ++i) {
+            cloth.body->m_nodes[i].m_v.setZero();
+          }
+          cloth.body->forceActivationState(ISLAND_SLEEPING);
+        }
+      }
+    }
+  }
+
   void step() {
+    if ((step_index & 7) == 0) updateClothSleep();
     applyControl();
     dynamics->stepSimulation(static_cast<btScalar>(dt()), 0, static_cast<btScalar>(dt()));
     ++step_index;
