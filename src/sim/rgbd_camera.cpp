@@ -1,0 +1,211 @@
+#include "haptic_exploration/sim/rgbd_camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace haptic_exploration::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// The noise draws each pixel's deviate from a table of 2^16 standard-normal samples with a fast
+// uniform index: an exact N(0, 1) per pixel would cost more than the whole rasterisation
+// (~25 ns x 76800 pixels). The table is normalised to mean 0 and variance 1 exactly, so the
+// noise is unbiased and has the documented sigma; 2^16 distinct values are plenty for a sensor
+// whose depth is quantised to 1 mm anyway.
+constexpr int kNormalTableBits = 16;
+
+// SplitMix64 (Steele, Lea, Flood 2014): a tiny, well-mixed, fully specified generator, so the
+// noise is the same on every platform (std::normal_distribution is implementation-defined).
+std::uint64_t splitMix64(std::uint64_t& state) {
+  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+std::vector<float> makeNormalTable(std::uint32_t seed) {
+  const std::size_t n = std::size_t{1} << kNormalTableBits;
+  std::vector<double> samples(n);
+  std::uint64_t state = seed;
+  for (std::size_t i = 0; i < n; i += 2) {
+    // Box-Muller on uniforms in (0, 1].
+    const double u1 = (static_cast<double>(splitMix64(state) >> 11) + 1.0) * 0x1.0p-53;
+    const double u2 = static_cast<double>(splitMix64(state) >> 11) * 0x1.0p-53;
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    samples[i] = r * std::cos(2.0 * kPi * u2);
+    samples[i + 1] = r * std::sin(2.0 * kPi * u2);
+  }
+  double mean = 0.0;
+  for (const double s : samples) mean += s;
+  mean /= static_cast<double>(n);
+  double var = 0.0;
+  for (const double s : samples) var += (s - mean) * (s - mean);
+  var /= static_cast<double>(n);
+  const double scale = 1.0 / std::sqrt(var);
+  std::vector<float> table(n);
+  for (std::size_t i = 0; i < n; ++i) table[i] = static_cast<float>((samples[i] - mean) * scale);
+  return table;
+}
+
+const RgbdCameraParams& validated(const RgbdCameraParams& params) {
+  const std::string error = params.validate();
+  if (!error.empty()) throw std::invalid_argument("RgbdCameraParams: " + error);
+  return params;
+}
+
+CameraIntrinsics makeIntrinsics(const RgbdCameraParams& p) {
+  CameraIntrinsics k;
+  k.width = p.width;
+  k.height = p.height;
+  k.fx = 0.5 * p.width / std::tan(0.5 * p.horizontal_fov_deg * kPi / 180.0);
+  k.fy = 0.5 * p.height / std::tan(0.5 * p.vertical_fov_deg * kPi / 180.0);
+  k.cx = 0.5 * (p.width - 1);
+  k.cy = 0.5 * (p.height - 1);
+  return k;
+}
+
+}  // namespace
+
+std::string RgbdCameraParams::validate() const {
+  std::ostringstream msg;
+  const auto finite = [](double v) { return std::isfinite(v); };
+  if (width <= 0 || width > 16384) {
+    msg << "width = " << width << " must be in [1, 16384]";
+  } else if (height <= 0 || height > 16384) {
+    msg << "height = " << height << " must be in [1, 16384]";
+  } else if (!(horizontal_fov_deg > 0.0 && horizontal_fov_deg < 180.0)) {
+    msg << "horizontal_fov_deg = " << horizontal_fov_deg << " must be in (0, 180)";
+  } else if (!(vertical_fov_deg > 0.0 && vertical_fov_deg < 180.0)) {
+    msg << "vertical_fov_deg = " << vertical_fov_deg << " must be in (0, 180)";
+  } else if (!(min_range_m > 0.0) || !finite(min_range_m)) {
+    msg << "min_range_m = " << min_range_m << " must be positive and finite";
+  } else if (!(max_range_m > min_range_m) || !finite(max_range_m)) {
+    msg << "max_range_m = " << max_range_m << " must be finite and greater than min_range_m = "
+        << min_range_m;
+  } else if (!(rate_hz > 0.0) || !finite(rate_hz)) {
+    msg << "rate_hz = " << rate_hz << " must be positive and finite";
+  } else if (!(depth_noise_coeff_per_m >= 0.0) || !finite(depth_noise_coeff_per_m)) {
+    msg << "depth_noise_coeff_per_m = " << depth_noise_coeff_per_m
+        << " must be non-negative and finite";
+  } else if (!(near_clip_m >= Rasterizer::kMinNearClipM && near_clip_m <= min_range_m)) {
+    msg << "near_clip_m = " << near_clip_m << " must be in [" << Rasterizer::kMinNearClipM
+        << ", min_range_m = " << min_range_m << "]";
+  } else if (!light_direction_world.allFinite() || !(light_direction_world.norm() > 0.0)) {
+    msg << "light_direction_world must be a finite non-zero vector";
+  } else if (!(ambient >= 0.0 && ambient <= 1.0)) {
+    msg << "ambient = " << ambient << " must be in [0, 1]";
+  } else if (!(diffuse >= 0.0 && diffuse <= 1.0)) {
+    msg << "diffuse = " << diffuse << " must be in [0, 1]";
+  }
+  return msg.str();
+}
+
+RgbdCamera::RgbdCamera(RgbdCameraParams params)
+    : params_(validated(params)),
+      intrinsics_(makeIntrinsics(params_)),
+      rasterizer_(intrinsics_, static_cast<float>(params_.near_clip_m)),
+      normal_table_(params_.depth_noise_coeff_per_m > 0.0 ? makeNormalTable(params_.seed)
+                                                          : std::vector<float>{}) {}
+
+RgbdFrame RgbdCamera::render(const std::vector<ColoredMesh>& scene_world,
+                             const Eigen::Isometry3d& T_world_optical, double stamp_s) {
+  RgbdFrame frame;
+  render(scene_world, T_world_optical, stamp_s, frame);
+  return frame;
+}
+
+void RgbdCamera::render(const std::vector<ColoredMesh>& scene_world,
+                        const Eigen::Isometry3d& T_world_optical, double stamp_s, RgbdFrame& out) {
+  const Eigen::Isometry3f T_optical_world = T_world_optical.inverse().cast<float>();
+  RasterizerLight light;
+  light.enabled = params_.lighting_enabled;
+  light.toward_light_optical =
+      -(T_optical_world.linear() * params_.light_direction_world.normalized().cast<float>());
+  light.ambient = static_cast<float>(params_.ambient);
+  light.diffuse = static_cast<float>(params_.diffuse);
+
+  rasterizer_.clear(params_.background_color);
+  for (std::size_t i = 0; i < scene_world.size(); ++i) {
+    try {
+      rasterizer_.drawMesh(scene_world[i], T_optical_world, light);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("RgbdCamera::render: scene_world[" + std::to_string(i) +
+                                  "]: " + e.what());
+    }
+  }
+
+  out.stamp_s = stamp_s;
+  out.intrinsics = intrinsics_;
+  out.T_world_optical = T_world_optical;
+  out.color = rasterizer_.color();  // copy-assignment keeps the capacity
+
+  // Depth: z of the nearest surface, range-limited, then the noise (issue 5: "range limits
+  // applied; noise added after").
+  const std::vector<float>& inverse_depth = rasterizer_.inverseDepth();
+  const std::size_t n = inverse_depth.size();
+  out.depth_m.resize(n);
+  const float min_z = static_cast<float>(params_.min_range_m);
+  const float max_z = static_cast<float>(params_.max_range_m);
+  const float noise_coeff = static_cast<float>(params_.depth_noise_coeff_per_m);
+  const bool noisy = noise_coeff > 0.0f;
+  std::uint64_t rng = (static_cast<std::uint64_t>(params_.seed) << 32) ^ frame_count_;
+  splitMix64(rng);
+  std::uint64_t bits = 0;
+  int bits_left = 0;
+  std::size_t num_valid = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    float depth = 0.0f;
+    const float iz = inverse_depth[i];
+    if (iz > 0.0f) {
+      const float z = 1.0f / iz;
+      if (z >= min_z && z <= max_z) {
+        depth = z;
+        if (noisy) {
+          if (bits_left == 0) {
+            bits = splitMix64(rng);
+            bits_left = 64 / kNormalTableBits;
+          }
+          const float deviate = normal_table_[bits & ((1u << kNormalTableBits) - 1u)];
+          bits >>= kNormalTableBits;
+          --bits_left;
+          depth = std::max(0.0f, z + noise_coeff * z * z * deviate);
+        }
+      }
+    }
+    out.depth_m[i] = depth;
+    num_valid += depth > 0.0f ? 1 : 0;
+  }
+  ++frame_count_;
+
+  // Back-projection of the valid pixels with the same intrinsics the consumer receives.
+  ColoredPointCloud& cloud = out.cloud_optical;
+  if (cloud.points.cols() != static_cast<Eigen::Index>(num_valid)) {
+    cloud.points.resize(3, static_cast<Eigen::Index>(num_valid));
+  }
+  cloud.colors.resize(num_valid);
+  const float inv_fx = static_cast<float>(1.0 / intrinsics_.fx);
+  const float inv_fy = static_cast<float>(1.0 / intrinsics_.fy);
+  const float cx = static_cast<float>(intrinsics_.cx);
+  const float cy = static_cast<float>(intrinsics_.cy);
+  const int width = intrinsics_.width;
+  const int height = intrinsics_.height;
+  float* point = cloud.points.data();
+  std::size_t k = 0;
+  for (int v = 0; v < height; ++v) {
+    const float y_over_z = (static_cast<float>(v) - cy) * inv_fy;
+    const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(width);
+    for (int u = 0; u < width; ++u) {
+      const float z = out.depth_m[row + static_cast<std::size_t>(u)];
+      if (z <= 0.0f) continue;
+      point[0] = (static_cast<float>(u) - cx) * inv_fx * z;
+      point[1] = y_over_z * z;
+      point[2] = z;
+      point += 3;
+      cloud.colors[k++] = out.color[row + static_cast<std::size_t>(u)];
+    }
+  }
+}
+
+}  // namespace haptic_exploration::sim
