@@ -1,0 +1,386 @@
+// Simulated RGB-D camera: the CPU z-buffer rasteriser (RgbdCamera) against its anchor, the same
+// depth image from Bullet ray casts (btCollisionWorld::rayTest per pixel on a
+// btBvhTriangleMeshShape of the same triangles), on a synthetic indoor arena like the paper's
+// (walls, wooden boxes, two purple cloth curtains of 20 x 12 nodes), at 320x240 and 640x480.
+//
+//   ./build/bench/camera_bench [--benchmark_filter=...]
+//
+// After the timings it prints the depth agreement between the two (noise off) over all poses and
+// the speed ratio of each resolution.
+
+#include <benchmark/benchmark.h>
+
+#include <btBulletCollisionCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "haptic_exploration/sim/rgbd_camera.hpp"
+
+namespace {
+
+using haptic_exploration::Rgb8;
+using haptic_exploration::sim::ColoredMesh;
+using haptic_exploration::sim::RgbdCamera;
+using haptic_exploration::sim::RgbdCameraParams;
+using haptic_exploration::sim::RgbdFrame;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Box with yaw about its vertical axis, 12 triangles wound counter-clockwise seen from outside.
+ColoredMesh box(const Eigen::Vector3f& centre, const Eigen::Vector3f& size, float yaw_rad, Rgb8 color) {
+  ColoredMesh m;
+  m.vertices_world.resize(3, 8);
+  const Eigen::Matrix3f R = Eigen::AngleAxisf(yaw_rad, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3f corner((i & 1) ? 0.5f : -0.5f, (i & 2) ? 0.5f : -0.5f, (i & 4) ? 0.5f : -0.5f);
+    m.vertices_world.col(i) = centre + R * corner.cwiseProduct(size);
+  }
+  m.triangles = {0, 2, 3, 0, 3, 1,  4, 5, 7, 4, 7, 6,  0, 1, 5, 0, 5, 4,
+                 2, 6, 7, 2, 7, 3,  0, 4, 6, 0, 6, 2,  1, 3, 7, 1, 7, 5};
+  m.triangle_colors.assign(12, color);
+  return m;
+}
+
+ColoredMesh wallBetween(float x0, float y0, float x1, float y1, float z0, float z1) {
+  const float thickness = 0.1f;
+  const Eigen::Vector3f lo(std::min(x0, x1) - 0.5f * thickness, std::min(y0, y1) - 0.5f * thickness, z0);
+  const Eigen::Vector3f hi(std::max(x0, x1) + 0.5f * thickness, std::max(y0, y1) + 0.5f * thickness, z1);
+  return box(0.5f * (lo + hi), hi - lo, 0.0f, Rgb8{235, 235, 230});
+}
+
+// A curtain hanging in the plane x = x_plane between y0 and y1, pinned at z_top, 20 x 12 nodes,
+// with the folds and the sway a pushed cloth has.
+ColoredMesh curtain(float x_plane, float y0, float y1, float z_top, float height, float phase) {
+  const int nu = 20, nv = 12;
+  ColoredMesh m;
+  m.vertices_world.resize(3, nu * nv);
+  for (int j = 0; j < nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      const float s = static_cast<float>(i) / (nu - 1);
+      const float t = static_cast<float>(j) / (nv - 1);
+      const float fold = 0.04f * std::sin(2.0f * static_cast<float>(kPi) * (4.0f * s + phase));
+      const float sway = 0.12f * t * t * std::sin(static_cast<float>(kPi) * s);
+      m.vertices_world.col(j * nu + i) =
+          Eigen::Vector3f(x_plane + fold + sway, y0 + s * (y1 - y0), z_top - t * height);
+    }
+  }
+  for (int j = 0; j + 1 < nv; ++j) {
+    for (int i = 0; i + 1 < nu; ++i) {
+      const int a = j * nu + i;
+      m.triangles.insert(m.triangles.end(), {a, a + 1, a + nu + 1, a, a + nu + 1, a + nu});
+      // Woven fabric: the purple varies a little from cell to cell.
+      const std::uint8_t shade = static_cast<std::uint8_t>(110 + 6 * ((i + j) % 3));
+      m.triangle_colors.push_back(Rgb8{shade, 30, static_cast<std::uint8_t>(shade + 20)});
+      m.triangle_colors.push_back(Rgb8{shade, 30, static_cast<std::uint8_t>(shade + 20)});
+    }
+  }
+  return m;
+}
+
+// The paper's escape arena in spirit (Section 5.2): an office room 5 x 4 m with white walls and
+// brown wooden boxes whose only exit is a purple curtain, into a 1 m corridor split by a second
+// curtain.
+std::vector<ColoredMesh> arenaScene() {
+  std::vector<ColoredMesh> scene;
+  scene.push_back(box({5.0f, 2.0f, -0.05f}, {10.4f, 4.4f, 0.1f}, 0.0f, Rgb8{170, 160, 140}));  // floor
+  const float h = 1.0f;
+  scene.push_back(wallBetween(0.f, 0.f, 5.f, 0.f, 0.f, h));
+  scene.push_back(wallBetween(0.f, 4.f, 5.f, 4.f, 0.f, h));
+  scene.push_back(wallBetween(0.f, 0.f, 0.f, 4.f, 0.f, h));
+  scene.push_back(wallBetween(5.f, 0.f, 5.f, 1.5f, 0.f, h));   // room/corridor wall, left of door
+  scene.push_back(wallBetween(5.f, 2.5f, 5.f, 4.f, 0.f, h));   // right of door
+  scene.push_back(wallBetween(5.f, 1.5f, 5.f, 2.5f, 0.65f, h));  // lintel over curtain 1
+  scene.push_back(wallBetween(5.f, 1.5f, 10.f, 1.5f, 0.f, h));  // corridor walls
+  scene.push_back(wallBetween(5.f, 2.5f, 10.f, 2.5f, 0.f, h));
+  scene.push_back(wallBetween(10.f, 1.5f, 10.f, 2.5f, 0.f, h));
+  scene.push_back(wallBetween(7.5f, 1.5f, 7.5f, 2.5f, 0.65f, h));  // lintel over curtain 2
+  const Rgb8 wood{139, 90, 43};
+  scene.push_back(box({1.2f, 0.8f, 0.2f}, {0.4f, 0.4f, 0.4f}, 0.3f, wood));
+  scene.push_back(box({2.5f, 3.0f, 0.25f}, {0.6f, 0.4f, 0.5f}, 0.0f, wood));
+  scene.push_back(box({3.2f, 1.2f, 0.15f}, {0.5f, 0.5f, 0.3f}, 0.7f, wood));
+  scene.push_back(box({1.8f, 2.2f, 0.2f}, {0.3f, 0.6f, 0.4f}, -0.4f, wood));
+  scene.push_back(box({4.2f, 3.3f, 0.3f}, {0.5f, 0.5f, 0.6f}, 0.1f, wood));
+  scene.push_back(box({0.6f, 3.2f, 0.2f}, {0.4f, 0.4f, 0.4f}, 0.0f, wood));
+  scene.push_back(box({6.3f, 1.8f, 0.15f}, {0.4f, 0.3f, 0.3f}, 0.2f, wood));
+  scene.push_back(box({8.8f, 2.2f, 0.2f}, {0.4f, 0.4f, 0.4f}, 0.5f, wood));
+  scene.push_back(curtain(5.0f, 1.55f, 2.45f, 0.62f, 0.6f, 0.0f));
+  scene.push_back(curtain(7.5f, 1.55f, 2.45f, 0.62f, 0.6f, 0.3f));
+  return scene;
+}
+
+// Optical frame of a forward camera 0.25 m above the floor at (x, y), yaw about world z, pitched
+// down by 15 deg (REP-103 optical axes: z forward, x right, y down).
+Eigen::Isometry3d cameraPose(double x, double y, double yaw_deg) {
+  Eigen::Matrix3d R_body_optical;
+  R_body_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(yaw_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(15.0 * kPi / 180.0, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix() *
+               R_body_optical;
+  T.translation() = Eigen::Vector3d(x, y, 0.25);
+  return T;
+}
+
+// Poses a mission passes through: across the room, up to and into curtain 1 (the last two put
+// the cloth at 0.6 m and inside the near range), at a wall, along the corridor.
+std::vector<Eigen::Isometry3d> cameraPoses() {
+  return {cameraPose(0.5, 2.0, 0.0),   cameraPose(2.5, 2.0, 0.0),  cameraPose(4.4, 2.0, 0.0),
+          cameraPose(4.85, 2.0, 0.0),  cameraPose(1.0, 1.0, 45.0), cameraPose(4.0, 3.5, 90.0),
+          cameraPose(6.0, 2.0, 0.0),   cameraPose(3.0, 3.0, 200.0)};
+}
+
+std::size_t triangleCount(const std::vector<ColoredMesh>& scene) {
+  std::size_t n = 0;
+  for (const ColoredMesh& m : scene) n += m.triangles.size() / 3;
+  return n;
+}
+
+// ---- anchor: Bullet ray casts -------------------------------------------------------------------
+class BulletDepthCamera {
+ public:
+  explicit BulletDepthCamera(const std::vector<ColoredMesh>& scene)
+      : dispatcher_(&configuration_), world_(&dispatcher_, &broadphase_, &configuration_) {
+    for (const ColoredMesh& m : scene) {
+      for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3) {
+        const auto v = [&](int k) {
+          const Eigen::Vector3f p = m.vertices_world.col(m.triangles[t + static_cast<std::size_t>(k)]);
+          return btVector3(p.x(), p.y(), p.z());
+        };
+        mesh_.addTriangle(v(0), v(1), v(2));
+      }
+    }
+    shape_ = std::make_unique<btBvhTriangleMeshShape>(&mesh_, /*useQuantizedAabbCompression=*/true);
+    object_.setCollisionShape(shape_.get());
+    world_.addCollisionObject(&object_);
+    world_.updateAabbs();
+  }
+
+  /// z of the first hit along the ray through image point (u, v) [m], 0 if none within reach.
+  double rayDepth(const haptic_exploration::sim::CameraIntrinsics& k, const Eigen::Isometry3d& T_world_optical,
+                  double u, double v, double reach) {
+    const Eigen::Vector3d o = T_world_optical.translation();
+    const Eigen::Vector3d end = T_world_optical * (reach * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0));
+    const btVector3 from(static_cast<btScalar>(o.x()), static_cast<btScalar>(o.y()), static_cast<btScalar>(o.z()));
+    const btVector3 to(static_cast<btScalar>(end.x()), static_cast<btScalar>(end.y()), static_cast<btScalar>(end.z()));
+    btCollisionWorld::ClosestRayResultCallback hit(from, to);
+    world_.rayTest(from, to, hit);
+    return hit.hasHit() ? hit.m_closestHitFraction * reach : 0.0;
+  }
+
+  /// Depth image (z in the optical frame, 0 = no return) by one ray per pixel centre.
+  void render(const RgbdCameraParams& params, const haptic_exploration::sim::CameraIntrinsics& k,
+              const Eigen::Isometry3d& T_world_optical, std::vector<float>& depth) {
+    depth.assign(static_cast<std::size_t>(k.width * k.height), 0.0f);
+    const double reach = 1.01 * params.max_range_m;  // rays end just past z = max range
+    const Eigen::Vector3d o = T_world_optical.translation();
+    const btVector3 from(static_cast<btScalar>(o.x()), static_cast<btScalar>(o.y()), static_cast<btScalar>(o.z()));
+    for (int v = 0; v < k.height; ++v) {
+      for (int u = 0; u < k.width; ++u) {
+        const Eigen::Vector3d ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);  // z = 1
+        const Eigen::Vector3d end = T_world_optical * (reach * ray);
+        const btVector3 to(static_cast<btScalar>(end.x()), static_cast<btScalar>(end.y()),
+                           static_cast<btScalar>(end.z()));
+        btCollisionWorld::ClosestRayResultCallback hit(from, to);
+        world_.rayTest(from, to, hit);
+        if (!hit.hasHit()) continue;
+        const double z = hit.m_closestHitFraction * reach;
+        if (z >= params.min_range_m && z <= params.max_range_m) {
+          depth[static_cast<std::size_t>(v * k.width + u)] = static_cast<float>(z);
+        }
+      }
+    }
+  }
+
+ private:
+  btDefaultCollisionConfiguration configuration_;
+  btCollisionDispatcher dispatcher_;
+  btDbvtBroadphase broadphase_;
+  btCollisionWorld world_;
+  btTriangleMesh mesh_{/*use32bitIndices=*/true, /*use4componentVertices=*/false};
+  std::unique_ptr<btBvhTriangleMeshShape> shape_;
+  btCollisionObject object_;
+};
+
+RgbdCameraParams paramsFor(int width, int height, bool noise) {
+  RgbdCameraParams p;
+  p.width = width;
+  p.height = height;
+  if (!noise) p.depth_noise_coeff_per_m = 0.0;
+  return p;
+}
+
+const std::vector<ColoredMesh>& scene() {
+  static const std::vector<ColoredMesh> s = arenaScene();
+  return s;
+}
+
+void BM_RasterizerFrame(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  RgbdCamera camera(paramsFor(w, h, /*noise=*/true));
+  const std::vector<Eigen::Isometry3d> poses = cameraPoses();
+  RgbdFrame frame;
+  std::size_t i = 0, points = 0;
+  for (auto _ : state) {
+    camera.render(scene(), poses[i % poses.size()], 0.2 * static_cast<double>(i), frame);
+    points += static_cast<std::size_t>(frame.cloud_optical.size());
+    benchmark::DoNotOptimize(frame.depth_m.data());
+    ++i;
+  }
+  state.counters["triangles"] = static_cast<double>(triangleCount(scene()));
+  state.counters["points_per_frame"] = static_cast<double>(points) / static_cast<double>(i);
+  state.SetLabel("colour+depth+noise+cloud");
+}
+BENCHMARK(BM_RasterizerFrame)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond);
+
+// The rasterisation alone (transform, cull, clip, fill), without the depth/noise/cloud pass.
+void BM_RasterizeOnly(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  RgbdCamera camera(paramsFor(w, h, /*noise=*/false));
+  haptic_exploration::sim::Rasterizer rasterizer(camera.intrinsics(), 0.01f);
+  const std::vector<Eigen::Isometry3d> poses = cameraPoses();
+  const haptic_exploration::sim::RasterizerLight light;
+  std::size_t i = 0, culled = 0, clipped = 0;
+  for (auto _ : state) {
+    const Eigen::Isometry3f T_optical_world = poses[i % poses.size()].inverse().cast<float>();
+    rasterizer.clear(Rgb8{});
+    for (const ColoredMesh& m : scene()) rasterizer.drawMesh(m, T_optical_world, light);
+    culled += rasterizer.stats().culled;
+    clipped += rasterizer.stats().clipped;
+    benchmark::DoNotOptimize(rasterizer.inverseDepth().data());
+    ++i;
+  }
+  state.counters["culled_per_frame"] = static_cast<double>(culled) / static_cast<double>(i);
+  state.counters["clipped_per_frame"] = static_cast<double>(clipped) / static_cast<double>(i);
+}
+BENCHMARK(BM_RasterizeOnly)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond);
+
+void BM_BulletRayCastFrame(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const RgbdCameraParams params = paramsFor(w, h, /*noise=*/false);
+  RgbdCamera camera(params);  // only for the intrinsics
+  BulletDepthCamera bullet(scene());
+  const std::vector<Eigen::Isometry3d> poses = cameraPoses();
+  std::vector<float> depth;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    bullet.render(params, camera.intrinsics(), poses[i % poses.size()], depth);
+    benchmark::DoNotOptimize(depth.data());
+    ++i;
+  }
+  state.counters["triangles"] = static_cast<double>(triangleCount(scene()));
+  state.SetLabel("depth only, rayTest per pixel");
+}
+BENCHMARK(BM_BulletRayCastFrame)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond);
+
+// Depth agreement, noise off, over all poses: pixels both valid, and pixels only one calls valid
+// (silhouettes within the 1/512 px vertex snapping, and range limits hit within float precision).
+void reportAgreement(int width, int height) {
+  const RgbdCameraParams params = paramsFor(width, height, /*noise=*/false);
+  RgbdCamera camera(params);
+  BulletDepthCamera bullet(scene());
+  std::vector<double> diffs;
+  std::size_t only_one = 0, pixels = 0, disagreements = 0, at_silhouette = 0, at_range_limit = 0;
+  std::vector<float> depth;
+  const haptic_exploration::sim::CameraIntrinsics& k = camera.intrinsics();
+  for (const Eigen::Isometry3d& pose : cameraPoses()) {
+    const RgbdFrame frame = camera.render(scene(), pose, 0.0);
+    bullet.render(params, k, pose, depth);
+    for (std::size_t p = 0; p < depth.size(); ++p) {
+      ++pixels;
+      const bool a = frame.depth_m[p] > 0.0f, b = depth[p] > 0.0f;
+      if (a && b) {
+        diffs.push_back(std::abs(static_cast<double>(frame.depth_m[p]) - depth[p]));
+      } else if (a != b) {
+        ++only_one;
+      }
+      // A disagreement (> 2 cm or valid in only one) is "at a silhouette" when Bullet itself sees
+      // a depth step of > 2 cm between rays 0.1 px either side of the pixel centre: the centre
+      // lies within the engines' edge tolerances of a depth discontinuity. Ours is the 1/512 px
+      // vertex snapping; Bullet's btTriangleRaycastCallback accepts hits up to 2e-4 x the
+      // triangle's height outside an edge (0.1 mm for a 0.5 m box face: 0.08 px at 0.2 m).
+      if ((a && b && std::abs(frame.depth_m[p] - depth[p]) > 0.02f) || a != b) {
+        ++disagreements;
+        const double u = static_cast<double>(p % static_cast<std::size_t>(k.width));
+        const double v = static_cast<double>(p / static_cast<std::size_t>(k.width));
+        const double reach = 1.01 * params.max_range_m;
+        double lo = 1e9, hi = -1e9;
+        for (const auto& [du, dv] : {std::pair{0.1, 0.0}, {-0.1, 0.0}, {0.0, 0.1}, {0.0, -0.1}}) {
+          const double z = bullet.rayDepth(k, pose, u + du, v + dv, reach);
+          lo = std::min(lo, z);
+          hi = std::max(hi, z);
+        }
+        const auto at_limit = [&](double z) {
+          return std::abs(z - params.min_range_m) < 1e-4 || std::abs(z - params.max_range_m) < 1e-4;
+        };
+        at_silhouette += hi - lo > 0.02 ? 1 : 0;
+        at_range_limit += hi - lo <= 0.02 && (at_limit(frame.depth_m[p]) || at_limit(depth[p])) ? 1 : 0;
+      }
+    }
+  }
+  std::sort(diffs.begin(), diffs.end());
+  double sum = 0.0;
+  for (const double d : diffs) sum += d;
+  const auto quantile = [&](double q) {
+    return diffs.empty() ? 0.0 : diffs[static_cast<std::size_t>(q * static_cast<double>(diffs.size() - 1))];
+  };
+  const std::size_t over_2cm =
+      static_cast<std::size_t>(diffs.end() - std::upper_bound(diffs.begin(), diffs.end(), 0.02));
+  std::printf(
+      "depth agreement %dx%d, %zu poses: %zu pixels both valid; |raster - bullet| mean %.4f mm, "
+      "p99 %.4f mm, p99.9 %.3f mm, max %.1f mm; %zu pixels (%.4f%%) differ by > 2 cm; %zu pixels "
+      "(%.4f%%) valid in only one; of these %zu disagreements %zu are at silhouettes, %zu at a range limit\n",
+      width, height, cameraPoses().size(), diffs.size(), 1e3 * sum / std::max<double>(1.0, static_cast<double>(diffs.size())),
+      1e3 * quantile(0.99), 1e3 * quantile(0.999), 1e3 * (diffs.empty() ? 0.0 : diffs.back()), over_2cm,
+      100.0 * static_cast<double>(over_2cm) / static_cast<double>(pixels), only_one,
+      100.0 * static_cast<double>(only_one) / static_cast<double>(pixels), disagreements, at_silhouette, at_range_limit);
+}
+
+// Console output plus a closing line per resolution: how many times faster the rasteriser is.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& run : runs) {
+      if (run.run_type == Run::RT_Iteration && run.iterations > 0) {
+        ms_[run.benchmark_name()] = 1e3 * run.real_accumulated_time / static_cast<double>(run.iterations);
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    for (const char* size : {"320/240", "640/480"}) {
+      const auto raster = ms_.find(std::string("BM_RasterizerFrame/") + size);
+      const auto bullet = ms_.find(std::string("BM_BulletRayCastFrame/") + size);
+      if (raster != ms_.end() && bullet != ms_.end()) {
+        std::printf("%s: rasteriser %.3f ms/frame, Bullet ray casts %.2f ms/frame: %.1fx faster\n", size,
+                    raster->second, bullet->second, bullet->second / raster->second);
+      }
+    }
+  }
+
+ private:
+  std::map<std::string, double> ms_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  std::printf("arena scene: %zu meshes, %zu triangles, %zu camera poses\n", scene().size(),
+              triangleCount(scene()), cameraPoses().size());
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  reportAgreement(320, 240);
+  reportAgreement(640, 480);
+  benchmark::Shutdown();
+  return 0;
+}
