@@ -1,0 +1,129 @@
+#pragma once
+// The traversability model of Fig. 2: the exteroceptive map (ElevationMap, p_geom of eq. 5), the
+// haptic model (HapticMap, eq. 9) and the learned predictor (ForcePredictor, eq. 11-13) fused by
+// eq. (4) into the dense layers the planner and the exploration strategy read.
+//
+// Why dense layers: A*, the distance transform and the information gain sweep whole regions, and
+// a bounded window over the observed part of the map (plus a margin of unknown cells, which
+// eq. 8 counts as targets) is a few tens of thousands of cells for the paper's 35 m^2 arena.
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "haptic_exploration/exploration/information_gain.hpp"
+#include "haptic_exploration/haptic/haptic_map.hpp"
+#include "haptic_exploration/learning/appearance_descriptor.hpp"
+#include "haptic_exploration/learning/force_predictor.hpp"
+#include "haptic_exploration/map/elevation_map.hpp"
+#include "haptic_exploration/map/geometric_traversability.hpp"
+#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/map/obstacle_distance.hpp"
+
+namespace haptic_exploration {
+
+struct TerrainModelParams {
+  ElevationMapParams map{};
+  GeometricTraversabilityParams geometry{};
+  ObstacleDistanceParams distance{};
+  HapticMapParams haptic{};
+  ForcePredictorParams predictor{};
+  HistogramDescriptorParams histogram{};
+  InformationGainParams information_gain{};
+  /// false = the paper's baseline: nothing is learned and every apparent obstacle without haptic
+  /// ground truth stays untraversable.
+  bool learning_enabled = true;
+  /// Unknown cells kept around the observed bounding box in the dense layers [m]. eq. (8) counts
+  /// unknown cells within delta_sensor as targets, so this must be >= sensor_range_m to see the
+  /// information behind the map border.
+  double window_margin_m = 2.2;
+  /// Empty if valid, else a message naming the first bad field (with its sub-struct prefix).
+  std::string validate() const;
+};
+
+/// Every layer the planner, the strategy and the figures use, all over one window.
+struct TerrainLayers {
+  double resolution_m = 0.05;
+  GridLayer<float> elevation;             ///< fused height [m], NaN = unobserved
+  GridLayer<Rgb8> color;                  ///< top-surface colour (black where unobserved)
+  GridLayer<std::int8_t> geometric;       ///< p_geom: -1 unknown, 0 apparent obstacle, 1 free (eq. 5)
+  GridLayer<std::uint8_t> traversable;    ///< p_hat of eq. (4): 1 passable, 0 not
+  GridLayer<float> haptic_force;          ///< fused force F_k [N] of haptic cells, NaN elsewhere
+  GridLayer<float> predicted_force;       ///< mu_F [N] of apparent obstacles, NaN elsewhere
+  GridLayer<float> predicted_variance;    ///< sigma_F^2 of apparent obstacles, NaN elsewhere
+  GridLayer<float> predicted_entropy;     ///< I_predict [nat] (eq. 13) of apparent obstacles
+                                          ///< without haptic truth, NaN elsewhere
+  GridLayer<float> obstacle_distance_m;   ///< to the closest p_hat = 0 cell
+  GridLayer<std::uint8_t> too_close;      ///< within the robot radius of a p_hat = 0 cell
+  GridLayer<float> penalty;               ///< c_d of eq. (20)
+  GridLayer<float> information_gain;      ///< I_model of eq. (8) for p_hat = 1 cells
+};
+
+/// Counts of the predictions over the apparent obstacles, as in Fig. 11.
+struct PredictionSummary {
+  std::size_t obstacle_cells = 0;      ///< p_geom = 0 cells without haptic ground truth
+  std::size_t haptic_cells = 0;        ///< cells with haptic ground truth
+  std::size_t training_samples = 0;    ///< GP training set size
+  std::size_t sure = 0;                ///< entropy below I_thr
+  std::size_t unsure = 0;
+  std::size_t traversable = 0;         ///< mu_F <= F_trav
+  std::size_t untraversable = 0;
+};
+
+class TerrainModel {
+ public:
+  /// @throw std::invalid_argument naming the bad field.
+  explicit TerrainModel(TerrainModelParams params = {});
+
+  /// Fuses a coloured cloud into the elevation map (and its carving octree).
+  /// @throw std::invalid_argument on a non-finite pose or stamp (see ElevationMap::integrate).
+  IntegrationStats addCloud(const Eigen::Isometry3d& T_map_sensor,
+                            const ColoredPointCloud& cloud_sensor, double stamp_s);
+
+  /// Fuses one calibrated bumper force into the cells under the bumper's front edge (eq. 9).
+  /// Returns the number of cells updated. @throw std::invalid_argument on NaN pose or force.
+  std::size_t addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N, double stamp_s);
+
+  /// Recomputes the dense layers: p_geom, the predictor's obstacle set and training set, eq. (4),
+  /// obstacle distance and penalty, and the information gain. Cheap when nothing changed.
+  /// Cells within `cleared_radius_m` of `cleared_center` are reported traversable (Sec. 4.5:
+  /// the area around a prediction goal is temporarily cleared so the robot can approach it);
+  /// pass a radius of 0 for none.
+  void refresh(const Eigen::Vector2d& cleared_center = Eigen::Vector2d::Zero(),
+               double cleared_radius_m = 0.0);
+
+  const TerrainLayers& layers() const { return layers_; }
+  PredictionSummary predictionSummary() const;
+  /// Entropies of every apparent-obstacle prediction (for Fig. 12).
+  std::vector<float> predictionEntropies() const;
+
+  const ElevationMap& map() const { return map_; }
+  ElevationMap& map() { return map_; }
+  const HapticMap& haptics() const { return haptics_; }
+  const ForcePredictor& predictor() const { return predictor_; }
+  const TerrainModelParams& params() const { return params_; }
+  /// Observed area of the elevation map [m^2].
+  double observedAreaM2() const;
+  /// Forgets everything (map, haptics, predictor, layers).
+  void reset();
+
+ private:
+  std::optional<Eigen::VectorXd> descriptor(CellIndex cell) const;
+  void updatePredictor();
+  void fuseLayers(const Eigen::Vector2d& cleared_center, double cleared_radius_m);
+
+  TerrainModelParams params_;
+  ElevationMap map_;
+  HapticMap haptics_;
+  ForcePredictor predictor_;
+  InformationGainField information_gain_;
+  std::vector<CellIndex> histogram_disc_;
+  TerrainLayers layers_;
+  std::unordered_set<CellIndex, CellIndexHash> trained_cells_;
+  bool map_changed_ = true;
+  bool haptics_changed_ = true;
+};
+
+}  // namespace haptic_exploration

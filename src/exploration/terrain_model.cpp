@@ -1,0 +1,261 @@
+#include "haptic_exploration/exploration/terrain_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "haptic_exploration/learning/traversability.hpp"
+
+namespace haptic_exploration {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::string prefixed(const std::string& prefix, const std::string& message) {
+  return message.empty() ? std::string() : prefix + "." + message;
+}
+
+}  // namespace
+
+std::string TerrainModelParams::validate() const {
+  for (const std::string& m :
+       {prefixed("map", map.validate()), prefixed("geometry", geometry.validate()),
+        prefixed("distance", distance.validate()), prefixed("haptic", haptic.validate()),
+        prefixed("predictor", predictor.validate()), prefixed("histogram", histogram.validate()),
+        prefixed("information_gain", information_gain.validate())}) {
+    if (!m.empty()) return m;
+  }
+  if (std::abs(haptic.cell_size_m - map.cell_size_m) > 1e-12) {
+    return "haptic.cell_size_m must equal map.cell_size_m";
+  }
+  if (std::abs(information_gain.resolution_m - map.cell_size_m) > 1e-12) {
+    return "information_gain.resolution_m must equal map.cell_size_m";
+  }
+  if (std::abs(histogram.cell_size_m - map.cell_size_m) > 1e-12) {
+    return "histogram.cell_size_m must equal map.cell_size_m";
+  }
+  if (std::abs(haptic.traversable_force_N - predictor.traversable_force_N) > 1e-12) {
+    return "haptic.traversable_force_N must equal predictor.traversable_force_N (F_trav)";
+  }
+  if (!(window_margin_m >= 0.0) || !std::isfinite(window_margin_m)) {
+    return "window_margin_m must be finite and >= 0";
+  }
+  return {};
+}
+
+TerrainModel::TerrainModel(TerrainModelParams params)
+    : params_([&] {
+        if (const std::string m = params.validate(); !m.empty()) {
+          throw std::invalid_argument("TerrainModelParams: " + m);
+        }
+        return params;
+      }()),
+      map_(params_.map),
+      haptics_(params_.haptic),
+      predictor_(params_.predictor),
+      information_gain_(params_.information_gain),
+      histogram_disc_(histogramDiscOffsets(params_.histogram)) {
+  layers_.resolution_m = params_.map.cell_size_m;
+}
+
+IntegrationStats TerrainModel::addCloud(const Eigen::Isometry3d& T_map_sensor,
+                                        const ColoredPointCloud& cloud_sensor, double stamp_s) {
+  const IntegrationStats stats = map_.integrate(T_map_sensor, cloud_sensor, stamp_s);
+  map_changed_ = map_changed_ || stats.changed();
+  return stats;
+}
+
+std::size_t TerrainModel::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N,
+                                         double stamp_s) {
+  const std::size_t cells = haptics_.addReading(T_map_bumper, force_N, stamp_s);
+  haptics_changed_ = haptics_changed_ || cells > 0;
+  return cells;
+}
+
+std::optional<Eigen::VectorXd> TerrainModel::descriptor(CellIndex cell) const {
+  if (params_.predictor.descriptor == DescriptorKind::kHistogram) {
+    const auto h = histogramDescriptor(cell, histogram_disc_, [&](CellIndex q) -> std::optional<Rgb8> {
+      const ElevationCell* c = map_.find(q);
+      if (c == nullptr) return std::nullopt;
+      return c->color;
+    });
+    if (!h) return std::nullopt;
+    return Eigen::VectorXd(*h);
+  }
+  // A^AB of the apparent obstacle's body: eq. (5) marks both sides of a step (the floor cell
+  // next to a wall as well as the wall), so the colour is taken from the tallest observed cell
+  // of the 3x3 neighbourhood. Otherwise every floor cell bordering a wall would teach the GP
+  // that "floor colour" is rigid, and the floor in front of a curtain would inherit it.
+  const ElevationCell* tallest = nullptr;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const ElevationCell* c = map_.find(CellIndex{cell.x + dx, cell.y + dy});
+      if (c != nullptr && (tallest == nullptr || c->height_m > tallest->height_m)) tallest = c;
+    }
+  }
+  if (tallest == nullptr) return std::nullopt;
+  return Eigen::VectorXd(abDescriptor(tallest->color));
+}
+
+void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared_radius_m) {
+  if (map_changed_) {
+    CellIndex min, max;
+    if (map_.bounds(min, max)) {
+      const int margin = static_cast<int>(std::ceil(params_.window_margin_m / map_.resolution()));
+      min = {min.x - margin, min.y - margin};
+      max = {max.x + margin, max.y + margin};
+      layers_.elevation = map_.elevationLayer(min, max);
+      layers_.color = map_.colorLayer(min, max);
+      layers_.geometric = geometricTraversability(map_, min, max, params_.geometry);
+    } else {
+      layers_ = TerrainLayers{};
+      layers_.resolution_m = map_.resolution();
+    }
+  }
+  if (params_.learning_enabled && (map_changed_ || haptics_changed_)) updatePredictor();
+  fuseLayers(cleared_center, cleared_radius_m);
+  map_changed_ = false;
+  haptics_changed_ = false;
+}
+
+void TerrainModel::updatePredictor() {
+  const GridLayer<std::int8_t>& geometric = layers_.geometric;
+  auto is_obstacle = [&](CellIndex c) {
+    return geometric.valueOr(c, kGeomUnknown) == kGeomObstacle;
+  };
+  // Training (eq. 11): one sample per haptic cell that is an apparent obstacle. A haptic cell
+  // can become an apparent obstacle only later (its neighbour seen afterwards), so cells not yet
+  // trained are retried at every refresh; trained ones only when their fused force changed.
+  const std::vector<CellIndex> changed = haptics_.takeChangedCells();
+  std::vector<CellIndex> candidates = changed;
+  haptics_.forEachCell([&](CellIndex c, const HapticCell&) {
+    if (trained_cells_.count(c) == 0) candidates.push_back(c);
+  });
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  for (const CellIndex c : candidates) {
+    if (!is_obstacle(c)) continue;
+    const std::optional<Eigen::VectorXd> d = descriptor(c);
+    const HapticCell* h = haptics_.find(c);
+    if (!d || h == nullptr) continue;
+    predictor_.addOrUpdateTraining(c, *d, h->force_N);
+    trained_cells_.insert(c);
+  }
+  // Apparent obstacles whose prediction is kept (eq. 12-13).
+  std::vector<std::pair<CellIndex, Eigen::VectorXd>> obstacles;
+  for (std::size_t i = 0; i < geometric.size(); ++i) {
+    if (geometric.data()[i] != kGeomObstacle) continue;
+    const CellIndex c = geometric.cellAt(i);
+    if (auto d = descriptor(c)) obstacles.emplace_back(c, std::move(*d));
+  }
+  predictor_.setObstacleCells(obstacles);
+}
+
+void TerrainModel::fuseLayers(const Eigen::Vector2d& cleared_center, double cleared_radius_m) {
+  const GridLayer<std::int8_t>& geometric = layers_.geometric;
+  const CellIndex origin = geometric.origin();
+  const int w = geometric.width();
+  const int h = geometric.height();
+  layers_.traversable = GridLayer<std::uint8_t>(origin, w, h, 1);
+  layers_.haptic_force = GridLayer<float>(origin, w, h, kNaN);
+  layers_.predicted_force = GridLayer<float>(origin, w, h, kNaN);
+  layers_.predicted_variance = GridLayer<float>(origin, w, h, kNaN);
+  layers_.predicted_entropy = GridLayer<float>(origin, w, h, kNaN);
+  if (geometric.empty()) {
+    layers_.obstacle_distance_m = {};
+    layers_.too_close = {};
+    layers_.penalty = {};
+    layers_.information_gain = {};
+    return;
+  }
+  const bool learned = params_.learning_enabled && predictor_.learned();
+  const double res = map_.resolution();
+  const double cleared_r2 = cleared_radius_m * cleared_radius_m;
+  GridLayer<std::int8_t> distance_input(origin, w, h, kGeomUnknown);
+  for (std::size_t i = 0; i < geometric.size(); ++i) {
+    const CellIndex c = geometric.cellAt(i);
+    const std::int8_t p_geom = geometric.data()[i];
+    const HapticCell* haptic = haptics_.find(c);
+    std::optional<bool> p_haptic;
+    if (haptic != nullptr) {
+      p_haptic = haptic->force_N <= params_.haptic.traversable_force_N;
+      layers_.haptic_force.data()[i] = static_cast<float>(haptic->force_N);
+    }
+    std::optional<bool> p_predict;
+    if (p_geom == kGeomObstacle && params_.learning_enabled) {
+      if (const auto p = predictor_.prediction(c)) {
+        if (!p->from_haptics) {
+          layers_.predicted_force.data()[i] = static_cast<float>(p->mean_N);
+          layers_.predicted_variance.data()[i] = static_cast<float>(p->variance);
+          layers_.predicted_entropy.data()[i] = static_cast<float>(p->entropy_nat);
+        }
+        if (learned) p_predict = p->traversable;
+      }
+    }
+    double p_hat = fusedTraversability(p_haptic, p_geom, p_predict);
+    if (cleared_r2 > 0.0) {
+      const Eigen::Vector2d center = map_.cellCenter(c);
+      if ((center - cleared_center).squaredNorm() <= cleared_r2) p_hat = 1.0;
+    }
+    layers_.traversable.data()[i] = p_hat > 0.5 ? 1 : 0;
+    distance_input.data()[i] = p_hat > 0.5 ? (p_geom == kGeomUnknown ? kGeomUnknown : kGeomTraversable)
+                                           : kGeomObstacle;
+  }
+  ObstacleDistanceLayers distance = computeObstacleDistance(distance_input, res, params_.distance);
+  layers_.obstacle_distance_m = std::move(distance.distance_m);
+  layers_.too_close = std::move(distance.too_close);
+  layers_.penalty = std::move(distance.penalty);
+  layers_.information_gain = information_gain_.compute(layers_.elevation, layers_.traversable);
+}
+
+PredictionSummary TerrainModel::predictionSummary() const {
+  PredictionSummary s;
+  s.haptic_cells = haptics_.size();
+  s.training_samples = predictor_.trainingSize();
+  const auto& entropy = layers_.predicted_entropy.data();
+  const auto& force = layers_.predicted_force.data();
+  const bool learned = params_.learning_enabled && predictor_.learned();
+  for (std::size_t i = 0; i < layers_.geometric.size(); ++i) {
+    if (layers_.geometric.data()[i] != kGeomObstacle) continue;
+    if (!layers_.haptic_force.empty() && std::isfinite(layers_.haptic_force.data()[i])) continue;
+    ++s.obstacle_cells;
+    const bool has_prediction = learned && i < entropy.size() && std::isfinite(entropy[i]);
+    if (has_prediction && entropy[i] < params_.predictor.entropy_threshold_nat) {
+      ++s.sure;
+    } else {
+      ++s.unsure;
+    }
+    if (has_prediction && force[i] <= params_.predictor.traversable_force_N) {
+      ++s.traversable;
+    } else {
+      ++s.untraversable;
+    }
+  }
+  return s;
+}
+
+std::vector<float> TerrainModel::predictionEntropies() const {
+  std::vector<float> out;
+  for (float e : layers_.predicted_entropy.data()) {
+    if (std::isfinite(e)) out.push_back(e);
+  }
+  return out;
+}
+
+double TerrainModel::observedAreaM2() const {
+  return static_cast<double>(map_.observedCells()) * map_.resolution() * map_.resolution();
+}
+
+void TerrainModel::reset() {
+  map_.clear();
+  haptics_.clear();
+  predictor_ = ForcePredictor(params_.predictor);
+  trained_cells_.clear();
+  layers_ = TerrainLayers{};
+  layers_.resolution_m = map_.resolution();
+  map_changed_ = true;
+  haptics_changed_ = true;
+}
+
+}  // namespace haptic_exploration
