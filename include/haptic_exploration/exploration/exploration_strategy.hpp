@@ -1,0 +1,163 @@
+#pragma once
+// The goal choice of Algorithm 2, eq. (22)-(26), on dense layers:
+//   explore  (eq. 23): the closest (by path cost, one Dijkstra) representative of the clusters
+//            (Algorithm 1) of reachable traversable cells with I_model > 0;
+//   probe-init (eq. 26): else, while the predictor is not learned, the closest apparent obstacle;
+//   probe-entropy (eq. 25): else the apparent obstacle of highest I_predict, if above I_thr;
+//   finished: else.
+// As eq. (22) says, the predictor branch is taken whenever no geometric goal exists, also when
+// informative cells remain but all their clusters are below n_cl^thr (Algorithm 2's line 9 would
+// finish in that case instead).
+// Around a prediction goal the cells within prediction_goal_clearance_m are treated as traversable
+// for its path (Section 4.5), so the robot can approach and push into it; likewise, a robot that
+// stands inside an apparent obstacle (pushing through it) may leave through the apparent-obstacle
+// cells within that radius around it.
+// Beyond the paper (as explore_lite does): goals that prove unreachable (reportFailure) or make no
+// progress within a timeout (reportProgress) are blacklisted for a while and the next goal is
+// taken; every decision carries a reason for logs and topics.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "haptic_exploration/exploration/information_gain.hpp"
+#include "haptic_exploration/map/cell_index.hpp"
+#include "haptic_exploration/map/grid_layer.hpp"
+
+namespace haptic_exploration {
+
+struct ExplorationStrategyParams {
+  /// I^thr_predict: minimum prediction-model information for a probe goal [nat] (Table 3: 0.26).
+  double prediction_entropy_threshold_nat = 0.26;
+  /// d_cl of Algorithm 1 [m] (Table 3: 1 m).
+  double cluster_radius_m = 1.0;
+  /// n_cl^thr of Algorithm 1: clusters with more members are kept (Table 3: 10).
+  int min_cluster_size = 10;
+  /// Cells within this distance of a prediction goal are cleared as traversable for its path
+  /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
+  double prediction_goal_clearance_m = 0.25;
+  /// A blacklisted goal is skipped for this long [s].
+  double blacklist_duration_s = 60.0;
+  /// Candidates this close to a blacklisted goal are skipped too [m] (clusters shift a little
+  /// from one map update to the next).
+  double blacklist_radius_m = 0.5;
+  /// reportProgress() blacklists the goal when the distance to it has not shrunk by
+  /// min_progress_m within this time [s].
+  double progress_timeout_s = 30.0;
+  /// [m], see progress_timeout_s.
+  double min_progress_m = 0.1;
+  /// Candidates kept in ExplorationDecision::candidates (closest / most informative first).
+  int max_reported_candidates = 100;
+  /// Used when StrategyInputs::information_gain is empty and an elevation layer is given
+  /// (resolution_m is taken from the inputs).
+  InformationGainParams information_gain;
+
+  /// Empty when valid, else a message naming the bad field.
+  std::string validate() const;
+};
+
+/// Dense layers of one decision. All non-empty layers must share the geometry of `traversable`.
+struct StrategyInputs {
+  /// p-hat of eq. (4) thresholded: 1 = the robot may plan through the cell.
+  GridLayer<std::uint8_t> traversable;
+  /// p_geom of eq. (5): -1 unknown, 0 apparent obstacle, 1 free. Empty: no apparent obstacles.
+  GridLayer<std::int8_t> geometric;
+  /// c_d of eq. (20) per cell (>= 0). Empty: zero.
+  GridLayer<float> penalty;
+  /// I_model of eq. (8). Empty: computed from `elevation` (if given), else no explore goals.
+  GridLayer<float> information_gain;
+  /// Elevation [m], NaN unknown; only read when information_gain is empty.
+  GridLayer<float> elevation;
+  /// I_predict [nat] (eq. 13) of apparent obstacles without haptic ground truth, NaN elsewhere.
+  /// Empty: no entropy goals.
+  GridLayer<float> predicted_entropy;
+  /// Whether the predictor P is learned (eq. 24).
+  bool predictor_learned = false;
+  /// nu_robot, the robot's cell.
+  CellIndex robot{};
+  /// Clock [s] (sim or wall time) for the blacklist.
+  double now_s = 0.0;
+  /// d_nu [m].
+  double resolution_m = 0.05;
+};
+
+enum class DecisionReason { kExplore, kProbeInit, kProbeEntropy, kFinished, kBlocked };
+
+/// Name for logs and topics: "explore", "probe_init", "probe_entropy", "finished", "blocked".
+const char* toString(DecisionReason reason);
+
+struct GoalCandidate {
+  CellIndex cell{};
+  double cost = std::numeric_limits<double>::infinity();  ///< path cost from the robot
+  double value = 0.0;  ///< I_model [bit-ish units of eq. 7] or I_predict [nat]
+  bool blacklisted = false;
+};
+
+struct ExplorationDecision {
+  DecisionReason reason = DecisionReason::kFinished;
+  CellIndex goal{};                ///< valid when hasGoal()
+  std::vector<CellIndex> path;     ///< robot cell to goal inclusive
+  double cost = 0.0;               ///< eq. (21) cost of `path`
+  double value = 0.0;              ///< value of the chosen candidate
+  /// Cells treated as traversable for a prediction goal's path (Section 4.5).
+  std::vector<CellIndex> cleared;
+  /// Candidates of the branch that decided, for visualisation.
+  std::vector<GoalCandidate> candidates;
+  /// Why, in words (e.g. "robot outside the map", "all 3 goals blacklisted").
+  std::string detail;
+
+  bool hasGoal() const {
+    return reason == DecisionReason::kExplore || reason == DecisionReason::kProbeInit ||
+           reason == DecisionReason::kProbeEntropy;
+  }
+};
+
+struct BlacklistEntry {
+  CellIndex cell{};
+  double until_s = 0.0;
+};
+
+class ExplorationStrategy {
+ public:
+  /// @throw std::invalid_argument naming the bad field of `params`.
+  explicit ExplorationStrategy(ExplorationStrategyParams params = {});
+
+  /// Next goal (Algorithm 2 lines 9-20 with eq. 22-26).
+  /// Defined outcomes: an empty map, no traversable cell or a robot outside the map -> kBlocked; goals that exist but none
+  /// reachable or all blacklisted -> kBlocked; nothing left to explore or probe -> kFinished.
+  /// The clock going backwards clears the blacklist and the progress tracking.
+  /// @throw std::invalid_argument on a non-finite now_s, a bad resolution_m or layers whose
+  ///        geometry differs from `traversable`.
+  ExplorationDecision decide(const StrategyInputs& inputs);
+
+  /// Progress on the goal of the last decision: the robot's distance to it [m] at now_s.
+  /// Returns true when the goal made no progress for progress_timeout_s: it has been blacklisted
+  /// and the caller should decide() again. No tracked goal: false.
+  bool reportProgress(double distance_to_goal_m, double now_s);
+  /// The goal could not be reached (planner or controller failure): blacklist it.
+  void reportFailure(CellIndex goal, double now_s);
+  /// The goal was reached: stop tracking it.
+  void reportReached();
+  void clearBlacklist();
+  bool isBlacklisted(CellIndex cell, double now_s) const;
+  const std::vector<BlacklistEntry>& blacklist() const { return blacklist_; }
+  const ExplorationStrategyParams& params() const { return params_; }
+
+ private:
+  void observeClock(double now_s);
+  void trackGoal(const ExplorationDecision& decision, double now_s);
+
+  ExplorationStrategyParams params_;
+  std::vector<BlacklistEntry> blacklist_;
+  bool has_clock_ = false;
+  double last_now_s_ = 0.0;
+  // Goal tracking for reportProgress.
+  bool tracking_ = false;
+  CellIndex tracked_goal_{};
+  double best_distance_m_ = std::numeric_limits<double>::infinity();
+  double last_progress_s_ = 0.0;
+  double resolution_m_ = 0.05;
+};
+
+}  // namespace haptic_exploration

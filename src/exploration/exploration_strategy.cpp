@@ -1,0 +1,391 @@
+#include "haptic_exploration/exploration/exploration_strategy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "haptic_exploration/exploration/goal_clustering.hpp"
+#include "haptic_exploration/planning/astar.hpp"
+#include "haptic_exploration/planning/dijkstra.hpp"
+
+namespace haptic_exploration {
+namespace {
+
+template <class A, class B>
+bool sameGeometry(const GridLayer<A>& a, const GridLayer<B>& b) {
+  return a.origin() == b.origin() && a.width() == b.width() && a.height() == b.height();
+}
+
+template <class T>
+void requireGeometry(const GridLayer<T>& layer, const GridLayer<std::uint8_t>& reference,
+                     const char* name) {
+  if (!layer.empty() && !sameGeometry(layer, reference)) {
+    throw std::invalid_argument(std::string("ExplorationStrategy::decide: StrategyInputs.") + name +
+                                " must be empty or match the traversable layer's geometry");
+  }
+}
+
+bool finitePositive(double v) { return std::isfinite(v) && v > 0.0; }
+
+}  // namespace
+
+std::string ExplorationStrategyParams::validate() const {
+  if (!(std::isfinite(prediction_entropy_threshold_nat))) {
+    return "ExplorationStrategyParams.prediction_entropy_threshold_nat must be finite";
+  }
+  if (!finitePositive(cluster_radius_m)) {
+    return "ExplorationStrategyParams.cluster_radius_m must be finite and > 0";
+  }
+  if (min_cluster_size < 0) return "ExplorationStrategyParams.min_cluster_size must be >= 0";
+  if (!(std::isfinite(prediction_goal_clearance_m) && prediction_goal_clearance_m >= 0.0)) {
+    return "ExplorationStrategyParams.prediction_goal_clearance_m must be finite and >= 0";
+  }
+  if (!(std::isfinite(blacklist_duration_s) && blacklist_duration_s >= 0.0)) {
+    return "ExplorationStrategyParams.blacklist_duration_s must be finite and >= 0";
+  }
+  if (!(std::isfinite(blacklist_radius_m) && blacklist_radius_m >= 0.0)) {
+    return "ExplorationStrategyParams.blacklist_radius_m must be finite and >= 0";
+  }
+  if (!finitePositive(progress_timeout_s)) {
+    return "ExplorationStrategyParams.progress_timeout_s must be finite and > 0";
+  }
+  if (!(std::isfinite(min_progress_m) && min_progress_m >= 0.0)) {
+    return "ExplorationStrategyParams.min_progress_m must be finite and >= 0";
+  }
+  if (max_reported_candidates < 0) {
+    return "ExplorationStrategyParams.max_reported_candidates must be >= 0";
+  }
+  if (const std::string e = information_gain.validate(); !e.empty()) {
+    return "ExplorationStrategyParams.information_gain: " + e;
+  }
+  return {};
+}
+
+const char* toString(DecisionReason reason) {
+  switch (reason) {
+    case DecisionReason::kExplore:
+      return "explore";
+    case DecisionReason::kProbeInit:
+      return "probe_init";
+    case DecisionReason::kProbeEntropy:
+      return "probe_entropy";
+    case DecisionReason::kFinished:
+      return "finished";
+    case DecisionReason::kBlocked:
+      return "blocked";
+  }
+  return "unknown";
+}
+
+ExplorationStrategy::ExplorationStrategy(ExplorationStrategyParams params) : params_(params) {
+  if (const std::string error = params_.validate(); !error.empty()) {
+    throw std::invalid_argument(error);
+  }
+}
+
+void ExplorationStrategy::observeClock(double now_s) {
+  if (has_clock_ && now_s < last_now_s_) {  // sim reset: no deadline can be trusted
+    blacklist_.clear();
+    tracking_ = false;
+  }
+  has_clock_ = true;
+  last_now_s_ = now_s;
+  blacklist_.erase(std::remove_if(blacklist_.begin(), blacklist_.end(),
+                                  [now_s](const BlacklistEntry& e) { return e.until_s <= now_s; }),
+                   blacklist_.end());
+}
+
+bool ExplorationStrategy::isBlacklisted(CellIndex cell, double now_s) const {
+  const double r = params_.blacklist_radius_m / resolution_m_;
+  for (const BlacklistEntry& e : blacklist_) {
+    if (e.until_s <= now_s) continue;
+    const double dx = cell.x - e.cell.x, dy = cell.y - e.cell.y;
+    if (dx * dx + dy * dy <= r * r) return true;
+  }
+  return false;
+}
+
+void ExplorationStrategy::reportFailure(CellIndex goal, double now_s) {
+  if (!std::isfinite(now_s)) {
+    throw std::invalid_argument("ExplorationStrategy::reportFailure: now_s must be finite");
+  }
+  observeClock(now_s);
+  blacklist_.push_back(BlacklistEntry{goal, now_s + params_.blacklist_duration_s});
+  if (tracking_ && tracked_goal_ == goal) tracking_ = false;
+}
+
+void ExplorationStrategy::reportReached() { tracking_ = false; }
+
+void ExplorationStrategy::clearBlacklist() { blacklist_.clear(); }
+
+bool ExplorationStrategy::reportProgress(double distance_to_goal_m, double now_s) {
+  if (!std::isfinite(now_s)) {
+    throw std::invalid_argument("ExplorationStrategy::reportProgress: now_s must be finite");
+  }
+  observeClock(now_s);
+  if (!tracking_) return false;
+  if (distance_to_goal_m < best_distance_m_ - params_.min_progress_m) {
+    best_distance_m_ = distance_to_goal_m;
+    last_progress_s_ = now_s;
+    return false;
+  }
+  if (now_s - last_progress_s_ >= params_.progress_timeout_s) {
+    blacklist_.push_back(BlacklistEntry{tracked_goal_, now_s + params_.blacklist_duration_s});
+    tracking_ = false;
+    return true;
+  }
+  return false;
+}
+
+void ExplorationStrategy::trackGoal(const ExplorationDecision& decision, double now_s) {
+  if (!decision.hasGoal()) {
+    tracking_ = false;
+    return;
+  }
+  if (tracking_ && decision.goal == tracked_goal_) return;  // same goal: keep its progress timer
+  tracking_ = true;
+  tracked_goal_ = decision.goal;
+  best_distance_m_ = std::numeric_limits<double>::infinity();
+  last_progress_s_ = now_s;
+}
+
+ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
+  if (!std::isfinite(in.now_s)) {
+    throw std::invalid_argument("ExplorationStrategy::decide: StrategyInputs.now_s must be finite");
+  }
+  if (!finitePositive(in.resolution_m)) {
+    throw std::invalid_argument(
+        "ExplorationStrategy::decide: StrategyInputs.resolution_m must be finite and > 0");
+  }
+  const GridLayer<std::uint8_t>& trav = in.traversable;
+  requireGeometry(in.geometric, trav, "geometric");
+  requireGeometry(in.penalty, trav, "penalty");
+  requireGeometry(in.information_gain, trav, "information_gain");
+  requireGeometry(in.elevation, trav, "elevation");
+  requireGeometry(in.predicted_entropy, trav, "predicted_entropy");
+  resolution_m_ = in.resolution_m;
+  observeClock(in.now_s);
+
+  ExplorationDecision decision;
+  decision.reason = DecisionReason::kBlocked;
+  if (trav.empty()) {
+    decision.detail = "empty map";
+    trackGoal(decision, in.now_s);
+    return decision;
+  }
+  if (!trav.contains(in.robot)) {
+    decision.detail = "robot outside the map";
+    trackGoal(decision, in.now_s);
+    return decision;
+  }
+
+  if (std::find(trav.data().begin(), trav.data().end(), std::uint8_t{1}) == trav.data().end()) {
+    decision.detail = "no traversable cells";
+    trackGoal(decision, in.now_s);
+    return decision;
+  }
+
+  // One Dijkstra from the robot: traversable cells are crossed, apparent obstacles (p_geom = 0,
+  // not traversable) are priced as final cells so eq. (26) needs no second search.
+  GridLayer<std::uint8_t> passable(trav.origin(), trav.width(), trav.height(), kCellBlocked);
+  for (std::size_t i = 0; i < trav.size(); ++i) {
+    if (trav.data()[i] == 1) {
+      passable.data()[i] = kCellPassable;
+    } else if (!in.geometric.empty() && in.geometric.data()[i] == 0) {
+      passable.data()[i] = kCellTerminal;
+    }
+  }
+  // A robot standing inside an apparent obstacle (pushing through it) must be able to leave: the
+  // apparent-obstacle cells within the clearance radius around it become passable.
+  const double clearance_cells = params_.prediction_goal_clearance_m / in.resolution_m;
+  const int rc = static_cast<int>(std::floor(clearance_cells + 1e-9));
+  if (trav[in.robot] != 1 && !in.geometric.empty()) {
+    for (int dy = -rc; dy <= rc; ++dy) {
+      for (int dx = -rc; dx <= rc; ++dx) {
+        const CellIndex c{in.robot.x + dx, in.robot.y + dy};
+        if (dx * dx + dy * dy <= clearance_cells * clearance_cells && trav.contains(c) &&
+            in.geometric[c] == 0) {
+          passable[c] = kCellPassable;
+        }
+      }
+    }
+  }
+  const CostField field = costToAllFrom(in.robot, passable, in.penalty, in.resolution_m);
+
+  // I_model: given, or computed from the elevation.
+  GridLayer<float> computed_gain;
+  const GridLayer<float>* gain = &in.information_gain;
+  if (gain->empty() && !in.elevation.empty()) {
+    InformationGainParams ig = params_.information_gain;
+    ig.resolution_m = in.resolution_m;
+    InformationGainField ig_field(ig);
+    computed_gain = ig_field.compute(in.elevation, trav);
+    gain = &computed_gain;
+  }
+
+  std::size_t skipped_blacklisted = 0;
+  bool unreachable_work = false;  // something is left to do, but not from here
+  const auto report = [this](std::vector<GoalCandidate>& all) {
+    if (all.size() > static_cast<std::size_t>(params_.max_reported_candidates)) {
+      all.resize(static_cast<std::size_t>(params_.max_reported_candidates));
+    }
+  };
+
+  // ---- explore: eq. (23) on Algorithm 1 clusters of reachable cells with I_model > 0 ----
+  if (!gain->empty()) {
+    std::vector<CellIndex> informative;
+    for (std::size_t i = 0; i < trav.size(); ++i) {
+      if (!(gain->data()[i] > 0.f) || trav.data()[i] != 1) continue;
+      const CellIndex c = trav.cellAt(i);
+      if (field.reachable(c)) {
+        informative.push_back(c);
+      } else {
+        unreachable_work = true;
+      }
+    }
+    if (!informative.empty()) {
+      GoalClusteringParams cp;
+      cp.cluster_radius_m = params_.cluster_radius_m;
+      cp.min_cluster_size = params_.min_cluster_size;
+      cp.resolution_m = in.resolution_m;
+      std::vector<GoalCandidate> candidates;
+      for (const GoalCluster& cluster : clusterGoals(informative, cp)) {
+        GoalCandidate g;
+        g.cell = cluster.representative;
+        g.cost = field.costTo(g.cell);
+        g.value = (*gain)[g.cell];
+        g.blacklisted = isBlacklisted(g.cell, in.now_s);
+        candidates.push_back(g);
+      }
+      std::stable_sort(candidates.begin(), candidates.end(),
+                       [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
+      for (const GoalCandidate& g : candidates) {
+        if (g.blacklisted) {
+          ++skipped_blacklisted;
+          continue;
+        }
+        decision.reason = DecisionReason::kExplore;
+        decision.goal = g.cell;
+        decision.path = field.pathTo(g.cell);
+        decision.cost = g.cost;
+        decision.value = g.value;
+        decision.detail = "closest of " + std::to_string(candidates.size()) + " goal clusters";
+        break;
+      }
+      if (decision.hasGoal()) {
+        report(candidates);
+        decision.candidates = std::move(candidates);
+        trackGoal(decision, in.now_s);
+        return decision;
+      }
+    }
+  }
+
+  // ---- predictor goals: eq. (24)-(26) on apparent obstacles (p_geom = 0) ----
+  std::vector<GoalCandidate> candidates;
+  if (!in.geometric.empty()) {
+    const bool learned = in.predictor_learned;
+    // Cheapest reachable cell of the clearance disc around c (+inf if none): once the disc is
+    // cleared (it is 4-connected), c is reachable exactly when this is finite.
+    const auto approachCost = [&](CellIndex c) {
+      double best = field.costTo(c);
+      for (int dy = -rc; dy <= rc; ++dy) {
+        for (int dx = -rc; dx <= rc; ++dx) {
+          if (dx * dx + dy * dy > clearance_cells * clearance_cells) continue;
+          best = std::min(best, field.costTo({c.x + dx, c.y + dy}));
+        }
+      }
+      return best;
+    };
+    for (std::size_t i = 0; i < trav.size(); ++i) {
+      if (in.geometric.data()[i] != 0) continue;
+      const CellIndex c = trav.cellAt(i);
+      GoalCandidate g;
+      g.cell = c;
+      if (learned) {
+        if (in.predicted_entropy.empty()) continue;
+        const float h = in.predicted_entropy.data()[i];
+        if (!(h > params_.prediction_entropy_threshold_nat)) continue;  // eq. (25) + I_thr
+        g.value = h;
+        g.cost = approachCost(c);
+      } else {
+        g.cost = field.costTo(c);  // eq. (26): boundary cells of obstacles are priced
+        if (!std::isfinite(g.cost)) {
+          unreachable_work = true;  // interior or unreachable obstacle cells
+          continue;
+        }
+      }
+      if (!std::isfinite(g.cost)) {
+        unreachable_work = true;
+        continue;
+      }
+      g.blacklisted = isBlacklisted(c, in.now_s);
+      candidates.push_back(g);
+    }
+    if (learned) {  // highest I_predict first; ties: cheaper, then row-major
+      std::stable_sort(candidates.begin(), candidates.end(),
+                       [](const GoalCandidate& a, const GoalCandidate& b) {
+                         return a.value > b.value || (a.value == b.value && a.cost < b.cost);
+                       });
+    } else {
+      std::stable_sort(candidates.begin(), candidates.end(),
+                       [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
+    }
+    for (const GoalCandidate& g : candidates) {
+      if (g.blacklisted) {
+        ++skipped_blacklisted;
+        continue;
+      }
+      // Section 4.5: clear the goal's vicinity as traversable and plan into it.
+      const auto cleared = [&](CellIndex c) {
+        const double dx = c.x - g.cell.x, dy = c.y - g.cell.y;
+        return dx * dx + dy * dy <= clearance_cells * clearance_cells;
+      };
+      const auto canEnter = [&](CellIndex c) {
+        return passable.contains(c) && (passable[c] == kCellPassable || cleared(c) || c == in.robot);
+      };
+      const auto penalty = [&](CellIndex c) {
+        return in.penalty.empty() ? 0.0 : static_cast<double>(in.penalty[c]);
+      };
+      const PlanResult plan =
+          planPath(in.robot, g.cell, in.resolution_m, canEnter, penalty,
+                   SearchWindow{trav.origin(), trav.width(), trav.height()});
+      if (plan.status != PlanStatus::kOk) {  // cannot happen after approachCost; be safe
+        unreachable_work = true;
+        continue;
+      }
+      decision.reason = learned ? DecisionReason::kProbeEntropy : DecisionReason::kProbeInit;
+      decision.goal = g.cell;
+      decision.path = plan.cells;
+      decision.cost = plan.cost;
+      decision.value = g.value;
+      for (int dy = -rc; dy <= rc; ++dy) {
+        for (int dx = -rc; dx <= rc; ++dx) {
+          const CellIndex c{g.cell.x + dx, g.cell.y + dy};
+          if (trav.contains(c) && cleared(c) && trav[c] != 1) decision.cleared.push_back(c);
+        }
+      }
+      decision.detail = learned ? "most informative apparent obstacle (eq. 25)"
+                                : "closest apparent obstacle (eq. 26)";
+      break;
+    }
+  }
+  if (!decision.hasGoal()) {
+    if (skipped_blacklisted > 0) {
+      decision.reason = DecisionReason::kBlocked;
+      decision.detail = "all " + std::to_string(skipped_blacklisted) + " goals blacklisted";
+    } else if (unreachable_work) {
+      decision.reason = DecisionReason::kBlocked;
+      decision.detail = "goals exist but none is reachable";
+    } else {
+      decision.reason = DecisionReason::kFinished;
+      decision.detail = "nothing left to explore or probe";
+    }
+  }
+  report(candidates);
+  decision.candidates = std::move(candidates);
+  trackGoal(decision, in.now_s);
+  return decision;
+}
+
+}  // namespace haptic_exploration

@@ -1,0 +1,216 @@
+#include "haptic_exploration/exploration/exploration_strategy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace haptic_exploration {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// A 3 m x 2 m room (60 x 40 cells at 5 cm), all free and traversable, robot at (5, 20).
+StrategyInputs room() {
+  StrategyInputs in;
+  in.traversable = GridLayer<std::uint8_t>({0, 0}, 60, 40, 1);
+  in.geometric = GridLayer<std::int8_t>({0, 0}, 60, 40, 1);
+  in.penalty = GridLayer<float>({0, 0}, 60, 40, 0.f);
+  in.information_gain = GridLayer<float>({0, 0}, 60, 40, 0.f);
+  in.predicted_entropy = GridLayer<float>({0, 0}, 60, 40, kNaN);
+  in.robot = {5, 20};
+  in.now_s = 100.0;
+  in.resolution_m = 0.05;
+  return in;
+}
+
+void fillBox(GridLayer<float>& layer, int x0, int y0, int x1, int y1, float v) {
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) layer[CellIndex{x, y}] = v;
+  }
+}
+
+// Apparent obstacle patch: p_geom = 0 and not traversable.
+void obstacle(StrategyInputs& in, int x0, int y0, int x1, int y1) {
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      in.geometric[CellIndex{x, y}] = 0;
+      in.traversable[CellIndex{x, y}] = 0;
+    }
+  }
+}
+
+TEST(ExplorationStrategy, ExploresTheClosestGoalClusterAsEq23) {
+  StrategyInputs in = room();
+  fillBox(in.information_gain, 20, 18, 24, 22, 1.5f);  // 25 cells, about 0.85 m away
+  fillBox(in.information_gain, 50, 18, 54, 22, 3.0f);  // 25 cells, more informative but farther
+  ExplorationStrategy strategy;
+  const ExplorationDecision d = strategy.decide(in);
+  ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
+  EXPECT_EQ(d.goal, (CellIndex{22, 20}));
+  ASSERT_FALSE(d.path.empty());
+  EXPECT_EQ(d.path.front(), in.robot);
+  EXPECT_EQ(d.path.back(), d.goal);
+  EXPECT_NEAR(d.cost, 17 * 0.05, 1e-9);
+  EXPECT_EQ(d.candidates.size(), 2u);
+  EXPECT_STREQ(toString(d.reason), "explore");
+}
+
+TEST(ExplorationStrategy, UnreachableInformativeCellsAreNotGoals) {
+  StrategyInputs in = room();
+  // A full-height wall of rigid, untraversable but known-free-looking cells at x = 15.
+  for (int y = 0; y < 40; ++y) in.traversable[CellIndex{15, y}] = 0;
+  fillBox(in.information_gain, 20, 18, 24, 22, 1.0f);  // behind the wall
+  ExplorationStrategy strategy;
+  const ExplorationDecision d = strategy.decide(in);
+  EXPECT_EQ(d.reason, DecisionReason::kBlocked);  // work left, none reachable, no obstacles
+  fillBox(in.information_gain, 2, 2, 6, 6, 1.0f);   // reachable
+  EXPECT_EQ(strategy.decide(in).goal, (CellIndex{4, 4}));
+}
+
+TEST(ExplorationStrategy, ProbesTheClosestApparentObstacleWhileNotLearnedAsEq26) {
+  StrategyInputs in = room();
+  obstacle(in, 20, 15, 25, 25);  // near patch, boundary x = 20 is 15 cells from the robot
+  obstacle(in, 45, 15, 50, 25);  // far patch
+  ExplorationStrategy strategy;
+  const ExplorationDecision d = strategy.decide(in);
+  ASSERT_EQ(d.reason, DecisionReason::kProbeInit) << d.detail;
+  EXPECT_EQ(d.goal, (CellIndex{20, 20}));
+  EXPECT_EQ(d.path.back(), d.goal);
+  EXPECT_NEAR(d.cost, 15 * 0.05, 1e-9);
+  // Section 4.5: cells within the clearance (0.25 m = 5 cells) of the goal are cleared.
+  EXPECT_FALSE(d.cleared.empty());
+  for (const CellIndex c : d.cleared) {
+    EXPECT_LE((c.x - 20) * (c.x - 20) + (c.y - 20) * (c.y - 20), 25);
+    EXPECT_EQ(in.traversable[c], 0);
+  }
+}
+
+TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
+  StrategyInputs in = room();
+  in.predictor_learned = true;
+  obstacle(in, 20, 15, 25, 25);
+  obstacle(in, 45, 15, 50, 25);
+  fillBox(in.predicted_entropy, 20, 15, 25, 25, 0.30f);
+  fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.50f);
+  in.predicted_entropy[CellIndex{47, 20}] = 0.55f;  // the most informative cell, inside a patch
+  ExplorationStrategy strategy;
+  const ExplorationDecision d = strategy.decide(in);
+  ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
+  EXPECT_EQ(d.goal, (CellIndex{47, 20}));  // 2 cells inside: reachable through the clearance
+  EXPECT_EQ(d.path.back(), d.goal);
+  EXPECT_FLOAT_EQ(static_cast<float>(d.value), 0.55f);
+  // Everything at or below I_thr = 0.26 nat: finished.
+  fillBox(in.predicted_entropy, 0, 0, 59, 39, 0.26f);
+  const ExplorationDecision done = strategy.decide(in);
+  EXPECT_EQ(done.reason, DecisionReason::kFinished);
+  EXPECT_FALSE(done.hasGoal());
+}
+
+TEST(ExplorationStrategy, GeometricGoalsComeBeforeProbes) {
+  StrategyInputs in = room();
+  obstacle(in, 8, 15, 10, 25);  // very close obstacle
+  fillBox(in.information_gain, 40, 18, 44, 22, 0.2f);
+  ExplorationStrategy strategy;
+  EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kExplore);
+}
+
+TEST(ExplorationStrategy, FailedGoalsAreBlacklistedForAWhile) {
+  StrategyInputs in = room();
+  fillBox(in.information_gain, 20, 18, 24, 22, 1.f);
+  fillBox(in.information_gain, 50, 18, 54, 22, 1.f);
+  ExplorationStrategy strategy;  // blacklist 60 s
+  const ExplorationDecision first = strategy.decide(in);
+  ASSERT_EQ(first.goal, (CellIndex{22, 20}));
+  strategy.reportFailure(first.goal, 100.0);
+  const ExplorationDecision second = strategy.decide(in);
+  EXPECT_EQ(second.goal, (CellIndex{52, 20}));
+  strategy.reportFailure(second.goal, 100.0);
+  const ExplorationDecision none = strategy.decide(in);
+  EXPECT_EQ(none.reason, DecisionReason::kBlocked);
+  EXPECT_NE(none.detail.find("blacklisted"), std::string::npos);
+  in.now_s = 160.0;  // blacklist expired
+  EXPECT_EQ(strategy.decide(in).goal, (CellIndex{22, 20}));
+}
+
+TEST(ExplorationStrategy, NoProgressWithinTimeoutBlacklistsTheGoal) {
+  StrategyInputs in = room();
+  fillBox(in.information_gain, 20, 18, 24, 22, 1.f);
+  ExplorationStrategy strategy;  // progress timeout 30 s, min progress 0.1 m
+  ASSERT_TRUE(strategy.decide(in).hasGoal());
+  EXPECT_FALSE(strategy.reportProgress(1.0, 100.0));
+  EXPECT_FALSE(strategy.reportProgress(0.8, 110.0));  // progress
+  EXPECT_FALSE(strategy.reportProgress(0.75, 139.0));  // < 0.1 m better: no progress
+  EXPECT_TRUE(strategy.reportProgress(0.75, 140.0));   // 30 s since the last progress
+  EXPECT_TRUE(strategy.isBlacklisted({22, 20}, 140.0));
+  in.now_s = 141.0;
+  EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kBlocked);
+  EXPECT_FALSE(strategy.reportProgress(0.75, 142.0));  // nothing tracked any more
+}
+
+TEST(ExplorationStrategy, ClockGoingBackwardsClearsTheBlacklist) {
+  StrategyInputs in = room();
+  fillBox(in.information_gain, 20, 18, 24, 22, 1.f);
+  ExplorationStrategy strategy;
+  strategy.reportFailure({22, 20}, 100.0);
+  in.now_s = 101.0;
+  EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kBlocked);
+  in.now_s = 3.0;  // simulation reset
+  EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kExplore);
+  EXPECT_TRUE(strategy.blacklist().empty());
+}
+
+TEST(ExplorationStrategy, BadSituationsHaveDefinedOutcomes) {
+  ExplorationStrategy strategy;
+  StrategyInputs empty;
+  EXPECT_EQ(strategy.decide(empty).reason, DecisionReason::kBlocked);
+  StrategyInputs outside = room();
+  outside.robot = {-1, 5};
+  const ExplorationDecision d = strategy.decide(outside);
+  EXPECT_EQ(d.reason, DecisionReason::kBlocked);
+  EXPECT_EQ(d.detail, "robot outside the map");
+  StrategyInputs none = room();
+  none.traversable = GridLayer<std::uint8_t>({0, 0}, 60, 40, 0);
+  EXPECT_EQ(strategy.decide(none).detail, "no traversable cells");
+  StrategyInputs nothing = room();  // no information, no obstacles
+  EXPECT_EQ(strategy.decide(nothing).reason, DecisionReason::kFinished);
+  // Robot standing inside an apparent obstacle (pushing through) can still leave it.
+  StrategyInputs inside = room();
+  obstacle(inside, 0, 15, 10, 25);
+  fillBox(inside.information_gain, 40, 18, 44, 22, 1.f);
+  EXPECT_EQ(strategy.decide(inside).reason, DecisionReason::kExplore);
+}
+
+TEST(ExplorationStrategy, CallerMistakesThrow) {
+  ExplorationStrategy strategy;
+  StrategyInputs in = room();
+  in.penalty = GridLayer<float>({0, 0}, 10, 10, 0.f);
+  EXPECT_THROW(strategy.decide(in), std::invalid_argument);
+  in = room();
+  in.now_s = std::nan("");
+  EXPECT_THROW(strategy.decide(in), std::invalid_argument);
+  in = room();
+  in.resolution_m = 0.0;
+  EXPECT_THROW(strategy.decide(in), std::invalid_argument);
+  ExplorationStrategyParams p;
+  p.cluster_radius_m = -1.0;
+  EXPECT_NE(p.validate().find("cluster_radius_m"), std::string::npos);
+  EXPECT_THROW(ExplorationStrategy{p}, std::invalid_argument);
+}
+
+TEST(ExplorationStrategy, ComputesInformationGainFromElevationWhenNotGiven) {
+  StrategyInputs in = room();
+  in.information_gain = GridLayer<float>();
+  in.elevation = GridLayer<float>({0, 0}, 60, 40, 0.f);
+  fillBox(in.elevation, 30, 0, 59, 39, kNaN);  // unseen half of the room
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 30; x < 60; ++x) in.traversable[CellIndex{x, y}] = 0;
+  }
+  ExplorationStrategy strategy;
+  const ExplorationDecision d = strategy.decide(in);
+  ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
+  EXPECT_LT(d.goal.x, 30);
+}
+
+}  // namespace
+}  // namespace haptic_exploration
