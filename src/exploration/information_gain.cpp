@@ -329,8 +329,8 @@ void InformationGainField::computeSources(const GridLayer<float>& elevation,
         const std::int32_t any = integral_[py1 * iw + px1] - integral_[py0 * iw + px1] -
                                  integral_[py1 * iw + px0] + integral_[py0 * iw + px0];
         if (any > 0) {
-          // Many unknown cells around: subtree tests would rarely skip anything.
-          const bool sparse = any < 9 * (2 * r + 1) * (2 * r + 1) / 20;
+          // Mostly unknown around: subtree tests would rarely skip anything.
+          const bool sparse = any < 9 * (2 * r + 1) * (2 * r + 1) / 2;
           gain = sparse ? sourceGain<true>(x + pad_, y + pad_, e[i])
                         : sourceGain<false>(x + pad_, y + pad_, e[i]);
           ++last_traversals_;
