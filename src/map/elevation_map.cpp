@@ -80,9 +80,15 @@ inline int floorToInt(float v) {
   return i - (v < static_cast<float>(i) ? 1 : 0);
 }
 
-inline std::uint8_t blend(std::uint8_t old_value, std::uint8_t new_value, float w) {
-  const float v = static_cast<float>(old_value) + w * (static_cast<float>(new_value) - old_value);
-  return static_cast<std::uint8_t>(v + 0.5f);  // v in [0, 255]: rounds to nearest
+// old + w * (new - old), rounded to nearest, with w in 1/65536 (fixed point: no int<->float
+// conversions per channel in the hot loop).
+inline std::uint8_t blendChannel(std::uint8_t old_value, std::uint8_t new_value, int w16) {
+  const int delta = (static_cast<int>(new_value) - static_cast<int>(old_value)) * w16;
+  return static_cast<std::uint8_t>(old_value + ((delta + 32768) >> 16));
+}
+inline Rgb8 blend(Rgb8 old_value, Rgb8 new_value, int w16) {
+  return {blendChannel(old_value.r, new_value.r, w16), blendChannel(old_value.g, new_value.g, w16),
+          blendChannel(old_value.b, new_value.b, w16)};
 }
 
 }  // namespace
@@ -307,6 +313,50 @@ IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
   int min_x = stats.changed_min.x, min_y = stats.changed_min.y;
   int max_x = stats.changed_max.x, max_y = stats.changed_max.y;
   std::size_t used = 0, invalid = 0, out_of_range = 0, gated = 0, created = 0, updated = 0;
+
+  // Consecutive pixels mostly fall into the same cell (at 1 m a 5 cm cell spans ~20 pixels of a
+  // row). Such a run is fused as one batch: each point is gated against the cell as it was when
+  // the run began (a rejected taller point still inflates the variance at once, so a run on a
+  // new object opens the gate within the run), the accepted ones are summed in information form
+  // and applied together when the run ends. For a static height this equals the sequential
+  // Kalman updates, and it takes the division chain height -> gain -> height out of the loop.
+  // The cell pointer stays valid: nothing is inserted while a run lasts.
+  struct Run {
+    ElevationCell* cell = nullptr;
+    float h0 = 0.0f;      // cell height at the start of the run
+    float v0 = 0.0f;      // cell variance, inflated by rejected taller points
+    float sum_w = 0.0f;   // sum of 1 / var_z of accepted points
+    float sum_wd = 0.0f;  // sum of (z - h0) / var_z
+    int n = 0;            // accepted points
+    int r = 0, g = 0, b = 0;
+  } run;
+  const auto flush = [&](Run& u) {
+    if (u.cell == nullptr) return;
+    ElevationCell& c = *u.cell;
+    if (u.n == 0) {
+      c.variance_m2 = u.v0;
+      return;
+    }
+    const float info0 = 1.0f / u.v0;
+    const float info = info0 + u.sum_w;
+    const float k = u.sum_w / info;  // share of the new evidence: the gain of the batch
+    c.height_m = u.h0 + u.sum_wd / info;
+    c.variance_m2 = std::max(1.0f / info, min_var);
+    const int obs = std::min(255, c.observations + u.n);
+    c.observations = static_cast<std::uint8_t>(obs);
+    // Colour of the top surface: running mean over the first 1/color_w_min points, then an
+    // exponential moving average; as fast as the height when the height jumps (gain near 1).
+    const float w_mean = static_cast<float>(u.n) / static_cast<float>(obs);
+    const float w_ema = std::min(1.0f, color_w_min * static_cast<float>(u.n));
+    const float w = std::min(1.0f, std::max(k, std::max(w_mean, w_ema)));
+    const float inv_n = 1.0f / static_cast<float>(u.n);
+    const Rgb8 mean{static_cast<std::uint8_t>(u.r * inv_n + 0.5f),
+                    static_cast<std::uint8_t>(u.g * inv_n + 0.5f),
+                    static_cast<std::uint8_t>(u.b * inv_n + 0.5f)};
+    c.color = blend(c.color, mean, static_cast<int>(w * 65536.0f + 0.5f));
+  };
+
+  CellIndex last{std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
   const float* p = cloud_sensor.points.data();
   const Rgb8* colors = cloud_sensor.colors.data();
   for (Eigen::Index i = 0; i < n; ++i, p += 3) {
@@ -329,46 +379,53 @@ IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
     }
     const CellIndex ci{floorToInt(fx), floorToInt(fy)};
     ++used;
-    min_x = std::min(min_x, ci.x);
-    max_x = std::max(max_x, ci.x);
-    min_y = std::min(min_y, ci.y);
-    max_y = std::max(max_y, ci.y);
-
     const float sigma = sa + sb * r2;
     const float meas_var = sigma * sigma;
-    const Rgb8 col = colors[i];
-    bool inserted = false;
-    ElevationCell& c = cells_.insert(ci, inserted);
-    if (inserted) {
-      c.height_m = z;
-      c.variance_m2 = std::max(meas_var, min_var);
-      c.color = col;
-      c.observations = 1;
-      c.last_update_s = t_rel;
-      ++created;
-      ++updated;
-      continue;
+    if (ci != last) {
+      flush(run);
+      last = ci;
+      min_x = std::min(min_x, ci.x);
+      max_x = std::max(max_x, ci.x);
+      min_y = std::min(min_y, ci.y);
+      max_y = std::max(max_y, ci.y);
+      bool inserted = false;
+      ElevationCell& c = cells_.insert(ci, inserted);
+      run = Run{};
+      run.cell = &c;
+      if (inserted) {
+        c.height_m = z;
+        c.variance_m2 = std::max(meas_var, min_var);
+        c.color = colors[i];
+        c.observations = 1;
+        c.last_update_s = t_rel;
+        ++created;
+        ++updated;
+        run.h0 = c.height_m;
+        run.v0 = c.variance_m2;
+        continue;
+      }
+      if (c.last_update_s != t_rel) {
+        c.last_update_s = t_rel;
+        ++updated;
+      }
+      run.h0 = c.height_m;
+      run.v0 = c.variance_m2;
     }
-    if (c.last_update_s != t_rel) {
-      c.last_update_s = t_rel;
-      ++updated;
-    }
-    const float d = z - c.height_m;
-    const float s = c.variance_m2 + meas_var;
-    if (d * d <= gate2 * s) {
-      // Scalar Kalman update of the height (variance-weighted fusion).
-      const float k = c.variance_m2 / s;
-      c.height_m += k * d;
-      c.variance_m2 = std::max(c.variance_m2 - k * c.variance_m2, min_var);
-      if (c.observations < 255) ++c.observations;
-      // Colour of the top surface: running mean, and as fast as the height when it jumps.
-      const float w = std::max(k, std::max(1.0f / static_cast<float>(c.observations), color_w_min));
-      c.color = {blend(c.color.r, col.r, w), blend(c.color.g, col.g, w), blend(c.color.b, col.b, w)};
+    const float d = z - run.h0;
+    if (d * d <= gate2 * (run.v0 + meas_var)) {
+      const float w = 1.0f / meas_var;
+      run.sum_w += w;
+      run.sum_wd += w * d;
+      ++run.n;
+      run.r += colors[i].r;
+      run.g += colors[i].g;
+      run.b += colors[i].b;
     } else {
       ++gated;
-      if (d > 0.0f) c.variance_m2 = std::min(c.variance_m2 * growth, max_var);
+      if (d > 0.0f) run.v0 = std::min(run.v0 * growth, max_var);
     }
   }
+  flush(run);
   stats.points_used = used;
   stats.points_invalid = invalid;
   stats.points_out_of_range = out_of_range;
