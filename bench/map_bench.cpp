@@ -119,6 +119,22 @@ void BM_ElevationMap_IntegrateVgaFrameWithCarving(benchmark::State& state) {
 }
 BENCHMARK(BM_ElevationMap_IntegrateVgaFrameWithCarving)->Unit(benchmark::kMillisecond);
 
+// The carving step alone dominates a carving cloud: every cloud carved (every_n_clouds = 1).
+void BM_ElevationMap_IntegrateVgaFrameCarvingEveryCloud(benchmark::State& state) {
+  const Frame& f = vgaFrame();
+  ElevationMapParams p = mapParams(true);
+  p.carving_every_n_clouds = 1;
+  ElevationMap map(p);
+  double stamp = 0.0;
+  map.integrate(f.T_map_sensor, f.cloud, stamp);
+  for (auto _ : state) {
+    auto stats = map.integrate(f.T_map_sensor, f.cloud, stamp += 0.5);
+    benchmark::DoNotOptimize(stats);
+  }
+  setCommonCounters(state, f);
+}
+BENCHMARK(BM_ElevationMap_IntegrateVgaFrameCarvingEveryCloud)->Unit(benchmark::kMillisecond);
+
 // Downstream per frame: p_geom (eq. 5-6) and the obstacle distance / c_d (eq. 20) over the map.
 void BM_ElevationMap_TraversabilityAndDistanceLayers(benchmark::State& state) {
   const Frame& f = vgaFrame();
