@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -71,6 +72,21 @@ double GaussianProcess::kernel(const Eigen::Ref<const Eigen::VectorXd>& a,
   return signal_var_ * std::exp(-(a - b).norm() * inv_length2_);
 }
 
+void GaussianProcess::kernelMatrix(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& B,
+                                   Eigen::Ref<Eigen::MatrixXd> out) const {
+  assert(A.cols() == input_dim_ && B.cols() == input_dim_);
+  assert(out.rows() == A.rows() && out.cols() == B.rows());
+  // Squared distances accumulated one input dimension at a time: every inner loop runs over a
+  // contiguous column, so the subtraction, sqrt and exp vectorise (Eigen's packet exp).
+  out.setZero();
+  for (Eigen::Index k = 0; k < input_dim_; ++k) {
+    const auto a = A.col(k).array();
+    for (Eigen::Index j = 0; j < B.rows(); ++j) out.col(j).array() += (a - B(j, k)).square();
+  }
+  out = (signal_var_ * (-inv_length2_ * out.array().sqrt()).exp()).matrix();
+}
+
 void GaussianProcess::reserve(std::size_t n) {
   const auto cap = static_cast<std::size_t>(L_.rows());
   if (n <= cap) return;
@@ -106,9 +122,7 @@ void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) 
   // New factor row l = L^-1 k_x, pivot^2 = k(x,x) + sigma_n^2 - |l|^2 (>= sigma_n^2 in exact
   // arithmetic, so a near-duplicate input is fine; a failure means numerical trouble).
   Eigen::VectorXd l(k);
-  for (Eigen::Index i = 0; i < k; ++i) {
-    l[i] = signal_var_ * std::exp(-(X_.row(i).transpose() - x).norm() * inv_length2_);
-  }
+  kernelMatrix(X_.topRows(k), x.transpose(), l);
   if (k > 0) L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(l);
   const double pivot2 = signal_var_ + params_.noise_variance - l.squaredNorm();
   if (!(pivot2 > 0.0) || !std::isfinite(pivot2)) {
@@ -163,12 +177,8 @@ void GaussianProcess::fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
   if (!y.allFinite()) throw std::invalid_argument("GaussianProcess: fit: y has a non-finite entry");
   const Eigen::Index k = X.rows();
   Eigen::MatrixXd K(k, k);
-  for (Eigen::Index j = 0; j < k; ++j) {
-    for (Eigen::Index i = j; i < k; ++i) {
-      K(i, j) = signal_var_ * std::exp(-(X.row(i) - X.row(j)).norm() * inv_length2_);
-    }
-    K(j, j) += params_.noise_variance;
-  }
+  kernelMatrix(X, X, K);
+  K.diagonal().array() += params_.noise_variance;
   Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(K);
   if (llt.info() != Eigen::Success) {
     throw std::runtime_error("GaussianProcess: fit: LLT of K + sigma_n^2 I failed (" +
@@ -191,9 +201,7 @@ Prediction GaussianProcess::predict(const Eigen::Ref<const Eigen::VectorXd>& x) 
   checkInput(x, "predict: x");
   const auto k = static_cast<Eigen::Index>(n_);
   Eigen::VectorXd kx(k);
-  for (Eigen::Index i = 0; i < k; ++i) {
-    kx[i] = signal_var_ * std::exp(-(X_.row(i).transpose() - x).norm() * inv_length2_);
-  }
+  kernelMatrix(X_.topRows(k), x.transpose(), kx);
   Prediction p;
   p.mean = prior_mean_ + kx.dot(alpha_.head(k));
   if (k > 0) L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(kx);
@@ -225,12 +233,7 @@ void GaussianProcess::predict(const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen
   for (Eigen::Index start = 0; start < m; start += kPredictBlock) {
     const Eigen::Index b = std::min(kPredictBlock, m - start);
     auto block = Kq.leftCols(b);
-    for (Eigen::Index j = 0; j < b; ++j) {
-      const auto xq = Xq.row(start + j);
-      for (Eigen::Index i = 0; i < k; ++i) {
-        block(i, j) = signal_var_ * std::exp(-(X_.row(i) - xq).norm() * inv_length2_);
-      }
-    }
+    kernelMatrix(X_.topRows(k), Xq.middleRows(start, b), block);
     mean.segment(start, b).noalias() = block.transpose() * alpha_.head(k);
     mean.segment(start, b).array() += prior_mean_;
     L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(block);

@@ -47,22 +47,21 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
   if (S == 0) return;
   const auto L = gp_.choleskyLower();
   const double pivot = L(n - 1, n - 1);
-  const auto params = gp_.params();
-  const double signal_var = params.signal_stddev * params.signal_stddev;
-  const double inv_l2 = 1.0 / (params.lengthscale * params.lengthscale);
   // New entry of every v_q: (k(x_q, x) - l.v_q) / pivot, with l the new factor row.
   auto col = V_.col(n - 1).head(S);
-  col = signal_var *
-        (-(Q_.topRows(S).rowwise() - x.transpose()).rowwise().norm().array() * inv_l2).exp().matrix();
+  gp_.kernelMatrix(Q_.topRows(S), x.transpose(), col);
   if (n > 1) {
     col.noalias() -= V_.topLeftCorner(S, n - 1) * L.row(n - 1).head(n - 1).transpose();
   }
   col /= pivot;
   const double zy = gp_.whitenedTargets()[n - 1];
   const double z1 = gp_.whitenedOnes()[n - 1];
-  var_.head(S).array() -= col.array().square();
-  ay_.head(S) += zy * col;
-  a1_.head(S) += z1 * col;
+  for (Eigen::Index q = 0; q < S; ++q) {  // one pass over the four arrays
+    const double c = col[q];
+    var_[q] -= c * c;
+    ay_[q] += zy * c;
+    a1_[q] += z1 * c;
+  }
 }
 
 void IncrementalPosterior::setTarget(std::size_t i, double y) {
@@ -90,9 +89,8 @@ void IncrementalPosterior::computeSlot(std::size_t slot) {
   const auto s = static_cast<Eigen::Index>(slot);
   const auto n = static_cast<Eigen::Index>(gp_.size());
   const Eigen::VectorXd xq = Q_.row(s).transpose();
-  const auto X = gp_.inputs();
   Eigen::VectorXd v(n);
-  for (Eigen::Index i = 0; i < n; ++i) v[i] = gp_.kernel(X.row(i).transpose(), xq);
+  gp_.kernelMatrix(gp_.inputs(), xq.transpose(), v);
   if (n > 0) gp_.choleskyLower().triangularView<Eigen::Lower>().solveInPlace(v);
   V_.row(s).head(n) = v.transpose();
   const double signal_var = gp_.params().signal_stddev * gp_.params().signal_stddev;
@@ -161,17 +159,11 @@ void IncrementalPosterior::setQueries(const Eigen::Ref<const Eigen::MatrixXd>& X
   }
   const auto X = gp_.inputs();
   const auto L = gp_.choleskyLower();
-  const double inv_l2 = 1.0 / (gp_.params().lengthscale * gp_.params().lengthscale);
   Eigen::MatrixXd block(n, kBlock);
   for (Eigen::Index start = 0; start < m; start += kBlock) {
     const Eigen::Index b = std::min(kBlock, m - start);
     auto K = block.leftCols(b);
-    for (Eigen::Index j = 0; j < b; ++j) {
-      K.col(j) = signal_var *
-                 (-(X.rowwise() - Xq.row(start + j)).rowwise().norm().array() * inv_l2)
-                     .exp()
-                     .matrix();
-    }
+    gp_.kernelMatrix(X, Xq.middleRows(start, b), K);
     L.triangularView<Eigen::Lower>().solveInPlace(K);
     V_.block(start, 0, b, n) = K.transpose();
     var_.segment(start, b) = (signal_var - K.colwise().squaredNorm().array()).transpose();

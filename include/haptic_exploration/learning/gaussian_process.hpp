@@ -74,6 +74,10 @@ class GaussianProcess {
   /// Kernel eq. (19) between two inputs (no checks).
   double kernel(const Eigen::Ref<const Eigen::VectorXd>& a,
                 const Eigen::Ref<const Eigen::VectorXd>& b) const;
+  /// out(i, j) = K(A.row(i), B.row(j)) (eq. 19) for A (p x d) and B (q x d); out must be p x q.
+  /// Vectorised over the rows of A (one contiguous column per input dimension).
+  void kernelMatrix(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                    const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref<Eigen::MatrixXd> out) const;
   /// Training inputs, row i = sample i (n x d view).
   Eigen::Ref<const Eigen::MatrixXd> inputs() const;
   /// Training targets (n).
