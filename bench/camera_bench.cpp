@@ -133,8 +133,8 @@ Eigen::Isometry3d cameraPose(double x, double y, double yaw_deg) {
 // the cloth at 0.6 m and inside the near range), at a wall, along the corridor.
 std::vector<Eigen::Isometry3d> cameraPoses() {
   return {cameraPose(0.5, 2.0, 0.0),   cameraPose(2.5, 2.0, 0.0),  cameraPose(4.4, 2.0, 0.0),
-          cameraPose(4.85, 2.0, 0.0),  cameraPose(1.0, 1.0, 45.0), cameraPose(4.0, 3.5, 90.0),
-          cameraPose(6.0, 2.0, 0.0),   cameraPose(3.0, 3.0, 200.0)};
+          cameraPose(4.85, 2.0, 0.0),  cameraPose(0.6, 0.5, 45.0), cameraPose(3.5, 3.4, 90.0),
+          cameraPose(6.0, 2.0, 0.0),   cameraPose(3.4, 2.2, 160.0)};
 }
 
 std::size_t triangleCount(const std::vector<ColoredMesh>& scene) {

@@ -355,6 +355,51 @@ TEST(RgbdCamera, GeometryBehindTheCameraIsCulled) {
   EXPECT_EQ(frame.cloud_optical.size(), 0);
 }
 
+// A curtain of nu x nv nodes in the plane z = z0 (optical frame), bulged toward the camera by
+// `bulge` [m] at its centre, like cloth pushed by the bumper.
+ColoredMesh cloth(float z0, float bulge, Rgb8 color) {
+  const int nu = 20, nv = 12;
+  ColoredMesh m;
+  m.vertices_world.resize(3, nu * nv);
+  for (int j = 0; j < nv; ++j) {
+    for (int i = 0; i < nu; ++i) {
+      const float s = static_cast<float>(i) / (nu - 1), t = static_cast<float>(j) / (nv - 1);
+      const float bump = bulge * std::sin(static_cast<float>(M_PI) * s) * std::sin(static_cast<float>(M_PI) * t);
+      m.vertices_world.col(j * nu + i) = Eigen::Vector3f(-0.5f + s, -0.3f + 0.6f * t, z0 - bump);
+    }
+  }
+  for (int j = 0; j + 1 < nv; ++j) {
+    for (int i = 0; i + 1 < nu; ++i) {
+      const int a = j * nu + i;
+      m.triangles.insert(m.triangles.end(), {a, a + 1, a + nu + 1, a, a + nu + 1, a + nu});
+      m.triangle_colors.insert(m.triangle_colors.end(), {color, color});
+    }
+  }
+  return m;
+}
+
+TEST(RgbdCamera, ClothAppearsAsItDeformsAndFromBothSides) {
+  RgbdCamera camera(noiseless());
+  const Rgb8 purple{128, 0, 128};
+  const CameraIntrinsics& k = camera.intrinsics();
+  const std::size_t centre = pixel(k, 160, 120);
+  const RgbdFrame flat = camera.render({frontWall(3.0f, Rgb8{1, 1, 1}), cloth(1.0f, 0.0f, purple)},
+                                       Eigen::Isometry3d::Identity(), 0.0);
+  EXPECT_EQ(flat.color[centre], purple);
+  EXPECT_NEAR(flat.depth_m[centre], 1.0f, 1e-3f);
+  // The same mesh with its nodes moved: the image follows the new vertex positions.
+  const RgbdFrame pushed = camera.render({frontWall(3.0f, Rgb8{1, 1, 1}), cloth(1.0f, 0.3f, purple)},
+                                         Eigen::Isometry3d::Identity(), 0.1);
+  EXPECT_NEAR(pushed.depth_m[centre], 0.7f, 0.01f);  // the bulge's apex, between nodes
+  // Seen from behind (camera turned around, cloth behind it): two-sided, so still drawn.
+  Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
+  behind.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  behind.translation() = Eigen::Vector3d(0.0, 0.0, 2.0);  // at z = 2 looking back along -z
+  const RgbdFrame back = camera.render({cloth(1.0f, 0.0f, purple)}, behind, 0.2);
+  EXPECT_EQ(back.color[centre], purple);
+  EXPECT_NEAR(back.depth_m[centre], 1.0f, 1e-3f);
+}
+
 TEST(RgbdCamera, InvalidParamsThrowNamingTheField) {
   const auto message = [](const RgbdCameraParams& p) {
     try {
