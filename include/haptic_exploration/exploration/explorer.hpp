@@ -1,0 +1,114 @@
+#pragma once
+// The escape-mission facade (Algorithm 2 with the reflexes of Sec. 5.1): it owns the terrain
+// model (map, haptics, learning), the goal strategy, the reflexes and the path follower, and
+// turns sensor data and the robot pose into a velocity command. The ROS nodes and the headless
+// mission tool both drive this one class, so what is tested here is what runs on the robot.
+//
+// Frames: everything is in the `map` frame (z up); the robot pose is T_map_base.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "haptic_exploration/exploration/exploration_strategy.hpp"
+#include "haptic_exploration/exploration/reflexes.hpp"
+#include "haptic_exploration/exploration/terrain_model.hpp"
+#include "haptic_exploration/planning/path_follower.hpp"
+#include "haptic_exploration/planning/velocity_command.hpp"
+
+namespace haptic_exploration {
+
+struct ExplorerParams {
+  TerrainModelParams terrain{};
+  ExplorationStrategyParams strategy{};
+  ReflexParams reflexes{};
+  PathFollowerParams follower{};
+  /// A new goal is chosen at least this often while following a path [s] (Table 2: planning at
+  /// 5 Hz on the robot; the goal itself changes slowly, so 1 s keeps the CPU low).
+  double replan_period_s = 1.0;
+  /// Bumper readings at or above this force count as contact while pushing [N]; below it the
+  /// plate is free and the reading says nothing about the cells in front of it.
+  double contact_force_N = 0.2;
+  /// Cells this close to the robot are plannable even when "too close" to an obstacle, so a
+  /// robot that backed off next to a wall can leave [m].
+  double escape_radius_m = 0.3;
+  /// Look-ahead along the path for the push reflex's "apparent obstacle on the path" [m].
+  double obstacle_lookahead_m = 1.0;
+  /// Turn rate while blocked (looking around for a way out) [rad/s]; 0 = stand still.
+  double blocked_turn_rate_rps = 0.3;
+  /// Empty if valid, else a message naming the first bad field.
+  std::string validate() const;
+};
+
+enum class ExplorerState { kRunning, kPaused, kFinished, kStopped };
+/// "running", "paused", "finished", "stopped".
+const char* toString(ExplorerState state);
+
+struct ExplorerStatus {
+  ExplorerState state = ExplorerState::kRunning;
+  DecisionReason reason = DecisionReason::kBlocked;  ///< of the latest decision
+  ReflexMode reflex = ReflexMode::kFollowPath;
+  std::string detail;                 ///< the latest decision's explanation
+  bool has_goal = false;
+  Eigen::Vector2d goal_map = Eigen::Vector2d::Zero();
+  double observed_area_m2 = 0.0;
+  std::size_t haptic_readings = 0;    ///< bumper readings fused into the haptic model
+  std::size_t haptic_cells = 0;       ///< cells with haptic ground truth
+  std::size_t training_samples = 0;   ///< GP training set size
+  std::size_t decisions = 0;          ///< goal decisions taken
+  std::size_t samplings = 0;          ///< times the sampling reflex triggered
+  double last_update_s = 0.0;
+};
+
+class Explorer {
+ public:
+  /// @throw std::invalid_argument naming the bad field.
+  explicit Explorer(ExplorerParams params = {});
+
+  /// A coloured cloud in the sensor frame and the sensor pose in the map frame.
+  void addCloud(const Eigen::Isometry3d& T_map_sensor, const ColoredPointCloud& cloud_sensor,
+                double stamp_s);
+  /// A calibrated bumper force and the bumper pose. It feeds the reflexes always and the haptic
+  /// model while pushing into or sampling an obstacle. @throw std::invalid_argument on NaN.
+  void addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N, double stamp_s);
+
+  /// One control step: refreshes the layers when due, decides (Alg. 2), runs the reflexes and
+  /// the path follower. Returns the velocity command for the base. A NaN pose stops the robot.
+  /// A clock going backwards (sim reset) resets the reflexes, the goal and the blacklist.
+  VelocityCommand update(const Eigen::Isometry3d& T_map_base, double now_s);
+
+  void pause();
+  void resume();
+  /// Ends the mission (the robot stands still until reset()).
+  void stop();
+  /// Forgets the map, the haptic model, the predictor and the mission state.
+  void reset();
+
+  const ExplorerStatus& status() const { return status_; }
+  const TerrainModel& terrain() const { return terrain_; }
+  TerrainModel& terrain() { return terrain_; }
+  const ExplorationDecision& lastDecision() const { return decision_; }
+  /// The path being followed, in the map frame.
+  const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }
+  const ExplorerParams& params() const { return params_; }
+
+ private:
+  void decide(const Eigen::Vector2d& robot_xy, double now_s);
+  double obstacleAheadDistance(const Eigen::Vector2d& robot_xy) const;
+  StrategyInputs strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const;
+
+  ExplorerParams params_;
+  TerrainModel terrain_;
+  ExplorationStrategy strategy_;
+  Reflexes reflexes_;
+  PathFollower follower_;
+  ExplorationDecision decision_;
+  ExplorerStatus status_;
+  double latest_force_N_ = 0.0;
+  bool has_force_ = false;
+  double last_decision_s_ = -1e18;
+  bool has_clock_ = false;
+  double last_now_s_ = 0.0;
+};
+
+}  // namespace haptic_exploration

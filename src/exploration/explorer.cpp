@@ -1,0 +1,257 @@
+#include "haptic_exploration/exploration/explorer.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace haptic_exploration {
+namespace {
+
+std::string prefixed(const std::string& prefix, const std::string& message) {
+  return message.empty() ? std::string() : prefix + "." + message;
+}
+
+bool finitePose(const Eigen::Isometry3d& T) { return T.matrix().allFinite(); }
+
+double yawOf(const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d R = T.rotation();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+}  // namespace
+
+std::string ExplorerParams::validate() const {
+  for (const std::string& m :
+       {prefixed("terrain", terrain.validate()), prefixed("strategy", strategy.validate()),
+        prefixed("reflexes", reflexes.validate()), prefixed("follower", follower.validate())}) {
+    if (!m.empty()) return m;
+  }
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!positive(replan_period_s)) return "replan_period_s must be finite and > 0";
+  if (!non_negative(contact_force_N)) return "contact_force_N must be finite and >= 0";
+  if (!non_negative(escape_radius_m)) return "escape_radius_m must be finite and >= 0";
+  if (!positive(obstacle_lookahead_m)) return "obstacle_lookahead_m must be finite and > 0";
+  if (!non_negative(blocked_turn_rate_rps)) return "blocked_turn_rate_rps must be finite and >= 0";
+  if (std::abs(reflexes.traversable_force_n - terrain.haptic.traversable_force_N) > 1e-12) {
+    return "reflexes.traversable_force_n must equal terrain.haptic.traversable_force_N (F_trav)";
+  }
+  return {};
+}
+
+const char* toString(ExplorerState state) {
+  switch (state) {
+    case ExplorerState::kRunning: return "running";
+    case ExplorerState::kPaused: return "paused";
+    case ExplorerState::kFinished: return "finished";
+    case ExplorerState::kStopped: return "stopped";
+  }
+  return "unknown";
+}
+
+Explorer::Explorer(ExplorerParams params)
+    : params_([&] {
+        if (const std::string m = params.validate(); !m.empty()) {
+          throw std::invalid_argument("ExplorerParams: " + m);
+        }
+        return params;
+      }()),
+      terrain_(params_.terrain),
+      strategy_(params_.strategy),
+      reflexes_(params_.reflexes),
+      follower_(params_.follower) {}
+
+void Explorer::addCloud(const Eigen::Isometry3d& T_map_sensor,
+                        const ColoredPointCloud& cloud_sensor, double stamp_s) {
+  terrain_.addCloud(T_map_sensor, cloud_sensor, stamp_s);
+}
+
+void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N,
+                              double stamp_s) {
+  if (!std::isfinite(force_N)) throw std::invalid_argument("Explorer: bumper force_N is not finite");
+  if (!finitePose(T_map_bumper)) throw std::invalid_argument("Explorer: T_map_bumper is not finite");
+  latest_force_N_ = std::max(has_force_ ? latest_force_N_ : 0.0, force_N);
+  has_force_ = true;
+  // Only contact while pushing into an apparent obstacle, or the 2 s sampling after the force
+  // exceeded F_trav (Sec. 5.1), is haptic ground truth for the cells under the bumper edge.
+  const ReflexMode mode = reflexes_.mode();
+  const bool probing = mode == ReflexMode::kPushThrough || mode == ReflexMode::kSampling;
+  if (probing && force_N >= params_.contact_force_N) {
+    if (terrain_.addBumperForce(T_map_bumper, force_N, stamp_s) > 0) ++status_.haptic_readings;
+  }
+}
+
+void Explorer::pause() {
+  if (status_.state == ExplorerState::kRunning) status_.state = ExplorerState::kPaused;
+}
+
+void Explorer::resume() {
+  if (status_.state == ExplorerState::kPaused) {
+    status_.state = ExplorerState::kRunning;
+    last_decision_s_ = -1e18;  // re-decide at once: the world may have changed while paused
+  }
+}
+
+void Explorer::stop() {
+  status_.state = ExplorerState::kStopped;
+  follower_.setPath({});
+}
+
+void Explorer::reset() {
+  terrain_.reset();
+  strategy_.clearBlacklist();
+  reflexes_.reset();
+  follower_.setPath({});
+  decision_ = ExplorationDecision{};
+  status_ = ExplorerStatus{};
+  latest_force_N_ = 0.0;
+  has_force_ = false;
+  last_decision_s_ = -1e18;
+  has_clock_ = false;
+}
+
+StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const {
+  const TerrainLayers& layers = terrain_.layers();
+  StrategyInputs in;
+  in.resolution_m = layers.resolution_m;
+  in.now_s = now_s;
+  in.robot = terrain_.map().toIndex(robot_xy);
+  // The robot is a 0.4 m square walking on 5 cm cells: plan through cells that are passable by
+  // eq. (4) and not within its radius of an untraversable cell, except right around the robot
+  // so that it can always leave the spot it stands on.
+  in.traversable = layers.traversable;
+  if (!layers.too_close.empty()) {
+    const double escape2 = params_.escape_radius_m * params_.escape_radius_m;
+    for (std::size_t i = 0; i < in.traversable.size(); ++i) {
+      if (layers.too_close.data()[i] == 0) continue;
+      const Eigen::Vector2d c = terrain_.map().cellCenter(in.traversable.cellAt(i));
+      if ((c - robot_xy).squaredNorm() > escape2) in.traversable.data()[i] = 0;
+    }
+  }
+  in.geometric = layers.geometric;
+  in.penalty = layers.penalty;
+  in.information_gain = layers.information_gain;
+  if (terrain_.params().learning_enabled) {
+    in.predicted_entropy = layers.predicted_entropy;
+    in.predictor_learned = terrain_.predictor().learned();
+  } else {
+    // Baseline: apparent obstacles are untraversable and never probed, so the mission ends
+    // when geometric exploration does. An all-NaN entropy layer with "learned" gives no probe
+    // goal (eq. 25 finds nothing above I_thr).
+    in.predicted_entropy = GridLayer<float>(layers.traversable.origin(), layers.traversable.width(),
+                                            layers.traversable.height(),
+                                            std::numeric_limits<float>::quiet_NaN());
+    in.predictor_learned = true;
+  }
+  return in;
+}
+
+void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
+  last_decision_s_ = now_s;
+  ++status_.decisions;
+  CellIndex robot_cell;
+  if (terrain_.layers().traversable.empty() || !terrain_.map().tryToIndex(robot_xy, robot_cell)) {
+    decision_ = ExplorationDecision{};
+    decision_.reason = DecisionReason::kBlocked;
+    decision_.detail = "no map yet";
+  } else {
+    decision_ = strategy_.decide(strategyInputs(robot_xy, now_s));
+  }
+  status_.reason = decision_.reason;
+  status_.detail = decision_.detail;
+  status_.has_goal = decision_.hasGoal();
+  if (status_.has_goal) {
+    status_.goal_map = terrain_.map().cellCenter(decision_.goal);
+    std::vector<Eigen::Vector2d> path;
+    path.reserve(decision_.path.size());
+    for (const CellIndex c : decision_.path) path.push_back(terrain_.map().cellCenter(c));
+    follower_.setPath(std::move(path));
+  } else {
+    follower_.setPath({});
+  }
+  if (decision_.reason == DecisionReason::kFinished) status_.state = ExplorerState::kFinished;
+}
+
+double Explorer::obstacleAheadDistance(const Eigen::Vector2d& robot_xy) const {
+  const GridLayer<std::int8_t>& geometric = terrain_.layers().geometric;
+  const std::vector<Eigen::Vector2d>& path = follower_.path();
+  if (path.empty() || geometric.empty()) return std::numeric_limits<double>::infinity();
+  // From the path point nearest to the robot, walk forward up to the look-ahead and report the
+  // first apparent obstacle (p_geom = 0), whatever its predicted traversability: the push reflex
+  // is for exactly those cells the robot plans to walk through.
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const double d = (path[i] - robot_xy).squaredNorm();
+    if (d < best) best = d, nearest = i;
+  }
+  double along = 0.0;
+  for (std::size_t i = nearest; i < path.size(); ++i) {
+    if (i > nearest) along += (path[i] - path[i - 1]).norm();
+    if (along > params_.obstacle_lookahead_m) break;
+    CellIndex c;
+    if (!terrain_.map().tryToIndex(path[i], c)) continue;
+    if (geometric.valueOr(c, kGeomUnknown) == kGeomObstacle) return (path[i] - robot_xy).norm();
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now_s) {
+  if (!std::isfinite(now_s)) throw std::invalid_argument("Explorer: now_s is not finite");
+  if (has_clock_ && now_s < last_now_s_) {
+    // The clock went backwards (a simulation reset): plans and timers refer to another time.
+    reflexes_.reset();
+    strategy_.clearBlacklist();
+    follower_.setPath({});
+    last_decision_s_ = -1e18;
+  }
+  has_clock_ = true;
+  last_now_s_ = now_s;
+  status_.last_update_s = now_s;
+  if (status_.state != ExplorerState::kRunning || !finitePose(T_map_base)) {
+    has_force_ = false;
+    return {};
+  }
+  const Eigen::Vector2d robot_xy = T_map_base.translation().head<2>();
+
+  ReflexInputs reflex_in;
+  reflex_in.now_s = now_s;
+  reflex_in.bumper_force_n = has_force_ ? latest_force_N_ : std::numeric_limits<double>::quiet_NaN();
+  reflex_in.obstacle_distance_m = obstacleAheadDistance(robot_xy);
+  has_force_ = false;
+  const ReflexMode before = reflexes_.mode();
+  const ReflexOutput reflex = reflexes_.update(reflex_in);
+  if (reflex.mode == ReflexMode::kSampling && before != ReflexMode::kSampling) ++status_.samplings;
+  status_.reflex = reflex.mode;
+
+  const bool reflex_active = reflex.override_velocity;
+  const bool due = now_s - last_decision_s_ >= params_.replan_period_s;
+  if (!reflex_active && (due || reflex.request_replan || follower_.done())) {
+    terrain_.refresh();
+    decide(robot_xy, now_s);
+  } else if (!reflex_active && status_.has_goal) {
+    const double distance = (status_.goal_map - robot_xy).norm();
+    if (strategy_.reportProgress(distance, now_s)) {
+      terrain_.refresh();
+      decide(robot_xy, now_s);
+    }
+  }
+  const PredictionSummary summary = terrain_.predictionSummary();
+  status_.observed_area_m2 = terrain_.observedAreaM2();
+  status_.haptic_cells = summary.haptic_cells;
+  status_.training_samples = summary.training_samples;
+  if (status_.state != ExplorerState::kRunning) return {};
+
+  if (reflex_active) return reflex.command;
+  const Eigen::Vector3d pose(robot_xy.x(), robot_xy.y(), yawOf(T_map_base));
+  if (status_.has_goal) {
+    const VelocityCommand cmd = follower_.compute(pose);
+    if (follower_.status() == PathFollower::Status::kReached) strategy_.reportReached();
+    return cmd;
+  }
+  VelocityCommand look_around;
+  if (decision_.reason == DecisionReason::kBlocked) look_around.yaw_rate_rps = params_.blocked_turn_rate_rps;
+  return look_around;
+}
+
+}  // namespace haptic_exploration
