@@ -33,7 +33,6 @@ objects:
   - {name: room_wall_south, kind: rigid, position_m: [-5.000, -1.800, 0.500], size_m: [4.200, 0.100, 1.000], color_rgb: *white}
   - {name: room_wall_east_north, kind: rigid, position_m: [-2.950, 1.075, 0.500], size_m: [0.100, 1.350, 1.000], color_rgb: *white}
   - {name: room_wall_east_south, kind: rigid, position_m: [-2.950, -1.075, 0.500], size_m: [0.100, 1.350, 1.000], color_rgb: *white}
-  - {name: room_door_lintel, kind: rigid, position_m: [-2.950, 0.000, 0.820], size_m: [0.100, 0.800, 0.360], color_rgb: *white}
   # rigid brown wooden boxes
   - {name: room_box_1, kind: rigid, position_m: [-5.5, 1.0, 0.2], size_m: [0.6, 0.4, 0.4], color_rgb: &wood [140, 95, 55]}
   - {name: room_box_2, kind: rigid, position_m: [-4.6, -1.1, 0.2], yaw_deg: 20, size_m: [0.5, 0.5, 0.4], color_rgb: *wood}
@@ -50,7 +49,6 @@ objects:
   # the divider between sections 2 and 3, its doorway closed by the second purple curtain
   - {name: divider_north, kind: rigid, position_m: [2.000, 0.700, 0.500], size_m: [0.100, 0.600, 1.000], color_rgb: *white}
   - {name: divider_south, kind: rigid, position_m: [2.000, -0.700, 0.500], size_m: [0.100, 0.600, 1.000], color_rgb: *white}
-  - {name: divider_lintel, kind: rigid, position_m: [2.000, 0.000, 0.820], size_m: [0.100, 0.800, 0.360], color_rgb: *white}
   - {name: curtain_divider, kind: cloth, position_m: [2.0, 0.0, 0.33], yaw_deg: 90, size_m: [0.76, 0.0, 0.60], color_rgb: *purple, mass_kg: 0.75, push_force_N: 1.2}
   - {name: section3_box_1, kind: rigid, position_m: [3.8, 0.55, 0.2], size_m: [0.6, 0.6, 0.4], color_rgb: *wood}
   - {name: section3_box_2, kind: rigid, position_m: [5.6, -0.5, 0.15], yaw_deg: 30, size_m: [0.4, 0.5, 0.3], color_rgb: *wood}

@@ -33,6 +33,7 @@ std::string ExplorerParams::validate() const {
   if (!non_negative(escape_radius_m)) return "escape_radius_m must be finite and >= 0";
   if (!positive(obstacle_lookahead_m)) return "obstacle_lookahead_m must be finite and > 0";
   if (!non_negative(blocked_turn_rate_rps)) return "blocked_turn_rate_rps must be finite and >= 0";
+  if (!non_negative(look_around_rate_rps)) return "look_around_rate_rps must be finite and >= 0";
   if (std::abs(reflexes.traversable_force_n - terrain.haptic.traversable_force_N) > 1e-12) {
     return "reflexes.traversable_force_n must equal terrain.haptic.traversable_force_N (F_trav)";
   }
@@ -107,7 +108,19 @@ void Explorer::reset() {
   latest_force_N_ = 0.0;
   has_force_ = false;
   last_decision_s_ = -1e18;
+  looking_around_ = false;
+  look_around_at_goal_ = false;
+  started_ = false;
   has_clock_ = false;
+}
+
+void Explorer::startLookAround(double now_s, bool at_goal) {
+  if (params_.look_around_rate_rps <= 0.0) return;
+  looking_around_ = true;
+  look_around_at_goal_ = at_goal;
+  look_around_goal_ = decision_.goal;
+  look_around_until_s_ = now_s + 2.0 * M_PI / params_.look_around_rate_rps;
+  follower_.setPath({});
 }
 
 StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const {
@@ -204,6 +217,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     strategy_.clearBlacklist();
     follower_.setPath({});
     last_decision_s_ = -1e18;
+    looking_around_ = false;
   }
   has_clock_ = true;
   last_now_s_ = now_s;
@@ -225,6 +239,24 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   status_.reflex = reflex.mode;
 
   const bool reflex_active = reflex.override_velocity;
+  if (!started_) {
+    started_ = true;
+    startLookAround(now_s, false);
+  }
+  if (looking_around_ && !reflex_active) {
+    if (now_s < look_around_until_s_) {
+      status_.looking_around = true;
+      VelocityCommand turn;
+      turn.yaw_rate_rps = params_.look_around_rate_rps;
+      return turn;
+    }
+    looking_around_ = false;
+    status_.looking_around = false;
+    // The goal's surroundings have now been seen from it: do not pick it again at once, even if
+    // cells the camera cannot see from there (under the robot, below its field of view) remain.
+    if (look_around_at_goal_) strategy_.reportFailure(look_around_goal_, now_s);
+    last_decision_s_ = -1e18;
+  }
   const bool due = now_s - last_decision_s_ >= params_.replan_period_s;
   if (!reflex_active && (due || reflex.request_replan || follower_.done())) {
     terrain_.refresh();
@@ -236,17 +268,24 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
       decide(robot_xy, now_s);
     }
   }
-  const PredictionSummary summary = terrain_.predictionSummary();
   status_.observed_area_m2 = terrain_.observedAreaM2();
-  status_.haptic_cells = summary.haptic_cells;
-  status_.training_samples = summary.training_samples;
+  status_.haptic_cells = terrain_.haptics().size();
+  status_.training_samples = terrain_.predictor().trainingSize();
   if (status_.state != ExplorerState::kRunning) return {};
 
   if (reflex_active) return reflex.command;
   const Eigen::Vector3d pose(robot_xy.x(), robot_xy.y(), yawOf(T_map_base));
   if (status_.has_goal) {
     const VelocityCommand cmd = follower_.compute(pose);
-    if (follower_.status() == PathFollower::Status::kReached) strategy_.reportReached();
+    if (follower_.status() == PathFollower::Status::kReached) {
+      strategy_.reportReached();
+      if (decision_.reason == DecisionReason::kExplore) {
+        startLookAround(now_s, true);
+        VelocityCommand turn;
+        turn.yaw_rate_rps = params_.look_around_rate_rps;
+        return turn;
+      }
+    }
     return cmd;
   }
   VelocityCommand look_around;

@@ -113,6 +113,8 @@ std::string ElevationMapParams::validate() const {
                "> 0 (or min_range_m > 0 with noise_sigma_range2_per_m > 0): zero noise");
   if (!finitePositive(min_variance_m2))
     return bad("min_variance_m2", min_variance_m2, "finite and > 0");
+  if (!(top_band_sigmas >= 0.0) || !std::isfinite(top_band_sigmas))
+    return bad("top_band_sigmas", top_band_sigmas, "finite and >= 0");
   if (!finitePositive(outlier_gate_sigmas))
     return bad("outlier_gate_sigmas", outlier_gate_sigmas, "finite and > 0");
   if (!(std::isfinite(rejection_variance_growth) && rejection_variance_growth >= 1.0))
@@ -356,6 +358,35 @@ IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
     c.color = blend(c.color, mean, static_cast<int>(w * 65536.0f + 0.5f));
   };
 
+  // Pre-pass for the top band: the highest z of every cell this cloud hits, on a dense window
+  // centred on the sensor (every in-range point lies within max_range_m of it).
+  const bool top_band = params_.top_band_sigmas > 0.0;
+  const float band_sigmas = static_cast<float>(params_.top_band_sigmas);
+  // A surface sloping across a cell spans up to one cell of height at 45 deg; what the band must
+  // reject is a face metres tall, so half a cell of slack keeps ramps and sloped floors whole.
+  const float band_slack = static_cast<float>(0.5 * params_.cell_size_m);
+  const int half = static_cast<int>(std::ceil(params_.max_range_m * inv_cell)) + 2;
+  const int side = 2 * half + 1;
+  const int ox = floorToInt(tx * inv_cell) - half;
+  const int oy = floorToInt(ty * inv_cell) - half;
+  if (top_band) {
+    top_scratch_.assign(static_cast<std::size_t>(side) * static_cast<std::size_t>(side),
+                        -std::numeric_limits<float>::infinity());
+    const float* q = cloud_sensor.points.data();
+    for (Eigen::Index i = 0; i < n; ++i, q += 3) {
+      const float px = q[0], py = q[1], pz = q[2];
+      const float r2 = px * px + py * py + pz * pz;
+      if (!(r2 >= min2 && r2 <= max2)) continue;
+      const float fx = (r00 * px + r01 * py + r02 * pz + tx) * inv_cell;
+      const float fy = (r10 * px + r11 * py + r12 * pz + ty) * inv_cell;
+      if (!(std::fabs(fx) < limit && std::fabs(fy) < limit)) continue;
+      const int lx = floorToInt(fx) - ox, ly = floorToInt(fy) - oy;
+      if (lx < 0 || ly < 0 || lx >= side || ly >= side) continue;
+      float& top = top_scratch_[static_cast<std::size_t>(ly) * side + lx];
+      top = std::max(top, r20 * px + r21 * py + r22 * pz + tz);
+    }
+  }
+
   CellIndex last{std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};
   const float* p = cloud_sensor.points.data();
   const Rgb8* colors = cloud_sensor.colors.data();
@@ -381,6 +412,14 @@ IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
     ++used;
     const float sigma = sa + sb * r2;
     const float meas_var = sigma * sigma;
+    if (top_band) {
+      const int lx = ci.x - ox, ly = ci.y - oy;
+      if (lx >= 0 && ly >= 0 && lx < side && ly < side &&
+          z < top_scratch_[static_cast<std::size_t>(ly) * side + lx] - band_sigmas * sigma - band_slack) {
+        ++gated;  // a side face below this cloud's top of the cell
+        continue;
+      }
+    }
     if (ci != last) {
       flush(run);
       last = ci;

@@ -36,6 +36,10 @@ struct ExplorerParams {
   double obstacle_lookahead_m = 1.0;
   /// Turn rate while blocked (looking around for a way out) [rad/s]; 0 = stand still.
   double blocked_turn_rate_rps = 0.3;
+  /// The forward camera sees 87 deg, eq. (8) assumes the robot sees all around a goal: on
+  /// arrival at an exploration goal (and at the start) the robot turns a full circle at this
+  /// rate [rad/s] before it chooses the next goal; 0 disables the look-around.
+  double look_around_rate_rps = 0.5;
   /// Empty if valid, else a message naming the first bad field.
   std::string validate() const;
 };
@@ -57,6 +61,7 @@ struct ExplorerStatus {
   std::size_t training_samples = 0;   ///< GP training set size
   std::size_t decisions = 0;          ///< goal decisions taken
   std::size_t samplings = 0;          ///< times the sampling reflex triggered
+  bool looking_around = false;        ///< turning on the spot at a reached goal
   double last_update_s = 0.0;
 };
 
@@ -96,6 +101,7 @@ class Explorer {
   void decide(const Eigen::Vector2d& robot_xy, double now_s);
   double obstacleAheadDistance(const Eigen::Vector2d& robot_xy) const;
   StrategyInputs strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const;
+  void startLookAround(double now_s, bool at_goal);
 
   ExplorerParams params_;
   TerrainModel terrain_;
@@ -107,6 +113,11 @@ class Explorer {
   double latest_force_N_ = 0.0;
   bool has_force_ = false;
   double last_decision_s_ = -1e18;
+  bool looking_around_ = false;
+  bool look_around_at_goal_ = false;  // blacklist the goal once the look-around ends
+  CellIndex look_around_goal_{};
+  double look_around_until_s_ = 0.0;
+  bool started_ = false;
   bool has_clock_ = false;
   double last_now_s_ = 0.0;
 };

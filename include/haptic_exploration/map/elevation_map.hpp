@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "haptic_exploration/map/cell_index.hpp"
 #include "haptic_exploration/map/colored_point_cloud.hpp"
@@ -51,6 +52,13 @@ struct ElevationMapParams {
   /// variance again, so only *consecutive* rejections count. Measurements below the gate are side
   /// faces or floor seen past an edge of the top surface and are ignored (carving lowers cells).
   double rejection_variance_growth = 10.0;
+  /// Top surface of vertical faces: within one cloud, a point more than this many of its own
+  /// noise sigmas (plus a cell's worth of slope, see integrate) below the highest point of its
+  /// cell in that cloud is a side face and is not fused. A camera 0.25 m above the floor sees
+  /// the faces of walls and curtains from below; without this their lower points pull the
+  /// fused height down frame after frame, and a 0.6 m curtain ends up a 0.15 m "step" that the
+  /// information gain sees over. 0 disables.
+  double top_band_sigmas = 3.0;
   /// Colour: running mean over the first 1/color_min_weight fused points, then an exponential
   /// moving average with this weight (8-bit storage: the rounding error stays <= 0.5/weight levels).
   double color_min_weight = 1.0 / 16.0;
@@ -207,6 +215,7 @@ class ElevationMap {
   bool has_epoch_ = false;
   std::size_t clouds_integrated_ = 0;
   std::unique_ptr<Carver> carver_;
+  std::vector<float> top_scratch_;  // per-cell highest z of the cloud being integrated
 };
 
 }  // namespace haptic_exploration

@@ -1,0 +1,110 @@
+#pragma once
+// The whole escape mission in one process (no roscore): the Bullet simulator stands in for the
+// robot, the simulated D435 feeds the map, the servo torque goes through the bumper calibration,
+// and the Explorer decides. Deterministic for a seed. Used by haptic_exploration_mission and by
+// the tests that run a short mission.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "haptic_exploration/exploration/explorer.hpp"
+#include "haptic_exploration/haptic/bumper_calibration.hpp"
+#include "haptic_exploration/sim/rgbd_camera.hpp"
+#include "haptic_exploration/sim/simulator.hpp"
+#include "haptic_exploration/sim/world_description.hpp"
+
+namespace haptic_exploration::tools {
+
+struct MissionParams {
+  std::string world = "arena_indoor";  ///< world name or YAML path (sim::loadWorld)
+  bool learning = true;                ///< false = the paper's baseline
+  std::uint32_t seed = 1;
+  double max_sim_time_s = 1800.0;
+  double control_period_s = 0.1;       ///< locomotion at 10 Hz (Table 2)
+  double record_period_s = 1.0;        ///< time series resolution of the report
+  /// A section counts as explored when this fraction of its reachable floor was observed.
+  double section_explored_fraction = 0.5;
+  sim::SimulatorParams simulator{};
+  sim::RgbdCameraParams camera{};
+  ExplorerParams explorer{};
+  std::string validate() const;
+};
+
+/// One row of the time series (Fig. 11-12 and explored area vs time).
+struct MissionSample {
+  double sim_time_s = 0.0;
+  double explored_area_m2 = 0.0;
+  double observed_area_m2 = 0.0;
+  std::string reason;
+  std::string reflex;
+  std::size_t haptic_readings = 0;
+  PredictionSummary predictions;
+  std::vector<double> entropy_histogram;  ///< counts per bin over [kEntropyMin, kEntropyMax]
+};
+
+struct SectionResult {
+  std::string name;
+  double reachable_area_m2 = 0.0;
+  double explored_area_m2 = 0.0;
+  bool explored = false;
+};
+
+struct MissionResult {
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::string finished_reason;  ///< "finished" (I_thr rule), "max_sim_time", "stopped"
+  double explored_area_m2 = 0.0;
+  double reachable_area_m2 = 0.0;
+  double explored_fraction = 0.0;
+  std::vector<SectionResult> sections;
+  std::size_t haptic_samples = 0;  ///< bumper readings fused into the haptic model
+  std::size_t haptic_cells = 0;
+  std::size_t samplings = 0;       ///< sampling reflexes triggered
+  std::size_t decisions = 0;
+  std::size_t camera_frames = 0;
+  std::size_t bumper_readings = 0;
+  std::vector<MissionSample> series;
+};
+
+constexpr double kEntropyMin = -1.5;  ///< [nat] histogram range of Fig. 12
+constexpr double kEntropyMax = 1.5;
+constexpr int kEntropyBins = 30;
+
+class MissionRunner {
+ public:
+  /// Loads the world and builds simulator, camera and explorer.
+  /// @throw std::invalid_argument / std::runtime_error naming what is wrong.
+  explicit MissionRunner(MissionParams params);
+  ~MissionRunner();
+
+  /// Runs until the explorer finishes or max_sim_time_s; `progress` (if set) is called every
+  /// `progress_period_s` of sim time with the latest sample.
+  MissionResult run(const std::function<void(const MissionSample&)>& progress = {},
+                    double progress_period_s = 30.0);
+
+  const Explorer& explorer() const { return *explorer_; }
+  const sim::Simulator& simulator() const { return *simulator_; }
+  const sim::WorldDescription& world() const { return world_; }
+  const MissionParams& params() const { return params_; }
+
+ private:
+  MissionSample sample() const;
+  void exploredAreas(MissionResult& result) const;
+
+  MissionParams params_;
+  sim::WorldDescription world_;
+  std::unique_ptr<sim::Simulator> simulator_;
+  sim::RgbdCamera camera_;
+  std::unique_ptr<Explorer> explorer_;
+  BumperCalibration calibration_;
+  std::vector<double> section_reachable_m2_;
+};
+
+/// Writes report.json and the PNG figures of a finished mission into `out_dir`; returns the
+/// files written. @throw std::runtime_error naming a file that cannot be written.
+std::vector<std::string> writeMissionReport(const MissionRunner& runner, const MissionResult& result,
+                                            const std::string& out_dir);
+
+}  // namespace haptic_exploration::tools
