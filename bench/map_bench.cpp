@@ -103,7 +103,7 @@ void BM_ElevationMap_IntegrateVgaFrameIntoEmptyMap(benchmark::State& state) {
 }
 BENCHMARK(BM_ElevationMap_IntegrateVgaFrameIntoEmptyMap)->Unit(benchmark::kMillisecond);
 
-// (a'') with free-space carving at the default rate (every 5th cloud, 0.1 m voxels, 1/16 rays):
+// (a'') with free-space carving at the default rate (every 5th cloud, 0.1 m voxels, 1/31 rays):
 // the amortised cost per cloud.
 void BM_ElevationMap_IntegrateVgaFrameWithCarving(benchmark::State& state) {
   const Frame& f = vgaFrame();

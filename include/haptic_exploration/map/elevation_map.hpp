@@ -62,9 +62,11 @@ struct ElevationMapParams {
   int carving_every_n_clouds = 5;
   /// OctoMap voxel edge [m]; coarser than d_nu because only "is this column empty" is asked.
   double carving_resolution_m = 0.1;
-  /// Cast one ray per this many valid points (a VGA cloud has 300k points; 1/16 is plenty for
-  /// 0.1 m voxels within 4 m).
-  int carving_ray_stride = 16;
+  /// Cast one ray per this many points (a VGA cloud has 300k: 1/31 leaves ~10k rays, still
+  /// several per 0.1 m voxel face within 4 m). Prime, so that in an organised cloud the sampled
+  /// columns shift from row to row instead of forming vertical lines. OctoMap's ray casting is
+  /// ~75% of a carving cloud's cost, so this and carving_every_n_clouds set the carving budget.
+  int carving_ray_stride = 31;
   /// A free voxel lowers a cell only if the voxel lies entirely below the stored height minus
   /// this margin [m], so noise on a surface at a voxel boundary cannot carve the surface itself.
   double carving_margin_m = 0.03;
