@@ -253,6 +253,47 @@ TEST(ElevationMap, RemovedBoxIsCarvedDownToTheFloor) {
   EXPECT_EQ(phantom.carvingMemoryBytes(), 0u);
 }
 
+TEST(ElevationMap, CarvingRunsOnEveryNthNonEmptyCloud) {
+  ElevationMapParams params;
+  params.carving_every_n_clouds = 3;
+  ElevationMap map(params);
+  const Eigen::Vector3d origin(0, 0, 1);
+  const auto cloud = cloudFrom({{0.5, 0.0, 0.0}, {0.6, 0.1, 0.0}}, origin);
+  std::vector<bool> ran;
+  for (int i = 0; i < 7; ++i) {
+    ran.push_back(map.integrate(at(origin), cloud, i).carving_ran);
+    map.integrate(at(origin), ColoredPointCloud{}, i);  // empty clouds do not count
+  }
+  EXPECT_EQ(ran, (std::vector<bool>{true, false, false, true, false, false, true}));
+  EXPECT_EQ(map.cloudsIntegrated(), 7u);
+}
+
+TEST(ElevationMap, ColourIsTheRunningMeanOfTheTopSurface) {
+  ElevationMap map(withoutCarving());
+  const Eigen::Vector3d origin(0, 0, 1);
+  map.integrate(at(origin), cloudFrom({{0.02, 0.02, 0.0}}, origin, {100, 0, 40}), 0.0);
+  map.integrate(at(origin), cloudFrom({{0.02, 0.02, 0.0}}, origin, {200, 90, 40}), 1.0);
+  EXPECT_EQ(map.find(CellIndex{0, 0})->color, (Rgb8{150, 45, 40}));
+  map.integrate(at(origin), cloudFrom({{0.02, 0.02, 0.0}}, origin, {0, 0, 100}), 2.0);
+  EXPECT_EQ(map.find(CellIndex{0, 0})->color, (Rgb8{100, 30, 60}));
+  // A gated (below-surface) point does not change the top colour.
+  map.integrate(at(origin), cloudFrom({{0.02, 0.02, -0.5}}, origin, {255, 255, 255}), 3.0);
+  EXPECT_EQ(map.find(CellIndex{0, 0})->color, (Rgb8{100, 30, 60}));
+}
+
+TEST(ElevationMap, CopiesAreIndependent) {
+  ElevationMap map;
+  const Eigen::Vector3d origin(0, 0, 1);
+  map.integrate(at(origin), cloudFrom({{0.02, 0.02, 0.0}}, origin), 0.0);
+  ElevationMap copy = map;
+  copy.integrate(at(origin), cloudFrom({{1.02, 0.02, 0.0}}, origin), 1.0);
+  EXPECT_EQ(map.observedCells(), 1u);
+  EXPECT_EQ(copy.observedCells(), 2u);
+  EXPECT_GT(copy.carvingMemoryBytes(), 0u);
+  map = copy;
+  EXPECT_EQ(map.observedCells(), 2u);
+}
+
 TEST(ElevationMap, NanAndInfPointsAreSkippedAndCounted) {
   ElevationMap map(withoutCarving());
   ColoredPointCloud cloud;
@@ -418,6 +459,25 @@ TEST(ElevationMap, MemoryPerObservedCellStaysSmallOnADenseArea) {
   EXPECT_EQ(map.observedCells(), 4096u);
   EXPECT_LE(static_cast<double>(map.memoryBytes()) / map.observedCells(), 24.0);
 }
+
+// The analytic box world at several cell sizes (d_nu is a parameter, Table 3 uses 0.05 m).
+class ElevationMapCellSize : public ::testing::TestWithParam<double> {};
+
+TEST_P(ElevationMapCellSize, BoxWorldHeightsAreWithin1cm) {
+  ElevationMapParams params = withoutCarving();
+  params.cell_size_m = GetParam();
+  ElevationMap map(params);
+  Scene scene;
+  scene.boxes.push_back({{1.2013, -0.3013, 0.0}, {1.7013, 0.3013, 0.2}, {139, 90, 43}});
+  integrateViews(map, scene, topDownViews());
+  EXPECT_GT(expectHeightsMatch(map, scene, 0.01), 100);
+  const ElevationCell* top = map.find(Eigen::Vector2d(1.45, 0.0));
+  ASSERT_NE(top, nullptr);
+  EXPECT_NEAR(top->height_m, 0.2, 0.01);
+  EXPECT_EQ(map.toIndex({1.45, 0.0}).x, static_cast<int>(std::floor(1.45 / GetParam())));
+}
+
+INSTANTIATE_TEST_SUITE_P(CellSizes, ElevationMapCellSize, ::testing::Values(0.025, 0.05, 0.1));
 
 class ElevationMapFile : public ::testing::Test {
  protected:

@@ -143,5 +143,31 @@ TEST(GeometricTraversability, IncrementalUpdateEqualsFullRecompute) {
   EXPECT_EQ(updateGeometricTraversability(map, {1000, 1000}, {1001, 1001}, layer), 0u);
 }
 
+TEST(GeometricTraversability, FusedStepsOf10And14cmAreClimbableAndBlockingRespectively) {
+  ElevationMapParams params;
+  params.carving_enabled = false;
+  ElevationMap map(params);
+  synthetic::Scene scene;  // floor, a 0.10 m step at x >= 1.0125, then 0.14 m more at x >= 1.5125
+  scene.boxes.push_back({{1.0125, -2.0, 0.0}, {1.5125, 2.0, 0.10}, {}});
+  scene.boxes.push_back({{1.5125, -2.0, 0.0}, {4.0, 2.0, 0.24}, {}});
+  const auto k = synthetic::intrinsics(320, 240);
+  const auto T = synthetic::cameraPose({1.3, 0.0, 2.0}, 0.0, M_PI / 2);
+  map.integrate(T, synthetic::render(scene, T, k), 0.0);
+  CellIndex lo, hi;
+  ASSERT_TRUE(map.bounds(lo, hi));
+  const auto p = geometricTraversability(map, lo, hi);
+  for (int y = -10; y <= 10; ++y) {
+    for (int x = 16; x <= 24; ++x)  // around the 0.10 m edge (cell 20)
+      EXPECT_EQ(p[(CellIndex{x, y})], kGeomTraversable) << x << ", " << y;
+    // The 0.14 m edge lies inside cell 30, which takes the top height: the step is between
+    // cells 29 and 30, and eq. (6) marks both sides of it.
+    for (int x = 29; x <= 30; ++x)
+      EXPECT_EQ(p[(CellIndex{x, y})], kGeomObstacle) << x << ", " << y;
+    EXPECT_EQ(p[(CellIndex{31, y})], kGeomTraversable);
+    EXPECT_EQ(p[(CellIndex{26, y})], kGeomTraversable);
+    EXPECT_EQ(p[(CellIndex{34, y})], kGeomTraversable);
+  }
+}
+
 }  // namespace
 }  // namespace haptic_exploration
