@@ -4,8 +4,8 @@
 // The search runs on a bounded rectangular window of cells (SearchWindow). Inside the window all
 // per-cell state lives in flat arrays indexed by the cell offset (no hash maps, no per-node
 // allocation); a GridAStar object keeps those arrays between calls, so repeated planning only
-// allocates when the window grows. Passability is asked of the caller's functor lazily, once per
-// touched cell.
+// allocates when the window grows. The functors are asked once per window cell, in one sequential
+// sweep before the search.
 //
 // The overload without a window handles arbitrary CellIndex coordinates on an unbounded grid by
 // iterative window growth: it searches a window around start and goal, and accepts the result
@@ -91,7 +91,7 @@ class GridAStar {
   /// @param resolution_m cell size d_nu [m], > 0.
   /// @param passable bool(CellIndex): whether a cell may be entered.
   /// @param penalty double(CellIndex): c_d of eq. (20) for entering a cell, >= 0; +inf acts as
-  ///        blocked.
+  ///        blocked (also as a side cell of a diagonal step).
   /// @throw std::invalid_argument if resolution_m is not finite and > 0, the window is larger
   ///        than 65534 cells on a side, or penalty returns NaN or a negative value.
   template <class Passable, class Penalty>
@@ -105,20 +105,18 @@ class GridAStar {
                   Penalty&& penalty, const AStarLimits& limits = {});
 
  private:
-  enum : std::uint8_t {
-    kKnown = 1,     // passability asked of the functor
-    kPassable = 2,  // functor said passable
-    kClosed = 4,    // expanded
-    kOutside = 8,   // ring cell just outside the window: never entered
-    kDirShift = 4,  // bits 4-6: direction code of the parent step
-  };
+  static constexpr std::uint8_t kClosed = 0x80;  // bit 7 of dir_: expanded; bits 0-2: parent step
 
   template <class Passable, class Penalty>
   PlanResult search(CellIndex start, CellIndex goal, double resolution_m, Passable& passable,
                     Penalty& penalty, const SearchWindow& window, bool& touched_outside);
 
-  std::vector<double> g_;
-  std::vector<std::uint8_t> state_;
+  struct Cell {
+    double g;      // best path cost found so far
+    double enter;  // penalty of entering; +inf blocked; -1 passable but outside the window
+  };
+  std::vector<Cell> cells_;           // one record per padded cell: one cache line, 4 cells
+  std::vector<std::uint8_t> dir_;     // parent step code | kClosed
   RadixHeap<std::uint32_t> heap_;  // local x | local y << 16 (window sides <= 65534)
 };
 
@@ -259,38 +257,44 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     return result;
   }
 
-  // Padded layout: one ring of kOutside cells around the window removes all bounds checks.
+  // Padded layout: one ring of cells just outside the window removes all bounds checks. The
+  // entry cost of every cell is asked of the functors once, up front, in one sequential sweep
+  // (the search touches nearly all of them anyway when penalties weaken the heuristic, and the
+  // hot loop then reads one array instead of calling two functors).
   const int w = window.width;
   const int h = window.height;
   const std::size_t wp = static_cast<std::size_t>(w) + 2;
   const std::size_t n = wp * (static_cast<std::size_t>(h) + 2);
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  g_.assign(n, kInf);
-  state_.assign(n, 0);
-  for (std::size_t x = 0; x < wp; ++x) {
-    state_[x] |= kOutside;
-    state_[n - wp + x] |= kOutside;
-  }
-  for (std::size_t y = 0; y < static_cast<std::size_t>(h) + 2; ++y) {
-    state_[y * wp] |= kOutside;
-    state_[y * wp + wp - 1] |= kOutside;
+  const int ox = window.origin.x;
+  const int oy = window.origin.y;
+  dir_.assign(n, 0);
+  cells_.resize(n);
+  for (int ly = -1; ly <= h; ++ly) {
+    Cell* row = cells_.data() + (static_cast<std::size_t>(ly) + 1) * wp;
+    const bool ring_row = ly < 0 || ly >= h;
+    for (int lx = -1; lx <= w; ++lx) {
+      const CellIndex c{ox + lx, oy + ly};
+      double e = kInf;
+      if (passable(c)) {
+        if (ring_row || lx < 0 || lx >= w) {
+          e = -1.0;  // passable, but outside the window: never entered
+        } else {
+          e = penalty(c);
+          if (!(e >= 0.0)) {
+            throw std::invalid_argument("planPath: penalty must be >= 0 and not NaN, got " +
+                                        std::to_string(e) + " at cell (" + std::to_string(c.x) +
+                                        ", " + std::to_string(c.y) + ")");
+          }
+        }
+      }
+      row[lx + 1] = Cell{kInf, e};
+    }
   }
   heap_.clear();
 
-  const int ox = window.origin.x;
-  const int oy = window.origin.y;
   const auto index = [wp](int lx, int ly) {
     return (static_cast<std::size_t>(ly) + 1) * wp + static_cast<std::size_t>(lx) + 1;
-  };
-  // Lazily asks the functor; lx, ly are local (may be -1 or w / h on the ring).
-  const auto isPassable = [&](std::size_t p, int lx, int ly) -> bool {
-    std::uint8_t s = state_[p];
-    if (!(s & kKnown)) {
-      s |= kKnown;
-      if (passable(CellIndex{ox + lx, oy + ly})) s |= kPassable;
-      state_[p] = s;
-    }
-    return (s & kPassable) != 0;
   };
   const double diag = std::sqrt(2.0) * resolution_m;
   const double diag_extra = (std::sqrt(2.0) - 1.0) * resolution_m;
@@ -305,16 +309,18 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   // Direction codes: 0 E, 1 W, 2 N(+y), 3 S(-y), 4 NE, 5 NW, 6 SE, 7 SW.
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+  const std::ptrdiff_t sw = static_cast<std::ptrdiff_t>(wp);
+  const std::ptrdiff_t step[8] = {1, -1, sw, -sw, sw + 1, sw - 1, -sw + 1, -sw - 1};
 
   const int sx = start.x - ox;
   const int sy = start.y - oy;
   const std::size_t sp = index(sx, sy);
   const std::size_t gp = index(gx, gy);
-  g_[sp] = 0.0;
-  state_[sp] = static_cast<std::uint8_t>((state_[sp] & 0x0F) | kKnown | kPassable);
-  state_[gp] |= kKnown | kPassable;
+  cells_[sp].g = 0.0;
   heap_.push(heuristic(sx, sy),
              static_cast<std::uint32_t>(sx) | (static_cast<std::uint32_t>(sy) << 16));
+  Cell* const cell = cells_.data();
+  std::uint8_t* const dir = dir_.data();
   bool found = false;
   while (!heap_.empty()) {
     const std::uint32_t xy = heap_.pop();
@@ -322,44 +328,41 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     const int ly = static_cast<int>(xy >> 16);
     const std::size_t p = index(lx, ly);
     // With a consistent heuristic a cell's best entry pops first; later duplicates are stale.
-    if (state_[p] & kClosed) continue;
-    const double g = g_[p];
-    state_[p] |= kClosed;
+    if (dir[p] & kClosed) continue;
+    dir[p] |= kClosed;
     ++result.expansions;
     if (p == gp) {
       found = true;
       break;
     }
-    bool orth[4];
+    const double g = cell[p].g;
+    // Passable neighbours as a bit mask, branch-free; a diagonal needs both side cells
+    // (no corner cutting). Bits: 0 E, 1 W, 2 N, 3 S, 4 NE, 5 NW, 6 SE, 7 SW.
+    unsigned m = 0;
     for (int d = 0; d < 8; ++d) {
-      const int nx = lx + kDx[d];
-      const int ny = ly + kDy[d];
-      const std::size_t q = index(nx, ny);
-      bool ok;
-      if (d < 4) {
-        ok = isPassable(q, nx, ny);
-        orth[d] = ok;
-      } else {
-        // No corner cutting: both orthogonal side cells must be passable.
-        ok = orth[kDx[d] > 0 ? 0 : 1] && orth[kDy[d] > 0 ? 2 : 3] && isPassable(q, nx, ny);
-      }
-      if (!ok) continue;
-      const std::uint8_t s = state_[q];
-      if (s & kOutside) {
+      m |= static_cast<unsigned>(cell[p + static_cast<std::size_t>(step[d])].enter != kInf) << d;
+    }
+    const unsigned e_ = m & 1u, w_ = (m >> 1) & 1u, n_ = (m >> 2) & 1u, s_ = (m >> 3) & 1u;
+    unsigned open = (m & 0x0Fu) | ((e_ & n_) << 4) | ((w_ & n_) << 5) | ((e_ & s_) << 6) |
+                    ((w_ & s_) << 7);
+    open &= m;
+    while (open != 0) {
+      const int d = __builtin_ctz(open);
+      open &= open - 1;
+      const std::size_t q = p + static_cast<std::size_t>(step[d]);
+      const double e = cell[q].enter;
+      if (e < 0.0) {
         touched_outside = true;
         continue;
       }
-      if (s & kClosed) continue;
-      const double c = penalty(CellIndex{ox + nx, oy + ny});
-      if (!(c >= 0.0)) {
-        throw std::invalid_argument("planPath: penalty must be >= 0 and not NaN, got " +
-                                    std::to_string(c) + " at cell (" + std::to_string(ox + nx) +
-                                    ", " + std::to_string(oy + ny) + ")");
-      }
-      const double ng = g + (d < 4 ? resolution_m : diag) + c;
-      if (ng < g_[q]) {
-        g_[q] = ng;
-        state_[q] = static_cast<std::uint8_t>((s & 0x0F) | (d << kDirShift));
+      // No closed-set test: a closed cell already has its optimal cost, so ng < g fails (up to
+      // rounding, in which case the cell is simply reopened).
+      const double ng = g + (d < 4 ? resolution_m : diag) + e;
+      if (ng < cell[q].g) {
+        cell[q].g = ng;
+        dir[q] = static_cast<std::uint8_t>(d);
+        const int nx = lx + kDx[d];
+        const int ny = ly + kDy[d];
         heap_.push(ng + heuristic(nx, ny),
                    static_cast<std::uint32_t>(nx) | (static_cast<std::uint32_t>(ny) << 16));
       }
@@ -370,13 +373,13 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     return result;
   }
   result.status = PlanStatus::kOk;
-  result.cost = g_[gp];
+  result.cost = cells_[gp].g;
   int cx = gx;
   int cy = gy;
   for (;;) {
     result.cells.push_back(CellIndex{ox + cx, oy + cy});
     if (cx == sx && cy == sy) break;
-    const int d = state_[index(cx, cy)] >> kDirShift & 7;
+    const int d = dir_[index(cx, cy)] & 7;
     cx -= kDx[d];
     cy -= kDy[d];
     assert(result.cells.size() <= n);
