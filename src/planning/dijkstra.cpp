@@ -1,5 +1,7 @@
 #include "haptic_exploration/planning/dijkstra.hpp"
 
+#include "haptic_exploration/planning/radix_heap.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -12,13 +14,6 @@ constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
 constexpr std::uint8_t kNoParent = 8;
 
-struct QueueNode {
-  double g;
-  std::uint32_t offset;
-};
-struct QueueAfter {
-  bool operator()(const QueueNode& a, const QueueNode& b) const { return a.g > b.g; }
-};
 
 }  // namespace
 
@@ -94,18 +89,13 @@ CostField costToAllFrom(CellIndex start, const GridLayer<std::uint8_t>& passable
                           std::sqrt(2.0) * resolution_m,
                           std::sqrt(2.0) * resolution_m};
 
-  std::vector<QueueNode> heap;
-  heap.reserve(1024);
-  const QueueAfter after;
+  RadixHeap<std::uint32_t> heap;  // Dijkstra pops keys in non-decreasing order
   const std::size_t s = passable.offset(start);
   g[s] = 0.0;
-  heap.push_back({0.0, static_cast<std::uint32_t>(s)});
+  heap.push(0.0, static_cast<std::uint32_t>(s));
   while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), after);
-    const QueueNode node = heap.back();
-    heap.pop_back();
-    const std::size_t p = node.offset;
-    if (closed[p] || node.g > g[p]) continue;
+    const std::size_t p = heap.pop();
+    if (closed[p]) continue;  // stale duplicate: the best entry of a cell pops first
     closed[p] = 1;
     ++field.expansions_;
     if (p != s && pass[p] != kCellPassable) continue;  // terminal cells are not expanded
@@ -126,12 +116,11 @@ CostField costToAllFrom(CellIndex start, const GridLayer<std::uint8_t>& passable
       }
       if (v != kCellPassable && v != kCellTerminal) continue;
       if (closed[q]) continue;
-      const double ng = node.g + step[d] + (pen ? static_cast<double>(pen[q]) : 0.0);
+      const double ng = g[p] + step[d] + (pen ? static_cast<double>(pen[q]) : 0.0);
       if (ng < g[q] && ng <= max_cost_m) {
         g[q] = ng;
         parent[q] = static_cast<std::uint8_t>(d);
-        heap.push_back({ng, static_cast<std::uint32_t>(q)});
-        std::push_heap(heap.begin(), heap.end(), after);
+        heap.push(ng, static_cast<std::uint32_t>(q));
       }
     }
   }
