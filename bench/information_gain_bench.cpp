@@ -3,7 +3,8 @@
 //    anchor: the straightforward implementation (an independent digital ray per source/target
 //    pair), measured in the same run;
 //  - the same arena after a 1 m x 1 m map update (incremental);
-//  - a 100 m x 100 m map at 5 cm with a sparse explored region (a 12 m x 8 m room and a corridor).
+//  - a 100 m x 100 m map at 5 cm with a sparse explored region (a 12 m x 8 m room and a corridor),
+//    full and after a 1 m x 1 m map update.
 //
 //   ./build/bench/information_gain_bench --benchmark_min_time=1
 
@@ -171,6 +172,26 @@ void BM_InformationGain_100x100m_Sparse(benchmark::State& state) {
   state.counters["traversals"] = static_cast<double>(field.lastTraversals());
 }
 BENCHMARK(BM_InformationGain_100x100m_Sparse)->Unit(benchmark::kMillisecond);
+
+void BM_InformationGain_100x100m_Update1m2(benchmark::State& state) {
+  Scene s = bigMap();
+  InformationGainField field{InformationGainParams{}};
+  field.compute(s.elevation, s.traversable);
+  const CellBox box{{120, 20}, {139, 39}};  // 1 m x 1 m seen next to the room's right wall
+  bool flip = false;
+  for (auto _ : state) {
+    flip = !flip;
+    for (int y = box.min.y; y <= box.max.y; ++y) {
+      for (int x = box.min.x; x <= box.max.x; ++x) {
+        s.elevation[CellIndex{x, y}] = flip ? 0.f : kUnknown;
+        s.traversable[CellIndex{x, y}] = flip ? 1 : 0;
+      }
+    }
+    benchmark::DoNotOptimize(field.update(s.elevation, s.traversable, box).data());
+  }
+  state.counters["traversals"] = static_cast<double>(field.lastTraversals());
+}
+BENCHMARK(BM_InformationGain_100x100m_Update1m2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
