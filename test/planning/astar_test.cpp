@@ -123,7 +123,7 @@ TEST(PlanPath, BoundedWindowMatchesBruteForceAndReusesTheWorkspace) {
     const CellIndex goal{static_cast<int>(rng() % 18), static_cast<int>(rng() % 14)};
     const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 1) != 0; };  // open outside
     const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty.valueOr(c, 0)); };
-    const PlanResult r = astar.plan(start, goal, 0.1, passable, penalty, SearchWindow{{0, 0}, 18, 14});
+    const PlanResult r = astar.plan(start, goal, 0.1, passable, penalty, windowOf(g.free));
     if (!passable(start) || !passable(goal)) continue;
     const double expected = bruteForceCosts(g.free, g.penalty, start, 0.1)[g.free.offset(goal)];
     if (!std::isfinite(expected)) {

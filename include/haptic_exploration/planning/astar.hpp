@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "haptic_exploration/map/cell_index.hpp"
+#include "haptic_exploration/map/grid_layer.hpp"
 #include "haptic_exploration/planning/radix_heap.hpp"
 
 namespace haptic_exploration {
@@ -56,6 +57,12 @@ struct SearchWindow {
     return static_cast<std::int64_t>(width) * static_cast<std::int64_t>(height);
   }
 };
+
+/// The window covered by a dense layer, e.g. to bound a search to the map's extent.
+template <class T>
+SearchWindow windowOf(const GridLayer<T>& layer) {
+  return SearchWindow{layer.origin(), layer.width(), layer.height()};
+}
 
 /// Bounds of the unbounded-grid overload.
 struct AStarLimits {
