@@ -12,8 +12,9 @@
 // only when it is provably globally optimal (its cost does not exceed a lower bound of every path
 // that leaves the window); otherwise, and when no path exists inside but a passable cell just
 // outside was touched, it doubles the margin. The growth stops at AStarLimits::max_window_cells,
-// so the search never hangs on an unbounded passable grid: beyond the cap it answers kNoPath (no
-// path inside the largest window) or returns the best path found inside it.
+// so the search never hangs on an unbounded passable grid: at the cap it answers kNoPath (no path
+// inside the largest window) or returns the cheapest path inside that window (optimal among
+// paths that stay inside it).
 
 #include <algorithm>
 #include <cassert>
@@ -68,8 +69,9 @@ SearchWindow windowOf(const GridLayer<T>& layer) {
 struct AStarLimits {
   /// Margin [cells] around the bounding box of start and goal for the first window.
   int initial_margin_cells = 32;
-  /// Largest window the growth may reach [cells]; 4096^2 = about 10 km^2 at 5 cm cells.
-  std::int64_t max_window_cells = std::int64_t{4096} * 4096;
+  /// Largest window the growth may reach [cells]; 2048^2 = about 100 m x 100 m at 5 cm cells
+  /// (~70 MB of search state).
+  std::int64_t max_window_cells = std::int64_t{2048} * 2048;
 
   /// Empty when valid, else a message naming the bad field.
   std::string validate() const {
@@ -122,7 +124,7 @@ class GridAStar {
     double g;      // best path cost found so far
     double enter;  // penalty of entering; +inf blocked; -1 passable but outside the window
   };
-  std::vector<Cell> cells_;           // one record per padded cell: one cache line, 4 cells
+  std::vector<Cell> cells_;           // one record per padded cell (4 to a cache line)
   std::vector<std::uint8_t> dir_;     // parent step code | kClosed
   RadixHeap<std::uint32_t> heap_;  // local x | local y << 16 (window sides <= 65534)
 };
