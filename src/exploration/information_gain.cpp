@@ -249,8 +249,9 @@ void InformationGainField::prepare(const GridLayer<float>& elevation, CellBox bo
     }
   }
   // Integral image: S(x, y) = sum of info9 over [0, x) x [0, y) (padded coordinates).
+  // Rows above the first changed eq. (7) row keep their sums.
   const std::size_t iw = std::size_t(pw_) + 1;
-  for (int y = 0; y < ph_; ++y) {
+  for (int y = std::max(y0 - 1, 0) + pad_; y < ph_; ++y) {
     std::int32_t row = 0;
     for (int x = 0; x < pw_; ++x) {
       row += info9_pad_[std::size_t(y) * pw_ + x];
