@@ -213,14 +213,14 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   const CostField field = costToAllFrom(in.robot, passable, in.penalty, in.resolution_m);
 
   // I_model: given, or computed from the elevation.
-  GridLayer<float> computed_gain;
   const GridLayer<float>* gain = &in.information_gain;
   if (gain->empty() && !in.elevation.empty()) {
     InformationGainParams ig = params_.information_gain;
     ig.resolution_m = in.resolution_m;
-    InformationGainField ig_field(ig);
-    computed_gain = ig_field.compute(in.elevation, trav);
-    gain = &computed_gain;
+    if (!gain_field_ || gain_field_->params().resolution_m != ig.resolution_m) {
+      gain_field_ = std::make_unique<InformationGainField>(ig);
+    }
+    gain = &gain_field_->compute(in.elevation, trav);
   }
 
   std::size_t skipped_blacklisted = 0;

@@ -235,6 +235,17 @@ TEST(PlanPath, InfinitePenaltyActsAsBlockedAndNegativePenaltyThrows) {
   EXPECT_THROW(planPath({0, 0}, {4, 0}, std::nan(""), corridor, zero), std::invalid_argument);
 }
 
+TEST(PlanPath, WorksAtArbitraryCellCoordinates) {
+  const auto open = [](CellIndex) { return true; };
+  const auto zero = [](CellIndex) { return 0.0; };
+  const PlanResult r =
+      planPath({1000000000, -1000000000}, {1000000010, -999999990}, 0.05, open, zero);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_NEAR(r.cost, 10 * kSqrt2 * 0.05, 1e-12);
+  // Too far apart for the growth cap: a defined kNoPath, not a hang or a huge allocation.
+  EXPECT_EQ(planPath({0, 0}, {100000, 0}, 0.05, open, zero).status, PlanStatus::kNoPath);
+}
+
 TEST(PlanPath, StatusNamesAreStable) {
   EXPECT_STREQ(toString(PlanStatus::kOk), "ok");
   EXPECT_STREQ(toString(PlanStatus::kNoPath), "no_path");

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -158,6 +159,8 @@ class ExplorationStrategy {
   double best_distance_m_ = std::numeric_limits<double>::infinity();
   double last_progress_s_ = 0.0;
   double resolution_m_ = 0.05;
+  // Reused when I_model is computed from the elevation (keeps its ray tree and buffers).
+  std::unique_ptr<InformationGainField> gain_field_;
 };
 
 }  // namespace haptic_exploration
