@@ -52,6 +52,9 @@ std::string ExplorationStrategyParams::validate() const {
   if (!(std::isfinite(min_progress_m) && min_progress_m >= 0.0)) {
     return "ExplorationStrategyParams.min_progress_m must be finite and >= 0";
   }
+  if (!(std::isfinite(min_goal_distance_m) && min_goal_distance_m >= 0.0)) {
+    return "ExplorationStrategyParams.min_goal_distance_m must be finite and >= 0";
+  }
   if (max_reported_candidates < 0) {
     return "ExplorationStrategyParams.max_reported_candidates must be >= 0";
   }
@@ -249,7 +252,11 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       cp.min_cluster_size = params_.min_cluster_size;
       cp.resolution_m = in.resolution_m;
       std::vector<GoalCandidate> candidates;
+      const double min_d = params_.min_goal_distance_m / in.resolution_m;
       for (const GoalCluster& cluster : clusterGoals(informative, cp)) {
+        const double rdx = cluster.representative.x - in.robot.x;
+        const double rdy = cluster.representative.y - in.robot.y;
+        if (rdx * rdx + rdy * rdy < min_d * min_d) continue;  // already there
         GoalCandidate g;
         g.cell = cluster.representative;
         g.cost = field.costTo(g.cell);
@@ -304,12 +311,15 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       g.cell = c;
       if (learned) {
         if (in.predicted_entropy.empty()) continue;
+        // (Cells predicted traversable stay candidates: eq. (25) ranks every p_geom = 0 cell.)
         const float h = in.predicted_entropy.data()[i];
         if (!(h > params_.prediction_entropy_threshold_nat)) continue;  // eq. (25) + I_thr
         g.value = h;
         g.cost = approachCost(c);
       } else {
-        g.cost = field.costTo(c);  // eq. (26): boundary cells of obstacles are priced
+        // eq. (26) asks for potentially untraversable cells: skip those already known passable.
+        if (trav.data()[i] == 1) continue;
+        g.cost = field.costTo(c);  // boundary cells of obstacles are priced
         if (!std::isfinite(g.cost)) {
           unreachable_work = true;  // interior or unreachable obstacle cells
           continue;

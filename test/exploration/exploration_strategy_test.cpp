@@ -107,6 +107,14 @@ TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
   EXPECT_FALSE(done.hasGoal());
 }
 
+TEST(ExplorationStrategy, GoalsUnderTheRobotAreSkipped) {
+  StrategyInputs in = room();
+  fillBox(in.information_gain, 3, 18, 7, 22, 1.f);     // around the robot at (5, 20)
+  fillBox(in.information_gain, 30, 18, 34, 22, 1.f);
+  ExplorationStrategy strategy;
+  EXPECT_EQ(strategy.decide(in).goal, (CellIndex{32, 20}));
+}
+
 TEST(ExplorationStrategy, GeometricGoalsComeBeforeProbes) {
   StrategyInputs in = room();
   obstacle(in, 8, 15, 10, 25);  // very close obstacle

@@ -48,6 +48,10 @@ struct ExplorationStrategyParams {
   double progress_timeout_s = 30.0;
   /// [m], see progress_timeout_s.
   double min_progress_m = 0.1;
+  /// Geometric goals closer than this to the robot are skipped [m]: the robot already stands
+  /// there, so a zero-length goal would be chosen again and again (a camera with a limited field
+  /// of view may not see all of a cell's observable neighbourhood at once).
+  double min_goal_distance_m = 0.25;
   /// Candidates kept in ExplorationDecision::candidates (closest / most informative first).
   int max_reported_candidates = 100;
   /// Used when StrategyInputs::information_gain is empty and an elevation layer is given
