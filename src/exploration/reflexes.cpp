@@ -1,5 +1,6 @@
 #include "haptic_exploration/exploration/reflexes.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -40,6 +41,19 @@ const char* toString(ReflexMode mode) {
       return "backing_off";
   }
   return "unknown";
+}
+
+double apparentObstacleDistanceOnPath(const std::vector<CellIndex>& path,
+                                      const GridLayer<std::int8_t>& geometric, double x_m,
+                                      double y_m, double resolution_m) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const CellIndex c : path) {
+    if (geometric.valueOr(c, 1) != 0) continue;
+    const double dx = (c.x + 0.5) * resolution_m - x_m;
+    const double dy = (c.y + 0.5) * resolution_m - y_m;
+    best = std::min(best, std::sqrt(dx * dx + dy * dy));
+  }
+  return best;
 }
 
 Reflexes::Reflexes(ReflexParams params) : params_(params) {

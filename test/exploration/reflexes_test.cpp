@@ -88,6 +88,18 @@ TEST(Reflexes, MissingReadingsAreIgnoredAndBadClockThrows) {
   EXPECT_STREQ(toString(ReflexMode::kBackingOff), "backing_off");
 }
 
+TEST(ApparentObstacleDistanceOnPath, NearestObstacleCellCentreOnThePath) {
+  GridLayer<std::int8_t> geometric({0, 0}, 20, 3, 1);
+  geometric[CellIndex{10, 1}] = 0;
+  geometric[CellIndex{15, 1}] = 0;
+  geometric[CellIndex{3, 0}] = 0;  // not on the path
+  std::vector<CellIndex> path;
+  for (int x = 0; x < 20; ++x) path.push_back({x, 1});
+  // Robot at the centre of cell (6, 1): 4 cells = 0.2 m from the centre of (10, 1).
+  EXPECT_NEAR(apparentObstacleDistanceOnPath(path, geometric, 0.325, 0.075, 0.05), 0.2, 1e-12);
+  EXPECT_TRUE(std::isinf(apparentObstacleDistanceOnPath({{0, 1}, {1, 1}}, geometric, 0, 0, 0.05)));
+}
+
 TEST(ReflexParams, ValidationNamesTheField) {
   ReflexParams p;
   p.traversable_force_n = 0.0;

@@ -6,9 +6,13 @@
 //  2. when the bumper force exceeds F_trav = 2 N, sample the obstacle for 2 s (the readings go to
 //     the haptic model), then walk backwards for 8 s to clear it, then replan.
 
+#include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
+#include "haptic_exploration/map/cell_index.hpp"
+#include "haptic_exploration/map/grid_layer.hpp"
 #include "haptic_exploration/planning/velocity_command.hpp"
 
 namespace haptic_exploration {
@@ -62,6 +66,14 @@ struct ReflexOutput {
   /// The clock went backwards (e.g. a simulation reset): the state machine was reset.
   bool clock_reset = false;
 };
+
+/// ReflexInputs::obstacle_distance_m for a planned path: the Euclidean distance [m] from the
+/// robot position (map frame, x_m / y_m) to the nearest cell centre of `path` that is an apparent
+/// obstacle (geometric == 0; cell (x, y) has its centre at ((x + 0.5) d, (y + 0.5) d)); +inf when
+/// the path has none. Cells outside `geometric` are ignored.
+double apparentObstacleDistanceOnPath(const std::vector<CellIndex>& path,
+                                      const GridLayer<std::int8_t>& geometric, double x_m,
+                                      double y_m, double resolution_m);
 
 class Reflexes {
  public:
