@@ -385,8 +385,10 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       decision.reason = DecisionReason::kBlocked;
       decision.detail = "all " + std::to_string(skipped_blacklisted) + " goals blacklisted";
     } else if (unreachable_work) {
-      decision.reason = DecisionReason::kBlocked;
-      decision.detail = "goals exist but none is reachable";
+      // Algorithm 2 finishes: cells that cannot be reached are no goals (the paper's escape
+      // mission ends when nothing reachable is left to explore or probe).
+      decision.reason = DecisionReason::kFinished;
+      decision.detail = "nothing reachable left to explore or probe (some work is unreachable)";
     } else {
       decision.reason = DecisionReason::kFinished;
       decision.detail = "nothing left to explore or probe";

@@ -63,7 +63,8 @@ TEST(ExplorationStrategy, UnreachableInformativeCellsAreNotGoals) {
   fillBox(in.information_gain, 20, 18, 24, 22, 1.0f);  // behind the wall
   ExplorationStrategy strategy;
   const ExplorationDecision d = strategy.decide(in);
-  EXPECT_EQ(d.reason, DecisionReason::kBlocked);  // work left, none reachable, no obstacles
+  EXPECT_EQ(d.reason, DecisionReason::kFinished);  // work left, none reachable, no obstacles
+  EXPECT_NE(d.detail.find("unreachable"), std::string::npos);
   fillBox(in.information_gain, 2, 2, 6, 6, 1.0f);   // reachable
   EXPECT_EQ(strategy.decide(in).goal, (CellIndex{4, 4}));
 }

@@ -129,11 +129,12 @@ class ExplorationStrategy {
   explicit ExplorationStrategy(ExplorationStrategyParams params = {});
 
   /// Next goal (Algorithm 2 lines 9-20 with eq. 22-26).
-  /// Defined outcomes: an empty map, no traversable cell or a robot outside the map -> kBlocked; goals that exist but none
-  /// reachable or all blacklisted -> kBlocked; nothing left to explore or probe -> kFinished.
+  /// Defined outcomes: an empty map, no traversable cell or a robot outside the map -> kBlocked;
+  /// candidate goals that are all blacklisted -> kBlocked (retry later); nothing reachable left to
+  /// explore or probe -> kFinished (unreachable informative cells or obstacles are no goals).
   /// The clock going backwards clears the blacklist and the progress tracking.
-  /// @throw std::invalid_argument on a non-finite now_s, a bad resolution_m or layers whose
-  ///        geometry differs from `traversable`.
+  /// @throw std::invalid_argument on a non-finite now_s, a bad resolution_m, layers whose
+  ///        geometry differs from `traversable`, or a NaN/negative penalty.
   ExplorationDecision decide(const StrategyInputs& inputs);
 
   /// Progress on the goal of the last decision: the robot's distance to it [m] at now_s.
