@@ -64,10 +64,11 @@ int main(int argc, char** argv) {
     const MissionResult result = runner.run(
         [](const MissionSample& s) {
           std::printf("  t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
-                      "obstacles %5zu (sure %5zu, passable %5zu)\n",
+                      "obstacles %5zu (sure %5zu, passable %5zu)%s%s\n",
                       s.sim_time_s, s.explored_area_m2, s.reason.c_str(), s.reflex.c_str(),
                       s.haptic_readings, s.predictions.obstacle_cells, s.predictions.sure,
-                      s.predictions.traversable);
+                      s.predictions.traversable, s.detail.empty() ? "" : "  ",
+                      s.detail.c_str());
           std::fflush(stdout);
         },
         progress_period);

@@ -52,6 +52,9 @@ std::string ExplorationStrategyParams::validate() const {
   if (!(std::isfinite(min_progress_m) && min_progress_m >= 0.0)) {
     return "ExplorationStrategyParams.min_progress_m must be finite and >= 0";
   }
+  if (!(std::isfinite(min_goal_distance_m) && min_goal_distance_m >= 0.0)) {
+    return "ExplorationStrategyParams.min_goal_distance_m must be finite and >= 0";
+  }
   if (max_reported_candidates < 0) {
     return "ExplorationStrategyParams.max_reported_candidates must be >= 0";
   }
@@ -213,14 +216,14 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   const CostField field = costToAllFrom(in.robot, passable, in.penalty, in.resolution_m);
 
   // I_model: given, or computed from the elevation.
-  GridLayer<float> computed_gain;
   const GridLayer<float>* gain = &in.information_gain;
   if (gain->empty() && !in.elevation.empty()) {
     InformationGainParams ig = params_.information_gain;
     ig.resolution_m = in.resolution_m;
-    InformationGainField ig_field(ig);
-    computed_gain = ig_field.compute(in.elevation, trav);
-    gain = &computed_gain;
+    if (!gain_field_ || gain_field_->params().resolution_m != ig.resolution_m) {
+      gain_field_ = std::make_unique<InformationGainField>(ig);
+    }
+    gain = &gain_field_->compute(in.elevation, trav);
   }
 
   std::size_t skipped_blacklisted = 0;
@@ -249,7 +252,11 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       cp.min_cluster_size = params_.min_cluster_size;
       cp.resolution_m = in.resolution_m;
       std::vector<GoalCandidate> candidates;
+      const double min_d = params_.min_goal_distance_m / in.resolution_m;
       for (const GoalCluster& cluster : clusterGoals(informative, cp)) {
+        const double rdx = cluster.representative.x - in.robot.x;
+        const double rdy = cluster.representative.y - in.robot.y;
+        if (rdx * rdx + rdy * rdy < min_d * min_d) continue;  // already there
         GoalCandidate g;
         g.cell = cluster.representative;
         g.cost = field.costTo(g.cell);
@@ -304,12 +311,15 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       g.cell = c;
       if (learned) {
         if (in.predicted_entropy.empty()) continue;
+        // (Cells predicted traversable stay candidates: eq. (25) ranks every p_geom = 0 cell.)
         const float h = in.predicted_entropy.data()[i];
         if (!(h > params_.prediction_entropy_threshold_nat)) continue;  // eq. (25) + I_thr
         g.value = h;
         g.cost = approachCost(c);
       } else {
-        g.cost = field.costTo(c);  // eq. (26): boundary cells of obstacles are priced
+        // eq. (26) asks for potentially untraversable cells: skip those already known passable.
+        if (trav.data()[i] == 1) continue;
+        g.cost = field.costTo(c);  // boundary cells of obstacles are priced
         if (!std::isfinite(g.cost)) {
           unreachable_work = true;  // interior or unreachable obstacle cells
           continue;
@@ -375,8 +385,10 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       decision.reason = DecisionReason::kBlocked;
       decision.detail = "all " + std::to_string(skipped_blacklisted) + " goals blacklisted";
     } else if (unreachable_work) {
-      decision.reason = DecisionReason::kBlocked;
-      decision.detail = "goals exist but none is reachable";
+      // Algorithm 2 finishes: cells that cannot be reached are no goals (the paper's escape
+      // mission ends when nothing reachable is left to explore or probe).
+      decision.reason = DecisionReason::kFinished;
+      decision.detail = "nothing reachable left to explore or probe (some work is unreachable)";
     } else {
       decision.reason = DecisionReason::kFinished;
       decision.detail = "nothing left to explore or probe";

@@ -96,7 +96,8 @@ MissionSample MissionRunner::sample() const {
   s.sim_time_s = simulator_->time();
   s.observed_area_m2 = status.observed_area_m2;
   s.reason = toString(status.reason);
-  s.reflex = toString(status.reflex);
+  s.reflex = status.looking_around ? "look_around" : toString(status.reflex);
+  s.detail = status.detail;
   s.haptic_readings = status.haptic_readings;
   s.predictions = explorer_->terrain().predictionSummary();
   s.entropy_histogram.assign(kEntropyBins, 0.0);

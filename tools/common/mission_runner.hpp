@@ -39,6 +39,7 @@ struct MissionSample {
   double observed_area_m2 = 0.0;
   std::string reason;
   std::string reflex;
+  std::string detail;  ///< the latest decision's explanation
   std::size_t haptic_readings = 0;
   PredictionSummary predictions;
   std::vector<double> entropy_histogram;  ///< counts per bin over [kEntropyMin, kEntropyMax]
