@@ -73,8 +73,8 @@ int main(int argc, char** argv) {
         },
         progress_period);
     const auto files = writeMissionReport(runner, result, out);
-    std::printf("finished: %s after %.0f s sim (%.1f s wall, %.1fx real time)\n",
-                result.finished_reason.c_str(), result.sim_time_s, result.wall_time_s,
+    std::printf("finished: %s (%s) after %.0f s sim (%.1f s wall, %.1fx real time)\n",
+                result.finished_reason.c_str(), runner.explorer().status().detail.c_str(), result.sim_time_s, result.wall_time_s,
                 result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0);
     std::printf("explored %.1f of %.1f m^2 reachable (%.0f %%); sections:", result.explored_area_m2,
                 result.reachable_area_m2, 100.0 * result.explored_fraction);

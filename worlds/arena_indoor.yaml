@@ -31,14 +31,15 @@ objects:
   - {name: room_wall_west, kind: rigid, position_m: [-7.050, 0.000, 0.500], size_m: [0.100, 3.700, 1.000], color_rgb: &white [235, 235, 230]}
   - {name: room_wall_north, kind: rigid, position_m: [-5.000, 1.800, 0.500], size_m: [4.200, 0.100, 1.000], color_rgb: *white}
   - {name: room_wall_south, kind: rigid, position_m: [-5.000, -1.800, 0.500], size_m: [4.200, 0.100, 1.000], color_rgb: *white}
-  - {name: room_wall_east_north, kind: rigid, position_m: [-2.950, 1.075, 0.500], size_m: [0.100, 1.350, 1.000], color_rgb: *white}
-  - {name: room_wall_east_south, kind: rigid, position_m: [-2.950, -1.075, 0.500], size_m: [0.100, 1.350, 1.000], color_rgb: *white}
+  - {name: room_wall_east_north, kind: rigid, position_m: [-2.950, 1.125, 0.500], size_m: [0.100, 1.250, 1.000], color_rgb: *white}
+  - {name: room_wall_east_south, kind: rigid, position_m: [-2.950, -1.125, 0.500], size_m: [0.100, 1.250, 1.000], color_rgb: *white}
   # rigid brown wooden boxes
   - {name: room_box_1, kind: rigid, position_m: [-5.5, 1.0, 0.2], size_m: [0.6, 0.4, 0.4], color_rgb: &wood [140, 95, 55]}
   - {name: room_box_2, kind: rigid, position_m: [-4.6, -1.1, 0.2], yaw_deg: 20, size_m: [0.5, 0.5, 0.4], color_rgb: *wood}
   - {name: room_box_3, kind: rigid, position_m: [-3.9, 1.2, 0.15], size_m: [0.4, 0.6, 0.3], color_rgb: *wood}
-  # the only way out: a purple fabric curtain in the east doorway (0.8 m wide, 0.64 m high)
-  - {name: curtain_room_exit, kind: cloth, position_m: [-2.95, 0.0, 0.33], yaw_deg: 90, size_m: [0.76, 0.0, 0.60], color_rgb: &purple [110, 40, 140], mass_kg: 0.75, push_force_N: 1.2}
+  # the only way out: a purple fabric curtain in the east doorway (1.0 m wide, 0.64 m high: the
+  # 0.4 m robot keeps 0.2 m from each door post, so a narrower door leaves it no room)
+  - {name: curtain_room_exit, kind: cloth, position_m: [-2.95, 0.0, 0.33], yaw_deg: 90, size_m: [0.96, 0.0, 0.60], color_rgb: &purple [110, 40, 140], mass_kg: 0.95, push_force_N: 1.2}
 
   # ---- corridor, y in [-1, 1]: section 2 x in [-2.9, 1.95], section 3 x in [2.05, 7] ----
   - {name: corridor_wall_north, kind: rigid, position_m: [2.100, 1.050, 0.500], size_m: [10.000, 0.100, 1.000], color_rgb: *white}
@@ -47,9 +48,9 @@ objects:
   - {name: section2_box_1, kind: rigid, position_m: [-1.2, 0.6, 0.2], size_m: [0.5, 0.5, 0.4], color_rgb: *wood}
   - {name: section2_box_2, kind: rigid, position_m: [0.6, -0.65, 0.2], yaw_deg: -15, size_m: [0.6, 0.4, 0.4], color_rgb: *wood}
   # the divider between sections 2 and 3, its doorway closed by the second purple curtain
-  - {name: divider_north, kind: rigid, position_m: [2.000, 0.700, 0.500], size_m: [0.100, 0.600, 1.000], color_rgb: *white}
-  - {name: divider_south, kind: rigid, position_m: [2.000, -0.700, 0.500], size_m: [0.100, 0.600, 1.000], color_rgb: *white}
-  - {name: curtain_divider, kind: cloth, position_m: [2.0, 0.0, 0.33], yaw_deg: 90, size_m: [0.76, 0.0, 0.60], color_rgb: *purple, mass_kg: 0.75, push_force_N: 1.2}
+  - {name: divider_north, kind: rigid, position_m: [2.000, 0.750, 0.500], size_m: [0.100, 0.500, 1.000], color_rgb: *white}
+  - {name: divider_south, kind: rigid, position_m: [2.000, -0.750, 0.500], size_m: [0.100, 0.500, 1.000], color_rgb: *white}
+  - {name: curtain_divider, kind: cloth, position_m: [2.0, 0.0, 0.33], yaw_deg: 90, size_m: [0.96, 0.0, 0.60], color_rgb: *purple, mass_kg: 0.95, push_force_N: 1.2}
   - {name: section3_box_1, kind: rigid, position_m: [3.8, 0.55, 0.2], size_m: [0.6, 0.6, 0.4], color_rgb: *wood}
   - {name: section3_box_2, kind: rigid, position_m: [5.6, -0.5, 0.15], yaw_deg: 30, size_m: [0.4, 0.5, 0.3], color_rgb: *wood}
 

@@ -319,7 +319,9 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       } else {
         // eq. (26) asks for potentially untraversable cells: skip those already known passable.
         if (trav.data()[i] == 1) continue;
-        g.cost = field.costTo(c);  // boundary cells of obstacles are priced
+        // Priced like eq. (25)'s goals: through the cleared disc of Sec. 4.5, so an obstacle
+        // behind a margin the planner keeps free around obstacles is still approachable.
+        g.cost = approachCost(c);
         if (!std::isfinite(g.cost)) {
           unreachable_work = true;  // interior or unreachable obstacle cells
           continue;

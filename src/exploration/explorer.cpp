@@ -1,5 +1,7 @@
 #include "haptic_exploration/exploration/explorer.hpp"
 
+#include "haptic_exploration/planning/astar.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -34,6 +36,7 @@ std::string ExplorerParams::validate() const {
   if (!positive(obstacle_lookahead_m)) return "obstacle_lookahead_m must be finite and > 0";
   if (!non_negative(blocked_turn_rate_rps)) return "blocked_turn_rate_rps must be finite and >= 0";
   if (!non_negative(look_around_rate_rps)) return "look_around_rate_rps must be finite and >= 0";
+  if (!positive(max_goal_commitment_s)) return "max_goal_commitment_s must be finite and > 0";
   if (std::abs(reflexes.traversable_force_n - terrain.haptic.traversable_force_N) > 1e-12) {
     return "reflexes.traversable_force_n must equal terrain.haptic.traversable_force_N (F_trav)";
   }
@@ -174,6 +177,7 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
   status_.detail = decision_.detail;
   status_.has_goal = decision_.hasGoal();
   if (status_.has_goal) {
+    goal_since_s_ = now_s;
     status_.goal_map = terrain_.map().cellCenter(decision_.goal);
     std::vector<Eigen::Vector2d> path;
     path.reserve(decision_.path.size());
@@ -183,6 +187,59 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     follower_.setPath({});
   }
   if (decision_.reason == DecisionReason::kFinished) status_.state = ExplorerState::kFinished;
+}
+
+bool Explorer::goalStillValid() const {
+  if (!decision_.hasGoal()) return false;
+  const TerrainLayers& layers = terrain_.layers();
+  const CellIndex g = decision_.goal;
+  switch (decision_.reason) {
+    case DecisionReason::kExplore:
+      return layers.information_gain.valueOr(g, 0.f) > 0.f && layers.traversable.valueOr(g, 0) == 1;
+    case DecisionReason::kProbeInit:
+      return !terrain_.predictor().learned() &&
+             layers.geometric.valueOr(g, kGeomUnknown) == kGeomObstacle &&
+             !std::isfinite(layers.haptic_force.valueOr(g, std::numeric_limits<float>::quiet_NaN()));
+    case DecisionReason::kProbeEntropy:
+      return layers.predicted_entropy.valueOr(g, std::numeric_limits<float>::quiet_NaN()) >
+             params_.strategy.prediction_entropy_threshold_nat;
+    default:
+      return false;
+  }
+}
+
+bool Explorer::replanToGoal(const Eigen::Vector2d& robot_xy, double now_s) {
+  CellIndex robot;
+  if (terrain_.layers().traversable.empty() || !terrain_.map().tryToIndex(robot_xy, robot)) {
+    return false;
+  }
+  const StrategyInputs in = strategyInputs(robot_xy, now_s);
+  const CellIndex goal = decision_.goal;
+  const bool probe = decision_.reason != DecisionReason::kExplore;
+  const double clearance = params_.strategy.prediction_goal_clearance_m / in.resolution_m;
+  const GridLayer<std::int8_t>& geometric = in.geometric;
+  const PlanResult plan = planPath(
+      robot, goal, in.resolution_m,
+      [&](CellIndex c) {
+        if (!in.traversable.contains(c)) return false;
+        if (in.traversable[c] == 1 || c == robot) return true;
+        const double dx = c.x - goal.x, dy = c.y - goal.y;
+        if (probe && dx * dx + dy * dy <= clearance * clearance) return true;  // Sec. 4.5
+        // Leaving an apparent obstacle the robot stands in (pushing through it).
+        const double rx = c.x - robot.x, ry = c.y - robot.y;
+        return geometric.valueOr(c, kGeomUnknown) == kGeomObstacle &&
+               rx * rx + ry * ry <= clearance * clearance;
+      },
+      [&](CellIndex c) { return in.penalty.empty() ? 0.0 : static_cast<double>(in.penalty.valueOr(c, 0.f)); },
+      windowOf(in.traversable));
+  if (plan.status != PlanStatus::kOk) return false;
+  std::vector<Eigen::Vector2d> path;
+  path.reserve(plan.cells.size());
+  for (const CellIndex c : plan.cells) path.push_back(terrain_.map().cellCenter(c));
+  follower_.setPath(std::move(path));
+  decision_.path = plan.cells;
+  decision_.cost = plan.cost;
+  return true;
 }
 
 double Explorer::obstacleAheadDistance(const Eigen::Vector2d& robot_xy) const {
@@ -260,7 +317,13 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   const bool due = now_s - last_decision_s_ >= params_.replan_period_s;
   if (!reflex_active && (due || reflex.request_replan || follower_.done())) {
     terrain_.refresh();
-    decide(robot_xy, now_s);
+    last_decision_s_ = now_s;
+    const bool keep = !reflex.request_replan && !follower_.done() && goalStillValid() &&
+                      now_s - goal_since_s_ < params_.max_goal_commitment_s;
+    if (!keep || !replanToGoal(robot_xy, now_s)) {
+      if (keep) strategy_.reportFailure(decision_.goal, now_s);  // no longer reachable
+      decide(robot_xy, now_s);
+    }
   } else if (!reflex_active && status_.has_goal) {
     const double distance = (status_.goal_map - robot_xy).norm();
     if (strategy_.reportProgress(distance, now_s)) {

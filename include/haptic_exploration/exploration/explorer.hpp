@@ -34,6 +34,10 @@ struct ExplorerParams {
   double escape_radius_m = 0.3;
   /// Look-ahead along the path for the push reflex's "apparent obstacle on the path" [m].
   double obstacle_lookahead_m = 1.0;
+  /// A chosen goal is kept (its path re-planned on the fresh map) while it stays informative,
+  /// for at most this long [s]; re-choosing every period lets a robot between two equally
+  /// close goals dither between them and reach neither.
+  double max_goal_commitment_s = 60.0;
   /// Turn rate while blocked (looking around for a way out) [rad/s]; 0 = stand still.
   double blocked_turn_rate_rps = 0.3;
   /// The forward camera sees 87 deg, eq. (8) assumes the robot sees all around a goal: on
@@ -102,6 +106,8 @@ class Explorer {
   double obstacleAheadDistance(const Eigen::Vector2d& robot_xy) const;
   StrategyInputs strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const;
   void startLookAround(double now_s, bool at_goal);
+  bool goalStillValid() const;
+  bool replanToGoal(const Eigen::Vector2d& robot_xy, double now_s);
 
   ExplorerParams params_;
   TerrainModel terrain_;
@@ -113,6 +119,7 @@ class Explorer {
   double latest_force_N_ = 0.0;
   bool has_force_ = false;
   double last_decision_s_ = -1e18;
+  double goal_since_s_ = 0.0;
   bool looking_around_ = false;
   bool look_around_at_goal_ = false;  // blacklist the goal once the look-around ends
   CellIndex look_around_goal_{};
