@@ -38,6 +38,9 @@ std::string TerrainModelParams::validate() const {
   if (std::abs(haptic.traversable_force_N - predictor.traversable_force_N) > 1e-12) {
     return "haptic.traversable_force_N must equal predictor.traversable_force_N (F_trav)";
   }
+  if (!(max_training_force_N > predictor.traversable_force_N) || !std::isfinite(max_training_force_N)) {
+    return "max_training_force_N must be finite and above predictor.traversable_force_N";
+  }
   if (!(window_margin_m >= 0.0) || !std::isfinite(window_margin_m)) {
     return "window_margin_m must be finite and >= 0";
   }
@@ -139,7 +142,7 @@ void TerrainModel::updatePredictor() {
     const std::optional<Eigen::VectorXd> d = descriptor(c);
     const HapticCell* h = haptics_.find(c);
     if (!d || h == nullptr) continue;
-    predictor_.addOrUpdateTraining(c, *d, h->force_N);
+    predictor_.addOrUpdateTraining(c, *d, std::min(h->force_N, params_.max_training_force_N));
     trained_cells_.insert(c);
   }
   // Apparent obstacles whose prediction is kept (eq. 12-13).

@@ -38,8 +38,9 @@ struct ExplorationStrategyParams {
   /// Cells within this distance of a prediction goal are cleared as traversable for its path
   /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
   double prediction_goal_clearance_m = 0.25;
-  /// A blacklisted goal is skipped for this long [s].
-  double blacklist_duration_s = 60.0;
+  /// A blacklisted goal is skipped for this long [s]: long enough that a goal the robot has
+  /// looked around from, or failed to reach, does not come back while the mission goes on.
+  double blacklist_duration_s = 600.0;
   /// Candidates this close to a blacklisted goal are skipped too [m] (clusters shift a little
   /// from one map update to the next).
   double blacklist_radius_m = 0.5;

@@ -35,6 +35,13 @@ struct TerrainModelParams {
   /// false = the paper's baseline: nothing is learned and every apparent obstacle without haptic
   /// ground truth stays untraversable.
   bool learning_enabled = true;
+  /// Fused forces above this are learned as this value [N]. Table 4's last measured row is
+  /// 0.79 N m -> 6.34 N; above it the calibration climbs towards its "limit value" of 1e5 N at
+  /// 10 N m, which says "more than the sensor was calibrated for", not how much. A rigid wall
+  /// read at the legs' traction limit would otherwise teach the GP thousands of newtons, and
+  /// with the prior mean at the training mean (Table 5) even a fabric's own samples would then
+  /// predict untraversable. The haptic map (eq. 2) keeps the real fused force.
+  double max_training_force_N = 6.34;
   /// Unknown cells kept around the observed bounding box in the dense layers [m]. eq. (8) counts
   /// unknown cells within delta_sensor as targets, so this must be >= sensor_range_m to see the
   /// information behind the map border.
