@@ -128,7 +128,9 @@ TEST(ExplorationStrategy, FailedGoalsAreBlacklistedForAWhile) {
   StrategyInputs in = room();
   fillBox(in.information_gain, 20, 18, 24, 22, 1.f);
   fillBox(in.information_gain, 50, 18, 54, 22, 1.f);
-  ExplorationStrategy strategy;  // blacklist 60 s
+  ExplorationStrategyParams params;
+  params.blacklist_duration_s = 60.0;
+  ExplorationStrategy strategy(params);
   const ExplorationDecision first = strategy.decide(in);
   ASSERT_EQ(first.goal, (CellIndex{22, 20}));
   strategy.reportFailure(first.goal, 100.0);
