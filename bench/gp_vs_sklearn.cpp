@@ -10,7 +10,8 @@
 //     BM_FullPredict      a fresh batch predict of all m queries (O(m n^2)), what a
 //                         non-incremental predictor (and sklearn) pays after every sample
 //     BM_ForcePredictorNewHapticCell  the same through ForcePredictor with 100k obstacle cells
-//                         that share ~3k distinct A^AB descriptors (the realistic map case)
+//                         that share ~2k distinct A^AB descriptors (the realistic map case)
+//     BM_ForcePredictorReadAllCells   reading all 100k cells' predictions afterwards
 //
 // Data: d = 2 mimics A^AB (uniform in [-5, 5]^2, l_exp = 1); d = 8 mimics A^hist (normalised
 // histograms of 29 cells drawn from a random colour mix, l_exp = 0.4). Targets uniform in
@@ -162,12 +163,10 @@ void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
   state.counters["obstacle_cells"] = static_cast<double>(predictor.obstacleCount());
   int next = n;
   for (auto _ : state) {
-    // one new haptic cell, then read every obstacle cell's fresh prediction
+    // one new haptic cell: the shared predictions of all 100k cells are refreshed
     predictor.addOrUpdateTraining({-1 - next, 0}, palette[pick(rng)], f(rng));
     ++next;
-    double sum = 0.0;
-    predictor.forEachPrediction([&](he::CellIndex, const he::ForcePrediction& p) { sum += p.variance; });
-    benchmark::DoNotOptimize(sum);
+    benchmark::DoNotOptimize(predictor.prediction({0, 0}));
   }
   state.counters["final_n"] = static_cast<double>(predictor.trainingSize());
 }
@@ -184,6 +183,26 @@ BENCHMARK(BM_GpAdd)->ArgsProduct({{50, 200, 1000}, {2, 8}})->ArgNames({"n", "d"}
 BENCHMARK(BM_RefreshPosterior)->Apply(configs);
 BENCHMARK(BM_FullPredict)->Apply(configs);
 BENCHMARK(BM_ForcePredictorNewHapticCell)->Arg(200)->ArgName("n")->Unit(benchmark::kMillisecond);
+
+// Reading every obstacle cell's prediction (what a planner or a publisher does after a change).
+void BM_ForcePredictorReadAllCells(benchmark::State& state) {
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> ab(-30, 30);
+  he::ForcePredictor predictor;
+  std::vector<Eigen::VectorXd> palette;
+  for (int i = 0; i < 3000; ++i) palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
+  for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
+  std::uniform_real_distribution<double> f(0.0, 14.0);
+  for (int i = 0; i < 200; ++i) predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  for (auto _ : state) {
+    double sum = 0.0;
+    predictor.forEachPrediction([&](he::CellIndex, const he::ForcePrediction& p) { sum += p.entropy_nat; });
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["cells"] = static_cast<double>(predictor.obstacleCount() + predictor.trainingSize());
+}
+BENCHMARK(BM_ForcePredictorReadAllCells)->Unit(benchmark::kMillisecond);
 
 void writeArray(const std::string& path, const double* data, std::size_t count) {
   std::ofstream out(path, std::ios::binary);

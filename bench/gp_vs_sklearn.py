@@ -14,7 +14,9 @@ GaussianProcessRegressor on the SAME data.
    optimizer=None, targets centred by their mean (the prior mean of eq. 19's GP); times
    fit + predict of all m queries (what sklearn must redo after every new sample) and predict
    alone, and reports the max abs difference of mean and variance.
-Everything runs on one core (OPENBLAS_NUM_THREADS=1 is forced for sklearn)."""
+Everything runs on one core (OPENBLAS_NUM_THREADS=1 is forced for sklearn). Times are CPU
+times (process_time / Google Benchmark cpu_time) so that other load on a shared machine
+inflates them less; wall times are shown in parentheses where they matter."""
 import argparse
 import json
 import os
@@ -50,12 +52,14 @@ def sklearn_predict(gp, mean, Xq, chunk=20000):
 
 
 def best_of(fn, repeats):
-    best = float("inf")
+    """Best (wall, cpu) seconds over repeats."""
+    wall = cpu = float("inf")
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        w0, c0 = time.perf_counter(), time.process_time()
         fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
+        wall = min(wall, time.perf_counter() - w0)
+        cpu = min(cpu, time.process_time() - c0)
+    return wall, cpu
 
 
 def main():
@@ -67,7 +71,7 @@ def main():
 
     with tempfile.TemporaryDirectory() as tmp:
         subprocess.run([args.bench, "--export_dir=" + tmp], check=True, stdout=subprocess.DEVNULL)
-        bench_filter = "BM_" if not args.quick else "n:(50|200)/"
+        bench_filter = "BM_" if not args.quick else "n:(50|200)/|ForcePredictor"
         cpp_json = os.path.join(tmp, "cpp.json")
         subprocess.run([args.bench, "--benchmark_filter=" + bench_filter,
                         "--benchmark_out=" + cpp_json, "--benchmark_out_format=json",
@@ -75,12 +79,12 @@ def main():
         with open(cpp_json) as f:
             cpp = {b["name"]: b for b in json.load(f)["benchmarks"]}
 
-        def cpp_ms(name):
+        def cpp_ms(name, field="cpu_time"):
             b = cpp.get(name)
             if b is None:
                 return float("nan")
             scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
-            return b["real_time"] * scale
+            return b[field] * scale
 
         rows = []
         with open(os.path.join(tmp, "manifest.txt")) as f:
@@ -102,6 +106,7 @@ def main():
             t_predict = best_of(lambda: sklearn_predict(gp, ym, Xq), repeats)
             key = "n:%d/d:%d/m:%d" % (n, d, m)
             refresh = cpp_ms("BM_RefreshPosterior/" + key)
+            refresh_wall = cpp_ms("BM_RefreshPosterior/" + key, "real_time")
             rows.append({
                 "n": n, "d": d, "m": m,
                 "dmean_inc": float(np.abs(mean_inc - mu).max()),
@@ -110,30 +115,37 @@ def main():
                 "dvar_batch": float(np.abs(var_b - var).max()),
                 "cpp_add_us": cpp_ms("BM_GpAdd/n:%d/d:%d" % (n, d)) * 1e3,
                 "cpp_refresh_ms": refresh,
+                "cpp_refresh_wall_ms": refresh_wall,
                 "cpp_predict_ms": cpp_ms("BM_FullPredict/" + key),
-                "sk_refit_predict_ms": t_fit_predict * 1e3,
-                "sk_predict_ms": t_predict * 1e3,
-                "speedup": t_fit_predict * 1e3 / refresh,
+                "sk_refit_predict_ms": t_fit_predict[1] * 1e3,
+                "sk_refit_predict_wall_ms": t_fit_predict[0] * 1e3,
+                "sk_predict_ms": t_predict[1] * 1e3,
+                "speedup": t_fit_predict[1] / (refresh * 1e-3),
             })
             print("done " + key, file=sys.stderr)
         fp = cpp.get("BM_ForcePredictorNewHapticCell/n:200")
+        ra = cpp.get("BM_ForcePredictorReadAllCells")
 
     header = ("| n | d | m | max abs dmean (inc / batch vs sklearn) | max abs dvar (inc / batch) | "
-              "C++ add one sample [us] | C++ new sample + refreshed posterior [ms] | "
-              "C++ full predict [ms] | sklearn refit + predict [ms] | sklearn predict [ms] | "
+              "C++ add one sample [us] | C++ new sample + refreshed posterior [ms] (wall) | "
+              "C++ full predict [ms] | sklearn refit + predict [ms] (wall) | sklearn predict [ms] | "
               "speed-up (sklearn refit+predict / C++ refresh) |")
     lines = [header, "|" + "---|" * 11]
     for r in rows:
-        lines.append("| %d | %d | %d | %.1e / %.1e | %.1e / %.1e | %.1f | %.2f | %.1f | %.1f | %.1f | %.0fx |" % (
+        lines.append("| %d | %d | %d | %.1e / %.1e | %.1e / %.1e | %.1f | %.2f (%.2f) | %.1f | %.1f (%.1f) | %.1f | %.0fx |" % (
             r["n"], r["d"], r["m"], r["dmean_inc"], r["dmean_batch"], r["dvar_inc"], r["dvar_batch"],
-            r["cpp_add_us"], r["cpp_refresh_ms"], r["cpp_predict_ms"], r["sk_refit_predict_ms"],
-            r["sk_predict_ms"], r["speedup"]))
+            r["cpp_add_us"], r["cpp_refresh_ms"], r["cpp_refresh_wall_ms"], r["cpp_predict_ms"],
+            r["sk_refit_predict_ms"], r["sk_refit_predict_wall_ms"], r["sk_predict_ms"], r["speedup"]))
     if fp:
         lines.append("")
         lines.append("ForcePredictor, one new haptic cell + fresh predictions of %d obstacle cells "
                      "(%d distinct A^AB descriptors, n = 200 -> %d): %.2f ms" % (
                          fp["obstacle_cells"], fp["distinct_descriptors"], fp["final_n"],
-                         fp["real_time"] * {"ns": 1e-6, "us": 1e-3, "ms": 1.0}[fp["time_unit"]]))
+                         fp["cpu_time"] * {"ns": 1e-6, "us": 1e-3, "ms": 1.0}[fp["time_unit"]]))
+    if ra:
+        lines.append("")
+        lines.append("ForcePredictor, reading all %d cells' predictions: %.2f ms" % (
+            ra["cells"], ra["cpu_time"] * {"ns": 1e-6, "us": 1e-3, "ms": 1.0}[ra["time_unit"]]))
     text = "\n".join(lines)
     print(text)
     if args.markdown:

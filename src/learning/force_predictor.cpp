@@ -90,6 +90,7 @@ bool ForcePredictor::addOrUpdateTraining(CellIndex cell,
     if (it->second.force_N != force_N) {
       posterior_.setTarget(it->second.index, force_N);
       it->second.force_N = force_N;
+      refreshAllSlots();
     }
     return false;
   }
@@ -97,6 +98,7 @@ bool ForcePredictor::addOrUpdateTraining(CellIndex cell,
   quantise(descriptor, snapped, "addOrUpdateTraining");
   posterior_.addSample(snapped, force_N);  // throws with the predictor unchanged
   training_.emplace(cell, TrainingSample{posterior_.gp().size() - 1, force_N});
+  refreshAllSlots();
   return true;
 }
 
@@ -116,6 +118,7 @@ void ForcePredictor::setObstacle(CellIndex cell,
   auto g = groups_.find(key);
   if (g == groups_.end()) {
     const std::size_t slot = posterior_.addQuery(snapped);
+    refreshSlot(slot);
     g = groups_.emplace(key, Group{slot, 0}).first;
   }
   ++g->second.cells;
@@ -180,8 +183,16 @@ ForcePrediction ForcePredictor::fromPosterior(const Prediction& post) const {
   return p;
 }
 
-ForcePrediction ForcePredictor::slotPrediction(std::size_t slot) const {
-  return fromPosterior(posterior_.prediction(slot));
+void ForcePredictor::refreshSlot(std::size_t slot) {
+  if (slot_cache_.size() < posterior_.slotCount()) slot_cache_.resize(posterior_.slotCount());
+  slot_cache_[slot] = fromPosterior(posterior_.prediction(slot));
+}
+
+void ForcePredictor::refreshAllSlots() {
+  slot_cache_.resize(posterior_.slotCount());
+  for (const auto& kv : groups_) {
+    slot_cache_[kv.second.slot] = fromPosterior(posterior_.prediction(kv.second.slot));
+  }
 }
 
 std::optional<ForcePrediction> ForcePredictor::prediction(CellIndex cell) const {

@@ -159,14 +159,19 @@ class ForcePredictor {
                const char* who) const;
   void release(GroupMap::value_type* group);
   ForcePrediction hapticPrediction(double force_N) const;
-  ForcePrediction slotPrediction(std::size_t slot) const;
+  const ForcePrediction& slotPrediction(std::size_t slot) const { return slot_cache_[slot]; }
   ForcePrediction fromPosterior(const Prediction& p) const;
+  void refreshSlot(std::size_t slot);
+  void refreshAllSlots();
 
   ForcePredictorParams params_;
   IncrementalPosterior posterior_;
   GroupMap groups_;  // node-based: element pointers stay valid across rehashes
   std::unordered_map<CellIndex, GroupMap::value_type*, CellIndexHash> obstacles_;
   std::unordered_map<CellIndex, TrainingSample, CellIndexHash> training_;
+  // mu, sigma^2, entropy and p_predict per query slot, refreshed eagerly after every training
+  // change (O(distinct descriptors) logs), so reading 100k cells is pure lookups.
+  std::vector<ForcePrediction> slot_cache_;
 };
 
 }  // namespace haptic_exploration
