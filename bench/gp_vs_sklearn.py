@@ -123,7 +123,7 @@ def main():
                 "speedup": t_fit_predict[1] / (refresh * 1e-3),
             })
             print("done " + key, file=sys.stderr)
-        fp = cpp.get("BM_ForcePredictorNewHapticCell/n:200")
+        fp = cpp.get("BM_ForcePredictorNewHapticCell/n:200/iterations:100")
         ra = cpp.get("BM_ForcePredictorReadAllCells")
 
     header = ("| n | d | m | max abs dmean (inc / batch vs sklearn) | max abs dvar (inc / batch) | "
@@ -139,7 +139,7 @@ def main():
     if fp:
         lines.append("")
         lines.append("ForcePredictor, one new haptic cell + fresh predictions of %d obstacle cells "
-                     "(%d distinct A^AB descriptors, n = 200 -> %d): %.2f ms" % (
+                     "(%d distinct A^AB descriptors, mean over n = 200 -> %d): %.2f ms" % (
                          fp["obstacle_cells"], fp["distinct_descriptors"], fp["final_n"],
                          fp["cpu_time"] * {"ns": 1e-6, "us": 1e-3, "ms": 1.0}[fp["time_unit"]]))
     if ra:
