@@ -126,3 +126,19 @@ TEST(HapticMap, SaveLoadRoundTripsExactly) {
 
 }  // namespace
 }  // namespace haptic_exploration
+
+namespace haptic_exploration {
+namespace {
+TEST(HapticMap, CellsListsEveryTouchedCellOnce) {
+  HapticMap map;
+  map.addCellReading({1, 2}, 1.0, 0.0);
+  map.addCellReading({1, 2}, 1.0, 0.1);
+  map.addCellReading({-3, 4}, 5.0, 0.2);
+  auto cells = map.cells();
+  std::sort(cells.begin(), cells.end());
+  ASSERT_EQ(cells.size(), 2u);
+  EXPECT_EQ(cells[0], (CellIndex{1, 2}));
+  EXPECT_EQ(cells[1], (CellIndex{-3, 4}));
+}
+}  // namespace
+}  // namespace haptic_exploration

@@ -73,6 +73,13 @@ class HapticMap {
     for (const auto& kv : cells_) f(kv.first, kv.second.cell);
   }
 
+  /// Every touched cell (unspecified order), e.g. to rebuild a ForcePredictor's training set.
+  std::vector<CellIndex> cells() const {
+    std::vector<CellIndex> out;
+    out.reserve(cells_.size());
+    for (const auto& kv : cells_) out.push_back(kv.first);
+    return out;
+  }
   std::size_t size() const { return cells_.size(); }
   bool empty() const { return cells_.empty(); }
   void clear();

@@ -8,6 +8,14 @@
 // distinct descriptors (a few thousand), not with the map. The posterior of those queries is kept
 // by IncrementalPosterior: one new haptic cell costs O(m n) for all m queries (a rank-one
 // refresh), a re-fused force O(m n) too, a new obstacle descriptor O(n^2).
+//
+// Typical wiring (one map update / one haptic burst):
+//   predictor.updateObstacles(new_or_recoloured_obstacles, cells_no_longer_obstacles);
+//   predictor.updateTraining(haptic_map.takeChangedCells(),
+//       [&](CellIndex c) { return p_geom(c) == 0; },
+//       [&](CellIndex c) -> std::optional<Eigen::VectorXd> { return descriptorOf(c); },
+//       [&](CellIndex c) { return haptic_map.find(c)->force_N; });
+//   predictor.forEachPrediction([&](CellIndex c, const ForcePrediction& p) { ... });
 
 #include <Eigen/Core>
 #include <array>
