@@ -34,7 +34,7 @@ class IncrementalPosterior {
   void addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
   /// gp().setTarget(i, y) and the refresh of every mean, O(n^2 + m n); variances do not change.
   void setTarget(std::size_t i, double y);
-  /// Undo the last addSample, O(m) (used by benchmarks and what-if queries).
+  /// Undo the last addSample, O(m + n^2) (used by benchmarks and what-if queries).
   void removeLastSample();
 
   // ---- queries -------------------------------------------------------------------------------
