@@ -232,6 +232,21 @@ TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {
   }
 }
 
+TEST(IncrementalPosterior, FailedSampleLeavesThePosteriorUnchanged) {
+  GaussianProcessParams params;
+  params.noise_variance = 1e-300;  // duplicates become numerically singular
+  IncrementalPosterior post(1, params);
+  post.addSample(Eigen::VectorXd::Constant(1, 0.0), 1.0);
+  const std::size_t slot = post.addQuery(Eigen::VectorXd::Constant(1, 0.5));
+  const Prediction before = post.prediction(slot);
+  EXPECT_THROW(post.addSample(Eigen::VectorXd::Constant(1, 0.0), 2.0), std::runtime_error);
+  EXPECT_THROW(post.addSample(Eigen::VectorXd::Constant(1, NAN), 2.0), std::invalid_argument);
+  EXPECT_EQ(post.gp().size(), 1u);
+  EXPECT_EQ(post.mean(slot), before.mean);
+  EXPECT_EQ(post.variance(slot), before.variance);
+  EXPECT_THROW(post.removeQuery(slot + 1), std::invalid_argument);
+}
+
 TEST(IncrementalPosterior, SetQueriesEqualsAddQuery) {
   std::mt19937 rng(42);
   IncrementalPosterior a(2), b(2);
