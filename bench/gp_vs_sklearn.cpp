@@ -99,7 +99,9 @@ Cache& cached(int n, int d, int m, bool with_posterior) {
   if (with_posterior && !cache.posterior) {
     cache.posterior = std::make_unique<he::IncrementalPosterior>(d, params(cache.data));
     cache.posterior->reserve(static_cast<std::size_t>(m), static_cast<std::size_t>(n + 1));
-    for (int i = 0; i < n; ++i) cache.posterior->addSample(cache.data.X.row(i).transpose(), cache.data.y[i]);
+    for (int i = 0; i < n; ++i) {
+      cache.posterior->addSample(cache.data.X.row(i).transpose(), cache.data.y[i]);
+    }
     cache.posterior->setQueries(cache.data.Xq);
   }
   return cache;
@@ -154,11 +156,15 @@ void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
   he::ForcePredictor predictor;
   predictor.reserve(4000, static_cast<std::size_t>(n + 1));
   std::vector<Eigen::VectorXd> palette;
-  for (int i = 0; i < 3000; ++i) palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  for (int i = 0; i < 3000; ++i) {
+    palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  }
   std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
   for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
   std::uniform_real_distribution<double> f(0.0, 14.0);
-  for (int i = 0; i < n; ++i) predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  for (int i = 0; i < n; ++i) {
+    predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  }
   state.counters["distinct_descriptors"] = static_cast<double>(predictor.distinctDescriptorCount());
   state.counters["obstacle_cells"] = static_cast<double>(predictor.obstacleCount());
   int next = n;
@@ -192,23 +198,30 @@ void BM_ForcePredictorReadAllCells(benchmark::State& state) {
   std::uniform_int_distribution<int> ab(-30, 30);
   he::ForcePredictor predictor;
   std::vector<Eigen::VectorXd> palette;
-  for (int i = 0; i < 3000; ++i) palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  for (int i = 0; i < 3000; ++i) {
+    palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  }
   std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
   for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
   std::uniform_real_distribution<double> f(0.0, 14.0);
-  for (int i = 0; i < 200; ++i) predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  for (int i = 0; i < 200; ++i) {
+    predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  }
   for (auto _ : state) {
     double sum = 0.0;
-    predictor.forEachPrediction([&](he::CellIndex, const he::ForcePrediction& p) { sum += p.entropy_nat; });
+    predictor.forEachPrediction(
+        [&](he::CellIndex, const he::ForcePrediction& p) { sum += p.entropy_nat; });
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["cells"] = static_cast<double>(predictor.obstacleCount() + predictor.trainingSize());
+  state.counters["cells"] =
+      static_cast<double>(predictor.obstacleCount() + predictor.trainingSize());
 }
 BENCHMARK(BM_ForcePredictorReadAllCells)->Unit(benchmark::kMillisecond);
 
 void writeArray(const std::string& path, const double* data, std::size_t count) {
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(count * sizeof(double)));
+  out.write(reinterpret_cast<const char*>(data),
+            static_cast<std::streamsize>(count * sizeof(double)));
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 void writeMatrix(const std::string& path, const Eigen::MatrixXd& M) {

@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
     const int expected_dim = descriptor == "ab" ? 2 : 8;
     if (data.feature_dim != expected_dim) {
       throw std::invalid_argument(dataset_path + ":1: --descriptor " + descriptor + " needs " +
-                                  std::to_string(expected_dim) + " feature columns, the header has " +
+                                  std::to_string(expected_dim) +
+                                  " feature columns, the header has " +
                                   std::to_string(data.feature_dim));
     }
     options.gp.lengthscale = lengthscale > 0.0 ? lengthscale : (descriptor == "ab" ? 1.0 : 0.4);

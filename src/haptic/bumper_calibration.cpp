@@ -212,7 +212,9 @@ BumperCalibration BumperCalibration::fromYaml(const std::string& yaml_text_or_pa
     return has_t ? fromTable(readList("torques_Nm"), readList("forces_N")) : table4();
   }
   if (kind == "polynomial") {
-    if (!has_t) throw std::invalid_argument(who + ": kind 'polynomial' needs torques_Nm and forces_N");
+    if (!has_t) {
+      throw std::invalid_argument(who + ": kind 'polynomial' needs torques_Nm and forces_N");
+    }
     return fromPolynomialFit(readList("torques_Nm"), readList("forces_N"));
   }
   throw std::invalid_argument(who + ": key 'kind' must be 'spline' or 'polynomial', got '" +

@@ -113,7 +113,10 @@ TerrainDataset parseTerrainCsv(std::istream& in, const std::string& source) {
     if (seen.emplace(s.terrain, data.terrains.size()).second) data.terrains.push_back(s.terrain);
     data.samples.push_back(std::move(s));
   }
-  if (header.empty()) fail(std::max<std::size_t>(line_no, 1), "empty file, expected a header 'terrain,force,f1,...,fd'");
+  if (header.empty()) {
+    fail(std::max<std::size_t>(line_no, 1),
+         "empty file, expected a header 'terrain,force,f1,...,fd'");
+  }
   if (data.samples.empty()) fail(line_no, "no data rows after the header");
   return data;
 }

@@ -87,7 +87,8 @@ TEST(AppearanceDescriptor, ScaleSeparatesIndoorMaterialsAtUnitLengthscale) {
   // also under any pair of sim lightings
   for (float ka = 0.75f; ka <= 1.0f; ka += 0.05f) {
     for (float kb = 0.75f; kb <= 1.0f; kb += 0.05f) {
-      EXPECT_LT(kernelLexp1(abDescriptor(shade(kBrownWood, ka)), abDescriptor(shade(kWhiteWall, kb))),
+      EXPECT_LT(kernelLexp1(abDescriptor(shade(kBrownWood, ka)),
+                            abDescriptor(shade(kWhiteWall, kb))),
                 0.1);
       EXPECT_LT(kernelLexp1(abDescriptor(shade(kPurpleFabric, ka)),
                             abDescriptor(shade(kBrownWood, kb))),

@@ -187,7 +187,8 @@ TEST(GaussianProcess, BadArgumentsThrowInvalidArgumentNamingThem) {
   EXPECT_THROW(gp.predict(Eigen::Vector3d(1, 2, 3)), std::invalid_argument);
   Eigen::VectorXd m, v;
   EXPECT_THROW(gp.predict(Eigen::MatrixXd::Zero(4, 3), m, v), std::invalid_argument);
-  EXPECT_THROW(gp.fit(Eigen::MatrixXd::Zero(4, 2), Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(gp.fit(Eigen::MatrixXd::Zero(4, 2), Eigen::VectorXd::Zero(3)),
+               std::invalid_argument);
 }
 
 TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {

@@ -113,7 +113,8 @@ TEST(SequentialReplay, BadCsvErrorsNameTheLine) {
   EXPECT_NE(parseError("").find("t.csv:1: empty file"), std::string::npos);
   EXPECT_NE(parseError("name,force,f1\n").find("t.csv:1: expected a header"), std::string::npos);
   EXPECT_NE(parseError("terrain,force,f1\n").find("no data rows"), std::string::npos);
-  EXPECT_NE(parseError("terrain,force,f1,f2\na,1,0.5,0.5\nb,2,0.5\n").find("t.csv:3: expected 4 columns, got 3"),
+  EXPECT_NE(parseError("terrain,force,f1,f2\na,1,0.5,0.5\nb,2,0.5\n")
+                .find("t.csv:3: expected 4 columns, got 3"),
             std::string::npos);
   EXPECT_NE(parseError("terrain,force,f1\na,1,0.5\n\nb,x1,0.5\n").find("t.csv:4: column 'force'"),
             std::string::npos);

@@ -111,9 +111,8 @@ std::optional<HistogramDescriptor> histogramDescriptor(CellIndex centre,
 /// A^hist from a dense colour layer and an observed mask (non-zero = observed) over the same
 /// window; cells outside the window count as unobserved.
 /// @throw std::invalid_argument if the two layers' windows differ or params are invalid.
-std::optional<HistogramDescriptor> histogramDescriptor(const GridLayer<Rgb8>& colors,
-                                                       const GridLayer<std::uint8_t>& observed,
-                                                       CellIndex centre,
-                                                       const HistogramDescriptorParams& params = {});
+std::optional<HistogramDescriptor> histogramDescriptor(
+    const GridLayer<Rgb8>& colors, const GridLayer<std::uint8_t>& observed, CellIndex centre,
+    const HistogramDescriptorParams& params = {});
 
 }  // namespace haptic_exploration

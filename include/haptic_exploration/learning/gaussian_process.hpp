@@ -77,7 +77,8 @@ class GaussianProcess {
   /// out(i, j) = K(A.row(i), B.row(j)) (eq. 19) for A (p x d) and B (q x d); out must be p x q.
   /// Vectorised over the rows of A (one contiguous column per input dimension).
   void kernelMatrix(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                    const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref<Eigen::MatrixXd> out) const;
+                    const Eigen::Ref<const Eigen::MatrixXd>& B,
+                    Eigen::Ref<Eigen::MatrixXd> out) const;
   /// Training inputs, row i = sample i (n x d view).
   Eigen::Ref<const Eigen::MatrixXd> inputs() const;
   /// Training targets (n).

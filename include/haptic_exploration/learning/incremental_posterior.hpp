@@ -57,7 +57,9 @@ class IncrementalPosterior {
   Prediction prediction(std::size_t slot) const;
   double mean(std::size_t slot) const;
   double variance(std::size_t slot) const;
-  Eigen::VectorXd queryInput(std::size_t slot) const { return Q_.row(static_cast<Eigen::Index>(slot)).transpose(); }
+  Eigen::VectorXd queryInput(std::size_t slot) const {
+    return Q_.row(static_cast<Eigen::Index>(slot)).transpose();
+  }
 
  private:
   void growRows(std::size_t rows);
