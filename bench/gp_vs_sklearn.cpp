@@ -10,7 +10,8 @@
 //     BM_FullPredict      a fresh batch predict of all m queries (O(m n^2)), what a
 //                         non-incremental predictor (and sklearn) pays after every sample
 //     BM_ForcePredictorNewHapticCell  the same through ForcePredictor with 100k obstacle cells
-//                         that share ~3k distinct A^AB descriptors (the realistic map case)
+//                         that share ~2k distinct A^AB descriptors (the realistic map case)
+//     BM_ForcePredictorReadAllCells   reading all 100k cells' predictions afterwards
 //
 // Data: d = 2 mimics A^AB (uniform in [-5, 5]^2, l_exp = 1); d = 8 mimics A^hist (normalised
 // histograms of 29 cells drawn from a random colour mix, l_exp = 0.4). Targets uniform in
@@ -98,7 +99,9 @@ Cache& cached(int n, int d, int m, bool with_posterior) {
   if (with_posterior && !cache.posterior) {
     cache.posterior = std::make_unique<he::IncrementalPosterior>(d, params(cache.data));
     cache.posterior->reserve(static_cast<std::size_t>(m), static_cast<std::size_t>(n + 1));
-    for (int i = 0; i < n; ++i) cache.posterior->addSample(cache.data.X.row(i).transpose(), cache.data.y[i]);
+    for (int i = 0; i < n; ++i) {
+      cache.posterior->addSample(cache.data.X.row(i).transpose(), cache.data.y[i]);
+    }
     cache.posterior->setQueries(cache.data.Xq);
   }
   return cache;
@@ -153,21 +156,23 @@ void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
   he::ForcePredictor predictor;
   predictor.reserve(4000, static_cast<std::size_t>(n + 1));
   std::vector<Eigen::VectorXd> palette;
-  for (int i = 0; i < 3000; ++i) palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  for (int i = 0; i < 3000; ++i) {
+    palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  }
   std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
   for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
   std::uniform_real_distribution<double> f(0.0, 14.0);
-  for (int i = 0; i < n; ++i) predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  for (int i = 0; i < n; ++i) {
+    predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  }
   state.counters["distinct_descriptors"] = static_cast<double>(predictor.distinctDescriptorCount());
   state.counters["obstacle_cells"] = static_cast<double>(predictor.obstacleCount());
   int next = n;
   for (auto _ : state) {
-    // one new haptic cell, then read every obstacle cell's fresh prediction
+    // one new haptic cell: the shared predictions of all 100k cells are refreshed
     predictor.addOrUpdateTraining({-1 - next, 0}, palette[pick(rng)], f(rng));
     ++next;
-    double sum = 0.0;
-    predictor.forEachPrediction([&](he::CellIndex, const he::ForcePrediction& p) { sum += p.variance; });
-    benchmark::DoNotOptimize(sum);
+    benchmark::DoNotOptimize(predictor.prediction({0, 0}));
   }
   state.counters["final_n"] = static_cast<double>(predictor.trainingSize());
 }
@@ -183,11 +188,40 @@ BENCHMARK(BM_GpAdd)->ArgsProduct({{50, 200, 1000}, {2, 8}})->ArgNames({"n", "d"}
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RefreshPosterior)->Apply(configs);
 BENCHMARK(BM_FullPredict)->Apply(configs);
-BENCHMARK(BM_ForcePredictorNewHapticCell)->Arg(200)->ArgName("n")->Unit(benchmark::kMillisecond);
+// Fixed iterations: every iteration adds a sample, so n runs from 200 to 300.
+BENCHMARK(BM_ForcePredictorNewHapticCell)->Arg(200)->ArgName("n")->Iterations(100)
+    ->Unit(benchmark::kMillisecond);
+
+// Reading every obstacle cell's prediction (what a planner or a publisher does after a change).
+void BM_ForcePredictorReadAllCells(benchmark::State& state) {
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> ab(-30, 30);
+  he::ForcePredictor predictor;
+  std::vector<Eigen::VectorXd> palette;
+  for (int i = 0; i < 3000; ++i) {
+    palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  }
+  std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
+  for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
+  std::uniform_real_distribution<double> f(0.0, 14.0);
+  for (int i = 0; i < 200; ++i) {
+    predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  }
+  for (auto _ : state) {
+    double sum = 0.0;
+    predictor.forEachPrediction(
+        [&](he::CellIndex, const he::ForcePrediction& p) { sum += p.entropy_nat; });
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["cells"] =
+      static_cast<double>(predictor.obstacleCount() + predictor.trainingSize());
+}
+BENCHMARK(BM_ForcePredictorReadAllCells)->Unit(benchmark::kMillisecond);
 
 void writeArray(const std::string& path, const double* data, std::size_t count) {
   std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(count * sizeof(double)));
+  out.write(reinterpret_cast<const char*>(data),
+            static_cast<std::streamsize>(count * sizeof(double)));
   if (!out) throw std::runtime_error("cannot write " + path);
 }
 void writeMatrix(const std::string& path, const Eigen::MatrixXd& M) {

@@ -187,7 +187,8 @@ TEST(GaussianProcess, BadArgumentsThrowInvalidArgumentNamingThem) {
   EXPECT_THROW(gp.predict(Eigen::Vector3d(1, 2, 3)), std::invalid_argument);
   Eigen::VectorXd m, v;
   EXPECT_THROW(gp.predict(Eigen::MatrixXd::Zero(4, 3), m, v), std::invalid_argument);
-  EXPECT_THROW(gp.fit(Eigen::MatrixXd::Zero(4, 2), Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(gp.fit(Eigen::MatrixXd::Zero(4, 2), Eigen::VectorXd::Zero(3)),
+               std::invalid_argument);
 }
 
 TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {
@@ -230,6 +231,21 @@ TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {
     EXPECT_NEAR(post.mean(3), before.mean, 1e-9);
     EXPECT_NEAR(post.variance(3), before.variance, 1e-9);
   }
+}
+
+TEST(IncrementalPosterior, FailedSampleLeavesThePosteriorUnchanged) {
+  GaussianProcessParams params;
+  params.noise_variance = 1e-300;  // duplicates become numerically singular
+  IncrementalPosterior post(1, params);
+  post.addSample(Eigen::VectorXd::Constant(1, 0.0), 1.0);
+  const std::size_t slot = post.addQuery(Eigen::VectorXd::Constant(1, 0.5));
+  const Prediction before = post.prediction(slot);
+  EXPECT_THROW(post.addSample(Eigen::VectorXd::Constant(1, 0.0), 2.0), std::runtime_error);
+  EXPECT_THROW(post.addSample(Eigen::VectorXd::Constant(1, NAN), 2.0), std::invalid_argument);
+  EXPECT_EQ(post.gp().size(), 1u);
+  EXPECT_EQ(post.mean(slot), before.mean);
+  EXPECT_EQ(post.variance(slot), before.variance);
+  EXPECT_THROW(post.removeQuery(slot + 1), std::invalid_argument);
 }
 
 TEST(IncrementalPosterior, SetQueriesEqualsAddQuery) {

@@ -8,6 +8,14 @@
 // distinct descriptors (a few thousand), not with the map. The posterior of those queries is kept
 // by IncrementalPosterior: one new haptic cell costs O(m n) for all m queries (a rank-one
 // refresh), a re-fused force O(m n) too, a new obstacle descriptor O(n^2).
+//
+// Typical wiring (one map update / one haptic burst):
+//   predictor.updateObstacles(new_or_recoloured_obstacles, cells_no_longer_obstacles);
+//   predictor.updateTraining(haptic_map.takeChangedCells(),
+//       [&](CellIndex c) { return p_geom(c) == 0; },
+//       [&](CellIndex c) -> std::optional<Eigen::VectorXd> { return descriptorOf(c); },
+//       [&](CellIndex c) { return haptic_map.find(c)->force_N; });
+//   predictor.forEachPrediction([&](CellIndex c, const ForcePrediction& p) { ... });
 
 #include <Eigen/Core>
 #include <array>
@@ -159,14 +167,19 @@ class ForcePredictor {
                const char* who) const;
   void release(GroupMap::value_type* group);
   ForcePrediction hapticPrediction(double force_N) const;
-  ForcePrediction slotPrediction(std::size_t slot) const;
+  const ForcePrediction& slotPrediction(std::size_t slot) const { return slot_cache_[slot]; }
   ForcePrediction fromPosterior(const Prediction& p) const;
+  void refreshSlot(std::size_t slot);
+  void refreshAllSlots();
 
   ForcePredictorParams params_;
   IncrementalPosterior posterior_;
   GroupMap groups_;  // node-based: element pointers stay valid across rehashes
   std::unordered_map<CellIndex, GroupMap::value_type*, CellIndexHash> obstacles_;
   std::unordered_map<CellIndex, TrainingSample, CellIndexHash> training_;
+  // mu, sigma^2, entropy and p_predict per query slot, refreshed eagerly after every training
+  // change (O(distinct descriptors) logs), so reading 100k cells is pure lookups.
+  std::vector<ForcePrediction> slot_cache_;
 };
 
 }  // namespace haptic_exploration
