@@ -15,8 +15,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <unistd.h>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -346,10 +348,21 @@ void reportAgreement(int width, int height) {
 // Console output plus a closing line per resolution: how many times faster the rasteriser is.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
+  RatioReporter()
+      : ConsoleReporter(isatty(fileno(stdout)) ? OO_Defaults : OO_Tabular) {}
+
   void ReportRuns(const std::vector<Run>& runs) override {
+    // Per-iteration wall time; with --benchmark_repetitions the median aggregate wins.
     for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Iteration && run.iterations > 0) {
-        ms_[run.benchmark_name()] = 1e3 * run.real_accumulated_time / static_cast<double>(run.iterations);
+      const std::string name = run.run_name.str();
+      if (run.run_type == Run::RT_Iteration && run.iterations > 0 && !median_.count(name)) {
+        ms_[name] = 1e3 * run.real_accumulated_time / static_cast<double>(run.iterations);
+        cpu_ms_[name] = 1e3 * run.cpu_accumulated_time / static_cast<double>(run.iterations);
+      } else if (run.run_type == Run::RT_Aggregate && run.aggregate_name == "median") {
+        const double to_ms = 1e3 / benchmark::GetTimeUnitMultiplier(run.time_unit);
+        ms_[name] = run.GetAdjustedRealTime() * to_ms;
+        cpu_ms_[name] = run.GetAdjustedCPUTime() * to_ms;
+        median_.insert(name);
       }
     }
     ConsoleReporter::ReportRuns(runs);
@@ -360,14 +373,19 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const auto raster = ms_.find(std::string("BM_RasterizerFrame/") + size);
       const auto bullet = ms_.find(std::string("BM_BulletRayCastFrame/") + size);
       if (raster != ms_.end() && bullet != ms_.end()) {
-        std::printf("%s: rasteriser %.3f ms/frame, Bullet ray casts %.2f ms/frame: %.1fx faster\n", size,
-                    raster->second, bullet->second, bullet->second / raster->second);
+        const double raster_cpu = cpu_ms_[raster->first], bullet_cpu = cpu_ms_[bullet->first];
+        std::printf(
+            "%s: rasteriser %.3f ms/frame (CPU %.3f ms), Bullet ray casts %.2f ms/frame (CPU %.2f ms): "
+            "%.1fx faster in wall time, %.1fx in CPU time\n",
+            size, raster->second, raster_cpu, bullet->second, bullet_cpu, bullet->second / raster->second,
+            bullet_cpu / raster_cpu);
       }
     }
   }
 
  private:
-  std::map<std::string, double> ms_;
+  std::map<std::string, double> ms_, cpu_ms_;
+  std::set<std::string> median_;
 };
 
 }  // namespace
