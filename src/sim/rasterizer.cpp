@@ -26,6 +26,7 @@ enum Outcode : std::uint8_t {
   kRight = 1u << 2,
   kTop = 1u << 3,
   kBottom = 1u << 4,
+  kInvalid = 1u << 5,  // not finite (an exploded cloth node): the triangle is skipped
 };
 
 // floor(a / b) and ceil(a / b) for b > 0 (C++ division truncates toward zero).
@@ -98,8 +99,9 @@ Rasterizer::Vertex Rasterizer::makeVertex(const Eigen::Vector3f& p) const {
   if (p.x() > max_x_over_z_ * z) code |= kRight;
   if (p.y() < min_y_over_z_ * z) code |= kTop;
   if (p.y() > max_y_over_z_ * z) code |= kBottom;
+  if (!p.allFinite()) code = kInvalid;
   v.outcode = code;
-  if (!(code & kNear)) project(v);
+  if (!(code & (kNear | kInvalid))) project(v);
   return v;
 }
 
@@ -111,6 +113,10 @@ void Rasterizer::project(Vertex& v) const {
   const float w = std::clamp(static_cast<float>(intrinsics_.fy) * v.p.y() * inv_z +
                                  static_cast<float>(intrinsics_.cy),
                              -kMaxAbsPixel, kMaxAbsPixel);
+  if (!std::isfinite(u) || !std::isfinite(w)) {  // NaN survives the clamp
+    v.outcode |= kInvalid;
+    return;
+  }
   v.x = std::lround(u * static_cast<float>(kSubpixel));
   v.y = std::lround(w * static_cast<float>(kSubpixel));
   v.inv_z = inv_z;
@@ -171,6 +177,10 @@ void Rasterizer::drawTriangle(const Eigen::Vector3f& a_optical, const Eigen::Vec
 }
 
 void Rasterizer::drawTriangle(const Vertex& a, const Vertex& b, const Vertex& c, Rgb8 color) {
+  if ((a.outcode | b.outcode | c.outcode) & kInvalid) {
+    ++stats_.invalid;
+    return;
+  }
   // 1/z over the image, exactly: with the triangle's plane n . p = d and the pixel ray
   // r(u, v) = ((u - cx) / fx, (v - cy) / fy, 1), the point seen is p = z r, so
   // 1/z = n . r(u, v) / d, affine in (u, v). Taking it from the 3D plane rather than from the
@@ -214,6 +224,10 @@ void Rasterizer::clipAndDraw(const Vertex& a, const Vertex& b, const Vertex& c, 
       v.p = pi + s * (po - pi);
       v.p.z() = near_clip_m_;
       project(v);
+      if (v.outcode & kInvalid) {
+        ++stats_.invalid;
+        return;
+      }
       poly[n++] = v;
     }
   }

@@ -341,6 +341,27 @@ TEST(Rasterizer, FrustumCullingNeverDropsAVisibleTriangle) {
   EXPECT_LT(fragile_pixels, robust_pixels / 100);
 }
 
+TEST(Rasterizer, NonFiniteVerticesSkipTheirTrianglesOnly) {
+  const CameraIntrinsics k = smallIntrinsics();
+  Rasterizer r(k, 0.01f);
+  r.clear(Rgb8{});
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  r.drawTriangle({-5.f, -5.f, 2.f}, {5.f, -5.f, 2.f}, {0.f, nan, 2.f}, Rgb8{1, 0, 0});
+  r.drawTriangle({-5.f, -5.f, 2.f}, {inf, -5.f, 2.f}, {0.f, 5.f, 2.f}, Rgb8{1, 0, 0});
+  // A vertex so far aside that its projection overflows a float: clamped to the guard band,
+  // the triangle is still drawn (and must not break the integer edge functions).
+  r.drawTriangle({0.f, 0.f, 2.f}, {1e38f, 0.f, 0.5f}, {0.f, 1.f, 2.f}, Rgb8{1, 0, 0});
+  r.drawTriangle({-50.f, -50.f, 3.f}, {50.f, -50.f, 3.f}, {0.f, 80.f, 3.f}, Rgb8{7, 7, 7});
+  EXPECT_EQ(r.stats().invalid, 2u);
+  for (std::size_t p = 0; p < r.color().size(); ++p) {
+    if (r.color()[p] == (Rgb8{7, 7, 7})) continue;
+    ASSERT_EQ(r.color()[p], (Rgb8{1, 0, 0}));  // the clamped triangle
+  }
+  EXPECT_EQ(r.color()[static_cast<std::size_t>(47 * k.width)], (Rgb8{7, 7, 7}));
+  EXPECT_EQ(r.color()[static_cast<std::size_t>(24 * k.width + 40)], (Rgb8{1, 0, 0}));
+}
+
 TEST(Rasterizer, LightingShadesByTwoSidedLambert) {
   const CameraIntrinsics k = smallIntrinsics();
   Rasterizer r(k, 0.01f);

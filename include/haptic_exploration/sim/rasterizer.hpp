@@ -45,6 +45,7 @@ struct RasterizerStats {
   std::size_t culled = 0;      ///< rejected: all vertices outside one frustum plane
   std::size_t clipped = 0;     ///< crossed the near plane and were clipped
   std::size_t rasterized = 0;  ///< (sub-)triangles that reached the edge-function fill
+  std::size_t invalid = 0;     ///< skipped: a vertex (or its projection) not finite
 };
 
 class Rasterizer {
@@ -63,7 +64,8 @@ class Rasterizer {
   void clear(Rgb8 background);
 
   /// Draws every triangle of `mesh_world` seen from the camera whose pose is T_world_optical
-  /// (the argument is its inverse, T_optical_world). Shading uses `light`.
+  /// (the argument is its inverse, T_optical_world). Shading uses `light`. Triangles with a
+  /// non-finite vertex (a diverged soft body) are skipped and counted in stats().invalid.
   /// @throws std::invalid_argument if the mesh is malformed (triangles not a multiple of 3,
   ///         a colour count that differs from the triangle count, an index out of range).
   void drawMesh(const ColoredMesh& mesh_world, const Eigen::Isometry3f& T_optical_world,
