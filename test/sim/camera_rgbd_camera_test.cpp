@@ -251,6 +251,19 @@ TEST(RgbdCamera, LightingVariesTheSameMaterialWithOrientation) {
   EXPECT_EQ(at(0.6f, 0.f, 2.0f), brown);  // ambient + diffuse = 1
   const Rgb8 side = at(0.3f, 0.f, 2.3f);  // 0.75 * colour
   EXPECT_EQ(side, (Rgb8{104, 68, 32}));
+
+  // The default light (travelling along (0.3, 0.2, -1) in the world) on a floor seen by a forward
+  // camera: 0.75 + 0.25 * 1 / |(0.3, 0.2, -1)| = 0.985 of the colour.
+  RgbdCameraParams defaults = noiseless();
+  defaults.lighting_enabled = true;
+  RgbdCamera lit(defaults);
+  const RgbdFrame floor = lit.render({quadMesh({-10.f, -10.f, 0.f}, {10.f, -10.f, 0.f}, {10.f, 10.f, 0.f},
+                                               {-10.f, 10.f, 0.f}, Rgb8{200, 100, 0})},
+                                     forwardCamera({0.0, 0.0, 0.3}), 0.0);
+  const double k_floor = 0.75 + 0.25 / std::sqrt(0.09 + 0.04 + 1.0);
+  EXPECT_EQ(floor.color[pixel(k, 160, 200)],
+            (Rgb8{static_cast<std::uint8_t>(std::lround(200 * k_floor)),
+                  static_cast<std::uint8_t>(std::lround(100 * k_floor)), 0}));
 }
 
 TEST(RgbdCamera, WallThroughTheNearPlaneStillFillsTheImage) {

@@ -34,13 +34,13 @@ struct RgbdCameraParams {
   /// 57 mm at 4 m. 0 disables the noise.
   double depth_noise_coeff_per_m = 0.0036;
   /// Geometry nearer than this plane is clipped away (not drawn at all) [m]; must be in
-  /// (0, min_range_m]. Triangles crossing it are clipped, never dropped.
+  /// [1e-4, min_range_m]. Triangles crossing it are clipped, never dropped.
   double near_clip_m = 0.01;
   /// Lighting: one directional light plus ambient, two-sided Lambertian, so one material varies a
   /// little with surface orientation, as it does in a real image: colour * (ambient + diffuse *
   /// |cos(angle between the face normal and the light)|). With the defaults a face turned to the
   /// light keeps its colour, a face edge-on to it is 25% darker; a floor under the default light
-  /// gets 0.98, a wall 0.76-0.78. false keeps every triangle's colour exactly.
+  /// gets 0.98, an axis-aligned wall 0.80-0.82. false keeps every triangle's colour exactly.
   bool lighting_enabled = true;
   Eigen::Vector3d light_direction_world = Eigen::Vector3d(0.3, 0.2, -1.0);  ///< light travel, world
   double ambient = 0.75;             ///< [0, 1]
