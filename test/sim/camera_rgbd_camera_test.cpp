@@ -88,6 +88,40 @@ TEST(RgbdCamera, PlaneAtKnownDistanceGivesItsDistanceAsDepthEverywhere) {
   EXPECT_EQ(frame.cloud_optical.size(), 320 * 240);
 }
 
+struct PlaneCase {
+  int width;
+  int height;
+  float distance_m;
+};
+
+class RgbdCameraPlaneSweep : public ::testing::TestWithParam<PlaneCase> {};
+
+TEST_P(RgbdCameraPlaneSweep, FrontoParallelPlaneDepthAndCloudAreAnalytic) {
+  const PlaneCase c = GetParam();
+  RgbdCameraParams params = noiseless();
+  params.width = c.width;
+  params.height = c.height;
+  RgbdCamera camera(params);
+  const RgbdFrame frame =
+      camera.render({frontWall(c.distance_m, Rgb8{3, 4, 5})}, Eigen::Isometry3d::Identity(), 0.0);
+  const CameraIntrinsics& k = frame.intrinsics;
+  ASSERT_EQ(frame.cloud_optical.size(), c.width * c.height);
+  for (const float d : frame.depth_m) ASSERT_NEAR(d, c.distance_m, 1e-3f);
+  // The outermost pixel centres sit half a pixel inside the field of view's edges.
+  const Eigen::Vector3f first = frame.cloud_optical.points.col(0);
+  const Eigen::Vector3f last = frame.cloud_optical.points.col(c.width * c.height - 1);
+  const double half_px_x = 0.5 / k.fx, half_px_y = 0.5 / k.fy;
+  EXPECT_NEAR(-first.x() / first.z(), std::tan(43.5 * M_PI / 180.0) - half_px_x, 1e-5);
+  EXPECT_NEAR(-first.y() / first.z(), std::tan(29.0 * M_PI / 180.0) - half_px_y, 1e-5);
+  EXPECT_NEAR(last.x() / last.z(), std::tan(43.5 * M_PI / 180.0) - half_px_x, 1e-5);
+  EXPECT_NEAR(last.y() / last.z(), std::tan(29.0 * M_PI / 180.0) - half_px_y, 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(ResolutionsAndDistances, RgbdCameraPlaneSweep,
+                         ::testing::Values(PlaneCase{320, 240, 0.5f}, PlaneCase{320, 240, 3.9f},
+                                           PlaneCase{640, 480, 1.7f}, PlaneCase{641, 479, 2.3f},
+                                           PlaneCase{64, 48, 0.21f}));
+
 TEST(RgbdCamera, CameraPoseInTheWorldIsRespected) {
   RgbdCamera camera(noiseless());
   // A wall 3 m ahead of a camera at (1, 2, 0.3) looking along world +x, and a red box above the
