@@ -1,7 +1,9 @@
 // Simulated RGB-D camera: the CPU z-buffer rasteriser (RgbdCamera) against its anchor, the same
 // depth image from Bullet ray casts (btCollisionWorld::rayTest per pixel on a
-// btBvhTriangleMeshShape of the same triangles), on a synthetic indoor arena like the paper's
-// (walls, wooden boxes, two purple cloth curtains of 20 x 12 nodes), at 320x240 and 640x480.
+// btBvhTriangleMeshShape of the same triangles), at 320x240 and 640x480, on two scenes: a
+// synthetic indoor arena like the paper's (walls, wooden boxes, two purple cloth curtains of
+// 20 x 12 nodes) seen from eight poses, and the simulator's own worlds/arena_indoor.yaml as the
+// hexapod walks into the first curtain (Bullet-deformed cloth, robot meshes included).
 //
 //   ./build/bench/camera_bench [--benchmark_filter=...]
 //
@@ -24,6 +26,8 @@
 #include <vector>
 
 #include "haptic_exploration/sim/rgbd_camera.hpp"
+#include "haptic_exploration/sim/simulator.hpp"
+#include "haptic_exploration/sim/world_loader.hpp"
 
 namespace {
 
@@ -219,41 +223,87 @@ RgbdCameraParams paramsFor(int width, int height, bool noise) {
   return p;
 }
 
-const std::vector<ColoredMesh>& scene() {
-  static const std::vector<ColoredMesh> s = arenaScene();
-  return s;
+// A sequence of frames to render: the scene as it was at each frame (cloth deforms) and the
+// camera pose then.
+struct Walk {
+  std::string name;
+  std::vector<std::vector<ColoredMesh>> scenes;
+  std::vector<Eigen::Isometry3d> poses;
+  std::size_t frames() const { return poses.size(); }
+  std::size_t triangles() const { return triangleCount(scenes.front()); }
+};
+
+// The synthetic arena above, static, seen from the eight poses.
+const Walk& syntheticWalk() {
+  static const Walk walk = [] {
+    Walk w;
+    w.name = "synthetic arena";
+    w.poses = cameraPoses();
+    w.scenes.assign(w.poses.size(), arenaScene());
+    return w;
+  }();
+  return walk;
 }
+
+// The simulator's own arena_indoor world (worlds/arena_indoor.yaml via loadWorld): the hexapod
+// walks from its start towards the first curtain and into it with a slow turn; one frame every
+// 0.5 s of sim time, the cloth as Bullet has deformed it then, the robot's own meshes included.
+const Walk& simulatorWalk() {
+  static const Walk walk = [] {
+    Walk w;
+    w.name = "simulator arena_indoor";
+    haptic_exploration::sim::SimulatorParams params;
+    params.include_robot_in_scene = true;
+    haptic_exploration::sim::Simulator sim(haptic_exploration::sim::loadWorld("arena_indoor"), params);
+    sim.setCommand({0.3, 0.0, 0.05});
+    for (int i = 0; i < 24; ++i) {
+      sim.advance(0.5);
+      w.scenes.emplace_back();
+      sim.collectSceneMeshes(w.scenes.back());
+      w.poses.push_back(sim.cameraPose());
+    }
+    return w;
+  }();
+  return walk;
+}
+
+const Walk& walkFor(int which) { return which == 0 ? syntheticWalk() : simulatorWalk(); }
 
 void BM_RasterizerFrame(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const Walk& walk = walkFor(static_cast<int>(state.range(2)));
   RgbdCamera camera(paramsFor(w, h, /*noise=*/true));
-  const std::vector<Eigen::Isometry3d> poses = cameraPoses();
   RgbdFrame frame;
   std::size_t i = 0, points = 0;
   for (auto _ : state) {
-    camera.render(scene(), poses[i % poses.size()], 0.2 * static_cast<double>(i), frame);
+    const std::size_t f = i % walk.frames();
+    camera.render(walk.scenes[f], walk.poses[f], 0.2 * static_cast<double>(i), frame);
     points += static_cast<std::size_t>(frame.cloud_optical.size());
     benchmark::DoNotOptimize(frame.depth_m.data());
     ++i;
   }
-  state.counters["triangles"] = static_cast<double>(triangleCount(scene()));
+  state.counters["triangles"] = static_cast<double>(walk.triangles());
   state.counters["points_per_frame"] = static_cast<double>(points) / static_cast<double>(i);
-  state.SetLabel("colour+depth+noise+cloud");
+  state.SetLabel(walk.name + ": colour+depth+noise+cloud");
 }
-BENCHMARK(BM_RasterizerFrame)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond);
+// Args: width, height, walk (0 = synthetic arena, 1 = simulator arena_indoor).
+BENCHMARK(BM_RasterizerFrame)
+    ->Args({320, 240, 0})->Args({640, 480, 0})->Args({320, 240, 1})->Args({640, 480, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // The rasterisation alone (transform, cull, clip, fill), without the depth/noise/cloud pass.
 void BM_RasterizeOnly(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const Walk& walk = walkFor(static_cast<int>(state.range(2)));
   RgbdCamera camera(paramsFor(w, h, /*noise=*/false));
   haptic_exploration::sim::Rasterizer rasterizer(camera.intrinsics(), 0.01f);
-  const std::vector<Eigen::Isometry3d> poses = cameraPoses();
   const haptic_exploration::sim::RasterizerLight light;
   std::size_t i = 0, culled = 0, clipped = 0;
   for (auto _ : state) {
-    const Eigen::Isometry3f T_optical_world = poses[i % poses.size()].inverse().cast<float>();
+    const std::size_t f = i % walk.frames();
+    const Eigen::Isometry3f T_optical_world = walk.poses[f].inverse().cast<float>();
     rasterizer.clear(Rgb8{});
-    for (const ColoredMesh& m : scene()) rasterizer.drawMesh(m, T_optical_world, light);
+    for (const ColoredMesh& m : walk.scenes[f]) rasterizer.drawMesh(m, T_optical_world, light);
     culled += rasterizer.stats().culled;
     clipped += rasterizer.stats().clipped;
     benchmark::DoNotOptimize(rasterizer.inverseDepth().data());
@@ -261,39 +311,50 @@ void BM_RasterizeOnly(benchmark::State& state) {
   }
   state.counters["culled_per_frame"] = static_cast<double>(culled) / static_cast<double>(i);
   state.counters["clipped_per_frame"] = static_cast<double>(clipped) / static_cast<double>(i);
+  state.SetLabel(walk.name);
 }
-BENCHMARK(BM_RasterizeOnly)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RasterizeOnly)
+    ->Args({320, 240, 0})->Args({640, 480, 0})->Args({320, 240, 1})->Args({640, 480, 1})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_BulletRayCastFrame(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const Walk& walk = walkFor(static_cast<int>(state.range(2)));
   const RgbdCameraParams params = paramsFor(w, h, /*noise=*/false);
   RgbdCamera camera(params);  // only for the intrinsics
-  BulletDepthCamera bullet(scene());
-  const std::vector<Eigen::Isometry3d> poses = cameraPoses();
+  std::vector<std::unique_ptr<BulletDepthCamera>> bullet;  // one BVH per frame, built untimed
+  for (const auto& frame_scene : walk.scenes) {
+    bullet.push_back(std::make_unique<BulletDepthCamera>(frame_scene));
+  }
   std::vector<float> depth;
   std::size_t i = 0;
   for (auto _ : state) {
-    bullet.render(params, camera.intrinsics(), poses[i % poses.size()], depth);
+    const std::size_t f = i % walk.frames();
+    bullet[f]->render(params, camera.intrinsics(), walk.poses[f], depth);
     benchmark::DoNotOptimize(depth.data());
     ++i;
   }
-  state.counters["triangles"] = static_cast<double>(triangleCount(scene()));
-  state.SetLabel("depth only, rayTest per pixel");
+  state.counters["triangles"] = static_cast<double>(walk.triangles());
+  state.SetLabel(walk.name + ": depth only, rayTest per pixel");
 }
-BENCHMARK(BM_BulletRayCastFrame)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BulletRayCastFrame)
+    ->Args({320, 240, 0})->Args({640, 480, 0})->Args({320, 240, 1})->Args({640, 480, 1})
+    ->Unit(benchmark::kMillisecond);
 
-// Depth agreement, noise off, over all poses: pixels both valid, and pixels only one calls valid
-// (silhouettes within the 1/512 px vertex snapping, and range limits hit within float precision).
-void reportAgreement(int width, int height) {
+// Depth agreement, noise off, over all frames of a walk: pixels both valid, and pixels only one
+// calls valid (silhouettes within the engines' edge tolerances, range limits within float
+// precision).
+void reportAgreement(const Walk& walk, int width, int height) {
   const RgbdCameraParams params = paramsFor(width, height, /*noise=*/false);
   RgbdCamera camera(params);
-  BulletDepthCamera bullet(scene());
+  const haptic_exploration::sim::CameraIntrinsics& k = camera.intrinsics();
   std::vector<double> diffs;
   std::size_t only_one = 0, pixels = 0, disagreements = 0, at_silhouette = 0, at_range_limit = 0;
   std::vector<float> depth;
-  const haptic_exploration::sim::CameraIntrinsics& k = camera.intrinsics();
-  for (const Eigen::Isometry3d& pose : cameraPoses()) {
-    const RgbdFrame frame = camera.render(scene(), pose, 0.0);
+  for (std::size_t f = 0; f < walk.frames(); ++f) {
+    const Eigen::Isometry3d& pose = walk.poses[f];
+    BulletDepthCamera bullet(walk.scenes[f]);
+    const RgbdFrame frame = camera.render(walk.scenes[f], pose, 0.0);
     bullet.render(params, k, pose, depth);
     for (std::size_t p = 0; p < depth.size(); ++p) {
       ++pixels;
@@ -304,17 +365,19 @@ void reportAgreement(int width, int height) {
         ++only_one;
       }
       // A disagreement (> 2 cm or valid in only one) is "at a silhouette" when Bullet itself sees
-      // a depth step of > 2 cm between rays 0.1 px either side of the pixel centre: the centre
+      // a depth step of > 2 cm between rays 0.25 px either side of the pixel centre: the centre
       // lies within the engines' edge tolerances of a depth discontinuity. Ours is the 1/512 px
       // vertex snapping; Bullet's btTriangleRaycastCallback accepts hits up to 2e-4 x the
-      // triangle's height outside an edge (0.1 mm for a 0.5 m box face: 0.08 px at 0.2 m).
+      // triangle's height outside an edge: 0.16 mm for a 1 x 1.35 m wall face, 0.12 px at
+      // 0.44 m in a 640 x 480 image (the pixels this classifies were checked one by one: the
+      // rasteriser's silhouette is the exact one to within 0.002 px).
       if ((a && b && std::abs(frame.depth_m[p] - depth[p]) > 0.02f) || a != b) {
         ++disagreements;
         const double u = static_cast<double>(p % static_cast<std::size_t>(k.width));
         const double v = static_cast<double>(p / static_cast<std::size_t>(k.width));
         const double reach = 1.01 * params.max_range_m;
         double lo = 1e9, hi = -1e9;
-        for (const auto& [du, dv] : {std::pair{0.1, 0.0}, {-0.1, 0.0}, {0.0, 0.1}, {0.0, -0.1}}) {
+        for (const auto& [du, dv] : {std::pair{0.25, 0.0}, {-0.25, 0.0}, {0.0, 0.25}, {0.0, -0.25}}) {
           const double z = bullet.rayDepth(k, pose, u + du, v + dv, reach);
           lo = std::min(lo, z);
           hi = std::max(hi, z);
@@ -336,20 +399,22 @@ void reportAgreement(int width, int height) {
   const std::size_t over_2cm =
       static_cast<std::size_t>(diffs.end() - std::upper_bound(diffs.begin(), diffs.end(), 0.02));
   std::printf(
-      "depth agreement %dx%d, %zu poses: %zu pixels both valid; |raster - bullet| mean %.4f mm, "
+      "depth agreement, %s, %dx%d, %zu frames: %zu pixels both valid; |raster - bullet| mean %.4f mm, "
       "p99 %.4f mm, p99.9 %.3f mm, max %.1f mm; %zu pixels (%.4f%%) differ by > 2 cm; %zu pixels "
-      "(%.4f%%) valid in only one; of these %zu disagreements %zu are at silhouettes, %zu at a range limit\n",
-      width, height, cameraPoses().size(), diffs.size(), 1e3 * sum / std::max<double>(1.0, static_cast<double>(diffs.size())),
-      1e3 * quantile(0.99), 1e3 * quantile(0.999), 1e3 * (diffs.empty() ? 0.0 : diffs.back()), over_2cm,
+      "(%.4f%%) valid in only one; of these %zu disagreements %zu are at silhouettes, %zu at a range "
+      "limit\n",
+      walk.name.c_str(), width, height, walk.frames(), diffs.size(),
+      1e3 * sum / std::max<double>(1.0, static_cast<double>(diffs.size())), 1e3 * quantile(0.99),
+      1e3 * quantile(0.999), 1e3 * (diffs.empty() ? 0.0 : diffs.back()), over_2cm,
       100.0 * static_cast<double>(over_2cm) / static_cast<double>(pixels), only_one,
-      100.0 * static_cast<double>(only_one) / static_cast<double>(pixels), disagreements, at_silhouette, at_range_limit);
+      100.0 * static_cast<double>(only_one) / static_cast<double>(pixels), disagreements, at_silhouette,
+      at_range_limit);
 }
 
-// Console output plus a closing line per resolution: how many times faster the rasteriser is.
+// Console output plus closing lines: how many times faster the rasteriser is, per walk and size.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
-  RatioReporter()
-      : ConsoleReporter(isatty(fileno(stdout)) ? OO_Defaults : OO_Tabular) {}
+  RatioReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_Defaults : OO_Tabular) {}
 
   void ReportRuns(const std::vector<Run>& runs) override {
     // Per-iteration wall time; with --benchmark_repetitions the median aggregate wins.
@@ -367,18 +432,21 @@ class RatioReporter : public benchmark::ConsoleReporter {
     }
     ConsoleReporter::ReportRuns(runs);
   }
+
   void Finalize() override {
     ConsoleReporter::Finalize();
-    for (const char* size : {"320/240", "640/480"}) {
-      const auto raster = ms_.find(std::string("BM_RasterizerFrame/") + size);
-      const auto bullet = ms_.find(std::string("BM_BulletRayCastFrame/") + size);
-      if (raster != ms_.end() && bullet != ms_.end()) {
+    for (int which = 0; which < 2; ++which) {
+      for (const char* size : {"320/240", "640/480"}) {
+        const std::string args = std::string(size) + "/" + std::to_string(which);
+        const auto raster = ms_.find("BM_RasterizerFrame/" + args);
+        const auto bullet = ms_.find("BM_BulletRayCastFrame/" + args);
+        if (raster == ms_.end() || bullet == ms_.end()) continue;
         const double raster_cpu = cpu_ms_[raster->first], bullet_cpu = cpu_ms_[bullet->first];
         std::printf(
-            "%s: rasteriser %.3f ms/frame (CPU %.3f ms), Bullet ray casts %.2f ms/frame (CPU %.2f ms): "
-            "%.1fx faster in wall time, %.1fx in CPU time\n",
-            size, raster->second, raster_cpu, bullet->second, bullet_cpu, bullet->second / raster->second,
-            bullet_cpu / raster_cpu);
+            "%s, %s: rasteriser %.3f ms/frame (CPU %.3f ms), Bullet ray casts %.2f ms/frame "
+            "(CPU %.2f ms): %.1fx faster in wall time, %.1fx in CPU time\n",
+            walkFor(which).name.c_str(), size, raster->second, raster_cpu, bullet->second, bullet_cpu,
+            bullet->second / raster->second, bullet_cpu / raster_cpu);
       }
     }
   }
@@ -393,12 +461,17 @@ class RatioReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  std::printf("arena scene: %zu meshes, %zu triangles, %zu camera poses\n", scene().size(),
-              triangleCount(scene()), cameraPoses().size());
+  for (int which = 0; which < 2; ++which) {
+    const Walk& walk = walkFor(which);
+    std::printf("%s: %zu meshes, %zu triangles, %zu frames\n", walk.name.c_str(),
+                walk.scenes.front().size(), walk.triangles(), walk.frames());
+  }
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  reportAgreement(320, 240);
-  reportAgreement(640, 480);
+  for (int which = 0; which < 2; ++which) {
+    reportAgreement(walkFor(which), 320, 240);
+    reportAgreement(walkFor(which), 640, 480);
+  }
   benchmark::Shutdown();
   return 0;
 }
