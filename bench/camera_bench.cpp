@@ -246,7 +246,7 @@ const Walk& syntheticWalk() {
 }
 
 // The simulator's own arena_indoor world (worlds/arena_indoor.yaml via loadWorld): the hexapod
-// walks from its start towards the first curtain and into it with a slow turn; one frame every
+// walks from its start towards the first curtain and into it, weaving; one frame every
 // 0.5 s of sim time, the cloth as Bullet has deformed it then, the robot's own meshes included.
 const Walk& simulatorWalk() {
   static const Walk walk = [] {
@@ -255,8 +255,9 @@ const Walk& simulatorWalk() {
     haptic_exploration::sim::SimulatorParams params;
     params.include_robot_in_scene = true;
     haptic_exploration::sim::Simulator sim(haptic_exploration::sim::loadWorld("arena_indoor"), params);
-    sim.setCommand({0.3, 0.0, 0.05});
     for (int i = 0; i < 24; ++i) {
+      // Weaving a little (heading within about +-6 deg) so the views vary, net straight ahead.
+      sim.setCommand({0.3, 0.0, 0.2 * std::cos(2.0 * kPi * i / 8.0)});
       sim.advance(0.5);
       w.scenes.emplace_back();
       sim.collectSceneMeshes(w.scenes.back());
