@@ -28,10 +28,10 @@ struct RgbdCameraParams {
   double max_range_m = 4.0;
   double rate_hz = 5.0;              ///< [Hz] frame rate; the simulator decides when to render
   /// Depth noise: z_noisy = z + N(0, sigma_z^2), sigma_z = depth_noise_coeff_per_m * z^2 [m], i.i.d.
-  /// per pixel. Intel's depth-tuning white paper gives the stereo RMS error as
-  /// z^2 * subpixel / (f_px * baseline); for the D435 (baseline 50 mm, f_px = 424 / tan(43.5 deg)
-  /// = 446.8 px at 848 x 480, subpixel 0.08) that is 0.0036 z^2: 3.6 mm at 1 m, 14 mm at 2 m,
-  /// 57 mm at 4 m. 0 disables the noise.
+  /// per pixel. Intel's white paper "Tuning depth cameras for best performance" (Grunnet-Jepsen
+  /// et al., D400 series) gives the stereo RMS error as z^2 * subpixel / (f_px * baseline); for
+  /// the D435 (baseline 50 mm, f_px = 424 / tan(43.5 deg) = 446.8 px at 848 x 480, subpixel 0.08)
+  /// that is 0.0036 z^2: 3.6 mm at 1 m, 14 mm at 2 m, 57 mm at 4 m. 0 disables the noise.
   double depth_noise_coeff_per_m = 0.0036;
   /// Geometry nearer than this plane is clipped away (not drawn at all) [m]; must be in
   /// [1e-4, min_range_m]. Triangles crossing it are clipped, never dropped.
