@@ -3,6 +3,15 @@
 // rasteriser of the scene's triangles (see rasterizer.hpp) gives the colour image and the depth
 // aligned to it; range limits and a range-dependent depth noise follow; the coloured point cloud
 // is the back-projection of the valid depth pixels in the optical frame.
+//
+// Use with the simulator, every camera.period_s() of sim time:
+//   RgbdCamera camera(params);
+//   RgbdFrame frame;                     // reused: no per-frame allocation of the images
+//   std::vector<ColoredMesh> scene;
+//   scene.clear();
+//   sim.collectSceneMeshes(scene);       // world-frame triangles, cloth as deformed now
+//   camera.render(scene, sim.cameraPose(), sim.time(), frame);
+// camera_info: K = [fx 0 cx; 0 fy cy; 0 0 1] from intrinsics(), no distortion.
 
 #include <Eigen/Geometry>
 #include <cstdint>
