@@ -3,6 +3,15 @@
 // rasteriser of the scene's triangles (see rasterizer.hpp) gives the colour image and the depth
 // aligned to it; range limits and a range-dependent depth noise follow; the coloured point cloud
 // is the back-projection of the valid depth pixels in the optical frame.
+//
+// Use with the simulator, every camera.period_s() of sim time:
+//   RgbdCamera camera(params);
+//   RgbdFrame frame;                     // reused: no per-frame allocation of the images
+//   std::vector<ColoredMesh> scene;
+//   scene.clear();
+//   sim.collectSceneMeshes(scene);       // world-frame triangles, cloth as deformed now
+//   camera.render(scene, sim.cameraPose(), sim.time(), frame);
+// camera_info: K = [fx 0 cx; 0 fy cy; 0 0 1] from intrinsics(), no distortion.
 
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -28,19 +37,19 @@ struct RgbdCameraParams {
   double max_range_m = 4.0;
   double rate_hz = 5.0;              ///< [Hz] frame rate; the simulator decides when to render
   /// Depth noise: z_noisy = z + N(0, sigma_z^2), sigma_z = depth_noise_coeff_per_m * z^2 [m], i.i.d.
-  /// per pixel. Intel's depth-tuning white paper gives the stereo RMS error as
-  /// z^2 * subpixel / (f_px * baseline); for the D435 (baseline 50 mm, f_px = 424 / tan(43.5 deg)
-  /// = 446.8 px at 848 x 480, subpixel 0.08) that is 0.0036 z^2: 3.6 mm at 1 m, 14 mm at 2 m,
-  /// 57 mm at 4 m. 0 disables the noise.
+  /// per pixel. Intel's white paper "Tuning depth cameras for best performance" (Grunnet-Jepsen
+  /// et al., D400 series) gives the stereo RMS error as z^2 * subpixel / (f_px * baseline); for
+  /// the D435 (baseline 50 mm, f_px = 424 / tan(43.5 deg) = 446.8 px at 848 x 480, subpixel 0.08)
+  /// that is 0.0036 z^2: 3.6 mm at 1 m, 14 mm at 2 m, 57 mm at 4 m. 0 disables the noise.
   double depth_noise_coeff_per_m = 0.0036;
   /// Geometry nearer than this plane is clipped away (not drawn at all) [m]; must be in
-  /// (0, min_range_m]. Triangles crossing it are clipped, never dropped.
+  /// [1e-4, min_range_m]. Triangles crossing it are clipped, never dropped.
   double near_clip_m = 0.01;
   /// Lighting: one directional light plus ambient, two-sided Lambertian, so one material varies a
   /// little with surface orientation, as it does in a real image: colour * (ambient + diffuse *
   /// |cos(angle between the face normal and the light)|). With the defaults a face turned to the
   /// light keeps its colour, a face edge-on to it is 25% darker; a floor under the default light
-  /// gets 0.98, a wall 0.76-0.78. false keeps every triangle's colour exactly.
+  /// gets 0.98, an axis-aligned wall 0.80-0.82. false keeps every triangle's colour exactly.
   bool lighting_enabled = true;
   Eigen::Vector3d light_direction_world = Eigen::Vector3d(0.3, 0.2, -1.0);  ///< light travel, world
   double ambient = 0.75;             ///< [0, 1]
