@@ -27,7 +27,10 @@
 
 #include <BulletSoftBody/btSoftBodyHelpers.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
+#include <BulletSoftBody/btSoftMultiBodyDynamicsWorld.h>
 #include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodySliderConstraint.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -39,6 +42,7 @@
 #include <thread>
 
 #include "mesh_primitives.hpp"
+#include "multibody_hexapod.hpp"
 
 namespace haptic_exploration::sim {
 namespace {
@@ -49,12 +53,14 @@ constexpr double kDegToRad = M_PI / 180.0;
 // Robot geometry [m].
 const Eigen::Vector3d kTrunkSize(0.30, 0.34, 0.10);
 const Eigen::Vector3d kPlateSize(0.01, 0.30, 0.08);  // thickness, width (r_hist = 0.15), height
-constexpr double kPlateMass_kg = 0.1;
+constexpr double kPlateMass_kg = 0.05;  // 3D-printed plate and arms
 constexpr double kPlateCentreHeight_m = 0.09;  // plate spans 5-13 cm above the floor
 constexpr double kPlateGap_m = 0.035;          // trunk front face to plate centre
 constexpr double kYawLever_m = 0.15;           // traction torque arm for turning
 constexpr double kMaxAccel_mps2 = 1.5;         // reference velocity slew rate
 constexpr double kMaxYawAccel_rps2 = 6.0;
+
+constexpr double kGroundFriction = 0.8;  // Bullet multiplies the two friction coefficients
 
 // Collision groups.
 constexpr int kGroupStatic = 1 << 0;
@@ -132,6 +138,12 @@ struct Stalk {
 
 }  // namespace
 
+RobotModel robotModelFromString(const std::string& name) {
+  if (name == "fast") return RobotModel::kFast;
+  if (name == "multibody") return RobotModel::kMultibody;
+  throw std::invalid_argument("robot_model must be 'fast' or 'multibody', got '" + name + "'");
+}
+
 std::string SimulatorParams::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
@@ -188,7 +200,13 @@ struct Simulator::Impl {
   std::unique_ptr<btCollisionDispatcher> dispatcher;
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
-  std::unique_ptr<btSoftRigidDynamicsWorld> dynamics;
+  // Fast model: btSoftRigidDynamicsWorld; multibody model: btSoftMultiBodyDynamicsWorld. Both
+  // own the cloth through the same soft-body solver; `dynamics` is the common base.
+  std::unique_ptr<btDiscreteDynamicsWorld> dynamics;
+  btSoftRigidDynamicsWorld* soft_rigid_world = nullptr;
+  btSoftMultiBodyDynamicsWorld* soft_mb_world = nullptr;
+  std::unique_ptr<detail::MultibodyHexapod> hexapod;
+  std::unique_ptr<btMultiBodySliderConstraint> plate_slider;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::vector<std::unique_ptr<btTypedConstraint>> constraints;
@@ -232,12 +250,50 @@ struct Simulator::Impl {
   ~Impl() {
     if (!dynamics) return;
     for (auto& c : constraints) dynamics->removeConstraint(c.get());
+    if (plate_slider) soft_mb_world->removeMultiBodyConstraint(plate_slider.get());
     for (auto& cloth : cloths) {
-      dynamics->removeSoftBody(cloth.body);
+      removeSoftBody(cloth.body);
       delete cloth.body;
     }
+    hexapod.reset();
     for (auto& b : bodies) dynamics->removeRigidBody(b.get());
     for (auto& b : bodies) delete b->getMotionState();
+  }
+
+  btSoftBodyWorldInfo& softInfo() {
+    return soft_mb_world ? soft_mb_world->getWorldInfo() : soft_rigid_world->getWorldInfo();
+  }
+  void addSoftBody(btSoftBody* sb, int group, int mask) {
+    if (soft_mb_world) {
+      soft_mb_world->addSoftBody(sb, group, mask);
+    } else {
+      soft_rigid_world->addSoftBody(sb, group, mask);
+    }
+  }
+  void removeSoftBody(btSoftBody* sb) {
+    if (soft_mb_world) {
+      soft_mb_world->removeSoftBody(sb);
+    } else {
+      soft_rigid_world->removeSoftBody(sb);
+    }
+  }
+
+  // The robot base, whichever model carries it.
+  btTransform baseTransform() const {
+    return hexapod ? hexapod->baseTransform() : trunk->getWorldTransform();
+  }
+  btVector3 baseLinearVelocity() const {
+    return hexapod ? hexapod->baseVelocity() : trunk->getLinearVelocity();
+  }
+  btVector3 baseAngularVelocity() const {
+    return hexapod ? hexapod->baseOmega() : trunk->getAngularVelocity();
+  }
+  void applyBaseForce(const btVector3& f) {
+    if (hexapod) {
+      hexapod->body()->addBaseForce(f);
+    } else {
+      trunk->applyCentralForce(f);
+    }
   }
 
   double dt() const { return params.physics_step_s; }
@@ -262,11 +318,22 @@ struct Simulator::Impl {
     collision_config = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
     broadphase = std::make_unique<btDbvtBroadphase>();
-    solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-    dynamics = std::make_unique<btSoftRigidDynamicsWorld>(dispatcher.get(), broadphase.get(),
-                                                          solver.get(), collision_config.get());
+    if (params.robot_model == RobotModel::kMultibody) {
+      auto mb_solver = std::make_unique<btMultiBodyConstraintSolver>();
+      auto world_mb = std::make_unique<btSoftMultiBodyDynamicsWorld>(
+          dispatcher.get(), broadphase.get(), mb_solver.get(), collision_config.get());
+      soft_mb_world = world_mb.get();
+      solver = std::move(mb_solver);
+      dynamics = std::move(world_mb);
+    } else {
+      solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+      auto world_rigid = std::make_unique<btSoftRigidDynamicsWorld>(
+          dispatcher.get(), broadphase.get(), solver.get(), collision_config.get());
+      soft_rigid_world = world_rigid.get();
+      dynamics = std::move(world_rigid);
+    }
     dynamics->setGravity(btVector3(0, 0, -kGravity));
-    btSoftBodyWorldInfo& info = dynamics->getWorldInfo();
+    btSoftBodyWorldInfo& info = softInfo();
     info.m_gravity = btVector3(0, 0, -kGravity);
     info.air_density = 1.2;
     info.water_density = 0;
@@ -281,7 +348,7 @@ struct Simulator::Impl {
     const double g = world.ground_size_m;
     ground = addBody(std::make_unique<btBoxShape>(btVector3(g / 2, g / 2, 0.5)), 0.0,
                      planarPose(0, 0, -0.5, 0), kGroupStatic, static_mask);
-    ground->setFriction(0.8);
+    ground->setFriction(kGroundFriction);
     ColoredMesh floor_mesh;
     detail::appendFloor(floor_mesh, g, 2.0, world.ground_color);
     static_meshes.push_back(std::move(floor_mesh));
@@ -326,7 +393,7 @@ struct Simulator::Impl {
     const btVector3 c10 = toBt(T * Eigen::Vector3d(w / 2, 0, h / 2));
     const btVector3 c01 = toBt(T * Eigen::Vector3d(-w / 2, 0, -h / 2));
     const btVector3 c11 = toBt(T * Eigen::Vector3d(w / 2, 0, -h / 2));
-    btSoftBody* sb = btSoftBodyHelpers::CreatePatch(dynamics->getWorldInfo(), c00, c10, c01, c11,
+    btSoftBody* sb = btSoftBodyHelpers::CreatePatch(softInfo(), c00, c10, c01, c11,
                                                     nx, nz, 0, true);
     sb->getCollisionShape()->setMargin(kClothMargin_m);
     sb->m_materials[0]->m_kLST = kClothLinkStiffness;
@@ -339,7 +406,7 @@ struct Simulator::Impl {
     sb->setTotalMass(o.mass_kg, false);
     for (int i = 0; i < nx; ++i) sb->setMass(i, 0);  // pinned along the top edge
     sb->setActivationState(DISABLE_DEACTIVATION);
-    dynamics->addSoftBody(sb, kGroupCloth, kGroupStatic | kGroupRobot);
+    addSoftBody(sb, kGroupCloth, kGroupStatic | kGroupRobot);
     Cloth cloth;
     cloth.name = o.name;
     cloth.body = sb;
@@ -361,6 +428,22 @@ struct Simulator::Impl {
         planarPose(world.robot_start_position_m.x(), world.robot_start_position_m.y(),
                    params.trunk_height_m, yaw);
     const int robot_mask = kGroupStatic | kGroupStalk | kGroupCloth;
+    if (params.robot_model == RobotModel::kMultibody) {
+      detail::MultibodyHexapodConfig config;
+      config.base_mass_kg = 0.5 * params.robot_mass_kg;
+      config.leg_mass_kg = 0.5 * params.robot_mass_kg / detail::MultibodyHexapod::kLegs;
+      config.body_height_m = params.trunk_height_m;
+      config.foot_friction = params.traction_coefficient / kGroundFriction;
+      config.gait_cycle_s = params.gait_cycle_s;
+      config.collision_group = kGroupRobot;
+      config.collision_mask = robot_mask;
+      hexapod = std::make_unique<detail::MultibodyHexapod>(soft_mb_world, toBt(T_world_base),
+                                                           config);
+      buildPlate(T_world_base, robot_mask);
+      T_world_odom = T_world_base;
+      T_world_base_at_last_odom = T_world_base;
+      return;
+    }
     trunk = addBody(std::make_unique<btBoxShape>(toBt(0.5 * kTrunkSize)), params.robot_mass_kg,
                     T_world_base, kGroupRobot, robot_mask);
     // The gait keeps the trunk level at its walking height: only x, y and yaw move.
@@ -372,6 +455,12 @@ struct Simulator::Impl {
     trunk->setDamping(0, 0);
     trunk->setActivationState(DISABLE_DEACTIVATION);
 
+    buildPlate(T_world_base, robot_mask);
+    T_world_odom = T_world_base;
+    T_world_base_at_last_odom = T_world_base;
+  }
+
+  void buildPlate(const Eigen::Isometry3d& T_world_base, int robot_mask) {
     const Eigen::Isometry3d T_base_plate = nominalBasePlate();
     plate = addBody(std::make_unique<btBoxShape>(toBt(0.5 * kPlateSize)), kPlateMass_kg,
                     T_world_base * T_base_plate, kGroupRobot, robot_mask);
@@ -385,10 +474,20 @@ struct Simulator::Impl {
     frame_in_trunk.setIdentity();
     frame_in_trunk.setOrigin(toBt(T_base_plate.translation()));
     frame_in_plate.setIdentity();
-    auto joint = std::make_unique<btGeneric6DofSpring2Constraint>(*trunk, *plate, frame_in_trunk,
-                                                                 frame_in_plate);
     const double stop = params.bumper_max_deflection_deg * kDegToRad;
     const double L = params.bumper_arm_length_m;
+    if (hexapod) {
+      // Same kinematics on the multibody base: a slider along base_link x. It has no limits;
+      // the mechanical stop is a stiff spring applied in applyControl().
+      plate_slider = std::make_unique<btMultiBodySliderConstraint>(
+          hexapod->body(), -1, plate, toBt(T_base_plate.translation()), btVector3(0, 0, 0),
+          btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity(), btVector3(1, 0, 0));
+      plate_slider->setMaxAppliedImpulse(1000.0);
+      soft_mb_world->addMultiBodyConstraint(plate_slider.get());
+      return;
+    }
+    auto joint = std::make_unique<btGeneric6DofSpring2Constraint>(*trunk, *plate, frame_in_trunk,
+                                                                 frame_in_plate);
     joint->setLinearLowerLimit(btVector3(-L * std::sin(stop), 0, 0));
     joint->setLinearUpperLimit(btVector3(L * std::sin(stop), 0, 0));
     joint->setAngularLowerLimit(btVector3(0, 0, 0));
@@ -396,9 +495,6 @@ struct Simulator::Impl {
     bumper_joint = joint.get();
     dynamics->addConstraint(bumper_joint, true);
     constraints.push_back(std::move(joint));
-
-    T_world_odom = T_world_base;
-    T_world_base_at_last_odom = T_world_base;
   }
 
   Eigen::Isometry3d nominalBasePlate() const {
@@ -408,18 +504,18 @@ struct Simulator::Impl {
     return T;
   }
 
-  Eigen::Isometry3d worldBase() const { return toEigen(trunk->getWorldTransform()); }
+  Eigen::Isometry3d worldBase() const { return toEigen(baseTransform()); }
 
   /// Arm angle of the parallelogram from its preset position [rad] (> 0 plate pushed back) and
   /// its rate, from the plate's travel along base_link x.
   void hingeState(double& angle, double& rate) const {
-    const btTransform& Tt = trunk->getWorldTransform();
+    const btTransform Tt = baseTransform();
     const btVector3 axis_x = Tt.getBasis().getColumn(0);
     const btVector3 nominal = Tt * toBt(nominalBasePlate().translation());
     const double x = (plate->getWorldTransform().getOrigin() - nominal).dot(axis_x);
     // Relative velocity of the plate along x (the trunk's yaw rate moves the nominal point too).
     const btVector3 v_nominal =
-        trunk->getLinearVelocity() + trunk->getAngularVelocity().cross(nominal - Tt.getOrigin());
+        baseLinearVelocity() + baseAngularVelocity().cross(nominal - Tt.getOrigin());
     const double xdot = (plate->getLinearVelocity() - v_nominal).dot(axis_x);
     const double L = params.bumper_arm_length_m;
     const double s = std::max(-1.0, std::min(1.0, -x / L));
@@ -434,7 +530,17 @@ struct Simulator::Impl {
     ref_vy = slew(ref_vy, command.vy_mps, kMaxAccel_mps2 * h);
     ref_yaw_rate = slew(ref_yaw_rate, command.yaw_rate_rps, kMaxYawAccel_rps2 * h);
 
-    const btMatrix3x3& R = trunk->getWorldTransform().getBasis();
+    const btMatrix3x3 R = baseTransform().getBasis();
+    if (hexapod) {
+      hexapod->control(ref_vx, ref_vy, ref_yaw_rate, h);
+    } else {
+      applyTraction(R, h);
+    }
+    applyServo(R);
+  }
+
+  // Fast model: the gait as a traction-limited tracking force on the trunk.
+  void applyTraction(const btMatrix3x3& R, double h) {
     const btVector3 v_ref_world = R * btVector3(ref_vx, ref_vy, 0);
     btVector3 v = trunk->getLinearVelocity();
     v.setZ(0);
@@ -466,7 +572,9 @@ struct Simulator::Impl {
     const double torque = clampAbs(
         izz * wn * wn * track_error_yaw + 2.0 * izz * wn * (ref_yaw_rate - wz), yaw_traction);
     trunk->applyTorque(btVector3(0, 0, torque));
+  }
 
+  void applyServo(const btMatrix3x3& R) {
     // Bumper servo: explicit PD torque towards the preset position, limited.
     double angle = 0.0, rate = 0.0;
     hingeState(angle, rate);
@@ -477,13 +585,25 @@ struct Simulator::Impl {
     // F = tau / (L cos theta) (virtual work, dx = L cos theta dtheta).
     const double force_x = -servo / (params.bumper_arm_length_m * std::max(0.2, std::cos(angle)));
     const btVector3 axis_x = R.getColumn(0);
-    plate->applyCentralForce(axis_x * force_x);
-    trunk->applyCentralForce(-axis_x * force_x);
+    double stop_force = 0.0;
+    if (hexapod) {
+      // The slider of the multibody model has no limits: the hinge's mechanical stop as a stiff
+      // one-sided spring-damper (the fast model's 6-DoF joint has real limits).
+      const double stop = params.bumper_max_deflection_deg * kDegToRad;
+      const double x = -params.bumper_arm_length_m * std::sin(angle);
+      const double x_stop = params.bumper_arm_length_m * std::sin(stop);
+      if (std::abs(x) > x_stop) {
+        const double xdot = -rate * params.bumper_arm_length_m * std::cos(angle);
+        stop_force = -(x - std::copysign(x_stop, x)) * 5000.0 - 20.0 * xdot;
+      }
+    }
+    plate->applyCentralForce(axis_x * (force_x + stop_force));
+    applyBaseForce(-axis_x * (force_x + stop_force));
     servo_torque_Nm = -servo;
   }
 
   void updateClothSleep() {
-    const Eigen::Vector2d robot = toEigen(trunk->getWorldTransform().getOrigin()).head<2>();
+    const Eigen::Vector2d robot = toEigen(baseTransform().getOrigin()).head<2>();
     for (Cloth& cloth : cloths) {
       const Eigen::Vector2d outside =
           (cloth.aabb_min - robot).cwiseMax(robot - cloth.aabb_max).cwiseMax(0.0);
@@ -574,9 +694,9 @@ struct Simulator::Impl {
     OdometrySample o;
     o.stamp_s = time();
     o.T_odom_base = T_odom_base_est;
-    const Eigen::Vector3d v_world = toEigen(trunk->getLinearVelocity());
+    const Eigen::Vector3d v_world = toEigen(baseLinearVelocity());
     o.linear_velocity_base_mps = T_now.linear().transpose() * v_world;
-    o.yaw_rate_rps = trunk->getAngularVelocity().z();
+    o.yaw_rate_rps = baseAngularVelocity().z();
     odom_queue.push_back(o);
   }
 
@@ -682,8 +802,24 @@ void Simulator::Impl::appendRobot(std::vector<ColoredMesh>& out) const {
   ColoredMesh mesh;
   const Eigen::Isometry3d T = worldBase();
   const Rgb8 body_color{40, 40, 45};
-  detail::appendBox(mesh, T, kTrunkSize - Eigen::Vector3d(0, 0.12, 0.04), body_color);
   detail::appendBox(mesh, toEigen(plate->getWorldTransform()), kPlateSize, Rgb8{200, 30, 30});
+  if (hexapod) {
+    detail::appendBox(mesh, T,
+                      Eigen::Vector3d(detail::MultibodyHexapod::kBaseLength_m,
+                                      detail::MultibodyHexapod::kBaseWidth_m,
+                                      detail::MultibodyHexapod::kBaseHeight_m),
+                      body_color);
+    std::vector<std::array<btVector3, 4>> legs;
+    hexapod->legPoints(legs);
+    for (const auto& p : legs) {
+      for (int i = 0; i < 3; ++i) {
+        detail::appendSegmentBox(mesh, toEigen(p[i]), toEigen(p[i + 1]), 0.02, body_color);
+      }
+    }
+    out.push_back(std::move(mesh));
+    return;
+  }
+  detail::appendBox(mesh, T, kTrunkSize - Eigen::Vector3d(0, 0.12, 0.04), body_color);
   // Six legs in a tripod gait: legs 0, 3, 4 swing while 1, 2, 5 stand, then the other way.
   const double lateral = 0.5 * kTrunkSize.y() - 0.06;
   for (int leg = 0; leg < 6; ++leg) {
@@ -803,7 +939,7 @@ double Simulator::bumperDeflectionRad() const {
 }
 
 Eigen::Vector3d Simulator::baseVelocityWorld() const {
-  return toEigen(impl_->trunk->getLinearVelocity());
+  return toEigen(impl_->baseLinearVelocity());
 }
 
 void Simulator::collectSceneMeshes(std::vector<ColoredMesh>& out) const {

@@ -26,6 +26,7 @@ TEST(Bumper, RestsAtZeroTorqueInFreeSpace) {
 }
 
 TEST(Bumper, WallReadsAboveFtravAndTheRobotStalls) {
+  // Fast model: the wall takes the whole traction force.
   hs::Simulator sim(worldWith("  - {name: wall, kind: rigid, position_m: [1.0, 0, 0.5], "
                               "size_m: [0.1, 3, 1], color_rgb: [235, 235, 230]}\n"));
   sim.setCommand({0.2, 0.0, 0.0});
@@ -104,3 +105,50 @@ TEST(Bumper, BumperFrameIsAtThePlateFrontAheadOfTheTrunk) {
   EXPECT_NEAR(T.translation().z() + sim.params().trunk_height_m, 0.09, 1e-6);  // above floor
   EXPECT_TRUE(T.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-6));
 }
+
+class BumperModels : public ::testing::TestWithParam<hs::RobotModel> {};
+
+// The same two obstacles with either robot model; the multibody's push comes from its legs
+// (motor torque and foot friction), so only the side of F_trav is asserted.
+TEST_P(BumperModels, WallReadsAboveFtravAndTheRobotStalls) {
+  hs::SimulatorParams params;
+  params.robot_model = GetParam();
+  hs::Simulator sim(worldWith("  - {name: wall, kind: rigid, position_m: [1.0, 0, 0.5], "
+                              "size_m: [0.1, 3, 1], color_rgb: [235, 235, 230]}\n"),
+                    params);
+  sim.setCommand({0.2, 0.0, 0.0});
+  sim.advance(5.0);
+  sim.takeBumperSamples();
+  const double x_before = sim.T_world_base().translation().x();
+  sim.advance(2.0);
+  const auto samples = sim.takeBumperSamples();
+  double mean = 0.0;
+  for (const auto& s : samples) mean += s.torque_Nm;
+  mean /= samples.size();
+  EXPECT_GT(table4Force_N(mean), 1.5 * kFTrav_N);
+  EXPECT_NEAR(sim.T_world_base().translation().x(), x_before, 0.01);
+}
+
+TEST_P(BumperModels, CurtainReadsBelowFtravAndTheRobotPassesThrough) {
+  hs::SimulatorParams params;
+  params.robot_model = GetParam();
+  hs::Simulator sim(worldWith(
+      "  - {name: curtain, kind: cloth, position_m: [1.0, 0, 0.33], yaw_deg: 90, "
+      "size_m: [0.76, 0, 0.6], color_rgb: [110, 40, 140], mass_kg: 0.75}\n"),
+                    params);
+  sim.setCommand({0.2, 0.0, 0.0});
+  sim.advance(3.5);
+  sim.takeBumperSamples();
+  sim.advance(3.0);
+  const auto samples = sim.takeBumperSamples();
+  EXPECT_GT(maxMovingMean(samples, 30), 0.08);
+  EXPECT_LT(table4Force_N(maxMovingMean(samples, 30)), kFTrav_N);
+  sim.advance(2.0);
+  EXPECT_GT(sim.T_world_base().translation().x() - 0.15, 1.2);
+}
+
+INSTANTIATE_TEST_SUITE_P(FastAndMultibody, BumperModels,
+                         ::testing::Values(hs::RobotModel::kFast, hs::RobotModel::kMultibody),
+                         [](const auto& info) {
+                           return info.param == hs::RobotModel::kFast ? "fast" : "multibody";
+                         });

@@ -10,8 +10,11 @@ using sim_test::worldWith;
 namespace {
 
 // Mean body-frame velocity over `duration_s` after a spin-up, from ground truth.
-Eigen::Vector3d measuredVelocity(const hs::BaseVelocity& cmd, double duration_s) {
-  hs::Simulator sim(worldWith("  []\n"));
+Eigen::Vector3d measuredVelocity(const hs::BaseVelocity& cmd, double duration_s,
+                                 hs::RobotModel model = hs::RobotModel::kFast) {
+  hs::SimulatorParams params;
+  params.robot_model = model;
+  hs::Simulator sim(worldWith("  []\n"), params);
   sim.setCommand(cmd);
   sim.advance(1.0);
   const Eigen::Isometry3d T0 = sim.T_world_base();
@@ -35,18 +38,44 @@ Eigen::Vector3d measuredVelocity(const hs::BaseVelocity& cmd, double duration_s)
 
 }  // namespace
 
-TEST(HexapodSimulator, FollowsForwardCommandWithin10Percent) {
-  const Eigen::Vector3d v = measuredVelocity({0.2, 0.0, 0.0}, 2.0);
+class HexapodModels : public ::testing::TestWithParam<hs::RobotModel> {};
+
+// Whole gait cycles (0.8 s) so the tripod's within-cycle speed ripple averages out.
+TEST_P(HexapodModels, FollowsForwardCommandWithin10Percent) {
+  const Eigen::Vector3d v = measuredVelocity({0.2, 0.0, 0.0}, 2.4, GetParam());
   EXPECT_NEAR(v.x(), 0.2, 0.02);
   EXPECT_NEAR(v.y(), 0.0, 0.02);
 }
 
-TEST(HexapodSimulator, FollowsSidewaysAndTurningCommandsWithin10Percent) {
-  const Eigen::Vector3d side = measuredVelocity({0.0, -0.15, 0.0}, 2.0);
+TEST_P(HexapodModels, FollowsSidewaysAndTurningCommandsWithin10Percent) {
+  const Eigen::Vector3d side = measuredVelocity({0.0, -0.15, 0.0}, 2.4, GetParam());
   EXPECT_NEAR(side.y(), -0.15, 0.015);
-  const Eigen::Vector3d turn = measuredVelocity({0.1, 0.0, 0.5}, 2.0);
+  const Eigen::Vector3d turn = measuredVelocity({0.1, 0.0, 0.5}, 2.4, GetParam());
   EXPECT_NEAR(turn.z(), 0.5, 0.05);
   EXPECT_NEAR(turn.x(), 0.1, 0.01);
+}
+
+TEST_P(HexapodModels, StandsStillAtItsWalkingHeightWithoutCommand) {
+  hs::SimulatorParams params;
+  params.robot_model = GetParam();
+  hs::Simulator sim(worldWith("  []\n"), params);
+  sim.advance(1.5);
+  const Eigen::Isometry3d T = sim.T_world_base();
+  EXPECT_NEAR(T.translation().head<2>().norm(), 0.0, 0.01);
+  EXPECT_NEAR(T.translation().z(), params.trunk_height_m, 0.015);
+  EXPECT_GT(T.linear()(2, 2), std::cos(3.0 * M_PI / 180.0));  // level within 3 deg
+}
+
+INSTANTIATE_TEST_SUITE_P(FastAndMultibody, HexapodModels,
+                         ::testing::Values(hs::RobotModel::kFast, hs::RobotModel::kMultibody),
+                         [](const auto& info) {
+                           return info.param == hs::RobotModel::kFast ? "fast" : "multibody";
+                         });
+
+TEST(HexapodSimulator, RobotModelParsesFromItsParameterName) {
+  EXPECT_EQ(hs::robotModelFromString("fast"), hs::RobotModel::kFast);
+  EXPECT_EQ(hs::robotModelFromString("multibody"), hs::RobotModel::kMultibody);
+  EXPECT_THROW(hs::robotModelFromString("wheeled"), std::invalid_argument);
 }
 
 TEST(HexapodSimulator, CommandsBeyondTheLimitsAreClampedAndNanThrows) {
@@ -83,9 +112,10 @@ TEST(HexapodSimulator, StartsAtTheWorldStartPose) {
   EXPECT_TRUE(sim.T_odom_base().isApprox(Eigen::Isometry3d::Identity()));
 }
 
-TEST(HexapodSimulator, SameSeedGivesSameTrajectoryAndReadings) {
+TEST_P(HexapodModels, SameSeedGivesSameTrajectoryAndReadings) {
   auto run = [](std::uint32_t seed, std::vector<hs::BumperSample>& samples) {
     hs::SimulatorParams params;
+    params.robot_model = GetParam();
     params.seed = seed;
     params.odom_noise_m = 0.001;
     hs::Simulator sim(hs::loadWorld("arena_indoor"), params);

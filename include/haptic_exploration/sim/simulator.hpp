@@ -25,7 +25,15 @@ enum class RobotModel {
   /// the traction limit mu * m * g (so whether it pushes through an obstacle is decided by
   /// physics); the legs only appear in the scene meshes, animated by a tripod gait.
   kFast,
+  /// A floating-base btMultiBody with 18 motorised joints (coxa yaw, femur and tibia pitch per
+  /// leg, position motors limited to the AX-12 stall torque) walking a tripod gait by inverse
+  /// kinematics on feet with Coulomb friction: slower to simulate, but the legs are real.
+  kMultibody,
 };
+
+/// "fast" or "multibody" (as in a ROS parameter `robot_model`); anything else throws
+/// std::invalid_argument naming the value.
+RobotModel robotModelFromString(const std::string& name);
 
 struct SimulatorParams {
   // ---- time ----
