@@ -43,14 +43,14 @@ find_package(Threads REQUIRED)
 find_package(catkin QUIET)
 set(HAPTIC_EXPLORATION_ROS_COMPONENTS
     roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen sensor_msgs nav_msgs geometry_msgs
-    visualization_msgs std_msgs std_srvs message_filters message_generation message_runtime)
+    visualization_msgs std_msgs std_srvs message_filters)
 if(catkin_FOUND)
   find_package(catkin REQUIRED COMPONENTS ${HAPTIC_EXPLORATION_ROS_COMPONENTS})
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES haptic_exploration_core haptic_exploration_sim
     CATKIN_DEPENDS roscpp nodelet tf2_ros sensor_msgs nav_msgs geometry_msgs visualization_msgs
-                   std_msgs std_srvs message_runtime
+                   std_msgs std_srvs
     DEPENDS EIGEN3)
 endif()
 
@@ -93,6 +93,18 @@ target_compile_definitions(haptic_exploration_sim PRIVATE
     HAPTIC_EXPLORATION_SHARE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/haptic_exploration")
 haptic_exploration_set_warnings(haptic_exploration_sim)
 
+# ---- tools_common: code the tools share (figures, reports, argument parsing) -------------------
+find_package(nlohmann_json 3 REQUIRED)
+file(GLOB HAPTIC_EXPLORATION_TOOL_COMMON_SOURCES CONFIGURE_DEPENDS tools/common/*.cpp)
+add_library(haptic_exploration_tools_common STATIC ${HAPTIC_EXPLORATION_TOOL_COMMON_SOURCES}
+            tools/common/tool_common.hpp)
+set_target_properties(haptic_exploration_tools_common PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      LINKER_LANGUAGE CXX)
+target_include_directories(haptic_exploration_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+target_link_libraries(haptic_exploration_tools_common PUBLIC haptic_exploration_core
+                      haptic_exploration_sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+haptic_exploration_set_warnings(haptic_exploration_tools_common)
+
 # ---- tools: one program per tools/*.cpp ----------------------------------------------------------
 if(HAPTIC_EXPLORATION_BUILD_TOOLS)
   file(GLOB HAPTIC_EXPLORATION_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
@@ -100,7 +112,7 @@ if(HAPTIC_EXPLORATION_BUILD_TOOLS)
     get_filename_component(tool_name ${tool_source} NAME_WE)
     add_executable(${tool_name} ${tool_source})
     target_link_libraries(${tool_name} PRIVATE haptic_exploration_core haptic_exploration_sim
-                          ${OpenCV_LIBS} yaml-cpp)
+                          haptic_exploration_tools_common ${OpenCV_LIBS} yaml-cpp)
     haptic_exploration_set_warnings(${tool_name})
     set_target_properties(${tool_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
     list(APPEND HAPTIC_EXPLORATION_TOOLS ${tool_name})
@@ -128,6 +140,7 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
     target_link_libraries(test_${module} PRIVATE haptic_exploration_core haptic_exploration_sim
                           GTest::gtest GTest::gtest_main ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS}
                           yaml-cpp ${BULLET_LIBRARIES})
+    target_link_libraries(test_${module} PRIVATE haptic_exploration_tools_common)
     target_compile_definitions(test_${module} PRIVATE
         HAPTIC_EXPLORATION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     haptic_exploration_set_warnings(test_${module})
@@ -171,8 +184,10 @@ if(catkin_FOUND)
   if(HAPTIC_EXPLORATION_TOOLS)
     install(TARGETS ${HAPTIC_EXPLORATION_TOOLS} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   endif()
-  foreach(share_dir launch config rviz worlds)
-    install(DIRECTORY ${share_dir} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  foreach(share_dir launch config rviz worlds data)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${share_dir})
+      install(DIRECTORY ${share_dir} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+    endif()
   endforeach()
 else()
   include(CMakePackageConfigHelpers)
@@ -186,7 +201,11 @@ else()
   if(HAPTIC_EXPLORATION_TOOLS)
     install(TARGETS ${HAPTIC_EXPLORATION_TOOLS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
-  install(DIRECTORY worlds config DESTINATION ${CMAKE_INSTALL_DATADIR}/haptic_exploration)
+  foreach(share_dir config worlds data)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${share_dir})
+      install(DIRECTORY ${share_dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/haptic_exploration)
+    endif()
+  endforeach()
   install(EXPORT haptic_exploration-targets NAMESPACE haptic_exploration::
           DESTINATION ${config_install_dir})
   configure_package_config_file(cmake/haptic_exploration-config.cmake.in
