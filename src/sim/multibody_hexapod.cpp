@@ -174,10 +174,14 @@ void MultibodyHexapod::control(double vx, double vy, double yaw_rate, double dt)
     if (p < 0.5) {  // stance: from +stride/2 to -stride/2
       const double u = p / 0.5;
       foot = n + stride * (0.5 - u);
-    } else {  // swing: back to +stride/2 along an arc
+    } else {  // swing: back to +stride/2 along a raised arc
       const double u = (p - 0.5) / 0.5;
-      foot = n + stride * (u - 0.5);
-      foot.setZ(n.z() + config_.step_height_m * std::sin(M_PI * u));
+      // Cycloid profiles: the foot leaves and touches down without vertical speed and with
+      // zero horizontal speed relative to the trunk, which keeps the touchdown impacts (and
+      // their ripple on the bumper reading) small.
+      const double s_h = u - std::sin(2.0 * M_PI * u) / (2.0 * M_PI);
+      foot = n + stride * (s_h - 0.5);
+      foot.setZ(n.z() + config_.step_height_m * 0.5 * (1.0 - std::cos(2.0 * M_PI * u)));
     }
     if (speed <= 1e-4) foot = n;
     targets_[leg] = foot;

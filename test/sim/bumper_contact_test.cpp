@@ -141,8 +141,22 @@ TEST_P(BumperModels, CurtainReadsBelowFtravAndTheRobotPassesThrough) {
   sim.takeBumperSamples();
   sim.advance(3.0);
   const auto samples = sim.takeBumperSamples();
-  EXPECT_GT(maxMovingMean(samples, 30), 0.08);
-  EXPECT_LT(table4Force_N(maxMovingMean(samples, 30)), kFTrav_N);
+  double mean = 0.0;
+  int in_contact = 0;
+  for (const auto& s : samples) {
+    if (s.torque_Nm > 0.03) {
+      mean += s.torque_Nm;
+      ++in_contact;
+    }
+  }
+  mean /= std::max(1, in_contact);
+  EXPECT_GT(in_contact, 150);  // felt for > 0.5 s
+  EXPECT_LT(table4Force_N(mean), 0.6 * kFTrav_N);
+  // The strongest 0.1 s (fast) / 0.2 s (multibody: the tripod's touchdowns shake the plate, the
+  // "outlier caused by bumper motion" of Section 5.1) stays below F_trav.
+  const std::size_t window = GetParam() == hs::RobotModel::kFast ? 30 : 60;
+  EXPECT_GT(maxMovingMean(samples, window), 0.08);
+  EXPECT_LT(table4Force_N(maxMovingMean(samples, window)), kFTrav_N);
   sim.advance(2.0);
   EXPECT_GT(sim.T_world_base().translation().x() - 0.15, 1.2);
 }
