@@ -15,7 +15,8 @@
 #                                    cloth [width, unused, height] in its local x-z plane;
 #                                    stalks [patch x, patch y, stalk height]
 #     color_rgb: [r, g, b]           0..255
-#     push_force_N: force to push through (cloth/stalks: calibration target; rigid: informative)
+#     push_force_N: force to push through [N] (stalks: sets their stiffness; cloth: the measured
+#                   mean reading at the shipped step; rigid: informative)
 #     rigid:  shape: box | cylinder (default box)
 #     cloth:  mass_kg (required), node_spacing_m (default 0.05); pinned along its top edge
 #     stalks: extra_colors_rgb: [[r,g,b], ...], stalk_spacing_m, stalk_diameter_m, stalk_segments
@@ -39,7 +40,7 @@ objects:
   - {name: room_box_2, kind: rigid, position_m: [-4.6, -1.1, 0.2], yaw_deg: 20, size_m: [0.5, 0.5, 0.4], color_rgb: *wood}
   - {name: room_box_3, kind: rigid, position_m: [-3.9, 1.2, 0.15], size_m: [0.4, 0.6, 0.3], color_rgb: *wood}
   # the only way out: a purple fabric curtain in the east doorway (0.8 m wide, 0.64 m high)
-  - {name: curtain_room_exit, kind: cloth, position_m: [-2.95, 0.0, 0.33], yaw_deg: 90, size_m: [0.76, 0.0, 0.60], color_rgb: &purple [110, 40, 140], mass_kg: 0.75, push_force_N: 1.2}
+  - {name: curtain_room_exit, kind: cloth, position_m: [-2.95, 0.0, 0.33], yaw_deg: 90, size_m: [0.76, 0.0, 0.60], color_rgb: &purple [110, 40, 140], mass_kg: 0.75, push_force_N: 0.9}
 
   # ---- corridor, y in [-1, 1]: section 2 x in [-2.9, 1.95], section 3 x in [2.05, 7] ----
   - {name: corridor_wall_north, kind: rigid, position_m: [2.100, 1.050, 0.500], size_m: [10.000, 0.100, 1.000], color_rgb: *white}
@@ -51,7 +52,7 @@ objects:
   - {name: divider_north, kind: rigid, position_m: [2.000, 0.700, 0.500], size_m: [0.100, 0.600, 1.000], color_rgb: *white}
   - {name: divider_south, kind: rigid, position_m: [2.000, -0.700, 0.500], size_m: [0.100, 0.600, 1.000], color_rgb: *white}
   - {name: divider_lintel, kind: rigid, position_m: [2.000, 0.000, 0.820], size_m: [0.100, 0.800, 0.360], color_rgb: *white}
-  - {name: curtain_divider, kind: cloth, position_m: [2.0, 0.0, 0.33], yaw_deg: 90, size_m: [0.76, 0.0, 0.60], color_rgb: *purple, mass_kg: 0.75, push_force_N: 1.2}
+  - {name: curtain_divider, kind: cloth, position_m: [2.0, 0.0, 0.33], yaw_deg: 90, size_m: [0.76, 0.0, 0.60], color_rgb: *purple, mass_kg: 0.75, push_force_N: 0.9}
   - {name: section3_box_1, kind: rigid, position_m: [3.8, 0.55, 0.2], size_m: [0.6, 0.6, 0.4], color_rgb: *wood}
   - {name: section3_box_2, kind: rigid, position_m: [5.6, -0.5, 0.15], yaw_deg: 30, size_m: [0.4, 0.5, 0.3], color_rgb: *wood}
 

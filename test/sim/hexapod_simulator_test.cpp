@@ -207,3 +207,22 @@ TEST(HexapodSimulator, SceneMeshesCarryColoursAndTheCurtainDeforms) {
   EXPECT_GT(after[2].vertices_world.row(0).maxCoeff(), 1.1f);
   EXPECT_NEAR(before[2].vertices_world.row(0).maxCoeff(), 1.0f, 0.01f);
 }
+
+TEST(HexapodSimulator, WalksFromTheOfficeThroughTheCurtainIntoSection2) {
+  const hs::WorldDescription world = hs::loadWorld("arena_indoor");
+  hs::Simulator sim(world);
+  double peak = 0.0;
+  std::vector<hs::BumperSample> all;
+  while (sim.time() < 14.0) {
+    const Eigen::Isometry3d T = sim.T_world_base();
+    const double yaw = std::atan2(T.linear()(1, 0), T.linear()(0, 0));
+    sim.setCommand({0.3, 0.0, -2.0 * yaw - 3.0 * T.translation().y()});
+    sim.advance(0.1);
+    for (const auto& s : sim.takeBumperSamples()) all.push_back(s);
+  }
+  peak = sim_test::maxMovingMean(all, 30);
+  EXPECT_EQ(world.sectionAt(sim.T_world_base().translation().head<2>()), 1);
+  EXPECT_GT(peak, 0.08);                              // the curtain was felt
+  EXPECT_LT(sim_test::table4Force_N(peak), 2.0);      // and read as traversable
+  EXPECT_GT(sim.clothMaxDisplacement_m("curtain_room_exit"), 0.0);
+}

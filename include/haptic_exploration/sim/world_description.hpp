@@ -42,9 +42,11 @@ struct WorldObject {
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
   Rgb8 color;                          ///< main colour (sRGB)
   std::vector<Rgb8> extra_colors;      ///< stalks only: further colours mixed in (e.g. hay)
-  /// Ground-truth / design force to push through [N] (Table 5). Cloth and stalks: the value the
-  /// simulator is calibrated against; rigid: informative only (the robot cannot push it, it
-  /// reads whatever its traction allows). NaN when the file does not state it.
+  /// Ground-truth force to push through [N] (Table 5), for reports and learning checks.
+  /// Stalks: the simulator sets the stalk stiffness from it. Cloth: informative; the sheet's
+  /// behaviour follows from mass_kg and the file states the mean reading measured at the shipped
+  /// physics step (docs/performance.md). Rigid: informative (the robot reads whatever its
+  /// traction allows). NaN when the file does not state it.
   double push_force_N = std::numeric_limits<double>::quiet_NaN();
   // ---- cloth only ----
   double mass_kg = 0.0;     ///< total mass of the sheet (about 1 kg per 1 x 0.6 m, default)
