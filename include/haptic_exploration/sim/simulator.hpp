@@ -52,15 +52,16 @@ struct SimulatorParams {
   double odom_noise_m = 0.0;                ///< std dev of per-sample translation random walk [m]
 
   // ---- robot (paper: fits a 40 cm square, ~2 kg) ----
-  double robot_mass_kg = 2.0;               ///< trunk + legs (the bumper plate comes on top)
+  double robot_mass_kg = 2.0;               ///< trunk + legs (multibody: half in the legs)
   double trunk_height_m = 0.12;             ///< height of base_link (trunk centre) above the floor
-  /// Traction coefficient mu: the legs can push at most mu * m * g horizontally (13.7 N at the
-  /// defaults, what the bumper reads against the rigid outdoor obstacles of Table 5).
+  /// Traction coefficient mu. Fast model: the legs push at most mu * m * g horizontally (14.4 N
+  /// with the plate, what the bumper reads against the rigid outdoor obstacles of Table 5).
+  /// Multibody model: the Coulomb coefficient between feet and ground.
   double traction_coefficient = 0.7;
-  double velocity_time_constant_s = 0.2;    ///< settling time of the gait's velocity tracking
+  double velocity_time_constant_s = 0.2;    ///< fast model: settling time of velocity tracking
   double max_speed_mps = 0.3;               ///< commands are clamped to this speed
   double max_yaw_rate_rps = 1.0;            ///< and this yaw rate
-  double gait_cycle_s = 0.8;                ///< tripod gait period (leg animation only)
+  double gait_cycle_s = 0.8;                ///< tripod gait period (fast model: leg animation)
 
   // ---- haptic bumper (parallelogram hinge approximated by one hinge, see simulator.cpp) ----
   /// Hinge-to-plate lever arm [m]: torque = F * arm, so 0.165 m reproduces Table 4's slope
