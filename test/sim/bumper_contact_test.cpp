@@ -127,6 +127,11 @@ TEST_P(BumperModels, WallReadsAboveFtravAndTheRobotStalls) {
   mean /= samples.size();
   EXPECT_GT(table4Force_N(mean), 1.5 * kFTrav_N);
   EXPECT_NEAR(sim.T_world_base().translation().x(), x_before, 0.01);
+  // The back-off reflex (Section 5.1) frees the robot and the plate returns to its preset.
+  sim.setCommand({-0.1, 0.0, 0.0});
+  sim.advance(2.0);
+  EXPECT_LT(sim.T_world_base().translation().x(), x_before - 0.12);
+  EXPECT_NEAR(sim.bumperTorqueNow(), 0.0, 0.05);
 }
 
 TEST_P(BumperModels, CurtainReadsBelowFtravAndTheRobotPassesThrough) {

@@ -58,7 +58,10 @@ struct SimulatorParams {
   /// with the plate, what the bumper reads against the rigid outdoor obstacles of Table 5).
   /// Multibody model: the Coulomb coefficient between feet and ground.
   double traction_coefficient = 0.7;
-  double velocity_time_constant_s = 0.2;    ///< fast model: settling time of velocity tracking
+  /// Fast model: time constant of the gait's velocity tracking (critically damped, natural
+  /// frequency 2 / tau). It also sets the legs' compliance: a stalled robot stores at most
+  /// traction / (m (2 / tau)^2) = 1.1 cm of tracking error, released at once when it backs off.
+  double velocity_time_constant_s = 0.08;
   double max_speed_mps = 0.3;               ///< commands are clamped to this speed
   double max_yaw_rate_rps = 1.0;            ///< and this yaw rate
   double gait_cycle_s = 0.8;                ///< tripod gait period (fast model: leg animation)
