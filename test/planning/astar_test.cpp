@@ -123,7 +123,7 @@ TEST(PlanPath, BoundedWindowMatchesBruteForceAndReusesTheWorkspace) {
     const CellIndex goal{static_cast<int>(rng() % 18), static_cast<int>(rng() % 14)};
     const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 1) != 0; };  // open outside
     const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty.valueOr(c, 0)); };
-    const PlanResult r = astar.plan(start, goal, 0.1, passable, penalty, SearchWindow{{0, 0}, 18, 14});
+    const PlanResult r = astar.plan(start, goal, 0.1, passable, penalty, windowOf(g.free));
     if (!passable(start) || !passable(goal)) continue;
     const double expected = bruteForceCosts(g.free, g.penalty, start, 0.1)[g.free.offset(goal)];
     if (!std::isfinite(expected)) {
@@ -233,6 +233,17 @@ TEST(PlanPath, InfinitePenaltyActsAsBlockedAndNegativePenaltyThrows) {
   const auto zero = [](CellIndex) { return 0.0; };
   EXPECT_THROW(planPath({0, 0}, {4, 0}, 0.0, corridor, zero), std::invalid_argument);
   EXPECT_THROW(planPath({0, 0}, {4, 0}, std::nan(""), corridor, zero), std::invalid_argument);
+}
+
+TEST(PlanPath, WorksAtArbitraryCellCoordinates) {
+  const auto open = [](CellIndex) { return true; };
+  const auto zero = [](CellIndex) { return 0.0; };
+  const PlanResult r =
+      planPath({1000000000, -1000000000}, {1000000010, -999999990}, 0.05, open, zero);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_NEAR(r.cost, 10 * kSqrt2 * 0.05, 1e-12);
+  // Too far apart for the growth cap: a defined kNoPath, not a hang or a huge allocation.
+  EXPECT_EQ(planPath({0, 0}, {100000, 0}, 0.05, open, zero).status, PlanStatus::kNoPath);
 }
 
 TEST(PlanPath, StatusNamesAreStable) {

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,10 @@ struct ExplorationStrategyParams {
   double progress_timeout_s = 30.0;
   /// [m], see progress_timeout_s.
   double min_progress_m = 0.1;
+  /// Geometric goals closer than this to the robot are skipped [m]: the robot already stands
+  /// there, so a zero-length goal would be chosen again and again (a camera with a limited field
+  /// of view may not see all of a cell's observable neighbourhood at once).
+  double min_goal_distance_m = 0.25;
   /// Candidates kept in ExplorationDecision::candidates (closest / most informative first).
   int max_reported_candidates = 100;
   /// Used when StrategyInputs::information_gain is empty and an elevation layer is given
@@ -124,11 +129,12 @@ class ExplorationStrategy {
   explicit ExplorationStrategy(ExplorationStrategyParams params = {});
 
   /// Next goal (Algorithm 2 lines 9-20 with eq. 22-26).
-  /// Defined outcomes: an empty map, no traversable cell or a robot outside the map -> kBlocked; goals that exist but none
-  /// reachable or all blacklisted -> kBlocked; nothing left to explore or probe -> kFinished.
+  /// Defined outcomes: an empty map, no traversable cell or a robot outside the map -> kBlocked;
+  /// candidate goals that are all blacklisted -> kBlocked (retry later); nothing reachable left to
+  /// explore or probe -> kFinished (unreachable informative cells or obstacles are no goals).
   /// The clock going backwards clears the blacklist and the progress tracking.
-  /// @throw std::invalid_argument on a non-finite now_s, a bad resolution_m or layers whose
-  ///        geometry differs from `traversable`.
+  /// @throw std::invalid_argument on a non-finite now_s, a bad resolution_m, layers whose
+  ///        geometry differs from `traversable`, or a NaN/negative penalty.
   ExplorationDecision decide(const StrategyInputs& inputs);
 
   /// Progress on the goal of the last decision: the robot's distance to it [m] at now_s.
@@ -158,6 +164,8 @@ class ExplorationStrategy {
   double best_distance_m_ = std::numeric_limits<double>::infinity();
   double last_progress_s_ = 0.0;
   double resolution_m_ = 0.05;
+  // Reused when I_model is computed from the elevation (keeps its ray tree and buffers).
+  std::unique_ptr<InformationGainField> gain_field_;
 };
 
 }  // namespace haptic_exploration
