@@ -26,6 +26,7 @@ TEST(Bumper, RestsAtZeroTorqueInFreeSpace) {
 }
 
 TEST(Bumper, WallReadsAboveFtravAndTheRobotStalls) {
+  // Fast model: the wall takes the whole traction force.
   hs::Simulator sim(worldWith("  - {name: wall, kind: rigid, position_m: [1.0, 0, 0.5], "
                               "size_m: [0.1, 3, 1], color_rgb: [235, 235, 230]}\n"));
   sim.setCommand({0.2, 0.0, 0.0});
@@ -104,3 +105,69 @@ TEST(Bumper, BumperFrameIsAtThePlateFrontAheadOfTheTrunk) {
   EXPECT_NEAR(T.translation().z() + sim.params().trunk_height_m, 0.09, 1e-6);  // above floor
   EXPECT_TRUE(T.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-6));
 }
+
+class BumperModels : public ::testing::TestWithParam<hs::RobotModel> {};
+
+// The same two obstacles with either robot model; the multibody's push comes from its legs
+// (motor torque and foot friction), so only the side of F_trav is asserted.
+TEST_P(BumperModels, WallReadsAboveFtravAndTheRobotStalls) {
+  hs::SimulatorParams params;
+  params.robot_model = GetParam();
+  hs::Simulator sim(worldWith("  - {name: wall, kind: rigid, position_m: [1.0, 0, 0.5], "
+                              "size_m: [0.1, 3, 1], color_rgb: [235, 235, 230]}\n"),
+                    params);
+  sim.setCommand({0.2, 0.0, 0.0});
+  sim.advance(5.0);
+  sim.takeBumperSamples();
+  const double x_before = sim.T_world_base().translation().x();
+  sim.advance(2.0);
+  const auto samples = sim.takeBumperSamples();
+  double mean = 0.0;
+  for (const auto& s : samples) mean += s.torque_Nm;
+  mean /= samples.size();
+  EXPECT_GT(table4Force_N(mean), 1.5 * kFTrav_N);
+  EXPECT_NEAR(sim.T_world_base().translation().x(), x_before, 0.01);
+  // The back-off reflex (Section 5.1) frees the robot and the plate returns to its preset.
+  sim.setCommand({-0.1, 0.0, 0.0});
+  sim.advance(2.0);
+  EXPECT_LT(sim.T_world_base().translation().x(), x_before - 0.12);
+  EXPECT_NEAR(sim.bumperTorqueNow(), 0.0, 0.05);
+}
+
+TEST_P(BumperModels, CurtainReadsBelowFtravAndTheRobotPassesThrough) {
+  hs::SimulatorParams params;
+  params.robot_model = GetParam();
+  hs::Simulator sim(worldWith(
+      "  - {name: curtain, kind: cloth, position_m: [1.0, 0, 0.33], yaw_deg: 90, "
+      "size_m: [0.76, 0, 0.6], color_rgb: [110, 40, 140], mass_kg: 0.75}\n"),
+                    params);
+  sim.setCommand({0.2, 0.0, 0.0});
+  sim.advance(3.5);
+  sim.takeBumperSamples();
+  sim.advance(3.0);
+  const auto samples = sim.takeBumperSamples();
+  double mean = 0.0;
+  int in_contact = 0;
+  for (const auto& s : samples) {
+    if (s.torque_Nm > 0.03) {
+      mean += s.torque_Nm;
+      ++in_contact;
+    }
+  }
+  mean /= std::max(1, in_contact);
+  EXPECT_GT(in_contact, 150);  // felt for > 0.5 s
+  EXPECT_LT(table4Force_N(mean), 0.6 * kFTrav_N);
+  // The strongest 0.1 s (fast) / 0.2 s (multibody: the tripod's touchdowns shake the plate, the
+  // "outlier caused by bumper motion" of Section 5.1) stays below F_trav.
+  const std::size_t window = GetParam() == hs::RobotModel::kFast ? 30 : 60;
+  EXPECT_GT(maxMovingMean(samples, window), 0.08);
+  EXPECT_LT(table4Force_N(maxMovingMean(samples, window)), kFTrav_N);
+  sim.advance(2.0);
+  EXPECT_GT(sim.T_world_base().translation().x() - 0.15, 1.2);
+}
+
+INSTANTIATE_TEST_SUITE_P(FastAndMultibody, BumperModels,
+                         ::testing::Values(hs::RobotModel::kFast, hs::RobotModel::kMultibody),
+                         [](const auto& info) {
+                           return info.param == hs::RobotModel::kFast ? "fast" : "multibody";
+                         });

@@ -25,7 +25,15 @@ enum class RobotModel {
   /// the traction limit mu * m * g (so whether it pushes through an obstacle is decided by
   /// physics); the legs only appear in the scene meshes, animated by a tripod gait.
   kFast,
+  /// A floating-base btMultiBody with 18 motorised joints (coxa yaw, femur and tibia pitch per
+  /// leg, position motors limited to the AX-12 stall torque) walking a tripod gait by inverse
+  /// kinematics on feet with Coulomb friction: slower to simulate, but the legs are real.
+  kMultibody,
 };
+
+/// "fast" or "multibody" (as in a ROS parameter `robot_model`); anything else throws
+/// std::invalid_argument naming the value.
+RobotModel robotModelFromString(const std::string& name);
 
 struct SimulatorParams {
   // ---- time ----
@@ -44,15 +52,19 @@ struct SimulatorParams {
   double odom_noise_m = 0.0;                ///< std dev of per-sample translation random walk [m]
 
   // ---- robot (paper: fits a 40 cm square, ~2 kg) ----
-  double robot_mass_kg = 2.0;               ///< trunk + legs (the bumper plate comes on top)
+  double robot_mass_kg = 2.0;               ///< trunk + legs (multibody: half in the legs)
   double trunk_height_m = 0.12;             ///< height of base_link (trunk centre) above the floor
-  /// Traction coefficient mu: the legs can push at most mu * m * g horizontally (13.7 N at the
-  /// defaults, what the bumper reads against the rigid outdoor obstacles of Table 5).
+  /// Traction coefficient mu. Fast model: the legs push at most mu * m * g horizontally (14.4 N
+  /// with the plate, what the bumper reads against the rigid outdoor obstacles of Table 5).
+  /// Multibody model: the Coulomb coefficient between feet and ground.
   double traction_coefficient = 0.7;
-  double velocity_time_constant_s = 0.2;    ///< settling time of the gait's velocity tracking
+  /// Fast model: time constant of the gait's velocity tracking (critically damped, natural
+  /// frequency 2 / tau). It also sets the legs' compliance: a stalled robot stores at most
+  /// traction / (m (2 / tau)^2) = 1.1 cm of tracking error, released at once when it backs off.
+  double velocity_time_constant_s = 0.08;
   double max_speed_mps = 0.3;               ///< commands are clamped to this speed
   double max_yaw_rate_rps = 1.0;            ///< and this yaw rate
-  double gait_cycle_s = 0.8;                ///< tripod gait period (leg animation only)
+  double gait_cycle_s = 0.8;                ///< tripod gait period (fast model: leg animation)
 
   // ---- haptic bumper (parallelogram hinge approximated by one hinge, see simulator.cpp) ----
   /// Hinge-to-plate lever arm [m]: torque = F * arm, so 0.165 m reproduces Table 4's slope
