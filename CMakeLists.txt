@@ -43,14 +43,22 @@ find_package(Threads REQUIRED)
 find_package(catkin QUIET)
 set(HAPTIC_EXPLORATION_ROS_COMPONENTS
     roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen sensor_msgs nav_msgs geometry_msgs
-    visualization_msgs std_msgs std_srvs message_filters)
+    visualization_msgs std_msgs std_srvs rosgraph_msgs message_filters message_generation
+    dynamic_reconfigure)
 if(catkin_FOUND)
   find_package(catkin REQUIRED COMPONENTS ${HAPTIC_EXPLORATION_ROS_COMPONENTS})
+  # The package's own messages (changed map tiles, explorer status) and services; generated
+  # before catkin_package so their include dir is exported with it.
+  add_message_files(DIRECTORY msg)
+  add_service_files(DIRECTORY srv)
+  generate_messages(DEPENDENCIES std_msgs)
+  # Thresholds that may be tuned while a mission runs (t_trav, F_trav, I_thr, speeds).
+  generate_dynamic_reconfigure_options(cfg/ElevationMapper.cfg cfg/Explorer.cfg)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES haptic_exploration_core haptic_exploration_sim
     CATKIN_DEPENDS roscpp nodelet tf2_ros sensor_msgs nav_msgs geometry_msgs visualization_msgs
-                   std_msgs std_srvs
+                   std_msgs std_srvs message_runtime dynamic_reconfigure
     DEPENDS EIGEN3)
 endif()
 

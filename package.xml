@@ -29,6 +29,8 @@
   <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>message_filters</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>dynamic_reconfigure</depend>
 
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>
@@ -38,6 +40,8 @@
   <depend>boost</depend>
 
   <exec_depend>rviz</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rostopic</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>gtest</test_depend>
