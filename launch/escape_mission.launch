@@ -1,0 +1,49 @@
+<?xml version="1.0"?>
+<!-- The escape mission in simulation: the Bullet hexapod world and the whole stack, headless and
+     as fast as the CPU allows, on simulated time.
+       roslaunch haptic_exploration escape_mission.launch                       (proposed, seed 1)
+       roslaunch haptic_exploration escape_mission.launch learning:=false        (baseline)
+       roslaunch haptic_exploration escape_mission.launch rviz:=true real_time_factor:=1
+       roslaunch haptic_exploration escape_mission.launch record:=/tmp/mission.bag -->
+<launch>
+  <arg name="world" default="arena_indoor"/>     <!-- worlds/<name>.yaml, or a path -->
+  <arg name="learning" default="true"/>          <!-- false: apparent obstacles stay untraversable -->
+  <arg name="seed" default="1"/>
+  <arg name="rviz" default="false"/>
+  <arg name="single_process" default="false"/>   <!-- true: sim + stack in one nodelet manager -->
+  <arg name="record" default=""/>                <!-- a bag path: record the mission's topics -->
+  <arg name="real_time_factor" default="0"/>     <!-- 0 = as fast as possible -->
+  <arg name="max_sim_time_s" default="0"/>       <!-- > 0: the simulator stops the run then -->
+  <arg name="manager" default="haptic_exploration_manager"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <group>
+    <param name="hexapod_sim/world" value="$(arg world)"/>
+    <param name="hexapod_sim/seed" value="$(arg seed)"/>
+    <param name="hexapod_sim/real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="hexapod_sim/max_sim_time_s" value="$(arg max_sim_time_s)"/>
+    <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
+      <arg name="name" value="hexapod_sim"/>
+      <arg name="plugin" value="haptic_exploration/HexapodSim"/>
+      <arg name="single_process" value="$(arg single_process)"/>
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="required" value="true"/>
+    </include>
+  </group>
+
+  <include file="$(find haptic_exploration)/launch/stack.launch">
+    <arg name="learning" value="$(arg learning)"/>
+    <arg name="single_process" value="$(arg single_process)"/>
+    <arg name="manager" value="$(arg manager)"/>
+  </include>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find haptic_exploration)/rviz/escape_mission.rviz"/>
+
+  <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"
+        args="-O $(arg record) /clock /tf /tf_static /odom /cmd_vel /bumper/joint_states
+              /bumper/force /camera/color/image_raw /camera/color/camera_info
+              /elevation_mapper/map_updates /elevation_mapper/traversability
+              /explorer/status /explorer/path /explorer/goal /explorer/candidates"/>
+</launch>
