@@ -4,7 +4,24 @@
 
 set(HAPTIC_EXPLORATION_ROS_DEPS ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-add_library(haptic_exploration_ros conversions.cpp image_conversions.cpp parameters.cpp)
+# Core headers a ROS source needs; until every core module is merged, a source whose headers
+# are missing is skipped (with a message) so the ROS plumbing still builds and tests.
+function(haptic_exploration_core_available out)
+  set(ok TRUE)
+  foreach(header ${ARGN})
+    if(NOT EXISTS ${PROJECT_SOURCE_DIR}/include/haptic_exploration/${header})
+      set(ok FALSE)
+    endif()
+  endforeach()
+  set(${out} ${ok} PARENT_SCOPE)
+endfunction()
+
+set(ros_sources conversions.cpp image_conversions.cpp parameters.cpp map_tiles.cpp)
+haptic_exploration_core_available(have_learning learning/traversability.hpp)
+if(have_learning)
+  list(APPEND ros_sources map_view.cpp)
+endif()
+add_library(haptic_exploration_ros ${ros_sources})
 target_include_directories(haptic_exploration_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(haptic_exploration_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
                            ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
@@ -12,11 +29,42 @@ target_link_libraries(haptic_exploration_ros PUBLIC haptic_exploration_core ${ca
 add_dependencies(haptic_exploration_ros ${HAPTIC_EXPLORATION_ROS_DEPS})
 haptic_exploration_set_warnings(haptic_exploration_ros)
 
-# name -> nodelet class; each node source defines class haptic_exploration::nodes::<Class>.
+# One nodelet a .cpp (<name>_nodelet.cpp defines haptic_exploration::nodes::<Class>), all in one
+# plugin library; `rosrun haptic_exploration <name>` is the generic main loading that nodelet.
 set(HAPTIC_EXPLORATION_NODES)
-file(GLOB HAPTIC_EXPLORATION_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_nodelet.cpp)
-if(HAPTIC_EXPLORATION_NODE_SOURCES)
-  add_library(haptic_exploration_nodelets ${HAPTIC_EXPLORATION_NODE_SOURCES})
+set(nodelet_sources)
+macro(haptic_exploration_node name class)
+  haptic_exploration_core_available(node_ok ${ARGN})
+  if(node_ok)
+    list(APPEND nodelet_sources ${name}_nodelet.cpp)
+    add_executable(${name} standalone_main.cpp)
+    target_compile_definitions(${name} PRIVATE
+        HAPTIC_EXPLORATION_NODELET_TYPE="haptic_exploration/${class}"
+        HAPTIC_EXPLORATION_NODE_NAME="${name}")
+    target_include_directories(${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+    target_link_libraries(${name} PRIVATE ${catkin_LIBRARIES})
+    haptic_exploration_set_warnings(${name})
+    set_target_properties(${name} PROPERTIES
+        RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+    install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+    list(APPEND HAPTIC_EXPLORATION_NODES ${name})
+  else()
+    message(STATUS "haptic_exploration: node ${name} skipped, core headers missing: ${ARGN}")
+  endif()
+endmacro()
+
+haptic_exploration_node(hexapod_sim HexapodSim sim/simulator.hpp sim/rgbd_camera.hpp
+                        sim/world_loader.hpp)
+haptic_exploration_node(elevation_mapper ElevationMapper map/elevation_map.hpp
+                        map/geometric_traversability.hpp learning/traversability.hpp)
+haptic_exploration_node(haptic_fuser HapticFuser haptic/haptic_map.hpp
+                        haptic/bumper_calibration.hpp)
+haptic_exploration_node(force_learner ForceLearner learning/force_predictor.hpp
+                        learning/appearance_descriptor.hpp)
+haptic_exploration_node(explorer Explorer exploration/explorer.hpp)
+
+if(nodelet_sources)
+  add_library(haptic_exploration_nodelets ${nodelet_sources})
   target_link_libraries(haptic_exploration_nodelets PRIVATE haptic_exploration_ros
                         haptic_exploration_core haptic_exploration_sim ${catkin_LIBRARIES})
   add_dependencies(haptic_exploration_nodelets ${HAPTIC_EXPLORATION_ROS_DEPS})
@@ -24,30 +72,6 @@ if(HAPTIC_EXPLORATION_NODE_SOURCES)
   install(TARGETS haptic_exploration_nodelets
           ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-  foreach(source ${HAPTIC_EXPLORATION_NODE_SOURCES})
-    get_filename_component(stem ${source} NAME_WE)
-    string(REGEX REPLACE "_nodelet$" "" node ${stem})
-    # elevation_mapper -> ElevationMapper
-    string(REPLACE "_" ";" words ${node})
-    set(class "")
-    foreach(word ${words})
-      string(SUBSTRING ${word} 0 1 first)
-      string(TOUPPER ${first} first)
-      string(SUBSTRING ${word} 1 -1 rest)
-      string(APPEND class ${first}${rest})
-    endforeach()
-    add_executable(${node} standalone_main.cpp)
-    target_compile_definitions(${node} PRIVATE
-        HAPTIC_EXPLORATION_NODELET_TYPE="haptic_exploration/${class}"
-        HAPTIC_EXPLORATION_NODE_NAME="${node}")
-    target_include_directories(${node} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(${node} PRIVATE ${catkin_LIBRARIES})
-    haptic_exploration_set_warnings(${node})
-    set_target_properties(${node} PROPERTIES
-        RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-    install(TARGETS ${node} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-    list(APPEND HAPTIC_EXPLORATION_NODES ${node})
-  endforeach()
 endif()
 
 install(TARGETS haptic_exploration_ros
@@ -73,7 +97,8 @@ if(CATKIN_ENABLE_TESTING)
 
   # Unit tests without a ROS master: one program, gtest_main.
   catkin_add_gtest(test_ros_units ${ros_test_dir}/conversions_test.cpp
-                   ${ros_test_dir}/image_conversions_test.cpp ${ros_test_dir}/parameters_test.cpp)
+                   ${ros_test_dir}/image_conversions_test.cpp ${ros_test_dir}/parameters_test.cpp
+                   ${ros_test_dir}/map_tiles_test.cpp)
   target_link_libraries(test_ros_units GTest::gtest_main)
   haptic_exploration_ros_test(test_ros_units)
 

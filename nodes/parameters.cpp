@@ -115,6 +115,13 @@ bool ParamReader::read(const std::string& key, std::size_t& value) {
   return true;
 }
 
+bool ParamReader::read(const std::string& key, std::uint32_t& value) {
+  std::size_t n = 0;
+  if (!read(key, n)) return false;
+  value = static_cast<std::uint32_t>(n);  // XmlRpc ints are 32-bit signed: always fits
+  return true;
+}
+
 bool ParamReader::read(const std::string& key, double& value) {
   const XmlRpcValue* v = find(key);
   if (v == nullptr) return false;
@@ -186,11 +193,11 @@ bool ParamReader::read(const std::string& key, std::vector<std::string>& value) 
 }
 
 ParamReader::Scope::Scope(ParamReader& reader, const std::string& sub_namespace)
-    : reader_(reader), saved_prefix_(reader.prefix_) {
-  reader_.prefix_ += sub_namespace + "/";
+    : reader_(reader) {
+  reader_.push(sub_namespace);
 }
 
-ParamReader::Scope::~Scope() { reader_.prefix_ = saved_prefix_; }
+ParamReader::Scope::~Scope() { reader_.pop(); }
 
 void ParamReader::markRead(const std::string& key) { read_.insert(prefix_ + key); }
 

@@ -10,6 +10,8 @@
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include <cstddef>
+#include <cstdint>
+#include <utility>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -49,11 +51,31 @@ class ParamReader {
   bool read(const std::string& key, bool& value);
   bool read(const std::string& key, int& value);
   bool read(const std::string& key, std::size_t& value);
+  bool read(const std::string& key, std::uint32_t& value);
   bool read(const std::string& key, float& value);
   bool read(const std::string& key, double& value);
   bool read(const std::string& key, std::string& value);
   bool read(const std::string& key, std::vector<double>& value);
   bool read(const std::string& key, std::vector<std::string>& value);
+
+  /// An enum field set by name: `reader.enumeration("descriptor", p.descriptor,
+  /// {{"ab", DescriptorKind::kAb}, {"hist", DescriptorKind::kHistogram}})`.
+  /// @throw ParamError naming the parameter and the accepted names for an unknown name.
+  template <class E>
+  bool enumeration(const std::string& key, E& value,
+                   const std::vector<std::pair<std::string, E>>& names) {
+    std::string name;
+    if (!read(prefix_ + key, name)) return false;
+    std::string accepted;
+    for (const auto& entry : names) {
+      if (entry.first == name) {
+        value = entry.second;
+        return true;
+      }
+      accepted += (accepted.empty() ? "" : ", ") + entry.first;
+    }
+    throw ParamError(fullName(prefix_ + key) + " = '" + name + "', expected one of: " + accepted);
+  }
 
   /// Reads a field through a struct's field list: `visitFields(reader, params)` with
   /// `template <class V> void visitFields(V& v, Params& p) { v("cell_size_m", p.cell_size_m); }`.
@@ -61,6 +83,10 @@ class ParamReader {
   void operator()(const std::string& key, T& value) {
     read(prefix_ + key, value);
   }
+
+  /// Field lists read below `sub_namespace` until the matching pop() (Scope does both).
+  void push(const std::string& sub_namespace) { prefixes_.push_back(prefix_); prefix_ += sub_namespace + "/"; }
+  void pop() { prefix_ = prefixes_.back(); prefixes_.pop_back(); }
 
   /// Field lists called inside this scope read below `sub_namespace` ("map" -> "map/...").
   class Scope {
@@ -72,7 +98,6 @@ class ParamReader {
 
    private:
     ParamReader& reader_;
-    std::string saved_prefix_;
   };
 
   /// Counts `key` (a leaf, or a whole namespace) as read without storing it, for parameters
@@ -85,6 +110,8 @@ class ParamReader {
   /// @return how many there were.
   std::size_t warnUnread() const;
 
+  /// The namespace read, e.g. "/elevation_mapper".
+  const std::string& ns() const { return ns_; }
   /// Full parameter name of a key: ns + "/" + key.
   std::string fullName(const std::string& key) const;
 
@@ -98,8 +125,17 @@ class ParamReader {
   XmlRpc::XmlRpcValue params_;
   std::string ns_;
   std::string prefix_;
+  std::vector<std::string> prefixes_;
   std::set<std::string> read_;
 };
+
+/// visitFields(v, params) with v reading below `ns` ("camera" -> "camera/width").
+template <class Visitor, class Params>
+void visitNamespace(Visitor& v, const std::string& ns, Params& params) {
+  v.push(ns);
+  visitFields(v, params);
+  v.pop();
+}
 
 namespace detail {
 inline std::string errorText(const std::string& message) { return message; }

@@ -1,0 +1,315 @@
+// elevation_mapper: PointCloud2 + tf -> ElevationMap (Sec. 4.1) and p_geom (eq. 5-6).
+// Clouds wait in a tf2_ros::MessageFilter until map <- cloud frame is known (dropped with a
+// throttled warning otherwise). Publishes the changed tiles (~map_updates), and, merged with the
+// haptic fuser's and force learner's tiles, the per-layer PointCloud2 (~map_cloud) and the
+// eq. (4) traversability grid (~traversability). Services ~save_map, ~load_map, ~reset_map.
+
+#include <dynamic_reconfigure/server.h>
+#include <haptic_exploration/ElevationMapperConfig.h>
+#include <haptic_exploration/LoadFile.h>
+#include <haptic_exploration/SaveFile.h>
+#include <message_filters/subscriber.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "conversions.hpp"
+#include "map_fields.hpp"
+#include "map_view.hpp"
+#include "parameters.hpp"
+#include "time_jump.hpp"
+
+namespace haptic_exploration::nodes {
+
+struct ElevationMapperSettings {
+  ElevationMapParams map;
+  GeometricTraversabilityParams traversability;
+  std::string map_frame = "map";
+  int tile_size = 16;                  ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
+  double update_rate_hz = 2.0;         ///< changed tiles out (Table 2: mapping at 2 Hz)
+  double view_rate_hz = 1.0;           ///< ~map_cloud and ~traversability out
+  double full_update_period_s = 10.0;  ///< a full update this often, for late or lossy receivers
+  double f_trav_n = 2.0;               ///< F_trav (Table 3) for the displayed traversability
+  int cloud_queue_size = 5;            ///< clouds waiting for their transform
+  std::string validate() const {
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(view_rate_hz > 0.0)) return "view_rate_hz must be > 0";
+    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (!(f_trav_n > 0.0)) return "f_trav_n must be > 0";
+    if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
+    return {};
+  }
+};
+
+template <class V>
+void visitFields(V& v, ElevationMapperSettings& c) {
+  v("map_frame", c.map_frame);
+  v("tile_size", c.tile_size);
+  v("update_rate_hz", c.update_rate_hz);
+  v("view_rate_hz", c.view_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("f_trav_n", c.f_trav_n);
+  v("cloud_queue_size", c.cloud_queue_size);
+  visitNamespace(v, "map", c.map);
+  visitNamespace(v, "traversability", c.traversability);
+}
+
+class ElevationMapperNode {
+ public:
+  ElevationMapperNode(ros::NodeHandle nh, ros::NodeHandle pnh, ElevationMapperSettings config)
+      : nh_(nh), pnh_(pnh), config_(std::move(config)), map_(config_.map),
+        view_(config_.f_trav_n), tf_listener_(tf_buffer_), reconfigure_(pnh_) {
+    updates_pub_ = pnh_.advertise<ElevationMapUpdate>(
+        "map_updates", 10, [this](const ros::SingleSubscriberPublisher&) { full_pending_ = true; });
+    cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
+    grid_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("traversability", 1, true);
+    haptic_sub_ = nh_.subscribe("haptic_fuser/haptic_updates", 10,
+                                &ElevationMapperNode::onHaptic, this);
+    prediction_sub_ = nh_.subscribe("force_learner/prediction_updates", 10,
+                                    &ElevationMapperNode::onPrediction, this);
+    cloud_sub_.subscribe(nh_, "camera/depth/color/points", 2);
+    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
+        cloud_sub_, tf_buffer_, config_.map_frame, config_.cloud_queue_size, nh_);
+    cloud_filter_->registerCallback(&ElevationMapperNode::onCloud, this);
+    cloud_filter_->registerFailureCallback(
+        [this](const sensor_msgs::PointCloud2ConstPtr& msg,
+               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+          ROS_WARN_THROTTLE(5.0, "elevation_mapper: dropped a cloud in frame '%s': no transform "
+                            "to '%s' (%s)", msg->header.frame_id.c_str(),
+                            config_.map_frame.c_str(),
+                            reason == tf2_ros::filter_failure_reasons::OutTheBack
+                                ? "older than the tf buffer"
+                                : "unknown frame or queue full");
+        });
+    save_srv_ = pnh_.advertiseService("save_map", &ElevationMapperNode::onSave, this);
+    load_srv_ = pnh_.advertiseService("load_map", &ElevationMapperNode::onLoad, this);
+    reset_srv_ = pnh_.advertiseService("reset_map", &ElevationMapperNode::onReset, this);
+    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_hz),
+                                    [this](const ros::TimerEvent&) { publishUpdate(); });
+    view_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.view_rate_hz),
+                                  [this](const ros::TimerEvent&) { publishView(); });
+    DynamicConfig start;
+    start.t_trav_m = config_.traversability.max_step_height_m;
+    start.f_trav_n = config_.f_trav_n;
+    reconfigure_.updateConfig(start);  // the core's values, not the .cfg defaults
+    reconfigure_.setCallback([this](DynamicConfig& c, std::uint32_t) {
+      config_.traversability.max_step_height_m = c.t_trav_m;
+      config_.f_trav_n = c.f_trav_n;
+      view_.setTraversableForce(c.f_trav_n);
+      full_pending_ = true;  // p_geom of every cell depends on t_trav
+    });
+  }
+
+ private:
+  using DynamicConfig = haptic_exploration::ElevationMapperConfig;
+
+  void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    if (time_jump_.jumpedBack(msg->header.stamp)) {
+      ROS_WARN("elevation_mapper: time jumped back to %.3f s, clearing the map",
+               msg->header.stamp.toSec());
+      clearMap();
+    }
+    ColoredPointCloud cloud;
+    Eigen::Isometry3d T_map_sensor;
+    try {
+      cloud = fromPointCloud2(*msg);
+      T_map_sensor = toIsometry(
+          tf_buffer_.lookupTransform(config_.map_frame, msg->header.frame_id, msg->header.stamp)
+              .transform);
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(5.0, "elevation_mapper: cloud dropped: %s", e.what());
+      return;
+    }
+    if (cloud.size() == 0) {
+      ROS_WARN_THROTTLE(10.0, "elevation_mapper: empty cloud (camera sees nothing in range?)");
+      return;
+    }
+    const IntegrationStats stats = map_.integrate(T_map_sensor, cloud, msg->header.stamp.toSec());
+    last_stamp_ = msg->header.stamp;
+    if (stats.changed()) growDirty(stats.changed_min, stats.changed_max);
+  }
+
+  void growDirty(CellIndex min, CellIndex max) {
+    // A changed height changes its neighbours' p_geom (eq. 5): one ring more.
+    min = {min.x - 1, min.y - 1};
+    max = {max.x + 1, max.y + 1};
+    if (!has_dirty_) {
+      dirty_min_ = min;
+      dirty_max_ = max;
+      has_dirty_ = true;
+    } else {
+      dirty_min_ = {std::min(dirty_min_.x, min.x), std::min(dirty_min_.y, min.y)};
+      dirty_max_ = {std::max(dirty_max_.x, max.x), std::max(dirty_max_.y, max.y)};
+    }
+  }
+
+  void publishUpdate() {
+    const ros::Time now = ros::Time::now();
+    const bool full = full_pending_ || (now - last_full_).toSec() >= config_.full_update_period_s ||
+                      now < last_full_;
+    auto update = boost::make_shared<ElevationMapUpdate>();
+    update->header.frame_id = config_.map_frame;
+    update->header.stamp = last_stamp_;
+    update->resolution_m = map_.resolution();
+    update->tile_size = static_cast<std::uint16_t>(config_.tile_size);
+    update->sequence = sequence_++;
+    update->full = full;
+    CellIndex min, max;
+    const bool any = full ? map_.bounds(min, max) : has_dirty_;
+    if (!full) {
+      min = dirty_min_;
+      max = dirty_max_;
+    }
+    if (!full && !any) {
+      --sequence_;
+      return;  // nothing changed: nothing sent
+    }
+    if (any) {
+      const auto [lo, hi] = tileAlignedBox(min, max, config_.tile_size);
+      const GridLayer<float> elevation = map_.elevationLayer(lo, hi);
+      const GridLayer<float> variance = map_.varianceLayer(lo, hi);
+      const GridLayer<Rgb8> colors = map_.colorLayer(lo, hi);
+      const GridLayer<std::int8_t> p_geom =
+          geometricTraversability(map_, lo, hi, config_.traversability);
+      TileEncoder encoder(config_.tile_size);
+      encoder.floatLayer(&ElevationTile::elevation_m, &elevation)
+          .floatLayer(&ElevationTile::variance_m2, &variance)
+          .colorLayer(&colors)
+          .geomLayer(&ElevationTile::p_geom, &p_geom);
+      for (const CellIndex origin : tilesInBox(lo, hi, config_.tile_size)) {
+        ElevationTile tile = encoder.encode(origin);
+        if (std::all_of(tile.elevation_m.begin(), tile.elevation_m.end(),
+                        [](float h) { return std::isnan(h); })) {
+          continue;  // never observed: not worth a byte
+        }
+        update->tiles.push_back(std::move(tile));
+      }
+    }
+    has_dirty_ = false;
+    if (full) {
+      full_pending_ = false;
+      last_full_ = now;
+    }
+    view_.geometry.apply(*update);
+    updates_pub_.publish(update);
+  }
+
+  void publishView() {
+    std_msgs::Header header;
+    header.frame_id = config_.map_frame;
+    header.stamp = last_stamp_;
+    if (cloud_pub_.getNumSubscribers() > 0) {
+      cloud_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(view_.toCloud(header)));
+    }
+    grid_pub_.publish(boost::make_shared<nav_msgs::OccupancyGrid>(view_.toOccupancyGrid(header)));
+  }
+
+  void onHaptic(const ElevationMapUpdate::ConstPtr& msg) { applyOrWarn(view_.haptic, *msg); }
+  void onPrediction(const ElevationMapUpdate::ConstPtr& msg) {
+    applyOrWarn(view_.prediction, *msg);
+  }
+  void applyOrWarn(TileMirror& mirror, const ElevationMapUpdate& msg) {
+    try {
+      mirror.apply(msg);
+    } catch (const std::invalid_argument& e) {
+      ROS_WARN_THROTTLE(5.0, "elevation_mapper: malformed tile update: %s", e.what());
+    }
+  }
+
+  void clearMap() {
+    map_.clear();
+    view_.clear();
+    has_dirty_ = false;
+    full_pending_ = true;
+    last_full_ = ros::Time();
+    tf_buffer_.clear();
+  }
+
+  bool onSave(SaveFile::Request& req, SaveFile::Response& res) {
+    try {
+      map_.save(req.path);
+      res.success = true;
+      res.message = std::to_string(map_.observedCells()) + " cells written to " + req.path;
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+    }
+    return true;
+  }
+
+  bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
+    try {
+      map_.load(req.path);
+      full_pending_ = true;
+      res.success = true;
+      res.message = std::to_string(map_.observedCells()) + " cells read from " + req.path;
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();  // the map is untouched on failure
+    }
+    return true;
+  }
+
+  bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    clearMap();
+    res.success = true;
+    res.message = "map cleared";
+    return true;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  ElevationMapperSettings config_;
+  ElevationMap map_;
+  MapView view_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  dynamic_reconfigure::Server<DynamicConfig> reconfigure_;
+  ros::Publisher updates_pub_, cloud_pub_, grid_pub_;
+  ros::Subscriber haptic_sub_, prediction_sub_;
+  ros::ServiceServer save_srv_, load_srv_, reset_srv_;
+  ros::Timer update_timer_, view_timer_;
+  TimeJumpDetector time_jump_;
+  ros::Time last_stamp_, last_full_;
+  CellIndex dirty_min_, dirty_max_;
+  bool has_dirty_ = false;
+  bool full_pending_ = true;
+  std::uint32_t sequence_ = 0;
+};
+
+class ElevationMapper : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ElevationMapperSettings config;
+    try {
+      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
+      visitFields(reader, config);
+      reader.markRead("t_trav_m");  // dynamic_reconfigure's own copies of the thresholds
+      reader.markRead("f_trav_n");
+      reader.warnUnread();
+      requireValid(config, reader.ns());
+      requireValid(config.map, reader.fullName("map"));
+      requireValid(config.traversability, reader.fullName("traversability"));
+      node_ = std::make_unique<ElevationMapperNode>(getNodeHandle(), getPrivateNodeHandle(),
+                                                    std::move(config));
+    } catch (const std::exception& e) {
+      NODELET_FATAL("elevation_mapper refuses to start: %s", e.what());
+      throw;
+    }
+  }
+  std::unique_ptr<ElevationMapperNode> node_;
+};
+
+}  // namespace haptic_exploration::nodes
+
+PLUGINLIB_EXPORT_CLASS(haptic_exploration::nodes::ElevationMapper, nodelet::Nodelet)

@@ -1,0 +1,332 @@
+// hexapod_sim: the Bullet hexapod world as a ROS driver would present the real robot.
+// Publishes /clock, the realsense2_camera topics, /odom, tf (map -> odom -> base_link ->
+// camera_link / bumper_link) and /bumper/joint_states; follows cmd_vel, stopping when commands
+// stop for cmd_vel_timeout_s. Sim time runs in its own thread, as fast as the CPU allows
+// (real_time_factor 0) or at a fixed factor; stamps are the simulator's time, never the wall.
+
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "conversions.hpp"
+#include "haptic_exploration/sim/world_loader.hpp"
+#include "image_conversions.hpp"
+#include "parameters.hpp"
+#include "sim_fields.hpp"
+
+namespace haptic_exploration::nodes {
+
+/// Everything the node is configured with; the structs' defaults are the only defaults.
+struct HexapodSimSettings {
+  std::string world = "arena_indoor";  ///< worlds/<name>.yaml or a path
+  sim::SimulatorParams sim;
+  sim::RgbdCameraParams camera;
+  double cmd_vel_timeout_s = 0.5;  ///< stop when no cmd_vel came for this long (sim time)
+  double max_sim_time_s = 0.0;     ///< > 0: shut ROS down at this sim time (ends the launch)
+  double step_s = 0.005;           ///< sim time advanced between two publications (odom rate)
+  std::string map_frame = "map";   ///< non-empty: publish a static identity map -> odom
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string camera_frame = "camera_link";
+  std::string optical_frame = "camera_color_optical_frame";
+  std::string bumper_frame = "bumper_link";
+  std::string bumper_joint = "bumper_hinge";
+};
+
+template <class V>
+void visitFields(V& v, HexapodSimSettings& c) {
+  v("world", c.world);
+  v("cmd_vel_timeout_s", c.cmd_vel_timeout_s);
+  v("max_sim_time_s", c.max_sim_time_s);
+  v("step_s", c.step_s);
+  v("map_frame", c.map_frame);
+  v("odom_frame", c.odom_frame);
+  v("base_frame", c.base_frame);
+  v("camera_frame", c.camera_frame);
+  v("optical_frame", c.optical_frame);
+  v("bumper_frame", c.bumper_frame);
+  v("bumper_joint", c.bumper_joint);
+  visitNamespace(v, "sim", c.sim);
+  visitNamespace(v, "camera", c.camera);
+}
+
+namespace {
+
+geometry_msgs::TransformStamped stampedTransform(const Eigen::Isometry3d& T,
+                                                 const std::string& parent,
+                                                 const std::string& child, ros::Time stamp) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform = toTransformMsg(T);
+  return t;
+}
+
+// camera_link (x forward, z up) -> optical frame (z forward, x right, y down), as realsense.
+Eigen::Isometry3d T_link_optical() {
+  Eigen::Matrix3d R;
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  return T;
+}
+
+}  // namespace
+
+class HexapodSimNode {
+ public:
+  /// @throw std::invalid_argument / std::runtime_error for a bad config or world file.
+  HexapodSimNode(ros::NodeHandle nh, ros::NodeHandle pnh, HexapodSimSettings config)
+      : nh_(nh), pnh_(pnh), config_(std::move(config)), camera_(config_.camera) {
+    world_ = sim::loadWorld(config_.world);
+    sim_ = std::make_unique<sim::Simulator>(world_, config_.sim);
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>("/tf", 100);
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 50);
+    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("bumper/joint_states", 100);
+    color_pub_ = nh_.advertise<sensor_msgs::Image>("camera/color/image_raw", 2);
+    color_info_pub_ = nh_.advertise<sensor_msgs::CameraInfo>("camera/color/camera_info", 2);
+    depth_pub_ = nh_.advertise<sensor_msgs::Image>("camera/aligned_depth_to_color/image_raw", 2);
+    depth_info_pub_ =
+        nh_.advertise<sensor_msgs::CameraInfo>("camera/aligned_depth_to_color/camera_info", 2);
+    points_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("camera/depth/color/points", 2);
+    markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("robot_markers", 1, true);
+    cmd_sub_ = nh_.subscribe("cmd_vel", 10, &HexapodSimNode::onCmdVel, this);
+    reset_srv_ = pnh_.advertiseService("reset", &HexapodSimNode::onReset, this);
+    publishStaticFrames();
+    publishRobotMarkers();
+    thread_ = std::thread([this] { run(); });
+  }
+
+  ~HexapodSimNode() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void onCmdVel(const geometry_msgs::Twist& msg) {
+    std::lock_guard<std::mutex> lock(command_mutex_);
+    command_ = sim::BaseVelocity{msg.linear.x, msg.linear.y, msg.angular.z};
+    command_fresh_ = true;
+  }
+
+  // Restarts the world: sim time jumps back to 0, which every node on /clock must survive.
+  bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    reset_requested_ = true;
+    res.success = true;
+    res.message = "world '" + world_.name + "' restarts at t = 0";
+    return true;
+  }
+
+  void publishStaticFrames() {
+    std::vector<geometry_msgs::TransformStamped> frames;
+    frames.push_back(stampedTransform(sim_->T_base_camera_optical() * T_link_optical().inverse(),
+                                      config_.base_frame, config_.camera_frame, ros::Time(0)));
+    frames.push_back(stampedTransform(T_link_optical(), config_.camera_frame,
+                                      config_.optical_frame, ros::Time(0)));
+    if (!config_.map_frame.empty()) {
+      frames.push_back(stampedTransform(Eigen::Isometry3d::Identity(), config_.map_frame,
+                                        config_.odom_frame, ros::Time(0)));
+    }
+    static_broadcaster_.sendTransform(frames);
+  }
+
+  void publishRobotMarkers() {
+    visualization_msgs::MarkerArray markers;
+    visualization_msgs::Marker trunk;
+    trunk.header.frame_id = config_.base_frame;
+    trunk.ns = "robot";
+    trunk.id = 0;
+    trunk.type = visualization_msgs::Marker::CUBE;
+    trunk.pose.orientation.w = 1.0;
+    trunk.scale.x = 0.30;  // the trunk box of the sim's fast model, 40 cm footprint with legs
+    trunk.scale.y = 0.34;
+    trunk.scale.z = 0.10;
+    trunk.color.r = 0.2f;
+    trunk.color.g = 0.4f;
+    trunk.color.b = 0.9f;
+    trunk.color.a = 0.8f;
+    markers.markers.push_back(trunk);
+    visualization_msgs::Marker plate = trunk;
+    plate.header.frame_id = config_.bumper_frame;
+    plate.id = 1;
+    plate.pose.position.x = -0.005;
+    plate.scale.x = 0.01;
+    plate.scale.y = 0.30;
+    plate.scale.z = 0.08;
+    plate.color.r = 0.9f;
+    plate.color.g = 0.6f;
+    plate.color.b = 0.1f;
+    markers.markers.push_back(plate);
+    markers_pub_.publish(markers);
+  }
+
+  void run() {
+    double next_camera_s = 0.0;
+    double last_command_s = -1e9;
+    while (!stop_ && ros::ok()) {
+      if (reset_requested_.exchange(false)) {
+        sim_ = std::make_unique<sim::Simulator>(world_, config_.sim);
+        camera_ = sim::RgbdCamera(config_.camera);
+        next_camera_s = 0.0;
+        last_command_s = -1e9;
+        ROS_WARN("hexapod_sim: world reset, sim time jumps back to 0");
+      }
+      applyCommand(last_command_s);
+      sim_->advance(config_.step_s);
+      const double t = sim_->time();
+      const ros::Time stamp(t);
+      rosgraph_msgs::Clock clock;
+      clock.clock = stamp;
+      clock_pub_.publish(clock);
+      publishOdometryAndFrames(stamp);
+      publishBumper();
+      if (t + 1e-9 >= next_camera_s) {
+        publishCamera(t);
+        next_camera_s = t + camera_.period_s();
+      }
+      if (config_.max_sim_time_s > 0.0 && t >= config_.max_sim_time_s) {
+        ROS_INFO("hexapod_sim: max_sim_time_s = %.1f s reached, shutting down",
+                 config_.max_sim_time_s);
+        ros::requestShutdown();
+        break;
+      }
+    }
+  }
+
+  void applyCommand(double& last_command_s) {
+    const double t = sim_->time();
+    std::lock_guard<std::mutex> lock(command_mutex_);
+    if (command_fresh_) {
+      command_fresh_ = false;
+      last_command_s = t;
+      try {
+        sim_->setCommand(command_);
+      } catch (const std::invalid_argument& e) {
+        ROS_WARN_THROTTLE(5.0, "hexapod_sim: cmd_vel ignored: %s", e.what());
+      }
+    } else if (t - last_command_s > config_.cmd_vel_timeout_s) {
+      sim_->setCommand(sim::BaseVelocity{});
+    }
+  }
+
+  void publishOdometryAndFrames(ros::Time stamp) {
+    tf2_msgs::TFMessage tf;
+    for (const sim::OdometrySample& s : sim_->takeOdometrySamples()) {
+      nav_msgs::Odometry odom;
+      odom.header.stamp = ros::Time(s.stamp_s);
+      odom.header.frame_id = config_.odom_frame;
+      odom.child_frame_id = config_.base_frame;
+      odom.pose.pose = toPoseMsg(s.T_odom_base);
+      odom.twist.twist.linear.x = s.linear_velocity_base_mps.x();
+      odom.twist.twist.linear.y = s.linear_velocity_base_mps.y();
+      odom.twist.twist.linear.z = s.linear_velocity_base_mps.z();
+      odom.twist.twist.angular.z = s.yaw_rate_rps;
+      odom_pub_.publish(odom);
+      tf.transforms.push_back(stampedTransform(s.T_odom_base, config_.odom_frame,
+                                               config_.base_frame, odom.header.stamp));
+    }
+    // The plate deflects on its hinge: a moving frame, stamped with the odometry.
+    tf.transforms.push_back(
+        stampedTransform(sim_->T_base_bumper(), config_.base_frame, config_.bumper_frame, stamp));
+    tf_pub_.publish(tf);
+  }
+
+  void publishBumper() {
+    for (const sim::BumperSample& s : sim_->takeBumperSamples()) {
+      sensor_msgs::JointState js;
+      js.header.stamp = ros::Time(s.stamp_s);
+      js.name = {config_.bumper_joint};
+      js.position = {sim_->bumperDeflectionRad()};
+      js.velocity = {0.0};
+      js.effort = {s.torque_Nm};
+      joint_pub_.publish(js);
+    }
+  }
+
+  void publishCamera(double t) {
+    const bool any = color_pub_.getNumSubscribers() + depth_pub_.getNumSubscribers() +
+                         points_pub_.getNumSubscribers() + color_info_pub_.getNumSubscribers() >
+                     0;
+    if (!any) return;  // rendering is the sim's largest cost: only when someone listens
+    meshes_.clear();
+    sim_->collectSceneMeshes(meshes_);
+    camera_.render(meshes_, sim_->cameraPose(), t, frame_);
+    std_msgs::Header header;
+    header.stamp = ros::Time(t);
+    header.frame_id = config_.optical_frame;
+    const auto& K = frame_.intrinsics;
+    const auto info = toCameraInfo(K, header);
+    color_info_pub_.publish(info);
+    depth_info_pub_.publish(info);
+    if (color_pub_.getNumSubscribers() > 0) {
+      color_pub_.publish(toColorImage(frame_.color, K.width, K.height, header));
+    }
+    if (depth_pub_.getNumSubscribers() > 0) {
+      depth_pub_.publish(toDepthImage(frame_.depth_m, K.width, K.height, header));
+    }
+    if (points_pub_.getNumSubscribers() > 0) {
+      // Shared pointer: subscribers in the same nodelet manager get it without a copy.
+      points_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(
+          toPointCloud2(frame_.cloud_optical, header)));
+    }
+  }
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  HexapodSimSettings config_;
+  sim::WorldDescription world_;
+  std::unique_ptr<sim::Simulator> sim_;
+  sim::RgbdCamera camera_;
+  sim::RgbdFrame frame_;
+  std::vector<sim::ColoredMesh> meshes_;
+  ros::Publisher clock_pub_, tf_pub_, odom_pub_, joint_pub_, color_pub_, color_info_pub_,
+      depth_pub_, depth_info_pub_, points_pub_, markers_pub_;
+  ros::Subscriber cmd_sub_;
+  ros::ServiceServer reset_srv_;
+  tf2_ros::StaticTransformBroadcaster static_broadcaster_;
+  std::mutex command_mutex_;
+  sim::BaseVelocity command_;
+  bool command_fresh_ = false;
+  std::atomic<bool> reset_requested_{false};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+class HexapodSim : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    HexapodSimSettings config;
+    try {
+      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
+      visitFields(reader, config);
+      reader.warnUnread();
+      requireValid(config.sim, reader.fullName("sim"));
+      requireValid(config.camera, reader.fullName("camera"));
+      node_ = std::make_unique<HexapodSimNode>(getNodeHandle(), getPrivateNodeHandle(),
+                                               std::move(config));
+    } catch (const std::exception& e) {
+      NODELET_FATAL("hexapod_sim refuses to start: %s", e.what());
+      throw;
+    }
+  }
+  std::unique_ptr<HexapodSimNode> node_;
+};
+
+}  // namespace haptic_exploration::nodes
+
+PLUGINLIB_EXPORT_CLASS(haptic_exploration::nodes::HexapodSim, nodelet::Nodelet)
