@@ -10,7 +10,7 @@
 #include <haptic_exploration/SaveFile.h>
 #include <message_filters/subscriber.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.h>
+#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -20,11 +20,13 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include "conversions.hpp"
 #include "map_fields.hpp"
 #include "map_view.hpp"
 #include "parameters.hpp"
+#include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
 namespace haptic_exploration::nodes {
@@ -67,9 +69,10 @@ class ElevationMapperNode {
  public:
   ElevationMapperNode(ros::NodeHandle nh, ros::NodeHandle pnh, ElevationMapperSettings config)
       : nh_(nh), pnh_(pnh), config_(std::move(config)), map_(config_.map),
-        view_(config_.f_trav_n), tf_listener_(tf_buffer_), reconfigure_(pnh_) {
-    updates_pub_ = pnh_.advertise<ElevationMapUpdate>(
-        "map_updates", 10, [this](const ros::SingleSubscriberPublisher&) { full_pending_ = true; });
+        view_(config_.f_trav_n),
+        tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
+               config_.full_update_period_s),
+        tf_listener_(tf_buffer_), reconfigure_(reconfigure_mutex_, pnh_) {
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
     grid_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("traversability", 1, true);
     haptic_sub_ = nh_.subscribe("haptic_fuser/haptic_updates", 10,
@@ -105,7 +108,7 @@ class ElevationMapperNode {
       config_.traversability.max_step_height_m = c.t_trav_m;
       config_.f_trav_n = c.f_trav_n;
       view_.setTraversableForce(c.f_trav_n);
-      full_pending_ = true;  // p_geom of every cell depends on t_trav
+      tiles_.requestFull();  // p_geom of every cell depends on t_trav
     });
   }
 
@@ -135,72 +138,40 @@ class ElevationMapperNode {
     }
     const IntegrationStats stats = map_.integrate(T_map_sensor, cloud, msg->header.stamp.toSec());
     last_stamp_ = msg->header.stamp;
-    if (stats.changed()) growDirty(stats.changed_min, stats.changed_max);
-  }
-
-  void growDirty(CellIndex min, CellIndex max) {
-    // A changed height changes its neighbours' p_geom (eq. 5): one ring more.
-    min = {min.x - 1, min.y - 1};
-    max = {max.x + 1, max.y + 1};
-    if (!has_dirty_) {
-      dirty_min_ = min;
-      dirty_max_ = max;
-      has_dirty_ = true;
-    } else {
-      dirty_min_ = {std::min(dirty_min_.x, min.x), std::min(dirty_min_.y, min.y)};
-      dirty_max_ = {std::max(dirty_max_.x, max.x), std::max(dirty_max_.y, max.y)};
+    if (stats.changed()) {
+      // A changed height changes its neighbours' p_geom (eq. 5): one ring more.
+      tiles_.markDirtyBox(CellIndex{stats.changed_min.x - 1, stats.changed_min.y - 1},
+                          CellIndex{stats.changed_max.x + 1, stats.changed_max.y + 1});
     }
   }
 
   void publishUpdate() {
-    const ros::Time now = ros::Time::now();
-    const bool full = full_pending_ || (now - last_full_).toSec() >= config_.full_update_period_s ||
-                      now < last_full_;
-    auto update = boost::make_shared<ElevationMapUpdate>();
-    update->header.frame_id = config_.map_frame;
-    update->header.stamp = last_stamp_;
-    update->resolution_m = map_.resolution();
-    update->tile_size = static_cast<std::uint16_t>(config_.tile_size);
-    update->sequence = sequence_++;
-    update->full = full;
-    CellIndex min, max;
-    const bool any = full ? map_.bounds(min, max) : has_dirty_;
-    if (!full) {
-      min = dirty_min_;
-      max = dirty_max_;
-    }
-    if (!full && !any) {
-      --sequence_;
-      return;  // nothing changed: nothing sent
-    }
-    if (any) {
-      const auto [lo, hi] = tileAlignedBox(min, max, config_.tile_size);
-      const GridLayer<float> elevation = map_.elevationLayer(lo, hi);
-      const GridLayer<float> variance = map_.varianceLayer(lo, hi);
-      const GridLayer<Rgb8> colors = map_.colorLayer(lo, hi);
+    const int n = tiles_.tileSize();
+    auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {
+      const CellIndex last{origin.x + n - 1, origin.y + n - 1};
+      const GridLayer<float> elevation = map_.elevationLayer(origin, last);
+      if (std::all_of(elevation.data().begin(), elevation.data().end(),
+                      [](float h) { return std::isnan(h); })) {
+        return std::nullopt;  // never observed: not worth a byte
+      }
+      const GridLayer<float> variance = map_.varianceLayer(origin, last);
+      const GridLayer<Rgb8> colors = map_.colorLayer(origin, last);
+      // Neighbours just outside the tile are read from the map: p_geom is exact at its border.
       const GridLayer<std::int8_t> p_geom =
-          geometricTraversability(map_, lo, hi, config_.traversability);
-      TileEncoder encoder(config_.tile_size);
+          geometricTraversability(map_, origin, last, config_.traversability);
+      TileEncoder encoder(n);
       encoder.floatLayer(&ElevationTile::elevation_m, &elevation)
           .floatLayer(&ElevationTile::variance_m2, &variance)
           .colorLayer(&colors)
           .geomLayer(&ElevationTile::p_geom, &p_geom);
-      for (const CellIndex origin : tilesInBox(lo, hi, config_.tile_size)) {
-        ElevationTile tile = encoder.encode(origin);
-        if (std::all_of(tile.elevation_m.begin(), tile.elevation_m.end(),
-                        [](float h) { return std::isnan(h); })) {
-          continue;  // never observed: not worth a byte
-        }
-        update->tiles.push_back(std::move(tile));
-      }
-    }
-    has_dirty_ = false;
-    if (full) {
-      full_pending_ = false;
-      last_full_ = now;
-    }
-    view_.geometry.apply(*update);
-    updates_pub_.publish(update);
+      return encoder.encode(origin);
+    };
+    auto all_tiles = [&] {
+      CellIndex min, max;
+      return map_.bounds(min, max) ? tilesInBox(min, max, n) : std::vector<CellIndex>();
+    };
+    const auto update = tiles_.publish(last_stamp_, map_.resolution(), encode, all_tiles);
+    if (update) view_.geometry.apply(*update);
   }
 
   void publishView() {
@@ -228,9 +199,7 @@ class ElevationMapperNode {
   void clearMap() {
     map_.clear();
     view_.clear();
-    has_dirty_ = false;
-    full_pending_ = true;
-    last_full_ = ros::Time();
+    tiles_.reset();
     tf_buffer_.clear();
   }
 
@@ -249,7 +218,7 @@ class ElevationMapperNode {
   bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
     try {
       map_.load(req.path);
-      full_pending_ = true;
+      tiles_.requestFull();
       res.success = true;
       res.message = std::to_string(map_.observedCells()) + " cells read from " + req.path;
     } catch (const std::exception& e) {
@@ -270,21 +239,19 @@ class ElevationMapperNode {
   ElevationMapperSettings config_;
   ElevationMap map_;
   MapView view_;
+  TileUpdatePublisher tiles_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  boost::recursive_mutex reconfigure_mutex_;
   dynamic_reconfigure::Server<DynamicConfig> reconfigure_;
-  ros::Publisher updates_pub_, cloud_pub_, grid_pub_;
+  ros::Publisher cloud_pub_, grid_pub_;
   ros::Subscriber haptic_sub_, prediction_sub_;
   ros::ServiceServer save_srv_, load_srv_, reset_srv_;
   ros::Timer update_timer_, view_timer_;
   TimeJumpDetector time_jump_;
-  ros::Time last_stamp_, last_full_;
-  CellIndex dirty_min_, dirty_max_;
-  bool has_dirty_ = false;
-  bool full_pending_ = true;
-  std::uint32_t sequence_ = 0;
+  ros::Time last_stamp_;
 };
 
 class ElevationMapper : public nodelet::Nodelet {

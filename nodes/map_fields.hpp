@@ -3,6 +3,7 @@
 
 #include "haptic_exploration/map/elevation_map.hpp"
 #include "haptic_exploration/map/geometric_traversability.hpp"
+#include "parameters.hpp"
 
 namespace haptic_exploration {
 

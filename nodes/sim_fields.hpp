@@ -4,6 +4,7 @@
 
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
+#include "parameters.hpp"
 
 namespace haptic_exploration::sim {
 

@@ -1,0 +1,279 @@
+// haptic_fuser: bumper servo torque (/bumper/joint_states effort) -> calibrated force
+// (Table 4 calibration, bumper/force) -> per-cell Kalman fusion (eq. 9) at the bumper pose from
+// tf. Publishes the fused haptic layers as changed tiles (~haptic_updates); ~save, ~load and
+// ~reset the haptic map. Warns when the bumper stops talking (learning then pauses).
+
+#include <geometry_msgs/WrenchStamped.h>
+#include <haptic_exploration/LoadFile.h>
+#include <haptic_exploration/SaveFile.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <set>
+#include <fstream>
+#include <memory>
+#include <optional>
+
+#include "conversions.hpp"
+#include "haptic_exploration/haptic/bumper_calibration.hpp"
+#include "haptic_fields.hpp"
+#include "parameters.hpp"
+#include "tile_publisher.hpp"
+#include "time_jump.hpp"
+
+namespace haptic_exploration::nodes {
+
+struct HapticFuserSettings {
+  HapticMapParams haptic;
+  std::string calibration_kind = "spline";  ///< spline (Table 4, PCHIP) | polynomial (outdoor)
+  std::vector<double> calibration_torques_Nm = BumperCalibration::table4TorquesNm();
+  std::vector<double> calibration_forces_N = BumperCalibration::table4ForcesN();
+  /// Readings below this force touch nothing and are not fused [N] (servo noise ~0.03 N).
+  double min_contact_force_N = 0.3;
+  std::string map_frame = "map";
+  std::string bumper_frame = "bumper_link";
+  std::string joint_name = "bumper_hinge";  ///< empty: the first joint of the message
+  int tile_size = 16;
+  double update_rate_hz = 2.0;
+  double full_update_period_s = 10.0;
+  double bumper_timeout_s = 1.0;  ///< warn when no reading came for this long
+  std::string validate() const {
+    if (calibration_kind != "spline" && calibration_kind != "polynomial") {
+      return "calibration_kind must be spline or polynomial, got '" + calibration_kind + "'";
+    }
+    if (!(min_contact_force_N >= 0.0)) return "min_contact_force_N must be >= 0";
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
+    return {};
+  }
+};
+
+template <class V>
+void visitFields(V& v, HapticFuserSettings& c) {
+  v("calibration_kind", c.calibration_kind);
+  v("calibration_torques_Nm", c.calibration_torques_Nm);
+  v("calibration_forces_N", c.calibration_forces_N);
+  v("min_contact_force_N", c.min_contact_force_N);
+  v("map_frame", c.map_frame);
+  v("bumper_frame", c.bumper_frame);
+  v("joint_name", c.joint_name);
+  v("tile_size", c.tile_size);
+  v("update_rate_hz", c.update_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("bumper_timeout_s", c.bumper_timeout_s);
+  visitNamespace(v, "haptic", c.haptic);
+}
+
+class HapticFuserNode {
+ public:
+  /// @throw std::invalid_argument for a bad calibration table.
+  HapticFuserNode(ros::NodeHandle nh, ros::NodeHandle pnh, HapticFuserSettings config)
+      : nh_(nh), pnh_(pnh), config_(std::move(config)),
+        calibration_(config_.calibration_kind == "spline"
+                         ? BumperCalibration::fromTable(config_.calibration_torques_Nm,
+                                                        config_.calibration_forces_N)
+                         : BumperCalibration::fromPolynomialFit(config_.calibration_torques_Nm,
+                                                                config_.calibration_forces_N)),
+        haptic_(config_.haptic),
+        tiles_(pnh_, "haptic_updates", config_.map_frame, config_.tile_size,
+               config_.full_update_period_s),
+        tf_listener_(tf_buffer_) {
+    force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("bumper/force", 50);
+    joint_sub_ = nh_.subscribe("bumper/joint_states", 300, &HapticFuserNode::onJointState, this);
+    save_srv_ = pnh_.advertiseService("save", &HapticFuserNode::onSave, this);
+    load_srv_ = pnh_.advertiseService("load", &HapticFuserNode::onLoad, this);
+    reset_srv_ = pnh_.advertiseService("reset", &HapticFuserNode::onReset, this);
+    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_hz),
+                                    [this](const ros::TimerEvent&) { publishUpdate(); });
+    watchdog_ = nh_.createTimer(ros::Duration(config_.bumper_timeout_s),
+                                [this](const ros::TimerEvent&) { checkBumper(); });
+  }
+
+ private:
+  // Every reading gives a force at once; its fusion waits until tf knows map <- bumper at its
+  // stamp (JointState carries no frame, so tf2_ros::MessageFilter cannot do the waiting).
+  void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+    last_reading_wall_ = ros::WallTime::now();
+    if (time_jump_.jumpedBack(msg->header.stamp)) {
+      ROS_WARN("haptic_fuser: time jumped back to %.3f s, clearing the haptic map",
+               msg->header.stamp.toSec());
+      haptic_.clear();
+      tiles_.reset();
+      pending_.clear();
+      tf_buffer_.clear();
+    }
+    const std::optional<double> force = forceOf(*msg);
+    if (!force) {
+      ROS_WARN_THROTTLE(10.0, "haptic_fuser: joint_states without a finite effort for '%s'",
+                        config_.joint_name.c_str());
+      return;
+    }
+    geometry_msgs::WrenchStamped wrench;
+    wrench.header.stamp = msg->header.stamp;
+    wrench.header.frame_id = config_.bumper_frame;
+    wrench.wrench.force.x = *force;  // the force needed to push on, along the bumper's x
+    force_pub_.publish(wrench);
+    if (*force >= config_.min_contact_force_N) pending_.push_back({msg->header.stamp, *force});
+    fusePending();
+  }
+
+  void fusePending() {
+    while (!pending_.empty()) {
+      const auto [stamp, force] = pending_.front();
+      if (!tf_buffer_.canTransform(config_.map_frame, config_.bumper_frame, stamp)) {
+        const ros::Time newest = pending_.back().first;
+        if ((newest - stamp).toSec() < kMaxWait_s) return;  // wait for tf to catch up
+        ROS_WARN_THROTTLE(5.0, "haptic_fuser: reading dropped, no transform %s <- %s at %.3f s",
+                          config_.map_frame.c_str(), config_.bumper_frame.c_str(),
+                          stamp.toSec());
+      } else {
+        const Eigen::Isometry3d T_map_bumper = toIsometry(
+            tf_buffer_.lookupTransform(config_.map_frame, config_.bumper_frame, stamp).transform);
+        haptic_.addReading(T_map_bumper, force, stamp.toSec());
+      }
+      pending_.pop_front();
+    }
+  }
+
+  std::optional<double> forceOf(const sensor_msgs::JointState& msg) {
+    std::size_t i = 0;
+    if (!config_.joint_name.empty()) {
+      const auto it = std::find(msg.name.begin(), msg.name.end(), config_.joint_name);
+      if (it == msg.name.end()) return std::nullopt;
+      i = static_cast<std::size_t>(it - msg.name.begin());
+    }
+    if (i >= msg.effort.size() || !std::isfinite(msg.effort[i])) return std::nullopt;
+    // A torque pulling the plate forward is no push: the force is then 0.
+    return calibration_.force(std::max(0.0, msg.effort[i]));
+  }
+
+  void publishUpdate() {
+    for (const CellIndex c : haptic_.takeChangedCells()) tiles_.markDirty(c);
+    const int n = tiles_.tileSize();
+    auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {
+      ElevationTile tile;
+      tile.x0 = origin.x;
+      tile.y0 = origin.y;
+      tile.size = static_cast<std::uint16_t>(n);
+      tile.haptic_force_n.assign(std::size_t(n) * n, std::numeric_limits<float>::quiet_NaN());
+      tile.haptic_variance_n2 = tile.haptic_force_n;
+      bool any = false;
+      for (int dy = 0, i = 0; dy < n; ++dy) {
+        for (int dx = 0; dx < n; ++dx, ++i) {
+          if (const HapticCell* cell = haptic_.find(CellIndex{origin.x + dx, origin.y + dy})) {
+            tile.haptic_force_n[std::size_t(i)] = static_cast<float>(cell->force_N);
+            tile.haptic_variance_n2[std::size_t(i)] = static_cast<float>(cell->variance);
+            any = true;
+          }
+        }
+      }
+      return any ? std::optional<ElevationTile>(std::move(tile)) : std::nullopt;
+    };
+    auto all_tiles = [&] {
+      std::set<std::pair<int, int>> origins;
+      haptic_.forEachCell([&](CellIndex c, const HapticCell&) {
+        const CellIndex o = tileOrigin(c, n);
+        origins.insert({o.y, o.x});
+      });
+      std::vector<CellIndex> out;
+      for (const auto& [y, x] : origins) out.push_back(CellIndex{x, y});
+      return out;
+    };
+    tiles_.publish(ros::Time::now(), config_.haptic.cell_size_m, encode, all_tiles);
+  }
+
+  void checkBumper() {
+    const double silent_s = (ros::WallTime::now() - last_reading_wall_).toSec();
+    if (silent_s > config_.bumper_timeout_s) {
+      ROS_WARN_THROTTLE(10.0, "haptic_fuser: no bumper reading for %.1f s (wall): haptic "
+                        "learning is paused until the bumper is back", silent_s);
+    }
+  }
+
+  bool onSave(SaveFile::Request& req, SaveFile::Response& res) {
+    std::ofstream out(req.path);
+    haptic_.save(out);
+    res.success = static_cast<bool>(out);
+    res.message = res.success ? std::to_string(haptic_.size()) + " cells written to " + req.path
+                              : "cannot write " + req.path;
+    return true;
+  }
+
+  bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
+    std::ifstream in(req.path);
+    if (!in) {
+      res.success = false;
+      res.message = "cannot read " + req.path;
+      return true;
+    }
+    try {
+      haptic_ = HapticMap::load(in, config_.haptic);
+      tiles_.requestFull();
+      res.success = true;
+      res.message = std::to_string(haptic_.size()) + " cells read from " + req.path;
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+    }
+    return true;
+  }
+
+  bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    haptic_.clear();
+    tiles_.reset();
+    res.success = true;
+    res.message = "haptic map cleared";
+    return true;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  HapticFuserSettings config_;
+  BumperCalibration calibration_;
+  HapticMap haptic_;
+  TileUpdatePublisher tiles_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Subscriber joint_sub_;
+  static constexpr double kMaxWait_s = 1.0;  ///< how long a reading may wait for its transform
+  std::deque<std::pair<ros::Time, double>> pending_;
+  ros::Publisher force_pub_;
+  ros::ServiceServer save_srv_, load_srv_, reset_srv_;
+  ros::Timer update_timer_, watchdog_;
+  ros::WallTime last_reading_wall_ = ros::WallTime::now();
+  TimeJumpDetector time_jump_;
+};
+
+class HapticFuser : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    HapticFuserSettings config;
+    try {
+      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
+      visitFields(reader, config);
+      reader.warnUnread();
+      requireValid(config, reader.ns());
+      requireValid(config.haptic, reader.fullName("haptic"));
+      node_ = std::make_unique<HapticFuserNode>(getNodeHandle(), getPrivateNodeHandle(),
+                                                std::move(config));
+    } catch (const std::exception& e) {
+      NODELET_FATAL("haptic_fuser refuses to start: %s", e.what());
+      throw;
+    }
+  }
+  std::unique_ptr<HapticFuserNode> node_;
+};
+
+}  // namespace haptic_exploration::nodes
+
+PLUGINLIB_EXPORT_CLASS(haptic_exploration::nodes::HapticFuser, nodelet::Nodelet)
