@@ -25,45 +25,13 @@
 #include "conversions.hpp"
 #include "map_fields.hpp"
 #include "map_view.hpp"
+#include "node_settings.hpp"
 #include "parameters.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
 namespace haptic_exploration::nodes {
 
-struct ElevationMapperSettings {
-  ElevationMapParams map;
-  GeometricTraversabilityParams traversability;
-  std::string map_frame = "map";
-  int tile_size = 16;                  ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
-  double update_rate_hz = 2.0;         ///< changed tiles out (Table 2: mapping at 2 Hz)
-  double view_rate_hz = 1.0;           ///< ~map_cloud and ~traversability out
-  double full_update_period_s = 10.0;  ///< a full update this often, for late or lossy receivers
-  double f_trav_n = 2.0;               ///< F_trav (Table 3) for the displayed traversability
-  int cloud_queue_size = 5;            ///< clouds waiting for their transform
-  std::string validate() const {
-    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
-    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
-    if (!(view_rate_hz > 0.0)) return "view_rate_hz must be > 0";
-    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
-    if (!(f_trav_n > 0.0)) return "f_trav_n must be > 0";
-    if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
-    return {};
-  }
-};
-
-template <class V>
-void visitFields(V& v, ElevationMapperSettings& c) {
-  v("map_frame", c.map_frame);
-  v("tile_size", c.tile_size);
-  v("update_rate_hz", c.update_rate_hz);
-  v("view_rate_hz", c.view_rate_hz);
-  v("full_update_period_s", c.full_update_period_s);
-  v("f_trav_n", c.f_trav_n);
-  v("cloud_queue_size", c.cloud_queue_size);
-  visitNamespace(v, "map", c.map);
-  visitNamespace(v, "traversability", c.traversability);
-}
 
 class ElevationMapperNode {
  public:

@@ -16,36 +16,13 @@
 #include <set>
 
 #include "learning_fields.hpp"
+#include "node_settings.hpp"
 #include "parameters.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
 namespace haptic_exploration::nodes {
 
-struct ForceLearnerSettings {
-  ForcePredictorParams predictor;
-  HistogramDescriptorParams histogram;  ///< A^hist disc (descriptor: hist)
-  std::string map_frame = "map";
-  int tile_size = 16;
-  double update_rate_hz = 1.0;          ///< predictions out (paper: GP relearnt at 0.03 Hz)
-  double full_update_period_s = 10.0;
-  std::string validate() const {
-    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
-    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
-    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
-    return {};
-  }
-};
-
-template <class V>
-void visitFields(V& v, ForceLearnerSettings& c) {
-  v("map_frame", c.map_frame);
-  v("tile_size", c.tile_size);
-  v("update_rate_hz", c.update_rate_hz);
-  v("full_update_period_s", c.full_update_period_s);
-  visitNamespace(v, "predictor", c.predictor);
-  visitNamespace(v, "histogram", c.histogram);
-}
 
 class ForceLearnerNode {
  public:

@@ -26,54 +26,13 @@
 #include "conversions.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "haptic_fields.hpp"
+#include "node_settings.hpp"
 #include "parameters.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
 namespace haptic_exploration::nodes {
 
-struct HapticFuserSettings {
-  HapticMapParams haptic;
-  std::string calibration_kind = "spline";  ///< spline (Table 4, PCHIP) | polynomial (outdoor)
-  std::vector<double> calibration_torques_Nm = BumperCalibration::table4TorquesNm();
-  std::vector<double> calibration_forces_N = BumperCalibration::table4ForcesN();
-  /// Readings below this force touch nothing and are not fused [N] (servo noise ~0.03 N).
-  double min_contact_force_N = 0.3;
-  std::string map_frame = "map";
-  std::string bumper_frame = "bumper_link";
-  std::string joint_name = "bumper_hinge";  ///< empty: the first joint of the message
-  int tile_size = 16;
-  double update_rate_hz = 2.0;
-  double full_update_period_s = 10.0;
-  double bumper_timeout_s = 1.0;  ///< warn when no reading came for this long
-  std::string validate() const {
-    if (calibration_kind != "spline" && calibration_kind != "polynomial") {
-      return "calibration_kind must be spline or polynomial, got '" + calibration_kind + "'";
-    }
-    if (!(min_contact_force_N >= 0.0)) return "min_contact_force_N must be >= 0";
-    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
-    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
-    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
-    if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
-    return {};
-  }
-};
-
-template <class V>
-void visitFields(V& v, HapticFuserSettings& c) {
-  v("calibration_kind", c.calibration_kind);
-  v("calibration_torques_Nm", c.calibration_torques_Nm);
-  v("calibration_forces_N", c.calibration_forces_N);
-  v("min_contact_force_N", c.min_contact_force_N);
-  v("map_frame", c.map_frame);
-  v("bumper_frame", c.bumper_frame);
-  v("joint_name", c.joint_name);
-  v("tile_size", c.tile_size);
-  v("update_rate_hz", c.update_rate_hz);
-  v("full_update_period_s", c.full_update_period_s);
-  v("bumper_timeout_s", c.bumper_timeout_s);
-  visitNamespace(v, "haptic", c.haptic);
-}
 
 class HapticFuserNode {
  public:

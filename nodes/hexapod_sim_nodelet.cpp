@@ -24,44 +24,12 @@
 #include "conversions.hpp"
 #include "haptic_exploration/sim/world_loader.hpp"
 #include "image_conversions.hpp"
+#include "node_settings.hpp"
 #include "parameters.hpp"
 #include "sim_fields.hpp"
 
 namespace haptic_exploration::nodes {
 
-/// Everything the node is configured with; the structs' defaults are the only defaults.
-struct HexapodSimSettings {
-  std::string world = "arena_indoor";  ///< worlds/<name>.yaml or a path
-  sim::SimulatorParams sim;
-  sim::RgbdCameraParams camera;
-  double cmd_vel_timeout_s = 0.5;  ///< stop when no cmd_vel came for this long (sim time)
-  double max_sim_time_s = 0.0;     ///< > 0: shut ROS down at this sim time (ends the launch)
-  double step_s = 0.005;           ///< sim time advanced between two publications (odom rate)
-  std::string map_frame = "map";   ///< non-empty: publish a static identity map -> odom
-  std::string odom_frame = "odom";
-  std::string base_frame = "base_link";
-  std::string camera_frame = "camera_link";
-  std::string optical_frame = "camera_color_optical_frame";
-  std::string bumper_frame = "bumper_link";
-  std::string bumper_joint = "bumper_hinge";
-};
-
-template <class V>
-void visitFields(V& v, HexapodSimSettings& c) {
-  v("world", c.world);
-  v("cmd_vel_timeout_s", c.cmd_vel_timeout_s);
-  v("max_sim_time_s", c.max_sim_time_s);
-  v("step_s", c.step_s);
-  v("map_frame", c.map_frame);
-  v("odom_frame", c.odom_frame);
-  v("base_frame", c.base_frame);
-  v("camera_frame", c.camera_frame);
-  v("optical_frame", c.optical_frame);
-  v("bumper_frame", c.bumper_frame);
-  v("bumper_joint", c.bumper_joint);
-  visitNamespace(v, "sim", c.sim);
-  visitNamespace(v, "camera", c.camera);
-}
 
 namespace {
 

@@ -1,0 +1,162 @@
+#pragma once
+// The settings of each node: the core's config structs plus the node's own (frames, rates),
+// with their field lists, i.e. every YAML key of config/<node>.yaml. Kept out of the nodelet
+// sources so the config test can load each config file onto them.
+
+#include <string>
+#include <vector>
+
+#include "haptic_exploration/haptic/bumper_calibration.hpp"
+#include "haptic_fields.hpp"
+#include "learning_fields.hpp"
+#include "map_fields.hpp"
+#include "parameters.hpp"
+#include "sim_fields.hpp"
+
+namespace haptic_exploration::nodes {
+
+// ---- hexapod_sim -------------------------------------------------------------------------------
+
+/// Everything the node is configured with; the structs' defaults are the only defaults.
+struct HexapodSimSettings {
+  std::string world = "arena_indoor";  ///< worlds/<name>.yaml or a path
+  sim::SimulatorParams sim;
+  sim::RgbdCameraParams camera;
+  double cmd_vel_timeout_s = 0.5;  ///< stop when no cmd_vel came for this long (sim time)
+  double max_sim_time_s = 0.0;     ///< > 0: shut ROS down at this sim time (ends the launch)
+  double step_s = 0.005;           ///< sim time advanced between two publications (odom rate)
+  std::string map_frame = "map";   ///< non-empty: publish a static identity map -> odom
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string camera_frame = "camera_link";
+  std::string optical_frame = "camera_color_optical_frame";
+  std::string bumper_frame = "bumper_link";
+  std::string bumper_joint = "bumper_hinge";
+};
+
+template <class V>
+void visitFields(V& v, HexapodSimSettings& c) {
+  v("world", c.world);
+  v("cmd_vel_timeout_s", c.cmd_vel_timeout_s);
+  v("max_sim_time_s", c.max_sim_time_s);
+  v("step_s", c.step_s);
+  v("map_frame", c.map_frame);
+  v("odom_frame", c.odom_frame);
+  v("base_frame", c.base_frame);
+  v("camera_frame", c.camera_frame);
+  v("optical_frame", c.optical_frame);
+  v("bumper_frame", c.bumper_frame);
+  v("bumper_joint", c.bumper_joint);
+  visitNamespace(v, "sim", c.sim);
+  visitNamespace(v, "camera", c.camera);
+}
+
+// ---- elevation_mapper --------------------------------------------------------------------------
+
+struct ElevationMapperSettings {
+  ElevationMapParams map;
+  GeometricTraversabilityParams traversability;
+  std::string map_frame = "map";
+  int tile_size = 16;                  ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
+  double update_rate_hz = 2.0;         ///< changed tiles out (Table 2: mapping at 2 Hz)
+  double view_rate_hz = 1.0;           ///< ~map_cloud and ~traversability out
+  double full_update_period_s = 10.0;  ///< a full update this often, for late or lossy receivers
+  double f_trav_n = 2.0;               ///< F_trav (Table 3) for the displayed traversability
+  int cloud_queue_size = 5;            ///< clouds waiting for their transform
+  std::string validate() const {
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(view_rate_hz > 0.0)) return "view_rate_hz must be > 0";
+    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (!(f_trav_n > 0.0)) return "f_trav_n must be > 0";
+    if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
+    return {};
+  }
+};
+
+template <class V>
+void visitFields(V& v, ElevationMapperSettings& c) {
+  v("map_frame", c.map_frame);
+  v("tile_size", c.tile_size);
+  v("update_rate_hz", c.update_rate_hz);
+  v("view_rate_hz", c.view_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("f_trav_n", c.f_trav_n);
+  v("cloud_queue_size", c.cloud_queue_size);
+  visitNamespace(v, "map", c.map);
+  visitNamespace(v, "traversability", c.traversability);
+}
+
+// ---- haptic_fuser ------------------------------------------------------------------------------
+
+struct HapticFuserSettings {
+  HapticMapParams haptic;
+  std::string calibration_kind = "spline";  ///< spline (Table 4, PCHIP) | polynomial (outdoor)
+  std::vector<double> calibration_torques_Nm = BumperCalibration::table4TorquesNm();
+  std::vector<double> calibration_forces_N = BumperCalibration::table4ForcesN();
+  /// Readings below this force touch nothing and are not fused [N] (servo noise ~0.03 N).
+  double min_contact_force_N = 0.3;
+  std::string map_frame = "map";
+  std::string bumper_frame = "bumper_link";
+  std::string joint_name = "bumper_hinge";  ///< empty: the first joint of the message
+  int tile_size = 16;
+  double update_rate_hz = 2.0;
+  double full_update_period_s = 10.0;
+  double bumper_timeout_s = 1.0;  ///< warn when no reading came for this long
+  std::string validate() const {
+    if (calibration_kind != "spline" && calibration_kind != "polynomial") {
+      return "calibration_kind must be spline or polynomial, got '" + calibration_kind + "'";
+    }
+    if (!(min_contact_force_N >= 0.0)) return "min_contact_force_N must be >= 0";
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
+    return {};
+  }
+};
+
+template <class V>
+void visitFields(V& v, HapticFuserSettings& c) {
+  v("calibration_kind", c.calibration_kind);
+  v("calibration_torques_Nm", c.calibration_torques_Nm);
+  v("calibration_forces_N", c.calibration_forces_N);
+  v("min_contact_force_N", c.min_contact_force_N);
+  v("map_frame", c.map_frame);
+  v("bumper_frame", c.bumper_frame);
+  v("joint_name", c.joint_name);
+  v("tile_size", c.tile_size);
+  v("update_rate_hz", c.update_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("bumper_timeout_s", c.bumper_timeout_s);
+  visitNamespace(v, "haptic", c.haptic);
+}
+
+// ---- force_learner -----------------------------------------------------------------------------
+
+struct ForceLearnerSettings {
+  ForcePredictorParams predictor;
+  HistogramDescriptorParams histogram;  ///< A^hist disc (descriptor: hist)
+  std::string map_frame = "map";
+  int tile_size = 16;
+  double update_rate_hz = 1.0;          ///< predictions out (paper: GP relearnt at 0.03 Hz)
+  double full_update_period_s = 10.0;
+  std::string validate() const {
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    return {};
+  }
+};
+
+template <class V>
+void visitFields(V& v, ForceLearnerSettings& c) {
+  v("map_frame", c.map_frame);
+  v("tile_size", c.tile_size);
+  v("update_rate_hz", c.update_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  visitNamespace(v, "predictor", c.predictor);
+  visitNamespace(v, "histogram", c.histogram);
+}
+
+}  // namespace haptic_exploration::nodes
