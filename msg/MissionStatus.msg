@@ -1,12 +1,18 @@
-# What the explorer is doing and how far the mission got (published on every decision).
+# What the explorer is doing and how far the mission got (published at the control rate).
 
 Header header
-string mode               # idle, geometric, obstacle, prediction, finished, paused (Alg. 2)
-string reflex             # none, approach, sample, back_off, push (Sec. 4 reflexes)
-string reason             # why the last decision was taken, or why the mission finished
-bool running              # false before start, when paused, stopped or finished
+string state              # running, paused, finished, stopped (Explorer state)
+string reason             # last decision (Alg. 2): explore, probe_init, probe_entropy, finished, blocked
+string reflex             # follow_path, push_through, sampling, backing_off (Sec. 5.1 reflexes)
+string detail             # the decision's explanation in words
+bool running
 bool finished
-float64 mission_time_s    # time since start, sim or wall time as the node runs
+bool has_goal
+float64 mission_time_s    # since the node started or was reset (sim or wall time as the node runs)
 float64 explored_area_m2  # observed floor area
-uint32 haptic_samples     # bumper samples taken so far
-uint32 candidate_goals    # goals considered in the last decision
+uint32 haptic_samples     # bumper readings fused into the haptic model
+uint32 haptic_cells       # cells with haptic ground truth
+uint32 training_samples   # GP training set size
+uint32 decisions          # goal decisions taken
+uint32 samplings          # times the sampling reflex triggered
+uint32 candidate_goals    # candidates of the last decision

@@ -20,15 +20,22 @@ std::optional<bool> belowForce(float force_n, double f_trav_n) {
 }
 }  // namespace
 
+float MapView::layerValue(CellIndex c, TileFloatLayer layer, const TileMirror& fallback) const {
+  // A sender that owns every layer (the explorer) puts them all in the geometry tiles.
+  const ElevationTile* t = geometry.tileAt(c);
+  if (t != nullptr && !((*t).*layer).empty()) return geometry.value(c, layer);
+  return fallback.value(c, layer);
+}
+
 float MapView::traversability(CellIndex c) const {
   const float geom = geometry.value(c, &ElevationTile::p_geom);
   if (std::isnan(geom)) return kNaN;
-  return static_cast<float>(
-      fusedTraversability(belowForce(haptic.value(c, &ElevationTile::haptic_force_n), f_trav_n_),
-                          geom < 0.5f ? GeometricTraversability::kObstacle
-                                      : GeometricTraversability::kTraversable,
-                          belowForce(prediction.value(c, &ElevationTile::predicted_force_n),
-                                     f_trav_n_)));
+  const ElevationTile* t = geometry.tileAt(c);
+  if (t != nullptr && !t->traversability.empty()) return geometry.value(c, &ElevationTile::traversability);
+  return static_cast<float>(fusedTraversability(
+      belowForce(layerValue(c, &ElevationTile::haptic_force_n, haptic), f_trav_n_),
+      geom < 0.5f ? GeometricTraversability::kObstacle : GeometricTraversability::kTraversable,
+      belowForce(layerValue(c, &ElevationTile::predicted_force_n, prediction), f_trav_n_)));
 }
 
 sensor_msgs::PointCloud2 MapView::toCloud(const std_msgs::Header& header) const {
@@ -63,9 +70,9 @@ sensor_msgs::PointCloud2 MapView::toCloud(const std_msgs::Header& header) const 
         x[4] = h;
         x[5] = t.p_geom.empty() ? kNaN : t.p_geom[std::size_t(i)];
         x[6] = traversability(c);
-        x[7] = prediction.value(c, &ElevationTile::predicted_force_n);
-        x[8] = prediction.value(c, &ElevationTile::entropy_nat);
-        x[9] = haptic.value(c, &ElevationTile::haptic_force_n);
+        x[7] = layerValue(c, &ElevationTile::predicted_force_n, prediction);
+        x[8] = layerValue(c, &ElevationTile::entropy_nat, prediction);
+        x[9] = layerValue(c, &ElevationTile::haptic_force_n, haptic);
         if (!t.rgb.empty()) {
           bgr[0] = t.rgb[3 * std::size_t(i) + 2];
           bgr[1] = t.rgb[3 * std::size_t(i) + 1];

@@ -21,7 +21,8 @@ class MapView {
   TileMirror prediction;  ///< predicted_force_n, entropy_nat
 
   /// eq. (4) at c: NaN for an unobserved cell, else 0 or 1 (p_haptic, else p_predict for an
-  /// apparent obstacle, else 1).
+  /// apparent obstacle, else 1). A geometry tile that carries its own traversability (the
+  /// explorer's, with the Sec. 4.5 clearance) is taken as it is.
   float traversability(CellIndex c) const;
 
   /// One point per observed cell at (centre x, centre y, elevation) in header.frame_id, fields
@@ -40,6 +41,7 @@ class MapView {
   }
 
  private:
+  float layerValue(CellIndex c, TileFloatLayer layer, const TileMirror& fallback) const;
   double f_trav_n_;
 };
 
