@@ -1,0 +1,483 @@
+// explorer: the escape-mission facade (haptic_exploration::Explorer: terrain model, Alg. 2,
+// reflexes, path following) between the sensors and cmd_vel. Clouds wait for tf in a
+// tf2_ros::MessageFilter; calibrated bumper forces come from the haptic_fuser (bumper/force).
+// Publishes cmd_vel, ~status, ~path, ~goal, ~candidates, and the facade's layers as changed tiles
+// (~map_updates) plus ~map_cloud / ~traversability for rviz. Services ~start ~pause ~resume
+// ~stop ~reset, ~save_map ~load_map.
+
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <haptic_exploration/ExplorerConfig.h>
+#include <haptic_exploration/LoadFile.h>
+#include <haptic_exploration/MissionStatus.h>
+#include <haptic_exploration/SaveFile.h>
+#include <message_filters/subscriber.h>
+#include <nav_msgs/Path.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "conversions.hpp"
+#include "exploration_fields.hpp"
+#include "map_view.hpp"
+#include "parameters.hpp"
+#include "tile_publisher.hpp"
+#include "time_jump.hpp"
+
+namespace haptic_exploration::nodes {
+
+struct ExplorerSettings {
+  ExplorerParams explorer;
+  std::string map_frame = "map";
+  std::string base_frame = "base_link";
+  double control_rate_hz = 10.0;       ///< update() and cmd_vel rate (ROS time)
+  double map_rate_hz = 1.0;            ///< changed tiles, ~map_cloud and ~traversability out
+  double full_update_period_s = 10.0;
+  int tile_size = 16;
+  int cloud_queue_size = 5;
+  bool autostart = true;               ///< false: paused until ~start
+  bool learning = true;                ///< false: the paper's baseline (overrides terrain's)
+  double max_linear_mps = 0.1;         ///< cmd_vel clamp, dynamic_reconfigure-able
+  double max_angular_rps = 0.5;
+  std::string validate() const {
+    if (!(control_rate_hz > 0.0)) return "control_rate_hz must be > 0";
+    if (!(map_rate_hz > 0.0)) return "map_rate_hz must be > 0";
+    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
+    if (!(max_linear_mps >= 0.0) || !(max_angular_rps >= 0.0)) return "speed limits must be >= 0";
+    return {};
+  }
+};
+
+template <class V>
+void visitFields(V& v, ExplorerSettings& c) {
+  v("map_frame", c.map_frame);
+  v("base_frame", c.base_frame);
+  v("control_rate_hz", c.control_rate_hz);
+  v("map_rate_hz", c.map_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("tile_size", c.tile_size);
+  v("cloud_queue_size", c.cloud_queue_size);
+  v("autostart", c.autostart);
+  v("learning", c.learning);
+  v("max_linear_mps", c.max_linear_mps);
+  v("max_angular_rps", c.max_angular_rps);
+  visitNamespace(v, "explorer", c.explorer);
+}
+
+namespace {
+std::uint64_t tileHash(const ElevationTile& t) {  // FNV-1a over the layers sent
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  for (const auto* layer : {&t.elevation_m, &t.p_geom, &t.traversability, &t.predicted_force_n,
+                            &t.entropy_nat, &t.haptic_force_n}) {
+    mix(layer->data(), layer->size() * sizeof(float));
+  }
+  mix(t.rgb.data(), t.rgb.size());
+  return h;
+}
+}  // namespace
+
+class ExplorerNode {
+ public:
+  ExplorerNode(ros::NodeHandle nh, ros::NodeHandle pnh, ExplorerSettings config)
+      : nh_(nh), pnh_(pnh), config_(std::move(config)), explorer_(withLearning(config_)),
+        tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
+               config_.full_update_period_s),
+        tf_listener_(tf_buffer_), reconfigure_(reconfigure_mutex_, pnh_) {
+    if (!config_.autostart) explorer_.pause();
+    cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+    status_pub_ = pnh_.advertise<MissionStatus>("status", 10);
+    path_pub_ = pnh_.advertise<nav_msgs::Path>("path", 1, true);
+    goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("goal", 1, true);
+    candidates_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("candidates", 1, true);
+    cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
+    grid_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("traversability", 1, true);
+    cloud_sub_.subscribe(nh_, "camera/depth/color/points", 2);
+    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
+        cloud_sub_, tf_buffer_, config_.map_frame, config_.cloud_queue_size, nh_);
+    cloud_filter_->registerCallback(&ExplorerNode::onCloud, this);
+    cloud_filter_->registerFailureCallback(
+        [this](const sensor_msgs::PointCloud2ConstPtr& msg,
+               tf2_ros::filter_failure_reasons::FilterFailureReason) {
+          ROS_WARN_THROTTLE(5.0, "explorer: dropped a cloud in frame '%s': no transform to '%s'",
+                            msg->header.frame_id.c_str(), config_.map_frame.c_str());
+        });
+    force_sub_.subscribe(nh_, "bumper/force", 100);
+    force_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>>(
+        force_sub_, tf_buffer_, config_.map_frame, 300, nh_);
+    force_filter_->registerCallback(&ExplorerNode::onForce, this);
+    auto trigger = [this](const char* name, void (ExplorerNode::*action)()) {
+      return pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+          name, [this, name, action](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+            (this->*action)();
+            res.success = true;
+            res.message = std::string(name) + ": " + toString(explorer_.status().state);
+            return true;
+          });
+    };
+    services_ = {trigger("start", &ExplorerNode::start), trigger("pause", &ExplorerNode::pause),
+                 trigger("resume", &ExplorerNode::start), trigger("stop", &ExplorerNode::stop),
+                 trigger("reset", &ExplorerNode::reset),
+                 pnh_.advertiseService("save_map", &ExplorerNode::onSave, this),
+                 pnh_.advertiseService("load_map", &ExplorerNode::onLoad, this)};
+    control_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.control_rate_hz),
+                                     [this](const ros::TimerEvent&) { control(); });
+    map_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.map_rate_hz),
+                                 [this](const ros::TimerEvent&) { publishMap(); });
+    startReconfigure();
+  }
+
+ private:
+  static ExplorerParams withLearning(const ExplorerSettings& c) {
+    ExplorerParams p = c.explorer;
+    p.terrain.learning_enabled = c.learning;
+    return p;
+  }
+
+  void start() { explorer_.resume(); }
+  void pause() { explorer_.pause(); }
+  void stop() {
+    explorer_.stop();
+    cmd_pub_.publish(geometry_msgs::Twist());
+  }
+  void reset() {
+    explorer_ = haptic_exploration::Explorer(withLearning(config_));  // thresholds changed at run time apply here
+    if (!config_.autostart) explorer_.pause();
+    tiles_.reset();
+    sent_.clear();
+    view_.clear();
+    start_stamp_ = ros::Time();
+  }
+
+  void startReconfigure() {
+    haptic_exploration::ExplorerConfig start;
+    start.t_trav_m = config_.explorer.terrain.geometry.max_step_height_m;
+    start.f_trav_n = config_.explorer.reflexes.traversable_force_n;
+    start.i_thr_nat = config_.explorer.strategy.prediction_entropy_threshold_nat;
+    start.linear_speed_mps = config_.max_linear_mps;
+    start.angular_speed_radps = config_.max_angular_rps;
+    reconfigure_.updateConfig(start);
+    reconfigure_.setCallback([this](haptic_exploration::ExplorerConfig& c, std::uint32_t) {
+      config_.max_linear_mps = c.linear_speed_mps;  // live: the node clamps cmd_vel
+      config_.max_angular_rps = c.angular_speed_radps;
+      auto& p = config_.explorer;
+      const bool thresholds_changed = p.terrain.geometry.max_step_height_m != c.t_trav_m ||
+                                      p.reflexes.traversable_force_n != c.f_trav_n ||
+                                      p.strategy.prediction_entropy_threshold_nat != c.i_thr_nat;
+      p.terrain.geometry.max_step_height_m = c.t_trav_m;
+      p.terrain.haptic.traversable_force_N = c.f_trav_n;
+      p.terrain.predictor.traversable_force_N = c.f_trav_n;
+      p.reflexes.traversable_force_n = c.f_trav_n;
+      p.strategy.prediction_entropy_threshold_nat = c.i_thr_nat;
+      if (thresholds_changed) {
+        ROS_WARN("explorer: t_trav, F_trav and I_thr are built into the facade's models; the new "
+                 "values apply at the next ~reset");
+      }
+    });
+  }
+
+  void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    checkTime(msg->header.stamp);
+    try {
+      const ColoredPointCloud cloud = fromPointCloud2(*msg);
+      if (cloud.size() == 0) {
+        ROS_WARN_THROTTLE(10.0, "explorer: empty cloud (camera sees nothing in range?)");
+        return;
+      }
+      explorer_.addCloud(transformAt(msg->header.frame_id, msg->header.stamp), cloud,
+                         msg->header.stamp.toSec());
+      last_cloud_wall_ = ros::WallTime::now();
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(5.0, "explorer: cloud dropped: %s", e.what());
+    }
+  }
+
+  void onForce(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
+    checkTime(msg->header.stamp);
+    try {
+      explorer_.addBumperForce(transformAt(msg->header.frame_id, msg->header.stamp),
+                               msg->wrench.force.x, msg->header.stamp.toSec());
+      last_force_wall_ = ros::WallTime::now();
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(5.0, "explorer: bumper force dropped: %s", e.what());
+    }
+  }
+
+  Eigen::Isometry3d transformAt(const std::string& frame, ros::Time stamp) const {
+    return toIsometry(tf_buffer_.lookupTransform(config_.map_frame, frame, stamp).transform);
+  }
+
+  // A simulator restart sends time back: the mission starts over with an empty map.
+  void checkTime(ros::Time stamp) {
+    if (time_jump_.jumpedBack(stamp)) {
+      ROS_WARN("explorer: time jumped back to %.3f s, resetting the mission", stamp.toSec());
+      reset();
+      tf_buffer_.clear();
+    }
+  }
+
+  void control() {
+    const ros::Time now = ros::Time::now();
+    if (now.isZero()) return;  // no /clock yet
+    checkTime(now);
+    if (start_stamp_.isZero()) start_stamp_ = now;
+    warnIfSilent();
+    geometry_msgs::Twist twist;
+    try {
+      const Eigen::Isometry3d T_map_base = transformAt(config_.base_frame, ros::Time(0));
+      const VelocityCommand cmd = explorer_.update(T_map_base, now.toSec());
+      twist.linear.x = std::clamp(cmd.vx_mps, -config_.max_linear_mps, config_.max_linear_mps);
+      twist.linear.y = std::clamp(cmd.vy_mps, -config_.max_linear_mps, config_.max_linear_mps);
+      twist.angular.z =
+          std::clamp(cmd.yaw_rate_rps, -config_.max_angular_rps, config_.max_angular_rps);
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(5.0, "explorer: no robot pose (%s): standing still", e.what());
+    }
+    cmd_pub_.publish(twist);
+    publishStatus(now);
+    if (explorer_.status().decisions != published_decisions_) {
+      published_decisions_ = explorer_.status().decisions;
+      publishDecision(now);
+    }
+  }
+
+  void warnIfSilent() {
+    const ros::WallTime wall = ros::WallTime::now();
+    if ((wall - last_cloud_wall_).toSec() > 5.0) {
+      ROS_WARN_THROTTLE(10.0, "explorer: no cloud for %.0f s (wall): the map is not updated",
+                        (wall - last_cloud_wall_).toSec());
+    }
+    if ((wall - last_force_wall_).toSec() > 5.0) {
+      ROS_WARN_THROTTLE(10.0, "explorer: no bumper force for %.0f s (wall): learning pauses, "
+                        "exploration goes on", (wall - last_force_wall_).toSec());
+    }
+  }
+
+  void publishStatus(ros::Time now) {
+    const ExplorerStatus& s = explorer_.status();
+    MissionStatus msg;
+    msg.header.stamp = now;
+    msg.header.frame_id = config_.map_frame;
+    msg.state = toString(s.state);
+    msg.reason = toString(s.reason);
+    msg.reflex = toString(s.reflex);
+    msg.detail = s.detail;
+    msg.running = s.state == ExplorerState::kRunning;
+    msg.finished = s.state == ExplorerState::kFinished;
+    msg.has_goal = s.has_goal;
+    msg.mission_time_s = (now - start_stamp_).toSec();
+    msg.explored_area_m2 = s.observed_area_m2;
+    msg.haptic_samples = static_cast<std::uint32_t>(s.haptic_readings);
+    msg.haptic_cells = static_cast<std::uint32_t>(s.haptic_cells);
+    msg.training_samples = static_cast<std::uint32_t>(s.training_samples);
+    msg.decisions = static_cast<std::uint32_t>(s.decisions);
+    msg.samplings = static_cast<std::uint32_t>(s.samplings);
+    msg.candidate_goals = static_cast<std::uint32_t>(explorer_.lastDecision().candidates.size());
+    status_pub_.publish(msg);
+  }
+
+  void publishDecision(ros::Time now) {
+    const double res = explorer_.terrain().layers().resolution_m;
+    nav_msgs::Path path;
+    path.header.stamp = now;
+    path.header.frame_id = config_.map_frame;
+    for (const Eigen::Vector2d& p : explorer_.path()) {
+      geometry_msgs::PoseStamped pose;
+      pose.header = path.header;
+      pose.pose.position.x = p.x();
+      pose.pose.position.y = p.y();
+      pose.pose.orientation.w = 1.0;
+      path.poses.push_back(pose);
+    }
+    path_pub_.publish(path);
+    const ExplorerStatus& s = explorer_.status();
+    if (s.has_goal) {
+      geometry_msgs::PoseStamped goal;
+      goal.header = path.header;
+      goal.pose.position.x = s.goal_map.x();
+      goal.pose.position.y = s.goal_map.y();
+      goal.pose.orientation.w = 1.0;
+      goal_pub_.publish(goal);
+    }
+    visualization_msgs::Marker marker;  // one sphere list: candidates, grey when blacklisted
+    marker.header = path.header;
+    marker.ns = toString(explorer_.lastDecision().reason);
+    marker.type = visualization_msgs::Marker::SPHERE_LIST;
+    marker.pose.orientation.w = 1.0;
+    marker.scale.x = marker.scale.y = marker.scale.z = 0.08;
+    for (const GoalCandidate& c : explorer_.lastDecision().candidates) {
+      geometry_msgs::Point p;
+      p.x = (c.cell.x + 0.5) * res;
+      p.y = (c.cell.y + 0.5) * res;
+      p.z = 0.05;
+      marker.points.push_back(p);
+      std_msgs::ColorRGBA color;
+      color.a = 1.0f;
+      color.r = c.blacklisted ? 0.5f : 0.1f;
+      color.g = c.blacklisted ? 0.5f : 0.8f;
+      color.b = c.blacklisted ? 0.5f : 1.0f;
+      marker.colors.push_back(color);
+    }
+    visualization_msgs::MarkerArray markers;
+    visualization_msgs::Marker clear;
+    clear.action = visualization_msgs::Marker::DELETEALL;
+    markers.markers = {clear, marker};
+    candidates_pub_.publish(markers);
+  }
+
+  // Tiles are cut from the facade's dense layers and sent only when their content changed.
+  void publishMap() {
+    const TerrainLayers& L = explorer_.terrain().layers();
+    if (L.elevation.empty()) return;
+    const int n = config_.tile_size;
+    const CellIndex lo = L.elevation.origin();
+    const CellIndex hi{lo.x + L.elevation.width() - 1, lo.y + L.elevation.height() - 1};
+    GridLayer<float> traversable(L.traversable.origin(), L.traversable.width(),
+                                 L.traversable.height());
+    for (std::size_t i = 0; i < traversable.size(); ++i) {
+      traversable.data()[i] = static_cast<float>(L.traversable.data()[i]);
+    }
+    TileEncoder encoder(n);
+    encoder.floatLayer(&ElevationTile::elevation_m, &L.elevation)
+        .colorLayer(&L.color)
+        .geomLayer(&ElevationTile::p_geom, &L.geometric)
+        .floatLayer(&ElevationTile::traversability, &traversable)
+        .floatLayer(&ElevationTile::predicted_force_n, &L.predicted_force)
+        .floatLayer(&ElevationTile::entropy_nat, &L.predicted_entropy)
+        .floatLayer(&ElevationTile::haptic_force_n, &L.haptic_force);
+    std::map<CellIndex, ElevationTile, Less> tiles;
+    for (const CellIndex origin : tilesInBox(lo, hi, n)) {
+      ElevationTile tile = encoder.encode(origin);
+      if (std::all_of(tile.elevation_m.begin(), tile.elevation_m.end(),
+                      [](float h) { return std::isnan(h); })) {
+        continue;
+      }
+      const std::uint64_t h = tileHash(tile);
+      auto [it, inserted] = sent_.emplace(origin, h);
+      if (inserted || it->second != h) {
+        it->second = h;
+        tiles_.markDirty(origin);
+      }
+      tiles.emplace(origin, std::move(tile));
+    }
+    auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {
+      const auto it = tiles.find(origin);
+      return it == tiles.end() ? std::nullopt : std::optional<ElevationTile>(it->second);
+    };
+    auto all_tiles = [&] {
+      std::vector<CellIndex> origins;
+      for (const auto& kv : tiles) origins.push_back(kv.first);
+      return origins;
+    };
+    const auto update =
+        tiles_.publish(ros::Time::now(), L.resolution_m, encode, all_tiles);
+    if (update) view_.geometry.apply(*update);
+    std_msgs::Header header;
+    header.stamp = ros::Time::now();
+    header.frame_id = config_.map_frame;
+    if (cloud_pub_.getNumSubscribers() > 0) {
+      cloud_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(view_.toCloud(header)));
+    }
+    grid_pub_.publish(boost::make_shared<nav_msgs::OccupancyGrid>(view_.toOccupancyGrid(header)));
+  }
+
+  bool onSave(SaveFile::Request& req, SaveFile::Response& res) {
+    try {
+      explorer_.terrain().map().save(req.path);
+      res.success = true;
+      res.message = "elevation map written to " + req.path;
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+    }
+    return true;
+  }
+
+  bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
+    try {
+      explorer_.terrain().map().load(req.path);
+      tiles_.requestFull();
+      res.success = true;
+      res.message = "elevation map read from " + req.path;
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();  // the map is untouched on failure
+    }
+    return true;
+  }
+
+  struct Less {
+    bool operator()(CellIndex a, CellIndex b) const { return a < b; }
+  };
+
+  ros::NodeHandle nh_, pnh_;
+  ExplorerSettings config_;
+  haptic_exploration::Explorer explorer_;
+  TileUpdatePublisher tiles_;
+  std::map<CellIndex, std::uint64_t, Less> sent_;  ///< hash of each tile as last sent
+  MapView view_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  message_filters::Subscriber<geometry_msgs::WrenchStamped> force_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>> force_filter_;
+  boost::recursive_mutex reconfigure_mutex_;
+  dynamic_reconfigure::Server<haptic_exploration::ExplorerConfig> reconfigure_;
+  ros::Publisher cmd_pub_, status_pub_, path_pub_, goal_pub_, candidates_pub_, cloud_pub_,
+      grid_pub_;
+  std::vector<ros::ServiceServer> services_;
+  ros::Timer control_timer_, map_timer_;
+  TimeJumpDetector time_jump_;
+  ros::Time start_stamp_;
+  ros::WallTime last_cloud_wall_ = ros::WallTime::now();
+  ros::WallTime last_force_wall_ = ros::WallTime::now();
+  std::size_t published_decisions_ = 0;
+};
+
+class Explorer : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ExplorerSettings config;
+    try {
+      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
+      visitFields(reader, config);
+      for (const char* key : {"t_trav_m", "f_trav_n", "i_thr_nat", "linear_speed_mps",
+                              "angular_speed_radps"}) {
+        reader.markRead(key);  // dynamic_reconfigure's copies
+      }
+      reader.warnUnread();
+      requireValid(config, reader.ns());
+      requireValid(config.explorer, reader.fullName("explorer"));
+      node_ = std::make_unique<ExplorerNode>(getNodeHandle(), getPrivateNodeHandle(),
+                                             std::move(config));
+    } catch (const std::exception& e) {
+      NODELET_FATAL("explorer refuses to start: %s", e.what());
+      throw;
+    }
+  }
+  std::unique_ptr<ExplorerNode> node_;
+};
+
+}  // namespace haptic_exploration::nodes
+
+PLUGINLIB_EXPORT_CLASS(haptic_exploration::nodes::Explorer, nodelet::Nodelet)
