@@ -20,8 +20,9 @@
 
   <group>
     <param name="hexapod_sim/world" value="$(arg world)"/>
-    <param name="hexapod_sim/seed" value="$(arg seed)"/>
-    <param name="hexapod_sim/real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="hexapod_sim/sim/seed" value="$(arg seed)"/>
+    <param name="hexapod_sim/camera/seed" value="$(arg seed)"/>
+    <param name="hexapod_sim/sim/real_time_factor" value="$(arg real_time_factor)"/>
     <param name="hexapod_sim/max_sim_time_s" value="$(arg max_sim_time_s)"/>
     <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
       <arg name="name" value="hexapod_sim"/>
@@ -44,6 +45,6 @@
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"
         args="-O $(arg record) /clock /tf /tf_static /odom /cmd_vel /bumper/joint_states
               /bumper/force /camera/color/image_raw /camera/color/camera_info
-              /elevation_mapper/map_updates /elevation_mapper/traversability
+              /explorer/map_updates /explorer/traversability
               /explorer/status /explorer/path /explorer/goal /explorer/candidates"/>
 </launch>

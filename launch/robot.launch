@@ -39,5 +39,5 @@
 
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"
         args="-O $(arg record) /tf /tf_static /bumper/joint_states /bumper/force
-              /elevation_mapper/map_updates /explorer/status /explorer/path /cmd_vel"/>
+              /explorer/map_updates /explorer/status /explorer/path /cmd_vel"/>
 </launch>

@@ -8,13 +8,17 @@
   <arg name="manager" default="haptic_exploration_manager"/>
   <arg name="extra_config" default=""/>        <!-- YAML merged into every node, e.g. robot -->
   <arg name="autostart" default="true"/>       <!-- start the mission without a service call -->
+  <!-- The explorer runs the whole terrain model (map, haptics, GP) itself and publishes its
+       layers; true adds the standalone elevation_mapper and force_learner views of the same core
+       classes (for mapping or learning without exploring; they repeat the explorer's work). -->
+  <arg name="standalone_views" default="false"/>
 
   <node if="$(arg single_process)" pkg="nodelet" type="nodelet" name="$(arg manager)"
         args="manager" output="screen" required="true">
     <param name="num_worker_threads" value="4"/>
   </node>
 
-  <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
+  <include if="$(arg standalone_views)" file="$(find haptic_exploration)/launch/include/node.launch.xml">
     <arg name="name" value="elevation_mapper"/>
     <arg name="plugin" value="haptic_exploration/ElevationMapper"/>
     <arg name="single_process" value="$(arg single_process)"/>
@@ -28,7 +32,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="extra_config" value="$(arg extra_config)"/>
   </include>
-  <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
+  <include if="$(arg standalone_views)" file="$(find haptic_exploration)/launch/include/node.launch.xml">
     <arg name="name" value="force_learner"/>
     <arg name="plugin" value="haptic_exploration/ForceLearner"/>
     <arg name="single_process" value="$(arg single_process)"/>

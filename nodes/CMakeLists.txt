@@ -4,24 +4,8 @@
 
 set(HAPTIC_EXPLORATION_ROS_DEPS ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-# Core headers a ROS source needs; until every core module is merged, a source whose headers
-# are missing is skipped (with a message) so the ROS plumbing still builds and tests.
-function(haptic_exploration_core_available out)
-  set(ok TRUE)
-  foreach(header ${ARGN})
-    if(NOT EXISTS ${PROJECT_SOURCE_DIR}/include/haptic_exploration/${header})
-      set(ok FALSE)
-    endif()
-  endforeach()
-  set(${out} ${ok} PARENT_SCOPE)
-endfunction()
-
 set(ros_sources conversions.cpp image_conversions.cpp parameters.cpp map_tiles.cpp
-                tile_publisher.cpp)
-haptic_exploration_core_available(have_learning learning/traversability.hpp)
-if(have_learning)
-  list(APPEND ros_sources map_view.cpp)
-endif()
+                tile_publisher.cpp map_view.cpp)
 add_library(haptic_exploration_ros ${ros_sources})
 target_include_directories(haptic_exploration_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(haptic_exploration_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
@@ -35,48 +19,34 @@ haptic_exploration_set_warnings(haptic_exploration_ros)
 set(HAPTIC_EXPLORATION_NODES)
 set(nodelet_sources)
 macro(haptic_exploration_node name class)
-  haptic_exploration_core_available(node_ok ${ARGN})
-  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}_nodelet.cpp)
-    set(node_ok FALSE)
-  endif()
-  if(node_ok)
-    list(APPEND nodelet_sources ${name}_nodelet.cpp)
-    add_executable(${name} standalone_main.cpp)
-    target_compile_definitions(${name} PRIVATE
-        HAPTIC_EXPLORATION_NODELET_TYPE="haptic_exploration/${class}"
-        HAPTIC_EXPLORATION_NODE_NAME="${name}")
-    target_include_directories(${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(${name} PRIVATE ${catkin_LIBRARIES})
-    haptic_exploration_set_warnings(${name})
-    set_target_properties(${name} PROPERTIES
-        RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-    install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-    list(APPEND HAPTIC_EXPLORATION_NODES ${name})
-  else()
-    message(STATUS "haptic_exploration: node ${name} skipped, core headers (${ARGN}) or source missing")
-  endif()
+  list(APPEND nodelet_sources ${name}_nodelet.cpp)
+  add_executable(${name} standalone_main.cpp)
+  target_compile_definitions(${name} PRIVATE
+      HAPTIC_EXPLORATION_NODELET_TYPE="haptic_exploration/${class}"
+      HAPTIC_EXPLORATION_NODE_NAME="${name}")
+  target_include_directories(${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${name} PRIVATE ${catkin_LIBRARIES})
+  haptic_exploration_set_warnings(${name})
+  set_target_properties(${name} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  list(APPEND HAPTIC_EXPLORATION_NODES ${name})
 endmacro()
 
-haptic_exploration_node(hexapod_sim HexapodSim sim/simulator.hpp sim/rgbd_camera.hpp
-                        sim/world_loader.hpp)
-haptic_exploration_node(elevation_mapper ElevationMapper map/elevation_map.hpp
-                        map/geometric_traversability.hpp learning/traversability.hpp)
-haptic_exploration_node(haptic_fuser HapticFuser haptic/haptic_map.hpp
-                        haptic/bumper_calibration.hpp)
-haptic_exploration_node(force_learner ForceLearner learning/force_predictor.hpp
-                        learning/appearance_descriptor.hpp)
-haptic_exploration_node(explorer Explorer exploration/explorer.hpp)
+haptic_exploration_node(hexapod_sim HexapodSim)
+haptic_exploration_node(elevation_mapper ElevationMapper)
+haptic_exploration_node(haptic_fuser HapticFuser)
+haptic_exploration_node(force_learner ForceLearner)
+haptic_exploration_node(explorer Explorer)
 
-if(nodelet_sources)
-  add_library(haptic_exploration_nodelets ${nodelet_sources})
-  target_link_libraries(haptic_exploration_nodelets PRIVATE haptic_exploration_ros
-                        haptic_exploration_core haptic_exploration_sim ${catkin_LIBRARIES})
-  add_dependencies(haptic_exploration_nodelets ${HAPTIC_EXPLORATION_ROS_DEPS})
-  haptic_exploration_set_warnings(haptic_exploration_nodelets)
-  install(TARGETS haptic_exploration_nodelets
-          ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-          LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-endif()
+add_library(haptic_exploration_nodelets ${nodelet_sources})
+target_link_libraries(haptic_exploration_nodelets PRIVATE haptic_exploration_ros
+                      haptic_exploration_core haptic_exploration_sim ${catkin_LIBRARIES})
+add_dependencies(haptic_exploration_nodelets ${HAPTIC_EXPLORATION_ROS_DEPS})
+haptic_exploration_set_warnings(haptic_exploration_nodelets)
+install(TARGETS haptic_exploration_nodelets
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 install(TARGETS haptic_exploration_ros
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -105,6 +75,12 @@ if(CATKIN_ENABLE_TESTING)
                    ${ros_test_dir}/map_tiles_test.cpp)
   target_link_libraries(test_ros_units GTest::gtest_main)
   haptic_exploration_ros_test(test_ros_units)
+
+  # config/<node>.yaml generator (see test/ros/config_dump.cpp).
+  add_executable(config_dump ${ros_test_dir}/config_dump.cpp)
+  haptic_exploration_ros_test(config_dump)
+  set_target_properties(config_dump PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
   # rostest: each .test starts its own roscore; gtest nodes built here run inside it.
   file(GLOB ros_rostest_gtest_sources CONFIGURE_DEPENDS ${ros_test_dir}/rostest_*.cpp)

@@ -233,8 +233,6 @@ class ElevationMapper : public nodelet::Nodelet {
       reader.markRead("f_trav_n");
       reader.warnUnread();
       requireValid(config, reader.ns());
-      requireValid(config.map, reader.fullName("map"));
-      requireValid(config.traversability, reader.fullName("traversability"));
       node_ = std::make_unique<ElevationMapperNode>(getNodeHandle(), getPrivateNodeHandle(),
                                                     std::move(config));
     } catch (const std::exception& e) {

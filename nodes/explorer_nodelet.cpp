@@ -32,53 +32,13 @@
 #include <optional>
 
 #include "conversions.hpp"
-#include "exploration_fields.hpp"
 #include "map_view.hpp"
+#include "node_settings.hpp"
 #include "parameters.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
 namespace haptic_exploration::nodes {
-
-struct ExplorerSettings {
-  ExplorerParams explorer;
-  std::string map_frame = "map";
-  std::string base_frame = "base_link";
-  double control_rate_hz = 10.0;       ///< update() and cmd_vel rate (ROS time)
-  double map_rate_hz = 1.0;            ///< changed tiles, ~map_cloud and ~traversability out
-  double full_update_period_s = 10.0;
-  int tile_size = 16;
-  int cloud_queue_size = 5;
-  bool autostart = true;               ///< false: paused until ~start
-  bool learning = true;                ///< false: the paper's baseline (overrides terrain's)
-  double max_linear_mps = 0.1;         ///< cmd_vel clamp, dynamic_reconfigure-able
-  double max_angular_rps = 0.5;
-  std::string validate() const {
-    if (!(control_rate_hz > 0.0)) return "control_rate_hz must be > 0";
-    if (!(map_rate_hz > 0.0)) return "map_rate_hz must be > 0";
-    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
-    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
-    if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
-    if (!(max_linear_mps >= 0.0) || !(max_angular_rps >= 0.0)) return "speed limits must be >= 0";
-    return {};
-  }
-};
-
-template <class V>
-void visitFields(V& v, ExplorerSettings& c) {
-  v("map_frame", c.map_frame);
-  v("base_frame", c.base_frame);
-  v("control_rate_hz", c.control_rate_hz);
-  v("map_rate_hz", c.map_rate_hz);
-  v("full_update_period_s", c.full_update_period_s);
-  v("tile_size", c.tile_size);
-  v("cloud_queue_size", c.cloud_queue_size);
-  v("autostart", c.autostart);
-  v("learning", c.learning);
-  v("max_linear_mps", c.max_linear_mps);
-  v("max_angular_rps", c.max_angular_rps);
-  visitNamespace(v, "explorer", c.explorer);
-}
 
 namespace {
 std::uint64_t tileHash(const ElevationTile& t) {  // FNV-1a over the layers sent
@@ -467,7 +427,6 @@ class Explorer : public nodelet::Nodelet {
       }
       reader.warnUnread();
       requireValid(config, reader.ns());
-      requireValid(config.explorer, reader.fullName("explorer"));
       node_ = std::make_unique<ExplorerNode>(getNodeHandle(), getPrivateNodeHandle(),
                                              std::move(config));
     } catch (const std::exception& e) {

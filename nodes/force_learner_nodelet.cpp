@@ -206,8 +206,6 @@ class ForceLearner : public nodelet::Nodelet {
       visitFields(reader, config);
       reader.warnUnread();
       requireValid(config, reader.ns());
-      requireValid(config.predictor, reader.fullName("predictor"));
-      requireValid(config.histogram, reader.fullName("histogram"));
       node_ = std::make_unique<ForceLearnerNode>(getNodeHandle(), getPrivateNodeHandle(),
                                                  std::move(config));
     } catch (const std::exception& e) {

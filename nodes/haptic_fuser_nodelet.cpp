@@ -222,7 +222,6 @@ class HapticFuser : public nodelet::Nodelet {
       visitFields(reader, config);
       reader.warnUnread();
       requireValid(config, reader.ns());
-      requireValid(config.haptic, reader.fullName("haptic"));
       node_ = std::make_unique<HapticFuserNode>(getNodeHandle(), getPrivateNodeHandle(),
                                                 std::move(config));
     } catch (const std::exception& e) {

@@ -283,8 +283,7 @@ class HexapodSim : public nodelet::Nodelet {
       ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
       visitFields(reader, config);
       reader.warnUnread();
-      requireValid(config.sim, reader.fullName("sim"));
-      requireValid(config.camera, reader.fullName("camera"));
+      requireValid(config, reader.ns());
       node_ = std::make_unique<HexapodSimNode>(getNodeHandle(), getPrivateNodeHandle(),
                                                std::move(config));
     } catch (const std::exception& e) {

@@ -3,10 +3,13 @@
 // with their field lists, i.e. every YAML key of config/<node>.yaml. Kept out of the nodelet
 // sources so the config test can load each config file onto them.
 
+#include <initializer_list>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
+#include "exploration_fields.hpp"
 #include "haptic_fields.hpp"
 #include "learning_fields.hpp"
 #include "map_fields.hpp"
@@ -14,6 +17,14 @@
 #include "sim_fields.hpp"
 
 namespace haptic_exploration::nodes {
+
+/// "<sub-struct>/<message>" of the first non-empty validate() message, or empty.
+inline std::string firstError(std::initializer_list<std::pair<const char*, std::string>> results) {
+  for (const auto& [name, message] : results) {
+    if (!message.empty()) return std::string(name) + "/" + message;
+  }
+  return {};
+}
 
 // ---- hexapod_sim -------------------------------------------------------------------------------
 
@@ -32,6 +43,12 @@ struct HexapodSimSettings {
   std::string optical_frame = "camera_color_optical_frame";
   std::string bumper_frame = "bumper_link";
   std::string bumper_joint = "bumper_hinge";
+  std::string validate() const {
+    if (!(cmd_vel_timeout_s > 0.0)) return "cmd_vel_timeout_s must be > 0";
+    if (!(max_sim_time_s >= 0.0)) return "max_sim_time_s must be >= 0";
+    if (!(step_s > 0.0)) return "step_s must be > 0";
+    return firstError({{"sim", sim.validate()}, {"camera", camera.validate()}});
+  }
 };
 
 template <class V>
@@ -70,7 +87,7 @@ struct ElevationMapperSettings {
     if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
     if (!(f_trav_n > 0.0)) return "f_trav_n must be > 0";
     if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
-    return {};
+    return firstError({{"map", map.validate()}, {"traversability", traversability.validate()}});
   }
 };
 
@@ -112,7 +129,7 @@ struct HapticFuserSettings {
     if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
     if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
     if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
-    return {};
+    return firstError({{"haptic", haptic.validate()}});
   }
 };
 
@@ -145,7 +162,7 @@ struct ForceLearnerSettings {
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
     if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
-    return {};
+    return firstError({{"predictor", predictor.validate()}, {"histogram", histogram.validate()}});
   }
 };
 
@@ -157,6 +174,48 @@ void visitFields(V& v, ForceLearnerSettings& c) {
   v("full_update_period_s", c.full_update_period_s);
   visitNamespace(v, "predictor", c.predictor);
   visitNamespace(v, "histogram", c.histogram);
+}
+
+// ---- explorer ----------------------------------------------------------------------------------
+
+struct ExplorerSettings {
+  ExplorerParams explorer;
+  std::string map_frame = "map";
+  std::string base_frame = "base_link";
+  double control_rate_hz = 10.0;       ///< update() and cmd_vel rate (ROS time)
+  double map_rate_hz = 1.0;            ///< changed tiles, ~map_cloud and ~traversability out
+  double full_update_period_s = 10.0;
+  int tile_size = 16;
+  int cloud_queue_size = 5;
+  bool autostart = true;               ///< false: paused until ~start
+  bool learning = true;                ///< false: the paper's baseline (overrides terrain's)
+  double max_linear_mps = 0.1;         ///< cmd_vel clamp, dynamic_reconfigure-able
+  double max_angular_rps = 0.5;
+  std::string validate() const {
+    if (!(control_rate_hz > 0.0)) return "control_rate_hz must be > 0";
+    if (!(map_rate_hz > 0.0)) return "map_rate_hz must be > 0";
+    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
+    if (!(max_linear_mps >= 0.0) || !(max_angular_rps >= 0.0)) return "speed limits must be >= 0";
+    return firstError({{"explorer", explorer.validate()}});
+  }
+};
+
+template <class V>
+void visitFields(V& v, ExplorerSettings& c) {
+  v("map_frame", c.map_frame);
+  v("base_frame", c.base_frame);
+  v("control_rate_hz", c.control_rate_hz);
+  v("map_rate_hz", c.map_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("tile_size", c.tile_size);
+  v("cloud_queue_size", c.cloud_queue_size);
+  v("autostart", c.autostart);
+  v("learning", c.learning);
+  v("max_linear_mps", c.max_linear_mps);
+  v("max_angular_rps", c.max_angular_rps);
+  visitNamespace(v, "explorer", c.explorer);
 }
 
 }  // namespace haptic_exploration::nodes

@@ -1,0 +1,99 @@
+# explorer parameters (private namespace). Generated from the core's config
+# structs by `rosrun haptic_exploration config_dump config`; every value is the
+# struct's own default (Table 3 of the paper where it gives one). Edit freely: unknown
+# keys are warned about and invalid values stop the node naming the field.
+map_frame: "map"
+base_frame: "base_link"
+control_rate_hz: 10.0
+map_rate_hz: 1.0
+full_update_period_s: 10.0
+tile_size: 16
+cloud_queue_size: 5
+max_linear_mps: 0.1
+max_angular_rps: 0.5
+explorer:
+  terrain:
+    map:
+      cell_size_m: 0.05  # Table 3: d_nu
+      min_range_m: 0.15
+      max_range_m: 4.0
+      noise_sigma_base_m: 0.001
+      noise_sigma_range2_per_m: 0.005
+      min_variance_m2: 1.0e-06
+      outlier_gate_sigmas: 3.0
+      rejection_variance_growth: 10.0
+      color_min_weight: 0.0625
+      carving_enabled: true
+      carving_every_n_clouds: 5
+      carving_resolution_m: 0.1
+      carving_ray_stride: 16
+      carving_margin_m: 0.03
+    geometry:
+      max_step_height_m: 0.12  # Table 3: t_trav
+      unknown_neighbours: ignore  # ignore | obstacle
+    distance:
+      robot_radius_m: 0.2
+      penalty_weight: 1.0
+      penalty_range_m: 0.6
+      unknown_is_obstacle: false
+    haptic:
+      cell_size_m: 0.05  # Table 3: d_nu
+      bumper_width_m: 0.3
+      traversable_force_N: 2.0  # Table 3: F_trav
+      fuser:
+        sensor_variance: 0.01  # Table 3: sigma_sensor^2
+        initial_variance: 1.0
+    predictor:
+      descriptor: ab  # ab | hist
+      gp:
+        noise_variance: 0.1  # Table 3: sigma_n^2
+        signal_stddev: 1.0  # Table 3: sigma_exp
+        lengthscale: 1.0  # Table 3: l_exp (0.4 for hist)
+      traversable_force_N: 2.0  # Table 3: F_trav
+      entropy_threshold_nat: 0.26  # Table 3: I_thr
+      descriptor_quantum: 0.01
+    histogram:
+      radius_m: 0.15  # Table 3: r_hist
+      cell_size_m: 0.05
+    information_gain:
+      sensor_range_m: 2.0  # Table 3: delta_sensor
+      camera_height_m: 0.3
+      resolution_m: 0.05
+    learning_enabled: true
+    window_margin_m: 2.2
+  strategy:
+    prediction_entropy_threshold_nat: 0.26  # Table 3: I_thr
+    cluster_radius_m: 1.0  # Table 3: d_cl
+    min_cluster_size: 10  # Table 3: n_cl^thr
+    prediction_goal_clearance_m: 0.25
+    blacklist_duration_s: 60.0
+    blacklist_radius_m: 0.5
+    progress_timeout_s: 30.0
+    min_progress_m: 0.1
+    max_reported_candidates: 100
+    information_gain:
+      sensor_range_m: 2.0  # Table 3: delta_sensor
+      camera_height_m: 0.3
+      resolution_m: 0.05
+  reflexes:
+    obstacle_approach_distance_m: 0.25
+    push_timeout_s: 10.0
+    traversable_force_n: 2.0  # Table 3: F_trav
+    sampling_duration_s: 2.0
+    backoff_duration_s: 8.0
+    push_speed_mps: 0.05
+    sampling_speed_mps: 0.05
+    backoff_speed_mps: 0.05
+  follower:
+    max_linear_mps: 0.1
+    max_angular_rps: 0.5
+    turn_in_place_threshold_rad: 0.6
+    lookahead_m: 0.3
+    goal_tolerance_m: 0.1
+    heading_gain_per_s: 1.5
+    slowdown_distance_m: 0.3
+  replan_period_s: 1.0
+  contact_force_N: 0.2
+  escape_radius_m: 0.3
+  obstacle_lookahead_m: 1.0
+  blocked_turn_rate_rps: 0.3

@@ -1,0 +1,51 @@
+# hexapod_sim parameters (private namespace). Generated from the core's config
+# structs by `rosrun haptic_exploration config_dump config`; every value is the
+# struct's own default (Table 3 of the paper where it gives one). Edit freely: unknown
+# keys are warned about and invalid values stop the node naming the field.
+cmd_vel_timeout_s: 0.5
+step_s: 0.005
+map_frame: "map"
+odom_frame: "odom"
+base_frame: "base_link"
+camera_frame: "camera_link"
+optical_frame: "camera_color_optical_frame"
+bumper_frame: "bumper_link"
+bumper_joint: "bumper_hinge"
+sim:
+  physics_step_s: 0.0033333333333333335
+  bumper_rate_hz: 300.0
+  odometry_rate_hz: 200.0
+  robot_model: fast  # fast
+  bumper_torque_noise_Nm: 0.005
+  odom_scale_drift: 0.0
+  odom_yaw_drift_rad_per_m: 0.0
+  odom_noise_m: 0.0
+  robot_mass_kg: 2.0
+  trunk_height_m: 0.12
+  traction_coefficient: 0.7
+  velocity_time_constant_s: 0.2
+  max_speed_mps: 0.3
+  max_yaw_rate_rps: 1.0
+  gait_cycle_s: 0.8
+  bumper_arm_length_m: 0.165
+  bumper_kp_Nm_per_rad: 25.0
+  bumper_kd_Nms_per_rad: 0.15
+  bumper_torque_limit_Nm: 3.0
+  bumper_max_deflection_deg: 25.0
+  camera_height_m: 0.25
+  camera_forward_m: 0.12
+  camera_pitch_down_deg: 15.0
+  include_robot_in_scene: false
+camera:
+  width: 320
+  height: 240
+  horizontal_fov_deg: 87.0
+  vertical_fov_deg: 58.0
+  min_range_m: 0.2
+  max_range_m: 4.0
+  rate_hz: 5.0
+  depth_noise_coeff_per_m: 0.0036
+  near_clip_m: 0.01
+  lighting_enabled: true
+  ambient: 0.75
+  diffuse: 0.25

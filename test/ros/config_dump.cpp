@@ -1,0 +1,33 @@
+// Writes config/<node>.yaml from the settings structs' defaults:
+//   rosrun haptic_exploration config_dump <dir>
+// The config rostest checks the committed files still equal those defaults.
+#include <fstream>
+#include <iostream>
+
+#include "config_specs.hpp"
+#include "config_visitors.hpp"
+
+int main(int argc, char** argv) {
+  using namespace haptic_exploration::nodes;
+  if (argc != 2) {
+    std::cerr << "usage: config_dump <output dir>\n";
+    return 2;
+  }
+  int status = 0;
+  forEachNodeConfig([&](const std::string& name, auto& settings, const std::set<std::string>& omit) {
+    YamlWriter writer(omit, table3Comments());
+    visitFields(writer, settings);
+    const std::string path = std::string(argv[1]) + "/" + name + ".yaml";
+    std::ofstream out(path);
+    out << "# " << name << " parameters (private namespace). Generated from the core's config\n"
+        << "# structs by `rosrun haptic_exploration config_dump config`; every value is the\n"
+        << "# struct's own default (Table 3 of the paper where it gives one). Edit freely: unknown\n"
+        << "# keys are warned about and invalid values stop the node naming the field.\n"
+        << writer.text();
+    if (!out) {
+      std::cerr << "cannot write " << path << "\n";
+      status = 1;
+    }
+  });
+  return status;
+}
