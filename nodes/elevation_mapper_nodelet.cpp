@@ -84,11 +84,6 @@ class ElevationMapperNode {
   using DynamicConfig = haptic_exploration::ElevationMapperConfig;
 
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
-    if (time_jump_.jumpedBack(msg->header.stamp)) {
-      ROS_WARN("elevation_mapper: time jumped back to %.3f s, clearing the map",
-               msg->header.stamp.toSec());
-      clearMap();
-    }
     ColoredPointCloud cloud;
     Eigen::Isometry3d T_map_sensor;
     try {
@@ -114,6 +109,12 @@ class ElevationMapperNode {
   }
 
   void publishUpdate() {
+    // A simulator restart sends the ROS clock back: start over with an empty map.
+    if (time_jump_.jumpedBack(ros::Time::now())) {
+      ROS_WARN("elevation_mapper: time jumped back to %.3f s, clearing the map",
+               ros::Time::now().toSec());
+      clearMap();
+    }
     const int n = tiles_.tileSize();
     auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {
       const CellIndex last{origin.x + n - 1, origin.y + n - 1};

@@ -156,7 +156,6 @@ class ExplorerNode {
   }
 
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
-    checkTime(msg->header.stamp);
     try {
       const ColoredPointCloud cloud = fromPointCloud2(*msg);
       if (cloud.size() == 0) {
@@ -172,7 +171,6 @@ class ExplorerNode {
   }
 
   void onForce(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
-    checkTime(msg->header.stamp);
     try {
       explorer_.addBumperForce(transformAt(msg->header.frame_id, msg->header.stamp),
                                msg->wrench.force.x, msg->header.stamp.toSec());
@@ -186,7 +184,8 @@ class ExplorerNode {
     return toIsometry(tf_buffer_.lookupTransform(config_.map_frame, frame, stamp).transform);
   }
 
-  // A simulator restart sends time back: the mission starts over with an empty map.
+  // A simulator restart sends the ROS clock back: the mission starts over with an empty map.
+  // (Message stamps are not watched: when the stack lags a fast simulation they arrive late.)
   void checkTime(ros::Time stamp) {
     if (time_jump_.jumpedBack(stamp)) {
       ROS_WARN("explorer: time jumped back to %.3f s, resetting the mission", stamp.toSec());

@@ -57,15 +57,6 @@ class ForceLearnerNode {
   }
 
   bool apply(TileMirror& mirror, const ElevationMapUpdate& msg) {
-    if (time_jump_.jumpedBack(msg.header.stamp)) {
-      ROS_WARN("force_learner: time jumped back, forgetting the training set");
-      predictor_ = ForcePredictor(config_.predictor);
-      geometry_.clear();
-      haptic_.clear();
-      obstacle_cells_.clear();
-      trained_force_.clear();
-      tiles_.reset();
-    }
     try {
       mirror.apply(msg);
       return true;
@@ -149,6 +140,16 @@ class ForceLearnerNode {
   }
 
   void publish() {
+    // A simulator restart sends the ROS clock back: forget the training set.
+    if (time_jump_.jumpedBack(ros::Time::now())) {
+      ROS_WARN("force_learner: time jumped back, forgetting the training set");
+      predictor_ = ForcePredictor(config_.predictor);
+      geometry_.clear();
+      haptic_.clear();
+      obstacle_cells_.clear();
+      trained_force_.clear();
+      tiles_.reset();
+    }
     const int n = tiles_.tileSize();
     const float nan = std::numeric_limits<float>::quiet_NaN();
     auto finite = [nan](double v) { return std::isfinite(v) ? static_cast<float>(v) : nan; };

@@ -64,14 +64,6 @@ class HapticFuserNode {
   // stamp (JointState carries no frame, so tf2_ros::MessageFilter cannot do the waiting).
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
     last_reading_wall_ = ros::WallTime::now();
-    if (time_jump_.jumpedBack(msg->header.stamp)) {
-      ROS_WARN("haptic_fuser: time jumped back to %.3f s, clearing the haptic map",
-               msg->header.stamp.toSec());
-      haptic_.clear();
-      tiles_.reset();
-      pending_.clear();
-      tf_buffer_.clear();
-    }
     const std::optional<double> force = forceOf(*msg);
     if (!force) {
       ROS_WARN_THROTTLE(10.0, "haptic_fuser: joint_states without a finite effort for '%s'",
@@ -118,6 +110,15 @@ class HapticFuserNode {
   }
 
   void publishUpdate() {
+    // A simulator restart sends the ROS clock back: start over with an empty haptic map.
+    if (time_jump_.jumpedBack(ros::Time::now())) {
+      ROS_WARN("haptic_fuser: time jumped back to %.3f s, clearing the haptic map",
+               ros::Time::now().toSec());
+      haptic_.clear();
+      tiles_.reset();
+      pending_.clear();
+      tf_buffer_.clear();
+    }
     for (const CellIndex c : haptic_.takeChangedCells()) tiles_.markDirty(c);
     const int n = tiles_.tileSize();
     auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {

@@ -5,6 +5,7 @@
 // (real_time_factor 0) or at a fixed factor; stamps are the simulator's time, never the wall.
 
 #include <geometry_msgs/Twist.h>
+#include <haptic_exploration/MissionStatus.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -17,6 +18,8 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -74,6 +77,9 @@ class HexapodSimNode {
     points_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("camera/depth/color/points", 2);
     markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("robot_markers", 1, true);
     cmd_sub_ = nh_.subscribe("cmd_vel", 10, &HexapodSimNode::onCmdVel, this);
+    if (!config_.lockstep_topic.empty()) {
+      lockstep_sub_ = nh_.subscribe(config_.lockstep_topic, 10, &HexapodSimNode::onAck, this);
+    }
     reset_srv_ = pnh_.advertiseService("reset", &HexapodSimNode::onReset, this);
     publishStaticFrames();
     publishRobotMarkers();
@@ -82,6 +88,7 @@ class HexapodSimNode {
 
   ~HexapodSimNode() {
     stop_ = true;
+    ack_cv_.notify_all();
     if (thread_.joinable()) thread_.join();
   }
 
@@ -90,6 +97,33 @@ class HexapodSimNode {
     std::lock_guard<std::mutex> lock(command_mutex_);
     command_ = sim::BaseVelocity{msg.linear.x, msg.linear.y, msg.angular.z};
     command_fresh_ = true;
+  }
+
+  void onAck(const MissionStatus& msg) {
+    {
+      std::lock_guard<std::mutex> lock(ack_mutex_);
+      ack_s_ = msg.header.stamp.toSec();
+      ++acks_;
+    }
+    ack_cv_.notify_all();
+  }
+
+  // Lockstep: wait (wall time, bounded) until the consumer's clock is within max_lead_s of ours.
+  // Before its first message the consumer counts as being at t = 0 (it needs our /clock first).
+  void waitForConsumer(double sim_s) {
+    if (config_.lockstep_topic.empty()) return;
+    std::unique_lock<std::mutex> lock(ack_mutex_);
+    if (free_running_ && acks_ == acks_when_freed_) return;  // consumer still silent
+    free_running_ = false;
+    const bool caught_up =
+        ack_cv_.wait_for(lock, std::chrono::duration<double>(config_.lockstep_timeout_s),
+                         [&] { return stop_ || sim_s - ack_s_ <= config_.max_lead_s; });
+    if (!caught_up) {
+      ROS_WARN("hexapod_sim: no %s within %.0f s (wall): running free until it comes",
+               config_.lockstep_topic.c_str(), config_.lockstep_timeout_s);
+      free_running_ = true;
+      acks_when_freed_ = acks_;
+    }
   }
 
   // Restarts the world: sim time jumps back to 0, which every node on /clock must survive.
@@ -152,9 +186,14 @@ class HexapodSimNode {
         camera_ = sim::RgbdCamera(config_.camera);
         next_camera_s = 0.0;
         last_command_s = -1e9;
+        {
+          std::lock_guard<std::mutex> lock(ack_mutex_);
+          ack_s_ = 0.0;  // the consumer's clock restarts with ours
+        }
         ROS_WARN("hexapod_sim: world reset, sim time jumps back to 0");
       }
       applyCommand(last_command_s);
+      waitForConsumer(sim_->time());
       sim_->advance(config_.step_s);
       const double t = sim_->time();
       const ros::Time stamp(t);
@@ -264,7 +303,13 @@ class HexapodSimNode {
   std::vector<sim::ColoredMesh> meshes_;
   ros::Publisher clock_pub_, tf_pub_, odom_pub_, joint_pub_, color_pub_, color_info_pub_,
       depth_pub_, depth_info_pub_, points_pub_, markers_pub_;
-  ros::Subscriber cmd_sub_;
+  ros::Subscriber cmd_sub_, lockstep_sub_;
+  std::mutex ack_mutex_;
+  std::condition_variable ack_cv_;
+  double ack_s_ = 0.0;             // consumer's latest clock [s]
+  std::uint64_t acks_ = 0;         // messages received on the lockstep topic
+  std::uint64_t acks_when_freed_ = 0;
+  bool free_running_ = false;
   ros::ServiceServer reset_srv_;
   tf2_ros::StaticTransformBroadcaster static_broadcaster_;
   std::mutex command_mutex_;

@@ -43,7 +43,16 @@ struct HexapodSimSettings {
   std::string optical_frame = "camera_color_optical_frame";
   std::string bumper_frame = "bumper_link";
   std::string bumper_joint = "bumper_hinge";
+  /// Lockstep (as Gazebo's): sim time runs at most max_lead_s ahead of the stamp of the last
+  /// message on this topic (a MissionStatus, stamped with the consumer's ROS time), so a fast
+  /// simulation never outruns the stack's control loop. Empty: free-running.
+  std::string lockstep_topic = "explorer/status";
+  double max_lead_s = 0.2;
+  /// Wall time to wait for the lockstep topic before running free (consumer absent or dead).
+  double lockstep_timeout_s = 5.0;
   std::string validate() const {
+    if (!(max_lead_s > 0.0)) return "max_lead_s must be > 0";
+    if (!(lockstep_timeout_s > 0.0)) return "lockstep_timeout_s must be > 0";
     if (!(cmd_vel_timeout_s > 0.0)) return "cmd_vel_timeout_s must be > 0";
     if (!(max_sim_time_s >= 0.0)) return "max_sim_time_s must be >= 0";
     if (!(step_s > 0.0)) return "step_s must be > 0";
@@ -64,6 +73,9 @@ void visitFields(V& v, HexapodSimSettings& c) {
   v("optical_frame", c.optical_frame);
   v("bumper_frame", c.bumper_frame);
   v("bumper_joint", c.bumper_joint);
+  v("lockstep_topic", c.lockstep_topic);
+  v("max_lead_s", c.max_lead_s);
+  v("lockstep_timeout_s", c.lockstep_timeout_s);
   visitNamespace(v, "sim", c.sim);
   visitNamespace(v, "camera", c.camera);
 }
