@@ -15,6 +15,7 @@
   <arg name="real_time_factor" default="0"/>     <!-- 0 = as fast as possible -->
   <arg name="max_sim_time_s" default="0"/>       <!-- > 0: the simulator stops the run then -->
   <arg name="manager" default="haptic_exploration_manager"/>
+  <arg name="standalone_views" default="false"/>  <!-- also run elevation_mapper, force_learner -->
 
   <param name="/use_sim_time" value="true"/>
 
@@ -37,6 +38,7 @@
     <arg name="learning" value="$(arg learning)"/>
     <arg name="single_process" value="$(arg single_process)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="standalone_views" value="$(arg standalone_views)"/>
   </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -1,0 +1,84 @@
+// Runs under rostest (escape_mission.test) against the whole simulated stack.
+#include <gtest/gtest.h>
+#include <haptic_exploration/ElevationMapUpdate.h>
+#include <haptic_exploration/MissionStatus.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+
+#include <cmath>
+
+namespace haptic_exploration {
+namespace {
+
+// Spins until pred() or the wall budget runs out; returns pred().
+template <class Pred>
+bool spinUntil(Pred pred, double budget_wall_s) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(budget_wall_s);
+  while (ros::ok() && !pred() && ros::WallTime::now() < end) {
+    ros::spinOnce();
+    ros::WallDuration(0.05).sleep();
+  }
+  return pred();
+}
+
+TEST(EscapeMission, RobotWalksTheMapGrowsAndTheStackPublishesItsViews) {
+  ros::NodeHandle nh;
+  const double budget = ros::NodeHandle("~").param("budget_wall_s", 240.0);
+  MissionStatus status;
+  bool has_status = false;
+  double first_area = -1.0;
+  nav_msgs::Odometry odom;
+  bool has_odom = false;
+  std::size_t tiles = 0, full_updates = 0, paths = 0;
+  std::size_t grid_cells = 0;
+  auto s1 = nh.subscribe<MissionStatus>("/explorer/status", 10, [&](const MissionStatus::ConstPtr& m) {
+    status = *m;
+    if (!has_status) first_area = m->explored_area_m2;
+    has_status = true;
+  });
+  auto s2 = nh.subscribe<nav_msgs::Odometry>("/odom", 10, [&](const nav_msgs::Odometry::ConstPtr& m) {
+    odom = *m;
+    has_odom = true;
+  });
+  auto s3 = nh.subscribe<ElevationMapUpdate>("/explorer/map_updates", 10,
+                                             [&](const ElevationMapUpdate::ConstPtr& m) {
+                                               tiles += m->tiles.size();
+                                               full_updates += m->full ? 1 : 0;
+                                             });
+  auto s4 = nh.subscribe<nav_msgs::Path>("/explorer/path", 1, [&](const nav_msgs::Path::ConstPtr& m) {
+    paths += m->poses.empty() ? 0 : 1;
+  });
+  auto s5 = nh.subscribe<nav_msgs::OccupancyGrid>(
+      "/explorer/traversability", 1,
+      [&](const nav_msgs::OccupancyGrid::ConstPtr& m) { grid_cells = m->data.size(); });
+
+  ASSERT_TRUE(spinUntil([&] { return has_status && has_odom; }, 90.0)) << "stack did not come up";
+  EXPECT_EQ(status.state, "running");
+  const double x0 = odom.pose.pose.position.x, y0 = odom.pose.pose.position.y;
+  const bool walked = spinUntil(
+      [&] {
+        return std::hypot(odom.pose.pose.position.x - x0, odom.pose.pose.position.y - y0) > 0.5 &&
+               status.explored_area_m2 > first_area + 1.0 && paths > 0 && tiles > 0;
+      },
+      budget);
+  ROS_INFO("mission probe: sim %.1f s, explored %.2f m^2 (from %.2f), %u haptic samples, reason "
+           "%s (%s), %zu tiles (%zu full updates), %zu paths, grid %zu cells",
+           status.mission_time_s, status.explored_area_m2, first_area, status.haptic_samples,
+           status.reason.c_str(), status.detail.c_str(), tiles, full_updates, paths, grid_cells);
+  EXPECT_TRUE(walked) << "explored " << status.explored_area_m2 << " m^2, moved "
+                      << std::hypot(odom.pose.pose.position.x - x0, odom.pose.pose.position.y - y0)
+                      << " m";
+  EXPECT_GT(full_updates, 0u);  // a new subscriber gets the whole map
+  EXPECT_GT(grid_cells, 0u);
+}
+
+}  // namespace
+}  // namespace haptic_exploration
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "mission_probe");
+  return RUN_ALL_TESTS();
+}
