@@ -155,6 +155,7 @@ class HexapodSimNode {
     trunk.id = 0;
     trunk.type = visualization_msgs::Marker::CUBE;
     trunk.pose.orientation.w = 1.0;
+    trunk.frame_locked = true;  // follow base_link as it moves (the marker is latched once)
     trunk.scale.x = 0.30;  // the trunk box of the sim's fast model, 40 cm footprint with legs
     trunk.scale.y = 0.34;
     trunk.scale.z = 0.10;
