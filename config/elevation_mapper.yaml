@@ -6,7 +6,7 @@ map_frame: "map"
 tile_size: 16
 update_rate_hz: 2.0
 view_rate_hz: 1.0
-full_update_period_s: 10.0
+full_update_period_s: 0.0
 f_trav_n: 2.0
 cloud_queue_size: 5
 map:

@@ -6,7 +6,7 @@ map_frame: "map"
 base_frame: "base_link"
 control_rate_hz: 10.0
 map_rate_hz: 1.0
-full_update_period_s: 10.0
+full_update_period_s: 0.0
 tile_size: 16
 cloud_queue_size: 5
 max_linear_mps: 0.1

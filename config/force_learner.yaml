@@ -5,7 +5,7 @@
 map_frame: "map"
 tile_size: 16
 update_rate_hz: 1.0
-full_update_period_s: 10.0
+full_update_period_s: 0.0
 predictor:
   descriptor: ab  # ab | hist
   gp:

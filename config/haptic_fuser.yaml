@@ -11,7 +11,7 @@ bumper_frame: "bumper_link"
 joint_name: "bumper_hinge"
 tile_size: 16
 update_rate_hz: 2.0
-full_update_period_s: 10.0
+full_update_period_s: 0.0
 bumper_timeout_s: 1.0
 haptic:
   cell_size_m: 0.05  # Table 3: d_nu

@@ -12,7 +12,7 @@ optical_frame: "camera_color_optical_frame"
 bumper_frame: "bumper_link"
 bumper_joint: "bumper_hinge"
 lockstep_topic: "explorer/status"
-max_lead_s: 0.2
+max_lead_s: 0.1
 lockstep_timeout_s: 5.0
 sim:
   physics_step_s: 0.0033333333333333335

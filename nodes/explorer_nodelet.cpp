@@ -40,22 +40,6 @@
 
 namespace haptic_exploration::nodes {
 
-namespace {
-std::uint64_t tileHash(const ElevationTile& t) {  // FNV-1a over the layers sent
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&h](const void* data, std::size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  };
-  for (const auto* layer : {&t.elevation_m, &t.p_geom, &t.traversability, &t.predicted_force_n,
-                            &t.entropy_nat, &t.haptic_force_n}) {
-    mix(layer->data(), layer->size() * sizeof(float));
-  }
-  mix(t.rgb.data(), t.rgb.size());
-  return h;
-}
-}  // namespace
-
 class ExplorerNode {
  public:
   ExplorerNode(ros::NodeHandle nh, ros::NodeHandle pnh, ExplorerSettings config)
@@ -123,7 +107,6 @@ class ExplorerNode {
     explorer_ = haptic_exploration::Explorer(withLearning(config_));  // thresholds changed at run time apply here
     if (!config_.autostart) explorer_.pause();
     tiles_.reset();
-    sent_.clear();
     view_.clear();
     start_stamp_ = ros::Time();
   }
@@ -303,7 +286,7 @@ class ExplorerNode {
     candidates_pub_.publish(markers);
   }
 
-  // Tiles are cut from the facade's dense layers and sent only when their content changed.
+  // Tiles are cut from the facade's dense layers; the publisher sends those that changed.
   void publishMap() {
     const TerrainLayers& L = explorer_.terrain().layers();
     if (L.elevation.empty()) return;
@@ -330,12 +313,7 @@ class ExplorerNode {
                       [](float h) { return std::isnan(h); })) {
         continue;
       }
-      const std::uint64_t h = tileHash(tile);
-      auto [it, inserted] = sent_.emplace(origin, h);
-      if (inserted || it->second != h) {
-        it->second = h;
-        tiles_.markDirty(origin);
-      }
+      tiles_.markDirty(origin);  // the publisher sends it only if it changed significantly
       tiles.emplace(origin, std::move(tile));
     }
     auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {
@@ -392,7 +370,6 @@ class ExplorerNode {
   ExplorerSettings config_;
   haptic_exploration::Explorer explorer_;
   TileUpdatePublisher tiles_;
-  std::map<CellIndex, std::uint64_t, Less> sent_;  ///< hash of each tile as last sent
   MapView view_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;

@@ -52,6 +52,36 @@ std::pair<CellIndex, CellIndex> tileAlignedBox(CellIndex min, CellIndex max, int
   return {lo, CellIndex{hi.x + tile_size - 1, hi.y + tile_size - 1}};
 }
 
+namespace {
+bool layerDiffers(const std::vector<float>& a, const std::vector<float>& b, float tolerance) {
+  if (a.size() != b.size()) return true;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const bool na = std::isnan(a[i]), nb = std::isnan(b[i]);
+    if (na != nb) return true;
+    if (!na && !(std::abs(a[i] - b[i]) <= tolerance)) return true;  // +-inf counts as a change
+  }
+  return false;
+}
+}  // namespace
+
+bool significantlyDifferent(const ElevationTile& a, const ElevationTile& b,
+                            const TileTolerance& tolerance) {
+  if (a.x0 != b.x0 || a.y0 != b.y0 || a.size != b.size) return true;
+  if (layerDiffers(a.elevation_m, b.elevation_m, tolerance.elevation_m) ||
+      layerDiffers(a.p_geom, b.p_geom, 0.0f) ||
+      layerDiffers(a.traversability, b.traversability, 0.0f) ||
+      layerDiffers(a.predicted_force_n, b.predicted_force_n, tolerance.force_n) ||
+      layerDiffers(a.haptic_force_n, b.haptic_force_n, tolerance.force_n) ||
+      layerDiffers(a.entropy_nat, b.entropy_nat, tolerance.entropy_nat)) {
+    return true;
+  }
+  if (a.rgb.size() != b.rgb.size()) return true;
+  for (std::size_t i = 0; i < a.rgb.size(); ++i) {
+    if (std::abs(int(a.rgb[i]) - int(b.rgb[i])) > tolerance.color_levels) return true;
+  }
+  return false;
+}
+
 TileEncoder::TileEncoder(int tile_size) : tile_size_(tile_size) {
   if (tile_size <= 0 || tile_size > 1024) {
     throw std::invalid_argument("TileEncoder: tile_size must be in [1, 1024], got " +

@@ -35,6 +35,22 @@ std::vector<CellIndex> tilesInBox(CellIndex min, CellIndex max, int tile_size);
 /// Inclusive box [min, max] covering whole tiles around [min, max].
 std::pair<CellIndex, CellIndex> tileAlignedBox(CellIndex min, CellIndex max, int tile_size);
 
+/// How much a tile must change before it is worth sending again. Below these the receiver's copy
+/// is as good as the new one (the stereo noise alone moves a fused height by millimetres).
+struct TileTolerance {
+  float elevation_m = 0.01;
+  float force_n = 0.05;       ///< predicted and haptic force
+  float entropy_nat = 0.02;
+  int color_levels = 8;       ///< per channel, of 255
+};
+
+/// True when b differs from a by more than the tolerance in some cell of some layer: a value
+/// appearing or vanishing (NaN <-> number), p_geom or traversability changing at all, or a
+/// layer present in one tile only. variance_m2 and haptic_variance_n2 follow their values and
+/// are not compared.
+bool significantlyDifferent(const ElevationTile& a, const ElevationTile& b,
+                            const TileTolerance& tolerance = {});
+
 /// Builds tiles from dense layers over a common window. Layers left unset stay empty arrays.
 class TileEncoder {
  public:

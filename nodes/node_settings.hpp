@@ -47,7 +47,7 @@ struct HexapodSimSettings {
   /// message on this topic (a MissionStatus, stamped with the consumer's ROS time), so a fast
   /// simulation never outruns the stack's control loop. Empty: free-running.
   std::string lockstep_topic = "explorer/status";
-  double max_lead_s = 0.2;
+  double max_lead_s = 0.1;  ///< one control period of the explorer (10 Hz)
   /// Wall time to wait for the lockstep topic before running free (consumer absent or dead).
   double lockstep_timeout_s = 5.0;
   std::string validate() const {
@@ -89,14 +89,14 @@ struct ElevationMapperSettings {
   int tile_size = 16;                  ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
   double update_rate_hz = 2.0;         ///< changed tiles out (Table 2: mapping at 2 Hz)
   double view_rate_hz = 1.0;           ///< ~map_cloud and ~traversability out
-  double full_update_period_s = 10.0;  ///< a full update this often, for late or lossy receivers
+  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
   double f_trav_n = 2.0;               ///< F_trav (Table 3) for the displayed traversability
   int cloud_queue_size = 5;            ///< clouds waiting for their transform
   std::string validate() const {
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
     if (!(view_rate_hz > 0.0)) return "view_rate_hz must be > 0";
-    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
     if (!(f_trav_n > 0.0)) return "f_trav_n must be > 0";
     if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
     return firstError({{"map", map.validate()}, {"traversability", traversability.validate()}});
@@ -130,7 +130,7 @@ struct HapticFuserSettings {
   std::string joint_name = "bumper_hinge";  ///< empty: the first joint of the message
   int tile_size = 16;
   double update_rate_hz = 2.0;
-  double full_update_period_s = 10.0;
+  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
   double bumper_timeout_s = 1.0;  ///< warn when no reading came for this long
   std::string validate() const {
     if (calibration_kind != "spline" && calibration_kind != "polynomial") {
@@ -139,7 +139,7 @@ struct HapticFuserSettings {
     if (!(min_contact_force_N >= 0.0)) return "min_contact_force_N must be >= 0";
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
-    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
     if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
     return firstError({{"haptic", haptic.validate()}});
   }
@@ -169,11 +169,11 @@ struct ForceLearnerSettings {
   std::string map_frame = "map";
   int tile_size = 16;
   double update_rate_hz = 1.0;          ///< predictions out (paper: GP relearnt at 0.03 Hz)
-  double full_update_period_s = 10.0;
+  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
   std::string validate() const {
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
-    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
     return firstError({{"predictor", predictor.validate()}, {"histogram", histogram.validate()}});
   }
 };
@@ -196,7 +196,7 @@ struct ExplorerSettings {
   std::string base_frame = "base_link";
   double control_rate_hz = 10.0;       ///< update() and cmd_vel rate (ROS time)
   double map_rate_hz = 1.0;            ///< changed tiles, ~map_cloud and ~traversability out
-  double full_update_period_s = 10.0;
+  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
   int tile_size = 16;
   int cloud_queue_size = 5;
   bool autostart = true;               ///< false: paused until ~start
@@ -206,7 +206,7 @@ struct ExplorerSettings {
   std::string validate() const {
     if (!(control_rate_hz > 0.0)) return "control_rate_hz must be > 0";
     if (!(map_rate_hz > 0.0)) return "map_rate_hz must be > 0";
-    if (!(full_update_period_s > 0.0)) return "full_update_period_s must be > 0";
+    if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
     if (!(max_linear_mps >= 0.0) || !(max_angular_rps >= 0.0)) return "speed limits must be >= 0";

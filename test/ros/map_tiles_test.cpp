@@ -123,3 +123,35 @@ TEST(TileMirror, MalformedTileIsRefused) {
 
 }  // namespace
 }  // namespace haptic_exploration::nodes
+
+namespace haptic_exploration::nodes {
+namespace {
+
+TEST(TileTolerance, NoiseBelowTheToleranceIsNotAChangeButNewDataIs) {
+  ElevationTile a;
+  a.size = 2;
+  a.elevation_m = {0.10f, 0.20f, kNaN, 0.40f};
+  a.p_geom = {1.0f, 1.0f, kNaN, 0.0f};
+  a.rgb.assign(12, 100);
+  ElevationTile b = a;
+  b.elevation_m[0] += 0.004f;  // stereo noise
+  b.rgb[5] = 104;
+  EXPECT_FALSE(significantlyDifferent(a, b));
+  b.elevation_m[1] += 0.02f;  // a real change
+  EXPECT_TRUE(significantlyDifferent(a, b));
+  b = a;
+  b.elevation_m[2] = 0.3f;  // a newly observed cell
+  EXPECT_TRUE(significantlyDifferent(a, b));
+  b = a;
+  b.p_geom[0] = 0.0f;  // became an apparent obstacle
+  EXPECT_TRUE(significantlyDifferent(a, b));
+  b = a;
+  b.haptic_force_n.assign(4, 1.0f);  // a layer appears
+  EXPECT_TRUE(significantlyDifferent(a, b));
+  b = a;
+  b.rgb[0] = 120;
+  EXPECT_TRUE(significantlyDifferent(a, b));
+}
+
+}  // namespace
+}  // namespace haptic_exploration::nodes
