@@ -1,0 +1,18 @@
+# What the explorer is doing and how far the mission got (published at the control rate).
+
+Header header
+string state              # running, paused, finished, stopped (Explorer state)
+string reason             # last decision (Alg. 2): explore, probe_init, probe_entropy, finished, blocked
+string reflex             # follow_path, push_through, sampling, backing_off (Sec. 5.1 reflexes)
+string detail             # the decision's explanation in words
+bool running
+bool finished
+bool has_goal
+float64 mission_time_s    # since the node started or was reset (sim or wall time as the node runs)
+float64 explored_area_m2  # observed floor area
+uint32 haptic_samples     # bumper readings fused into the haptic model
+uint32 haptic_cells       # cells with haptic ground truth
+uint32 training_samples   # GP training set size
+uint32 decisions          # goal decisions taken
+uint32 samplings          # times the sampling reflex triggered
+uint32 candidate_goals    # candidates of the last decision

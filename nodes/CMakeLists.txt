@@ -1,0 +1,100 @@
+# ROS glue: a small conversion/parameter library, one nodelet a .cpp in one plugin library, and
+# one standalone executable per nodelet (the same generic main, loading its nodelet in-process).
+# Included from the top level only when catkin is found.
+
+set(HAPTIC_EXPLORATION_ROS_DEPS ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
+set(ros_sources conversions.cpp image_conversions.cpp parameters.cpp map_tiles.cpp
+                tile_publisher.cpp map_view.cpp)
+add_library(haptic_exploration_ros ${ros_sources})
+target_include_directories(haptic_exploration_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(haptic_exploration_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
+                           ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+target_link_libraries(haptic_exploration_ros PUBLIC haptic_exploration_core ${catkin_LIBRARIES})
+add_dependencies(haptic_exploration_ros ${HAPTIC_EXPLORATION_ROS_DEPS})
+haptic_exploration_set_warnings(haptic_exploration_ros)
+
+# One nodelet a .cpp (<name>_nodelet.cpp defines haptic_exploration::nodes::<Class>), all in one
+# plugin library; `rosrun haptic_exploration <name>` is the generic main loading that nodelet.
+set(HAPTIC_EXPLORATION_NODES)
+set(nodelet_sources)
+macro(haptic_exploration_node name class)
+  list(APPEND nodelet_sources ${name}_nodelet.cpp)
+  add_executable(${name} standalone_main.cpp)
+  target_compile_definitions(${name} PRIVATE
+      HAPTIC_EXPLORATION_NODELET_TYPE="haptic_exploration/${class}"
+      HAPTIC_EXPLORATION_NODE_NAME="${name}")
+  target_include_directories(${name} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${name} PRIVATE ${catkin_LIBRARIES})
+  haptic_exploration_set_warnings(${name})
+  set_target_properties(${name} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  list(APPEND HAPTIC_EXPLORATION_NODES ${name})
+endmacro()
+
+haptic_exploration_node(hexapod_sim HexapodSim)
+haptic_exploration_node(elevation_mapper ElevationMapper)
+haptic_exploration_node(haptic_fuser HapticFuser)
+haptic_exploration_node(force_learner ForceLearner)
+haptic_exploration_node(explorer Explorer)
+
+add_library(haptic_exploration_nodelets ${nodelet_sources})
+target_link_libraries(haptic_exploration_nodelets PRIVATE haptic_exploration_ros
+                      haptic_exploration_core haptic_exploration_sim ${catkin_LIBRARIES})
+add_dependencies(haptic_exploration_nodelets ${HAPTIC_EXPLORATION_ROS_DEPS})
+haptic_exploration_set_warnings(haptic_exploration_nodelets)
+install(TARGETS haptic_exploration_nodelets
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+install(TARGETS haptic_exploration_ros
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(FILES ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml
+        DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests: gtests and rostests from test/ros, run by ctest in the workspace ---------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  set(ros_test_dir ${PROJECT_SOURCE_DIR}/test/ros)
+  # catkin's test targets are EXCLUDE_FROM_ALL (built by `make tests`); build them with the
+  # package so a plain build + ctest runs them.
+  macro(haptic_exploration_ros_test target)
+    target_link_libraries(${target} haptic_exploration_ros haptic_exploration_core
+                          haptic_exploration_sim ${catkin_LIBRARIES})
+    target_compile_definitions(${target} PRIVATE
+        HAPTIC_EXPLORATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    haptic_exploration_set_warnings(${target})
+    set_target_properties(${target} PROPERTIES EXCLUDE_FROM_ALL OFF)
+  endmacro()
+
+  # Unit tests without a ROS master: one program, gtest_main.
+  catkin_add_gtest(test_ros_units ${ros_test_dir}/conversions_test.cpp
+                   ${ros_test_dir}/image_conversions_test.cpp ${ros_test_dir}/parameters_test.cpp
+                   ${ros_test_dir}/map_tiles_test.cpp)
+  target_link_libraries(test_ros_units GTest::gtest_main)
+  haptic_exploration_ros_test(test_ros_units)
+
+  # config/<node>.yaml generator (see test/ros/config_dump.cpp).
+  add_executable(config_dump ${ros_test_dir}/config_dump.cpp)
+  haptic_exploration_ros_test(config_dump)
+  set_target_properties(config_dump PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+  # rostest: each .test starts its own roscore; gtest nodes built here run inside it.
+  file(GLOB ros_rostest_gtest_sources CONFIGURE_DEPENDS ${ros_test_dir}/rostest_*.cpp)
+  foreach(source ${ros_rostest_gtest_sources})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_include_directories(${name} SYSTEM PRIVATE ${GTEST_INCLUDE_DIRS})
+    target_link_libraries(${name} ${GTEST_LIBRARIES})
+    haptic_exploration_ros_test(${name})
+    set_target_properties(${name} PROPERTIES
+        RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  endforeach()
+  file(GLOB ros_rostest_files CONFIGURE_DEPENDS ${ros_test_dir}/*.test)
+  foreach(test_file ${ros_rostest_files})
+    add_rostest(${test_file})
+  endforeach()
+endif()

@@ -1,0 +1,249 @@
+// elevation_mapper: PointCloud2 + tf -> ElevationMap (Sec. 4.1) and p_geom (eq. 5-6).
+// Clouds wait in a tf2_ros::MessageFilter until map <- cloud frame is known (dropped with a
+// throttled warning otherwise). Publishes the changed tiles (~map_updates), and, merged with the
+// haptic fuser's and force learner's tiles, the per-layer PointCloud2 (~map_cloud) and the
+// eq. (4) traversability grid (~traversability). Services ~save_map, ~load_map, ~reset_map.
+
+#include <dynamic_reconfigure/server.h>
+#include <haptic_exploration/ElevationMapperConfig.h>
+#include <haptic_exploration/LoadFile.h>
+#include <haptic_exploration/SaveFile.h>
+#include <message_filters/subscriber.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/message_filter.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "conversions.hpp"
+#include "map_fields.hpp"
+#include "map_view.hpp"
+#include "node_settings.hpp"
+#include "parameters.hpp"
+#include "tile_publisher.hpp"
+#include "time_jump.hpp"
+
+namespace haptic_exploration::nodes {
+
+
+class ElevationMapperNode {
+ public:
+  ElevationMapperNode(ros::NodeHandle nh, ros::NodeHandle pnh, ElevationMapperSettings config)
+      : nh_(nh), pnh_(pnh), config_(std::move(config)), map_(config_.map),
+        view_(config_.f_trav_n),
+        tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
+               config_.full_update_period_s),
+        tf_listener_(tf_buffer_), reconfigure_(reconfigure_mutex_, pnh_) {
+    cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
+    grid_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("traversability", 1, true);
+    haptic_sub_ = nh_.subscribe("haptic_fuser/haptic_updates", 10,
+                                &ElevationMapperNode::onHaptic, this);
+    prediction_sub_ = nh_.subscribe("force_learner/prediction_updates", 10,
+                                    &ElevationMapperNode::onPrediction, this);
+    cloud_sub_.subscribe(nh_, "camera/depth/color/points", 2);
+    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
+        cloud_sub_, tf_buffer_, config_.map_frame, config_.cloud_queue_size, nh_);
+    cloud_filter_->registerCallback(&ElevationMapperNode::onCloud, this);
+    cloud_filter_->registerFailureCallback(
+        [this](const sensor_msgs::PointCloud2ConstPtr& msg,
+               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+          ROS_WARN_THROTTLE(5.0, "elevation_mapper: dropped a cloud in frame '%s': no transform "
+                            "to '%s' (%s)", msg->header.frame_id.c_str(),
+                            config_.map_frame.c_str(),
+                            reason == tf2_ros::filter_failure_reasons::OutTheBack
+                                ? "older than the tf buffer"
+                                : "unknown frame or queue full");
+        });
+    save_srv_ = pnh_.advertiseService("save_map", &ElevationMapperNode::onSave, this);
+    load_srv_ = pnh_.advertiseService("load_map", &ElevationMapperNode::onLoad, this);
+    reset_srv_ = pnh_.advertiseService("reset_map", &ElevationMapperNode::onReset, this);
+    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_hz),
+                                    [this](const ros::TimerEvent&) { publishUpdate(); });
+    view_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.view_rate_hz),
+                                  [this](const ros::TimerEvent&) { publishView(); });
+    DynamicConfig start;
+    start.t_trav_m = config_.traversability.max_step_height_m;
+    start.f_trav_n = config_.f_trav_n;
+    reconfigure_.updateConfig(start);  // the core's values, not the .cfg defaults
+    reconfigure_.setCallback([this](DynamicConfig& c, std::uint32_t) {
+      config_.traversability.max_step_height_m = c.t_trav_m;
+      config_.f_trav_n = c.f_trav_n;
+      view_.setTraversableForce(c.f_trav_n);
+      tiles_.requestFull();  // p_geom of every cell depends on t_trav
+    });
+  }
+
+ private:
+  using DynamicConfig = haptic_exploration::ElevationMapperConfig;
+
+  void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    ColoredPointCloud cloud;
+    Eigen::Isometry3d T_map_sensor;
+    try {
+      cloud = fromPointCloud2(*msg);
+      T_map_sensor = toIsometry(
+          tf_buffer_.lookupTransform(config_.map_frame, msg->header.frame_id, msg->header.stamp)
+              .transform);
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(5.0, "elevation_mapper: cloud dropped: %s", e.what());
+      return;
+    }
+    if (cloud.size() == 0) {
+      ROS_WARN_THROTTLE(10.0, "elevation_mapper: empty cloud (camera sees nothing in range?)");
+      return;
+    }
+    const IntegrationStats stats = map_.integrate(T_map_sensor, cloud, msg->header.stamp.toSec());
+    last_stamp_ = msg->header.stamp;
+    if (stats.changed()) {
+      // A changed height changes its neighbours' p_geom (eq. 5): one ring more.
+      tiles_.markDirtyBox(CellIndex{stats.changed_min.x - 1, stats.changed_min.y - 1},
+                          CellIndex{stats.changed_max.x + 1, stats.changed_max.y + 1});
+    }
+  }
+
+  void publishUpdate() {
+    // A simulator restart sends the ROS clock back: start over with an empty map.
+    if (time_jump_.jumpedBack(ros::Time::now())) {
+      ROS_WARN("elevation_mapper: time jumped back to %.3f s, clearing the map",
+               ros::Time::now().toSec());
+      clearMap();
+    }
+    const int n = tiles_.tileSize();
+    auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {
+      const CellIndex last{origin.x + n - 1, origin.y + n - 1};
+      const GridLayer<float> elevation = map_.elevationLayer(origin, last);
+      if (std::all_of(elevation.data().begin(), elevation.data().end(),
+                      [](float h) { return std::isnan(h); })) {
+        return std::nullopt;  // never observed: not worth a byte
+      }
+      const GridLayer<float> variance = map_.varianceLayer(origin, last);
+      const GridLayer<Rgb8> colors = map_.colorLayer(origin, last);
+      // Neighbours just outside the tile are read from the map: p_geom is exact at its border.
+      const GridLayer<std::int8_t> p_geom =
+          geometricTraversability(map_, origin, last, config_.traversability);
+      TileEncoder encoder(n);
+      encoder.floatLayer(&ElevationTile::elevation_m, &elevation)
+          .floatLayer(&ElevationTile::variance_m2, &variance)
+          .colorLayer(&colors)
+          .geomLayer(&ElevationTile::p_geom, &p_geom);
+      return encoder.encode(origin);
+    };
+    auto all_tiles = [&] {
+      CellIndex min, max;
+      return map_.bounds(min, max) ? tilesInBox(min, max, n) : std::vector<CellIndex>();
+    };
+    const auto update = tiles_.publish(last_stamp_, map_.resolution(), encode, all_tiles);
+    if (update) view_.geometry.apply(*update);
+  }
+
+  void publishView() {
+    std_msgs::Header header;
+    header.frame_id = config_.map_frame;
+    header.stamp = last_stamp_;
+    if (cloud_pub_.getNumSubscribers() > 0) {
+      cloud_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(view_.toCloud(header)));
+    }
+    grid_pub_.publish(boost::make_shared<nav_msgs::OccupancyGrid>(view_.toOccupancyGrid(header)));
+  }
+
+  void onHaptic(const ElevationMapUpdate::ConstPtr& msg) { applyOrWarn(view_.haptic, *msg); }
+  void onPrediction(const ElevationMapUpdate::ConstPtr& msg) {
+    applyOrWarn(view_.prediction, *msg);
+  }
+  void applyOrWarn(TileMirror& mirror, const ElevationMapUpdate& msg) {
+    try {
+      mirror.apply(msg);
+    } catch (const std::invalid_argument& e) {
+      ROS_WARN_THROTTLE(5.0, "elevation_mapper: malformed tile update: %s", e.what());
+    }
+  }
+
+  void clearMap() {
+    map_.clear();
+    view_.clear();
+    tiles_.reset();
+    tf_buffer_.clear();
+  }
+
+  bool onSave(SaveFile::Request& req, SaveFile::Response& res) {
+    try {
+      map_.save(req.path);
+      res.success = true;
+      res.message = std::to_string(map_.observedCells()) + " cells written to " + req.path;
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+    }
+    return true;
+  }
+
+  bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
+    try {
+      map_.load(req.path);
+      tiles_.requestFull();
+      res.success = true;
+      res.message = std::to_string(map_.observedCells()) + " cells read from " + req.path;
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();  // the map is untouched on failure
+    }
+    return true;
+  }
+
+  bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    clearMap();
+    res.success = true;
+    res.message = "map cleared";
+    return true;
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  ElevationMapperSettings config_;
+  ElevationMap map_;
+  MapView view_;
+  TileUpdatePublisher tiles_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
+  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  boost::recursive_mutex reconfigure_mutex_;
+  dynamic_reconfigure::Server<DynamicConfig> reconfigure_;
+  ros::Publisher cloud_pub_, grid_pub_;
+  ros::Subscriber haptic_sub_, prediction_sub_;
+  ros::ServiceServer save_srv_, load_srv_, reset_srv_;
+  ros::Timer update_timer_, view_timer_;
+  TimeJumpDetector time_jump_;
+  ros::Time last_stamp_;
+};
+
+class ElevationMapper : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ElevationMapperSettings config;
+    try {
+      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
+      visitFields(reader, config);
+      reader.markRead("t_trav_m");  // dynamic_reconfigure's own copies of the thresholds
+      reader.markRead("f_trav_n");
+      reader.warnUnread();
+      requireValid(config, reader.ns());
+      node_ = std::make_unique<ElevationMapperNode>(getNodeHandle(), getPrivateNodeHandle(),
+                                                    std::move(config));
+    } catch (const std::exception& e) {
+      NODELET_FATAL("elevation_mapper refuses to start: %s", e.what());
+      throw;
+    }
+  }
+  std::unique_ptr<ElevationMapperNode> node_;
+};
+
+}  // namespace haptic_exploration::nodes
+
+PLUGINLIB_EXPORT_CLASS(haptic_exploration::nodes::ElevationMapper, nodelet::Nodelet)

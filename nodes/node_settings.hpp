@@ -1,0 +1,233 @@
+#pragma once
+// The settings of each node: the core's config structs plus the node's own (frames, rates),
+// with their field lists, i.e. every YAML key of config/<node>.yaml. Kept out of the nodelet
+// sources so the config test can load each config file onto them.
+
+#include <initializer_list>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "haptic_exploration/haptic/bumper_calibration.hpp"
+#include "exploration_fields.hpp"
+#include "haptic_fields.hpp"
+#include "learning_fields.hpp"
+#include "map_fields.hpp"
+#include "parameters.hpp"
+#include "sim_fields.hpp"
+
+namespace haptic_exploration::nodes {
+
+/// "<sub-struct>/<message>" of the first non-empty validate() message, or empty.
+inline std::string firstError(std::initializer_list<std::pair<const char*, std::string>> results) {
+  for (const auto& [name, message] : results) {
+    if (!message.empty()) return std::string(name) + "/" + message;
+  }
+  return {};
+}
+
+// ---- hexapod_sim -------------------------------------------------------------------------------
+
+/// Everything the node is configured with; the structs' defaults are the only defaults.
+struct HexapodSimSettings {
+  std::string world = "arena_indoor";  ///< worlds/<name>.yaml or a path
+  sim::SimulatorParams sim;
+  sim::RgbdCameraParams camera;
+  double cmd_vel_timeout_s = 0.5;  ///< stop when no cmd_vel came for this long (sim time)
+  double max_sim_time_s = 0.0;     ///< > 0: shut ROS down at this sim time (ends the launch)
+  double step_s = 0.005;           ///< sim time advanced between two publications (odom rate)
+  std::string map_frame = "map";   ///< non-empty: publish a static identity map -> odom
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string camera_frame = "camera_link";
+  std::string optical_frame = "camera_color_optical_frame";
+  std::string bumper_frame = "bumper_link";
+  std::string bumper_joint = "bumper_hinge";
+  /// Lockstep (as Gazebo's): sim time runs at most max_lead_s ahead of the stamp of the last
+  /// message on this topic (a MissionStatus, stamped with the consumer's ROS time), so a fast
+  /// simulation never outruns the stack's control loop. Empty: free-running.
+  std::string lockstep_topic = "explorer/status";
+  double max_lead_s = 0.1;  ///< one control period of the explorer (10 Hz)
+  /// Wall time to wait for the lockstep topic before running free (consumer absent or dead).
+  double lockstep_timeout_s = 5.0;
+  std::string validate() const {
+    if (!(max_lead_s > 0.0)) return "max_lead_s must be > 0";
+    if (!(lockstep_timeout_s > 0.0)) return "lockstep_timeout_s must be > 0";
+    if (!(cmd_vel_timeout_s > 0.0)) return "cmd_vel_timeout_s must be > 0";
+    if (!(max_sim_time_s >= 0.0)) return "max_sim_time_s must be >= 0";
+    if (!(step_s > 0.0)) return "step_s must be > 0";
+    return firstError({{"sim", sim.validate()}, {"camera", camera.validate()}});
+  }
+};
+
+template <class V>
+void visitFields(V& v, HexapodSimSettings& c) {
+  v("world", c.world);
+  v("cmd_vel_timeout_s", c.cmd_vel_timeout_s);
+  v("max_sim_time_s", c.max_sim_time_s);
+  v("step_s", c.step_s);
+  v("map_frame", c.map_frame);
+  v("odom_frame", c.odom_frame);
+  v("base_frame", c.base_frame);
+  v("camera_frame", c.camera_frame);
+  v("optical_frame", c.optical_frame);
+  v("bumper_frame", c.bumper_frame);
+  v("bumper_joint", c.bumper_joint);
+  v("lockstep_topic", c.lockstep_topic);
+  v("max_lead_s", c.max_lead_s);
+  v("lockstep_timeout_s", c.lockstep_timeout_s);
+  visitNamespace(v, "sim", c.sim);
+  visitNamespace(v, "camera", c.camera);
+}
+
+// ---- elevation_mapper --------------------------------------------------------------------------
+
+struct ElevationMapperSettings {
+  ElevationMapParams map;
+  GeometricTraversabilityParams traversability;
+  std::string map_frame = "map";
+  int tile_size = 16;                  ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
+  double update_rate_hz = 2.0;         ///< changed tiles out (Table 2: mapping at 2 Hz)
+  double view_rate_hz = 1.0;           ///< ~map_cloud and ~traversability out
+  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
+  double f_trav_n = 2.0;               ///< F_trav (Table 3) for the displayed traversability
+  int cloud_queue_size = 5;            ///< clouds waiting for their transform
+  std::string validate() const {
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(view_rate_hz > 0.0)) return "view_rate_hz must be > 0";
+    if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
+    if (!(f_trav_n > 0.0)) return "f_trav_n must be > 0";
+    if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
+    return firstError({{"map", map.validate()}, {"traversability", traversability.validate()}});
+  }
+};
+
+template <class V>
+void visitFields(V& v, ElevationMapperSettings& c) {
+  v("map_frame", c.map_frame);
+  v("tile_size", c.tile_size);
+  v("update_rate_hz", c.update_rate_hz);
+  v("view_rate_hz", c.view_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("f_trav_n", c.f_trav_n);
+  v("cloud_queue_size", c.cloud_queue_size);
+  visitNamespace(v, "map", c.map);
+  visitNamespace(v, "traversability", c.traversability);
+}
+
+// ---- haptic_fuser ------------------------------------------------------------------------------
+
+struct HapticFuserSettings {
+  HapticMapParams haptic;
+  std::string calibration_kind = "spline";  ///< spline (Table 4, PCHIP) | polynomial (outdoor)
+  std::vector<double> calibration_torques_Nm = BumperCalibration::table4TorquesNm();
+  std::vector<double> calibration_forces_N = BumperCalibration::table4ForcesN();
+  /// Readings below this force touch nothing and are not fused [N] (servo noise ~0.03 N).
+  double min_contact_force_N = 0.3;
+  std::string map_frame = "map";
+  std::string bumper_frame = "bumper_link";
+  std::string joint_name = "bumper_hinge";  ///< empty: the first joint of the message
+  int tile_size = 16;
+  double update_rate_hz = 2.0;
+  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
+  double bumper_timeout_s = 1.0;  ///< warn when no reading came for this long
+  std::string validate() const {
+    if (calibration_kind != "spline" && calibration_kind != "polynomial") {
+      return "calibration_kind must be spline or polynomial, got '" + calibration_kind + "'";
+    }
+    if (!(min_contact_force_N >= 0.0)) return "min_contact_force_N must be >= 0";
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
+    if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
+    return firstError({{"haptic", haptic.validate()}});
+  }
+};
+
+template <class V>
+void visitFields(V& v, HapticFuserSettings& c) {
+  v("calibration_kind", c.calibration_kind);
+  v("calibration_torques_Nm", c.calibration_torques_Nm);
+  v("calibration_forces_N", c.calibration_forces_N);
+  v("min_contact_force_N", c.min_contact_force_N);
+  v("map_frame", c.map_frame);
+  v("bumper_frame", c.bumper_frame);
+  v("joint_name", c.joint_name);
+  v("tile_size", c.tile_size);
+  v("update_rate_hz", c.update_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("bumper_timeout_s", c.bumper_timeout_s);
+  visitNamespace(v, "haptic", c.haptic);
+}
+
+// ---- force_learner -----------------------------------------------------------------------------
+
+struct ForceLearnerSettings {
+  ForcePredictorParams predictor;
+  HistogramDescriptorParams histogram;  ///< A^hist disc (descriptor: hist)
+  std::string map_frame = "map";
+  int tile_size = 16;
+  double update_rate_hz = 1.0;          ///< predictions out (paper: GP relearnt at 0.03 Hz)
+  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
+  std::string validate() const {
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
+    return firstError({{"predictor", predictor.validate()}, {"histogram", histogram.validate()}});
+  }
+};
+
+template <class V>
+void visitFields(V& v, ForceLearnerSettings& c) {
+  v("map_frame", c.map_frame);
+  v("tile_size", c.tile_size);
+  v("update_rate_hz", c.update_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  visitNamespace(v, "predictor", c.predictor);
+  visitNamespace(v, "histogram", c.histogram);
+}
+
+// ---- explorer ----------------------------------------------------------------------------------
+
+struct ExplorerSettings {
+  ExplorerParams explorer;
+  std::string map_frame = "map";
+  std::string base_frame = "base_link";
+  double control_rate_hz = 10.0;       ///< update() and cmd_vel rate (ROS time)
+  double map_rate_hz = 1.0;            ///< changed tiles, ~map_cloud and ~traversability out
+  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
+  int tile_size = 16;
+  int cloud_queue_size = 5;
+  bool autostart = true;               ///< false: paused until ~start
+  bool learning = true;                ///< false: the paper's baseline (overrides terrain's)
+  double max_linear_mps = 0.1;         ///< cmd_vel clamp, dynamic_reconfigure-able
+  double max_angular_rps = 0.5;
+  std::string validate() const {
+    if (!(control_rate_hz > 0.0)) return "control_rate_hz must be > 0";
+    if (!(map_rate_hz > 0.0)) return "map_rate_hz must be > 0";
+    if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
+    if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
+    if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
+    if (!(max_linear_mps >= 0.0) || !(max_angular_rps >= 0.0)) return "speed limits must be >= 0";
+    return firstError({{"explorer", explorer.validate()}});
+  }
+};
+
+template <class V>
+void visitFields(V& v, ExplorerSettings& c) {
+  v("map_frame", c.map_frame);
+  v("base_frame", c.base_frame);
+  v("control_rate_hz", c.control_rate_hz);
+  v("map_rate_hz", c.map_rate_hz);
+  v("full_update_period_s", c.full_update_period_s);
+  v("tile_size", c.tile_size);
+  v("cloud_queue_size", c.cloud_queue_size);
+  v("autostart", c.autostart);
+  v("learning", c.learning);
+  v("max_linear_mps", c.max_linear_mps);
+  v("max_angular_rps", c.max_angular_rps);
+  visitNamespace(v, "explorer", c.explorer);
+}
+
+}  // namespace haptic_exploration::nodes
