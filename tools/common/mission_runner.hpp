@@ -17,6 +17,13 @@
 
 namespace haptic_exploration::tools {
 
+inline sim::RgbdCameraParams officeCamera() {
+  sim::RgbdCameraParams p;
+  p.ambient = 0.85;
+  p.diffuse = 0.15;
+  return p;
+}
+
 struct MissionParams {
   std::string world = "arena_indoor";  ///< world name or YAML path (sim::loadWorld)
   bool learning = true;                ///< false = the paper's baseline
@@ -27,7 +34,9 @@ struct MissionParams {
   /// A section counts as explored when this fraction of its reachable floor was observed.
   double section_explored_fraction = 0.5;
   sim::SimulatorParams simulator{};
-  sim::RgbdCameraParams camera{};
+  /// The camera of the mission: the sim's D435 under the diffuse light of an office (ambient
+  /// 0.85, directional 0.15), so one material's faces differ by at most ~15% in brightness.
+  sim::RgbdCameraParams camera = officeCamera();
   ExplorerParams explorer{};
   std::string validate() const;
 };
