@@ -1,0 +1,199 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "haptic_exploration/exploration/explorer.hpp"
+#include "haptic_exploration/exploration/terrain_model.hpp"
+
+namespace haptic_exploration {
+namespace {
+
+const Rgb8 kFloor{150, 150, 145};
+const Rgb8 kWood{140, 95, 55};
+const Rgb8 kPurple{110, 40, 140};
+
+/// A noiseless cloud given directly in the map frame (identity sensor pose): a floor patch
+/// x in [0, 2], y in [-1, 1] at z = 0 and a 0.5 m tall wall of `wall_color` at x in [1.5, 1.6].
+ColoredPointCloud floorAndWall(Rgb8 wall_color) {
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<Rgb8> cols;
+  for (float x = 0.01f; x < 2.0f; x += 0.02f) {
+    for (float y = -0.99f; y < 1.0f; y += 0.02f) {
+      const bool wall = x >= 1.5f && x < 1.6f;
+      pts.emplace_back(x, y, wall ? 0.5f : 0.0f);
+      cols.push_back(wall ? wall_color : kFloor);
+    }
+  }
+  ColoredPointCloud cloud;
+  cloud.resize(static_cast<Eigen::Index>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    cloud.points.col(static_cast<Eigen::Index>(i)) = pts[i];
+    cloud.colors[i] = cols[i];
+  }
+  return cloud;
+}
+
+TerrainModelParams noCarving() {
+  TerrainModelParams p;
+  p.map.carving_enabled = false;
+  p.map.min_range_m = 0.0;
+  return p;
+}
+
+Eigen::Isometry3d sensorAbove() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  return T;  // points are already in the map frame
+}
+
+Eigen::Isometry3d bumperAt(double x, double y) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, 0.05);
+  return T;
+}
+
+TEST(TerrainModel, WallCellsAreApparentObstaclesAndUntraversableBeforeLearning) {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
+  model.refresh();
+  const TerrainLayers& l = model.layers();
+  const CellIndex wall = model.map().toIndex({1.55, 0.0});
+  const CellIndex floor = model.map().toIndex({0.5, 0.0});
+  EXPECT_EQ(l.geometric[wall], kGeomObstacle);
+  EXPECT_EQ(l.geometric[floor], kGeomTraversable);
+  EXPECT_EQ(l.traversable[wall], 0);  // eq. (4): predictor not learned -> untraversable
+  EXPECT_EQ(l.traversable[floor], 1);
+  // Unobserved cells of the window margin are traversable (p_unobserved = 1).
+  EXPECT_EQ(l.traversable[(CellIndex{wall.x + 20, wall.y})], 1);
+  EXPECT_GT(l.penalty[model.map().toIndex({1.45, 0.0})], 0.f);
+  EXPECT_FALSE(model.predictor().learned());
+}
+
+TEST(TerrainModel, AFabricSampleBelowFtravMakesSameColouredObstaclesTraversable) {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndWall(kPurple), 0.0);
+  model.refresh();
+  // Push into the wall at y = 0.5 with 1 N (below F_trav = 2 N): haptic truth, and a training
+  // sample for the apparent obstacle's colour.
+  for (int i = 0; i < 30; ++i) model.addBumperForce(bumperAt(1.52, 0.5), 1.0, 0.01 * i);
+  model.refresh();
+  ASSERT_TRUE(model.predictor().learned());
+  const CellIndex touched = model.map().toIndex({1.52, 0.5});
+  const CellIndex far = model.map().toIndex({1.55, -0.6});
+  EXPECT_NEAR(model.layers().haptic_force[touched], 1.0, 1e-6);
+  EXPECT_EQ(model.layers().traversable[touched], 1);
+  // An untouched cell of the same wall shares the descriptor: predicted ~1 N, traversable, sure.
+  EXPECT_EQ(model.layers().traversable[far], 1);
+  EXPECT_NEAR(model.layers().predicted_force[far], 1.0, 0.2);
+  EXPECT_LT(model.layers().predicted_entropy[far], 0.26f);
+  const PredictionSummary s = model.predictionSummary();
+  EXPECT_GT(s.traversable, 0u);
+  EXPECT_GT(s.haptic_cells, 0u);
+}
+
+TEST(TerrainModel, RigidForcesAreLearnedAtTheLastMeasuredCalibrationForce) {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
+  model.refresh();
+  model.addBumperForce(bumperAt(1.52, 0.0), 5000.0, 0.0);  // deep in Table 4's extrapolated row
+  model.refresh();
+  const CellIndex far = model.map().toIndex({1.55, -0.6});
+  EXPECT_EQ(model.layers().traversable[far], 0);
+  // The GP's target was clamped to 6.34 N, so the prediction stays on the scale of Table 5.
+  EXPECT_LT(model.layers().predicted_force[far], 6.34f + 1e-3f);
+  EXPECT_GT(model.layers().predicted_force[far], 2.0f);
+  // The haptic map keeps the real fused force.
+  EXPECT_NEAR(model.layers().haptic_force[model.map().toIndex({1.52, 0.0})], 5000.0, 1e-3);
+}
+
+TEST(TerrainModel, BaselineNeverLearnsAndKeepsObstaclesUntraversable) {
+  TerrainModelParams p = noCarving();
+  p.learning_enabled = false;
+  TerrainModel model(p);
+  model.addCloud(sensorAbove(), floorAndWall(kPurple), 0.0);
+  model.addBumperForce(bumperAt(1.52, 0.5), 1.0, 0.0);
+  model.refresh();
+  EXPECT_FALSE(model.predictor().learned());
+  EXPECT_EQ(model.layers().traversable[model.map().toIndex({1.55, -0.6})], 0);
+  // Haptic ground truth still wins where it exists (eq. 4, first case).
+  EXPECT_EQ(model.layers().traversable[model.map().toIndex({1.52, 0.5})], 1);
+}
+
+TEST(TerrainModel, ClearedDiscAroundAPredictionGoalIsTraversable) {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
+  model.refresh(Eigen::Vector2d(1.55, 0.0), 0.2);
+  EXPECT_EQ(model.layers().traversable[model.map().toIndex({1.55, 0.0})], 1);
+  EXPECT_EQ(model.layers().traversable[model.map().toIndex({1.55, 0.5})], 0);
+}
+
+TEST(TerrainModel, InvalidParametersNameTheField) {
+  TerrainModelParams p;
+  p.haptic.cell_size_m = 0.1;
+  try {
+    TerrainModel model(p);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("haptic.cell_size_m"), std::string::npos) << e.what();
+  }
+  p = TerrainModelParams{};
+  p.max_training_force_N = 1.0;
+  EXPECT_THROW(TerrainModel{p}, std::invalid_argument);
+}
+
+TEST(Explorer, NanPoseAndPauseStopTheRobot) {
+  Explorer explorer;
+  Eigen::Isometry3d nan_pose = Eigen::Isometry3d::Identity();
+  nan_pose.translation().x() = std::nan("");
+  const VelocityCommand stop = explorer.update(nan_pose, 0.0);
+  EXPECT_EQ(stop.vx_mps, 0.0);
+  EXPECT_EQ(stop.yaw_rate_rps, 0.0);
+  explorer.pause();
+  EXPECT_EQ(explorer.status().state, ExplorerState::kPaused);
+  const VelocityCommand paused = explorer.update(Eigen::Isometry3d::Identity(), 1.0);
+  EXPECT_EQ(paused.yaw_rate_rps, 0.0);
+  explorer.resume();
+  EXPECT_EQ(explorer.status().state, ExplorerState::kRunning);
+  EXPECT_THROW(explorer.update(Eigen::Isometry3d::Identity(), std::nan("")), std::invalid_argument);
+  EXPECT_THROW(explorer.addBumperForce(Eigen::Isometry3d::Identity(), std::nan(""), 0.0),
+               std::invalid_argument);
+}
+
+TEST(Explorer, StartsByLookingAroundAndFeedsHapticsOnlyWhileProbing) {
+  ExplorerParams p;
+  p.terrain = noCarving();
+  Explorer explorer(p);
+  explorer.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
+  const VelocityCommand first = explorer.update(Eigen::Isometry3d::Identity(), 0.0);
+  EXPECT_GT(first.yaw_rate_rps, 0.0);  // the camera sees 87 deg: turn to see all around first
+  EXPECT_TRUE(explorer.status().looking_around);
+  // Free walking with the bumper touching something is no probe: nothing is fused.
+  explorer.addBumperForce(bumperAt(1.52, 0.0), 1.0, 0.1);
+  EXPECT_EQ(explorer.terrain().haptics().size(), 0u);
+}
+
+TEST(Explorer, ClockGoingBackwardsKeepsTheMapAndRestartsTheMission) {
+  ExplorerParams p;
+  p.terrain = noCarving();
+  Explorer explorer(p);
+  explorer.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
+  explorer.update(Eigen::Isometry3d::Identity(), 100.0);
+  const std::size_t cells = explorer.terrain().map().observedCells();
+  explorer.update(Eigen::Isometry3d::Identity(), 5.0);  // sim reset
+  EXPECT_EQ(explorer.status().state, ExplorerState::kRunning);
+  EXPECT_EQ(explorer.terrain().map().observedCells(), cells);
+  explorer.reset();
+  EXPECT_EQ(explorer.terrain().map().observedCells(), 0u);
+}
+
+TEST(ExplorerParams, InvalidValuesNameTheField) {
+  ExplorerParams p;
+  p.replan_period_s = 0.0;
+  EXPECT_NE(p.validate().find("replan_period_s"), std::string::npos);
+  p = ExplorerParams{};
+  p.reflexes.traversable_force_n = 3.0;
+  EXPECT_NE(p.validate().find("traversable_force"), std::string::npos);
+  EXPECT_THROW(Explorer{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace haptic_exploration
