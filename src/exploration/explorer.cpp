@@ -36,6 +36,7 @@ std::string ExplorerParams::validate() const {
   if (!positive(obstacle_lookahead_m)) return "obstacle_lookahead_m must be finite and > 0";
   if (!non_negative(blocked_turn_rate_rps)) return "blocked_turn_rate_rps must be finite and >= 0";
   if (!non_negative(look_around_rate_rps)) return "look_around_rate_rps must be finite and >= 0";
+  if (!non_negative(min_information_gain)) return "min_information_gain must be finite and >= 0";
   if (!positive(max_goal_commitment_s)) return "max_goal_commitment_s must be finite and > 0";
   if (std::abs(reflexes.traversable_force_n - terrain.haptic.traversable_force_N) > 1e-12) {
     return "reflexes.traversable_force_n must equal terrain.haptic.traversable_force_N (F_trav)";
@@ -147,6 +148,11 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
   in.geometric = layers.geometric;
   in.penalty = layers.penalty;
   in.information_gain = layers.information_gain;
+  if (params_.min_information_gain > 0.0) {
+    for (float& v : in.information_gain.data()) {
+      if (v < params_.min_information_gain) v = 0.f;
+    }
+  }
   if (terrain_.params().learning_enabled) {
     in.predicted_entropy = layers.predicted_entropy;
     in.predictor_learned = terrain_.predictor().learned();
@@ -195,7 +201,8 @@ bool Explorer::goalStillValid() const {
   const CellIndex g = decision_.goal;
   switch (decision_.reason) {
     case DecisionReason::kExplore:
-      return layers.information_gain.valueOr(g, 0.f) > 0.f && layers.traversable.valueOr(g, 0) == 1;
+      return layers.information_gain.valueOr(g, 0.f) > std::max(0.0, params_.min_information_gain) &&
+             layers.traversable.valueOr(g, 0) == 1;
     case DecisionReason::kProbeInit:
       return !terrain_.predictor().learned() &&
              layers.geometric.valueOr(g, kGeomUnknown) == kGeomObstacle &&

@@ -34,6 +34,12 @@ struct ExplorerParams {
   double escape_radius_m = 0.3;
   /// Look-ahead along the path for the push reflex's "apparent obstacle on the path" [m].
   double obstacle_lookahead_m = 1.0;
+  /// Exploration goals need at least this I_model (eq. 8). Algorithm 2 asks for I_model > 0;
+  /// but a few cells the forward camera can never see (under the robot's start pose, at the
+  /// foot of a wall below its field of view) give every cell within delta_sensor a tiny gain
+  /// forever, and the mission would never get to probing or finish. 10 is the gain of about
+  /// ten unknown cells with unknown neighbours (0.025 m^2 of unseen floor); 0 = the paper's rule.
+  double min_information_gain = 10.0;
   /// A chosen goal is kept (its path re-planned on the fresh map) while it stays informative,
   /// for at most this long [s]; re-choosing every period lets a robot between two equally
   /// close goals dither between them and reach neither.
