@@ -382,6 +382,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       break;
     }
   }
+  decision.blacklisted_goals = skipped_blacklisted;
   if (!decision.hasGoal()) {
     if (skipped_blacklisted > 0) {
       decision.reason = DecisionReason::kBlocked;

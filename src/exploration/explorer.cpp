@@ -37,6 +37,9 @@ std::string ExplorerParams::validate() const {
   if (!non_negative(blocked_turn_rate_rps)) return "blocked_turn_rate_rps must be finite and >= 0";
   if (!non_negative(look_around_rate_rps)) return "look_around_rate_rps must be finite and >= 0";
   if (!non_negative(min_information_gain)) return "min_information_gain must be finite and >= 0";
+  if (!non_negative(finish_when_only_blacklisted_s)) {
+    return "finish_when_only_blacklisted_s must be finite and >= 0";
+  }
   if (!positive(max_goal_commitment_s)) return "max_goal_commitment_s must be finite and > 0";
   if (std::abs(reflexes.traversable_force_n - terrain.haptic.traversable_force_N) > 1e-12) {
     return "reflexes.traversable_force_n must equal terrain.haptic.traversable_force_N (F_trav)";
@@ -114,6 +117,7 @@ void Explorer::reset() {
   last_decision_s_ = -1e18;
   looking_around_ = false;
   look_around_at_goal_ = false;
+  only_blacklisted_since_s_ = -1.0;
   started_ = false;
   has_clock_ = false;
 }
@@ -193,6 +197,16 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     follower_.setPath({});
   }
   if (decision_.reason == DecisionReason::kFinished) status_.state = ExplorerState::kFinished;
+  if (decision_.reason == DecisionReason::kBlocked && decision_.blacklisted_goals > 0 &&
+      params_.finish_when_only_blacklisted_s > 0.0) {
+    if (only_blacklisted_since_s_ < 0.0) only_blacklisted_since_s_ = now_s;
+    if (now_s - only_blacklisted_since_s_ >= params_.finish_when_only_blacklisted_s) {
+      status_.state = ExplorerState::kFinished;
+      status_.detail = "every goal left was tried (" + decision_.detail + ")";
+    }
+  } else {
+    only_blacklisted_since_s_ = -1.0;
+  }
 }
 
 bool Explorer::goalStillValid() const {

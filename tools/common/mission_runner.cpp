@@ -156,7 +156,11 @@ MissionResult MissionRunner::run(const std::function<void(const MissionSample&)>
     }
     const ExplorerState state = explorer_->status().state;
     if (state == ExplorerState::kFinished) {
-      result.finished_reason = "finished";
+      // "finished": Algorithm 2 found nothing to explore and no obstacle above I_thr;
+      // "all_goals_tried": only blacklisted goals remained (explore_lite's stop).
+      result.finished_reason = explorer_->lastDecision().reason == DecisionReason::kFinished
+                                   ? "finished"
+                                   : "all_goals_tried";
       break;
     }
     if (state == ExplorerState::kStopped) {

@@ -64,7 +64,9 @@ struct SectionResult {
 struct MissionResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
-  std::string finished_reason;  ///< "finished" (I_thr rule), "max_sim_time", "stopped"
+  /// "finished" (Alg. 2: nothing to explore, no obstacle above I_thr), "all_goals_tried"
+  /// (only blacklisted goals left), "max_sim_time", "stopped"
+  std::string finished_reason;
   double explored_area_m2 = 0.0;
   double reachable_area_m2 = 0.0;
   double explored_fraction = 0.0;

@@ -112,6 +112,8 @@ struct ExplorationDecision {
   std::vector<GoalCandidate> candidates;
   /// Why, in words (e.g. "robot outside the map", "all 3 goals blacklisted").
   std::string detail;
+  /// Goals skipped because they are blacklisted (with kBlocked: every goal left was tried).
+  std::size_t blacklisted_goals = 0;
 
   bool hasGoal() const {
     return reason == DecisionReason::kExplore || reason == DecisionReason::kProbeInit ||

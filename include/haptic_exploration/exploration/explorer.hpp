@@ -44,6 +44,10 @@ struct ExplorerParams {
   /// for at most this long [s]; re-choosing every period lets a robot between two equally
   /// close goals dither between them and reach neither.
   double max_goal_commitment_s = 60.0;
+  /// When every goal left is blacklisted (visited, unreachable or without progress) for this
+  /// long, the mission finishes, as explore_lite stops when only blacklisted frontiers remain
+  /// [s]; 0 = wait for the blacklist to expire instead.
+  double finish_when_only_blacklisted_s = 60.0;
   /// Turn rate while blocked (looking around for a way out) [rad/s]; 0 = stand still.
   double blocked_turn_rate_rps = 0.3;
   /// The forward camera sees 87 deg, eq. (8) assumes the robot sees all around a goal: on
@@ -126,6 +130,7 @@ class Explorer {
   bool has_force_ = false;
   double last_decision_s_ = -1e18;
   double goal_since_s_ = 0.0;
+  double only_blacklisted_since_s_ = -1.0;  // < 0: not in that state
   bool looking_around_ = false;
   bool look_around_at_goal_ = false;  // blacklist the goal once the look-around ends
   CellIndex look_around_goal_{};
