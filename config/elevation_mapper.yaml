@@ -18,11 +18,12 @@ map:
   min_variance_m2: 1.0e-06
   outlier_gate_sigmas: 3.0
   rejection_variance_growth: 10.0
+  top_band_sigmas: 3.0
   color_min_weight: 0.0625
   carving_enabled: true
   carving_every_n_clouds: 5
   carving_resolution_m: 0.1
-  carving_ray_stride: 16
+  carving_ray_stride: 31
   carving_margin_m: 0.03
 traversability:
   max_step_height_m: 0.12  # Table 3: t_trav

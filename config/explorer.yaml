@@ -22,11 +22,12 @@ explorer:
       min_variance_m2: 1.0e-06
       outlier_gate_sigmas: 3.0
       rejection_variance_growth: 10.0
+      top_band_sigmas: 3.0
       color_min_weight: 0.0625
       carving_enabled: true
       carving_every_n_clouds: 5
       carving_resolution_m: 0.1
-      carving_ray_stride: 16
+      carving_ray_stride: 31
       carving_margin_m: 0.03
     geometry:
       max_step_height_m: 0.12  # Table 3: t_trav
@@ -60,16 +61,18 @@ explorer:
       camera_height_m: 0.3
       resolution_m: 0.05
     learning_enabled: true
+    max_training_force_N: 6.34
     window_margin_m: 2.2
   strategy:
     prediction_entropy_threshold_nat: 0.26  # Table 3: I_thr
     cluster_radius_m: 1.0  # Table 3: d_cl
     min_cluster_size: 10  # Table 3: n_cl^thr
     prediction_goal_clearance_m: 0.25
-    blacklist_duration_s: 60.0
+    blacklist_duration_s: 600.0
     blacklist_radius_m: 0.5
     progress_timeout_s: 30.0
     min_progress_m: 0.1
+    min_goal_distance_m: 0.25
     max_reported_candidates: 100
     information_gain:
       sensor_range_m: 2.0  # Table 3: delta_sensor
@@ -96,4 +99,6 @@ explorer:
   contact_force_N: 0.2
   escape_radius_m: 0.3
   obstacle_lookahead_m: 1.0
+  max_goal_commitment_s: 60.0
   blocked_turn_rate_rps: 0.3
+  look_around_rate_rps: 0.5

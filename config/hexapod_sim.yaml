@@ -18,7 +18,7 @@ sim:
   physics_step_s: 0.0033333333333333335
   bumper_rate_hz: 300.0
   odometry_rate_hz: 200.0
-  robot_model: fast  # fast
+  robot_model: fast  # fast | multibody
   bumper_torque_noise_Nm: 0.005
   odom_scale_drift: 0.0
   odom_yaw_drift_rad_per_m: 0.0
@@ -26,7 +26,7 @@ sim:
   robot_mass_kg: 2.0
   trunk_height_m: 0.12
   traction_coefficient: 0.7
-  velocity_time_constant_s: 0.2
+  velocity_time_constant_s: 0.08
   max_speed_mps: 0.3
   max_yaw_rate_rps: 1.0
   gait_cycle_s: 0.8

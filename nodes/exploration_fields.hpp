@@ -34,6 +34,7 @@ void visitFields(V& v, TerrainModelParams& p) {
   visitNamespace(v, "histogram", p.histogram);
   visitNamespace(v, "information_gain", p.information_gain);
   v("learning_enabled", p.learning_enabled);
+  v("max_training_force_N", p.max_training_force_N);
   v("window_margin_m", p.window_margin_m);
 }
 
@@ -47,6 +48,7 @@ void visitFields(V& v, ExplorationStrategyParams& p) {
   v("blacklist_radius_m", p.blacklist_radius_m);
   v("progress_timeout_s", p.progress_timeout_s);
   v("min_progress_m", p.min_progress_m);
+  v("min_goal_distance_m", p.min_goal_distance_m);
   v("max_reported_candidates", p.max_reported_candidates);
   visitNamespace(v, "information_gain", p.information_gain);
 }
@@ -84,7 +86,9 @@ void visitFields(V& v, ExplorerParams& p) {
   v("contact_force_N", p.contact_force_N);
   v("escape_radius_m", p.escape_radius_m);
   v("obstacle_lookahead_m", p.obstacle_lookahead_m);
+  v("max_goal_commitment_s", p.max_goal_commitment_s);
   v("blocked_turn_rate_rps", p.blocked_turn_rate_rps);
+  v("look_around_rate_rps", p.look_around_rate_rps);
 }
 
 }  // namespace haptic_exploration

@@ -17,6 +17,7 @@ void visitFields(V& v, ElevationMapParams& p) {
   v("min_variance_m2", p.min_variance_m2);
   v("outlier_gate_sigmas", p.outlier_gate_sigmas);
   v("rejection_variance_growth", p.rejection_variance_growth);
+  v("top_band_sigmas", p.top_band_sigmas);
   v("color_min_weight", p.color_min_weight);
   v("carving_enabled", p.carving_enabled);
   v("carving_every_n_clouds", p.carving_every_n_clouds);

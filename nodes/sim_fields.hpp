@@ -15,7 +15,8 @@ void visitFields(V& v, SimulatorParams& p) {
   v("odometry_rate_hz", p.odometry_rate_hz);
   v("real_time_factor", p.real_time_factor);
   v("seed", p.seed);
-  v.enumeration("robot_model", p.robot_model, {{"fast", RobotModel::kFast}});
+  v.enumeration("robot_model", p.robot_model,
+                {{"fast", RobotModel::kFast}, {"multibody", RobotModel::kMultibody}});
   v("bumper_torque_noise_Nm", p.bumper_torque_noise_Nm);
   v("odom_scale_drift", p.odom_scale_drift);
   v("odom_yaw_drift_rad_per_m", p.odom_yaw_drift_rad_per_m);
