@@ -25,7 +25,12 @@ bool spinUntil(Pred pred, double budget_wall_s) {
 
 TEST(EscapeMission, RobotWalksTheMapGrowsAndTheStackPublishesItsViews) {
   ros::NodeHandle nh;
-  const double budget = ros::NodeHandle("~").param("budget_wall_s", 240.0);
+  ros::NodeHandle pnh("~");
+  const double budget = pnh.param("budget_wall_s", 240.0);
+  // Section 1 of arena_indoor (the office) has 14 m^2 of floor: more than ~16 m^2 observed means
+  // the robot went through the first curtain. The default only asks for a closed loop.
+  const double min_explored_m2 = pnh.param("min_explored_m2", 5.0);
+  const int min_haptic_samples = pnh.param("min_haptic_samples", 0);
   MissionStatus status;
   bool has_status = false;
   double first_area = -1.0;
@@ -59,17 +64,19 @@ TEST(EscapeMission, RobotWalksTheMapGrowsAndTheStackPublishesItsViews) {
   const double x0 = odom.pose.pose.position.x, y0 = odom.pose.pose.position.y;
   const bool walked = spinUntil(
       [&] {
-        // The loop is closed when the robot walks on its own commands and maps what it sees
-        // (section 1 of arena_indoor is ~9 m^2; the probe may join after the start).
+        // The loop is closed when the robot walks on its own commands and maps what it sees.
         return std::hypot(odom.pose.pose.position.x - x0, odom.pose.pose.position.y - y0) > 0.5 &&
-               status.explored_area_m2 > 5.0 && paths > 0 && tiles > 0;
+               status.explored_area_m2 > min_explored_m2 &&
+               status.haptic_samples >= static_cast<std::uint32_t>(min_haptic_samples) &&
+               paths > 0 && tiles > 0;
       },
       budget);
   ROS_INFO("mission probe: sim %.1f s, explored %.2f m^2 (from %.2f), %u haptic samples, reason "
            "%s (%s), %zu tiles (%zu full updates), %zu paths, grid %zu cells",
            status.mission_time_s, status.explored_area_m2, first_area, status.haptic_samples,
            status.reason.c_str(), status.detail.c_str(), tiles, full_updates, paths, grid_cells);
-  EXPECT_TRUE(walked) << "explored " << status.explored_area_m2 << " m^2, moved "
+  EXPECT_TRUE(walked) << "explored " << status.explored_area_m2 << " m^2 (want > "
+                      << min_explored_m2 << "), " << status.haptic_samples << " haptic samples, moved "
                       << std::hypot(odom.pose.pose.position.x - x0, odom.pose.pose.position.y - y0)
                       << " m";
   EXPECT_GT(full_updates, 0u);  // a new subscriber gets the whole map
