@@ -118,6 +118,8 @@ sensor_msgs::PointCloud2 toPointCloud2(const ColoredPointCloud& cloud,
   msg.row_step = width * msg.point_step;
   msg.is_bigendian = false;
 
+  msg.is_dense = true;
+  if (n == 0) return msg;  // the iterators take &data.front(): not on an empty buffer
   bool dense = true;
   sensor_msgs::PointCloud2Iterator<float> x(msg, "x");
   sensor_msgs::PointCloud2Iterator<float> y(msg, "y");
