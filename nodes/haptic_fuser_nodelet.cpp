@@ -48,7 +48,7 @@ class HapticFuserNode {
         tiles_(pnh_, "haptic_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),
         tf_listener_(tf_buffer_) {
-    force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("bumper/force", 50);
+    force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("bumper/force", 300);  // 1 s at 300 Hz
     joint_sub_ = nh_.subscribe("bumper/joint_states", 300, &HapticFuserNode::onJointState, this);
     save_srv_ = pnh_.advertiseService("save", &HapticFuserNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load", &HapticFuserNode::onLoad, this);
