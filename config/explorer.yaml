@@ -99,6 +99,8 @@ explorer:
   contact_force_N: 0.2
   escape_radius_m: 0.3
   obstacle_lookahead_m: 1.0
+  min_information_gain: 10.0
   max_goal_commitment_s: 60.0
+  finish_when_only_blacklisted_s: 60.0
   blocked_turn_rate_rps: 0.3
   look_around_rate_rps: 0.5

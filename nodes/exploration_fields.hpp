@@ -86,7 +86,9 @@ void visitFields(V& v, ExplorerParams& p) {
   v("contact_force_N", p.contact_force_N);
   v("escape_radius_m", p.escape_radius_m);
   v("obstacle_lookahead_m", p.obstacle_lookahead_m);
+  v("min_information_gain", p.min_information_gain);
   v("max_goal_commitment_s", p.max_goal_commitment_s);
+  v("finish_when_only_blacklisted_s", p.finish_when_only_blacklisted_s);
   v("blocked_turn_rate_rps", p.blocked_turn_rate_rps);
   v("look_around_rate_rps", p.look_around_rate_rps);
 }
