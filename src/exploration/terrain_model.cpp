@@ -117,7 +117,15 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
     }
   }
   if (params_.learning_enabled && (map_changed_ || haptics_changed_)) updatePredictor();
-  fuseLayers(cleared_center, cleared_radius_m);
+  // The fused layers depend only on the map, the haptics, the predictor (which follows those
+  // two) and the cleared disc: with none of them changed, the last result still holds.
+  const bool same_disc = cleared_radius_m == last_cleared_radius_m_ &&
+                         (cleared_radius_m <= 0.0 || cleared_center == last_cleared_center_);
+  if (map_changed_ || haptics_changed_ || !same_disc || layers_.traversable.empty()) {
+    fuseLayers(cleared_center, cleared_radius_m);
+    last_cleared_center_ = cleared_center;
+    last_cleared_radius_m_ = cleared_radius_m;
+  }
   map_changed_ = false;
   haptics_changed_ = false;
 }

@@ -131,6 +131,8 @@ class TerrainModel {
   std::unordered_set<CellIndex, CellIndexHash> trained_cells_;
   bool map_changed_ = true;
   bool haptics_changed_ = true;
+  Eigen::Vector2d last_cleared_center_ = Eigen::Vector2d::Zero();
+  double last_cleared_radius_m_ = 0.0;
 };
 
 }  // namespace haptic_exploration
