@@ -5,10 +5,15 @@
 #include <cassert>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace haptic_exploration {
 namespace {
-constexpr Eigen::Index kBlock = 512;
+constexpr Eigen::Index kBlock = 512;         // queries per blocked triangular solve
+constexpr std::size_t kRowBlock = 1024;      // rows per pass of the fused refresh (fits L1/L2)
+constexpr std::size_t kWidth = detail::ColumnPanels::kWidth;
+
+std::size_t panelsFor(std::size_t columns) { return (columns + kWidth - 1) / kWidth; }
 }  // namespace
 
 IncrementalPosterior::IncrementalPosterior(int input_dim, GaussianProcessParams params)
@@ -22,66 +27,112 @@ void IncrementalPosterior::reserve(std::size_t queries, std::size_t samples) {
 }
 
 void IncrementalPosterior::growRows(std::size_t rows) {
-  const auto cap = static_cast<std::size_t>(V_.rows());
+  const std::size_t cap = V_.rowCapacity();
   if (rows <= cap) return;
-  const auto c = static_cast<Eigen::Index>(std::max<std::size_t>({rows, 2 * cap, 64}));
-  V_.conservativeResize(c, V_.cols());
-  Q_.conservativeResize(c, Eigen::NoChange);
-  var_.conservativeResize(c);
-  ay_.conservativeResize(c);
-  a1_.conservativeResize(c);
+  const std::size_t c = std::max<std::size_t>({rows, 2 * cap, 64});
+  V_.reserve(c, V_.columnCapacity());
+  const auto ci = static_cast<Eigen::Index>(c);
+  Q_.conservativeResize(ci, Eigen::NoChange);
+  var_.conservativeResize(ci);
+  ay_.conservativeResize(ci);
+  a1_.conservativeResize(ci);
 }
 
 void IncrementalPosterior::growCols(std::size_t cols) {
-  const auto cap = static_cast<std::size_t>(V_.cols());
-  if (cols <= cap) return;
-  const auto c = static_cast<Eigen::Index>(std::max<std::size_t>({cols, 2 * cap, 16}));
-  V_.conservativeResize(Eigen::NoChange, c);
+  V_.reserve(V_.rowCapacity(), cols);  // adds whole panels; existing columns never move
+}
+
+void IncrementalPosterior::accumulateProducts(const std::vector<double>& weights,
+                                              std::size_t first_panel, std::size_t first_row,
+                                              std::size_t rows, double* acc) const {
+  assert(weights.size() % kWidth == 0 && weights.size() / kWidth <= V_.panelCount());
+  for (std::size_t p = first_panel; p < weights.size() / kWidth; ++p) {
+    // Weights in locals: acc may alias nothing here, but the compiler cannot know that and
+    // would reload them after every store (~20 % slower).
+    const double* w = weights.data() + p * kWidth;
+    const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
+    const double w4 = w[4], w5 = w[5], w6 = w[6], w7 = w[7];
+    const double* row = V_.panel(p) + first_row * kWidth;
+    for (std::size_t q = 0; q < rows; ++q, row += kWidth) {
+      acc[q] += ((row[0] * w0 + row[1] * w1) + (row[2] * w2 + row[3] * w3)) +
+                ((row[4] * w4 + row[5] * w5) + (row[6] * w6 + row[7] * w7));
+    }
+  }
 }
 
 void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
   growCols(gp_.size() + 1);  // before the GP changes, so a bad_alloc leaves both consistent
   gp_.add(x, y);             // throws (unchanged) on bad input or a failed pivot
-  const auto n = static_cast<Eigen::Index>(gp_.size());
-  const auto S = static_cast<Eigen::Index>(used_.size());
+  const std::size_t n = gp_.size();
+  const std::size_t S = used_.size();
   if (S == 0) return;
   const auto L = gp_.choleskyLower();
-  const double pivot = L(n - 1, n - 1);
-  // New entry of every v_q: (k(x_q, x) - l.v_q) / pivot, with l the new factor row.
-  auto col = V_.col(n - 1).head(S);
-  gp_.kernelMatrix(Q_.topRows(S), x.transpose(), col);
-  if (n > 1) {
-    col.noalias() -= V_.topLeftCorner(S, n - 1) * L.row(n - 1).head(n - 1).transpose();
-  }
-  col /= pivot;
-  const double zy = gp_.whitenedTargets()[n - 1];
-  const double z1 = gp_.whitenedOnes()[n - 1];
-  for (Eigen::Index q = 0; q < S; ++q) {  // one pass over the four arrays
-    const double c = col[q];
-    var_[q] -= c * c;
-    ay_[q] += zy * c;
-    a1_[q] += z1 * c;
+  const auto last = static_cast<Eigen::Index>(n - 1);
+  const double pivot = L(last, last);
+  const double zy = gp_.whitenedTargets()[last];
+  const double z1 = gp_.whitenedOnes()[last];
+  // The new factor row l, zero-padded to whole panels (V's unused columns are finite, so the
+  // zero weights cancel them).
+  std::vector<double> l(panelsFor(n) * kWidth, 0.0);
+  for (Eigen::Index j = 0; j < last; ++j) l[static_cast<std::size_t>(j)] = L(last, j);
+  // One fused pass per block of rows: the kernel column, l.v_q, the new entry of every v_q,
+  // and the variance and mean terms, while the block is in cache.
+  Eigen::VectorXd k(static_cast<Eigen::Index>(std::min(kRowBlock, S)));
+  double acc[kRowBlock];
+  for (std::size_t start = 0; start < S; start += kRowBlock) {
+    const std::size_t b = std::min(kRowBlock, S - start);
+    auto kb = k.head(static_cast<Eigen::Index>(b));
+    gp_.kernelMatrix(Q_.middleRows(static_cast<Eigen::Index>(start), static_cast<Eigen::Index>(b)),
+                     x.transpose(), kb);
+    std::fill(acc, acc + b, 0.0);
+    accumulateProducts(l, 0, start, b, acc);
+    for (std::size_t q = 0; q < b; ++q) {
+      const std::size_t slot = start + q;
+      const auto s = static_cast<Eigen::Index>(slot);
+      const double c = (kb[static_cast<Eigen::Index>(q)] - acc[q]) / pivot;
+      V_(slot, n - 1) = c;
+      var_[s] -= c * c;
+      ay_[s] += zy * c;
+      a1_[s] += z1 * c;
+    }
   }
 }
 
 void IncrementalPosterior::setTarget(std::size_t i, double y) {
   const Eigen::VectorXd zy_old = gp_.whitenedTargets();
   gp_.setTarget(i, y);
-  const auto n = static_cast<Eigen::Index>(gp_.size());
-  const auto S = static_cast<Eigen::Index>(used_.size());
-  const auto first = static_cast<Eigen::Index>(i);  // L^-1 e_i is zero above row i
-  const Eigen::VectorXd dz = gp_.whitenedTargets().tail(n - first) - zy_old.tail(n - first);
-  if (S > 0) ay_.head(S).noalias() += V_.block(0, first, S, n - first) * dz;
+  const std::size_t n = gp_.size();
+  const std::size_t S = used_.size();
+  if (S == 0) return;
+  // L^-1 e_i is zero above row i, so only columns i..n-1 of V see a change of L^-1 y.
+  std::vector<double> dz(panelsFor(n) * kWidth, 0.0);
+  const auto zy = gp_.whitenedTargets();
+  for (std::size_t j = i; j < n; ++j) {
+    const auto e = static_cast<Eigen::Index>(j);
+    dz[j] = zy[e] - zy_old[e];
+  }
+  double acc[kRowBlock];
+  for (std::size_t start = 0; start < S; start += kRowBlock) {
+    const std::size_t b = std::min(kRowBlock, S - start);
+    std::fill(acc, acc + b, 0.0);
+    accumulateProducts(dz, i / kWidth, start, b, acc);
+    for (std::size_t q = 0; q < b; ++q) ay_[static_cast<Eigen::Index>(start + q)] += acc[q];
+  }
 }
 
 void IncrementalPosterior::removeLastSample() {
-  const auto n = static_cast<Eigen::Index>(gp_.size());
+  const std::size_t n = gp_.size();
   if (n == 0) throw std::logic_error("IncrementalPosterior: removeLastSample with no samples");
-  const auto S = static_cast<Eigen::Index>(used_.size());
-  const auto col = V_.col(n - 1).head(S);
-  var_.head(S).array() += col.array().square();
-  ay_.head(S) -= gp_.whitenedTargets()[n - 1] * col;
-  a1_.head(S) -= gp_.whitenedOnes()[n - 1] * col;
+  const std::size_t S = used_.size();
+  const double zy = gp_.whitenedTargets()[static_cast<Eigen::Index>(n - 1)];
+  const double z1 = gp_.whitenedOnes()[static_cast<Eigen::Index>(n - 1)];
+  for (std::size_t slot = 0; slot < S; ++slot) {
+    const auto s = static_cast<Eigen::Index>(slot);
+    const double c = V_(slot, n - 1);
+    var_[s] += c * c;
+    ay_[s] -= zy * c;
+    a1_[s] -= z1 * c;
+  }
   gp_.removeLast();
 }
 
@@ -92,7 +143,7 @@ void IncrementalPosterior::computeSlot(std::size_t slot) {
   Eigen::VectorXd v(n);
   gp_.kernelMatrix(gp_.inputs(), xq.transpose(), v);
   if (n > 0) gp_.choleskyLower().triangularView<Eigen::Lower>().solveInPlace(v);
-  V_.row(s).head(n) = v.transpose();
+  for (Eigen::Index j = 0; j < n; ++j) V_(slot, static_cast<std::size_t>(j)) = v[j];
   const double signal_var = gp_.params().signal_stddev * gp_.params().signal_stddev;
   var_[s] = signal_var - v.squaredNorm();
   ay_[s] = v.dot(gp_.whitenedTargets());
@@ -165,7 +216,10 @@ void IncrementalPosterior::setQueries(const Eigen::Ref<const Eigen::MatrixXd>& X
     auto K = block.leftCols(b);
     gp_.kernelMatrix(X, Xq.middleRows(start, b), K);
     L.triangularView<Eigen::Lower>().solveInPlace(K);
-    V_.block(start, 0, b, n) = K.transpose();
+    for (Eigen::Index q = 0; q < b; ++q) {
+      const auto slot = static_cast<std::size_t>(start + q);
+      for (Eigen::Index j = 0; j < n; ++j) V_(slot, static_cast<std::size_t>(j)) = K(j, q);
+    }
     var_.segment(start, b) = (signal_var - K.colwise().squaredNorm().array()).transpose();
     ay_.segment(start, b).noalias() = K.transpose() * gp_.whitenedTargets();
     a1_.segment(start, b).noalias() = K.transpose() * gp_.whitenedOnes();

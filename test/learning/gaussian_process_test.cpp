@@ -233,6 +233,37 @@ TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {
   }
 }
 
+// More queries than one refresh block (1024 rows) and samples across several 8-column panels,
+// with the slot storage growing after samples exist (panels are reallocated and copied).
+TEST(IncrementalPosterior, RefreshSpansRowBlocksPanelsAndGrowth) {
+  std::mt19937 rng(42);
+  IncrementalPosterior post(2);
+  const Eigen::MatrixXd X = randomMatrix(rng, 21, 2);
+  const Eigen::VectorXd y = randomMatrix(rng, 21, 1, 0.0, 14.0);
+  const Eigen::MatrixXd Xq = randomMatrix(rng, 2500, 2, -1.5, 1.5);
+  for (Eigen::Index j = 0; j < 70; ++j) post.addQuery(Xq.row(j).transpose());
+  for (Eigen::Index i = 0; i < 11; ++i) post.addSample(X.row(i).transpose(), y[i]);
+  for (Eigen::Index j = 70; j < Xq.rows(); ++j) post.addQuery(Xq.row(j).transpose());
+  for (Eigen::Index i = 11; i < 21; ++i) post.addSample(X.row(i).transpose(), y[i]);
+  post.setTarget(9, 3.0);  // a change that starts inside the second panel
+  const IncrementalPosterior copy = post;
+  post.addSample(Eigen::Vector2d(0.3, -0.2), 7.0);  // the copy must not see this
+  Eigen::VectorXd mean, var;
+  for (const IncrementalPosterior* p : {static_cast<const IncrementalPosterior*>(&post), &copy}) {
+    p->gp().predict(Xq, mean, var);
+    double max_mean = 0.0, max_var = 0.0;
+    for (std::size_t s = 0; s < p->slotCount(); ++s) {
+      const auto e = static_cast<Eigen::Index>(s);
+      max_mean = std::max(max_mean, std::abs(p->mean(s) - mean[e]));
+      max_var = std::max(max_var, std::abs(p->variance(s) - var[e]));
+    }
+    EXPECT_LT(max_mean, 1e-9) << "samples " << p->gp().size();
+    EXPECT_LT(max_var, 1e-9) << "samples " << p->gp().size();
+  }
+  EXPECT_EQ(copy.gp().size(), 21u);
+  EXPECT_EQ(post.gp().size(), 22u);
+}
+
 TEST(IncrementalPosterior, FailedSampleLeavesThePosteriorUnchanged) {
   GaussianProcessParams params;
   params.noise_variance = 1e-300;  // duplicates become numerically singular

@@ -10,13 +10,15 @@
 // product V l, O(m n), instead of the O(m n^2) of a fresh predict. Changing a target changes only
 // L^-1 y, by delta * L^-1 e_i: again one V u product.
 //
-// Memory: V is m x n doubles (100k queries x 200 samples = 160 MB); queries are meant to be
-// distinct appearance descriptors (ForcePredictor de-duplicates cells), not cells.
+// Memory: V is m x n doubles (100k queries x 200 samples = 160 MB), kept in 8-column panels
+// (detail/column_panels.hpp) so the one pass over it reads whole cache lines; queries are meant
+// to be distinct appearance descriptors (ForcePredictor de-duplicates cells), not cells.
 
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
+#include "haptic_exploration/learning/detail/column_panels.hpp"
 #include "haptic_exploration/learning/gaussian_process.hpp"
 
 namespace haptic_exploration {
@@ -65,11 +67,13 @@ class IncrementalPosterior {
   void growRows(std::size_t rows);
   void growCols(std::size_t cols);
   void computeSlot(std::size_t slot);
+  // acc[q] += sum_j V(first_row + q, j) * weights[j] over the panels [0, weights.size() / 8).
+  void accumulateProducts(const std::vector<double>& weights, std::size_t first_panel,
+                          std::size_t first_row, std::size_t rows, double* acc) const;
 
   GaussianProcess gp_;
-  // V: row q = v_q^T (slots x capacity, column-major so each training sample's column is
-  // contiguous and V l streams through memory once).
-  Eigen::MatrixXd V_;
+  // V: row q = v_q^T (slot capacity x sample capacity).
+  detail::ColumnPanels V_;
   Eigen::VectorXd var_;  // sigma_exp^2 - |v_q|^2
   Eigen::VectorXd ay_;   // v_q . (L^-1 y)
   Eigen::VectorXd a1_;   // v_q . (L^-1 1)
