@@ -57,11 +57,12 @@ struct RandomGrid {
   GridLayer<float> penalty;
 };
 
-RandomGrid makeRandomGrid(std::mt19937& rng, int w, int h, double obstacle_fraction) {
+RandomGrid makeRandomGrid(std::mt19937& rng, int w, int h, double obstacle_fraction,
+                          double least_penalty = 0.0) {
   RandomGrid g{GridLayer<std::uint8_t>({0, 0}, w, h, 1), GridLayer<float>({0, 0}, w, h, 0.f)};
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (auto& v : g.free.data()) v = u(rng) < obstacle_fraction ? 0 : 1;
-  for (auto& v : g.penalty.data()) v = static_cast<float>(u(rng) * 0.3);
+  for (auto& v : g.penalty.data()) v = static_cast<float>(least_penalty + u(rng) * 0.3);
   return g;
 }
 
@@ -112,6 +113,34 @@ TEST(PlanPath, CostEqualsBruteForceDijkstraOnRandomSeededGrids) {
     ++compared;
   }
   EXPECT_GT(compared, 20);
+}
+
+// Every cell carries a penalty of at least 0.1, so the heuristic adds 0.1 per remaining step:
+// paths must stay optimal (an over-estimate would show up as a cost above the reference).
+TEST(PlanPath, StaysOptimalWhenEveryCellHasAPenalty) {
+  std::mt19937 rng(7);
+  int compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 8 + static_cast<int>(rng() % 20), h = 8 + static_cast<int>(rng() % 20);
+    RandomGrid g = makeRandomGrid(rng, w, h, 0.2, 0.1);
+    const CellIndex start{0, 0};
+    const CellIndex goal{w - 1, h - 1};
+    g.free[start] = 1;
+    g.free[goal] = 1;
+    const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 0) != 0; };
+    const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty[c]); };
+    const double expected = bruteForceCosts(g.free, g.penalty, start, 0.05)[g.free.offset(goal)];
+    const PlanResult r = planPath(start, goal, 0.05, passable, penalty, windowOf(g.free));
+    if (!std::isfinite(expected)) {
+      EXPECT_EQ(r.status, PlanStatus::kNoPath);
+      continue;
+    }
+    ASSERT_EQ(r.status, PlanStatus::kOk) << "trial " << trial;
+    EXPECT_NEAR(r.cost, expected, 1e-9) << "trial " << trial;
+    EXPECT_NEAR(pathCost(r.cells, g.penalty, 0.05), r.cost, 1e-9);
+    ++compared;
+  }
+  EXPECT_GT(compared, 25);
 }
 
 TEST(PlanPath, BoundedWindowMatchesBruteForceAndReusesTheWorkspace) {

@@ -279,6 +279,7 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const int oy = window.origin.y;
   dir_.assign(n, 0);
   cells_.resize(n);
+  double least_penalty = kInf;  // over the window's passable cells: every step pays at least this
   for (int ly = -1; ly <= h; ++ly) {
     Cell* row = cells_.data() + (static_cast<std::size_t>(ly) + 1) * wp;
     const bool ring_row = ly < 0 || ly >= h;
@@ -295,6 +296,7 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
                                         std::to_string(e) + " at cell (" + std::to_string(c.x) +
                                         ", " + std::to_string(c.y) + ")");
           }
+          least_penalty = std::min(least_penalty, e);
         }
       }
       row[lx + 1] = Cell{kInf, e};
@@ -309,10 +311,16 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const double diag_extra = (std::sqrt(2.0) - 1.0) * resolution_m;
   const int gx = goal.x - ox;
   const int gy = goal.y - oy;
+  // Octile distance plus the least entry penalty times the fewest steps (the Chebyshev
+  // distance): still admissible and consistent (one step changes the step count by at most one
+  // and pays at least least_penalty), and tighter when, as in clutter, no cell is free of the
+  // obstacle-distance penalty.
+  const double step_penalty = std::isfinite(least_penalty) ? least_penalty : 0.0;
+  const double straight = resolution_m + step_penalty;
   const auto heuristic = [&](int lx, int ly) {
     const int dx = std::abs(lx - gx);
     const int dy = std::abs(ly - gy);
-    return resolution_m * std::max(dx, dy) + diag_extra * std::min(dx, dy);
+    return straight * std::max(dx, dy) + diag_extra * std::min(dx, dy);
   };
 
   // Direction codes: 0 E, 1 W, 2 N(+y), 3 S(-y), 4 NE, 5 NW, 6 SE, 7 SW.

@@ -22,6 +22,7 @@ class RadixHeap {
   /// Removes all entries; keeps the bucket capacity.
   void clear() {
     for (auto& b : buckets_) b.clear();
+    occupied_ = 0;
     size_ = 0;
     last_ = 0;
   }
@@ -32,7 +33,7 @@ class RadixHeap {
     assert(key >= 0.0);
     std::uint64_t k = toBits(key);
     if (k < last_) k = last_;
-    buckets_[bucketOf(k)].push_back(Entry{k, value});
+    insert(Entry{k, value});
     ++size_;
   }
 
@@ -70,19 +71,29 @@ class RadixHeap {
   int bucketOf(std::uint64_t k) const {
     return k == last_ ? 0 : 64 - __builtin_clzll(k ^ last_);
   }
+  void insert(const Entry& e) {
+    const int b = bucketOf(e.key);
+    buckets_[b].push_back(e);
+    if (b > 0) occupied_ |= std::uint64_t{1} << (b - 1);
+  }
   void refill() {
     assert(size_ > 0);
     if (!buckets_[0].empty()) return;
-    int i = 1;
-    while (buckets_[i].empty()) ++i;
-    std::uint64_t m = buckets_[i][0].key;
-    for (const Entry& e : buckets_[i]) m = e.key < m ? e.key : m;
+    // The lowest non-empty bucket from the occupancy bits, not a scan over 64 vectors (the scan
+    // was a fifth of the A* time when a weak heuristic makes A* close most of the grid).
+    assert(occupied_ != 0);
+    const int i = __builtin_ctzll(occupied_) + 1;
+    occupied_ &= occupied_ - 1;
+    std::vector<Entry>& from = buckets_[i];
+    std::uint64_t m = from[0].key;
+    for (const Entry& e : from) m = e.key < m ? e.key : m;
     last_ = m;
-    for (const Entry& e : buckets_[i]) buckets_[bucketOf(e.key)].push_back(e);
-    buckets_[i].clear();
+    for (const Entry& e : from) insert(e);  // every entry lands in a bucket below i
+    from.clear();
   }
 
   std::vector<Entry> buckets_[65];
+  std::uint64_t occupied_ = 0;  // bit b - 1: bucket b (1..64) is non-empty
   std::size_t size_ = 0;
   std::uint64_t last_ = 0;
 };
