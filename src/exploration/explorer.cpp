@@ -150,6 +150,11 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
     }
   }
   in.geometric = layers.geometric;
+  // For the strategy a depression is no apparent obstacle (nothing there to push or probe): it
+  // is passed as unknown, and p_hat = 0 keeps it untraversable.
+  for (std::size_t i = 0; i < in.geometric.size() && i < layers.depression.size(); ++i) {
+    if (layers.depression.data()[i] != 0) in.geometric.data()[i] = kGeomUnknown;
+  }
   in.penalty = layers.penalty;
   in.information_gain = layers.information_gain;
   if (params_.min_information_gain > 0.0) {

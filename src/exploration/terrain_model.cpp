@@ -10,6 +10,33 @@
 namespace haptic_exploration {
 namespace {
 
+// The depression layer (see TerrainLayers::depression).
+GridLayer<std::uint8_t> depressions(const GridLayer<float>& elevation,
+                                    const GridLayer<std::int8_t>& geometric, double min_rise_m) {
+  GridLayer<std::uint8_t> out(geometric.origin(), geometric.width(), geometric.height(), 0);
+  for (std::size_t i = 0; i < geometric.size(); ++i) {
+    if (geometric.data()[i] != kGeomObstacle) continue;
+    const CellIndex c = geometric.cellAt(i);
+    float body = -std::numeric_limits<float>::infinity();
+    float ground = std::numeric_limits<float>::infinity();
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dx = -2; dx <= 2; ++dx) {
+        const CellIndex q{c.x + dx, c.y + dy};
+        const float z = elevation.valueOr(q, std::numeric_limits<float>::quiet_NaN());
+        if (!std::isfinite(z)) continue;
+        if (std::abs(dx) <= 1 && std::abs(dy) <= 1) body = std::max(body, z);
+        if (geometric.valueOr(q, kGeomUnknown) == kGeomTraversable) ground = std::min(ground, z);
+      }
+    }
+    // No free cell nearby (inside a thick wall, say): no reference, so not a depression.
+    if (std::isfinite(ground) && std::isfinite(body) && body - ground < min_rise_m) {
+      out.data()[i] = 1;
+    }
+  }
+  return out;
+}
+
+
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 std::string prefixed(const std::string& prefix, const std::string& message) {
@@ -111,6 +138,8 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
       layers_.elevation = map_.elevationLayer(min, max);
       layers_.color = map_.colorLayer(min, max);
       layers_.geometric = geometricTraversability(map_, min, max, params_.geometry);
+      layers_.depression = depressions(layers_.elevation, layers_.geometric,
+                                       0.5 * params_.geometry.max_step_height_m);
     } else {
       layers_ = TerrainLayers{};
       layers_.resolution_m = map_.resolution();
@@ -132,8 +161,9 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
 
 void TerrainModel::updatePredictor() {
   const GridLayer<std::int8_t>& geometric = layers_.geometric;
+  const GridLayer<std::uint8_t>& depression = layers_.depression;
   auto is_obstacle = [&](CellIndex c) {
-    return geometric.valueOr(c, kGeomUnknown) == kGeomObstacle;
+    return geometric.valueOr(c, kGeomUnknown) == kGeomObstacle && depression.valueOr(c, 0) == 0;
   };
   // Training (eq. 11): one sample per haptic cell that is an apparent obstacle. A haptic cell
   // can become an apparent obstacle only later (its neighbour seen afterwards), so cells not yet
@@ -156,7 +186,7 @@ void TerrainModel::updatePredictor() {
   // Apparent obstacles whose prediction is kept (eq. 12-13).
   std::vector<std::pair<CellIndex, Eigen::VectorXd>> obstacles;
   for (std::size_t i = 0; i < geometric.size(); ++i) {
-    if (geometric.data()[i] != kGeomObstacle) continue;
+    if (geometric.data()[i] != kGeomObstacle || depression.data()[i] != 0) continue;
     const CellIndex c = geometric.cellAt(i);
     if (auto d = descriptor(c)) obstacles.emplace_back(c, std::move(*d));
   }
@@ -228,7 +258,7 @@ PredictionSummary TerrainModel::predictionSummary() const {
   const auto& force = layers_.predicted_force.data();
   const bool learned = params_.learning_enabled && predictor_.learned();
   for (std::size_t i = 0; i < layers_.geometric.size(); ++i) {
-    if (layers_.geometric.data()[i] != kGeomObstacle) continue;
+    if (layers_.geometric.data()[i] != kGeomObstacle || layers_.depression.data()[i] != 0) continue;
     if (!layers_.haptic_force.empty() && std::isfinite(layers_.haptic_force.data()[i])) continue;
     ++s.obstacle_cells;
     const bool has_prediction = learned && i < entropy.size() && std::isfinite(entropy[i]);

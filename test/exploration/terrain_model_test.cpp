@@ -68,6 +68,53 @@ TEST(TerrainModel, WallCellsAreApparentObstaclesAndUntraversableBeforeLearning) 
   EXPECT_FALSE(model.predictor().learned());
 }
 
+// A 0.15 m hole in the floor (deeper than t_trav) next to the 0.5 m wall: the hole and its rim
+// are p_geom = 0 but no obstacle body rises above the floor there, so they are depressions:
+// untraversable, never predicted; the wall and its foot stay apparent obstacles.
+TEST(TerrainModel, AHoleIsADepressionNotAnApparentObstacle) {
+  ColoredPointCloud cloud = floorAndWall(kWood);
+  for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
+    const float x = cloud.points(0, i), y = cloud.points(1, i);
+    if (x >= 0.8f && x < 0.9f && y >= 0.0f && y < 0.1f) cloud.points(2, i) = -0.15f;
+  }
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), cloud, 0.0);
+  model.refresh();
+  const TerrainLayers& l = model.layers();
+  const CellIndex hole = model.map().toIndex({0.85, 0.05});
+  const CellIndex rim = model.map().toIndex({0.77, 0.05});
+  const CellIndex wall = model.map().toIndex({1.55, 0.0});
+  const CellIndex wall_foot = model.map().toIndex({1.47, 0.0});
+  ASSERT_EQ(l.geometric[hole], kGeomObstacle);
+  ASSERT_EQ(l.geometric[rim], kGeomObstacle);
+  ASSERT_EQ(l.geometric[wall_foot], kGeomObstacle);
+  EXPECT_EQ(l.depression[hole], 1);
+  EXPECT_EQ(l.depression[rim], 1);
+  EXPECT_EQ(l.depression[wall], 0);
+  EXPECT_EQ(l.depression[wall_foot], 0);
+  EXPECT_EQ(l.traversable[hole], 0);
+  EXPECT_EQ(l.traversable[rim], 0);
+  // Teach the predictor (a wood sample at the wall) so that every apparent obstacle gets a
+  // prediction: the depressions get none and are not counted as apparent obstacles.
+  for (int i = 0; i < 30; ++i) model.addBumperForce(bumperAt(1.52, 0.5), 6.0, 0.01 * i);
+  model.refresh();
+  ASSERT_TRUE(model.predictor().learned());
+  EXPECT_FALSE(model.predictor().prediction(hole).has_value());
+  EXPECT_TRUE(std::isnan(l.predicted_entropy[hole]));
+  EXPECT_TRUE(std::isfinite(l.predicted_entropy[wall]));
+  std::size_t obstacles = 0, depressions = 0;
+  for (std::size_t i = 0; i < l.geometric.size(); ++i) {
+    if (l.geometric.data()[i] != kGeomObstacle) continue;
+    if (l.depression.data()[i] != 0) {
+      ++depressions;
+    } else if (!std::isfinite(l.haptic_force.data()[i])) {
+      ++obstacles;
+    }
+  }
+  EXPECT_GE(depressions, 4u);
+  EXPECT_EQ(model.predictionSummary().obstacle_cells, obstacles);
+}
+
 TEST(TerrainModel, AFabricSampleBelowFtravMakesSameColouredObstaclesTraversable) {
   TerrainModel model(noCarving());
   model.addCloud(sensorAbove(), floorAndWall(kPurple), 0.0);

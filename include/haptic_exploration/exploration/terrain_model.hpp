@@ -56,6 +56,11 @@ struct TerrainLayers {
   GridLayer<float> elevation;             ///< fused height [m], NaN = unobserved
   GridLayer<Rgb8> color;                  ///< top-surface colour (black where unobserved)
   GridLayer<std::int8_t> geometric;       ///< p_geom: -1 unknown, 0 apparent obstacle, 1 free (eq. 5)
+  /// 1 = a p_geom = 0 cell that is a depression, not an obstacle: the body of its step (the
+  /// tallest cell of its 3x3 neighbourhood) rises less than half of t_trav above the lowest
+  /// geometrically free cell of its 5x5 neighbourhood, as at a hole or a drop-off. Nothing there
+  /// can be pushed, so it stays untraversable and is neither learned nor predicted nor probed.
+  GridLayer<std::uint8_t> depression;
   GridLayer<std::uint8_t> traversable;    ///< p_hat of eq. (4): 1 passable, 0 not
   GridLayer<float> haptic_force;          ///< fused force F_k [N] of haptic cells, NaN elsewhere
   GridLayer<float> predicted_force;       ///< mu_F [N] of apparent obstacles, NaN elsewhere
