@@ -227,6 +227,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   }
 
   std::size_t skipped_blacklisted = 0;
+  std::size_t skipped_explore = 0;  // of which explore goals
   bool unreachable_work = false;  // something is left to do, but not from here
   const auto report = [this](std::vector<GoalCandidate>& all) {
     if (all.size() > static_cast<std::size_t>(params_.max_reported_candidates)) {
@@ -269,6 +270,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       for (const GoalCandidate& g : candidates) {
         if (g.blacklisted) {
           ++skipped_blacklisted;
+          ++skipped_explore;
           continue;
         }
         decision.reason = DecisionReason::kExplore;
@@ -384,7 +386,15 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   }
   decision.blacklisted_goals = skipped_blacklisted;
   if (!decision.hasGoal()) {
-    if (skipped_blacklisted > 0) {
+    if (skipped_blacklisted > 0 && skipped_explore == 0 && in.predictor_learned) {
+      // eq. (25) over the cells that can still be probed: every apparent obstacle above I_thr
+      // was tried (unreachable, or probed without its entropy falling), so Algorithm 2 ends by
+      // the I_thr rule. Retrying them after the blacklist expires would repeat the same attempts.
+      decision.reason = DecisionReason::kFinished;
+      decision.detail = "I_predict <= I_thr at every apparent obstacle left to probe (" +
+                        std::to_string(skipped_blacklisted) +
+                        " above it were tried: unreachable or unchanged by probing)";
+    } else if (skipped_blacklisted > 0) {
       decision.reason = DecisionReason::kBlocked;
       decision.detail = "all " + std::to_string(skipped_blacklisted) + " goals blacklisted";
     } else if (unreachable_work) {

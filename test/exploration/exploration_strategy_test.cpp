@@ -108,6 +108,35 @@ TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
   EXPECT_FALSE(done.hasGoal());
 }
 
+// Probe goals that were tried (blacklisted) are left out of eq. (25): once only such cells are
+// above I_thr the mission ends by the I_thr rule (kFinished), not as "blocked"; a blacklisted
+// explore goal still means blocked.
+TEST(ExplorationStrategy, FinishesByIthrWhenOnlyTriedProbeGoalsRemain) {
+  StrategyInputs in = room();
+  in.predictor_learned = true;
+  obstacle(in, 45, 15, 50, 25);
+  fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.10f);
+  in.predicted_entropy[CellIndex{47, 20}] = 0.55f;
+  ExplorationStrategyParams params;
+  params.blacklist_radius_m = 0.0;
+  ExplorationStrategy strategy(params);
+  const ExplorationDecision probe = strategy.decide(in);
+  ASSERT_EQ(probe.reason, DecisionReason::kProbeEntropy);
+  strategy.reportFailure(probe.goal, in.now_s);
+  const ExplorationDecision done = strategy.decide(in);
+  EXPECT_EQ(done.reason, DecisionReason::kFinished) << done.detail;
+  EXPECT_EQ(done.blacklisted_goals, 1u);
+  EXPECT_NE(done.detail.find("I_thr"), std::string::npos);
+  // An explore goal that was given up on is work left undone: blocked, as before.
+  fillBox(in.information_gain, 20, 18, 24, 22, 1.f);
+  const ExplorationDecision explore = strategy.decide(in);
+  ASSERT_EQ(explore.reason, DecisionReason::kExplore);
+  strategy.reportFailure(explore.goal, in.now_s);
+  const ExplorationDecision blocked = strategy.decide(in);
+  EXPECT_EQ(blocked.reason, DecisionReason::kBlocked)
+      << blocked.detail << " goal " << blocked.goal.x << "," << blocked.goal.y;
+}
+
 TEST(ExplorationStrategy, GoalsUnderTheRobotAreSkipped) {
   StrategyInputs in = room();
   fillBox(in.information_gain, 3, 18, 7, 22, 1.f);     // around the robot at (5, 20)
