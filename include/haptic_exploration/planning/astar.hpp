@@ -29,7 +29,7 @@
 
 #include "haptic_exploration/map/cell_index.hpp"
 #include "haptic_exploration/map/grid_layer.hpp"
-#include "haptic_exploration/planning/radix_heap.hpp"
+#include "haptic_exploration/planning/bucket_queue.hpp"
 
 namespace haptic_exploration {
 
@@ -126,7 +126,7 @@ class GridAStar {
   };
   std::vector<Cell> cells_;           // one record per padded cell (4 to a cache line)
   std::vector<std::uint8_t> dir_;     // parent step code | kClosed
-  RadixHeap<std::uint32_t> heap_;  // local x | local y << 16 (window sides <= 65534)
+  BucketQueue<std::uint32_t> heap_;  // local x | local y << 16 (window sides <= 65534)
 };
 
 /// The contract: A* on an unbounded grid with the default AStarLimits, using a
@@ -280,6 +280,7 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   dir_.assign(n, 0);
   cells_.resize(n);
   double least_penalty = kInf;  // over the window's passable cells: every step pays at least this
+  double most_penalty = 0.0;    // ... and at most this (bounds the queue's key span)
   for (int ly = -1; ly <= h; ++ly) {
     Cell* row = cells_.data() + (static_cast<std::size_t>(ly) + 1) * wp;
     const bool ring_row = ly < 0 || ly >= h;
@@ -297,12 +298,12 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
                                         ", " + std::to_string(c.y) + ")");
           }
           least_penalty = std::min(least_penalty, e);
+          if (e != kInf) most_penalty = std::max(most_penalty, e);  // +inf: blocked
         }
       }
       row[lx + 1] = Cell{kInf, e};
     }
   }
-  heap_.clear();
 
   const auto index = [wp](int lx, int ly) {
     return (static_cast<std::size_t>(ly) + 1) * wp + static_cast<std::size_t>(lx) + 1;
@@ -317,6 +318,9 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   // obstacle-distance penalty.
   const double step_penalty = std::isfinite(least_penalty) ? least_penalty : 0.0;
   const double straight = resolution_m + step_penalty;
+  // A push after popping f(a) has f(b) <= f(a) + c(a, b) + (h(a) - h(b)): at most the dearest
+  // edge plus the largest heuristic step.
+  heap_.reset(diag + most_penalty + straight + diag_extra);
   const auto heuristic = [&](int lx, int ly) {
     const int dx = std::abs(lx - gx);
     const int dy = std::abs(ly - gy);
