@@ -1,6 +1,6 @@
 #include "haptic_exploration/planning/dijkstra.hpp"
 
-#include "haptic_exploration/planning/radix_heap.hpp"
+#include "haptic_exploration/planning/bucket_queue.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -55,9 +55,12 @@ CostField costToAllFrom(CellIndex start, const GridLayer<std::uint8_t>& passable
     throw std::invalid_argument(
         "costToAllFrom: penalty layer must be empty or match the passable layer's geometry");
   }
+  double most_penalty = 0.0;  // bounds the queue's key span (with the diagonal step)
   if (has_penalty) {
     for (std::size_t i = 0; i < penalty.size(); ++i) {
-      if (!(penalty.data()[i] >= 0.f)) {
+      const float v = penalty.data()[i];
+      if (std::isfinite(v)) most_penalty = std::max(most_penalty, static_cast<double>(v));
+      if (!(v >= 0.f)) {
         throw std::invalid_argument("costToAllFrom: penalty must be >= 0 and not NaN, got " +
                                     std::to_string(penalty.data()[i]) + " at offset " +
                                     std::to_string(i));
@@ -89,7 +92,8 @@ CostField costToAllFrom(CellIndex start, const GridLayer<std::uint8_t>& passable
                           std::sqrt(2.0) * resolution_m,
                           std::sqrt(2.0) * resolution_m};
 
-  RadixHeap<std::uint32_t> heap;  // Dijkstra pops keys in non-decreasing order
+  BucketQueue<std::uint32_t> heap;  // Dijkstra pushes within one edge cost of the last pop
+  heap.reset(std::sqrt(2.0) * resolution_m + most_penalty);
   const std::size_t s = passable.offset(start);
   g[s] = 0.0;
   heap.push(0.0, static_cast<std::uint32_t>(s));

@@ -5,11 +5,10 @@
 // of kBuckets buckets of width span / (kBuckets - kSlack); the bucket being popped is a binary
 // heap, so the order is exact, not bucket-approximate. Each entry is written once into its
 // bucket and heap-ordered only among the ~tens of entries sharing it: on the cluttered 1000 x
-// 1000 A* benchmark this costs under half the instructions of the radix heap, whose entries
-// moved 6.4 times each because f-values differ only in their low bits.
+// 1000 A* benchmark this costs under half the instructions of the radix heap it replaced, whose
+// entries moved 6.4 times each because f-values differ only in their low bits.
 //
-// Keys below the last popped key (rounding of a consistent heuristic) are raised to it, as in
-// RadixHeap. Keys beyond the window (a span bound that was too small) are not lost: they wait in
+// Keys below the last popped key (rounding of a consistent heuristic) are raised to it. Keys beyond the window (a span bound that was too small) are not lost: they wait in
 // an overflow list that is re-examined as the window advances, so the order stays exact; only
 // speed depends on the span being right. Buckets keep their capacity between searches.
 
