@@ -86,6 +86,15 @@ ExplorationStrategy::ExplorationStrategy(ExplorationStrategyParams params) : par
   }
 }
 
+void ExplorationStrategy::setPredictionEntropyThreshold(double threshold_nat) {
+  ExplorationStrategyParams next = params_;
+  next.prediction_entropy_threshold_nat = threshold_nat;
+  if (const std::string error = next.validate(); !error.empty()) {
+    throw std::invalid_argument("ExplorationStrategy::setPredictionEntropyThreshold: " + error);
+  }
+  params_ = next;
+}
+
 void ExplorationStrategy::observeClock(double now_s) {
   if (has_clock_ && now_s < last_now_s_) {  // sim reset: no deadline can be trusted
     blacklist_.clear();

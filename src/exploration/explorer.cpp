@@ -84,7 +84,7 @@ void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double forc
   // exceeded F_trav (Sec. 5.1), is haptic ground truth for the cells under the bumper edge.
   const ReflexMode mode = reflexes_.mode();
   const bool probing = mode == ReflexMode::kPushThrough || mode == ReflexMode::kSampling;
-  if (probing && force_N >= params_.contact_force_N) {
+  if (probing && health_.bumper_alive && force_N >= params_.contact_force_N) {
     if (terrain_.addBumperForce(T_map_bumper, force_N, stamp_s) > 0) ++status_.haptic_readings;
   }
 }
@@ -112,6 +112,8 @@ void Explorer::reset() {
   follower_.setPath({});
   decision_ = ExplorationDecision{};
   status_ = ExplorerStatus{};
+  status_.camera_alive = health_.camera_alive;
+  status_.bumper_alive = health_.bumper_alive;
   latest_force_N_ = 0.0;
   has_force_ = false;
   last_decision_s_ = -1e18;
@@ -120,6 +122,79 @@ void Explorer::reset() {
   only_blacklisted_since_s_ = -1.0;
   started_ = false;
   has_clock_ = false;
+}
+
+void Explorer::setThresholds(const ExplorerThresholds& t) {
+  ExplorerParams next = params_;
+  next.terrain.geometry.max_step_height_m = t.step_height_m;
+  next.terrain.haptic.traversable_force_N = t.traversable_force_N;
+  next.terrain.predictor.traversable_force_N = t.traversable_force_N;
+  next.terrain.predictor.entropy_threshold_nat = t.entropy_threshold_nat;
+  next.strategy.prediction_entropy_threshold_nat = t.entropy_threshold_nat;
+  next.reflexes.traversable_force_n = t.traversable_force_N;
+  if (const std::string m = next.validate(); !m.empty()) {
+    throw std::invalid_argument("Explorer::setThresholds: " + m);
+  }
+  // All of next is valid, so none of the component setters below can throw.
+  terrain_.setThresholds(t.step_height_m, t.traversable_force_N, t.entropy_threshold_nat);
+  strategy_.setPredictionEntropyThreshold(t.entropy_threshold_nat);
+  reflexes_.setTraversableForce(t.traversable_force_N);
+  params_ = next;
+  terrain_.refresh();
+  last_decision_s_ = -1e18;  // the goal was chosen under the old thresholds: decide again
+}
+
+ExplorerThresholds Explorer::thresholds() const {
+  ExplorerThresholds t;
+  t.step_height_m = params_.terrain.geometry.max_step_height_m;
+  t.traversable_force_N = params_.terrain.haptic.traversable_force_N;
+  t.entropy_threshold_nat = params_.strategy.prediction_entropy_threshold_nat;
+  return t;
+}
+
+void Explorer::setSensorHealth(const SensorHealth& health) {
+  const bool bumper_died = health_.bumper_alive && !health.bumper_alive;
+  const bool camera_back = !health_.camera_alive && health.camera_alive;
+  health_ = health;
+  status_.camera_alive = health.camera_alive;
+  status_.bumper_alive = health.bumper_alive;
+  if (bumper_died) {
+    // Pushing into or sampling an obstacle without force feedback would neither stop at a
+    // rigid obstacle (reflex 2) nor teach anything: end the reflex and plan without probing.
+    const ReflexMode mode = reflexes_.mode();
+    if (mode == ReflexMode::kPushThrough || mode == ReflexMode::kSampling) {
+      reflexes_.reset();
+      follower_.setPath({});
+    }
+    has_force_ = false;
+    last_decision_s_ = -1e18;
+  }
+  if (camera_back) last_decision_s_ = -1e18;  // the map may have aged: plan on the fresh one
+}
+
+void Explorer::saveState(const std::string& path) const { terrain_.saveState(path); }
+
+void Explorer::loadState(const std::string& path) {
+  terrain_.loadState(path);  // throws with everything untouched
+  restartMission();
+  started_ = false;  // look around from wherever the restarted robot stands
+  decision_ = ExplorationDecision{};
+  status_.has_goal = false;
+  if (status_.state == ExplorerState::kFinished) status_.state = ExplorerState::kRunning;
+  terrain_.refresh();
+  status_.observed_area_m2 = terrain_.observedAreaM2();
+  status_.haptic_cells = terrain_.haptics().size();
+  status_.training_samples = terrain_.predictor().trainingSize();
+}
+
+void Explorer::restartMission() {
+  reflexes_.reset();
+  strategy_.clearBlacklist();
+  follower_.setPath({});
+  last_decision_s_ = -1e18;
+  looking_around_ = false;
+  status_.looking_around = false;
+  only_blacklisted_since_s_ = -1.0;
 }
 
 void Explorer::startLookAround(double now_s, bool at_goal) {
@@ -157,12 +232,13 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
       if (v < params_.min_information_gain) v = 0.f;
     }
   }
-  if (terrain_.params().learning_enabled) {
+  if (terrain_.params().learning_enabled && !health_.bumper_alive) maskUnprobedObstacles(robot_xy, in);
+  if (terrain_.params().learning_enabled && health_.bumper_alive) {
     in.predicted_entropy = layers.predicted_entropy;
     in.predictor_learned = terrain_.predictor().learned();
   } else {
-    // Baseline: apparent obstacles are untraversable and never probed, so the mission ends
-    // when geometric exploration does. An all-NaN entropy layer with "learned" gives no probe
+    // Baseline (or a dead bumper): apparent obstacles are untraversable and never probed, so the
+    // mission ends when geometric exploration does. An all-NaN entropy layer with "learned" gives no probe
     // goal (eq. 25 finds nothing above I_thr).
     in.predicted_entropy = GridLayer<float>(layers.traversable.origin(), layers.traversable.width(),
                                             layers.traversable.height(),
@@ -182,6 +258,13 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     decision_.detail = "no map yet";
   } else {
     decision_ = strategy_.decide(strategyInputs(robot_xy, now_s));
+    if (decision_.reason == DecisionReason::kFinished && !health_.bumper_alive &&
+        terrain_.params().learning_enabled) {
+      // Only probing is left, and that needs the bumper: wait for it instead of ending the
+      // mission (Alg. 2's I_thr rule is about what is known, not about a sensor outage).
+      decision_.reason = DecisionReason::kBlocked;
+      decision_.detail = "nothing left to explore; probing waits for the bumper";
+    }
   }
   status_.reason = decision_.reason;
   status_.detail = decision_.detail;
@@ -209,8 +292,42 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
   }
 }
 
+void Explorer::maskUnprobedObstacles(const Eigen::Vector2d& robot_xy, StrategyInputs& in) const {
+  // Without a bumper, eq. (4) falls back to the baseline's rule for apparent obstacles without
+  // haptic truth: untraversable, and kept at the robot's radius like any obstacle (the distance
+  // layers were computed with them passable).
+  const TerrainLayers& layers = terrain_.layers();
+  const GridLayer<std::int8_t>& geometric = layers.geometric;
+  if (geometric.empty() || in.traversable.empty()) return;
+  const double res = layers.resolution_m;
+  const int r = static_cast<int>(std::ceil(params_.terrain.distance.robot_radius_m / res));
+  const double r2 = (params_.terrain.distance.robot_radius_m / res) *
+                    (params_.terrain.distance.robot_radius_m / res);
+  const double escape2 = params_.escape_radius_m * params_.escape_radius_m;
+  std::vector<CellIndex> blocked;
+  for (std::size_t i = 0; i < geometric.size(); ++i) {
+    if (geometric.data()[i] != kGeomObstacle || layers.traversable.data()[i] == 0) continue;
+    if (std::isfinite(layers.haptic_force.data()[i])) continue;  // haptic truth: p_haptic holds
+    blocked.push_back(geometric.cellAt(i));
+  }
+  for (const CellIndex b : blocked) {
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        if (dx * dx + dy * dy > r2) continue;
+        const CellIndex c{b.x + dx, b.y + dy};
+        if (!in.traversable.contains(c) || in.traversable[c] == 0) continue;
+        if ((terrain_.map().cellCenter(c) - robot_xy).squaredNorm() <= escape2) {
+          continue;  // the robot can always leave the spot it stands on
+        }
+        in.traversable[c] = 0;
+      }
+    }
+  }
+}
+
 bool Explorer::goalStillValid() const {
   if (!decision_.hasGoal()) return false;
+  if (!health_.bumper_alive && decision_.reason != DecisionReason::kExplore) return false;
   const TerrainLayers& layers = terrain_.layers();
   const CellIndex g = decision_.goal;
   switch (decision_.reason) {
@@ -291,16 +408,14 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   if (!std::isfinite(now_s)) throw std::invalid_argument("Explorer: now_s is not finite");
   if (has_clock_ && now_s < last_now_s_) {
     // The clock went backwards (a simulation reset): plans and timers refer to another time.
-    reflexes_.reset();
-    strategy_.clearBlacklist();
-    follower_.setPath({});
-    last_decision_s_ = -1e18;
-    looking_around_ = false;
+    restartMission();
   }
   has_clock_ = true;
   last_now_s_ = now_s;
   status_.last_update_s = now_s;
-  if (status_.state != ExplorerState::kRunning || !finitePose(T_map_base)) {
+  if (status_.state != ExplorerState::kRunning || !finitePose(T_map_base) ||
+      !health_.camera_alive) {
+    // A dead camera freezes the map: walking on it would be walking blind, so stand still.
     has_force_ = false;
     return {};
   }
@@ -308,8 +423,13 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
 
   ReflexInputs reflex_in;
   reflex_in.now_s = now_s;
-  reflex_in.bumper_force_n = has_force_ ? latest_force_N_ : std::numeric_limits<double>::quiet_NaN();
-  reflex_in.obstacle_distance_m = obstacleAheadDistance(robot_xy);
+  reflex_in.bumper_force_n = has_force_ && health_.bumper_alive
+                                ? latest_force_N_
+                                : std::numeric_limits<double>::quiet_NaN();
+  // A dead bumper starts no push: there would be no force to stop it at a rigid obstacle.
+  reflex_in.obstacle_distance_m = health_.bumper_alive
+                                      ? obstacleAheadDistance(robot_xy)
+                                      : std::numeric_limits<double>::infinity();
   has_force_ = false;
   const ReflexMode before = reflexes_.mode();
   const ReflexOutput reflex = reflexes_.update(reflex_in);

@@ -62,6 +62,15 @@ Reflexes::Reflexes(ReflexParams params) : params_(params) {
   }
 }
 
+void Reflexes::setTraversableForce(double traversable_force_n) {
+  ReflexParams next = params_;
+  next.traversable_force_n = traversable_force_n;
+  if (const std::string error = next.validate(); !error.empty()) {
+    throw std::invalid_argument("Reflexes::setTraversableForce: " + error);
+  }
+  params_ = next;
+}
+
 void Reflexes::reset() {
   mode_ = ReflexMode::kFollowPath;
   has_time_ = false;

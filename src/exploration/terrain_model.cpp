@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "haptic_exploration/learning/traversability.hpp"
@@ -121,13 +125,15 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
   // two) and the cleared disc: with none of them changed, the last result still holds.
   const bool same_disc = cleared_radius_m == last_cleared_radius_m_ &&
                          (cleared_radius_m <= 0.0 || cleared_center == last_cleared_center_);
-  if (map_changed_ || haptics_changed_ || !same_disc || layers_.traversable.empty()) {
+  if (map_changed_ || haptics_changed_ || thresholds_changed_ || !same_disc ||
+      layers_.traversable.empty()) {
     fuseLayers(cleared_center, cleared_radius_m);
     last_cleared_center_ = cleared_center;
     last_cleared_radius_m_ = cleared_radius_m;
   }
   map_changed_ = false;
   haptics_changed_ = false;
+  thresholds_changed_ = false;
 }
 
 void TerrainModel::updatePredictor() {
@@ -256,6 +262,144 @@ std::vector<float> TerrainModel::predictionEntropies() const {
 
 double TerrainModel::observedAreaM2() const {
   return static_cast<double>(map_.observedCells()) * map_.resolution() * map_.resolution();
+}
+
+void TerrainModel::setThresholds(double step_height_m, double traversable_force_N,
+                                 double entropy_threshold_nat) {
+  TerrainModelParams next = params_;
+  next.geometry.max_step_height_m = step_height_m;
+  next.haptic.traversable_force_N = traversable_force_N;
+  next.predictor.traversable_force_N = traversable_force_N;
+  next.predictor.entropy_threshold_nat = entropy_threshold_nat;
+  if (const std::string m = next.validate(); !m.empty()) {
+    throw std::invalid_argument("TerrainModel::setThresholds: " + m);
+  }
+  // Validated as a whole above, so neither setter can throw: all or nothing.
+  haptics_.setTraversableForce(traversable_force_N);
+  predictor_.setThresholds(traversable_force_N, entropy_threshold_nat);
+  // p_geom (eq. 5-6) of every observed cell depends on t_trav, and with it the obstacle set the
+  // predictor keeps: recompute them as after a map change. The training set is kept (a sample
+  // is never removed, whatever p_geom its cell has now).
+  if (next.geometry.max_step_height_m != params_.geometry.max_step_height_m) map_changed_ = true;
+  params_ = next;
+  thresholds_changed_ = true;
+}
+
+namespace {
+
+[[noreturn]] void stateFail(const std::string& file, const std::string& what) {
+  throw std::runtime_error("terrain state " + file + ": " + what);
+}
+
+}  // namespace
+
+void TerrainModel::saveState(const std::string& path) const {
+  const std::string haptic_path = hapticStatePath(path);
+  const std::string tmp = haptic_path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) stateFail(tmp, "cannot open for writing");
+    out << "haptic_exploration_terrain_state 1\n";
+    haptics_.save(out);
+    const std::vector<ForcePredictor::TrainingSample> training = predictor_.trainingSet();
+    out << "training 1 " << params_.predictor.descriptorDim() << ' ' << training.size() << '\n';
+    out << std::setprecision(17);
+    for (const ForcePredictor::TrainingSample& s : training) {
+      out << s.cell.x << ' ' << s.cell.y << ' ' << s.force_N;
+      for (Eigen::Index i = 0; i < s.descriptor.size(); ++i) out << ' ' << s.descriptor[i];
+      out << '\n';
+    }
+    out.flush();
+    if (!out) stateFail(tmp, "write error");
+  }
+  // The map is written atomically by ElevationMap::save; the haptic file is renamed into place
+  // only after it, so a failure leaves the previous pair of files as they were.
+  try {
+    map_.save(path);
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+  if (std::rename(tmp.c_str(), haptic_path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    stateFail(haptic_path, "cannot rename the temporary file into place");
+  }
+}
+
+void TerrainModel::loadState(const std::string& path) {
+  // Everything is built aside and swapped in only when both files parsed.
+  ElevationMap map(params_.map);
+  map.load(path);  // std::runtime_error naming the path and the problem
+  const std::string haptic_path = hapticStatePath(path);
+  std::ifstream in(haptic_path);
+  if (!in) stateFail(haptic_path, "cannot open (saved with the map by saveState)");
+  std::string line;
+  if (!std::getline(in, line) || line != "haptic_exploration_terrain_state 1") {
+    stateFail(haptic_path, "line 1: expected 'haptic_exploration_terrain_state 1'");
+  }
+  std::optional<HapticMap> haptics;
+  try {
+    haptics.emplace(HapticMap::load(in, params_.haptic));
+  } catch (const std::invalid_argument& e) {
+    stateFail(haptic_path, std::string("haptic cells (line numbers from line 2): ") + e.what());
+  }
+  const int dim = params_.predictor.descriptorDim();
+  std::size_t count = 0;
+  {
+    if (!std::getline(in, line)) stateFail(haptic_path, "missing the training set header");
+    std::istringstream header(line);
+    std::string magic;
+    int version = 0, file_dim = 0;
+    if (!(header >> magic >> version >> file_dim >> count) || magic != "training" ||
+        version != 1) {
+      stateFail(haptic_path, "expected 'training 1 <descriptor_dim> <count>', got '" + line + "'");
+    }
+    if (file_dim != dim) {
+      stateFail(haptic_path, "training descriptors have " + std::to_string(file_dim) +
+                                 " entries, this predictor's descriptor has " + std::to_string(dim));
+    }
+  }
+  ForcePredictor predictor(params_.predictor);
+  std::unordered_set<CellIndex, CellIndexHash> trained;
+  Eigen::VectorXd d(dim);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string where = "training sample " + std::to_string(i + 1) + " of " +
+                              std::to_string(count) + ": ";
+    if (!std::getline(in, line)) stateFail(haptic_path, where + "missing (file truncated?)");
+    std::istringstream s(line);
+    CellIndex c;
+    double force_N = 0.0;
+    bool ok = static_cast<bool>(s >> c.x >> c.y >> force_N);
+    for (int k = 0; ok && k < dim; ++k) ok = static_cast<bool>(s >> d[k]);
+    std::string extra;
+    if (!ok || (s >> extra)) {
+      stateFail(haptic_path, where + "expected 'x y force_N' and " + std::to_string(dim) +
+                                 " descriptor values, got '" + line + "'");
+    }
+    if (haptics->find(c) == nullptr) {
+      stateFail(haptic_path, where + "cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
+                                 ") has no haptic cell");
+    }
+    if (!trained.insert(c).second) {
+      stateFail(haptic_path, where + "cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
+                                 ") appears twice");
+    }
+    try {
+      predictor.addOrUpdateTraining(c, d, force_N);
+    } catch (const std::exception& e) {
+      stateFail(haptic_path, where + e.what());
+    }
+  }
+  if (in >> line) stateFail(haptic_path, "unexpected content after the training set: '" + line + "'");
+
+  map_ = std::move(map);
+  haptics_ = std::move(*haptics);
+  predictor_ = std::move(predictor);
+  trained_cells_ = std::move(trained);
+  layers_ = TerrainLayers{};
+  layers_.resolution_m = map_.resolution();
+  map_changed_ = true;
+  haptics_changed_ = true;
 }
 
 void TerrainModel::reset() {

@@ -137,6 +137,15 @@ std::optional<bool> HapticMap::traversable(CellIndex cell) const {
   return c->force_N <= params_.traversable_force_N;  // eq. (2): 0 iff F > F_trav
 }
 
+void HapticMap::setTraversableForce(double traversable_force_N) {
+  HapticMapParams next = params_;
+  next.traversable_force_N = traversable_force_N;
+  if (const std::string error = next.validate(); !error.empty()) {
+    throw std::invalid_argument("HapticMap::setTraversableForce: " + error);
+  }
+  params_ = next;
+}
+
 void HapticMap::clear() {
   cells_.clear();
   changed_.clear();

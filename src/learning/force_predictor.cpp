@@ -97,7 +97,7 @@ bool ForcePredictor::addOrUpdateTraining(CellIndex cell,
   Eigen::VectorXd snapped;
   quantise(descriptor, snapped, "addOrUpdateTraining");
   posterior_.addSample(snapped, force_N);  // throws with the predictor unchanged
-  training_.emplace(cell, TrainingSample{posterior_.gp().size() - 1, force_N});
+  training_.emplace(cell, TrainingEntry{posterior_.gp().size() - 1, force_N});
   refreshAllSlots();
   return true;
 }
@@ -201,6 +201,29 @@ std::optional<ForcePrediction> ForcePredictor::prediction(CellIndex cell) const 
   const auto o = obstacles_.find(cell);
   if (o == obstacles_.end()) return std::nullopt;
   return slotPrediction(o->second->second.slot);
+}
+
+void ForcePredictor::setThresholds(double traversable_force_N, double entropy_threshold_nat) {
+  ForcePredictorParams next = params_;
+  next.traversable_force_N = traversable_force_N;
+  next.entropy_threshold_nat = entropy_threshold_nat;
+  if (const std::string error = next.validate(); !error.empty()) {
+    throw std::invalid_argument("ForcePredictor::setThresholds: " + error);
+  }
+  params_ = next;
+  refreshAllSlots();  // p_predict = mu_F <= F_trav (eq. 2) with the new F_trav
+}
+
+std::vector<ForcePredictor::TrainingSample> ForcePredictor::trainingSet() const {
+  std::vector<TrainingSample> out(training_.size());
+  const auto inputs = posterior_.gp().inputs();
+  for (const auto& [cell, entry] : training_) {
+    TrainingSample& s = out[entry.index];
+    s.cell = cell;
+    s.descriptor = inputs.row(static_cast<Eigen::Index>(entry.index)).transpose();
+    s.force_N = entry.force_N;
+  }
+  return out;
 }
 
 ForcePrediction ForcePredictor::predict(const Eigen::Ref<const Eigen::VectorXd>& descriptor) const {

@@ -223,5 +223,19 @@ TEST(ExplorationStrategy, ComputesInformationGainFromElevationWhenNotGiven) {
   EXPECT_LT(d.goal.x, 30);
 }
 
+
+TEST(ExplorationStrategy, RaisingIthrAtRunTimeEndsProbing) {
+  StrategyInputs in = room();
+  in.predictor_learned = true;
+  obstacle(in, 45, 15, 50, 25);
+  fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.50f);
+  ExplorationStrategy strategy;
+  EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kProbeEntropy);
+  strategy.setPredictionEntropyThreshold(0.5);  // 0.50 nat is no longer above I_thr
+  EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kFinished);
+  EXPECT_THROW(strategy.setPredictionEntropyThreshold(std::nan("")), std::invalid_argument);
+  EXPECT_EQ(strategy.params().prediction_entropy_threshold_nat, 0.5);
+}
+
 }  // namespace
 }  // namespace haptic_exploration

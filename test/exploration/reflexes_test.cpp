@@ -110,5 +110,15 @@ TEST(ReflexParams, ValidationNamesTheField) {
   EXPECT_NE(p.validate().find("backoff_duration_s"), std::string::npos);
 }
 
+
+TEST(Reflexes, RaisingFtravAtRunTimeMovesTheSamplingTrigger) {
+  Reflexes r;
+  r.setTraversableForce(3.0);
+  EXPECT_EQ(step(r, 0.0, kNone, 2.5).mode, ReflexMode::kFollowPath);  // 2.5 N no longer > F_trav
+  EXPECT_EQ(step(r, 0.1, kNone, 3.1).mode, ReflexMode::kSampling);
+  EXPECT_THROW(r.setTraversableForce(0.0), std::invalid_argument);
+  EXPECT_EQ(r.params().traversable_force_n, 3.0);
+}
+
 }  // namespace
 }  // namespace haptic_exploration

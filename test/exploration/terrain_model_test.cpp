@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/exploration/terrain_model.hpp"
@@ -193,6 +197,226 @@ TEST(ExplorerParams, InvalidValuesNameTheField) {
   p.reflexes.traversable_force_n = 3.0;
   EXPECT_NE(p.validate().find("traversable_force"), std::string::npos);
   EXPECT_THROW(Explorer{p}, std::invalid_argument);
+}
+
+
+/// floorAndWall with the wall `height_m` tall and coloured `low` for y < 0, `high` for y >= 0.
+ColoredPointCloud floorAndStep(float height_m, Rgb8 low, Rgb8 high) {
+  ColoredPointCloud cloud = floorAndWall(low);
+  for (Eigen::Index i = 0; i < cloud.size(); ++i) {
+    const float x = cloud.points(0, i);
+    if (x >= 1.5f && x < 1.6f) {
+      cloud.points(2, i) = height_m;
+      cloud.colors[static_cast<std::size_t>(i)] = cloud.points(1, i) < 0.f ? low : high;
+    }
+  }
+  return cloud;
+}
+
+std::string tempPath(const std::string& name) { return testing::TempDir() + "/" + name; }
+
+TEST(TerrainModel, RaisingFtravFlipsPHapticAndPPredictAndKeepsTheTrainingSet) {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
+  model.refresh();
+  // 3 N pushes into the wall at y = 0: above F_trav = 2 N, so p_haptic = 0 (eq. 2); the one
+  // training value is 3 N, the GP's prior mean is the training mean, so same-coloured cells
+  // predict exactly 3 N and are untraversable too.
+  for (int i = 0; i < 10; ++i) model.addBumperForce(bumperAt(1.52, 0.0), 3.0, 0.01 * i);
+  model.refresh();
+  const CellIndex touched = model.map().toIndex({1.52, 0.0});
+  const CellIndex far = model.map().toIndex({1.55, -0.6});
+  ASSERT_NEAR(model.layers().haptic_force[touched], 3.0, 1e-6);
+  ASSERT_NEAR(model.layers().predicted_force[far], 3.0, 1e-4);
+  EXPECT_EQ(model.layers().traversable[touched], 0);
+  EXPECT_EQ(model.layers().traversable[far], 0);
+  const std::size_t training = model.predictor().trainingSize();
+  const std::size_t haptic = model.haptics().size();
+  const std::size_t observed = model.map().observedCells();
+  ASSERT_GT(training, 0u);
+
+  model.setThresholds(0.12, 4.0, 0.26);  // F_trav 2 N -> 4 N
+  model.refresh();
+  EXPECT_EQ(model.layers().traversable[touched], 1);  // 3 N <= 4 N: p_haptic = 1
+  EXPECT_EQ(model.layers().traversable[far], 1);      // mu_F = 3 N <= 4 N: p_predict = 1
+  EXPECT_NEAR(model.layers().predicted_force[far], 3.0, 1e-4);
+  EXPECT_EQ(model.predictor().trainingSize(), training);
+  EXPECT_EQ(model.haptics().size(), haptic);
+  EXPECT_EQ(model.map().observedCells(), observed);
+  EXPECT_EQ(model.params().haptic.traversable_force_N, 4.0);
+  EXPECT_EQ(model.params().predictor.traversable_force_N, 4.0);
+  EXPECT_EQ(model.predictionSummary().untraversable, 0u);
+}
+
+TEST(TerrainModel, RaisingTtravMakesAStepTraversableAndKeepsTheTrainingSet) {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndStep(0.15f, kWood, kWood), 0.0);
+  model.addBumperForce(bumperAt(1.52, 0.0), 5.0, 0.0);
+  model.refresh();
+  const CellIndex step = model.map().toIndex({1.55, -0.6});
+  // 0.15 m > t_trav = 0.12 m: an apparent obstacle (eq. 5), learned rigid (5 N).
+  ASSERT_EQ(model.layers().geometric[step], kGeomObstacle);
+  EXPECT_EQ(model.layers().traversable[step], 0);
+  const std::size_t training = model.predictor().trainingSize();
+  ASSERT_GT(training, 0u);
+  ASSERT_GT(model.predictor().obstacleCount(), 0u);
+
+  model.setThresholds(0.2, 2.0, 0.26);  // 0.15 m <= 0.2 m: the robot steps over it
+  model.refresh();
+  EXPECT_EQ(model.layers().geometric[step], kGeomTraversable);
+  EXPECT_EQ(model.layers().traversable[step], 1);
+  EXPECT_EQ(model.predictor().obstacleCount(), 0u);  // no apparent obstacle left to predict
+  EXPECT_EQ(model.predictor().trainingSize(), training);
+  // And back: the step is an obstacle again, predicted rigid from the kept sample.
+  model.setThresholds(0.12, 2.0, 0.26);
+  model.refresh();
+  EXPECT_EQ(model.layers().geometric[step], kGeomObstacle);
+  EXPECT_EQ(model.layers().traversable[step], 0);
+}
+
+TEST(TerrainModel, InvalidThresholdsNameTheFieldAndChangeNothing) {
+  TerrainModel model(noCarving());
+  auto message = [&](double t, double f, double i) {
+    try {
+      model.setThresholds(t, f, i);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(-0.1, 2.0, 0.26).find("max_step_height_m"), std::string::npos);
+  // F_trav must stay below the training force cap (6.34 N), or every sample looks passable.
+  EXPECT_NE(message(0.12, 7.0, 0.26).find("max_training_force_N"), std::string::npos);
+  EXPECT_NE(message(0.12, 2.0, std::nan("")).find("entropy_threshold_nat"), std::string::npos);
+  EXPECT_EQ(model.params().geometry.max_step_height_m, 0.12);
+  EXPECT_EQ(model.params().haptic.traversable_force_N, 2.0);
+  EXPECT_EQ(model.params().predictor.traversable_force_N, 2.0);
+  EXPECT_EQ(model.params().predictor.entropy_threshold_nat, 0.26);
+}
+
+/// A model that has learned: purple fabric pushed with 1 N, wood with 5 N.
+TerrainModel learnedModel() {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndStep(0.5f, kPurple, kWood), 0.0);
+  model.refresh();
+  for (int i = 0; i < 20; ++i) {
+    model.addBumperForce(bumperAt(1.52, -0.5), 1.0 + 0.01 * i, 0.1 * i);
+    model.addBumperForce(bumperAt(1.52, 0.5), 5.0 - 0.02 * i, 0.1 * i + 0.05);
+  }
+  model.refresh();
+  return model;
+}
+
+TEST(TerrainModel, SavedStateReloadsMapHapticCellsAndTrainingSetExactly) {
+  TerrainModel model = learnedModel();
+  ASSERT_GE(model.predictor().trainingSize(), 2u);
+  const std::string path = tempPath("terrain_state_roundtrip.map");
+  model.saveState(path);
+  TerrainModel reloaded(noCarving());
+  reloaded.loadState(path);
+  reloaded.refresh();
+
+  ASSERT_EQ(reloaded.map().observedCells(), model.map().observedCells());
+  model.map().forEachCell([&](CellIndex c, const ElevationCell& a) {
+    const ElevationCell* b = reloaded.map().find(c);
+    ASSERT_NE(b, nullptr);
+    EXPECT_EQ(b->height_m, a.height_m);
+    EXPECT_EQ(b->variance_m2, a.variance_m2);
+    EXPECT_EQ(b->color, a.color);
+  });
+  ASSERT_EQ(reloaded.haptics().size(), model.haptics().size());
+  model.haptics().forEachCell([&](CellIndex c, const HapticCell& a) {
+    const HapticCell* b = reloaded.haptics().find(c);
+    ASSERT_NE(b, nullptr);
+    EXPECT_EQ(b->force_N, a.force_N);
+    EXPECT_EQ(b->variance, a.variance);
+    EXPECT_EQ(b->measurements, a.measurements);
+    EXPECT_EQ(b->last_stamp_s, a.last_stamp_s);
+  });
+  const auto before = model.predictor().trainingSet();
+  const auto after = reloaded.predictor().trainingSet();
+  ASSERT_EQ(after.size(), before.size());
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(after[i].cell, before[i].cell);
+    EXPECT_EQ(after[i].descriptor, before[i].descriptor);
+    EXPECT_EQ(after[i].force_N, before[i].force_N);
+  }
+  // The same GP over the same cells: the same predictions and the same eq. (4) layer.
+  const TerrainLayers& a = model.layers();
+  const TerrainLayers& b = reloaded.layers();
+  ASSERT_EQ(b.traversable.origin(), a.traversable.origin());
+  ASSERT_EQ(b.traversable.size(), a.traversable.size());
+  EXPECT_EQ(b.traversable.data(), a.traversable.data());
+  EXPECT_EQ(b.geometric.data(), a.geometric.data());
+  std::size_t predicted = 0;
+  for (std::size_t i = 0; i < a.predicted_force.size(); ++i) {
+    const float fa = a.predicted_force.data()[i], fb = b.predicted_force.data()[i];
+    ASSERT_EQ(std::isnan(fa), std::isnan(fb)) << i;
+    if (std::isnan(fa)) continue;
+    ++predicted;
+    EXPECT_EQ(fb, fa);
+    EXPECT_NEAR(b.predicted_entropy.data()[i], a.predicted_entropy.data()[i], 1e-6f);
+  }
+  EXPECT_GT(predicted, 0u);
+  const CellIndex fabric = model.map().toIndex({1.55, -0.8});
+  const CellIndex wood = model.map().toIndex({1.55, 0.8});
+  EXPECT_EQ(b.traversable[fabric], 1);
+  EXPECT_EQ(b.traversable[wood], 0);
+}
+
+TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
+  TerrainModel model = learnedModel();
+  const std::string path = tempPath("terrain_state_bad.map");
+  model.saveState(path);
+  TerrainModel target = learnedModel();
+  const std::size_t observed = target.map().observedCells();
+  const std::size_t haptic = target.haptics().size();
+  const std::size_t training = target.predictor().trainingSize();
+  auto loadError = [&](const std::string& p) {
+    try {
+      target.loadState(p);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::ifstream in(TerrainModel::hapticStatePath(path));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto variant = [&](const std::string& name, const std::string& haptic_text) {
+    const std::string p = tempPath(name);
+    model.map().save(p);
+    std::ofstream(TerrainModel::hapticStatePath(p)) << haptic_text;
+    return p;
+  };
+  // Missing map, missing haptic file.
+  EXPECT_NE(loadError(tempPath("no_such_state.map")).find("no_such_state.map"), std::string::npos);
+  const std::string lonely = tempPath("state_without_haptics.map");
+  model.map().save(lonely);
+  std::remove(TerrainModel::hapticStatePath(lonely).c_str());
+  EXPECT_NE(loadError(lonely).find(".haptic: cannot open"), std::string::npos) << loadError(lonely);
+  // Wrong first line, truncated training set, a sample for an untouched cell, bad dimension.
+  EXPECT_NE(loadError(variant("state_magic.map", "something else\n" + text)).find("line 1"),
+            std::string::npos);
+  const std::string truncated = text.substr(0, text.rfind('\n', text.size() - 2) + 1);
+  EXPECT_NE(loadError(variant("state_truncated.map", truncated)).find("missing (file truncated?)"),
+            std::string::npos)
+      << loadError(variant("state_truncated.map", truncated));
+  const std::size_t training_line = text.find("training 1 2 ");
+  ASSERT_NE(training_line, std::string::npos);
+  const std::string stray = text.substr(0, training_line) + "training 1 2 1\n999 999 1.0 0.5 0.5\n";
+  EXPECT_NE(loadError(variant("state_stray.map", stray)).find("(999, 999) has no haptic cell"),
+            std::string::npos);
+  const std::string wrong_dim = text.substr(0, training_line) + "training 1 8 0\n";
+  EXPECT_NE(loadError(variant("state_dim.map", wrong_dim)).find("descriptors have 8 entries"),
+            std::string::npos);
+  const std::string garbage = text + "trailing words\n";
+  EXPECT_NE(loadError(variant("state_trailing.map", garbage)).find("unexpected content"),
+            std::string::npos);
+  // Nothing was lost.
+  EXPECT_EQ(target.map().observedCells(), observed);
+  EXPECT_EQ(target.haptics().size(), haptic);
+  EXPECT_EQ(target.predictor().trainingSize(), training);
+  EXPECT_NO_THROW(target.loadState(path));
 }
 
 }  // namespace

@@ -151,5 +151,65 @@ TEST(ForcePredictor, HistogramDefaultsAndBadInput) {
   EXPECT_THROW(ForcePredictor{q}, std::invalid_argument);
 }
 
+
+TEST(ForcePredictor, RaisingFtravFlipsAKeptPredictionAndKeepsTheTrainingSet) {
+  ForcePredictor p;
+  // One sample of 3 N: the prior mean is the training mean (Table 5), so a cell with the very
+  // same descriptor predicts mu_F = 3 N exactly; with F_trav = 2 N that is untraversable.
+  p.addOrUpdateTraining({0, 0}, ab(1.0, 1.0), 3.0);
+  p.setObstacle({5, 5}, ab(1.0, 1.0));
+  ASSERT_NEAR(p.prediction({5, 5})->mean_N, 3.0, 1e-12);
+  EXPECT_FALSE(p.prediction({5, 5})->traversable);
+  EXPECT_FALSE(p.prediction({0, 0})->traversable);  // haptic truth: 3 N > F_trav
+  const double variance = p.prediction({5, 5})->variance;
+  p.setThresholds(3.5, 0.5);
+  EXPECT_TRUE(p.prediction({5, 5})->traversable);
+  EXPECT_TRUE(p.prediction({0, 0})->traversable);
+  EXPECT_EQ(p.prediction({5, 5})->variance, variance);  // the posterior did not move
+  EXPECT_EQ(p.trainingSize(), 1u);
+  EXPECT_EQ(p.params().traversable_force_N, 3.5);
+  EXPECT_EQ(p.params().entropy_threshold_nat, 0.5);
+}
+
+TEST(ForcePredictor, InvalidThresholdsNameTheFieldAndChangeNothing) {
+  ForcePredictor p;
+  p.addOrUpdateTraining({0, 0}, ab(1.0, 1.0), 3.0);
+  try {
+    p.setThresholds(-1.0, 0.26);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("traversable_force_N"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(p.setThresholds(2.0, std::nan("")), std::invalid_argument);
+  EXPECT_EQ(p.params().traversable_force_N, 2.0);
+  EXPECT_EQ(p.params().entropy_threshold_nat, 0.26);
+}
+
+TEST(ForcePredictor, TrainingSetInGpOrderRebuildsTheSamePredictions) {
+  ForcePredictor p;
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int i = 0; i < 20; ++i) p.addOrUpdateTraining({i, 0}, ab(u(rng), u(rng)), 0.5 + 0.2 * i);
+  p.addOrUpdateTraining({3, 0}, ab(0.0, 0.0), 9.0);  // a re-fused force: target only
+  const std::vector<ForcePredictor::TrainingSample> set = p.trainingSet();
+  ASSERT_EQ(set.size(), 20u);
+  EXPECT_EQ(set[3].cell, (CellIndex{3, 0}));
+  EXPECT_EQ(set[3].force_N, 9.0);
+  ForcePredictor q;
+  for (const auto& s : set) q.addOrUpdateTraining(s.cell, s.descriptor, s.force_N);
+  for (int i = 0; i < 10; ++i) {
+    const Eigen::VectorXd d = ab(u(rng), u(rng));
+    const ForcePrediction a = p.predict(d), b = q.predict(d);
+    EXPECT_NEAR(a.mean_N, b.mean_N, 1e-12);
+    EXPECT_NEAR(a.variance, b.variance, 1e-12);
+  }
+  const std::vector<ForcePredictor::TrainingSample> again = q.trainingSet();
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    EXPECT_EQ(again[i].cell, set[i].cell);
+    EXPECT_EQ(again[i].descriptor, set[i].descriptor);  // snapped inputs snap to themselves
+    EXPECT_EQ(again[i].force_N, set[i].force_N);
+  }
+}
+
 }  // namespace
 }  // namespace haptic_exploration

@@ -151,6 +151,9 @@ class ExplorationStrategy {
   void clearBlacklist();
   bool isBlacklisted(CellIndex cell, double now_s) const;
   const std::vector<BlacklistEntry>& blacklist() const { return blacklist_; }
+  /// Changes I_thr (eq. 25) at run time; the blacklist and the goal tracking stay.
+  /// @throw std::invalid_argument naming the field (nothing changed) if it is not finite.
+  void setPredictionEntropyThreshold(double threshold_nat);
   const ExplorationStrategyParams& params() const { return params_; }
 
  private:

@@ -58,6 +58,23 @@ struct ExplorerParams {
   std::string validate() const;
 };
 
+/// The thresholds of Table 3 that can change while a mission runs (dynamic_reconfigure).
+struct ExplorerThresholds {
+  double step_height_m = 0.12;         ///< t_trav of eq. (5-6) [m]
+  double traversable_force_N = 2.0;    ///< F_trav of eq. (2), (4) and reflex 2 [N]
+  double entropy_threshold_nat = 0.26; ///< I_thr of Alg. 2 / eq. (25) [nat]
+};
+
+/// Whether the sensors still deliver, as the caller judges it (the ROS node watches the arrival
+/// of messages on the wall clock; a simulation that lags must not look like a dead sensor).
+struct SensorHealth {
+  /// false: the map no longer updates, so the robot stands still until clouds come back.
+  bool camera_alive = true;
+  /// false: learning pauses (no haptic samples, no probing goals, no push or sampling reflex,
+  /// apparent obstacles without haptic truth are not planned through); exploration goes on.
+  bool bumper_alive = true;
+};
+
 enum class ExplorerState { kRunning, kPaused, kFinished, kStopped };
 /// "running", "paused", "finished", "stopped".
 const char* toString(ExplorerState state);
@@ -76,6 +93,8 @@ struct ExplorerStatus {
   std::size_t decisions = 0;          ///< goal decisions taken
   std::size_t samplings = 0;          ///< times the sampling reflex triggered
   bool looking_around = false;        ///< turning on the spot at a reached goal
+  bool camera_alive = true;           ///< see SensorHealth
+  bool bumper_alive = true;           ///< see SensorHealth
   double last_update_s = 0.0;
 };
 
@@ -103,6 +122,28 @@ class Explorer {
   /// Forgets the map, the haptic model, the predictor and the mission state.
   void reset();
 
+  /// Applies new t_trav, F_trav and I_thr at once, keeping the map, the haptic cells and the
+  /// training set: the layers (p_geom, p_haptic, p_predict, eq. 4) are refreshed here and the
+  /// next update() decides afresh. @throw std::invalid_argument naming the field (nothing
+  /// changed) if the values make ExplorerParams invalid, e.g. F_trav <= 0 or not below
+  /// terrain.max_training_force_N.
+  void setThresholds(const ExplorerThresholds& thresholds);
+  ExplorerThresholds thresholds() const;
+
+  /// Tells the facade which sensors deliver (see SensorHealth); both alive at construction.
+  /// A bumper dying while pushing or sampling ends that reflex.
+  void setSensorHealth(const SensorHealth& health);
+  const SensorHealth& sensorHealth() const { return health_; }
+
+  /// Saves map, haptic cells and training set (TerrainModel::saveState: `path` and
+  /// TerrainModel::hapticStatePath(path)). @throw std::runtime_error naming the file.
+  void saveState(const std::string& path) const;
+  /// Loads what saveState() wrote, so a restarted stack resumes: the layers are refreshed, the
+  /// mission continues from the loaded map (goal, blacklist and reflexes start over, and the
+  /// robot looks around first). On failure throws std::runtime_error naming the file and what
+  /// is wrong, with the current state untouched.
+  void loadState(const std::string& path);
+
   const ExplorerStatus& status() const { return status_; }
   const TerrainModel& terrain() const { return terrain_; }
   TerrainModel& terrain() { return terrain_; }
@@ -118,6 +159,8 @@ class Explorer {
   void startLookAround(double now_s, bool at_goal);
   bool goalStillValid() const;
   bool replanToGoal(const Eigen::Vector2d& robot_xy, double now_s);
+  void restartMission();
+  void maskUnprobedObstacles(const Eigen::Vector2d& robot_xy, StrategyInputs& in) const;
 
   ExplorerParams params_;
   TerrainModel terrain_;
@@ -126,6 +169,7 @@ class Explorer {
   PathFollower follower_;
   ExplorationDecision decision_;
   ExplorerStatus status_;
+  SensorHealth health_;
   double latest_force_N_ = 0.0;
   bool has_force_ = false;
   double last_decision_s_ = -1e18;

@@ -111,6 +111,29 @@ class TerrainModel {
   const HapticMap& haptics() const { return haptics_; }
   const ForcePredictor& predictor() const { return predictor_; }
   const TerrainModelParams& params() const { return params_; }
+  /// Changes t_trav (eq. 5-6), F_trav (eq. 2 for p_haptic and p_predict) and I_thr at run time
+  /// (dynamic_reconfigure). The map, the haptic cells and the training set stay; p_geom, the
+  /// obstacle set, p_predict and eq. (4) are recomputed from the new values at the next
+  /// refresh(). @throw std::invalid_argument naming the field (nothing changed) if the values
+  /// fail TerrainModelParams::validate() (e.g. F_trav not below max_training_force_N).
+  void setThresholds(double step_height_m, double traversable_force_N,
+                     double entropy_threshold_nat);
+
+  /// Saves what a restarted stack needs to resume: the elevation map to `path` (ElevationMap's
+  /// binary format, so the elevation_mapper's load_map reads it too) and the haptic cells (eq. 9
+  /// state) with the GP training set (cell, snapped descriptor, target, in GP order) to
+  /// hapticStatePath(path) as full-precision text. Each file is written atomically.
+  /// @throw std::runtime_error naming the file and the failing step.
+  void saveState(const std::string& path) const;
+  /// Replaces the map, the haptic cells and the training set by those saveState() wrote; the
+  /// GP is rebuilt from the saved samples in their order (the same predictions), the obstacle
+  /// set and the layers at the next refresh(). On any problem (missing or truncated file, wrong
+  /// format, other cell size or descriptor, a training sample without a haptic cell) throws
+  /// std::runtime_error naming the file and what is wrong, leaving this model untouched.
+  void loadState(const std::string& path);
+  /// The file next to `path` that holds the haptic cells and the training set.
+  static std::string hapticStatePath(const std::string& path) { return path + ".haptic"; }
+
   /// Observed area of the elevation map [m^2].
   double observedAreaM2() const;
   /// Forgets everything (map, haptics, predictor, layers).
@@ -131,6 +154,7 @@ class TerrainModel {
   std::unordered_set<CellIndex, CellIndexHash> trained_cells_;
   bool map_changed_ = true;
   bool haptics_changed_ = true;
+  bool thresholds_changed_ = false;  // eq. (4) must be re-fused with new F_trav / I_thr
   Eigen::Vector2d last_cleared_center_ = Eigen::Vector2d::Zero();
   double last_cleared_radius_m_ = 0.0;
 };

@@ -94,6 +94,10 @@ class HapticMap {
   void save(std::ostream& out) const;
   static HapticMap load(std::istream& in, HapticMapParams params = {});
 
+  /// Changes F_trav of eq. (2) at run time; the fused cells stay. @throw std::invalid_argument
+  /// naming the field (nothing changed) if it is negative or not finite.
+  void setTraversableForce(double traversable_force_N);
+
   const HapticMapParams& params() const { return params_; }
 
  private:

@@ -134,6 +134,22 @@ class ForcePredictor {
     }
   }
 
+  /// Changes F_trav and I_thr at run time (dynamic_reconfigure) without touching the training
+  /// set or the posterior: p_predict of every kept prediction is recomputed from its mu_F
+  /// (O(distinct descriptors)). @throw std::invalid_argument naming the field (the predictor is
+  /// unchanged) if the values fail ForcePredictorParams::validate().
+  void setThresholds(double traversable_force_N, double entropy_threshold_nat);
+
+  /// One training sample as the GP holds it.
+  struct TrainingSample {
+    CellIndex cell{};
+    Eigen::VectorXd descriptor;  ///< snapped to descriptor_quantum, as the GP input
+    double force_N = 0.0;        ///< GP target [N]
+  };
+  /// The training set in GP sample order. Feeding it back through addOrUpdateTraining in this
+  /// order rebuilds the same GP (the snapped descriptors snap to themselves).
+  std::vector<TrainingSample> trainingSet() const;
+
   std::size_t trainingSize() const { return training_.size(); }
   std::size_t obstacleCount() const { return obstacles_.size(); }
   /// Number of distinct snapped descriptors among the obstacle cells (= GP queries kept).
@@ -158,7 +174,7 @@ class ForcePredictor {
     std::size_t cells = 0;  // obstacle cells sharing it
   };
   using GroupMap = std::unordered_map<Key, Group, KeyHash>;
-  struct TrainingSample {
+  struct TrainingEntry {
     std::size_t index = 0;  // GP sample index
     double force_N = 0.0;
   };
@@ -176,7 +192,7 @@ class ForcePredictor {
   IncrementalPosterior posterior_;
   GroupMap groups_;  // node-based: element pointers stay valid across rehashes
   std::unordered_map<CellIndex, GroupMap::value_type*, CellIndexHash> obstacles_;
-  std::unordered_map<CellIndex, TrainingSample, CellIndexHash> training_;
+  std::unordered_map<CellIndex, TrainingEntry, CellIndexHash> training_;
   // mu, sigma^2, entropy and p_predict per query slot, refreshed eagerly after every training
   // change (O(distinct descriptors) logs), so reading 100k cells is pure lookups.
   std::vector<ForcePrediction> slot_cache_;
