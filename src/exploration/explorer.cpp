@@ -78,13 +78,16 @@ void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double forc
                               double stamp_s) {
   if (!std::isfinite(force_N)) throw std::invalid_argument("Explorer: bumper force_N is not finite");
   if (!finitePose(T_map_bumper)) throw std::invalid_argument("Explorer: T_map_bumper is not finite");
+  // A bumper declared dead (setSensorHealth) is not trusted: a stray reading neither triggers
+  // the sampling reflex nor becomes haptic ground truth.
+  if (!health_.bumper_alive) return;
   latest_force_N_ = std::max(has_force_ ? latest_force_N_ : 0.0, force_N);
   has_force_ = true;
   // Only contact while pushing into an apparent obstacle, or the 2 s sampling after the force
   // exceeded F_trav (Sec. 5.1), is haptic ground truth for the cells under the bumper edge.
   const ReflexMode mode = reflexes_.mode();
   const bool probing = mode == ReflexMode::kPushThrough || mode == ReflexMode::kSampling;
-  if (probing && health_.bumper_alive && force_N >= params_.contact_force_N) {
+  if (probing && force_N >= params_.contact_force_N) {
     if (terrain_.addBumperForce(T_map_bumper, force_N, stamp_s) > 0) ++status_.haptic_readings;
   }
 }
@@ -121,6 +124,7 @@ void Explorer::reset() {
   look_around_at_goal_ = false;
   only_blacklisted_since_s_ = -1.0;
   started_ = false;
+  redecide_ = false;
   has_clock_ = false;
 }
 
@@ -141,7 +145,7 @@ void Explorer::setThresholds(const ExplorerThresholds& t) {
   reflexes_.setTraversableForce(t.traversable_force_N);
   params_ = next;
   terrain_.refresh();
-  last_decision_s_ = -1e18;  // the goal was chosen under the old thresholds: decide again
+  redecide_ = true;  // the goal was chosen under the old thresholds: choose again
 }
 
 ExplorerThresholds Explorer::thresholds() const {
@@ -154,7 +158,11 @@ ExplorerThresholds Explorer::thresholds() const {
 
 void Explorer::setSensorHealth(const SensorHealth& health) {
   const bool bumper_died = health_.bumper_alive && !health.bumper_alive;
-  const bool camera_back = !health_.camera_alive && health.camera_alive;
+  // What may be planned changes with the bumper (probing, unprobed obstacles), and a map that
+  // aged while the camera was silent deserves a fresh plan: choose the goal again.
+  if (health.bumper_alive != health_.bumper_alive || health.camera_alive != health_.camera_alive) {
+    redecide_ = true;
+  }
   health_ = health;
   status_.camera_alive = health.camera_alive;
   status_.bumper_alive = health.bumper_alive;
@@ -167,9 +175,7 @@ void Explorer::setSensorHealth(const SensorHealth& health) {
       follower_.setPath({});
     }
     has_force_ = false;
-    last_decision_s_ = -1e18;
   }
-  if (camera_back) last_decision_s_ = -1e18;  // the map may have aged: plan on the fresh one
 }
 
 void Explorer::saveState(const std::string& path) const { terrain_.saveState(path); }
@@ -195,6 +201,7 @@ void Explorer::restartMission() {
   looking_around_ = false;
   status_.looking_around = false;
   only_blacklisted_since_s_ = -1.0;
+  redecide_ = false;
 }
 
 void Explorer::startLookAround(double now_s, bool at_goal) {
@@ -455,12 +462,13 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     if (look_around_at_goal_) strategy_.reportFailure(look_around_goal_, now_s);
     last_decision_s_ = -1e18;
   }
-  const bool due = now_s - last_decision_s_ >= params_.replan_period_s;
+  const bool due = redecide_ || now_s - last_decision_s_ >= params_.replan_period_s;
   if (!reflex_active && (due || reflex.request_replan || follower_.done())) {
     terrain_.refresh();
     last_decision_s_ = now_s;
-    const bool keep = !reflex.request_replan && !follower_.done() && goalStillValid() &&
-                      now_s - goal_since_s_ < params_.max_goal_commitment_s;
+    const bool keep = !redecide_ && !reflex.request_replan && !follower_.done() &&
+                      goalStillValid() && now_s - goal_since_s_ < params_.max_goal_commitment_s;
+    redecide_ = false;
     if (!keep || !replanToGoal(robot_xy, now_s)) {
       if (keep) strategy_.reportFailure(decision_.goal, now_s);  // no longer reachable
       decide(robot_xy, now_s);

@@ -107,7 +107,8 @@ class Explorer {
   void addCloud(const Eigen::Isometry3d& T_map_sensor, const ColoredPointCloud& cloud_sensor,
                 double stamp_s);
   /// A calibrated bumper force and the bumper pose. It feeds the reflexes always and the haptic
-  /// model while pushing into or sampling an obstacle. @throw std::invalid_argument on NaN.
+  /// model while pushing into or sampling an obstacle; ignored while the bumper is declared dead
+  /// (setSensorHealth). @throw std::invalid_argument on NaN.
   void addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N, double stamp_s);
 
   /// One control step: refreshes the layers when due, decides (Alg. 2), runs the reflexes and
@@ -180,6 +181,7 @@ class Explorer {
   CellIndex look_around_goal_{};
   double look_around_until_s_ = 0.0;
   bool started_ = false;
+  bool redecide_ = false;  // thresholds or sensor health changed: choose the goal afresh
   bool has_clock_ = false;
   double last_now_s_ = 0.0;
 };

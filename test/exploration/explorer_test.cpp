@@ -1,0 +1,252 @@
+// The Explorer facade at run time: thresholds changed live (dynamic_reconfigure), sensors that
+// stop, goals that become unreachable, and a saved state a restarted stack resumes from.
+#include "haptic_exploration/exploration/explorer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace haptic_exploration {
+namespace {
+
+const Rgb8 kFloor{150, 150, 145};
+const Rgb8 kWood{140, 95, 55};
+const Rgb8 kPurple{110, 40, 140};
+
+/// A noiseless cloud in the map frame: floor x in [0, 2], y in [-1, 1] at z = 0, and a 0.5 m
+/// wall of `wall_color` at x in [1.5, 1.6].
+ColoredPointCloud scene(Rgb8 wall_color) {
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<Rgb8> cols;
+  for (float x = 0.01f; x < 2.0f; x += 0.02f) {
+    for (float y = -0.99f; y < 1.0f; y += 0.02f) {
+      const bool wall = x >= 1.5f && x < 1.6f;
+      pts.emplace_back(x, y, wall ? 0.5f : 0.0f);
+      cols.push_back(wall ? wall_color : kFloor);
+    }
+  }
+  ColoredPointCloud cloud;
+  cloud.resize(static_cast<Eigen::Index>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    cloud.points.col(static_cast<Eigen::Index>(i)) = pts[i];
+    cloud.colors[i] = cols[i];
+  }
+  return cloud;
+}
+
+ExplorerParams quietParams() {
+  ExplorerParams p;
+  p.terrain.map.carving_enabled = false;
+  p.terrain.map.min_range_m = 0.0;
+  p.look_around_rate_rps = 0.0;  // decide at once
+  return p;
+}
+
+Eigen::Isometry3d at(double x, double y) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, 0.0);
+  return T;
+}
+
+Eigen::Isometry3d bumperAt(double x, double y) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, 0.05);
+  return T;
+}
+
+bool moves(const VelocityCommand& c) {
+  return c.vx_mps != 0.0 || c.vy_mps != 0.0 || c.yaw_rate_rps != 0.0;
+}
+
+/// An explorer that has pushed `force_N` into the wall at (1.52, 0).
+Explorer touchedExplorer(Rgb8 wall, double force_N, ExplorerParams p = quietParams()) {
+  Explorer explorer(p);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), scene(wall), 0.0);
+  explorer.terrain().refresh();
+  for (int i = 0; i < 10; ++i) {
+    explorer.terrain().addBumperForce(bumperAt(1.52, 0.0), force_N, 0.01 * i);
+  }
+  explorer.update(at(0.5, 0.0), 1.0);
+  return explorer;
+}
+
+TEST(Explorer, SetThresholdsAppliesLiveKeepingMapHapticsAndTrainingSet) {
+  Explorer explorer = touchedExplorer(kWood, 3.0);
+  const TerrainModel& t = explorer.terrain();
+  const CellIndex touched = t.map().toIndex({1.52, 0.0});
+  const CellIndex far = t.map().toIndex({1.55, -0.6});
+  // 3 N > F_trav = 2 N: the touched cell (p_haptic) and its colour (p_predict, mu_F = 3 N: the
+  // prior mean is the one training value) are untraversable.
+  ASSERT_EQ(t.layers().traversable[touched], 0);
+  ASSERT_EQ(t.layers().traversable[far], 0);
+  const std::size_t training = t.predictor().trainingSize();
+  const std::size_t haptic = t.haptics().size();
+  const std::size_t observed = t.map().observedCells();
+  ASSERT_GT(training, 0u);
+
+  ExplorerThresholds th = explorer.thresholds();
+  EXPECT_EQ(th.traversable_force_N, 2.0);
+  th.traversable_force_N = 4.0;
+  th.entropy_threshold_nat = 0.4;
+  explorer.setThresholds(th);
+  // Applied at once, nothing forgotten.
+  EXPECT_EQ(t.layers().traversable[touched], 1);
+  EXPECT_EQ(t.layers().traversable[far], 1);
+  EXPECT_EQ(t.predictor().trainingSize(), training);
+  EXPECT_EQ(t.haptics().size(), haptic);
+  EXPECT_EQ(t.map().observedCells(), observed);
+  // Every copy of each threshold moved together.
+  const ExplorerParams& p = explorer.params();
+  EXPECT_EQ(p.reflexes.traversable_force_n, 4.0);
+  EXPECT_EQ(p.terrain.haptic.traversable_force_N, 4.0);
+  EXPECT_EQ(p.terrain.predictor.traversable_force_N, 4.0);
+  EXPECT_EQ(p.strategy.prediction_entropy_threshold_nat, 0.4);
+  EXPECT_EQ(p.terrain.predictor.entropy_threshold_nat, 0.4);
+  EXPECT_EQ(explorer.thresholds().entropy_threshold_nat, 0.4);
+  // The next step decides again on the new layers.
+  const std::size_t decisions = explorer.status().decisions;
+  explorer.update(at(0.5, 0.0), 1.1);
+  EXPECT_GT(explorer.status().decisions, decisions);
+}
+
+TEST(Explorer, InvalidThresholdsNameTheFieldAndKeepTheOldOnes) {
+  Explorer explorer = touchedExplorer(kWood, 3.0);
+  ExplorerThresholds bad = explorer.thresholds();
+  bad.traversable_force_N = 0.0;
+  try {
+    explorer.setThresholds(bad);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("traversable_force"), std::string::npos) << e.what();
+  }
+  bad = explorer.thresholds();
+  bad.step_height_m = std::nan("");
+  EXPECT_THROW(explorer.setThresholds(bad), std::invalid_argument);
+  EXPECT_EQ(explorer.thresholds().traversable_force_N, 2.0);
+  EXPECT_EQ(explorer.thresholds().step_height_m, 0.12);
+  EXPECT_EQ(explorer.params().reflexes.traversable_force_n, 2.0);
+  EXPECT_EQ(explorer.terrain().params().geometry.max_step_height_m, 0.12);
+}
+
+TEST(Explorer, DeadCameraStandsStillUntilCloudsComeBack) {
+  ExplorerParams p = quietParams();
+  p.look_around_rate_rps = 0.5;
+  Explorer explorer(p);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), scene(kWood), 0.0);
+  ASSERT_TRUE(moves(explorer.update(at(0.5, 0.0), 0.0)));  // looking around
+  explorer.setSensorHealth({false, true});
+  EXPECT_FALSE(explorer.status().camera_alive);
+  for (double t = 0.1; t < 3.0; t += 0.1) {
+    EXPECT_FALSE(moves(explorer.update(at(0.5, 0.0), t))) << t;
+  }
+  EXPECT_EQ(explorer.status().state, ExplorerState::kRunning);
+  explorer.setSensorHealth({true, true});
+  EXPECT_TRUE(explorer.status().camera_alive);
+  EXPECT_TRUE(moves(explorer.update(at(0.5, 0.0), 3.0)));
+}
+
+TEST(Explorer, DeadBumperPausesProbingButTheMissionGoesOn) {
+  ExplorerParams p = quietParams();
+  p.min_information_gain = 1e12;  // nothing left to explore: only probing remains (Alg. 2)
+  Explorer explorer(p);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), scene(kWood), 0.0);
+  explorer.update(at(0.5, 0.0), 0.0);
+  ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
+  explorer.setSensorHealth({true, false});
+  EXPECT_FALSE(explorer.status().bumper_alive);
+  explorer.update(at(0.5, 0.0), 0.1);
+  // Probing needs the bumper: the mission waits (blocked, turning), it does not finish.
+  EXPECT_EQ(explorer.status().reason, DecisionReason::kBlocked) << explorer.status().detail;
+  EXPECT_EQ(explorer.status().state, ExplorerState::kRunning);
+  EXPECT_NE(explorer.status().detail.find("bumper"), std::string::npos);
+  EXPECT_EQ(explorer.status().reflex, ReflexMode::kFollowPath);
+  // A stray reading while the bumper counts as dead is ignored: no sampling, no haptic cell.
+  explorer.addBumperForce(bumperAt(1.52, 0.0), 5.0, 0.2);
+  EXPECT_EQ(explorer.terrain().haptics().size(), 0u);
+  explorer.setSensorHealth({true, true});
+  explorer.update(at(0.5, 0.0), 0.3);
+  EXPECT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
+}
+
+TEST(Explorer, DeadBumperPlansNoPathThroughUnprobedApparentObstacles) {
+  // Purple pushed with 1 N: the whole purple wall is predicted traversable.
+  Explorer explorer = touchedExplorer(kPurple, 1.0);
+  const TerrainModel& t = explorer.terrain();
+  ASSERT_EQ(t.layers().traversable[t.map().toIndex({1.55, -0.6})], 1);
+  explorer.setSensorHealth({true, false});
+  explorer.update(at(0.5, 0.0), 2.0);
+  ASSERT_EQ(explorer.status().reason, DecisionReason::kExplore) << explorer.status().detail;
+  ASSERT_TRUE(explorer.status().has_goal);
+  for (const CellIndex c : explorer.lastDecision().path) {
+    const bool unprobed = t.layers().geometric.valueOr(c, kGeomUnknown) == kGeomObstacle &&
+                          std::isnan(t.layers().haptic_force.valueOr(c, std::nanf("")));
+    EXPECT_FALSE(unprobed) << "path crosses (" << c.x << ", " << c.y << ")";
+  }
+}
+
+TEST(Explorer, GoalsWithoutProgressAreBlacklistedTheNextTakenAndTheMissionEnds) {
+  ExplorerParams p = quietParams();
+  p.strategy.progress_timeout_s = 3.0;
+  p.finish_when_only_blacklisted_s = 5.0;
+  Explorer explorer(p);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), scene(kWood), 0.0);
+  // The robot never moves (stuck legs): every goal it picks makes no progress.
+  std::set<std::pair<int, int>> goals;
+  double t = 0.0;
+  for (; t < 600.0 && explorer.status().state == ExplorerState::kRunning; t += 0.5) {
+    explorer.update(at(0.5, 0.0), t);
+    if (explorer.status().has_goal) {
+      const CellIndex g = explorer.lastDecision().goal;
+      goals.insert({g.x, g.y});
+    }
+  }
+  EXPECT_GE(goals.size(), 2u) << "the next goal was never taken";
+  EXPECT_EQ(explorer.status().state, ExplorerState::kFinished) << explorer.status().detail;
+  EXPECT_NE(explorer.status().detail.find("every goal left was tried"), std::string::npos)
+      << explorer.status().detail;
+  EXPECT_LT(t, 600.0);
+}
+
+TEST(Explorer, AReloadedExplorerPredictsTheSameAndResumes) {
+  Explorer explorer = touchedExplorer(kPurple, 1.0);
+  const std::string path = testing::TempDir() + "/explorer_state.map";
+  explorer.saveState(path);
+  Explorer restarted(quietParams());
+  restarted.loadState(path);
+  const TerrainLayers& a = explorer.terrain().layers();
+  const TerrainLayers& b = restarted.terrain().layers();
+  ASSERT_EQ(b.predicted_force.origin(), a.predicted_force.origin());
+  ASSERT_EQ(b.predicted_force.size(), a.predicted_force.size());
+  std::size_t predicted = 0;
+  for (std::size_t i = 0; i < a.predicted_force.size(); ++i) {
+    const float fa = a.predicted_force.data()[i], fb = b.predicted_force.data()[i];
+    ASSERT_EQ(std::isnan(fa), std::isnan(fb));
+    if (std::isnan(fa)) continue;
+    ++predicted;
+    EXPECT_EQ(fb, fa);
+  }
+  EXPECT_GT(predicted, 0u);
+  EXPECT_EQ(b.traversable.data(), a.traversable.data());
+  EXPECT_EQ(restarted.status().training_samples, explorer.terrain().predictor().trainingSize());
+  EXPECT_EQ(restarted.status().haptic_cells, explorer.terrain().haptics().size());
+  EXPECT_GT(restarted.status().observed_area_m2, 0.0);
+  // It resumes: the next step plans on the loaded map.
+  restarted.update(at(0.5, 0.0), 10.0);
+  EXPECT_EQ(restarted.status().reason, DecisionReason::kExplore) << restarted.status().detail;
+  // A bad file is an error naming it; the loaded state stays.
+  try {
+    restarted.loadState(testing::TempDir() + "/missing_state.map");
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing_state.map"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(restarted.terrain().map().observedCells(), explorer.terrain().map().observedCells());
+  EXPECT_EQ(restarted.terrain().predictor().trainingSize(),
+            explorer.terrain().predictor().trainingSize());
+}
+
+}  // namespace
+}  // namespace haptic_exploration
