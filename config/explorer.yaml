@@ -11,6 +11,8 @@ tile_size: 16
 cloud_queue_size: 5
 max_linear_mps: 0.1
 max_angular_rps: 0.5
+camera_timeout_s: 5.0
+bumper_timeout_s: 5.0
 explorer:
   terrain:
     map:

@@ -16,3 +16,7 @@ uint32 training_samples   # GP training set size
 uint32 decisions          # goal decisions taken
 uint32 samplings          # times the sampling reflex triggered
 uint32 candidate_goals    # candidates of the last decision
+bool camera_alive         # false: no cloud for camera_timeout_s (wall): the robot stands still
+bool bumper_alive         # false: no bumper force for bumper_timeout_s (wall): learning pauses
+float64 camera_silent_s   # wall time since the last cloud [s]
+float64 bumper_silent_s   # wall time since the last bumper force [s]

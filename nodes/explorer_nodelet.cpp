@@ -3,7 +3,10 @@
 // tf2_ros::MessageFilter; calibrated bumper forces come from the haptic_fuser (bumper/force).
 // Publishes cmd_vel, ~status, ~path, ~goal, ~candidates, and the facade's layers as changed tiles
 // (~map_updates) plus ~map_cloud / ~traversability for rviz. Services ~start ~pause ~resume
-// ~stop ~reset, ~save_map ~load_map.
+// ~stop ~reset, ~save_map ~load_map (the elevation map), ~save_state ~load_state (map, haptic
+// cells and training set: a restarted stack resumes). t_trav, F_trav and I_thr are applied live
+// from dynamic_reconfigure. A camera that stops (no cloud for camera_timeout_s, wall clock)
+// stops the robot; a bumper that stops pauses learning; both show in ~status.
 
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -82,7 +85,9 @@ class ExplorerNode {
                  trigger("resume", &ExplorerNode::start), trigger("stop", &ExplorerNode::stop),
                  trigger("reset", &ExplorerNode::reset),
                  pnh_.advertiseService("save_map", &ExplorerNode::onSave, this),
-                 pnh_.advertiseService("load_map", &ExplorerNode::onLoad, this)};
+                 pnh_.advertiseService("load_map", &ExplorerNode::onLoad, this),
+                 pnh_.advertiseService("save_state", &ExplorerNode::onSaveState, this),
+                 pnh_.advertiseService("load_state", &ExplorerNode::onLoadState, this)};
     control_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.control_rate_hz),
                                      [this](const ros::TimerEvent&) { control(); });
     map_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.map_rate_hz),
@@ -122,23 +127,37 @@ class ExplorerNode {
     reconfigure_.setCallback([this](haptic_exploration::ExplorerConfig& c, std::uint32_t) {
       config_.max_linear_mps = c.linear_speed_mps;  // live: the node clamps cmd_vel
       config_.max_angular_rps = c.angular_speed_radps;
-      auto& p = config_.explorer;
-      const bool thresholds_changed = p.terrain.geometry.max_step_height_m != c.t_trav_m ||
-                                      p.reflexes.traversable_force_n != c.f_trav_n ||
-                                      p.strategy.prediction_entropy_threshold_nat != c.i_thr_nat;
-      p.terrain.geometry.max_step_height_m = c.t_trav_m;
-      p.terrain.haptic.traversable_force_N = c.f_trav_n;
-      p.terrain.predictor.traversable_force_N = c.f_trav_n;
-      p.reflexes.traversable_force_n = c.f_trav_n;
-      p.strategy.prediction_entropy_threshold_nat = c.i_thr_nat;
-      if (thresholds_changed) {
-        ROS_WARN("explorer: t_trav, F_trav and I_thr are built into the facade's models; the new "
-                 "values apply at the next ~reset");
+      const ExplorerThresholds old = explorer_.thresholds();
+      if (old.step_height_m == c.t_trav_m && old.traversable_force_N == c.f_trav_n &&
+          old.entropy_threshold_nat == c.i_thr_nat) {
+        return;
+      }
+      try {
+        // Live: the map, the haptic cells and the training set stay; the layers and the goal
+        // are recomputed with the new values.
+        explorer_.setThresholds({c.t_trav_m, c.f_trav_n, c.i_thr_nat});
+        auto& p = config_.explorer;  // and a ~reset starts from them
+        p.terrain.geometry.max_step_height_m = c.t_trav_m;
+        p.terrain.haptic.traversable_force_N = c.f_trav_n;
+        p.terrain.predictor.traversable_force_N = c.f_trav_n;
+        p.terrain.predictor.entropy_threshold_nat = c.i_thr_nat;
+        p.reflexes.traversable_force_n = c.f_trav_n;
+        p.strategy.prediction_entropy_threshold_nat = c.i_thr_nat;
+        ROS_INFO("explorer: t_trav %.3f m, F_trav %.2f N, I_thr %.3f nat applied", c.t_trav_m,
+                 c.f_trav_n, c.i_thr_nat);
+      } catch (const std::invalid_argument& e) {
+        ROS_WARN("explorer: thresholds refused (%s); keeping t_trav %.3f m, F_trav %.2f N, "
+                 "I_thr %.3f nat", e.what(), old.step_height_m, old.traversable_force_N,
+                 old.entropy_threshold_nat);
+        c.t_trav_m = old.step_height_m;  // dynamic_reconfigure shows the values in force
+        c.f_trav_n = old.traversable_force_N;
+        c.i_thr_nat = old.entropy_threshold_nat;
       }
     });
   }
 
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    last_cloud_wall_ = ros::WallTime::now();  // the camera delivers, even an empty or bad cloud
     try {
       const ColoredPointCloud cloud = fromPointCloud2(*msg);
       if (cloud.size() == 0) {
@@ -147,7 +166,6 @@ class ExplorerNode {
       }
       explorer_.addCloud(transformAt(msg->header.frame_id, msg->header.stamp), cloud,
                          msg->header.stamp.toSec());
-      last_cloud_wall_ = ros::WallTime::now();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(5.0, "explorer: cloud dropped: %s", e.what());
     }
@@ -182,7 +200,7 @@ class ExplorerNode {
     if (now.isZero()) return;  // no /clock yet
     checkTime(now);
     if (start_stamp_.isZero()) start_stamp_ = now;
-    warnIfSilent();
+    watchSensors();
     geometry_msgs::Twist twist;
     try {
       const Eigen::Isometry3d T_map_base = transformAt(config_.base_frame, ros::Time(0));
@@ -202,16 +220,29 @@ class ExplorerNode {
     }
   }
 
-  void warnIfSilent() {
+  // Sensor liveness on the wall clock (a simulation that runs slower or faster than real time
+  // must not look like a dead sensor), handed to the facade, which defines what follows.
+  void watchSensors() {
     const ros::WallTime wall = ros::WallTime::now();
-    if ((wall - last_cloud_wall_).toSec() > 5.0) {
-      ROS_WARN_THROTTLE(10.0, "explorer: no cloud for %.0f s (wall): the map is not updated",
-                        (wall - last_cloud_wall_).toSec());
+    camera_silent_s_ = (wall - last_cloud_wall_).toSec();
+    bumper_silent_s_ = (wall - last_force_wall_).toSec();
+    SensorHealth health;
+    health.camera_alive = camera_silent_s_ <= config_.camera_timeout_s;
+    health.bumper_alive = bumper_silent_s_ <= config_.bumper_timeout_s;
+    const SensorHealth before = explorer_.sensorHealth();
+    if (!health.camera_alive) {
+      ROS_WARN_THROTTLE(10.0, "explorer: no cloud for %.0f s (wall): standing still until clouds "
+                        "come back", camera_silent_s_);
+    } else if (!before.camera_alive) {
+      ROS_INFO("explorer: clouds are back, moving on");
     }
-    if ((wall - last_force_wall_).toSec() > 5.0) {
+    if (!health.bumper_alive) {
       ROS_WARN_THROTTLE(10.0, "explorer: no bumper force for %.0f s (wall): learning pauses, "
-                        "exploration goes on", (wall - last_force_wall_).toSec());
+                        "exploration goes on", bumper_silent_s_);
+    } else if (!before.bumper_alive) {
+      ROS_INFO("explorer: bumper forces are back, learning resumes");
     }
+    explorer_.setSensorHealth(health);
   }
 
   void publishStatus(ros::Time now) {
@@ -234,6 +265,10 @@ class ExplorerNode {
     msg.decisions = static_cast<std::uint32_t>(s.decisions);
     msg.samplings = static_cast<std::uint32_t>(s.samplings);
     msg.candidate_goals = static_cast<std::uint32_t>(explorer_.lastDecision().candidates.size());
+    msg.camera_alive = s.camera_alive;
+    msg.bumper_alive = s.bumper_alive;
+    msg.camera_silent_s = camera_silent_s_;
+    msg.bumper_silent_s = bumper_silent_s_;
     status_pub_.publish(msg);
   }
 
@@ -362,6 +397,34 @@ class ExplorerNode {
     return true;
   }
 
+  bool onSaveState(SaveFile::Request& req, SaveFile::Response& res) {
+    try {
+      explorer_.saveState(req.path);
+      res.success = true;
+      res.message = "map written to " + req.path + ", haptic cells and training set to " +
+                    TerrainModel::hapticStatePath(req.path);
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+    }
+    return true;
+  }
+
+  bool onLoadState(LoadFile::Request& req, LoadFile::Response& res) {
+    try {
+      explorer_.loadState(req.path);
+      tiles_.requestFull();
+      const ExplorerStatus& s = explorer_.status();
+      res.success = true;
+      res.message = "resumed from " + req.path + ": " + std::to_string(s.haptic_cells) +
+                    " haptic cells, " + std::to_string(s.training_samples) + " training samples";
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();  // nothing was replaced
+    }
+    return true;
+  }
+
   struct Less {
     bool operator()(CellIndex a, CellIndex b) const { return a < b; }
   };
@@ -387,6 +450,8 @@ class ExplorerNode {
   ros::Time start_stamp_;
   ros::WallTime last_cloud_wall_ = ros::WallTime::now();
   ros::WallTime last_force_wall_ = ros::WallTime::now();
+  double camera_silent_s_ = 0.0;
+  double bumper_silent_s_ = 0.0;
   std::size_t published_decisions_ = 0;
 };
 

@@ -203,8 +203,16 @@ struct ExplorerSettings {
   bool learning = true;                ///< false: the paper's baseline (overrides terrain's)
   double max_linear_mps = 0.1;         ///< cmd_vel clamp, dynamic_reconfigure-able
   double max_angular_rps = 0.5;
+  /// No cloud for this long (wall clock) -> the camera counts as stopped: a throttled warning
+  /// and the robot stands still until clouds come back [s].
+  double camera_timeout_s = 5.0;
+  /// No bumper force for this long (wall clock) -> the bumper counts as stopped: a throttled
+  /// warning, learning pauses, exploration goes on [s].
+  double bumper_timeout_s = 5.0;
   std::string validate() const {
     if (!(control_rate_hz > 0.0)) return "control_rate_hz must be > 0";
+    if (!(camera_timeout_s > 0.0)) return "camera_timeout_s must be > 0";
+    if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
     if (!(map_rate_hz > 0.0)) return "map_rate_hz must be > 0";
     if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
@@ -227,6 +235,8 @@ void visitFields(V& v, ExplorerSettings& c) {
   v("learning", c.learning);
   v("max_linear_mps", c.max_linear_mps);
   v("max_angular_rps", c.max_angular_rps);
+  v("camera_timeout_s", c.camera_timeout_s);
+  v("bumper_timeout_s", c.bumper_timeout_s);
   visitNamespace(v, "explorer", c.explorer);
 }
 
