@@ -239,14 +239,15 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
       if (v < params_.min_information_gain) v = 0.f;
     }
   }
-  if (terrain_.params().learning_enabled && !health_.bumper_alive) maskUnprobedObstacles(robot_xy, in);
-  if (terrain_.params().learning_enabled && health_.bumper_alive) {
+  const bool learning = terrain_.params().learning_enabled;
+  if (learning && !health_.bumper_alive) maskUnprobedObstacles(robot_xy, in);
+  if (learning && health_.bumper_alive) {
     in.predicted_entropy = layers.predicted_entropy;
     in.predictor_learned = terrain_.predictor().learned();
   } else {
-    // Baseline (or a dead bumper): apparent obstacles are untraversable and never probed, so the
-    // mission ends when geometric exploration does. An all-NaN entropy layer with "learned" gives no probe
-    // goal (eq. 25 finds nothing above I_thr).
+    // Baseline (or a dead bumper): apparent obstacles are untraversable and never probed, so
+    // the mission ends when geometric exploration does. An all-NaN entropy layer with "learned"
+    // gives no probe goal (eq. 25 finds nothing above I_thr).
     in.predicted_entropy = GridLayer<float>(layers.traversable.origin(), layers.traversable.width(),
                                             layers.traversable.height(),
                                             std::numeric_limits<float>::quiet_NaN());
