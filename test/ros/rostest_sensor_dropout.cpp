@@ -12,6 +12,7 @@
 #include <haptic_exploration/MissionStatus.h>
 #include <haptic_exploration/SaveFile.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
@@ -99,6 +100,13 @@ class SensorDropout : public testing::Test {
                                                      ++commands_;
                                                      if (moving(*m)) ++moving_commands_;
                                                    });
+    log_sub_ = nh_.subscribe<rosgraph_msgs::Log>("/rosout", 100,
+                                                 [this](const rosgraph_msgs::Log::ConstPtr& m) {
+                                                   if (m->name == "/explorer" &&
+                                                       m->level == rosgraph_msgs::Log::WARN) {
+                                                     warnings_.push_back(m->msg);
+                                                   }
+                                                 });
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/camera/depth/color/points", 2);
     force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("/bumper/force", 50);
     std_msgs::Header header;
@@ -130,7 +138,15 @@ class SensorDropout : public testing::Test {
 
   ros::NodeHandle nh_;
   tf2_ros::StaticTransformBroadcaster tf_;
-  ros::Subscriber status_sub_, cmd_sub_;
+  bool warned(const std::string& text) const {
+    for (const std::string& w : warnings_) {
+      if (w.find(text) != std::string::npos) return true;
+    }
+    return false;
+  }
+
+  ros::Subscriber status_sub_, cmd_sub_, log_sub_;
+  std::vector<std::string> warnings_;
   ros::Publisher cloud_pub_, force_pub_;
   ros::WallTimer cloud_timer_, force_timer_;
   sensor_msgs::PointCloud2 cloud_;
@@ -144,6 +160,8 @@ TEST_F(SensorDropout, ASilentBumperPausesLearningWhileExplorationGoesOn) {
   ASSERT_TRUE(spinUntil([this] { return !status_.bumper_alive; }, 10.0))
       << "bumper silent for " << status_.bumper_silent_s << " s but reported alive";
   EXPECT_GT(status_.bumper_silent_s, 1.0);
+  EXPECT_TRUE(spinUntil([this] { return warned("no bumper force"); }, 5.0))
+      << "no warning on /rosout";
   const std::uint32_t samples = status_.haptic_samples;
   moving_commands_ = 0;
   bool probed = false;
@@ -165,6 +183,7 @@ TEST_F(SensorDropout, ASilentCameraStopsTheRobotUntilCloudsComeBack) {
   camera_on_ = false;
   ASSERT_TRUE(spinUntil([this] { return !status_.camera_alive; }, 10.0))
       << "camera silent for " << status_.camera_silent_s << " s but reported alive";
+  EXPECT_TRUE(spinUntil([this] { return warned("no cloud for"); }, 5.0)) << "no warning on /rosout";
   spinFor(0.3);  // commands already in flight
   const std::size_t commands = commands_;
   moving_commands_ = 0;
