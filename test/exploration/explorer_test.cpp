@@ -3,8 +3,10 @@
 #include "haptic_exploration/exploration/explorer.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -212,7 +214,8 @@ TEST(Explorer, GoalsWithoutProgressAreBlacklistedTheNextTakenAndTheMissionEnds) 
 
 TEST(Explorer, AReloadedExplorerPredictsTheSameAndResumes) {
   Explorer explorer = touchedExplorer(kPurple, 1.0);
-  const std::string path = testing::TempDir() + "/explorer_state.map";
+  const std::string path =
+      testing::TempDir() + "/" + std::to_string(::getpid()) + "_explorer_state.map";
   explorer.saveState(path);
   Explorer restarted(quietParams());
   restarted.loadState(path);
@@ -246,6 +249,8 @@ TEST(Explorer, AReloadedExplorerPredictsTheSameAndResumes) {
   EXPECT_EQ(restarted.terrain().map().observedCells(), explorer.terrain().map().observedCells());
   EXPECT_EQ(restarted.terrain().predictor().trainingSize(),
             explorer.terrain().predictor().trainingSize());
+  std::remove(path.c_str());
+  std::remove(TerrainModel::hapticStatePath(path).c_str());
 }
 
 }  // namespace

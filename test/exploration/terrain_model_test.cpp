@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -260,7 +262,15 @@ ColoredPointCloud floorAndStep(float height_m, Rgb8 low, Rgb8 high) {
   return cloud;
 }
 
-std::string tempPath(const std::string& name) { return testing::TempDir() + "/" + name; }
+// Per process: the same test may run in another checkout at the same time.
+std::string tempPath(const std::string& name) {
+  return testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
+}
+
+void removeState(const std::string& path) {
+  std::remove(path.c_str());
+  std::remove(TerrainModel::hapticStatePath(path).c_str());
+}
 
 TEST(TerrainModel, RaisingFtravFlipsPHapticAndPPredictAndKeepsTheTrainingSet) {
   TerrainModel model(noCarving());
@@ -409,6 +419,7 @@ TEST(TerrainModel, SavedStateReloadsMapHapticCellsAndTrainingSetExactly) {
   const CellIndex wood = model.map().toIndex({1.55, 0.8});
   EXPECT_EQ(b.traversable[fabric], 1);
   EXPECT_EQ(b.traversable[wood], 0);
+  removeState(path);
 }
 
 TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
@@ -429,8 +440,10 @@ TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
   };
   std::ifstream in(TerrainModel::hapticStatePath(path));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<std::string> written{path};
   auto variant = [&](const std::string& name, const std::string& haptic_text) {
     const std::string p = tempPath(name);
+    written.push_back(p);
     model.map().save(p);
     std::ofstream(TerrainModel::hapticStatePath(p)) << haptic_text;
     return p;
@@ -438,6 +451,7 @@ TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
   // Missing map, missing haptic file.
   EXPECT_NE(loadError(tempPath("no_such_state.map")).find("no_such_state.map"), std::string::npos);
   const std::string lonely = tempPath("state_without_haptics.map");
+  written.push_back(lonely);
   model.map().save(lonely);
   std::remove(TerrainModel::hapticStatePath(lonely).c_str());
   EXPECT_NE(loadError(lonely).find(".haptic: cannot open"), std::string::npos) << loadError(lonely);
@@ -464,6 +478,7 @@ TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
   EXPECT_EQ(target.haptics().size(), haptic);
   EXPECT_EQ(target.predictor().trainingSize(), training);
   EXPECT_NO_THROW(target.loadState(path));
+  for (const std::string& p : written) removeState(p);
 }
 
 }  // namespace

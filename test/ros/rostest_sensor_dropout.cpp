@@ -15,9 +15,11 @@
 #include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <string>
 #include <utility>
@@ -225,7 +227,8 @@ TEST_F(SensorDropout, ThresholdsChangeLiveAndBadOnesAreRefused) {
 }
 
 TEST_F(SensorDropout, StateSavesAndReloadsAndABadFileIsAnAnswer) {
-  const std::string path = "/tmp/haptic_exploration_rostest_state.map";
+  const std::string path =
+      "/tmp/haptic_exploration_rostest_state_" + std::to_string(::getpid()) + ".map";
   SaveFile save;
   save.request.path = path;
   ASSERT_TRUE(ros::service::waitForService("/explorer/save_state", ros::Duration(10.0)));
@@ -244,6 +247,8 @@ TEST_F(SensorDropout, StateSavesAndReloadsAndABadFileIsAnAnswer) {
       << load.response.message;
   expectAlive("save/load state");
   EXPECT_GE(status_.explored_area_m2, area - 1e-9);  // the failed load lost nothing
+  std::remove(path.c_str());
+  std::remove((path + ".haptic").c_str());
 }
 
 TEST_F(SensorDropout, GoalsThatCannotBeReachedAreReplacedWithoutAHang) {
