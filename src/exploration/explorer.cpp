@@ -78,6 +78,9 @@ void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double forc
                               double stamp_s) {
   if (!std::isfinite(force_N)) throw std::invalid_argument("Explorer: bumper force_N is not finite");
   if (!finitePose(T_map_bumper)) throw std::invalid_argument("Explorer: T_map_bumper is not finite");
+  // A bumper declared dead (setSensorHealth) is not trusted: a stray reading neither triggers
+  // the sampling reflex nor becomes haptic ground truth.
+  if (!health_.bumper_alive) return;
   latest_force_N_ = std::max(has_force_ ? latest_force_N_ : 0.0, force_N);
   has_force_ = true;
   // Only contact while pushing into an apparent obstacle, or the 2 s sampling after the force
@@ -112,6 +115,8 @@ void Explorer::reset() {
   follower_.setPath({});
   decision_ = ExplorationDecision{};
   status_ = ExplorerStatus{};
+  status_.camera_alive = health_.camera_alive;
+  status_.bumper_alive = health_.bumper_alive;
   latest_force_N_ = 0.0;
   has_force_ = false;
   last_decision_s_ = -1e18;
@@ -119,7 +124,84 @@ void Explorer::reset() {
   look_around_at_goal_ = false;
   only_blacklisted_since_s_ = -1.0;
   started_ = false;
+  redecide_ = false;
   has_clock_ = false;
+}
+
+void Explorer::setThresholds(const ExplorerThresholds& t) {
+  ExplorerParams next = params_;
+  next.terrain.geometry.max_step_height_m = t.step_height_m;
+  next.terrain.haptic.traversable_force_N = t.traversable_force_N;
+  next.terrain.predictor.traversable_force_N = t.traversable_force_N;
+  next.terrain.predictor.entropy_threshold_nat = t.entropy_threshold_nat;
+  next.strategy.prediction_entropy_threshold_nat = t.entropy_threshold_nat;
+  next.reflexes.traversable_force_n = t.traversable_force_N;
+  if (const std::string m = next.validate(); !m.empty()) {
+    throw std::invalid_argument("Explorer::setThresholds: " + m);
+  }
+  // All of next is valid, so none of the component setters below can throw.
+  terrain_.setThresholds(t.step_height_m, t.traversable_force_N, t.entropy_threshold_nat);
+  strategy_.setPredictionEntropyThreshold(t.entropy_threshold_nat);
+  reflexes_.setTraversableForce(t.traversable_force_N);
+  params_ = next;
+  terrain_.refresh();
+  redecide_ = true;  // the goal was chosen under the old thresholds: choose again
+}
+
+ExplorerThresholds Explorer::thresholds() const {
+  ExplorerThresholds t;
+  t.step_height_m = params_.terrain.geometry.max_step_height_m;
+  t.traversable_force_N = params_.terrain.haptic.traversable_force_N;
+  t.entropy_threshold_nat = params_.strategy.prediction_entropy_threshold_nat;
+  return t;
+}
+
+void Explorer::setSensorHealth(const SensorHealth& health) {
+  const bool bumper_died = health_.bumper_alive && !health.bumper_alive;
+  // What may be planned changes with the bumper (probing, unprobed obstacles), and a map that
+  // aged while the camera was silent deserves a fresh plan: choose the goal again.
+  if (health.bumper_alive != health_.bumper_alive || health.camera_alive != health_.camera_alive) {
+    redecide_ = true;
+  }
+  health_ = health;
+  status_.camera_alive = health.camera_alive;
+  status_.bumper_alive = health.bumper_alive;
+  if (bumper_died) {
+    // Pushing into or sampling an obstacle without force feedback would neither stop at a
+    // rigid obstacle (reflex 2) nor teach anything: end the reflex and plan without probing.
+    const ReflexMode mode = reflexes_.mode();
+    if (mode == ReflexMode::kPushThrough || mode == ReflexMode::kSampling) {
+      reflexes_.reset();
+      follower_.setPath({});
+    }
+    has_force_ = false;
+  }
+}
+
+void Explorer::saveState(const std::string& path) const { terrain_.saveState(path); }
+
+void Explorer::loadState(const std::string& path) {
+  terrain_.loadState(path);  // throws with everything untouched
+  restartMission();
+  started_ = false;  // look around from wherever the restarted robot stands
+  decision_ = ExplorationDecision{};
+  status_.has_goal = false;
+  if (status_.state == ExplorerState::kFinished) status_.state = ExplorerState::kRunning;
+  terrain_.refresh();
+  status_.observed_area_m2 = terrain_.observedAreaM2();
+  status_.haptic_cells = terrain_.haptics().size();
+  status_.training_samples = terrain_.predictor().trainingSize();
+}
+
+void Explorer::restartMission() {
+  reflexes_.reset();
+  strategy_.clearBlacklist();
+  follower_.setPath({});
+  last_decision_s_ = -1e18;
+  looking_around_ = false;
+  status_.looking_around = false;
+  only_blacklisted_since_s_ = -1.0;
+  redecide_ = false;
 }
 
 void Explorer::startLookAround(double now_s, bool at_goal) {
@@ -162,13 +244,15 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
       if (v < params_.min_information_gain) v = 0.f;
     }
   }
-  if (terrain_.params().learning_enabled) {
+  const bool learning = terrain_.params().learning_enabled;
+  if (learning && !health_.bumper_alive) maskUnprobedObstacles(robot_xy, in);
+  if (learning && health_.bumper_alive) {
     in.predicted_entropy = layers.predicted_entropy;
     in.predictor_learned = terrain_.predictor().learned();
   } else {
-    // Baseline: apparent obstacles are untraversable and never probed, so the mission ends
-    // when geometric exploration does. An all-NaN entropy layer with "learned" gives no probe
-    // goal (eq. 25 finds nothing above I_thr).
+    // Baseline (or a dead bumper): apparent obstacles are untraversable and never probed, so
+    // the mission ends when geometric exploration does. An all-NaN entropy layer with "learned"
+    // gives no probe goal (eq. 25 finds nothing above I_thr).
     in.predicted_entropy = GridLayer<float>(layers.traversable.origin(), layers.traversable.width(),
                                             layers.traversable.height(),
                                             std::numeric_limits<float>::quiet_NaN());
@@ -187,6 +271,13 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     decision_.detail = "no map yet";
   } else {
     decision_ = strategy_.decide(strategyInputs(robot_xy, now_s));
+    if (decision_.reason == DecisionReason::kFinished && !health_.bumper_alive &&
+        terrain_.params().learning_enabled) {
+      // Only probing is left, and that needs the bumper: wait for it instead of ending the
+      // mission (Alg. 2's I_thr rule is about what is known, not about a sensor outage).
+      decision_.reason = DecisionReason::kBlocked;
+      decision_.detail = "nothing left to explore; probing waits for the bumper";
+    }
   }
   status_.reason = decision_.reason;
   status_.detail = decision_.detail;
@@ -214,8 +305,42 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
   }
 }
 
+void Explorer::maskUnprobedObstacles(const Eigen::Vector2d& robot_xy, StrategyInputs& in) const {
+  // Without a bumper, eq. (4) falls back to the baseline's rule for apparent obstacles without
+  // haptic truth: untraversable, and kept at the robot's radius like any obstacle (the distance
+  // layers were computed with them passable).
+  const TerrainLayers& layers = terrain_.layers();
+  const GridLayer<std::int8_t>& geometric = layers.geometric;
+  if (geometric.empty() || in.traversable.empty()) return;
+  const double res = layers.resolution_m;
+  const int r = static_cast<int>(std::ceil(params_.terrain.distance.robot_radius_m / res));
+  const double r2 = (params_.terrain.distance.robot_radius_m / res) *
+                    (params_.terrain.distance.robot_radius_m / res);
+  const double escape2 = params_.escape_radius_m * params_.escape_radius_m;
+  std::vector<CellIndex> blocked;
+  for (std::size_t i = 0; i < geometric.size(); ++i) {
+    if (geometric.data()[i] != kGeomObstacle || layers.traversable.data()[i] == 0) continue;
+    if (std::isfinite(layers.haptic_force.data()[i])) continue;  // haptic truth: p_haptic holds
+    blocked.push_back(geometric.cellAt(i));
+  }
+  for (const CellIndex b : blocked) {
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        if (dx * dx + dy * dy > r2) continue;
+        const CellIndex c{b.x + dx, b.y + dy};
+        if (!in.traversable.contains(c) || in.traversable[c] == 0) continue;
+        if ((terrain_.map().cellCenter(c) - robot_xy).squaredNorm() <= escape2) {
+          continue;  // the robot can always leave the spot it stands on
+        }
+        in.traversable[c] = 0;
+      }
+    }
+  }
+}
+
 bool Explorer::goalStillValid() const {
   if (!decision_.hasGoal()) return false;
+  if (!health_.bumper_alive && decision_.reason != DecisionReason::kExplore) return false;
   const TerrainLayers& layers = terrain_.layers();
   const CellIndex g = decision_.goal;
   switch (decision_.reason) {
@@ -296,16 +421,14 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   if (!std::isfinite(now_s)) throw std::invalid_argument("Explorer: now_s is not finite");
   if (has_clock_ && now_s < last_now_s_) {
     // The clock went backwards (a simulation reset): plans and timers refer to another time.
-    reflexes_.reset();
-    strategy_.clearBlacklist();
-    follower_.setPath({});
-    last_decision_s_ = -1e18;
-    looking_around_ = false;
+    restartMission();
   }
   has_clock_ = true;
   last_now_s_ = now_s;
   status_.last_update_s = now_s;
-  if (status_.state != ExplorerState::kRunning || !finitePose(T_map_base)) {
+  if (status_.state != ExplorerState::kRunning || !finitePose(T_map_base) ||
+      !health_.camera_alive) {
+    // A dead camera freezes the map: walking on it would be walking blind, so stand still.
     has_force_ = false;
     return {};
   }
@@ -313,8 +436,13 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
 
   ReflexInputs reflex_in;
   reflex_in.now_s = now_s;
-  reflex_in.bumper_force_n = has_force_ ? latest_force_N_ : std::numeric_limits<double>::quiet_NaN();
-  reflex_in.obstacle_distance_m = obstacleAheadDistance(robot_xy);
+  reflex_in.bumper_force_n = has_force_ && health_.bumper_alive
+                                ? latest_force_N_
+                                : std::numeric_limits<double>::quiet_NaN();
+  // A dead bumper starts no push: there would be no force to stop it at a rigid obstacle.
+  reflex_in.obstacle_distance_m = health_.bumper_alive
+                                      ? obstacleAheadDistance(robot_xy)
+                                      : std::numeric_limits<double>::infinity();
   has_force_ = false;
   const ReflexMode before = reflexes_.mode();
   const ReflexOutput reflex = reflexes_.update(reflex_in);
@@ -340,12 +468,13 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     if (look_around_at_goal_) strategy_.reportFailure(look_around_goal_, now_s);
     last_decision_s_ = -1e18;
   }
-  const bool due = now_s - last_decision_s_ >= params_.replan_period_s;
+  const bool due = redecide_ || now_s - last_decision_s_ >= params_.replan_period_s;
   if (!reflex_active && (due || reflex.request_replan || follower_.done())) {
     terrain_.refresh();
     last_decision_s_ = now_s;
-    const bool keep = !reflex.request_replan && !follower_.done() && goalStillValid() &&
-                      now_s - goal_since_s_ < params_.max_goal_commitment_s;
+    const bool keep = !redecide_ && !reflex.request_replan && !follower_.done() &&
+                      goalStillValid() && now_s - goal_since_s_ < params_.max_goal_commitment_s;
+    redecide_ = false;
     if (!keep || !replanToGoal(robot_xy, now_s)) {
       if (keep) strategy_.reportFailure(decision_.goal, now_s);  // no longer reachable
       decide(robot_xy, now_s);
