@@ -102,6 +102,7 @@ explorer:
   escape_radius_m: 0.3
   obstacle_lookahead_m: 1.0
   min_information_gain: 10.0
+  max_explore_distance_m: 0.0
   max_goal_commitment_s: 60.0
   finish_when_only_blacklisted_s: 60.0
   blocked_turn_rate_rps: 0.3

@@ -87,6 +87,7 @@ void visitFields(V& v, ExplorerParams& p) {
   v("escape_radius_m", p.escape_radius_m);
   v("obstacle_lookahead_m", p.obstacle_lookahead_m);
   v("min_information_gain", p.min_information_gain);
+  v("max_explore_distance_m", p.max_explore_distance_m);
   v("max_goal_commitment_s", p.max_goal_commitment_s);
   v("finish_when_only_blacklisted_s", p.finish_when_only_blacklisted_s);
   v("blocked_turn_rate_rps", p.blocked_turn_rate_rps);

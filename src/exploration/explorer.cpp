@@ -37,6 +37,9 @@ std::string ExplorerParams::validate() const {
   if (!non_negative(blocked_turn_rate_rps)) return "blocked_turn_rate_rps must be finite and >= 0";
   if (!non_negative(look_around_rate_rps)) return "look_around_rate_rps must be finite and >= 0";
   if (!non_negative(min_information_gain)) return "min_information_gain must be finite and >= 0";
+  if (!non_negative(max_explore_distance_m)) {
+    return "max_explore_distance_m must be finite and >= 0";
+  }
   if (!non_negative(finish_when_only_blacklisted_s)) {
     return "finish_when_only_blacklisted_s must be finite and >= 0";
   }
@@ -242,6 +245,13 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
   if (params_.min_information_gain > 0.0) {
     for (float& v : in.information_gain.data()) {
       if (v < params_.min_information_gain) v = 0.f;
+    }
+  }
+  if (params_.max_explore_distance_m > 0.0 && started_) {
+    const double r2 = params_.max_explore_distance_m * params_.max_explore_distance_m;
+    for (std::size_t i = 0; i < in.information_gain.size(); ++i) {
+      const Eigen::Vector2d c = terrain_.map().cellCenter(in.information_gain.cellAt(i));
+      if ((c - start_xy_).squaredNorm() > r2) in.information_gain.data()[i] = 0.f;
     }
   }
   const bool learning = terrain_.params().learning_enabled;
@@ -452,6 +462,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   const bool reflex_active = reflex.override_velocity;
   if (!started_) {
     started_ = true;
+    start_xy_ = robot_xy;
     startLookAround(now_s, false);
   }
   if (looking_around_ && !reflex_active) {

@@ -255,3 +255,30 @@ TEST(Explorer, AReloadedExplorerPredictsTheSameAndResumes) {
 
 }  // namespace
 }  // namespace haptic_exploration
+
+namespace haptic_exploration {
+namespace {
+
+// The floor patch is surrounded by unknown cells: the explorer explores towards them, unless
+// they lie beyond max_explore_distance_m from its start, when it turns to probing (eq. 26).
+TEST(Explorer, ExploresOnlyWithinMaxExploreDistanceOfTheStart) {
+  for (const double radius_m : {0.0, 0.4}) {
+    ExplorerParams p = quietParams();
+    p.max_explore_distance_m = radius_m;
+    Explorer explorer(p);
+    explorer.addCloud(Eigen::Isometry3d::Identity(), scene(kWood), 0.0);
+    explorer.update(at(0.5, 0.0), 1.0);
+    const ExplorationDecision& d = explorer.lastDecision();
+    if (radius_m == 0.0) {
+      EXPECT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
+    } else {
+      EXPECT_EQ(d.reason, DecisionReason::kProbeInit) << d.detail;
+    }
+  }
+  ExplorerParams bad = quietParams();
+  bad.max_explore_distance_m = -1.0;
+  EXPECT_NE(bad.validate().find("max_explore_distance_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace haptic_exploration

@@ -40,6 +40,10 @@ struct ExplorerParams {
   /// forever, and the mission would never get to probing or finish. 10 is the gain of about
   /// ten unknown cells with unknown neighbours (0.025 m^2 of unseen floor); 0 = the paper's rule.
   double min_information_gain = 10.0;
+  /// Exploration goals (eq. 23) only within this distance of where the robot started the
+  /// mission [m]; 0 = anywhere. In an open world (a meadow, a car park) unknown cells never run
+  /// out, and Algorithm 2 probes apparent obstacles only once nothing is left to explore.
+  double max_explore_distance_m = 0.0;
   /// A chosen goal is kept (its path re-planned on the fresh map) while it stays informative,
   /// for at most this long [s]; re-choosing every period lets a robot between two equally
   /// close goals dither between them and reach neither.
@@ -181,6 +185,7 @@ class Explorer {
   CellIndex look_around_goal_{};
   double look_around_until_s_ = 0.0;
   bool started_ = false;
+  Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();  // robot position when started_ was set
   bool redecide_ = false;  // thresholds or sensor health changed: choose the goal afresh
   bool has_clock_ = false;
   double last_now_s_ = 0.0;
