@@ -4,7 +4,11 @@
        roslaunch haptic_exploration escape_mission.launch                       (proposed, seed 1)
        roslaunch haptic_exploration escape_mission.launch learning:=false        (baseline)
        roslaunch haptic_exploration escape_mission.launch rviz:=true real_time_factor:=1
-       roslaunch haptic_exploration escape_mission.launch record:=/tmp/mission.bag -->
+       roslaunch haptic_exploration escape_mission.launch record:=/tmp/mission.bag
+       roslaunch haptic_exploration escape_mission.launch report_dir:=out/run1   (report, then end)
+     With report_dir the explorer records the mission and, when it ends (Alg. 2 finished, all
+     goals tried, stopped, or max_sim_time_s), writes report.json and the PNG figures of
+     haptic_exploration_mission there and shuts down; it is required, so the launch ends too. -->
 <launch>
   <arg name="world" default="arena_indoor"/>     <!-- worlds/<name>.yaml, or a path -->
   <arg name="learning" default="true"/>          <!-- false: apparent obstacles stay untraversable -->
@@ -16,6 +20,11 @@
   <arg name="max_sim_time_s" default="0"/>       <!-- > 0: the simulator stops the run then -->
   <arg name="manager" default="haptic_exploration_manager"/>
   <arg name="standalone_views" default="false"/>  <!-- also run elevation_mapper, force_learner -->
+  <!-- A folder (absolute, or relative to the shell's $PWD) for report.json and the figures;
+       empty: no report, and the launch runs until max_sim_time_s or Ctrl-C. -->
+  <arg name="report_dir" default=""/>
+  <arg name="report" value="$(eval report_dir != '')"/>
+  <arg name="report_path" value="$(eval report_dir if report_dir[:1] in ('', '/') else optenv('PWD', '.') + '/' + report_dir)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -24,7 +33,8 @@
     <param name="hexapod_sim/sim/seed" value="$(arg seed)"/>
     <param name="hexapod_sim/camera/seed" value="$(arg seed)"/>
     <param name="hexapod_sim/sim/real_time_factor" value="$(arg real_time_factor)"/>
-    <param name="hexapod_sim/max_sim_time_s" value="$(arg max_sim_time_s)"/>
+    <!-- With a report the explorer ends the mission at max_sim_time_s (after writing it). -->
+    <param name="hexapod_sim/max_sim_time_s" value="$(eval 0 if report else max_sim_time_s)"/>
     <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
       <arg name="name" value="hexapod_sim"/>
       <arg name="plugin" value="haptic_exploration/HexapodSim"/>
@@ -34,8 +44,16 @@
     </include>
   </group>
 
+  <group if="$(arg report)">
+    <param name="explorer/report/dir" value="$(arg report_path)"/>
+    <param name="explorer/report/world" value="$(arg world)"/>
+    <param name="explorer/report/seed" value="$(arg seed)"/>
+    <param name="explorer/report/max_sim_time_s" value="$(arg max_sim_time_s)"/>
+  </group>
+
   <include file="$(find haptic_exploration)/launch/stack.launch">
     <arg name="learning" value="$(arg learning)"/>
+    <arg name="explorer_required" value="$(arg report)"/>
     <arg name="single_process" value="$(arg single_process)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="standalone_views" value="$(arg standalone_views)"/>

@@ -12,6 +12,8 @@
        layers; true adds the standalone elevation_mapper and force_learner views of the same core
        classes (for mapping or learning without exploring; they repeat the explorer's work). -->
   <arg name="standalone_views" default="false"/>
+  <!-- true: the launch ends when the explorer exits (it does after writing a mission report) -->
+  <arg name="explorer_required" default="false"/>
 
   <node if="$(arg single_process)" pkg="nodelet" type="nodelet" name="$(arg manager)"
         args="manager" output="screen" required="true">
@@ -48,6 +50,7 @@
       <arg name="single_process" value="$(arg single_process)"/>
       <arg name="manager" value="$(arg manager)"/>
       <arg name="extra_config" value="$(arg extra_config)"/>
+      <arg name="required" value="$(arg explorer_required)"/>
     </include>
   </group>
 </launch>

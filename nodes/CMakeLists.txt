@@ -43,6 +43,10 @@ add_library(haptic_exploration_nodelets ${nodelet_sources})
 target_link_libraries(haptic_exploration_nodelets PRIVATE haptic_exploration_ros
                       haptic_exploration_core haptic_exploration_sim ${catkin_LIBRARIES})
 add_dependencies(haptic_exploration_nodelets ${HAPTIC_EXPLORATION_ROS_DEPS})
+# The explorer's mission report (escape_mission.launch report_dir:=) is the tools' recorder and
+# report writer, so a ROS-launched mission leaves what haptic_exploration_mission leaves.
+target_sources(haptic_exploration_nodelets PRIVATE mission_reporter.cpp)
+target_link_libraries(haptic_exploration_nodelets PRIVATE haptic_exploration_tools_common)
 haptic_exploration_set_warnings(haptic_exploration_nodelets)
 install(TARGETS haptic_exploration_nodelets
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -33,6 +33,7 @@
 
 #include "conversions.hpp"
 #include "map_view.hpp"
+#include "mission_reporter.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
 #include "tile_publisher.hpp"
@@ -90,6 +91,15 @@ class ExplorerNode {
     startReconfigure();
   }
 
+  // A node shut down before its mission ended still leaves its report ("shutdown").
+  ~ExplorerNode() {
+    if (reporter_) reporter_->finishOnShutdown(explorer_);
+  }
+
+  /// With a reporter (~report/dir set) the node records the mission, writes the report when it
+  /// ends and then shuts ROS down, which ends the launch (the explorer is required there).
+  void setReporter(std::unique_ptr<MissionReporter> reporter) { reporter_ = std::move(reporter); }
+
  private:
   static ExplorerParams withLearning(const ExplorerSettings& c) {
     ExplorerParams p = c.explorer;
@@ -109,6 +119,7 @@ class ExplorerNode {
     tiles_.reset();
     view_.clear();
     start_stamp_ = ros::Time();
+    if (reporter_) reporter_->reset();
   }
 
   void startReconfigure() {
@@ -148,6 +159,7 @@ class ExplorerNode {
       explorer_.addCloud(transformAt(msg->header.frame_id, msg->header.stamp), cloud,
                          msg->header.stamp.toSec());
       last_cloud_wall_ = ros::WallTime::now();
+      if (reporter_) reporter_->countCloud();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(5.0, "explorer: cloud dropped: %s", e.what());
     }
@@ -158,6 +170,7 @@ class ExplorerNode {
       explorer_.addBumperForce(transformAt(msg->header.frame_id, msg->header.stamp),
                                msg->wrench.force.x, msg->header.stamp.toSec());
       last_force_wall_ = ros::WallTime::now();
+      if (reporter_) reporter_->countForce();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(5.0, "explorer: bumper force dropped: %s", e.what());
     }
@@ -184,8 +197,10 @@ class ExplorerNode {
     if (start_stamp_.isZero()) start_stamp_ = now;
     warnIfSilent();
     geometry_msgs::Twist twist;
+    std::optional<Eigen::Vector2d> robot_map;
     try {
       const Eigen::Isometry3d T_map_base = transformAt(config_.base_frame, ros::Time(0));
+      robot_map = T_map_base.translation().head<2>();
       const VelocityCommand cmd = explorer_.update(T_map_base, now.toSec());
       twist.linear.x = std::clamp(cmd.vx_mps, -config_.max_linear_mps, config_.max_linear_mps);
       twist.linear.y = std::clamp(cmd.vy_mps, -config_.max_linear_mps, config_.max_linear_mps);
@@ -199,6 +214,10 @@ class ExplorerNode {
     if (explorer_.status().decisions != published_decisions_) {
       published_decisions_ = explorer_.status().decisions;
       publishDecision(now);
+    }
+    if (reporter_ && !reporter_->written() && reporter_->update(explorer_, robot_map, now.toSec())) {
+      cmd_pub_.publish(geometry_msgs::Twist());
+      ros::requestShutdown();  // the mission is over: the launch ends with this required node
     }
   }
 
@@ -388,6 +407,7 @@ class ExplorerNode {
   ros::WallTime last_cloud_wall_ = ros::WallTime::now();
   ros::WallTime last_force_wall_ = ros::WallTime::now();
   std::size_t published_decisions_ = 0;
+  std::unique_ptr<MissionReporter> reporter_;
 };
 
 class Explorer : public nodelet::Nodelet {
@@ -401,10 +421,12 @@ class Explorer : public nodelet::Nodelet {
                               "angular_speed_radps"}) {
         reader.markRead(key);  // dynamic_reconfigure's copies
       }
+      std::unique_ptr<MissionReporter> reporter = MissionReporter::fromParams(reader, config.learning);
       reader.warnUnread();
       requireValid(config, reader.ns());
       node_ = std::make_unique<ExplorerNode>(getNodeHandle(), getPrivateNodeHandle(),
                                              std::move(config));
+      node_->setReporter(std::move(reporter));
     } catch (const std::exception& e) {
       NODELET_FATAL("explorer refuses to start: %s", e.what());
       throw;

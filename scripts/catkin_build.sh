@@ -1,18 +1,32 @@
 #!/usr/bin/env bash
 # Builds the package inside a catkin workspace (ROS from Debian, in /usr) and runs its tests.
 # Usage: scripts/catkin_build.sh WORKSPACE_DIR
+#   HAPTIC_EXPLORATION_CATKIN_TESTS=run    (default, what CI does) build the gtests and rostests
+#                                          and run them with ctest
+#                                  =build  build them, do not run them
+#                                  =off    neither (CATKIN_ENABLE_TESTING=OFF): the nodes only,
+#                                          what scripts/demo.sh needs
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
 root=$(pwd)
 ws=${1:-$root/build/catkin_ws}
+tests=${HAPTIC_EXPLORATION_CATKIN_TESTS:-run}
+case "$tests" in
+  run|build) enable_testing=ON ;;
+  off) enable_testing=OFF ;;
+  *) echo "catkin_build: HAPTIC_EXPLORATION_CATKIN_TESTS must be run, build or off, got '$tests'" >&2
+     exit 2 ;;
+esac
 mkdir -p "$ws/src"
 ln -sfn "$root" "$ws/src/haptic_exploration"
 # What catkin_init_workspace does: the workspace top level is catkin's toplevel.cmake.
 ln -sfn /usr/share/catkin/cmake/toplevel.cmake "$ws/src/CMakeLists.txt"
 cmake -S "$ws/src" -B "$ws/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_DEVEL_PREFIX="$ws/devel" \
-  -DCATKIN_ENABLE_TESTING=ON -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF \
+  -DCATKIN_ENABLE_TESTING=$enable_testing -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF \
   -DHAPTIC_EXPLORATION_BUILD_TESTS=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF
 cmake --build "$ws/build" -j "$HAPTIC_EXPLORATION_JOBS"
-(cd "$ws/build" && ctest --output-on-failure --no-tests=ignore)
+if [ "$tests" = run ]; then
+  (cd "$ws/build" && ctest --output-on-failure --no-tests=ignore)
+fi

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "common/mission_report.hpp"
+
 #include "common/figures.hpp"
 #include "common/mission_runner.hpp"
 #include "common/tool_common.hpp"
@@ -54,7 +56,8 @@ nlohmann::json summaryJson(const PredictionSummary& p) {
 
 }  // namespace
 
-std::vector<std::string> writeMissionReport(const MissionRunner& runner, const MissionResult& result,
+std::vector<std::string> writeMissionReport(const MissionReportContext& context,
+                                            const Explorer& explorer, const MissionResult& result,
                                             const std::string& out_dir) {
   makeOutputDirectory(out_dir);
   std::vector<std::string> written;
@@ -62,10 +65,10 @@ std::vector<std::string> writeMissionReport(const MissionRunner& runner, const M
 
   // ---- report.json ----
   nlohmann::json report;
-  const MissionParams& params = runner.params();
-  report["world"] = runner.world().name;
-  report["mode"] = params.learning ? "proposed" : "baseline";
-  report["seed"] = params.seed;
+  report["world"] = context.world;
+  report["mode"] = context.learning ? "proposed" : "baseline";
+  report["seed"] = context.seed;
+  report["driver"] = context.driver;
   report["explored_fraction"] = result.explored_fraction;
   report["explored_area_m2"] = result.explored_area_m2;
   report["reachable_area_m2"] = result.reachable_area_m2;
@@ -90,7 +93,7 @@ std::vector<std::string> writeMissionReport(const MissionRunner& runner, const M
   report["wall_time_s"] = result.wall_time_s;
   report["real_time_factor"] = result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0;
   report["finished_reason"] = result.finished_reason;
-  report["final_predictions"] = summaryJson(runner.explorer().terrain().predictionSummary());
+  report["final_predictions"] = summaryJson(explorer.terrain().predictionSummary());
   nlohmann::json series = nlohmann::json::array();
   for (const MissionSample& s : result.series) {
     series.push_back({{"sim_time_s", s.sim_time_s}, {"explored_area_m2", s.explored_area_m2},
@@ -103,19 +106,19 @@ std::vector<std::string> writeMissionReport(const MissionRunner& runner, const M
   written.push_back(path("report.json"));
 
   // ---- maps ----
-  const TerrainLayers& layers = runner.explorer().terrain().layers();
+  const TerrainLayers& layers = explorer.terrain().layers();
   if (!layers.geometric.empty()) {
     const MapFigure fig{layers};
     const auto& geo = layers.geometric.data();
     const auto& trav = layers.traversable.data();
     std::vector<CellIndex> path_cells;
-    const ElevationMap& map = runner.explorer().terrain().map();
-    for (const Eigen::Vector2d& p : runner.explorer().path()) {
+    const ElevationMap& map = explorer.terrain().map();
+    for (const Eigen::Vector2d& p : explorer.path()) {
       CellIndex c;
       if (map.tryToIndex(p, c)) path_cells.push_back(c);
     }
     CellIndex robot;
-    if (map.tryToIndex(runner.simulator().T_odom_base().translation().head<2>(), robot)) {
+    if (context.robot_map && map.tryToIndex(*context.robot_map, robot)) {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) path_cells.push_back({robot.x + dx, robot.y + dy});
     }
@@ -230,6 +233,17 @@ std::vector<std::string> writeMissionReport(const MissionRunner& runner, const M
                                                      "sim time [s]", "entropy [nat]"},
                                                     times, histograms, kEntropyMin, kEntropyMax));
   return written;
+}
+
+std::vector<std::string> writeMissionReport(const MissionRunner& runner, const MissionResult& result,
+                                            const std::string& out_dir) {
+  MissionReportContext context;
+  context.world = runner.world().name;
+  context.learning = runner.params().learning;
+  context.seed = runner.params().seed;
+  context.driver = "mission_tool";
+  context.robot_map = runner.simulator().T_odom_base().translation().head<2>();
+  return writeMissionReport(context, runner.explorer(), result, out_dir);
 }
 
 }  // namespace haptic_exploration::tools

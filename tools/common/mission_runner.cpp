@@ -50,76 +50,24 @@ MissionRunner::MissionRunner(MissionParams params)
   params_.explorer.terrain.information_gain.camera_height_m = params_.simulator.camera_height_m;
   simulator_ = std::make_unique<sim::Simulator>(world_, params_.simulator);
   explorer_ = std::make_unique<Explorer>(params_.explorer);
-  for (const sim::Section& s : world_.sections) {
-    sim::WorldDescription one = world_;
-    one.sections = {s};
-    section_reachable_m2_.push_back(one.reachableFloorArea_m2(0.02));
-  }
+  MissionRecorderParams recorder;
+  recorder.record_period_s = params_.record_period_s;
+  recorder.section_explored_fraction = params_.section_explored_fraction;
+  recorder_ = std::make_unique<MissionRecorder>(world_, simulator_->T_world_odom(), recorder);
 }
 
 MissionRunner::~MissionRunner() = default;
 
-void MissionRunner::exploredAreas(MissionResult& result) const {
-  const ElevationMap& map = explorer_->terrain().map();
-  const Eigen::Isometry3d T_world_map = simulator_->T_world_odom();
-  const double cell_area = map.resolution() * map.resolution();
-  std::vector<double> explored(world_.sections.size(), 0.0);
-  map.forEachCell([&](CellIndex c, const ElevationCell&) {
-    const Eigen::Vector2d center = map.cellCenter(c);
-    const Eigen::Vector2d p_world = (T_world_map * Eigen::Vector3d(center.x(), center.y(), 0.0)).head<2>();
-    const int s = world_.sectionAt(p_world);
-    if (s < 0 || world_.insideRigidFootprint(p_world)) return;
-    explored[static_cast<std::size_t>(s)] += cell_area;
-  });
-  result.sections.clear();
-  result.explored_area_m2 = 0.0;
-  result.reachable_area_m2 = 0.0;
-  for (std::size_t i = 0; i < world_.sections.size(); ++i) {
-    SectionResult r;
-    r.name = world_.sections[i].name;
-    r.reachable_area_m2 = section_reachable_m2_[i];
-    // Cells straddling a section border or a wall can count a little more than the floor.
-    r.explored_area_m2 = std::min(explored[i], r.reachable_area_m2);
-    r.explored = r.reachable_area_m2 > 0.0 &&
-                 r.explored_area_m2 >= params_.section_explored_fraction * r.reachable_area_m2;
-    result.explored_area_m2 += r.explored_area_m2;
-    result.reachable_area_m2 += r.reachable_area_m2;
-    result.sections.push_back(r);
-  }
-  result.explored_fraction =
-      result.reachable_area_m2 > 0.0 ? result.explored_area_m2 / result.reachable_area_m2 : 0.0;
-}
-
-MissionSample MissionRunner::sample() const {
-  MissionSample s;
-  const ExplorerStatus& status = explorer_->status();
-  s.sim_time_s = simulator_->time();
-  s.observed_area_m2 = status.observed_area_m2;
-  s.reason = toString(status.reason);
-  s.reflex = status.looking_around ? "look_around" : toString(status.reflex);
-  s.detail = status.detail;
-  s.haptic_readings = status.haptic_readings;
-  s.predictions = explorer_->terrain().predictionSummary();
-  s.entropy_histogram.assign(kEntropyBins, 0.0);
-  for (float e : explorer_->terrain().predictionEntropies()) {
-    const double t = (e - kEntropyMin) / (kEntropyMax - kEntropyMin);
-    const int bin = std::clamp(static_cast<int>(t * kEntropyBins), 0, kEntropyBins - 1);
-    s.entropy_histogram[static_cast<std::size_t>(bin)] += 1.0;
-  }
-  return s;
-}
-
 MissionResult MissionRunner::run(const std::function<void(const MissionSample&)>& progress,
                                  double progress_period_s) {
   const auto wall_start = std::chrono::steady_clock::now();
-  MissionResult result;
+  std::size_t camera_frames = 0, bumper_readings = 0;
+  std::string reason = "max_sim_time";
   std::vector<sim::ColoredMesh> meshes;
   sim::RgbdFrame frame;
   const double frame_period = 1.0 / params_.camera.rate_hz;
   double next_frame_s = simulator_->time();
-  double next_record_s = simulator_->time();
   double next_progress_s = simulator_->time() + progress_period_s;
-  result.finished_reason = "max_sim_time";
   while (simulator_->time() < params_.max_sim_time_s) {
     simulator_->advance(params_.control_period_s);
     const double now = simulator_->time();
@@ -128,7 +76,7 @@ MissionResult MissionRunner::run(const std::function<void(const MissionSample&)>
       // defined for torques >= 0, so small negative readings are clamped to "no force".
       const double force = calibration_.force(std::max(0.0, b.torque_Nm));
       explorer_->addBumperForce(b.T_odom_bumper, force, b.stamp_s);
-      ++result.bumper_readings;
+      ++bumper_readings;
     }
     const Eigen::Isometry3d T_odom_base = simulator_->T_odom_base();
     if (now + 1e-9 >= next_frame_s) {
@@ -138,48 +86,25 @@ MissionResult MissionRunner::run(const std::function<void(const MissionSample&)>
       camera_.render(meshes, simulator_->cameraPose(), now, frame);
       // The map frame is odom (the paper localises with the T265 alone).
       explorer_->addCloud(T_odom_base * simulator_->T_base_camera_optical(), frame.cloud_optical, now);
-      ++result.camera_frames;
+      ++camera_frames;
     }
     const VelocityCommand cmd = explorer_->update(T_odom_base, now);
     simulator_->setCommand({cmd.vx_mps, cmd.vy_mps, cmd.yaw_rate_rps});
-    if (now + 1e-9 >= next_record_s) {
-      next_record_s += params_.record_period_s;
-      MissionSample s = sample();
-      MissionResult areas;
-      exploredAreas(areas);
-      s.explored_area_m2 = areas.explored_area_m2;
-      result.series.push_back(s);
-      if (progress && now + 1e-9 >= next_progress_s) {
-        next_progress_s += progress_period_s;
-        progress(s);
-      }
+    if (const MissionSample* s = recorder_->record(*explorer_, now);
+        s && progress && now + 1e-9 >= next_progress_s) {
+      next_progress_s += progress_period_s;
+      progress(*s);
     }
-    const ExplorerState state = explorer_->status().state;
-    if (state == ExplorerState::kFinished) {
-      // "finished": Algorithm 2 found nothing to explore and no obstacle above I_thr;
-      // "all_goals_tried": only blacklisted goals remained (explore_lite's stop).
-      result.finished_reason = explorer_->lastDecision().reason == DecisionReason::kFinished
-                                   ? "finished"
-                                   : "all_goals_tried";
-      break;
-    }
-    if (state == ExplorerState::kStopped) {
-      result.finished_reason = "stopped";
+    if (const std::string end = endReason(*explorer_); !end.empty()) {
+      reason = end;
       break;
     }
   }
-  MissionSample last = sample();
-  exploredAreas(result);
-  last.explored_area_m2 = result.explored_area_m2;
-  result.series.push_back(last);
-  const ExplorerStatus& status = explorer_->status();
-  result.sim_time_s = simulator_->time();
-  result.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.haptic_samples = status.haptic_readings;
-  result.haptic_cells = status.haptic_cells;
-  result.samplings = status.samplings;
-  result.decisions = status.decisions;
+  MissionResult result = recorder_->finish(
+      *explorer_, simulator_->time(), reason,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
+  result.camera_frames = camera_frames;
+  result.bumper_readings = bumper_readings;
   return result;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/mission_recorder.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "haptic_exploration/sim/rgbd_camera.hpp"
@@ -41,49 +42,6 @@ struct MissionParams {
   std::string validate() const;
 };
 
-/// One row of the time series (Fig. 11-12 and explored area vs time).
-struct MissionSample {
-  double sim_time_s = 0.0;
-  double explored_area_m2 = 0.0;
-  double observed_area_m2 = 0.0;
-  std::string reason;
-  std::string reflex;
-  std::string detail;  ///< the latest decision's explanation
-  std::size_t haptic_readings = 0;
-  PredictionSummary predictions;
-  std::vector<double> entropy_histogram;  ///< counts per bin over [kEntropyMin, kEntropyMax]
-};
-
-struct SectionResult {
-  std::string name;
-  double reachable_area_m2 = 0.0;
-  double explored_area_m2 = 0.0;
-  bool explored = false;
-};
-
-struct MissionResult {
-  double sim_time_s = 0.0;
-  double wall_time_s = 0.0;
-  /// "finished" (Alg. 2: nothing to explore, no obstacle above I_thr), "all_goals_tried"
-  /// (only blacklisted goals left), "max_sim_time", "stopped"
-  std::string finished_reason;
-  double explored_area_m2 = 0.0;
-  double reachable_area_m2 = 0.0;
-  double explored_fraction = 0.0;
-  std::vector<SectionResult> sections;
-  std::size_t haptic_samples = 0;  ///< bumper readings fused into the haptic model
-  std::size_t haptic_cells = 0;
-  std::size_t samplings = 0;       ///< sampling reflexes triggered
-  std::size_t decisions = 0;
-  std::size_t camera_frames = 0;
-  std::size_t bumper_readings = 0;
-  std::vector<MissionSample> series;
-};
-
-constexpr double kEntropyMin = -1.5;  ///< [nat] histogram range of Fig. 12
-constexpr double kEntropyMax = 1.5;
-constexpr int kEntropyBins = 30;
-
 class MissionRunner {
  public:
   /// Loads the world and builds simulator, camera and explorer.
@@ -102,16 +60,13 @@ class MissionRunner {
   const MissionParams& params() const { return params_; }
 
  private:
-  MissionSample sample() const;
-  void exploredAreas(MissionResult& result) const;
-
   MissionParams params_;
   sim::WorldDescription world_;
   std::unique_ptr<sim::Simulator> simulator_;
   sim::RgbdCamera camera_;
   std::unique_ptr<Explorer> explorer_;
   BumperCalibration calibration_;
-  std::vector<double> section_reachable_m2_;
+  std::unique_ptr<MissionRecorder> recorder_;
 };
 
 /// Writes report.json and the PNG figures of a finished mission into `out_dir`; returns the

@@ -1,0 +1,114 @@
+#include "mission_reporter.hpp"
+
+#include <ros/console.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "common/mission_recorder.hpp"
+#include "common/mission_report.hpp"
+#include "haptic_exploration/exploration/explorer.hpp"
+#include "haptic_exploration/sim/world_loader.hpp"
+
+namespace haptic_exploration::nodes {
+namespace {
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+std::string MissionReportSettings::validate() const {
+  if (!dir.empty() && world.empty()) return "world must name the simulated world";
+  if (!(max_sim_time_s >= 0.0) || !std::isfinite(max_sim_time_s)) return "max_sim_time_s must be >= 0";
+  tools::MissionRecorderParams p;
+  p.record_period_s = record_period_s;
+  p.section_explored_fraction = section_explored_fraction;
+  return p.validate();
+}
+
+std::unique_ptr<MissionReporter> MissionReporter::fromParams(ParamReader& reader, bool learning) {
+  MissionReportSettings settings;
+  {
+    ParamReader::Scope scope(reader, "report");
+    visitFields(reader, settings);
+  }
+  requireValid(settings, reader.fullName("report"));
+  if (settings.dir.empty()) return nullptr;
+  return std::make_unique<MissionReporter>(std::move(settings), learning);
+}
+
+MissionReporter::MissionReporter(MissionReportSettings settings, bool learning)
+    : settings_(std::move(settings)), learning_(learning) {
+  sim::WorldDescription world = sim::loadWorld(settings_.world);
+  // The simulator's odom frame (= the explorer's map frame, hexapod_sim publishes map -> odom
+  // as the identity) is the robot's start pose in the world.
+  const Eigen::Isometry3d T_world_map = tools::MissionRecorder::startPose(world);
+  tools::MissionRecorderParams params;
+  params.record_period_s = settings_.record_period_s;
+  params.section_explored_fraction = settings_.section_explored_fraction;
+  recorder_ = std::make_unique<tools::MissionRecorder>(std::move(world), T_world_map, params);
+  ROS_INFO("explorer: the mission report goes to %s/ (world %s%s)", settings_.dir.c_str(),
+           recorder_->world().name.c_str(),
+           settings_.max_sim_time_s > 0.0
+               ? (", ends at " + std::to_string(settings_.max_sim_time_s) + " s sim time").c_str()
+               : "");
+}
+
+MissionReporter::~MissionReporter() = default;
+
+bool MissionReporter::update(const Explorer& explorer, const std::optional<Eigen::Vector2d>& robot_map,
+                             double sim_time_s) {
+  if (written_) return true;
+  if (wall_start_s_ < 0.0) wall_start_s_ = steadySeconds();
+  last_sim_time_s_ = sim_time_s;
+  if (robot_map) robot_map_ = robot_map;
+  recorder_->record(explorer, sim_time_s);
+  std::string reason = tools::endReason(explorer);
+  if (reason.empty() && settings_.max_sim_time_s > 0.0 && sim_time_s >= settings_.max_sim_time_s) {
+    reason = "max_sim_time";
+  }
+  if (reason.empty()) return false;
+  write(explorer, reason);
+  return true;
+}
+
+void MissionReporter::finishOnShutdown(const Explorer& explorer) noexcept {
+  if (written_) return;
+  try {
+    write(explorer, "shutdown");
+  } catch (const std::exception& e) {
+    ROS_ERROR("explorer: mission report not written: %s", e.what());
+  }
+}
+
+void MissionReporter::reset() {
+  recorder_->reset();
+  camera_frames_ = bumper_readings_ = 0;
+  last_sim_time_s_ = 0.0;
+  wall_start_s_ = -1.0;
+  robot_map_.reset();
+}
+
+void MissionReporter::write(const Explorer& explorer, const std::string& reason) {
+  written_ = true;  // once, whatever happens below
+  const double wall = wall_start_s_ < 0.0 ? 0.0 : steadySeconds() - wall_start_s_;
+  tools::MissionResult result = recorder_->finish(explorer, last_sim_time_s_, reason, wall);
+  result.camera_frames = camera_frames_;
+  result.bumper_readings = bumper_readings_;
+  tools::MissionReportContext context;
+  context.world = recorder_->world().name;
+  context.learning = learning_;
+  context.seed = settings_.seed;
+  context.driver = "ros";
+  context.robot_map = robot_map_;
+  const auto files = tools::writeMissionReport(context, explorer, result, settings_.dir);
+  ROS_INFO("explorer: mission over (%s) at %.1f s sim time, %.1f s wall: explored %.1f of %.1f m^2 "
+           "(%.0f %%), %zu haptic samples; wrote %zu files to %s/",
+           reason.c_str(), result.sim_time_s, result.wall_time_s, result.explored_area_m2,
+           result.reachable_area_m2, 100.0 * result.explored_fraction, result.haptic_samples,
+           files.size(), settings_.dir.c_str());
+}
+
+}  // namespace haptic_exploration::nodes

@@ -1,0 +1,136 @@
+#include "common/mission_recorder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace haptic_exploration::tools {
+
+std::string MissionRecorderParams::validate() const {
+  if (!(record_period_s > 0.0) || !std::isfinite(record_period_s)) return "record_period_s must be > 0";
+  if (!(section_explored_fraction > 0.0 && section_explored_fraction <= 1.0)) {
+    return "section_explored_fraction must be in (0, 1]";
+  }
+  return {};
+}
+
+std::string endReason(const Explorer& explorer) {
+  switch (explorer.status().state) {
+    case ExplorerState::kFinished:
+      // "finished": Algorithm 2 found nothing to explore and no obstacle above I_thr;
+      // "all_goals_tried": only blacklisted goals remained (explore_lite's stop).
+      return explorer.lastDecision().reason == DecisionReason::kFinished ? "finished"
+                                                                         : "all_goals_tried";
+    case ExplorerState::kStopped:
+      return "stopped";
+    default:
+      return {};
+  }
+}
+
+MissionRecorder::MissionRecorder(sim::WorldDescription world, const Eigen::Isometry3d& T_world_map,
+                                 MissionRecorderParams params)
+    : world_(std::move(world)), T_world_map_(T_world_map), params_(params) {
+  if (const std::string m = params_.validate(); !m.empty()) {
+    throw std::invalid_argument("MissionRecorderParams: " + m);
+  }
+  for (const sim::Section& s : world_.sections) {
+    sim::WorldDescription one = world_;
+    one.sections = {s};
+    section_reachable_m2_.push_back(one.reachableFloorArea_m2(0.02));
+  }
+}
+
+Eigen::Isometry3d MissionRecorder::startPose(const sim::WorldDescription& world) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(world.robot_start_yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
+                   .toRotationMatrix();
+  T.translation() << world.robot_start_position_m.x(), world.robot_start_position_m.y(), 0.0;
+  return T;
+}
+
+void MissionRecorder::reset() {
+  series_.clear();
+  next_record_s_ = 0.0;
+}
+
+void MissionRecorder::exploredAreas(const Explorer& explorer, MissionResult& result) const {
+  const ElevationMap& map = explorer.terrain().map();
+  const double cell_area = map.resolution() * map.resolution();
+  std::vector<double> explored(world_.sections.size(), 0.0);
+  map.forEachCell([&](CellIndex c, const ElevationCell&) {
+    const Eigen::Vector2d center = map.cellCenter(c);
+    const Eigen::Vector2d p_world = (T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0)).head<2>();
+    const int s = world_.sectionAt(p_world);
+    if (s < 0 || world_.insideRigidFootprint(p_world)) return;
+    explored[static_cast<std::size_t>(s)] += cell_area;
+  });
+  result.sections.clear();
+  result.explored_area_m2 = 0.0;
+  result.reachable_area_m2 = 0.0;
+  for (std::size_t i = 0; i < world_.sections.size(); ++i) {
+    SectionResult r;
+    r.name = world_.sections[i].name;
+    r.reachable_area_m2 = section_reachable_m2_[i];
+    // Cells straddling a section border or a wall can count a little more than the floor.
+    r.explored_area_m2 = std::min(explored[i], r.reachable_area_m2);
+    r.explored = r.reachable_area_m2 > 0.0 &&
+                 r.explored_area_m2 >= params_.section_explored_fraction * r.reachable_area_m2;
+    result.explored_area_m2 += r.explored_area_m2;
+    result.reachable_area_m2 += r.reachable_area_m2;
+    result.sections.push_back(r);
+  }
+  result.explored_fraction =
+      result.reachable_area_m2 > 0.0 ? result.explored_area_m2 / result.reachable_area_m2 : 0.0;
+}
+
+MissionSample MissionRecorder::sample(const Explorer& explorer, double sim_time_s) const {
+  MissionSample s;
+  const ExplorerStatus& status = explorer.status();
+  s.sim_time_s = sim_time_s;
+  s.observed_area_m2 = status.observed_area_m2;
+  s.reason = toString(status.reason);
+  s.reflex = status.looking_around ? "look_around" : toString(status.reflex);
+  s.detail = status.detail;
+  s.haptic_readings = status.haptic_readings;
+  s.predictions = explorer.terrain().predictionSummary();
+  s.entropy_histogram.assign(kEntropyBins, 0.0);
+  for (float e : explorer.terrain().predictionEntropies()) {
+    const double t = (e - kEntropyMin) / (kEntropyMax - kEntropyMin);
+    const int bin = std::clamp(static_cast<int>(t * kEntropyBins), 0, kEntropyBins - 1);
+    s.entropy_histogram[static_cast<std::size_t>(bin)] += 1.0;
+  }
+  MissionResult areas;
+  exploredAreas(explorer, areas);
+  s.explored_area_m2 = areas.explored_area_m2;
+  return s;
+}
+
+const MissionSample* MissionRecorder::record(const Explorer& explorer, double sim_time_s) {
+  if (sim_time_s + 1e-9 < next_record_s_) return nullptr;
+  next_record_s_ += params_.record_period_s;
+  // A caller that skipped periods (a ROS node that started late or lags) records once and
+  // resumes one period later, rather than once per missed period.
+  if (next_record_s_ <= sim_time_s) next_record_s_ = sim_time_s + params_.record_period_s;
+  series_.push_back(sample(explorer, sim_time_s));
+  return &series_.back();
+}
+
+MissionResult MissionRecorder::finish(const Explorer& explorer, double sim_time_s,
+                                      const std::string& reason, double wall_time_s) const {
+  MissionResult result;
+  result.series = series_;
+  result.series.push_back(sample(explorer, sim_time_s));
+  exploredAreas(explorer, result);
+  const ExplorerStatus& status = explorer.status();
+  result.finished_reason = reason;
+  result.sim_time_s = sim_time_s;
+  result.wall_time_s = wall_time_s;
+  result.haptic_samples = status.haptic_readings;
+  result.haptic_cells = status.haptic_cells;
+  result.samplings = status.samplings;
+  result.decisions = status.decisions;
+  return result;
+}
+
+}  // namespace haptic_exploration::tools

@@ -1,0 +1,116 @@
+#pragma once
+// What a mission report is made of, recorded while the Explorer runs: the time series of Fig.
+// 11-12 and explored area vs time, and the explored floor per section measured against the
+// world's ground truth. One recorder serves both drivers of the mission: the in-process
+// MissionRunner (haptic_exploration_mission) and the explorer nodelet (escape_mission.launch
+// report_dir:=), so both write the same report.
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "haptic_exploration/exploration/explorer.hpp"
+#include "haptic_exploration/sim/world_description.hpp"
+
+namespace haptic_exploration::tools {
+
+/// One row of the time series (Fig. 11-12 and explored area vs time).
+struct MissionSample {
+  double sim_time_s = 0.0;
+  double explored_area_m2 = 0.0;
+  double observed_area_m2 = 0.0;
+  std::string reason;
+  std::string reflex;
+  std::string detail;  ///< the latest decision's explanation
+  std::size_t haptic_readings = 0;
+  PredictionSummary predictions;
+  std::vector<double> entropy_histogram;  ///< counts per bin over [kEntropyMin, kEntropyMax]
+};
+
+struct SectionResult {
+  std::string name;
+  double reachable_area_m2 = 0.0;
+  double explored_area_m2 = 0.0;
+  bool explored = false;
+};
+
+struct MissionResult {
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  /// "finished" (Alg. 2: nothing to explore, no obstacle above I_thr), "all_goals_tried"
+  /// (only blacklisted goals left), "max_sim_time", "stopped", "shutdown" (the ROS node was
+  /// shut down before the mission ended)
+  std::string finished_reason;
+  double explored_area_m2 = 0.0;
+  double reachable_area_m2 = 0.0;
+  double explored_fraction = 0.0;
+  std::vector<SectionResult> sections;
+  std::size_t haptic_samples = 0;  ///< bumper readings fused into the haptic model
+  std::size_t haptic_cells = 0;
+  std::size_t samplings = 0;       ///< sampling reflexes triggered
+  std::size_t decisions = 0;
+  std::size_t camera_frames = 0;
+  std::size_t bumper_readings = 0;
+  std::vector<MissionSample> series;
+};
+
+constexpr double kEntropyMin = -1.5;  ///< [nat] histogram range of Fig. 12
+constexpr double kEntropyMax = 1.5;
+constexpr int kEntropyBins = 30;
+
+struct MissionRecorderParams {
+  double record_period_s = 1.0;  ///< time series resolution of the report [s of sim time]
+  /// A section counts as explored when this fraction of its reachable floor was observed.
+  double section_explored_fraction = 0.5;
+  std::string validate() const;
+};
+
+/// The Explorer's end state as a report's finished_reason: "finished", "all_goals_tried",
+/// "stopped", or "" while it still runs (or is paused).
+std::string endReason(const Explorer& explorer);
+
+class MissionRecorder {
+ public:
+  /// @param world ground truth: sections and their reachable floor
+  /// @param T_world_map pose of the explorer's map frame in the world (the simulator's odom
+  ///        frame, i.e. the robot's start pose: startPose(world))
+  /// @throw std::invalid_argument naming a bad parameter.
+  MissionRecorder(sim::WorldDescription world, const Eigen::Isometry3d& T_world_map,
+                  MissionRecorderParams params = {});
+
+  /// The robot's start pose in the world, where the simulator puts its odom (= map) frame.
+  static Eigen::Isometry3d startPose(const sim::WorldDescription& world);
+
+  /// Appends a sample of `explorer` at `sim_time_s` on the record grid (t = 0, 1, 2, ... x
+  /// record_period_s; the first call always records). Returns the appended sample or nullptr.
+  const MissionSample* record(const Explorer& explorer, double sim_time_s);
+
+  /// The result at the end: a last sample, explored areas per section, the explorer's counts.
+  /// camera_frames and bumper_readings are the caller's (set them on the result).
+  MissionResult finish(const Explorer& explorer, double sim_time_s, const std::string& reason,
+                       double wall_time_s) const;
+
+  /// Forgets the time series (a mission that starts over).
+  void reset();
+
+  const sim::WorldDescription& world() const { return world_; }
+  const std::vector<MissionSample>& series() const { return series_; }
+
+  /// Fills sections, explored_area_m2, reachable_area_m2 and explored_fraction of `result`
+  /// from the explorer's map: a cell counts when its centre lies in a section and outside every
+  /// rigid obstacle's footprint.
+  void exploredAreas(const Explorer& explorer, MissionResult& result) const;
+
+ private:
+  MissionSample sample(const Explorer& explorer, double sim_time_s) const;
+
+  sim::WorldDescription world_;
+  Eigen::Isometry3d T_world_map_;
+  MissionRecorderParams params_;
+  std::vector<double> section_reachable_m2_;
+  std::vector<MissionSample> series_;
+  double next_record_s_ = 0.0;
+};
+
+}  // namespace haptic_exploration::tools
