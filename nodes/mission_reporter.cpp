@@ -22,6 +22,7 @@ double steadySeconds() {
 std::string MissionReportSettings::validate() const {
   if (!dir.empty() && world.empty()) return "world must name the simulated world";
   if (!(max_sim_time_s >= 0.0) || !std::isfinite(max_sim_time_s)) return "max_sim_time_s must be >= 0";
+  if (!(progress_period_s >= 0.0)) return "progress_period_s must be >= 0";
   tools::MissionRecorderParams p;
   p.record_period_s = record_period_s;
   p.section_explored_fraction = section_explored_fraction;
@@ -40,7 +41,8 @@ std::unique_ptr<MissionReporter> MissionReporter::fromParams(ParamReader& reader
 }
 
 MissionReporter::MissionReporter(MissionReportSettings settings, bool learning)
-    : settings_(std::move(settings)), learning_(learning) {
+    : settings_(std::move(settings)), learning_(learning),
+      next_progress_s_(settings_.progress_period_s) {
   sim::WorldDescription world = sim::loadWorld(settings_.world);
   // The simulator's odom frame (= the explorer's map frame, hexapod_sim publishes map -> odom
   // as the identity) is the robot's start pose in the world.
@@ -64,7 +66,15 @@ bool MissionReporter::update(const Explorer& explorer, const std::optional<Eigen
   if (wall_start_s_ < 0.0) wall_start_s_ = steadySeconds();
   last_sim_time_s_ = sim_time_s;
   if (robot_map) robot_map_ = robot_map;
-  recorder_->record(explorer, sim_time_s);
+  const tools::MissionSample* s = recorder_->record(explorer, sim_time_s);
+  if (s && settings_.progress_period_s > 0.0 && sim_time_s + 1e-9 >= next_progress_s_) {
+    // The mission tool's progress line.
+    next_progress_s_ = sim_time_s + settings_.progress_period_s;
+    ROS_INFO("mission: t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
+             "obstacles %5zu (sure %5zu, passable %5zu)", s->sim_time_s, s->explored_area_m2,
+             s->reason.c_str(), s->reflex.c_str(), s->haptic_readings, s->predictions.obstacle_cells,
+             s->predictions.sure, s->predictions.traversable);
+  }
   std::string reason = tools::endReason(explorer);
   if (reason.empty() && settings_.max_sim_time_s > 0.0 && sim_time_s >= settings_.max_sim_time_s) {
     reason = "max_sim_time";
@@ -87,6 +97,7 @@ void MissionReporter::reset() {
   recorder_->reset();
   camera_frames_ = bumper_readings_ = 0;
   last_sim_time_s_ = 0.0;
+  next_progress_s_ = settings_.progress_period_s;
   wall_start_s_ = -1.0;
   robot_map_.reset();
 }

@@ -30,6 +30,7 @@ struct MissionReportSettings {
   /// > 0: the mission ends at this sim time ("max_sim_time"): report, then ROS shuts down.
   double max_sim_time_s = 0.0;
   double record_period_s = 1.0;        ///< time series resolution [s of sim time]
+  double progress_period_s = 30.0;     ///< a progress line (ROS_INFO) this often; 0: none
   /// A section counts as explored when this fraction of its reachable floor was observed.
   double section_explored_fraction = 0.5;
   std::string validate() const;
@@ -42,6 +43,7 @@ void visitFields(V& v, MissionReportSettings& c) {
   v("seed", c.seed);
   v("max_sim_time_s", c.max_sim_time_s);
   v("record_period_s", c.record_period_s);
+  v("progress_period_s", c.progress_period_s);
   v("section_explored_fraction", c.section_explored_fraction);
 }
 
@@ -82,6 +84,7 @@ class MissionReporter {
   std::size_t camera_frames_ = 0;
   std::size_t bumper_readings_ = 0;
   double last_sim_time_s_ = 0.0;
+  double next_progress_s_ = 0.0;
   double wall_start_s_ = -1.0;  ///< wall clock at the first tick (steady clock seconds)
   std::optional<Eigen::Vector2d> robot_map_;
   bool written_ = false;

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the package inside a catkin workspace (ROS from Debian, in /usr) and runs its tests.
-# Usage: scripts/catkin_build.sh WORKSPACE_DIR
+# Usage: scripts/catkin_build.sh [WORKSPACE_DIR]   (default build/.catkin_ws: a dot-folder, which
+#   roslaunch's and rosrun's file search skips, so `roslaunch haptic_exploration <file>` does not
+#   walk into the workspace's link back to this checkout)
 #   HAPTIC_EXPLORATION_CATKIN_TESTS=run    (default, what CI does) build the gtests and rostests
 #                                          and run them with ctest
 #                                  =build  build them, do not run them
@@ -10,7 +12,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
 root=$(pwd)
-ws=${1:-$root/build/catkin_ws}
+ws=${1:-$root/build/.catkin_ws}
 tests=${HAPTIC_EXPLORATION_CATKIN_TESTS:-run}
 case "$tests" in
   run|build) enable_testing=ON ;;

@@ -1,20 +1,78 @@
 #!/usr/bin/env bash
-# Installs what is needed, builds the tools, and runs the main job: the simulated escape mission
-# in arena_indoor, headless and in one process (haptic_exploration_mission, no roscore), in the
-# proposed mode and in the paper's baseline. Reports and figures go to out/escape_mission/.
-#   usage: scripts/demo.sh [OUT_DIR] [SEED] [MAX_SIM_TIME_S]
+# Installs what is needed, builds the package in a catkin workspace, and runs the main job: the
+# simulated escape mission in arena_indoor through ROS (`roslaunch haptic_exploration
+# escape_mission.launch`, headless, as fast as the CPU allows), in the proposed mode
+# (learning:=true) and in the paper's baseline (learning:=false). Each run starts its own roscore
+# (roslaunch does, on a free port), ends on its own when the mission ends, and leaves report.json
+# and the PNG figures in OUT_DIR/proposed/ and OUT_DIR/baseline/ (its console in OUT_DIR/<mode>.log).
+#   usage: scripts/demo.sh [--no-ros] [OUT_DIR] [SEED] [MAX_SIM_TIME_S]
+#   --no-ros: the same missions headless in one process without ROS (haptic_exploration_mission,
+#             plain CMake build of the core and the tools), same report and figures.
+# Defaults: OUT_DIR out/escape_mission, SEED 1, MAX_SIM_TIME_S 2400.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
+use_ros=true
+if [ "${1:-}" = "--no-ros" ]; then
+  use_ros=false
+  shift
+fi
 bash scripts/install_deps.sh
 build=${HAPTIC_EXPLORATION_BUILD_DIR:-$(pwd)/build}
 out=${1:-out/escape_mission}
 seed=${2:-1}
 max_time=${3:-2400}
-cmake -S . -B "$build/core" -G Ninja -DCMAKE_DISABLE_FIND_PACKAGE_catkin=ON -DCMAKE_BUILD_TYPE=Release
-cmake --build "$build/core" -j "$HAPTIC_EXPLORATION_JOBS" --target haptic_exploration_mission
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+
+if ! $use_ros; then
+  cmake -S . -B "$build/core" -G Ninja -DCMAKE_DISABLE_FIND_PACKAGE_catkin=ON -DCMAKE_BUILD_TYPE=Release
+  cmake --build "$build/core" -j "$HAPTIC_EXPLORATION_JOBS" --target haptic_exploration_mission
+  for mode in proposed baseline; do
+    "$build/core/bin/haptic_exploration_mission" --world arena_indoor --mode "$mode" --seed "$seed" \
+      --max-sim-time "$max_time" --out "$out/$mode"
+  done
+  echo "reports and figures written to $out/proposed/ and $out/baseline/"
+  exit 0
+fi
+
+# The workspace's folder name starts with a dot: roslaunch and rosrun look for files by walking
+# the package folder (following links) but skip dot-folders, so they do not walk into the
+# workspace's link back to this checkout.
+ws=${HAPTIC_EXPLORATION_CATKIN_WS:-$build/.catkin_ws}
+HAPTIC_EXPLORATION_CATKIN_TESTS=off bash scripts/catkin_build.sh "$ws"
+set +u  # catkin's setup scripts read unset variables
+source "$ws/devel/setup.bash"
+set -u
+# A free port for each run's own master, so a roscore already running is left alone.
+free_port() { /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])'; }
+launch=$(rospack find haptic_exploration)/launch/escape_mission.launch
 for mode in proposed baseline; do
-  "$build/core/bin/haptic_exploration_mission" --world arena_indoor --mode "$mode" --seed "$seed" \
-    --max-sim-time "$max_time" --out "$out/$mode"
+  learning=true
+  [ "$mode" = baseline ] && learning=false
+  rm -rf "${out:?}/$mode"
+  port=$(free_port)
+  echo "=== $mode: roslaunch haptic_exploration escape_mission.launch learning:=$learning seed:=$seed" \
+       "max_sim_time_s:=$max_time report_dir:=$out/$mode  (roscore on port $port)"
+  start=$(date +%s)
+  # = `roslaunch haptic_exploration escape_mission.launch`, by path: a workspace that someone put
+  # inside the checkout without a dot would make the package-relative form ambiguous.
+  ROS_MASTER_URI=http://localhost:$port roslaunch -p "$port" "$launch" \
+    learning:=$learning seed:="$seed" max_sim_time_s:="$max_time" report_dir:="$out/$mode" \
+    2>&1 | tee "$out/$mode.log" | grep --line-buffered -E "mission: |mission over|ERROR|FATAL" || true
+  if [ ! -f "$out/$mode/report.json" ]; then
+    echo "demo: the $mode mission left no report (see $out/$mode.log)" >&2
+    exit 1
+  fi
+  echo "=== $mode: done in $(( $(date +%s) - start )) s wall"
 done
+/usr/bin/python3 - "$out" <<'PY'
+import json, os, sys
+out = sys.argv[1]
+for mode in ("proposed", "baseline"):
+    r = json.load(open(os.path.join(out, mode, "report.json")))
+    print(f"{mode:9s}: explored {100 * r['explored_fraction']:5.1f} % of {r['reachable_area_m2']:.1f} m^2 "
+          f"(sections: {', '.join(r['sections_explored']) or 'none'}), {r['haptic_samples']} haptic "
+          f"samples, {r['finished_reason']} at {r['sim_time_s']:.0f} s sim time")
+PY
 echo "reports and figures written to $out/proposed/ and $out/baseline/"

@@ -38,7 +38,7 @@ cmake --build "$build/asan" -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 run_ctest "$build/asan" -j "$jobs"
 
 stage "catkin: the package inside a catkin workspace"
-bash scripts/catkin_build.sh "$build/catkin_ws" 2>&1 | tee -a "$log"
+bash scripts/catkin_build.sh "$build/.catkin_ws" 2>&1 | tee -a "$log"
 
 # One closing line over all the ctest runs above (each of which already failed the script on error).
 passed=0; failed=0
