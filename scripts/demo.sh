@@ -4,7 +4,8 @@
 # escape_mission.launch`, headless, as fast as the CPU allows), in the proposed mode
 # (learning:=true) and in the paper's baseline (learning:=false). Each run starts its own roscore
 # (roslaunch does, on a free port), ends on its own when the mission ends, and leaves report.json
-# and the PNG figures in OUT_DIR/proposed/ and OUT_DIR/baseline/ (its console in OUT_DIR/<mode>.log).
+# and the PNG figures in OUT_DIR/proposed/ and OUT_DIR/baseline/ (its console in OUT_DIR/<mode>.log),
+# and both are compared in OUT_DIR/comparison.md and comparison.png.
 #   usage: scripts/demo.sh [--no-ros] [OUT_DIR] [SEED] [MAX_SIM_TIME_S]
 #   --no-ros: the same missions headless in one process without ROS (haptic_exploration_mission,
 #             plain CMake build of the core and the tools), same report and figures.
@@ -32,6 +33,7 @@ if ! $use_ros; then
     "$build/core/bin/haptic_exploration_mission" --world arena_indoor --mode "$mode" --seed "$seed" \
       --max-sim-time "$max_time" --out "$out/$mode"
   done
+  /usr/bin/python3 scripts/compare_missions.py --reports "$out/proposed" "$out/baseline" --out "$out"
   echo "reports and figures written to $out/proposed/ and $out/baseline/"
   exit 0
 fi
@@ -44,6 +46,7 @@ HAPTIC_EXPLORATION_CATKIN_TESTS=off bash scripts/catkin_build.sh "$ws"
 set +u  # catkin's setup scripts read unset variables
 source "$ws/devel/setup.bash"
 set -u
+export ROSCONSOLE_STDOUT_LINE_BUFFERED=1  # the nodes' progress lines as they come, through the pipe
 # A free port for each run's own master, so a roscore already running is left alone.
 free_port() { /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])'; }
 launch=$(rospack find haptic_exploration)/launch/escape_mission.launch
@@ -66,13 +69,6 @@ for mode in proposed baseline; do
   fi
   echo "=== $mode: done in $(( $(date +%s) - start )) s wall"
 done
-/usr/bin/python3 - "$out" <<'PY'
-import json, os, sys
-out = sys.argv[1]
-for mode in ("proposed", "baseline"):
-    r = json.load(open(os.path.join(out, mode, "report.json")))
-    print(f"{mode:9s}: explored {100 * r['explored_fraction']:5.1f} % of {r['reachable_area_m2']:.1f} m^2 "
-          f"(sections: {', '.join(r['sections_explored']) or 'none'}), {r['haptic_samples']} haptic "
-          f"samples, {r['finished_reason']} at {r['sim_time_s']:.0f} s sim time")
-PY
+# One table of both runs (comparison.md) and their explored area vs time (comparison.png).
+/usr/bin/python3 scripts/compare_missions.py --reports "$out/proposed" "$out/baseline" --out "$out"
 echo "reports and figures written to $out/proposed/ and $out/baseline/"
