@@ -43,6 +43,7 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
     EXPECT_TRUE(report.contains(key)) << key;
   }
   EXPECT_EQ(report["mode"], "proposed");
+  EXPECT_EQ(report["driver"], "mission_tool");
   std::filesystem::remove_all(out);
 }
 
