@@ -17,7 +17,8 @@
   <arg name="single_process" default="false"/>   <!-- true: sim + stack in one nodelet manager -->
   <arg name="record" default=""/>                <!-- a bag path: record the mission's topics -->
   <arg name="real_time_factor" default="0"/>     <!-- 0 = as fast as possible -->
-  <arg name="max_sim_time_s" default="0"/>       <!-- > 0: the simulator stops the run then -->
+  <arg name="max_sim_time_s" default="0"/>       <!-- > 0: the run ends then (with report_dir,
+                                                      the explorer ends it after the report) -->
   <arg name="manager" default="haptic_exploration_manager"/>
   <arg name="standalone_views" default="false"/>  <!-- also run elevation_mapper, force_learner -->
   <!-- A folder (absolute, or relative to the shell's $PWD) for report.json and the figures;
