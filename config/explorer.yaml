@@ -11,6 +11,8 @@ tile_size: 16
 cloud_queue_size: 5
 max_linear_mps: 0.1
 max_angular_rps: 0.5
+camera_timeout_s: 5.0
+bumper_timeout_s: 5.0
 explorer:
   terrain:
     map:
@@ -100,6 +102,7 @@ explorer:
   escape_radius_m: 0.3
   obstacle_lookahead_m: 1.0
   min_information_gain: 10.0
+  max_explore_distance_m: 0.0
   max_goal_commitment_s: 60.0
   finish_when_only_blacklisted_s: 60.0
   blocked_turn_rate_rps: 0.3

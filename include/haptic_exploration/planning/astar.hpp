@@ -29,7 +29,7 @@
 
 #include "haptic_exploration/map/cell_index.hpp"
 #include "haptic_exploration/map/grid_layer.hpp"
-#include "haptic_exploration/planning/radix_heap.hpp"
+#include "haptic_exploration/planning/bucket_queue.hpp"
 
 namespace haptic_exploration {
 
@@ -126,7 +126,7 @@ class GridAStar {
   };
   std::vector<Cell> cells_;           // one record per padded cell (4 to a cache line)
   std::vector<std::uint8_t> dir_;     // parent step code | kClosed
-  RadixHeap<std::uint32_t> heap_;  // local x | local y << 16 (window sides <= 65534)
+  BucketQueue<std::uint32_t> heap_;  // local x | local y << 16 (window sides <= 65534)
 };
 
 /// The contract: A* on an unbounded grid with the default AStarLimits, using a
@@ -279,6 +279,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const int oy = window.origin.y;
   dir_.assign(n, 0);
   cells_.resize(n);
+  double least_penalty = kInf;  // over the window's passable cells: every step pays at least this
+  double most_penalty = 0.0;    // ... and at most this (bounds the queue's key span)
   for (int ly = -1; ly <= h; ++ly) {
     Cell* row = cells_.data() + (static_cast<std::size_t>(ly) + 1) * wp;
     const bool ring_row = ly < 0 || ly >= h;
@@ -295,12 +297,13 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
                                         std::to_string(e) + " at cell (" + std::to_string(c.x) +
                                         ", " + std::to_string(c.y) + ")");
           }
+          least_penalty = std::min(least_penalty, e);
+          if (e != kInf) most_penalty = std::max(most_penalty, e);  // +inf: blocked
         }
       }
       row[lx + 1] = Cell{kInf, e};
     }
   }
-  heap_.clear();
 
   const auto index = [wp](int lx, int ly) {
     return (static_cast<std::size_t>(ly) + 1) * wp + static_cast<std::size_t>(lx) + 1;
@@ -309,10 +312,19 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const double diag_extra = (std::sqrt(2.0) - 1.0) * resolution_m;
   const int gx = goal.x - ox;
   const int gy = goal.y - oy;
+  // Octile distance plus the least entry penalty times the fewest steps (the Chebyshev
+  // distance): still admissible and consistent (one step changes the step count by at most one
+  // and pays at least least_penalty), and tighter when, as in clutter, no cell is free of the
+  // obstacle-distance penalty.
+  const double step_penalty = std::isfinite(least_penalty) ? least_penalty : 0.0;
+  const double straight = resolution_m + step_penalty;
+  // A push after popping f(a) has f(b) <= f(a) + c(a, b) + (h(a) - h(b)): at most the dearest
+  // edge plus the largest heuristic step.
+  heap_.reset(diag + most_penalty + straight + diag_extra);
   const auto heuristic = [&](int lx, int ly) {
     const int dx = std::abs(lx - gx);
     const int dy = std::abs(ly - gy);
-    return resolution_m * std::max(dx, dy) + diag_extra * std::min(dx, dy);
+    return straight * std::max(dx, dy) + diag_extra * std::min(dx, dy);
   };
 
   // Direction codes: 0 E, 1 W, 2 N(+y), 3 S(-y), 4 NE, 5 NW, 6 SE, 7 SW.
