@@ -85,6 +85,14 @@ int main(int argc, char** argv) {
     }
     std::printf("\nhaptic: %zu readings in %zu cells, %zu sampling reflexes, %zu decisions\n",
                 result.haptic_samples, result.haptic_cells, result.samplings, result.decisions);
+    for (const ObjectResult& o : result.objects) {
+      if (o.predicted_cells == 0 && o.haptic_cells == 0) continue;
+      std::printf("object %-22s %-6s truth %5.1f N: %4zu cells predicted %5.2f N (%3.0f %% passable, "
+                  "%.2f nat), %3zu haptic cells %6.2f N\n",
+                  o.name.c_str(), o.kind.c_str(), o.push_force_N, o.predicted_cells,
+                  o.mean_predicted_force_N, 100.0 * o.traversable_fraction, o.mean_entropy_nat,
+                  o.haptic_cells, o.mean_haptic_force_N);
+    }
     std::printf("wrote %zu files to %s/\n", files.size(), out.c_str());
     return 0;
   } catch (const std::exception& e) {

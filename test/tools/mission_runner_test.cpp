@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -30,7 +33,21 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
   EXPECT_GT(result.sections[0].explored_area_m2, result.sections[2].explored_area_m2);
   EXPECT_FALSE(result.series.empty());
 
-  const std::string out = (std::filesystem::temp_directory_path() / "he_mission_test").string();
+  // The report's per-object view covers the boxes and curtains, not the walls.
+  const auto named = [&](const std::string& name) {
+    return std::any_of(result.objects.begin(), result.objects.end(),
+                       [&](const ObjectResult& o) { return o.name == name; });
+  };
+  EXPECT_TRUE(named("room_box_1"));
+  EXPECT_TRUE(named("curtain_room_exit"));
+  EXPECT_FALSE(named("room_wall_west"));
+  EXPECT_FALSE(named("divider_north"));
+  // Exploration is bounded by the sections' farthest corner from the start (13.04 m here).
+  EXPECT_NEAR(runner.explorer().params().max_explore_distance_m, std::hypot(13.0, 1.0), 1e-9);
+
+  // Per process: several checkouts may run their tests at once.
+  const std::string out = (std::filesystem::temp_directory_path() /
+                           ("he_mission_test_" + std::to_string(::getpid()))).string();
   std::filesystem::remove_all(out);
   const std::vector<std::string> files = writeMissionReport(runner, result, out);
   EXPECT_GE(files.size(), 10u);
@@ -39,7 +56,7 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
   const nlohmann::json report = nlohmann::json::parse(in);
   for (const char* key : {"explored_fraction", "explored_area_m2", "reachable_area_m2",
                           "sections_explored", "haptic_samples", "sim_time_s", "wall_time_s",
-                          "finished_reason"}) {
+                          "finished_reason", "finished_detail", "objects"}) {
     EXPECT_TRUE(report.contains(key)) << key;
   }
   EXPECT_EQ(report["mode"], "proposed");

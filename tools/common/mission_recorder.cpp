@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace haptic_exploration::tools {
@@ -130,7 +131,68 @@ MissionResult MissionRecorder::finish(const Explorer& explorer, double sim_time_
   result.haptic_cells = status.haptic_cells;
   result.samplings = status.samplings;
   result.decisions = status.decisions;
+  result.finished_detail = explorer.lastDecision().detail;
+  objectPredictions(explorer, result);
   return result;
+}
+
+void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult& result) const {
+  const TerrainModel& terrain = explorer.terrain();
+  const TerrainLayers& layers = terrain.layers();
+  const double f_trav = terrain.params().predictor.traversable_force_N;
+  const double grow = terrain.map().resolution();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  result.objects.clear();
+  for (const sim::WorldObject& o : world_.objects) {
+    // Walls (thin rigid boxes, at least 3x as long as thick) are the arena, not terrain.
+    const double thin = std::min(o.size_m.x(), o.size_m.y());
+    const double along = std::max(o.size_m.x(), o.size_m.y());
+    const bool wall = o.kind == sim::ObjectKind::kRigid && o.shape == sim::RigidShape::kBox &&
+                      thin <= 0.15 && along >= 3.0 * thin;
+    if (wall) continue;
+    const double yaw = o.yaw_deg * M_PI / 180.0;
+    const Eigen::Rotation2Dd world_from_object(yaw);
+    const auto inside = [&](const Eigen::Vector2d& p_world) {
+      const Eigen::Vector2d q = world_from_object.inverse() * (p_world - o.position_m.head<2>());
+      if (o.kind == sim::ObjectKind::kRigid && o.shape == sim::RigidShape::kCylinder) {
+        return q.norm() <= 0.5 * o.size_m.x() + grow;
+      }
+      return std::abs(q.x()) <= 0.5 * o.size_m.x() + grow &&
+             std::abs(q.y()) <= 0.5 * o.size_m.y() + grow;
+    };
+    ObjectResult r;
+    r.name = o.name;
+    r.kind = o.kind == sim::ObjectKind::kRigid ? "rigid"
+             : o.kind == sim::ObjectKind::kCloth ? "cloth"
+                                                 : "stalks";
+    r.push_force_N = o.push_force_N;
+    double force_sum = 0.0, entropy_sum = 0.0, haptic_sum = 0.0;
+    std::size_t traversable = 0;
+    for (std::size_t i = 0; i < layers.geometric.size(); ++i) {
+      const CellIndex c = layers.geometric.cellAt(i);
+      const Eigen::Vector2d center = terrain.map().cellCenter(c);
+      const Eigen::Vector3d p_world = T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0);
+      if (!inside(p_world.head<2>())) continue;
+      const float haptic = layers.haptic_force.data()[i];
+      if (std::isfinite(haptic)) {
+        ++r.haptic_cells;
+        haptic_sum += haptic;
+        continue;
+      }
+      const float force = layers.predicted_force.data()[i];
+      if (!std::isfinite(force)) continue;
+      ++r.predicted_cells;
+      force_sum += force;
+      entropy_sum += layers.predicted_entropy.data()[i];
+      if (force <= f_trav) ++traversable;
+    }
+    const auto mean = [&](double sum, std::size_t n) { return n > 0 ? sum / n : nan; };
+    r.mean_predicted_force_N = mean(force_sum, r.predicted_cells);
+    r.mean_entropy_nat = mean(entropy_sum, r.predicted_cells);
+    r.traversable_fraction = r.predicted_cells > 0 ? static_cast<double>(traversable) / r.predicted_cells : 0.0;
+    r.mean_haptic_force_N = mean(haptic_sum, r.haptic_cells);
+    result.objects.push_back(r);
+  }
 }
 
 }  // namespace haptic_exploration::tools

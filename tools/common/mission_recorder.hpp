@@ -35,6 +35,21 @@ struct SectionResult {
   bool explored = false;
 };
 
+/// What the learned model says about one world object at the end (the outdoor check of
+/// Section 5.3: passable grasses apart from trunk and rocks). Cells are the explorer's map
+/// cells whose centre lies in the object's footprint (grown by one cell).
+struct ObjectResult {
+  std::string name;
+  std::string kind;                 ///< "rigid", "cloth" or "stalks"
+  double push_force_N = 0.0;        ///< the world's ground truth (NaN if not given)
+  std::size_t predicted_cells = 0;  ///< apparent obstacles with a prediction (eq. 12)
+  double mean_predicted_force_N = 0.0;  ///< over predicted_cells (NaN if none)
+  double traversable_fraction = 0.0;    ///< of predicted_cells with mu_F <= F_trav
+  double mean_entropy_nat = 0.0;        ///< over predicted_cells (NaN if none)
+  std::size_t haptic_cells = 0;         ///< cells with haptic ground truth
+  double mean_haptic_force_N = 0.0;     ///< over haptic_cells (NaN if none)
+};
+
 struct MissionResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
@@ -53,6 +68,8 @@ struct MissionResult {
   std::size_t camera_frames = 0;
   std::size_t bumper_readings = 0;
   std::vector<MissionSample> series;
+  std::vector<ObjectResult> objects;  ///< one per world object that is not a wall
+  std::string finished_detail;        ///< the last decision's explanation
 };
 
 constexpr double kEntropyMin = -1.5;  ///< [nat] histogram range of Fig. 12
@@ -101,6 +118,8 @@ class MissionRecorder {
   /// from the explorer's map: a cell counts when its centre lies in a section and outside every
   /// rigid obstacle's footprint.
   void exploredAreas(const Explorer& explorer, MissionResult& result) const;
+  /// Fills objects of `result` from the explorer's layers (see ObjectResult).
+  void objectPredictions(const Explorer& explorer, MissionResult& result) const;
 
  private:
   MissionSample sample(const Explorer& explorer, double sim_time_s) const;

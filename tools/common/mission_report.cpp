@@ -93,6 +93,20 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   report["wall_time_s"] = result.wall_time_s;
   report["real_time_factor"] = result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0;
   report["finished_reason"] = result.finished_reason;
+  report["finished_detail"] = result.finished_detail;
+  // NaN is not JSON: objects without such cells report null.
+  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json objects = nlohmann::json::array();
+  for (const ObjectResult& o : result.objects) {
+    objects.push_back({{"name", o.name}, {"kind", o.kind}, {"push_force_N", number(o.push_force_N)},
+                       {"predicted_cells", o.predicted_cells},
+                       {"mean_predicted_force_N", number(o.mean_predicted_force_N)},
+                       {"traversable_fraction", o.traversable_fraction},
+                       {"mean_entropy_nat", number(o.mean_entropy_nat)},
+                       {"haptic_cells", o.haptic_cells},
+                       {"mean_haptic_force_N", number(o.mean_haptic_force_N)}});
+  }
+  report["objects"] = objects;
   report["final_predictions"] = summaryJson(explorer.terrain().predictionSummary());
   nlohmann::json series = nlohmann::json::array();
   for (const MissionSample& s : result.series) {

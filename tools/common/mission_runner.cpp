@@ -48,6 +48,19 @@ MissionRunner::MissionRunner(MissionParams params)
   params_.explorer.terrain.learning_enabled = params_.learning;
   // The information gain asks what the camera sees from a cell: its real mounting height.
   params_.explorer.terrain.information_gain.camera_height_m = params_.simulator.camera_height_m;
+  // The report measures the world's sections; in an open world (the outdoor meadow on a 20 m
+  // ground) exploring beyond them would never end, so goals stay within reach of them.
+  if (params_.explorer.max_explore_distance_m == 0.0 && !world_.sections.empty()) {
+    double farthest = 0.0;
+    for (const sim::Section& section : world_.sections) {
+      for (const sim::FloorPolygon& polygon : section.polygons_m) {
+        for (const Eigen::Vector2d& corner : polygon) {
+          farthest = std::max(farthest, (corner - world_.robot_start_position_m).norm());
+        }
+      }
+    }
+    params_.explorer.max_explore_distance_m = farthest;
+  }
   simulator_ = std::make_unique<sim::Simulator>(world_, params_.simulator);
   explorer_ = std::make_unique<Explorer>(params_.explorer);
   MissionRecorderParams recorder;
