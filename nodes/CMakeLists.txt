@@ -71,6 +71,9 @@ if(CATKIN_ENABLE_TESTING)
         HAPTIC_EXPLORATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     haptic_exploration_set_warnings(${target})
     set_target_properties(${target} PROPERTIES EXCLUDE_FROM_ALL OFF)
+    # Compiled after this package's message headers: a changed .msg must rebuild the tests, or a
+    # test subscribes with the old md5sum and the node drops its connection.
+    add_dependencies(${target} ${HAPTIC_EXPLORATION_ROS_DEPS})
   endmacro()
 
   # Unit tests without a ROS master: one program, gtest_main.
