@@ -1,7 +1,9 @@
 // A* on a 1000 x 1000 grid (~20 % random obstacles, penalty c_d from the obstacle distance),
 // corner to corner; anchor: Boost Graph Library's astar_search on the same graph, costs and
 // octile heuristic, measured in the same run. Both report the path cost; the program fails the
-// benchmark if they differ.
+// benchmark if they differ. Two penalty fields on the same obstacles: a mild linear one
+// (0.05 at an obstacle, 0 beyond 0.25 m: the session-1 benchmark) and the c_d the robot plans
+// with (computeObstacleDistance, default ObstacleDistanceParams: (1 - d / 0.6 m)^2).
 //
 //   ./build/bench/astar_bench --benchmark_min_time=2
 
@@ -11,10 +13,12 @@
 #include <boost/graph/astar_search.hpp>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <memory>
 #include <random>
 #include <vector>
 
 #include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/map/obstacle_distance.hpp"
 #include "haptic_exploration/planning/astar.hpp"
 #include "haptic_exploration/planning/dijkstra.hpp"
 
@@ -35,8 +39,10 @@ struct World {
   CellIndex goal{kSide - 1, kSide - 1};
 };
 
-const World& world() {
-  static const World w = [] {
+enum class Penalty { kMild, kRobot };
+
+const World& world(Penalty kind = Penalty::kMild) {
+  static const World mild = [] {
     World out{GridLayer<std::uint8_t>({0, 0}, kSide, kSide, 1),
               GridLayer<float>({0, 0}, kSide, kSide, 0.f)};
     std::mt19937 rng(42);
@@ -61,7 +67,16 @@ const World& world() {
     }
     return out;
   }();
-  return w;
+  static const World robot = [] {
+    World out = mild;
+    GridLayer<std::int8_t> geometric(out.free.origin(), kSide, kSide, 1);
+    for (std::size_t i = 0; i < geometric.size(); ++i) {
+      geometric.data()[i] = out.free.data()[i] != 0 ? 1 : 0;
+    }
+    out.penalty = haptic_exploration::computeObstacleDistance(geometric, kResolution, {}).penalty;
+    return out;
+  }();
+  return kind == Penalty::kMild ? mild : robot;
 }
 
 // ---- Boost Graph Library anchor ------------------------------------------------------------------
@@ -69,10 +84,11 @@ using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, 
                                     boost::property<boost::edge_weight_t, double>>;
 using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
 
-const Graph& boostGraph() {
-  static const Graph g = [] {
-    const World& w = world();
-    Graph graph(static_cast<std::size_t>(kSide) * kSide);
+// Built in place (a copied adjacency_list trips GCC's -Wmaybe-uninitialized inside Boost).
+std::unique_ptr<Graph> buildBoostGraph(const World& w) {
+  {
+    auto owned = std::make_unique<Graph>(static_cast<std::size_t>(kSide) * kSide);
+    Graph& graph = *owned;
     const auto isFree = [&](int x, int y) {
       return x >= 0 && y >= 0 && x < kSide && y < kSide && w.free[CellIndex{x, y}] != 0;
     };
@@ -91,9 +107,14 @@ const Graph& boostGraph() {
         }
       }
     }
-    return graph;
-  }();
-  return g;
+    return owned;
+  }
+}
+
+const Graph& boostGraph(Penalty kind) {
+  static const std::unique_ptr<Graph> mild = buildBoostGraph(world(Penalty::kMild));
+  static const std::unique_ptr<Graph> robot = buildBoostGraph(world(Penalty::kRobot));
+  return kind == Penalty::kMild ? *mild : *robot;
 }
 
 class OctileHeuristic : public boost::astar_heuristic<Graph, double> {
@@ -120,9 +141,9 @@ class GoalVisitor : public boost::default_astar_visitor {
   Vertex goal_;
 };
 
-double boostAStarCost() {
-  const Graph& g = boostGraph();
-  const World& w = world();
+double boostAStarCost(Penalty kind) {
+  const Graph& g = boostGraph(kind);
+  const World& w = world(kind);
   const Vertex s = static_cast<Vertex>(w.start.y * kSide + w.start.x);
   const Vertex t = static_cast<Vertex>(w.goal.y * kSide + w.goal.x);
   const std::size_t n = boost::num_vertices(g);
@@ -148,8 +169,8 @@ double boostAStarCost() {
   return std::numeric_limits<double>::infinity();
 }
 
-double ourAStarCost(std::size_t* expansions = nullptr) {
-  const World& w = world();
+double ourAStarCost(Penalty kind, std::size_t* expansions = nullptr) {
+  const World& w = world(kind);
   const auto passable = [&](CellIndex c) { return w.free.valueOr(c, 0) != 0; };
   const auto penalty = [&](CellIndex c) { return static_cast<double>(w.penalty[c]); };
   const haptic_exploration::PlanResult r = haptic_exploration::planPath(
@@ -160,12 +181,12 @@ double ourAStarCost(std::size_t* expansions = nullptr) {
                                                          : std::numeric_limits<double>::infinity();
 }
 
-void BM_AStar_Ours(benchmark::State& state) {
-  const double reference = boostAStarCost();
+void BM_AStar_Ours(benchmark::State& state, Penalty kind) {
+  const double reference = boostAStarCost(kind);
   double cost = 0.0;
   std::size_t expansions = 0;
   for (auto _ : state) {
-    cost = ourAStarCost(&expansions);
+    cost = ourAStarCost(kind, &expansions);
     benchmark::DoNotOptimize(cost);
   }
   if (std::abs(cost - reference) > 1e-9 * reference) {
@@ -175,18 +196,20 @@ void BM_AStar_Ours(benchmark::State& state) {
   state.counters["boost_cost"] = reference;
   state.counters["expansions"] = static_cast<double>(expansions);
 }
-BENCHMARK(BM_AStar_Ours)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AStar_Ours, mild_penalty, Penalty::kMild)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AStar_Ours, robot_penalty, Penalty::kRobot)->Unit(benchmark::kMillisecond);
 
-void BM_AStar_Boost(benchmark::State& state) {
-  boostGraph();  // built once, outside the timing
+void BM_AStar_Boost(benchmark::State& state, Penalty kind) {
+  boostGraph(kind);  // built once, outside the timing
   double cost = 0.0;
   for (auto _ : state) {
-    cost = boostAStarCost();
+    cost = boostAStarCost(kind);
     benchmark::DoNotOptimize(cost);
   }
   state.counters["cost"] = cost;
 }
-BENCHMARK(BM_AStar_Boost)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AStar_Boost, mild_penalty, Penalty::kMild)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AStar_Boost, robot_penalty, Penalty::kRobot)->Unit(benchmark::kMillisecond);
 
 // One-to-many: the Dijkstra cost field of the whole grid (for eq. 23/26 goal choices).
 void BM_Dijkstra_CostToAll(benchmark::State& state) {
