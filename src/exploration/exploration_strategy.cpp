@@ -128,6 +128,25 @@ void ExplorationStrategy::reportFailure(CellIndex goal, double now_s) {
 
 void ExplorationStrategy::reportReached() { tracking_ = false; }
 
+void ExplorationStrategy::reportVisited(CellIndex goal, double now_s) {
+  if (!std::isfinite(now_s)) {
+    throw std::invalid_argument("ExplorationStrategy::reportVisited: now_s must be finite");
+  }
+  observeClock(now_s);
+  blacklist_.push_back(BlacklistEntry{goal, now_s + params_.blacklist_duration_s, true});
+  if (tracking_ && tracked_goal_ == goal) tracking_ = false;
+}
+
+bool ExplorationStrategy::isBlacklistedAsFailure(CellIndex cell, double now_s) const {
+  const double r = params_.blacklist_radius_m / resolution_m_;
+  for (const BlacklistEntry& e : blacklist_) {
+    if (e.visited || e.until_s <= now_s) continue;
+    const double dx = cell.x - e.cell.x, dy = cell.y - e.cell.y;
+    if (dx * dx + dy * dy <= r * r) return true;
+  }
+  return false;
+}
+
 void ExplorationStrategy::clearBlacklist() { blacklist_.clear(); }
 
 bool ExplorationStrategy::reportProgress(double distance_to_goal_m, double now_s) {
@@ -236,7 +255,8 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   }
 
   std::size_t skipped_blacklisted = 0;
-  std::size_t skipped_explore = 0;  // of which explore goals
+  std::size_t skipped_explore = 0;  // of which explore goals that failed
+  std::size_t visited_explore = 0;  // ... and explore goals that were visited
   bool unreachable_work = false;  // something is left to do, but not from here
   const auto report = [this](std::vector<GoalCandidate>& all) {
     if (all.size() > static_cast<std::size_t>(params_.max_reported_candidates)) {
@@ -279,7 +299,11 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       for (const GoalCandidate& g : candidates) {
         if (g.blacklisted) {
           ++skipped_blacklisted;
-          ++skipped_explore;
+          if (isBlacklistedAsFailure(g.cell, in.now_s)) {
+            ++skipped_explore;
+          } else {
+            ++visited_explore;
+          }
           continue;
         }
         decision.reason = DecisionReason::kExplore;
@@ -397,12 +421,14 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   if (!decision.hasGoal()) {
     if (skipped_blacklisted > 0 && skipped_explore == 0 && in.predictor_learned) {
       // eq. (25) over the cells that can still be probed: every apparent obstacle above I_thr
-      // was tried (unreachable, or probed without its entropy falling), so Algorithm 2 ends by
-      // the I_thr rule. Retrying them after the blacklist expires would repeat the same attempts.
+      // was tried (unreachable, or probed without its entropy falling) and every explore goal
+      // left was visited, so Algorithm 2 ends by the I_thr rule. Retrying them after the
+      // blacklist expires would repeat the same attempts.
       decision.reason = DecisionReason::kFinished;
       decision.detail = "I_predict <= I_thr at every apparent obstacle left to probe (" +
-                        std::to_string(skipped_blacklisted) +
-                        " above it were tried: unreachable or unchanged by probing)";
+                        std::to_string(skipped_blacklisted - visited_explore) +
+                        " above it were tried: unreachable or unchanged by probing; " +
+                        std::to_string(visited_explore) + " explore goals visited)";
     } else if (skipped_blacklisted > 0) {
       decision.reason = DecisionReason::kBlocked;
       decision.detail = "all " + std::to_string(skipped_blacklisted) + " goals blacklisted";

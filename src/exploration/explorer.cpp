@@ -476,7 +476,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     status_.looking_around = false;
     // The goal's surroundings have now been seen from it: do not pick it again at once, even if
     // cells the camera cannot see from there (under the robot, below its field of view) remain.
-    if (look_around_at_goal_) strategy_.reportFailure(look_around_goal_, now_s);
+    if (look_around_at_goal_) strategy_.reportVisited(look_around_goal_, now_s);
     last_decision_s_ = -1e18;
   }
   const bool due = redecide_ || now_s - last_decision_s_ >= params_.replan_period_s;

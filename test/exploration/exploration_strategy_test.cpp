@@ -127,8 +127,16 @@ TEST(ExplorationStrategy, FinishesByIthrWhenOnlyTriedProbeGoalsRemain) {
   EXPECT_EQ(done.reason, DecisionReason::kFinished) << done.detail;
   EXPECT_EQ(done.blacklisted_goals, 1u);
   EXPECT_NE(done.detail.find("I_thr"), std::string::npos);
-  // An explore goal that was given up on is work left undone: blocked, as before.
+  // An explore goal that was visited (reached, looked around from) is done: still finished.
   fillBox(in.information_gain, 20, 18, 24, 22, 1.f);
+  const ExplorationDecision visit = strategy.decide(in);
+  ASSERT_EQ(visit.reason, DecisionReason::kExplore);
+  strategy.reportVisited(visit.goal, in.now_s);
+  const ExplorationDecision still_done = strategy.decide(in);
+  EXPECT_EQ(still_done.reason, DecisionReason::kFinished) << still_done.detail;
+  EXPECT_EQ(still_done.blacklisted_goals, 2u);
+  // An explore goal that was given up on is work left undone: blocked, as before.
+  fillBox(in.information_gain, 50, 30, 54, 34, 1.f);
   const ExplorationDecision explore = strategy.decide(in);
   ASSERT_EQ(explore.reason, DecisionReason::kExplore);
   strategy.reportFailure(explore.goal, in.now_s);

@@ -124,6 +124,9 @@ struct ExplorationDecision {
 struct BlacklistEntry {
   CellIndex cell{};
   double until_s = 0.0;
+  /// true: the goal was reached and looked around from (done, not failed): a blacklisted
+  /// explore goal of this kind does not keep the mission from finishing by the I_thr rule.
+  bool visited = false;
 };
 
 class ExplorationStrategy {
@@ -148,6 +151,9 @@ class ExplorationStrategy {
   void reportFailure(CellIndex goal, double now_s);
   /// The goal was reached: stop tracking it.
   void reportReached();
+  /// The goal was reached and its surroundings seen: blacklist it as done (see
+  /// BlacklistEntry::visited), so cells the camera cannot see from there do not recall it.
+  void reportVisited(CellIndex goal, double now_s);
   void clearBlacklist();
   bool isBlacklisted(CellIndex cell, double now_s) const;
   const std::vector<BlacklistEntry>& blacklist() const { return blacklist_; }
@@ -158,6 +164,8 @@ class ExplorationStrategy {
 
  private:
   void observeClock(double now_s);
+  // Blacklisted by an entry that is not `visited` (a failure)?
+  bool isBlacklistedAsFailure(CellIndex cell, double now_s) const;
   void trackGoal(const ExplorationDecision& decision, double now_s);
 
   ExplorationStrategyParams params_;
