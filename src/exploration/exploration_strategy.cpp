@@ -122,7 +122,8 @@ void ExplorationStrategy::reportFailure(CellIndex goal, double now_s) {
     throw std::invalid_argument("ExplorationStrategy::reportFailure: now_s must be finite");
   }
   observeClock(now_s);
-  blacklist_.push_back(BlacklistEntry{goal, now_s + params_.blacklist_duration_s});
+  const GoalKind kind = tracking_ && tracked_goal_ == goal ? tracked_kind_ : GoalKind::kAny;
+  blacklist_.push_back(BlacklistEntry{goal, now_s + params_.blacklist_duration_s, kind});
   if (tracking_ && tracked_goal_ == goal) tracking_ = false;
 }
 
@@ -133,14 +134,17 @@ void ExplorationStrategy::reportVisited(CellIndex goal, double now_s) {
     throw std::invalid_argument("ExplorationStrategy::reportVisited: now_s must be finite");
   }
   observeClock(now_s);
-  blacklist_.push_back(BlacklistEntry{goal, now_s + params_.blacklist_duration_s, true});
+  blacklist_.push_back(
+      BlacklistEntry{goal, now_s + params_.blacklist_duration_s, GoalKind::kExplore, true});
   if (tracking_ && tracked_goal_ == goal) tracking_ = false;
 }
 
-bool ExplorationStrategy::isBlacklistedAsFailure(CellIndex cell, double now_s) const {
+bool ExplorationStrategy::isBlacklistedFor(CellIndex cell, double now_s, GoalKind kind,
+                                           bool failures_only) const {
   const double r = params_.blacklist_radius_m / resolution_m_;
   for (const BlacklistEntry& e : blacklist_) {
-    if (e.visited || e.until_s <= now_s) continue;
+    if (e.until_s <= now_s || (failures_only && e.visited)) continue;
+    if (e.kind != GoalKind::kAny && e.kind != kind) continue;
     const double dx = cell.x - e.cell.x, dy = cell.y - e.cell.y;
     if (dx * dx + dy * dy <= r * r) return true;
   }
@@ -161,7 +165,8 @@ bool ExplorationStrategy::reportProgress(double distance_to_goal_m, double now_s
     return false;
   }
   if (now_s - last_progress_s_ >= params_.progress_timeout_s) {
-    blacklist_.push_back(BlacklistEntry{tracked_goal_, now_s + params_.blacklist_duration_s});
+    blacklist_.push_back(
+        BlacklistEntry{tracked_goal_, now_s + params_.blacklist_duration_s, tracked_kind_});
     tracking_ = false;
     return true;
   }
@@ -176,6 +181,7 @@ void ExplorationStrategy::trackGoal(const ExplorationDecision& decision, double 
   if (tracking_ && decision.goal == tracked_goal_) return;  // same goal: keep its progress timer
   tracking_ = true;
   tracked_goal_ = decision.goal;
+  tracked_kind_ = decision.reason == DecisionReason::kExplore ? GoalKind::kExplore : GoalKind::kProbe;
   best_distance_m_ = std::numeric_limits<double>::infinity();
   last_progress_s_ = now_s;
 }
@@ -291,7 +297,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
         g.cell = cluster.representative;
         g.cost = field.costTo(g.cell);
         g.value = (*gain)[g.cell];
-        g.blacklisted = isBlacklisted(g.cell, in.now_s);
+        g.blacklisted = isBlacklistedFor(g.cell, in.now_s, GoalKind::kExplore, false);
         candidates.push_back(g);
       }
       std::stable_sort(candidates.begin(), candidates.end(),
@@ -299,7 +305,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       for (const GoalCandidate& g : candidates) {
         if (g.blacklisted) {
           ++skipped_blacklisted;
-          if (isBlacklistedAsFailure(g.cell, in.now_s)) {
+          if (isBlacklistedFor(g.cell, in.now_s, GoalKind::kExplore, true)) {
             ++skipped_explore;
           } else {
             ++visited_explore;
@@ -366,7 +372,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
         unreachable_work = true;
         continue;
       }
-      g.blacklisted = isBlacklisted(c, in.now_s);
+      g.blacklisted = isBlacklistedFor(c, in.now_s, GoalKind::kProbe, false);
       candidates.push_back(g);
     }
     if (learned) {  // highest I_predict first; ties: cheaper, then row-major

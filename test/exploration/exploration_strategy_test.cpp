@@ -145,6 +145,26 @@ TEST(ExplorationStrategy, FinishesByIthrWhenOnlyTriedProbeGoalsRemain) {
       << blocked.detail << " goal " << blocked.goal.x << "," << blocked.goal.y;
 }
 
+// A probe that failed at an obstacle blacklists probe goals around it, not the exploration of
+// the free cells next to it (and a failure reported for an untracked goal still covers both).
+TEST(ExplorationStrategy, AFailedProbeDoesNotBlacklistExploringBesideIt) {
+  StrategyInputs in = room();
+  in.predictor_learned = true;
+  obstacle(in, 45, 15, 50, 25);
+  fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.10f);
+  in.predicted_entropy[CellIndex{47, 20}] = 0.55f;
+  ExplorationStrategy strategy;  // blacklist radius 0.5 m = 10 cells
+  const ExplorationDecision probe = strategy.decide(in);
+  ASSERT_EQ(probe.reason, DecisionReason::kProbeEntropy);
+  strategy.reportFailure(probe.goal, in.now_s);  // the tracked goal: a probe failure
+  fillBox(in.information_gain, 40, 18, 44, 22, 1.f);  // informative cells 3-7 cells away
+  const ExplorationDecision explore = strategy.decide(in);
+  ASSERT_EQ(explore.reason, DecisionReason::kExplore) << explore.detail;
+  EXPECT_LE(std::abs(explore.goal.x - 47), 10);
+  strategy.reportFailure({42, 20}, in.now_s);  // untracked goal: blacklists every kind
+  EXPECT_NE(strategy.decide(in).reason, DecisionReason::kExplore);
+}
+
 TEST(ExplorationStrategy, GoalsUnderTheRobotAreSkipped) {
   StrategyInputs in = room();
   fillBox(in.information_gain, 3, 18, 7, 22, 1.f);     // around the robot at (5, 20)

@@ -121,9 +121,14 @@ struct ExplorationDecision {
   }
 };
 
+/// Which candidates a blacklist entry keeps out: a probe that failed at an obstacle says
+/// nothing about exploring the free cells next to it, and the reverse.
+enum class GoalKind { kAny, kExplore, kProbe };
+
 struct BlacklistEntry {
   CellIndex cell{};
   double until_s = 0.0;
+  GoalKind kind = GoalKind::kAny;
   /// true: the goal was reached and looked around from (done, not failed): a blacklisted
   /// explore goal of this kind does not keep the mission from finishing by the I_thr rule.
   bool visited = false;
@@ -147,7 +152,8 @@ class ExplorationStrategy {
   /// Returns true when the goal made no progress for progress_timeout_s: it has been blacklisted
   /// and the caller should decide() again. No tracked goal: false.
   bool reportProgress(double distance_to_goal_m, double now_s);
-  /// The goal could not be reached (planner or controller failure): blacklist it.
+  /// The goal could not be reached (planner or controller failure): blacklist it, for goals of
+  /// its kind when it is the tracked goal of the last decision, else for every kind.
   void reportFailure(CellIndex goal, double now_s);
   /// The goal was reached: stop tracking it.
   void reportReached();
@@ -164,8 +170,8 @@ class ExplorationStrategy {
 
  private:
   void observeClock(double now_s);
-  // Blacklisted by an entry that is not `visited` (a failure)?
-  bool isBlacklistedAsFailure(CellIndex cell, double now_s) const;
+  // Blacklisted for candidates of `kind` (failures_only: by an entry that is not `visited`)?
+  bool isBlacklistedFor(CellIndex cell, double now_s, GoalKind kind, bool failures_only) const;
   void trackGoal(const ExplorationDecision& decision, double now_s);
 
   ExplorationStrategyParams params_;
@@ -175,6 +181,7 @@ class ExplorationStrategy {
   // Goal tracking for reportProgress.
   bool tracking_ = false;
   CellIndex tracked_goal_{};
+  GoalKind tracked_kind_ = GoalKind::kAny;
   double best_distance_m_ = std::numeric_limits<double>::infinity();
   double last_progress_s_ = 0.0;
   double resolution_m_ = 0.05;
