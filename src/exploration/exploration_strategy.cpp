@@ -108,13 +108,7 @@ void ExplorationStrategy::observeClock(double now_s) {
 }
 
 bool ExplorationStrategy::isBlacklisted(CellIndex cell, double now_s) const {
-  const double r = params_.blacklist_radius_m / resolution_m_;
-  for (const BlacklistEntry& e : blacklist_) {
-    if (e.until_s <= now_s) continue;
-    const double dx = cell.x - e.cell.x, dy = cell.y - e.cell.y;
-    if (dx * dx + dy * dy <= r * r) return true;
-  }
-  return false;
+  return isBlacklistedFor(cell, now_s, GoalKind::kAny, false);
 }
 
 void ExplorationStrategy::reportFailure(CellIndex goal, double now_s) {
@@ -144,7 +138,7 @@ bool ExplorationStrategy::isBlacklistedFor(CellIndex cell, double now_s, GoalKin
   const double r = params_.blacklist_radius_m / resolution_m_;
   for (const BlacklistEntry& e : blacklist_) {
     if (e.until_s <= now_s || (failures_only && e.visited)) continue;
-    if (e.kind != GoalKind::kAny && e.kind != kind) continue;
+    if (kind != GoalKind::kAny && e.kind != GoalKind::kAny && e.kind != kind) continue;
     const double dx = cell.x - e.cell.x, dy = cell.y - e.cell.y;
     if (dx * dx + dy * dy <= r * r) return true;
   }

@@ -1,6 +1,7 @@
 // The Explorer facade at run time: thresholds changed live (dynamic_reconfigure), sensors that
 // stop, goals that become unreachable, and a saved state a restarted stack resumes from.
 #include "haptic_exploration/exploration/explorer.hpp"
+#include "floor_and_wall_scene.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,30 +15,11 @@
 namespace haptic_exploration {
 namespace {
 
-const Rgb8 kFloor{150, 150, 145};
-const Rgb8 kWood{140, 95, 55};
-const Rgb8 kPurple{110, 40, 140};
-
-/// A noiseless cloud in the map frame: floor x in [0, 2], y in [-1, 1] at z = 0, and a 0.5 m
-/// wall of `wall_color` at x in [1.5, 1.6].
-ColoredPointCloud scene(Rgb8 wall_color) {
-  std::vector<Eigen::Vector3f> pts;
-  std::vector<Rgb8> cols;
-  for (float x = 0.01f; x < 2.0f; x += 0.02f) {
-    for (float y = -0.99f; y < 1.0f; y += 0.02f) {
-      const bool wall = x >= 1.5f && x < 1.6f;
-      pts.emplace_back(x, y, wall ? 0.5f : 0.0f);
-      cols.push_back(wall ? wall_color : kFloor);
-    }
-  }
-  ColoredPointCloud cloud;
-  cloud.resize(static_cast<Eigen::Index>(pts.size()));
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    cloud.points.col(static_cast<Eigen::Index>(i)) = pts[i];
-    cloud.colors[i] = cols[i];
-  }
-  return cloud;
-}
+using test_scene::bumperAt;
+using test_scene::kFloor;
+using test_scene::kPurple;
+using test_scene::kWood;
+using test_scene::floorAndWall;
 
 ExplorerParams quietParams() {
   ExplorerParams p;
@@ -53,11 +35,6 @@ Eigen::Isometry3d at(double x, double y) {
   return T;
 }
 
-Eigen::Isometry3d bumperAt(double x, double y) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(x, y, 0.05);
-  return T;
-}
 
 bool moves(const VelocityCommand& c) {
   return c.vx_mps != 0.0 || c.vy_mps != 0.0 || c.yaw_rate_rps != 0.0;
@@ -66,7 +43,7 @@ bool moves(const VelocityCommand& c) {
 /// An explorer that has pushed `force_N` into the wall at (1.52, 0).
 Explorer touchedExplorer(Rgb8 wall, double force_N, ExplorerParams p = quietParams()) {
   Explorer explorer(p);
-  explorer.addCloud(Eigen::Isometry3d::Identity(), scene(wall), 0.0);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(wall), 0.0);
   explorer.terrain().refresh();
   for (int i = 0; i < 10; ++i) {
     explorer.terrain().addBumperForce(bumperAt(1.52, 0.0), force_N, 0.01 * i);
@@ -137,7 +114,7 @@ TEST(Explorer, DeadCameraStandsStillUntilCloudsComeBack) {
   ExplorerParams p = quietParams();
   p.look_around_rate_rps = 0.5;
   Explorer explorer(p);
-  explorer.addCloud(Eigen::Isometry3d::Identity(), scene(kWood), 0.0);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
   ASSERT_TRUE(moves(explorer.update(at(0.5, 0.0), 0.0)));  // looking around
   explorer.setSensorHealth({false, true});
   EXPECT_FALSE(explorer.status().camera_alive);
@@ -154,7 +131,7 @@ TEST(Explorer, DeadBumperPausesProbingButTheMissionGoesOn) {
   ExplorerParams p = quietParams();
   p.min_information_gain = 1e12;  // nothing left to explore: only probing remains (Alg. 2)
   Explorer explorer(p);
-  explorer.addCloud(Eigen::Isometry3d::Identity(), scene(kWood), 0.0);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
   explorer.update(at(0.5, 0.0), 0.0);
   ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
   explorer.setSensorHealth({true, false});
@@ -194,7 +171,7 @@ TEST(Explorer, GoalsWithoutProgressAreBlacklistedTheNextTakenAndTheMissionEnds) 
   p.strategy.progress_timeout_s = 3.0;
   p.finish_when_only_blacklisted_s = 5.0;
   Explorer explorer(p);
-  explorer.addCloud(Eigen::Isometry3d::Identity(), scene(kWood), 0.0);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
   // The robot never moves (stuck legs): every goal it picks makes no progress.
   std::set<std::pair<int, int>> goals;
   double t = 0.0;
@@ -266,7 +243,7 @@ TEST(Explorer, ExploresOnlyWithinMaxExploreDistanceOfTheStart) {
     ExplorerParams p = quietParams();
     p.max_explore_distance_m = radius_m;
     Explorer explorer(p);
-    explorer.addCloud(Eigen::Isometry3d::Identity(), scene(kWood), 0.0);
+    explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
     explorer.update(at(0.5, 0.0), 1.0);
     const ExplorationDecision& d = explorer.lastDecision();
     if (radius_m == 0.0) {

@@ -170,7 +170,8 @@ class ExplorationStrategy {
 
  private:
   void observeClock(double now_s);
-  // Blacklisted for candidates of `kind` (failures_only: by an entry that is not `visited`)?
+  // Blacklisted for candidates of `kind` (kAny: by any entry; failures_only: by an entry that
+  // is not `visited`)?
   bool isBlacklistedFor(CellIndex cell, double now_s, GoalKind kind, bool failures_only) const;
   void trackGoal(const ExplorationDecision& decision, double now_s);
 
