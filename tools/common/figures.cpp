@@ -13,7 +13,7 @@ namespace {
 
 constexpr int kMarginLeft = 80;
 constexpr int kMarginRight = 190;  // room for the legend
-constexpr int kMarginTop = 40;
+constexpr int kMarginTop = 56;  // title, then the y-axis label below it
 constexpr int kMarginBottom = 60;
 const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kGrid(220, 220, 220);
