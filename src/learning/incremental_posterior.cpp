@@ -68,7 +68,7 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
   if (S == 0) return;
   const auto L = gp_.choleskyLower();
   const auto last = static_cast<Eigen::Index>(n - 1);
-  const double pivot = L(last, last);
+  const double inv_pivot = 1.0 / L(last, last);
   const double zy = gp_.whitenedTargets()[last];
   const double z1 = gp_.whitenedOnes()[last];
   // The new factor row l, zero-padded to whole panels (V's unused columns are finite, so the
@@ -79,6 +79,7 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
   // and the variance and mean terms, while the block is in cache.
   Eigen::VectorXd k(static_cast<Eigen::Index>(std::min(kRowBlock, S)));
   double acc[kRowBlock];
+  double* const new_column = V_.panel((n - 1) / kWidth) + (n - 1) % kWidth;  // row q: [q * 8]
   for (std::size_t start = 0; start < S; start += kRowBlock) {
     const std::size_t b = std::min(kRowBlock, S - start);
     auto kb = k.head(static_cast<Eigen::Index>(b));
@@ -89,8 +90,8 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
     for (std::size_t q = 0; q < b; ++q) {
       const std::size_t slot = start + q;
       const auto s = static_cast<Eigen::Index>(slot);
-      const double c = (kb[static_cast<Eigen::Index>(q)] - acc[q]) / pivot;
-      V_(slot, n - 1) = c;
+      const double c = (kb[static_cast<Eigen::Index>(q)] - acc[q]) * inv_pivot;
+      new_column[slot * kWidth] = c;
       var_[s] -= c * c;
       ay_[s] += zy * c;
       a1_[s] += z1 * c;
