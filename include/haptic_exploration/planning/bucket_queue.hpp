@@ -4,7 +4,7 @@
 // the span is the largest edge cost plus the largest heuristic step. Keys go to a circular array
 // of kBuckets buckets of width span / (kBuckets - kSlack); the bucket being popped is a binary
 // heap, so the order is exact, not bucket-approximate. Each entry is written once into its
-// bucket and heap-ordered only among the ~tens of entries sharing it: on the cluttered 1000 x
+// bucket and heap-ordered only among the few entries sharing it: on the cluttered 1000 x
 // 1000 A* benchmark this costs under half the instructions of the radix heap it replaced, whose
 // entries moved 6.4 times each because f-values differ only in their low bits.
 //
@@ -24,7 +24,7 @@ namespace haptic_exploration {
 template <class Value>
 class BucketQueue {
  public:
-  static constexpr std::int64_t kBuckets = 512;
+  static constexpr std::int64_t kBuckets = 2048;  // ~2-3 entries a bucket on the benchmark grid
 
   /// Empties the queue for keys >= 0 that stay within `span` (> 0, finite) of the last pop.
   /// @throw std::invalid_argument otherwise.
