@@ -229,13 +229,20 @@ cv::Mat renderMap(const std::string& title, int width_cells, int height_cells, d
   }
   int y = map_area.y + map_h + 22;
   int x = 10;
+  // Columns as wide as the longest label, so "obstacle, passable" does not run into the next.
+  int column = 140;
+  for (const auto& e : legend) {
+    int baseline = 0;
+    const cv::Size text = cv::getTextSize(e.label, cv::FONT_HERSHEY_SIMPLEX, 0.42, 1, &baseline);
+    column = std::max(column, text.width + 20 + 16);
+  }
   for (std::size_t i = 0; i < legend.size(); ++i) {
     const auto& e = legend[i];
     cv::rectangle(img, cv::Rect(x, y - 11, 14, 14),
                   cv::Scalar(e.color_bgr[0], e.color_bgr[1], e.color_bgr[2]), cv::FILLED);
     cv::rectangle(img, cv::Rect(x, y - 11, 14, 14), kInk, 1);
     putText(img, e.label, {x + 20, y}, 0.42);
-    x += 140;
+    x += column;
     if ((i + 1) % 3 == 0) x = 10, y += 24;
   }
   return img;
