@@ -247,6 +247,12 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
       if (v < params_.min_information_gain) v = 0.f;
     }
   }
+  // Exploration goals are ground the robot can stand on to look around: not the cells of an
+  // apparent obstacle it would push through (a curtain learned passable). Standing "in" a
+  // curtain the robot pushes on, overshoots and comes back, and the goal is never reached.
+  for (std::size_t i = 0; i < in.information_gain.size() && i < layers.geometric.size(); ++i) {
+    if (layers.geometric.data()[i] == kGeomObstacle) in.information_gain.data()[i] = 0.f;
+  }
   if (params_.max_explore_distance_m > 0.0 && started_) {
     const double r2 = params_.max_explore_distance_m * params_.max_explore_distance_m;
     for (std::size_t i = 0; i < in.information_gain.size(); ++i) {

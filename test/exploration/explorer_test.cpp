@@ -259,3 +259,32 @@ TEST(Explorer, ExploresOnlyWithinMaxExploreDistanceOfTheStart) {
 
 }  // namespace
 }  // namespace haptic_exploration
+
+namespace haptic_exploration {
+namespace {
+
+// A wall learned passable (a curtain) is traversable, and the unknown ground beyond it makes
+// its cells informative; still no exploration goal lies on it: the robot looks around from free
+// ground, not from inside an obstacle it pushes through.
+TEST(Explorer, NoExplorationGoalOnAnApparentObstacleLearnedPassable) {
+  ExplorerParams p = quietParams();
+  p.min_information_gain = 1.0;
+  p.strategy.min_cluster_size = 1;
+  Explorer explorer = touchedExplorer(kPurple, 1.0, p);
+  const TerrainLayers& l = explorer.terrain().layers();
+  const CellIndex wall = explorer.terrain().map().toIndex({1.55, 0.5});
+  ASSERT_EQ(l.geometric[wall], kGeomObstacle);
+  ASSERT_EQ(l.traversable[wall], 1);  // learned passable
+  ASSERT_GT(l.information_gain[wall], 1.f);
+  explorer.update(at(0.5, 0.0), 2.0);
+  const ExplorationDecision& d = explorer.lastDecision();
+  ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
+  ASSERT_FALSE(d.candidates.empty());
+  for (const GoalCandidate& c : d.candidates) {
+    EXPECT_NE(l.geometric.valueOr(c.cell, kGeomUnknown), kGeomObstacle)
+        << "goal candidate (" << c.cell.x << ", " << c.cell.y << ") on the wall";
+  }
+}
+
+}  // namespace
+}  // namespace haptic_exploration
