@@ -9,19 +9,10 @@
 
 #include <cmath>
 
+#include "spin_until.hpp"
+
 namespace haptic_exploration {
 namespace {
-
-// Spins until pred() or the wall budget runs out; returns pred().
-template <class Pred>
-bool spinUntil(Pred pred, double budget_wall_s) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(budget_wall_s);
-  while (ros::ok() && !pred() && ros::WallTime::now() < end) {
-    ros::spinOnce();
-    ros::WallDuration(0.05).sleep();
-  }
-  return pred();
-}
 
 TEST(EscapeMission, RobotWalksTheMapGrowsAndTheStackPublishesItsViews) {
   ros::NodeHandle nh;

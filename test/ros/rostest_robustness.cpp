@@ -12,19 +12,10 @@
 #include <limits>
 
 #include "conversions.hpp"
+#include "spin_until.hpp"
 
 namespace haptic_exploration {
 namespace {
-
-template <class Pred>
-bool spinUntil(Pred pred, double budget_wall_s) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(budget_wall_s);
-  while (ros::ok() && !pred() && ros::WallTime::now() < end) {
-    ros::spinOnce();
-    ros::WallDuration(0.05).sleep();
-  }
-  return pred();
-}
 
 class Robustness : public testing::Test {
  protected:

@@ -26,22 +26,19 @@
 #include <vector>
 
 #include "conversions.hpp"
+#include "spin_until.hpp"
 
 namespace haptic_exploration {
 namespace {
 
+// This test times sensor silences of a few seconds: it spins at 50 Hz, not the default 20 Hz.
 template <class Pred>
-bool spinUntil(Pred pred, double budget_wall_s) {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(budget_wall_s);
-  while (ros::ok() && !pred() && ros::WallTime::now() < end) {
-    ros::spinOnce();
-    ros::WallDuration(0.02).sleep();
-  }
-  return pred();
+bool spinUntilFast(Pred pred, double budget_wall_s) {
+  return spinUntil(pred, budget_wall_s, 0.02);
 }
 
 void spinFor(double wall_s) {
-  spinUntil([] { return false; }, wall_s);
+  spinUntilFast([] { return false; }, wall_s);
 }
 
 geometry_msgs::TransformStamped transform(const std::string& parent, const std::string& child,
@@ -126,7 +123,7 @@ class SensorDropout : public testing::Test {
       w.header.frame_id = "bumper_link";
       force_pub_.publish(w);
     });
-    ASSERT_TRUE(spinUntil([this] {
+    ASSERT_TRUE(spinUntilFast([this] {
       return statuses_ > 0 && status_.camera_alive && status_.bumper_alive && status_.decisions > 0 &&
              status_.explored_area_m2 > 1.0;
     }, 60.0)) << "explorer did not come up: " << status_.state << " / " << status_.detail;
@@ -135,7 +132,7 @@ class SensorDropout : public testing::Test {
   // The node still answers: status keeps coming.
   void expectAlive(const char* after) {
     const std::size_t s = statuses_;
-    EXPECT_TRUE(spinUntil([&] { return statuses_ > s + 5; }, 20.0)) << "explorer silent after " << after;
+    EXPECT_TRUE(spinUntilFast([&] { return statuses_ > s + 5; }, 20.0)) << "explorer silent after " << after;
   }
 
   ros::NodeHandle nh_;
@@ -159,15 +156,15 @@ class SensorDropout : public testing::Test {
 
 TEST_F(SensorDropout, ASilentBumperPausesLearningWhileExplorationGoesOn) {
   bumper_on_ = false;
-  ASSERT_TRUE(spinUntil([this] { return !status_.bumper_alive; }, 10.0))
+  ASSERT_TRUE(spinUntilFast([this] { return !status_.bumper_alive; }, 10.0))
       << "bumper silent for " << status_.bumper_silent_s << " s but reported alive";
   EXPECT_GT(status_.bumper_silent_s, 1.0);
-  EXPECT_TRUE(spinUntil([this] { return warned("no bumper force"); }, 5.0))
+  EXPECT_TRUE(spinUntilFast([this] { return warned("no bumper force"); }, 5.0))
       << "no warning on /rosout";
   const std::uint32_t samples = status_.haptic_samples;
   moving_commands_ = 0;
   bool probed = false;
-  spinUntil([&] {
+  spinUntilFast([&] {
     probed = probed || status_.reflex == "push_through" || status_.reflex == "sampling" ||
              status_.reason == "probe_init" || status_.reason == "probe_entropy";
     return false;
@@ -178,14 +175,14 @@ TEST_F(SensorDropout, ASilentBumperPausesLearningWhileExplorationGoesOn) {
   EXPECT_EQ(status_.haptic_samples, samples);
   EXPECT_GT(moving_commands_, 10u) << "exploration stopped with the bumper";
   bumper_on_ = true;
-  EXPECT_TRUE(spinUntil([this] { return status_.bumper_alive; }, 10.0));
+  EXPECT_TRUE(spinUntilFast([this] { return status_.bumper_alive; }, 10.0));
 }
 
 TEST_F(SensorDropout, ASilentCameraStopsTheRobotUntilCloudsComeBack) {
   camera_on_ = false;
-  ASSERT_TRUE(spinUntil([this] { return !status_.camera_alive; }, 10.0))
+  ASSERT_TRUE(spinUntilFast([this] { return !status_.camera_alive; }, 10.0))
       << "camera silent for " << status_.camera_silent_s << " s but reported alive";
-  EXPECT_TRUE(spinUntil([this] { return warned("no cloud for"); }, 5.0)) << "no warning on /rosout";
+  EXPECT_TRUE(spinUntilFast([this] { return warned("no cloud for"); }, 5.0)) << "no warning on /rosout";
   spinFor(0.3);  // commands already in flight
   const std::size_t commands = commands_;
   moving_commands_ = 0;
@@ -196,9 +193,9 @@ TEST_F(SensorDropout, ASilentCameraStopsTheRobotUntilCloudsComeBack) {
   EXPECT_TRUE(status_.bumper_alive);
   EXPECT_EQ(status_.state, "running");
   camera_on_ = true;
-  ASSERT_TRUE(spinUntil([this] { return status_.camera_alive; }, 10.0));
+  ASSERT_TRUE(spinUntilFast([this] { return status_.camera_alive; }, 10.0));
   moving_commands_ = 0;
-  EXPECT_TRUE(spinUntil([this] { return moving_commands_ > 5; }, 10.0))
+  EXPECT_TRUE(spinUntilFast([this] { return moving_commands_ > 5; }, 10.0))
       << "the robot did not move on after the clouds came back";
 }
 
@@ -254,9 +251,9 @@ TEST_F(SensorDropout, StateSavesAndReloadsAndABadFileIsAnAnswer) {
 TEST_F(SensorDropout, GoalsThatCannotBeReachedAreReplacedWithoutAHang) {
   // The robot never moves: each goal times out without progress (3 s), is blacklisted and the
   // next is taken; once all are, the explorer waits (blocked) and keeps answering.
-  EXPECT_TRUE(spinUntil([] { return g_goals.size() >= 2; }, 30.0))
+  EXPECT_TRUE(spinUntilFast([] { return g_goals.size() >= 2; }, 30.0))
       << "only " << g_goals.size() << " goal(s): " << status_.detail;
-  EXPECT_TRUE(spinUntil([this] { return status_.reason == "blocked"; }, 40.0))
+  EXPECT_TRUE(spinUntilFast([this] { return status_.reason == "blocked"; }, 40.0))
       << status_.reason << ": " << status_.detail;
   expectAlive("every goal blacklisted");
   EXPECT_EQ(status_.state, "running");
