@@ -58,20 +58,22 @@ double WorldDescription::sectionsArea_m2() const {
   return area;
 }
 
+bool WorldObject::footprintContains(const Eigen::Vector2d& point_m, double margin_m) const {
+  const double yaw = yaw_deg * M_PI / 180.0;
+  const Eigen::Vector2d d = point_m - position_m.head<2>();
+  // Into the object frame (rotate by -yaw).
+  const Eigen::Vector2d local(std::cos(yaw) * d.x() + std::sin(yaw) * d.y(),
+                              -std::sin(yaw) * d.x() + std::cos(yaw) * d.y());
+  if (kind == ObjectKind::kRigid && shape == RigidShape::kCylinder) {
+    return local.norm() <= 0.5 * size_m.x() + margin_m;
+  }
+  return std::abs(local.x()) <= 0.5 * size_m.x() + margin_m &&
+         std::abs(local.y()) <= 0.5 * size_m.y() + margin_m;
+}
+
 bool WorldDescription::insideRigidFootprint(const Eigen::Vector2d& point_m) const {
   for (const auto& o : objects) {
-    if (o.kind != ObjectKind::kRigid) continue;
-    const double yaw = o.yaw_deg * M_PI / 180.0;
-    const Eigen::Vector2d d = point_m - o.position_m.head<2>();
-    // Into the object frame (rotate by -yaw).
-    const Eigen::Vector2d local(std::cos(yaw) * d.x() + std::sin(yaw) * d.y(),
-                                -std::sin(yaw) * d.x() + std::cos(yaw) * d.y());
-    if (o.shape == RigidShape::kCylinder) {
-      if (local.norm() <= 0.5 * o.size_m.x()) return true;
-    } else if (std::abs(local.x()) <= 0.5 * o.size_m.x() &&
-               std::abs(local.y()) <= 0.5 * o.size_m.y()) {
-      return true;
-    }
+    if (o.kind == ObjectKind::kRigid && o.footprintContains(point_m)) return true;
   }
   return false;
 }

@@ -150,16 +150,6 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
     const bool wall = o.kind == sim::ObjectKind::kRigid && o.shape == sim::RigidShape::kBox &&
                       thin <= 0.15 && along >= 3.0 * thin;
     if (wall) continue;
-    const double yaw = o.yaw_deg * M_PI / 180.0;
-    const Eigen::Rotation2Dd world_from_object(yaw);
-    const auto inside = [&](const Eigen::Vector2d& p_world) {
-      const Eigen::Vector2d q = world_from_object.inverse() * (p_world - o.position_m.head<2>());
-      if (o.kind == sim::ObjectKind::kRigid && o.shape == sim::RigidShape::kCylinder) {
-        return q.norm() <= 0.5 * o.size_m.x() + grow;
-      }
-      return std::abs(q.x()) <= 0.5 * o.size_m.x() + grow &&
-             std::abs(q.y()) <= 0.5 * o.size_m.y() + grow;
-    };
     ObjectResult r;
     r.name = o.name;
     r.kind = o.kind == sim::ObjectKind::kRigid ? "rigid"
@@ -172,7 +162,7 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
       const CellIndex c = layers.geometric.cellAt(i);
       const Eigen::Vector2d center = terrain.map().cellCenter(c);
       const Eigen::Vector3d p_world = T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0);
-      if (!inside(p_world.head<2>())) continue;
+      if (!o.footprintContains(p_world.head<2>(), grow)) continue;
       const float haptic = layers.haptic_force.data()[i];
       if (std::isfinite(haptic)) {
         ++r.haptic_cells;

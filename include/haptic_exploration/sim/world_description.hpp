@@ -55,6 +55,11 @@ struct WorldObject {
   double stalk_spacing_m = 0.06;   ///< mean distance between stalk roots (jittered grid)
   double stalk_diameter_m = 0.01;  ///< collision diameter of a stalk
   int stalk_segments = 2;          ///< rigid segments per stalk, joined by angular springs
+
+  /// Whether the floor point (x, y) [m, world] lies in the object's footprint grown by
+  /// margin_m: a disc for a cylinder, else the rotated x-y rectangle of size_m (a cloth sheet's
+  /// is its width by 0 thickness, so it needs a margin to contain anything).
+  bool footprintContains(const Eigen::Vector2d& point_m, double margin_m = 0.0) const;
 };
 
 /// A closed simple polygon on the floor, counter-clockwise or clockwise, vertices in [m].
