@@ -92,14 +92,18 @@ CostField costToAllFrom(CellIndex start, const GridLayer<std::uint8_t>& passable
                           std::sqrt(2.0) * resolution_m,
                           std::sqrt(2.0) * resolution_m};
 
-  BucketQueue<std::uint32_t> heap;  // Dijkstra pushes within one edge cost of the last pop
-  heap.reset(std::sqrt(2.0) * resolution_m + most_penalty);
+  // Dijkstra pushes within one edge cost of the last pop. Buckets narrower than the least edge
+  // cost (resolution_m; half of it for rounding) make the queue's bucket order exact: nothing
+  // popped from a bucket can improve an entry of the same bucket, so a cell's cost is final
+  // when its first entry pops.
+  BucketQueue<std::uint32_t> heap;
+  heap.reset(std::sqrt(2.0) * resolution_m + most_penalty, 0.5 * resolution_m);
   const std::size_t s = passable.offset(start);
   g[s] = 0.0;
   heap.push(0.0, static_cast<std::uint32_t>(s));
   while (!heap.empty()) {
     const std::size_t p = heap.pop();
-    if (closed[p]) continue;  // stale duplicate: the best entry of a cell pops first
+    if (closed[p]) continue;  // stale duplicate
     closed[p] = 1;
     ++field.expansions_;
     if (p != s && pass[p] != kCellPassable) continue;  // terminal cells are not expanded

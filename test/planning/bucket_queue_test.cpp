@@ -3,8 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <random>
+#include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -13,32 +14,40 @@ namespace {
 
 // Dijkstra/A*-like use, mirrored by a plain vector: every push lies in [last pop, last pop +
 // max_step]. With span >= max_step the window holds everything; with a span far too small most
-// keys go through the overflow list; the order must be exact either way.
-void expectExactMonotoneOrder(double span, double max_step, int pushes_per_pop) {
+// keys go through the overflow list. Either way every pop must come from the lowest occupied
+// bucket, and within a bucket entries pop in push order.
+void expectBucketOrder(double span, double max_step, int pushes_per_pop) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> step(0.0, max_step);
   BucketQueue<int> queue;
   queue.reset(span);
-  std::vector<std::pair<double, int>> reference;
+  const double width = queue.bucketWidth();
+  const auto bucket = [&](double key) { return static_cast<long long>(std::floor(key / width)); };
+  struct Pushed {
+    double key;
+    int id;
+  };
+  std::vector<Pushed> reference;  // in push order
   queue.push(3.0, 0);
   reference.push_back({3.0, 0});
   int next_id = 1;
-  double last = 0.0;
   while (!queue.empty()) {
-    const int v = queue.pop();
-    const auto it = std::min_element(reference.begin(), reference.end());
-    const auto popped = std::find_if(reference.begin(), reference.end(),
-                                     [&](const auto& e) { return e.second == v; });
-    ASSERT_NE(popped, reference.end());
-    ASSERT_EQ(popped->first, it->first) << "popped a key above the smallest";
-    ASSERT_GE(popped->first, last);
-    last = popped->first;
-    reference.erase(popped);
+    double key = 0.0;
+    const int v = queue.pop(key);
+    long long lowest = std::numeric_limits<long long>::max();
+    for (const Pushed& e : reference) lowest = std::min(lowest, bucket(e.key));
+    // The first pushed entry of the lowest bucket.
+    const auto expected = std::find_if(reference.begin(), reference.end(),
+                                       [&](const Pushed& e) { return bucket(e.key) == lowest; });
+    ASSERT_NE(expected, reference.end());
+    ASSERT_EQ(v, expected->id) << "popped out of bucket order";
+    ASSERT_EQ(key, expected->key);
+    reference.erase(expected);
     if (next_id < 3000) {
       for (int k = 0; k < pushes_per_pop; ++k) {
-        const double key = last + step(rng);
-        queue.push(key, next_id);
-        reference.push_back({key, next_id++});
+        const double pushed = key + step(rng);
+        queue.push(pushed, next_id);
+        reference.push_back({pushed, next_id++});
       }
     }
   }
@@ -46,10 +55,26 @@ void expectExactMonotoneOrder(double span, double max_step, int pushes_per_pop) 
   EXPECT_EQ(queue.size(), 0u);
 }
 
-TEST(BucketQueue, PopsInExactKeyOrderWithinTheSpan) { expectExactMonotoneOrder(0.2, 0.2, 3); }
+TEST(BucketQueue, PopsInBucketOrderWithinTheSpan) { expectBucketOrder(0.2, 0.2, 3); }
 
-TEST(BucketQueue, KeysBeyondATooSmallSpanStayInExactOrder) {
-  expectExactMonotoneOrder(0.001, 0.2, 3);
+TEST(BucketQueue, KeysBeyondATooSmallSpanStayInBucketOrder) {
+  expectBucketOrder(0.001, 0.2, 3);
+}
+
+TEST(BucketQueue, ABucketBeyondItsInlineSlotsPopsInPushOrder) {
+  BucketQueue<int> queue;
+  queue.reset(1.0);
+  queue.push(1.0, 100);
+  for (int i = 0; i < 40; ++i) queue.push(2.0, i);  // one bucket, far more than its slots
+  EXPECT_EQ(queue.pop(), 100);
+  for (int i = 0; i < 40; ++i) {
+    EXPECT_EQ(queue.pop(), i);
+    if (i == 10) queue.push(2.0, 200);  // joins the bucket being popped, at its end
+  }
+  EXPECT_TRUE(queue.currentBucketHasMore());
+  EXPECT_EQ(queue.pop(), 200);
+  EXPECT_FALSE(queue.currentBucketHasMore());
+  EXPECT_TRUE(queue.empty());
 }
 
 TEST(BucketQueue, JumpsOverAGapWhenOnlyFarKeysRemain) {
@@ -64,14 +89,16 @@ TEST(BucketQueue, JumpsOverAGapWhenOnlyFarKeysRemain) {
   EXPECT_TRUE(queue.empty());
 }
 
-TEST(BucketQueue, KeysBelowTheLastPopAreRaisedToIt) {
+TEST(BucketQueue, KeysBelowTheCurrentBucketJoinIt) {
   BucketQueue<int> queue;
   queue.reset(1.0);
   queue.push(2.0, 1);
   queue.push(2.5, 2);
   EXPECT_EQ(queue.pop(), 1);
-  queue.push(1.9999999, 3);  // rounding of a consistent heuristic: treated as 2.0
-  EXPECT_EQ(queue.pop(), 3);
+  queue.push(1.5, 3);  // below the bucket of 2.0 (rounding of a consistent heuristic)
+  double key = 0.0;
+  EXPECT_EQ(queue.pop(key), 3);
+  EXPECT_EQ(key, 1.5);  // keeps its own key
   EXPECT_EQ(queue.pop(), 2);
   queue.reset(1.0);  // reuse after a search
   EXPECT_TRUE(queue.empty());
@@ -79,11 +106,29 @@ TEST(BucketQueue, KeysBelowTheLastPopAreRaisedToIt) {
   EXPECT_EQ(queue.pop(), 4);
 }
 
-TEST(BucketQueue, RejectsABadSpan) {
+TEST(BucketQueue, MaxWidthCapsTheBuckets) {
+  BucketQueue<int> queue;
+  queue.reset(100.0, 0.01);
+  EXPECT_DOUBLE_EQ(queue.bucketWidth(), 0.01);
+  queue.reset(1.0);
+  EXPECT_DOUBLE_EQ(queue.bucketWidth(), 1.0 / (BucketQueue<int>::kBuckets - 8));
+  // 0.01 buckets: push order within a bucket, bucket order across.
+  queue.reset(100.0, 0.01);
+  queue.push(0.004, 3);
+  queue.push(0.016, 1);
+  queue.push(0.012, 2);
+  EXPECT_EQ(queue.pop(), 3);
+  EXPECT_EQ(queue.pop(), 1);
+  EXPECT_EQ(queue.pop(), 2);
+}
+
+TEST(BucketQueue, RejectsABadSpanOrWidth) {
   BucketQueue<int> queue;
   EXPECT_THROW(queue.reset(0.0), std::invalid_argument);
   EXPECT_THROW(queue.reset(-1.0), std::invalid_argument);
   EXPECT_THROW(queue.reset(std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_THROW(queue.reset(1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(queue.reset(1.0, std::nan("")), std::invalid_argument);
 }
 
 }  // namespace

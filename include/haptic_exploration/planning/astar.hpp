@@ -24,6 +24,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -114,19 +115,27 @@ class GridAStar {
                   Penalty&& penalty, const AStarLimits& limits = {});
 
  private:
-  static constexpr std::uint8_t kClosed = 0x80;  // bit 7 of dir_: expanded; bits 0-2: parent step
-
   template <class Passable, class Penalty>
   PlanResult search(CellIndex start, CellIndex goal, double resolution_m, Passable& passable,
                     Penalty& penalty, const SearchWindow& window, bool& touched_outside);
 
+  // Cell flags written by the sweep and turned into move bits by computeMoves.
+  static constexpr std::uint8_t kPassable = 1;  // may be a side cell of a diagonal step
+  static constexpr std::uint8_t kEnterable = 2;  // passable, inside the window, finite penalty
+  static constexpr std::uint8_t kOutside = 4;   // passable, outside the window
+  // Move bits of a cell after computeMoves.
+  static constexpr std::uint8_t kDiagonalBits = 0x0F;  // NE, NW, SE, SW legal (no corner cut)
+  static constexpr std::uint8_t kTouchesOutside = 0x10;  // a legal move leaves the window
+  void computeMoves(int w, int h);
+
   struct Cell {
     double g;      // best path cost found so far
-    double enter;  // penalty of entering; +inf blocked; -1 passable but outside the window
+    double enter;  // penalty of entering; +inf if the cell cannot be entered
   };
-  std::vector<Cell> cells_;           // one record per padded cell (4 to a cache line)
-  std::vector<std::uint8_t> dir_;     // parent step code | kClosed
-  BucketQueue<std::uint32_t> heap_;  // local x | local y << 16 (window sides <= 65534)
+  std::vector<Cell> cells_;             // one record per padded cell (4 to a cache line)
+  std::vector<std::uint8_t> moves_;     // flags, then move bits, per padded cell
+  std::vector<std::uint8_t> scratch_;   // two rows of flags for computeMoves
+  BucketQueue<std::uint32_t> queue_;  // local x | local y << 16 (window sides <= 65534)
 };
 
 /// The contract: A* on an unbounded grid with the default AStarLimits, using a
@@ -269,7 +278,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   // Padded layout: one ring of cells just outside the window removes all bounds checks. The
   // entry cost of every cell is asked of the functors once, up front, in one sequential sweep
   // (the search touches nearly all of them anyway when penalties weaken the heuristic, and the
-  // hot loop then reads one array instead of calling two functors).
+  // hot loop then reads one array instead of calling two functors). The sweep also leaves one
+  // byte per cell with its legal diagonal moves, so no expansion tests side cells.
   const int w = window.width;
   const int h = window.height;
   const std::size_t wp = static_cast<std::size_t>(w) + 2;
@@ -277,34 +287,49 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const int ox = window.origin.x;
   const int oy = window.origin.y;
-  dir_.assign(n, 0);
   cells_.resize(n);
+  moves_.resize(n);
   double least_penalty = kInf;  // over the window's passable cells: every step pays at least this
   double most_penalty = 0.0;    // ... and at most this (bounds the queue's key span)
+  const auto ringCell = [&](int lx, int ly) {
+    const bool outside_passable = passable(CellIndex{ox + lx, oy + ly});
+    return std::pair<Cell, std::uint8_t>{
+        Cell{kInf, kInf}, outside_passable ? std::uint8_t(kPassable | kOutside) : std::uint8_t(0)};
+  };
   for (int ly = -1; ly <= h; ++ly) {
-    Cell* row = cells_.data() + (static_cast<std::size_t>(ly) + 1) * wp;
-    const bool ring_row = ly < 0 || ly >= h;
-    for (int lx = -1; lx <= w; ++lx) {
+    const std::size_t row = (static_cast<std::size_t>(ly) + 1) * wp;
+    Cell* const cell_row = cells_.data() + row;
+    std::uint8_t* const flag_row = moves_.data() + row;
+    if (ly < 0 || ly >= h) {
+      for (int lx = -1; lx <= w; ++lx) {
+        std::tie(cell_row[lx + 1], flag_row[lx + 1]) = ringCell(lx, ly);
+      }
+      continue;
+    }
+    std::tie(cell_row[0], flag_row[0]) = ringCell(-1, ly);
+    std::tie(cell_row[wp - 1], flag_row[wp - 1]) = ringCell(w, ly);
+    for (int lx = 0; lx < w; ++lx) {
       const CellIndex c{ox + lx, oy + ly};
       double e = kInf;
+      std::uint8_t flags = 0;
       if (passable(c)) {
-        if (ring_row || lx < 0 || lx >= w) {
-          e = -1.0;  // passable, but outside the window: never entered
-        } else {
-          e = penalty(c);
-          if (!(e >= 0.0)) {
-            throw std::invalid_argument("planPath: penalty must be >= 0 and not NaN, got " +
-                                        std::to_string(e) + " at cell (" + std::to_string(c.x) +
-                                        ", " + std::to_string(c.y) + ")");
-          }
-          least_penalty = std::min(least_penalty, e);
-          if (e != kInf) most_penalty = std::max(most_penalty, e);  // +inf: blocked
+        e = penalty(c);
+        if (!(e >= 0.0)) {
+          throw std::invalid_argument("planPath: penalty must be >= 0 and not NaN, got " +
+                                      std::to_string(e) + " at cell (" + std::to_string(c.x) +
+                                      ", " + std::to_string(c.y) + ")");
         }
+        least_penalty = std::min(least_penalty, e);
+        if (e != kInf) {
+          most_penalty = std::max(most_penalty, e);
+          flags = kPassable | kEnterable;
+        }
+        // +inf: blocked, also as a side cell
       }
-      row[lx + 1] = Cell{kInf, e};
+      cell_row[lx + 1] = Cell{kInf, e};
+      flag_row[lx + 1] = flags;
     }
   }
-
   const auto index = [wp](int lx, int ly) {
     return (static_cast<std::size_t>(ly) + 1) * wp + static_cast<std::size_t>(lx) + 1;
   };
@@ -320,73 +345,90 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const double straight = resolution_m + step_penalty;
   // A push after popping f(a) has f(b) <= f(a) + c(a, b) + (h(a) - h(b)): at most the dearest
   // edge plus the largest heuristic step.
-  heap_.reset(diag + most_penalty + straight + diag_extra);
-  const auto heuristic = [&](int lx, int ly) {
-    const int dx = std::abs(lx - gx);
-    const int dy = std::abs(ly - gy);
+  queue_.reset(diag + most_penalty + straight + diag_extra);
+  const auto heuristic = [&](std::uint32_t xy) {
+    const int dx = std::abs(static_cast<int>(xy & 0xFFFFu) - gx);
+    const int dy = std::abs(static_cast<int>(xy >> 16) - gy);
     return straight * std::max(dx, dy) + diag_extra * std::min(dx, dy);
   };
+  const auto pack = [](int lx, int ly) {
+    return static_cast<std::uint32_t>(lx) | (static_cast<std::uint32_t>(ly) << 16);
+  };
+  const auto unpack = [&](std::uint32_t xy) {
+    return index(static_cast<int>(xy & 0xFFFFu), static_cast<int>(xy >> 16));
+  };
 
-  // Direction codes: 0 E, 1 W, 2 N(+y), 3 S(-y), 4 NE, 5 NW, 6 SE, 7 SW.
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+  // Moves: 0 E, 1 W, 2 N(+y), 3 S(-y), 4 NE, 5 NW, 6 SE, 7 SW.
   const std::ptrdiff_t sw = static_cast<std::ptrdiff_t>(wp);
   const std::ptrdiff_t step[8] = {1, -1, sw, -sw, sw + 1, sw - 1, -sw + 1, -sw - 1};
+  // The packed coordinates change by this much per move (x in the low 16 bits, wrapping).
+  static constexpr std::uint32_t kPackedStep[8] = {1u,       0xFFFFFFFFu, 0x10000u,    0xFFFF0000u,
+                                                   0x10001u, 0x0FFFFu,    0xFFFF0001u, 0xFFFEFFFFu};
+  static constexpr double kIllegal[2] = {kInf, 0.0};  // added to the cost of an illegal diagonal
 
-  const int sx = start.x - ox;
-  const int sy = start.y - oy;
-  const std::size_t sp = index(sx, sy);
+  const std::size_t sp = index(start.x - ox, start.y - oy);
   const std::size_t gp = index(gx, gy);
+  moves_[sp] |= kEnterable;  // even with an infinite penalty: the walk back must reach it
+  computeMoves(w, h);
   cells_[sp].g = 0.0;
-  heap_.push(heuristic(sx, sy),
-             static_cast<std::uint32_t>(sx) | (static_cast<std::uint32_t>(sy) << 16));
+  queue_.push(heuristic(pack(start.x - ox, start.y - oy)), pack(start.x - ox, start.y - oy));
   Cell* const cell = cells_.data();
-  std::uint8_t* const dir = dir_.data();
+  const std::uint8_t* const moves = moves_.data();
   bool found = false;
-  while (!heap_.empty()) {
-    const std::uint32_t xy = heap_.pop();
-    const int lx = static_cast<int>(xy & 0xFFFFu);
-    const int ly = static_cast<int>(xy >> 16);
-    const std::size_t p = index(lx, ly);
-    // With a consistent heuristic a cell's best entry pops first; later duplicates are stale.
-    if (dir[p] & kClosed) continue;
-    dir[p] |= kClosed;
-    ++result.expansions;
-    if (p == gp) {
-      found = true;
-      break;
-    }
+  while (!queue_.empty() && !(found && !queue_.currentBucketHasMore())) {
+    double key;
+    const std::uint32_t xy = queue_.pop(key);
+    const std::size_t p = unpack(xy);
     const double g = cell[p].g;
-    // Passable neighbours as a bit mask, branch-free; a diagonal needs both side cells
-    // (no corner cutting). Bits: 0 E, 1 W, 2 N, 3 S, 4 NE, 5 NW, 6 SE, 7 SW.
-    unsigned m = 0;
-    for (int d = 0; d < 8; ++d) {
-      m |= static_cast<unsigned>(cell[p + static_cast<std::size_t>(step[d])].enter != kInf) << d;
+    // Stale: the cell was reached more cheaply after this push. A live entry holds exactly
+    // g + h; the margin only keeps a differently rounded h from hiding one (a stale entry let
+    // through just expands the cell again, to no effect).
+    const double f = g + heuristic(xy);
+    if (key > f + 1e-12 * f) continue;
+    if (p == gp) {
+      // The goal's bucket pops in push order, so its other entries may still lower the goal's
+      // cost: the search stops once that bucket is empty (every later key is above the cost).
+      found = true;
+      continue;
     }
-    const unsigned e_ = m & 1u, w_ = (m >> 1) & 1u, n_ = (m >> 2) & 1u, s_ = (m >> 3) & 1u;
-    unsigned open = (m & 0x0Fu) | ((e_ & n_) << 4) | ((w_ & n_) << 5) | ((e_ & s_) << 6) |
-                    ((w_ & s_) << 7);
-    open &= m;
-    while (open != 0) {
-      const int d = __builtin_ctz(open);
-      open &= open - 1;
-      const std::size_t q = p + static_cast<std::size_t>(step[d]);
-      const double e = cell[q].enter;
-      if (e < 0.0) {
-        touched_outside = true;
-        continue;
-      }
-      // No closed-set test: a closed cell already has its optimal cost, so ng < g fails (up to
-      // rounding, in which case the cell is simply reopened).
-      const double ng = g + (d < 4 ? resolution_m : diag) + e;
-      if (ng < cell[q].g) {
-        cell[q].g = ng;
-        dir[q] = static_cast<std::uint8_t>(d);
-        const int nx = lx + kDx[d];
-        const int ny = ly + kDy[d];
-        heap_.push(ng + heuristic(nx, ny),
-                   static_cast<std::uint32_t>(nx) | (static_cast<std::uint32_t>(ny) << 16));
-      }
+    ++result.expansions;
+    // Fetch the likely next cell's neighbourhood while this one is expanded: on a large grid
+    // the frontier does not fit in the cache.
+    if (const std::uint32_t* next = queue_.nextHint()) {
+      const Cell* c = cell + unpack(*next);
+      __builtin_prefetch(c - sw - 1);
+      __builtin_prefetch(c - sw + 1);
+      __builtin_prefetch(c - 1);
+      __builtin_prefetch(c + 1);
+      __builtin_prefetch(c + sw - 1);
+      __builtin_prefetch(c + sw + 1);
+    }
+    const unsigned bits = moves[p];
+    touched_outside = touched_outside || (bits & kTouchesOutside) != 0;
+    // All eight neighbours are relaxed without branches (the padding makes reading them safe):
+    // whether a neighbour improves is a coin toss on a cluttered grid, which a branch predictor
+    // loses. A cell that cannot be entered has enter = +inf and never improves; an illegal
+    // diagonal adds +inf.
+    const double g_straight = g + resolution_m;
+    const double g_diagonal = g + diag;
+    unsigned improved = 0;
+    const auto relax = [&](int d, double candidate) {
+      Cell& q = cell[p + static_cast<std::size_t>(step[d])];
+      improved |= static_cast<unsigned>(candidate < q.g) << d;
+      q.g = std::min(q.g, candidate);
+    };
+    relax(0, g_straight + cell[p + 1].enter);
+    relax(1, g_straight + cell[p - 1].enter);
+    relax(2, g_straight + cell[p + wp].enter);
+    relax(3, g_straight + cell[p - wp].enter);
+    relax(4, g_diagonal + cell[p + wp + 1].enter + kIllegal[bits & 1u]);
+    relax(5, g_diagonal + cell[p + wp - 1].enter + kIllegal[(bits >> 1) & 1u]);
+    relax(6, g_diagonal + cell[p - wp + 1].enter + kIllegal[(bits >> 2) & 1u]);
+    relax(7, g_diagonal + cell[p - wp - 1].enter + kIllegal[(bits >> 3) & 1u]);
+    for (; improved != 0; improved &= improved - 1) {
+      const int d = __builtin_ctz(improved);
+      const std::uint32_t nxy = xy + kPackedStep[d];
+      queue_.push(cell[p + static_cast<std::size_t>(step[d])].g + heuristic(nxy), nxy);
     }
   }
   if (!found) {
@@ -395,15 +437,35 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   }
   result.status = PlanStatus::kOk;
   result.cost = cells_[gp].g;
+  // Parents are not stored: walk back from the goal through the neighbour that reaches each
+  // cell most cheaply (the one whose relaxation set its g, or one tied with it). Moves are
+  // symmetric, and g falls by at least resolution_m per step, so the walk cannot cycle and ends
+  // at the start, the only cell with g = 0.
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   int cx = gx;
   int cy = gy;
+  std::size_t cp = gp;
   for (;;) {
     result.cells.push_back(CellIndex{ox + cx, oy + cy});
-    if (cx == sx && cy == sy) break;
-    const int d = dir_[index(cx, cy)] & 7;
-    cx -= kDx[d];
-    cy -= kDy[d];
-    assert(result.cells.size() <= n);
+    if (cp == sp) break;
+    int best = -1;
+    double best_g = kInf;
+    for (int d = 0; d < 8; ++d) {
+      if (d >= 4 && ((moves[cp] >> (d - 4)) & 1u) == 0) continue;
+      const std::size_t qp = cp + static_cast<std::size_t>(step[d]);
+      const Cell& q = cell[qp];
+      if (q.enter == kInf && qp != sp) continue;
+      const double via = q.g + (d < 4 ? resolution_m : diag);
+      if (via < best_g) {
+        best_g = via;
+        best = d;
+      }
+    }
+    assert(best >= 0 && result.cells.size() <= n);
+    cp += static_cast<std::size_t>(step[best]);
+    cx += kDx[best];
+    cy += kDy[best];
   }
   std::reverse(result.cells.begin(), result.cells.end());
   return result;

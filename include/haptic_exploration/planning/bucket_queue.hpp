@@ -1,21 +1,31 @@
 #pragma once
-// Monotone priority queue for searches whose pushed keys stay within a known span of the last
-// popped key: A* with a consistent heuristic pushes f(b) <= f(a) + c(a, b) + |h(a) - h(b)|, so
-// the span is the largest edge cost plus the largest heuristic step. Keys go to a circular array
-// of kBuckets buckets of width span / (kBuckets - kSlack); the bucket being popped is a binary
-// heap, so the order is exact, not bucket-approximate. Each entry is written once into its
-// bucket and heap-ordered only among the few entries sharing it: on the cluttered 1000 x
-// 1000 A* benchmark this costs under half the instructions of the radix heap it replaced, whose
-// entries moved 6.4 times each because f-values differ only in their low bits.
+// Monotone bucket queue for label-setting and label-correcting grid searches.
 //
-// Keys below the last popped key (rounding of a consistent heuristic) are raised to it. Keys beyond the window (a span bound that was too small) are not lost: they wait in
-// an overflow list that is re-examined as the window advances, so the order stays exact; only
-// speed depends on the span being right. Buckets keep their capacity between searches.
+// Keys go to a circular array of kBuckets buckets of equal width; buckets pop in increasing
+// order and, within one bucket, entries pop in push order. That is all the order the searches
+// need, and it is what makes the queue cheap: a push is one count load and one store, a pop one
+// load, and nothing is ever sorted.
+//  - Dijkstra is exact when the width is at most the least edge cost: nothing popped from a
+//    bucket can improve an entry of the same bucket (reset's `max_width`).
+//  - A* with a consistent heuristic re-expands a cell that improves after its expansion and,
+//    once the goal pops, empties the goal's bucket before it stops (currentBucketHasMore), so
+//    its cost is exact with any width.
+//
+// The width is span / (kBuckets - kSlack), where span bounds how far above the last popped key a
+// push can land (A*: the largest edge cost plus the largest heuristic step). Keys below the
+// current bucket (rounding of a consistent heuristic) join it. Keys beyond the window (a span
+// bound that was too small) are not lost: they wait in an overflow list that is re-examined
+// when the window moves, so the order holds; only speed depends on the span being right.
+//
+// Storage: each bucket has kSlots inline slots in one flat array and a count in a small array
+// that stays in L1; a bucket with more entries spills into its own vector. A bitmap of occupied
+// buckets lets a pop skip empty ones. Storage is kept between searches.
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -24,103 +34,158 @@ namespace haptic_exploration {
 template <class Value>
 class BucketQueue {
  public:
-  static constexpr std::int64_t kBuckets = 2048;  // ~2-3 entries a bucket on the benchmark grid
+  static constexpr std::int64_t kBuckets = 2048;  // ~2 entries a bucket on the benchmark grid
 
-  /// Empties the queue for keys >= 0 that stay within `span` (> 0, finite) of the last pop.
+  /// Empties the queue for keys >= 0 that stay within `span` (> 0, finite) of the last pop, with
+  /// buckets no wider than `max_width` (> 0).
   /// @throw std::invalid_argument otherwise.
-  void reset(double span) {
+  void reset(double span, double max_width = std::numeric_limits<double>::infinity()) {
     if (!(span > 0.0 && std::isfinite(span))) {
       throw std::invalid_argument("BucketQueue: span must be finite and > 0");
     }
-    buckets_.resize(static_cast<std::size_t>(kBuckets));
-    for (auto& b : buckets_) b.clear();
-    current_.clear();
+    if (!(max_width > 0.0)) {
+      throw std::invalid_argument("BucketQueue: max_width must be > 0");
+    }
+    if (slots_.empty()) {
+      slots_.resize(static_cast<std::size_t>(kBuckets) * kSlots);
+      count_.assign(static_cast<std::size_t>(kBuckets), 0);
+      spill_.resize(static_cast<std::size_t>(kBuckets));
+    } else {
+      std::fill(count_.begin(), count_.end(), 0u);
+      for (auto& s : spill_) s.clear();
+    }
+    std::fill(std::begin(occupied_), std::end(occupied_), std::uint64_t{0});
     overflow_.clear();
-    inv_width_ = static_cast<double>(kBuckets - kSlack) / span;
-    current_index_ = 0;
+    width_ = std::min(span / static_cast<double>(kBuckets - kSlack), max_width);
+    inv_width_ = 1.0 / width_;
+    current_ = 0;
+    cursor_ = 0;
     size_ = 0;
     started_ = false;
-    last_key_ = 0.0;
   }
 
   bool empty() const { return size_ == 0; }
   std::size_t size() const { return size_; }
+  double bucketWidth() const { return width_; }
 
   /// Pushes `value` with `key` >= 0. Precondition: reset() was called.
   void push(double key, Value value) {
-    assert(key >= 0.0 && !buckets_.empty());
-    if (key < last_key_) key = last_key_;
+    assert(key >= 0.0 && !slots_.empty());
     const std::int64_t index = bucketIndex(key);
     if (!started_) {
       started_ = true;
-      current_index_ = index;
+      current_ = index;
     }
     ++size_;
-    place(Entry{key, value}, index);
+    const Entry e{key, value};
+    if (index <= current_) {
+      append(e, slot(current_));
+    } else if (index - current_ < kBuckets) {
+      append(e, slot(index));
+    } else {
+      overflow_.push_back(e);
+    }
   }
 
-  /// Removes and returns an entry with the smallest key. Precondition: !empty().
-  Value pop() {
+  /// Removes and returns the next entry (see the file comment for the order), with its key.
+  /// Precondition: !empty().
+  Value pop(double& key) {
     assert(size_ > 0);
-    if (current_.empty()) advance();
-    std::pop_heap(current_.begin(), current_.end(), Later{});
-    const Entry e = current_.back();
-    current_.pop_back();
+    if (!currentBucketHasMore()) advance();
+    const Entry e = entry(slot(current_), cursor_++);
     --size_;
-    last_key_ = e.key;
+    key = e.key;
     return e.value;
+  }
+  Value pop() {
+    double key;
+    return pop(key);
+  }
+
+  /// Whether the next pop comes from the bucket of the last pop.
+  bool currentBucketHasMore() const { return cursor_ < count_[slot(current_)]; }
+
+  /// A value likely to be popped next, or nullptr when finding one would cost a search: for
+  /// prefetching what the caller will read for it.
+  const Value* nextHint() const {
+    const std::size_t b = slot(current_);
+    if (cursor_ < count_[b]) return &entry(b, cursor_).value;
+    const std::size_t next = slot(current_ + 1);
+    return count_[next] == 0 ? nullptr : &slots_[next * kSlots].value;
   }
 
  private:
   static constexpr std::int64_t kSlack = 8;  // buckets of headroom for rounding
+  static constexpr std::uint32_t kSlots = 8;  // inline entries per bucket
+  static constexpr std::size_t kWords = static_cast<std::size_t>(kBuckets) / 64;
 
   struct Entry {
     double key;
     Value value;
   };
-  struct Later {
-    bool operator()(const Entry& a, const Entry& b) const { return a.key > b.key; }
-  };
 
   std::int64_t bucketIndex(double key) const {
     return static_cast<std::int64_t>(key * inv_width_);
   }
-  void place(const Entry& e, std::int64_t index) {
-    if (index <= current_index_) {
-      current_.push_back(e);
-      std::push_heap(current_.begin(), current_.end(), Later{});
-    } else if (index - current_index_ < kBuckets) {
-      buckets_[static_cast<std::size_t>(index % kBuckets)].push_back(e);
-    } else {
-      overflow_.push_back(e);
-    }
+  static std::size_t slot(std::int64_t index) {
+    return static_cast<std::size_t>(index & (kBuckets - 1));
   }
-  // Moves to the next non-empty bucket and heap-orders it.
-  void advance() {
-    for (;;) {
-      if (!overflow_.empty() && overflow_.size() == size_) {
-        // Only far keys are left: jump the window to the smallest of them.
-        double least = overflow_.front().key;
-        for (const Entry& e : overflow_) least = std::min(least, e.key);
-        current_index_ = bucketIndex(least) - 1;
-      }
-      ++current_index_;
-      if (!overflow_.empty()) admitOverflow();
-      std::vector<Entry>& next = buckets_[static_cast<std::size_t>(current_index_ % kBuckets)];
-      if (!next.empty()) {
-        current_.swap(next);
-        std::make_heap(current_.begin(), current_.end(), Later{});
-        return;
-      }
+  const Entry& entry(std::size_t b, std::uint32_t i) const {
+    return i < kSlots ? slots_[b * kSlots + i] : spill_[b][i - kSlots];
+  }
+  void append(const Entry& e, std::size_t b) {
+    const std::uint32_t c = count_[b];
+    if (c < kSlots) {
+      slots_[b * kSlots + c] = e;
+    } else {
+      spill_[b].push_back(e);
     }
+    count_[b] = c + 1;
+    occupied_[b >> 6] |= std::uint64_t{1} << (b & 63);
+  }
+  // Buckets from the current one to the next occupied one (circularly), 0 if none is.
+  std::int64_t distanceToNextOccupied() const {
+    const std::size_t from = slot(current_ + 1);
+    std::size_t word = from >> 6;
+    std::uint64_t bits = occupied_[word] & (~std::uint64_t{0} << (from & 63));
+    for (std::size_t i = 0; i <= kWords; ++i) {
+      if (bits != 0) {
+        const std::size_t b = (word << 6) + static_cast<std::size_t>(__builtin_ctzll(bits));
+        return 1 + static_cast<std::int64_t>((b - from) & (kBuckets - 1));
+      }
+      word = (word + 1) & (kWords - 1);
+      bits = occupied_[word];
+    }
+    return 0;
+  }
+  // Empties the exhausted current bucket and moves to the next non-empty one.
+  void advance() {
+    const std::size_t done = slot(current_);
+    if (count_[done] > kSlots) spill_[done].clear();
+    count_[done] = 0;
+    occupied_[done >> 6] &= ~(std::uint64_t{1} << (done & 63));
+    cursor_ = 0;
+    const std::int64_t ahead = distanceToNextOccupied();
+    if (ahead != 0) {
+      current_ += ahead;
+    } else {
+      // Only far keys are left: jump the window to the smallest of them.
+      assert(!overflow_.empty());
+      double least = overflow_.front().key;
+      for (const Entry& e : overflow_) least = std::min(least, e.key);
+      current_ = bucketIndex(least);
+    }
+    if (!overflow_.empty()) admitOverflow();
   }
   // Overflow entries whose bucket entered the window (the current one included) move in.
   void admitOverflow() {
     std::size_t kept = 0;
     for (const Entry& e : overflow_) {
-      const std::int64_t index = std::max(bucketIndex(e.key), current_index_);
-      if (index - current_index_ < kBuckets) {
-        buckets_[static_cast<std::size_t>(index % kBuckets)].push_back(e);
+      const std::int64_t index = bucketIndex(e.key);
+      if (index <= current_) {
+        append(e, slot(current_));
+      } else if (index - current_ < kBuckets) {
+        append(e, slot(index));
       } else {
         overflow_[kept++] = e;
       }
@@ -128,12 +193,15 @@ class BucketQueue {
     overflow_.resize(kept);
   }
 
-  std::vector<std::vector<Entry>> buckets_;
-  std::vector<Entry> current_;   // the bucket being popped, as a min-heap
-  std::vector<Entry> overflow_;  // keys beyond the window
+  std::vector<Entry> slots_;               // kSlots per bucket
+  std::vector<std::uint32_t> count_;       // entries per bucket (inline and spilled)
+  std::vector<std::vector<Entry>> spill_;  // entries of a bucket beyond its kSlots
+  std::uint64_t occupied_[kWords] = {};    // bit per bucket: count_ > 0
+  std::vector<Entry> overflow_;            // keys beyond the window
+  double width_ = 1.0;
   double inv_width_ = 1.0;
-  double last_key_ = 0.0;
-  std::int64_t current_index_ = 0;
+  std::int64_t current_ = 0;  // index of the bucket being popped
+  std::uint32_t cursor_ = 0;  // next entry of the current bucket
   std::size_t size_ = 0;
   bool started_ = false;
 };
