@@ -19,21 +19,22 @@ namespace {
 void expectBucketOrder(double span, double max_step, int pushes_per_pop) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> step(0.0, max_step);
-  BucketQueue<int> queue;
-  queue.reset(span);
-  const double width = queue.bucketWidth();
-  const auto bucket = [&](double key) { return static_cast<long long>(std::floor(key / width)); };
   struct Pushed {
     double key;
     int id;
   };
+  BucketQueue<Pushed> queue;
+  queue.reset(span);
+  const double width = queue.bucketWidth();
+  const auto bucket = [&](double key) { return static_cast<long long>(std::floor(key / width)); };
   std::vector<Pushed> reference;  // in push order
-  queue.push(3.0, 0);
+  queue.push(3.0, {3.0, 0});
   reference.push_back({3.0, 0});
   int next_id = 1;
   while (!queue.empty()) {
-    double key = 0.0;
-    const int v = queue.pop(key);
+    const Pushed popped = queue.pop();
+    const double key = popped.key;
+    const int v = popped.id;
     long long lowest = std::numeric_limits<long long>::max();
     for (const Pushed& e : reference) lowest = std::min(lowest, bucket(e.key));
     // The first pushed entry of the lowest bucket.
@@ -46,7 +47,7 @@ void expectBucketOrder(double span, double max_step, int pushes_per_pop) {
     if (next_id < 3000) {
       for (int k = 0; k < pushes_per_pop; ++k) {
         const double pushed = key + step(rng);
-        queue.push(pushed, next_id);
+        queue.push(pushed, {pushed, next_id});
         reference.push_back({pushed, next_id++});
       }
     }
@@ -96,9 +97,7 @@ TEST(BucketQueue, KeysBelowTheCurrentBucketJoinIt) {
   queue.push(2.5, 2);
   EXPECT_EQ(queue.pop(), 1);
   queue.push(1.5, 3);  // below the bucket of 2.0 (rounding of a consistent heuristic)
-  double key = 0.0;
-  EXPECT_EQ(queue.pop(key), 3);
-  EXPECT_EQ(key, 1.5);  // keeps its own key
+  EXPECT_EQ(queue.pop(), 3);
   EXPECT_EQ(queue.pop(), 2);
   queue.reset(1.0);  // reuse after a search
   EXPECT_TRUE(queue.empty());

@@ -135,7 +135,11 @@ class GridAStar {
   std::vector<Cell> cells_;             // one record per padded cell (4 to a cache line)
   std::vector<std::uint8_t> moves_;     // flags, then move bits, per padded cell
   std::vector<std::uint8_t> scratch_;   // two rows of flags for computeMoves
-  BucketQueue<std::uint32_t> queue_;  // local x | local y << 16 (window sides <= 65534)
+  struct Queued {
+    double g;         // the cell's cost when pushed: the entry is stale once the cell's is lower
+    std::uint32_t xy;  // local x | local y << 16 (window sides <= 65534)
+  };
+  BucketQueue<Queued> queue_;
 };
 
 /// The contract: A* on an unbounded grid with the default AStarLimits, using a
@@ -371,20 +375,16 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   moves_[sp] |= kEnterable;  // even with an infinite penalty: the walk back must reach it
   computeMoves(w, h);
   cells_[sp].g = 0.0;
-  queue_.push(heuristic(pack(start.x - ox, start.y - oy)), pack(start.x - ox, start.y - oy));
+  queue_.push(heuristic(pack(start.x - ox, start.y - oy)), Queued{0.0, pack(start.x - ox, start.y - oy)});
   Cell* const cell = cells_.data();
   const std::uint8_t* const moves = moves_.data();
   bool found = false;
   while (!queue_.empty() && !(found && !queue_.currentBucketHasMore())) {
-    double key;
-    const std::uint32_t xy = queue_.pop(key);
+    const Queued popped = queue_.pop();
+    const std::uint32_t xy = popped.xy;
     const std::size_t p = unpack(xy);
     const double g = cell[p].g;
-    // Stale: the cell was reached more cheaply after this push. A live entry holds exactly
-    // g + h; the margin only keeps a differently rounded h from hiding one (a stale entry let
-    // through just expands the cell again, to no effect).
-    const double f = g + heuristic(xy);
-    if (key > f + 1e-12 * f) continue;
+    if (popped.g > g) continue;  // stale: the cell was reached more cheaply after this push
     if (p == gp) {
       // The goal's bucket pops in push order, so its other entries may still lower the goal's
       // cost: the search stops once that bucket is empty (every later key is above the cost).
@@ -394,8 +394,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     ++result.expansions;
     // Fetch the likely next cell's neighbourhood while this one is expanded: on a large grid
     // the frontier does not fit in the cache.
-    if (const std::uint32_t* next = queue_.nextHint()) {
-      const Cell* c = cell + unpack(*next);
+    if (const Queued* next = queue_.nextHint()) {
+      const Cell* c = cell + unpack(next->xy);
       __builtin_prefetch(c - sw - 1);
       __builtin_prefetch(c - sw + 1);
       __builtin_prefetch(c - 1);
@@ -428,7 +428,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     for (; improved != 0; improved &= improved - 1) {
       const int d = __builtin_ctz(improved);
       const std::uint32_t nxy = xy + kPackedStep[d];
-      queue_.push(cell[p + static_cast<std::size_t>(step[d])].g + heuristic(nxy), nxy);
+      const double ng = cell[p + static_cast<std::size_t>(step[d])].g;
+      queue_.push(ng + heuristic(nxy), Queued{ng, nxy});
     }
   }
   if (!found) {

@@ -4,7 +4,8 @@
 // Keys go to a circular array of kBuckets buckets of equal width; buckets pop in increasing
 // order and, within one bucket, entries pop in push order. That is all the order the searches
 // need, and it is what makes the queue cheap: a push is one count load and one store, a pop one
-// load, and nothing is ever sorted.
+// load, nothing is ever sorted, and a bucket stores only values (a key is needed only to place
+// an entry; the caller keeps in the value what it needs to recognise a stale entry).
 //  - Dijkstra is exact when the width is at most the least edge cost: nothing popped from a
 //    bucket can improve an entry of the same bucket (reset's `max_width`).
 //  - A* with a consistent heuristic re-expands a cell that improves after its expansion and,
@@ -69,7 +70,7 @@ class BucketQueue {
   double bucketWidth() const { return width_; }
 
   /// Pushes `value` with `key` >= 0. Precondition: reset() was called.
-  void push(double key, Value value) {
+  void push(double key, const Value& value) {
     assert(key >= 0.0 && !slots_.empty());
     const std::int64_t index = bucketIndex(key);
     if (!started_) {
@@ -77,29 +78,22 @@ class BucketQueue {
       current_ = index;
     }
     ++size_;
-    const Entry e{key, value};
     if (index <= current_) {
-      append(e, slot(current_));
+      append(value, slot(current_));
     } else if (index - current_ < kBuckets) {
-      append(e, slot(index));
+      append(value, slot(index));
     } else {
-      overflow_.push_back(e);
+      overflow_.push_back(Keyed{key, value});
     }
   }
 
-  /// Removes and returns the next entry (see the file comment for the order), with its key.
+  /// Removes and returns the next value (see the file comment for the order).
   /// Precondition: !empty().
-  Value pop(double& key) {
+  Value pop() {
     assert(size_ > 0);
     if (!currentBucketHasMore()) advance();
-    const Entry e = entry(slot(current_), cursor_++);
     --size_;
-    key = e.key;
-    return e.value;
-  }
-  Value pop() {
-    double key;
-    return pop(key);
+    return entry(slot(current_), cursor_++);
   }
 
   /// Whether the next pop comes from the bucket of the last pop.
@@ -109,9 +103,9 @@ class BucketQueue {
   /// prefetching what the caller will read for it.
   const Value* nextHint() const {
     const std::size_t b = slot(current_);
-    if (cursor_ < count_[b]) return &entry(b, cursor_).value;
+    if (cursor_ < count_[b]) return &entry(b, cursor_);
     const std::size_t next = slot(current_ + 1);
-    return count_[next] == 0 ? nullptr : &slots_[next * kSlots].value;
+    return count_[next] == 0 ? nullptr : &slots_[next * kSlots];
   }
 
  private:
@@ -119,7 +113,7 @@ class BucketQueue {
   static constexpr std::uint32_t kSlots = 8;  // inline entries per bucket
   static constexpr std::size_t kWords = static_cast<std::size_t>(kBuckets) / 64;
 
-  struct Entry {
+  struct Keyed {
     double key;
     Value value;
   };
@@ -130,10 +124,10 @@ class BucketQueue {
   static std::size_t slot(std::int64_t index) {
     return static_cast<std::size_t>(index & (kBuckets - 1));
   }
-  const Entry& entry(std::size_t b, std::uint32_t i) const {
+  const Value& entry(std::size_t b, std::uint32_t i) const {
     return i < kSlots ? slots_[b * kSlots + i] : spill_[b][i - kSlots];
   }
-  void append(const Entry& e, std::size_t b) {
+  void append(const Value& e, std::size_t b) {
     const std::uint32_t c = count_[b];
     if (c < kSlots) {
       slots_[b * kSlots + c] = e;
@@ -172,7 +166,7 @@ class BucketQueue {
       // Only far keys are left: jump the window to the smallest of them.
       assert(!overflow_.empty());
       double least = overflow_.front().key;
-      for (const Entry& e : overflow_) least = std::min(least, e.key);
+      for (const Keyed& e : overflow_) least = std::min(least, e.key);
       current_ = bucketIndex(least);
     }
     if (!overflow_.empty()) admitOverflow();
@@ -180,12 +174,12 @@ class BucketQueue {
   // Overflow entries whose bucket entered the window (the current one included) move in.
   void admitOverflow() {
     std::size_t kept = 0;
-    for (const Entry& e : overflow_) {
+    for (const Keyed& e : overflow_) {
       const std::int64_t index = bucketIndex(e.key);
       if (index <= current_) {
-        append(e, slot(current_));
+        append(e.value, slot(current_));
       } else if (index - current_ < kBuckets) {
-        append(e, slot(index));
+        append(e.value, slot(index));
       } else {
         overflow_[kept++] = e;
       }
@@ -193,11 +187,11 @@ class BucketQueue {
     overflow_.resize(kept);
   }
 
-  std::vector<Entry> slots_;               // kSlots per bucket
+  std::vector<Value> slots_;               // kSlots per bucket
   std::vector<std::uint32_t> count_;       // entries per bucket (inline and spilled)
-  std::vector<std::vector<Entry>> spill_;  // entries of a bucket beyond its kSlots
+  std::vector<std::vector<Value>> spill_;  // entries of a bucket beyond its kSlots
   std::uint64_t occupied_[kWords] = {};    // bit per bucket: count_ > 0
-  std::vector<Entry> overflow_;            // keys beyond the window
+  std::vector<Keyed> overflow_;            // keys beyond the window
   double width_ = 1.0;
   double inv_width_ = 1.0;
   std::int64_t current_ = 0;  // index of the bucket being popped
