@@ -312,26 +312,32 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     }
     std::tie(cell_row[0], flag_row[0]) = ringCell(-1, ly);
     std::tie(cell_row[wp - 1], flag_row[wp - 1]) = ringCell(w, ly);
-    for (int lx = 0; lx < w; ++lx) {
-      const CellIndex c{ox + lx, oy + ly};
-      double e = kInf;
-      std::uint8_t flags = 0;
-      if (passable(c)) {
-        e = penalty(c);
+    // Two passes per row: which cells are passable (one bit each, no branch), then the penalty
+    // of each passable cell found from the bits. On clutter a branch per cell would mispredict
+    // at every fifth cell.
+    for (int x0 = 0; x0 < w; x0 += 64) {
+      const int chunk = std::min(64, w - x0);
+      std::uint64_t open = 0;
+      for (int i = 0; i < chunk; ++i) {
+        open |= static_cast<std::uint64_t>(passable(CellIndex{ox + x0 + i, oy + ly}) ? 1 : 0) << i;
+        cell_row[x0 + i + 1] = Cell{kInf, kInf};
+        flag_row[x0 + i + 1] = 0;
+      }
+      for (; open != 0; open &= open - 1) {
+        const int lx = x0 + __builtin_ctzll(open);
+        const CellIndex c{ox + lx, oy + ly};
+        const double e = penalty(c);
         if (!(e >= 0.0)) {
           throw std::invalid_argument("planPath: penalty must be >= 0 and not NaN, got " +
                                       std::to_string(e) + " at cell (" + std::to_string(c.x) +
                                       ", " + std::to_string(c.y) + ")");
         }
         least_penalty = std::min(least_penalty, e);
-        if (e != kInf) {
-          most_penalty = std::max(most_penalty, e);
-          flags = kPassable | kEnterable;
-        }
-        // +inf: blocked, also as a side cell
+        if (e == kInf) continue;  // blocked, also as a side cell
+        most_penalty = std::max(most_penalty, e);
+        cell_row[lx + 1].enter = e;
+        flag_row[lx + 1] = kPassable | kEnterable;
       }
-      cell_row[lx + 1] = Cell{kInf, e};
-      flag_row[lx + 1] = flags;
     }
   }
   const auto index = [wp](int lx, int ly) {
