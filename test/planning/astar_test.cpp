@@ -297,6 +297,21 @@ TEST(PlanPath, InfinitePenaltyActsAsBlockedAndNegativePenaltyThrows) {
   EXPECT_THROW(planPath({0, 0}, {4, 0}, std::nan(""), corridor, zero), std::invalid_argument);
 }
 
+// The robot may stand on a cell it would not enter (penalty +inf, e.g. an apparent obstacle it
+// pushed into): the search still leaves it, and the path still starts there.
+TEST(PlanPath, AStartWithAnInfinitePenaltyCanBeLeft) {
+  const auto room = [](CellIndex c) { return c.x >= 0 && c.x <= 4 && c.y >= 0 && c.y <= 4; };
+  const auto start_inf = [](CellIndex c) {
+    return c.x == 0 && c.y == 0 ? std::numeric_limits<double>::infinity() : 0.5;
+  };
+  const PlanResult r = planPath({0, 0}, {3, 3}, 1.0, room, start_inf);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_NEAR(r.cost, 3.0 * (kSqrt2 + 0.5), 1e-12);
+  ASSERT_EQ(r.cells.size(), 4u);
+  EXPECT_EQ(r.cells.front(), (CellIndex{0, 0}));
+  EXPECT_EQ(r.cells.back(), (CellIndex{3, 3}));
+}
+
 TEST(PlanPath, WorksAtArbitraryCellCoordinates) {
   const auto open = [](CellIndex) { return true; };
   const auto zero = [](CellIndex) { return 0.0; };

@@ -17,7 +17,6 @@
 // paths that stay inside it).
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -469,7 +468,11 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
         best = d;
       }
     }
-    assert(best >= 0 && result.cells.size() <= n);
+    if (best < 0 || result.cells.size() > n) {
+      // Unreachable by construction (the cell's g came from some neighbour); a clear error beats
+      // walking off the grid if that ever breaks.
+      throw std::logic_error("GridAStar: no predecessor while walking the path back");
+    }
     cp += static_cast<std::size_t>(step[best]);
     cx += kDx[best];
     cy += kDy[best];
