@@ -416,24 +416,28 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     // diagonal adds +inf.
     const double g_straight = g + resolution_m;
     const double g_diagonal = g + diag;
+    Cell* const here = cell + p;
+    Cell* const up = here + sw;
+    Cell* const down = here - sw;
+    Cell* const neighbour[8] = {here + 1, here - 1, up, down, up + 1, up - 1, down + 1, down - 1};
+    const double candidate[8] = {g_straight + here[1].enter,
+                                 g_straight + here[-1].enter,
+                                 g_straight + up[0].enter,
+                                 g_straight + down[0].enter,
+                                 g_diagonal + up[1].enter + kIllegal[bits & 1u],
+                                 g_diagonal + up[-1].enter + kIllegal[(bits >> 1) & 1u],
+                                 g_diagonal + down[1].enter + kIllegal[(bits >> 2) & 1u],
+                                 g_diagonal + down[-1].enter + kIllegal[(bits >> 3) & 1u]};
     unsigned improved = 0;
-    const auto relax = [&](int d, double candidate) {
-      Cell& q = cell[p + static_cast<std::size_t>(step[d])];
-      improved |= static_cast<unsigned>(candidate < q.g) << d;
-      q.g = std::min(q.g, candidate);
-    };
-    relax(0, g_straight + cell[p + 1].enter);
-    relax(1, g_straight + cell[p - 1].enter);
-    relax(2, g_straight + cell[p + wp].enter);
-    relax(3, g_straight + cell[p - wp].enter);
-    relax(4, g_diagonal + cell[p + wp + 1].enter + kIllegal[bits & 1u]);
-    relax(5, g_diagonal + cell[p + wp - 1].enter + kIllegal[(bits >> 1) & 1u]);
-    relax(6, g_diagonal + cell[p - wp + 1].enter + kIllegal[(bits >> 2) & 1u]);
-    relax(7, g_diagonal + cell[p - wp - 1].enter + kIllegal[(bits >> 3) & 1u]);
+    for (int d = 0; d < 8; ++d) {
+      Cell& q = *neighbour[d];
+      improved |= static_cast<unsigned>(candidate[d] < q.g) << d;
+      q.g = std::min(q.g, candidate[d]);
+    }
     for (; improved != 0; improved &= improved - 1) {
       const int d = __builtin_ctz(improved);
       const std::uint32_t nxy = xy + kPackedStep[d];
-      const double ng = cell[p + static_cast<std::size_t>(step[d])].g;
+      const double ng = neighbour[d]->g;
       queue_.push(ng + heuristic(nxy), Queued{ng, nxy});
     }
   }
