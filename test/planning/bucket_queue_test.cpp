@@ -121,6 +121,19 @@ TEST(BucketQueue, MaxWidthCapsTheBuckets) {
   EXPECT_EQ(queue.pop(), 2);
 }
 
+TEST(BucketQueue, HugeAndInfiniteKeysStayLast) {
+  BucketQueue<int> queue;
+  queue.reset(1.0);
+  queue.push(std::numeric_limits<double>::infinity(), 3);
+  queue.push(1e300, 2);
+  queue.push(5.0, 1);
+  EXPECT_EQ(queue.pop(), 1);
+  EXPECT_EQ(queue.size(), 2u);
+  queue.pop();
+  queue.pop();
+  EXPECT_TRUE(queue.empty());
+}
+
 TEST(BucketQueue, RejectsABadSpanOrWidth) {
   BucketQueue<int> queue;
   EXPECT_THROW(queue.reset(0.0), std::invalid_argument);

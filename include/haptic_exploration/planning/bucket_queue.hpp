@@ -62,7 +62,6 @@ class BucketQueue {
     current_ = 0;
     cursor_ = 0;
     size_ = 0;
-    started_ = false;
   }
 
   bool empty() const { return size_ == 0; }
@@ -72,11 +71,9 @@ class BucketQueue {
   /// Pushes `value` with `key` >= 0. Precondition: reset() was called.
   void push(double key, const Value& value) {
     assert(key >= 0.0 && !slots_.empty());
+    // The window starts at bucket 0; a first key far above it waits in the overflow list, and
+    // the first pop jumps there.
     const std::int64_t index = bucketIndex(key);
-    if (!started_) {
-      started_ = true;
-      current_ = index;
-    }
     ++size_;
     if (index <= current_) {
       append(value, slot(current_));
@@ -119,7 +116,7 @@ class BucketQueue {
   };
 
   std::int64_t bucketIndex(double key) const {
-    return static_cast<std::int64_t>(key * inv_width_);
+    return static_cast<std::int64_t>(std::min(key * inv_width_, 4e18));  // +inf, 1e300: no UB
   }
   static std::size_t slot(std::int64_t index) {
     return static_cast<std::size_t>(index & (kBuckets - 1));
@@ -197,7 +194,6 @@ class BucketQueue {
   std::int64_t current_ = 0;  // index of the bucket being popped
   std::uint32_t cursor_ = 0;  // next entry of the current bucket
   std::size_t size_ = 0;
-  bool started_ = false;
 };
 
 }  // namespace haptic_exploration
