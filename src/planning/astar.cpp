@@ -43,16 +43,28 @@ void GridAStar::computeMoves(int w, int h) {
                       (diagonal(above[x - 1], side_w, side_n) << 1) |
                       (diagonal(below[x + 1], side_e, side_s) << 2) |
                       (diagonal(below[x - 1], side_w, side_s) << 3);
-      // A legal move into a passable cell outside the window (straight: the cell itself;
-      // diagonal: also both sides).
-      const auto outside = [](unsigned c) { return (c >> 2) & 1u; };  // kOutside is bit 2
-      const unsigned leaves = outside(here[x + 1]) | outside(here[x - 1]) | outside(above[x]) |
-                              outside(below[x]) | (outside(above[x + 1]) & side_e & side_n) |
-                              (outside(above[x - 1]) & side_w & side_n) |
-                              (outside(below[x + 1]) & side_e & side_s) |
-                              (outside(below[x - 1]) & side_w & side_s);
-      bits |= leaves << 4;
       out[x] = static_cast<std::uint8_t>((here[x] & kEnterable) != 0 ? bits : 0u);
+    }
+    // A legal move into a passable cell outside the window (straight: the cell itself; diagonal:
+    // also both sides). Only cells next to the ring can have one.
+    const auto leavesWindow = [&](std::size_t x) {
+      const auto outside = [](unsigned c) { return (c & kOutside) != 0; };
+      const bool side_e = (here[x + 1] & kPassable) != 0, side_w = (here[x - 1] & kPassable) != 0;
+      const bool side_n = (above[x] & kPassable) != 0, side_s = (below[x] & kPassable) != 0;
+      return outside(here[x + 1]) || outside(here[x - 1]) || outside(above[x]) ||
+             outside(below[x]) || (outside(above[x + 1]) && side_e && side_n) ||
+             (outside(above[x - 1]) && side_w && side_n) ||
+             (outside(below[x + 1]) && side_e && side_s) ||
+             (outside(below[x - 1]) && side_w && side_s);
+    };
+    const auto markBorderCell = [&](std::size_t x) {
+      if ((here[x] & kEnterable) != 0 && leavesWindow(x)) out[x] |= kTouchesOutside;
+    };
+    if (r == 1 || r == h) {
+      for (std::size_t x = 1; x + 1 < wp; ++x) markBorderCell(x);
+    } else if (w > 0) {
+      markBorderCell(1);
+      markBorderCell(static_cast<std::size_t>(w));
     }
     out[0] = 0;
     out[wp - 1] = 0;

@@ -419,7 +419,6 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     Cell* const here = cell + p;
     Cell* const up = here + sw;
     Cell* const down = here - sw;
-    Cell* const neighbour[8] = {here + 1, here - 1, up, down, up + 1, up - 1, down + 1, down - 1};
     const double candidate[8] = {g_straight + here[1].enter,
                                  g_straight + here[-1].enter,
                                  g_straight + up[0].enter,
@@ -430,14 +429,14 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
                                  g_diagonal + down[-1].enter + kIllegal[(bits >> 3) & 1u]};
     unsigned improved = 0;
     for (int d = 0; d < 8; ++d) {
-      Cell& q = *neighbour[d];
+      Cell& q = here[step[d]];
       improved |= static_cast<unsigned>(candidate[d] < q.g) << d;
       q.g = std::min(q.g, candidate[d]);
     }
     for (; improved != 0; improved &= improved - 1) {
       const int d = __builtin_ctz(improved);
       const std::uint32_t nxy = xy + kPackedStep[d];
-      const double ng = neighbour[d]->g;
+      const double ng = here[step[d]].g;
       queue_.push(ng + heuristic(nxy), Queued{ng, nxy});
     }
   }
