@@ -115,16 +115,18 @@ TEST(PlanPath, CostEqualsBruteForceDijkstraOnRandomSeededGrids) {
   EXPECT_GT(compared, 20);
 }
 
-// One dear cell (penalty 1e4, far from every path) widens the queue's buckets until most of a
-// search shares one bucket, which pops in push order, not key order: the goal is then often
-// reached first along a dearer route, and the cost is exact only because cells that improve
-// after their expansion are expanded again and the goal's bucket is emptied before stopping.
+// One dear cell (penalty 1e4, off every path) widens the queue's buckets to their cap, one
+// straight step (1 m here), so keys up to a step apart share a bucket, which pops in push order,
+// not key order: the goal is then often reached first along a dearer route, and the cost is
+// exact only because cells that improve after their expansion are expanded again and the goal's
+// bucket is emptied before the search stops.
 TEST(PlanPath, StaysOptimalWhenCoarseBucketsPopOutOfKeyOrder) {
   std::mt19937 rng(11);
   int compared = 0;
-  for (int trial = 0; trial < 40; ++trial) {
+  for (int trial = 0; trial < 80; ++trial) {
     const int w = 10 + static_cast<int>(rng() % 20), h = 10 + static_cast<int>(rng() % 20);
     RandomGrid g = makeRandomGrid(rng, w, h, 0.2);
+    for (float& v : g.penalty.data()) v /= 6.f;  // [0, 0.05]: many keys within a step's width
     const CellIndex start{1, 1};
     const CellIndex goal{w - 1, h - 1};
     const CellIndex dear{0, h - 1};
@@ -134,15 +136,15 @@ TEST(PlanPath, StaysOptimalWhenCoarseBucketsPopOutOfKeyOrder) {
     g.penalty[dear] = 1e4f;
     const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 0) != 0; };
     const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty[c]); };
-    const double expected = bruteForceCosts(g.free, g.penalty, start, 0.05)[g.free.offset(goal)];
-    const PlanResult r = planPath(start, goal, 0.05, passable, penalty, windowOf(g.free));
+    const double expected = bruteForceCosts(g.free, g.penalty, start, 1.0)[g.free.offset(goal)];
+    const PlanResult r = planPath(start, goal, 1.0, passable, penalty, windowOf(g.free));
     if (!std::isfinite(expected)) {
       EXPECT_EQ(r.status, PlanStatus::kNoPath);
       continue;
     }
     ASSERT_EQ(r.status, PlanStatus::kOk) << "trial " << trial;
     EXPECT_NEAR(r.cost, expected, 1e-9) << "trial " << trial;
-    EXPECT_NEAR(pathCost(r.cells, g.penalty, 0.05), r.cost, 1e-9);
+    EXPECT_NEAR(pathCost(r.cells, g.penalty, 1.0), r.cost, 1e-9);
     ++compared;
   }
   EXPECT_GT(compared, 25);

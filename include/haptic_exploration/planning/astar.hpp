@@ -354,7 +354,10 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const double straight = resolution_m + step_penalty;
   // A push after popping f(a) has f(b) <= f(a) + c(a, b) + (h(a) - h(b)): at most the dearest
   // edge plus the largest heuristic step.
-  queue_.reset(diag + most_penalty + straight + diag_extra);
+  // Buckets are at most one straight step wide: within a bucket cells pop in push order, and a
+  // wide bucket (one dear cell inflates the span) would turn the search into a label-correcting
+  // one that re-expands many cells.
+  queue_.reset(diag + most_penalty + straight + diag_extra, resolution_m);
   const auto heuristic = [&](std::uint32_t xy) {
     const int dx = std::abs(static_cast<int>(xy & 0xFFFFu) - gx);
     const int dy = std::abs(static_cast<int>(xy >> 16) - gy);

@@ -35,7 +35,10 @@ namespace haptic_exploration {
 template <class Value>
 class BucketQueue {
  public:
-  static constexpr std::int64_t kBuckets = 2048;  // ~2 entries a bucket on the benchmark grid
+  // Few wide buckets: on the 1000 x 1000 benchmark grid a bucket holds ~20 entries, and pops
+  // rarely cross into the next bucket (a branch the predictor loses); 2048 buckets of ~2
+  // entries ran 15 % slower, and A* still re-expanded almost no cell.
+  static constexpr std::int64_t kBuckets = 256;
 
   /// Empties the queue for keys >= 0 that stay within `span` (> 0, finite) of the last pop, with
   /// buckets no wider than `max_width` (> 0).
@@ -107,7 +110,7 @@ class BucketQueue {
 
  private:
   static constexpr std::int64_t kSlack = 8;  // buckets of headroom for rounding
-  static constexpr std::uint32_t kSlots = 8;  // inline entries per bucket
+  static constexpr std::uint32_t kSlots = 32;  // inline entries per bucket
   static constexpr std::size_t kWords = static_cast<std::size_t>(kBuckets) / 64;
 
   struct Keyed {
