@@ -19,8 +19,8 @@
 // when the window moves, so the order holds; only speed depends on the span being right.
 //
 // Storage: each bucket has kSlots inline slots in one flat array and a count in a small array
-// that stays in L1; a bucket with more entries spills into its own vector. A bitmap of occupied
-// buckets lets a pop skip empty ones. Storage is kept between searches.
+// that stays in L1; a bucket with more entries spills into its own vector. Storage is kept
+// between searches.
 
 #include <algorithm>
 #include <cassert>
@@ -58,7 +58,6 @@ class BucketQueue {
       std::fill(count_.begin(), count_.end(), 0u);
       for (auto& s : spill_) s.clear();
     }
-    std::fill(std::begin(occupied_), std::end(occupied_), std::uint64_t{0});
     overflow_.clear();
     width_ = std::min(span / static_cast<double>(kBuckets - kSlack), max_width);
     inv_width_ = 1.0 / width_;
@@ -111,7 +110,6 @@ class BucketQueue {
  private:
   static constexpr std::int64_t kSlack = 8;  // buckets of headroom for rounding
   static constexpr std::uint32_t kSlots = 32;  // inline entries per bucket
-  static constexpr std::size_t kWords = static_cast<std::size_t>(kBuckets) / 64;
 
   struct Keyed {
     double key;
@@ -135,20 +133,13 @@ class BucketQueue {
       spill_[b].push_back(e);
     }
     count_[b] = c + 1;
-    occupied_[b >> 6] |= std::uint64_t{1} << (b & 63);
   }
-  // Buckets from the current one to the next occupied one (circularly), 0 if none is.
+  // Buckets from the current one to the next occupied one (circularly), 0 if none is. A scan of
+  // the counts: with few buckets most are occupied, and a bitmap kept up to date on every push
+  // cost more than it saved.
   std::int64_t distanceToNextOccupied() const {
-    const std::size_t from = slot(current_ + 1);
-    std::size_t word = from >> 6;
-    std::uint64_t bits = occupied_[word] & (~std::uint64_t{0} << (from & 63));
-    for (std::size_t i = 0; i <= kWords; ++i) {
-      if (bits != 0) {
-        const std::size_t b = (word << 6) + static_cast<std::size_t>(__builtin_ctzll(bits));
-        return 1 + static_cast<std::int64_t>((b - from) & (kBuckets - 1));
-      }
-      word = (word + 1) & (kWords - 1);
-      bits = occupied_[word];
+    for (std::int64_t d = 1; d < kBuckets; ++d) {
+      if (count_[slot(current_ + d)] != 0) return d;
     }
     return 0;
   }
@@ -157,7 +148,6 @@ class BucketQueue {
     const std::size_t done = slot(current_);
     if (count_[done] > kSlots) spill_[done].clear();
     count_[done] = 0;
-    occupied_[done >> 6] &= ~(std::uint64_t{1} << (done & 63));
     cursor_ = 0;
     const std::int64_t ahead = distanceToNextOccupied();
     if (ahead != 0) {
@@ -190,7 +180,6 @@ class BucketQueue {
   std::vector<Value> slots_;               // kSlots per bucket
   std::vector<std::uint32_t> count_;       // entries per bucket (inline and spilled)
   std::vector<std::vector<Value>> spill_;  // entries of a bucket beyond its kSlots
-  std::uint64_t occupied_[kWords] = {};    // bit per bucket: count_ > 0
   std::vector<Keyed> overflow_;            // keys beyond the window
   double width_ = 1.0;
   double inv_width_ = 1.0;
