@@ -78,6 +78,22 @@ TEST(BucketQueue, ABucketBeyondItsInlineSlotsPopsInPushOrder) {
   EXPECT_TRUE(queue.empty());
 }
 
+TEST(BucketQueue, PeekSeesTheNextPopsOfThisAndTheNextBucket) {
+  BucketQueue<int> queue;
+  queue.reset(1000.0, 1.0);  // 1.0 wide buckets
+  queue.push(0.1, 1);
+  queue.push(0.2, 2);
+  queue.push(1.5, 3);
+  queue.push(5.5, 4);
+  ASSERT_NE(queue.peek(0), nullptr);
+  EXPECT_EQ(*queue.peek(0), 1);
+  EXPECT_EQ(*queue.peek(1), 2);
+  EXPECT_EQ(*queue.peek(2), 3);   // the next bucket
+  EXPECT_EQ(queue.peek(3), nullptr);  // two buckets on: not looked for
+  EXPECT_EQ(queue.pop(), 1);
+  EXPECT_EQ(*queue.peek(0), 2);
+}
+
 TEST(BucketQueue, JumpsOverAGapWhenOnlyFarKeysRemain) {
   BucketQueue<int> queue;
   queue.reset(0.1);

@@ -400,9 +400,10 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
       continue;
     }
     ++result.expansions;
-    // Fetch the likely next cell's neighbourhood while this one is expanded: on a large grid
-    // the frontier does not fit in the cache.
-    if (const Queued* next = queue_.nextHint()) {
+    // Fetch the neighbourhood of the cell that pops a few expansions from now (cells pop in
+    // push order within a bucket, so that guess is nearly always right): on a large grid the
+    // frontier does not fit in the cache, and a distance of 4 hid most of the latency here.
+    if (const Queued* next = queue_.peek(4)) {
       const Cell* c = cell + unpack(next->xy);
       __builtin_prefetch(c - sw - 1);
       __builtin_prefetch(c - sw + 1);

@@ -98,13 +98,16 @@ class BucketQueue {
   /// Whether the next pop comes from the bucket of the last pop.
   bool currentBucketHasMore() const { return cursor_ < count_[slot(current_)]; }
 
-  /// A value likely to be popped next, or nullptr when finding one would cost a search: for
-  /// prefetching what the caller will read for it.
-  const Value* nextHint() const {
+  /// The value that pops `ahead` pops after the next one (0: the next) if nothing is pushed
+  /// before, when it lies in the current or the next bucket; else nullptr. For prefetching what
+  /// the caller will read for it.
+  const Value* peek(std::uint32_t ahead) const {
     const std::size_t b = slot(current_);
-    if (cursor_ < count_[b]) return &entry(b, cursor_);
+    const std::uint32_t i = cursor_ + ahead;
+    if (i < count_[b]) return &entry(b, i);
     const std::size_t next = slot(current_ + 1);
-    return count_[next] == 0 ? nullptr : &slots_[next * kSlots];
+    const std::uint32_t j = i - count_[b];
+    return j < count_[next] ? &entry(next, j) : nullptr;
   }
 
  private:
