@@ -7,6 +7,11 @@
 // allocates when the window grows. The functors are asked once per window cell, in one sequential
 // sweep before the search.
 //
+// The search pops cells in bucket order (BucketQueue: buckets in key order, each in push order)
+// and stays exact by re-expanding a cell that improves after its expansion and by emptying the
+// goal's bucket before it stops; see the loop for the details that make it fast (move bits from
+// the sweep, branch-free relaxation, prefetching the cell a few pops ahead, no parent array).
+//
 // The overload without a window handles arbitrary CellIndex coordinates on an unbounded grid by
 // iterative window growth: it searches a window around start and goal, and accepts the result
 // only when it is provably globally optimal (its cost does not exceed a lower bound of every path
@@ -122,8 +127,8 @@ class GridAStar {
   static constexpr std::uint8_t kPassable = 1;  // may be a side cell of a diagonal step
   static constexpr std::uint8_t kEnterable = 2;  // passable, inside the window, finite penalty
   static constexpr std::uint8_t kOutside = 4;   // passable, outside the window
-  // Move bits of a cell after computeMoves.
-  static constexpr std::uint8_t kDiagonalBits = 0x0F;  // NE, NW, SE, SW legal (no corner cut)
+  // Move bits of a cell after computeMoves: bits 0-3 the diagonals NE, NW, SE, SW are legal
+  // (target enterable, both side cells passable: no corner cutting), and:
   static constexpr std::uint8_t kTouchesOutside = 0x10;  // a legal move leaves the window
   void computeMoves(int w, int h);
 
@@ -383,7 +388,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   moves_[sp] |= kEnterable;  // even with an infinite penalty: the walk back must reach it
   computeMoves(w, h);
   cells_[sp].g = 0.0;
-  queue_.push(heuristic(pack(start.x - ox, start.y - oy)), Queued{0.0, pack(start.x - ox, start.y - oy)});
+  const std::uint32_t start_xy = pack(start.x - ox, start.y - oy);
+  queue_.push(heuristic(start_xy), Queued{0.0, start_xy});
   Cell* const cell = cells_.data();
   const std::uint8_t* const moves = moves_.data();
   bool found = false;
