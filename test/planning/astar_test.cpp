@@ -78,6 +78,25 @@ double pathCost(const std::vector<CellIndex>& cells, const GridLayer<float>& pen
   return cost;
 }
 
+// Plans start -> goal on g's window and compares with the brute-force reference: the same
+// status, the same cost, and a path that costs what it says. Returns whether a path existed.
+bool expectBruteForceOptimum(const RandomGrid& g, CellIndex start, CellIndex goal, double res,
+                             int trial) {
+  const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 0) != 0; };
+  const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty[c]); };
+  const double expected = bruteForceCosts(g.free, g.penalty, start, res)[g.free.offset(goal)];
+  const PlanResult r = planPath(start, goal, res, passable, penalty, windowOf(g.free));
+  if (!std::isfinite(expected)) {
+    EXPECT_EQ(r.status, PlanStatus::kNoPath) << "trial " << trial;
+    return false;
+  }
+  EXPECT_EQ(r.status, PlanStatus::kOk) << "trial " << trial;
+  if (r.status != PlanStatus::kOk) return false;
+  EXPECT_NEAR(r.cost, expected, 1e-9) << "trial " << trial;
+  EXPECT_NEAR(pathCost(r.cells, g.penalty, res), r.cost, 1e-9) << "trial " << trial;
+  return true;
+}
+
 TEST(PlanPath, CostEqualsBruteForceDijkstraOnRandomSeededGrids) {
   std::mt19937 rng(42);
   int compared = 0;
@@ -134,18 +153,7 @@ TEST(PlanPath, StaysOptimalWhenCoarseBucketsPopOutOfKeyOrder) {
     g.free[goal] = 1;
     g.free[dear] = 1;
     g.penalty[dear] = 1e4f;
-    const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 0) != 0; };
-    const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty[c]); };
-    const double expected = bruteForceCosts(g.free, g.penalty, start, 1.0)[g.free.offset(goal)];
-    const PlanResult r = planPath(start, goal, 1.0, passable, penalty, windowOf(g.free));
-    if (!std::isfinite(expected)) {
-      EXPECT_EQ(r.status, PlanStatus::kNoPath);
-      continue;
-    }
-    ASSERT_EQ(r.status, PlanStatus::kOk) << "trial " << trial;
-    EXPECT_NEAR(r.cost, expected, 1e-9) << "trial " << trial;
-    EXPECT_NEAR(pathCost(r.cells, g.penalty, 1.0), r.cost, 1e-9);
-    ++compared;
+    if (expectBruteForceOptimum(g, start, goal, 1.0, trial)) ++compared;
   }
   EXPECT_GT(compared, 25);
 }
@@ -162,18 +170,7 @@ TEST(PlanPath, StaysOptimalWhenEveryCellHasAPenalty) {
     const CellIndex goal{w - 1, h - 1};
     g.free[start] = 1;
     g.free[goal] = 1;
-    const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 0) != 0; };
-    const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty[c]); };
-    const double expected = bruteForceCosts(g.free, g.penalty, start, 0.05)[g.free.offset(goal)];
-    const PlanResult r = planPath(start, goal, 0.05, passable, penalty, windowOf(g.free));
-    if (!std::isfinite(expected)) {
-      EXPECT_EQ(r.status, PlanStatus::kNoPath);
-      continue;
-    }
-    ASSERT_EQ(r.status, PlanStatus::kOk) << "trial " << trial;
-    EXPECT_NEAR(r.cost, expected, 1e-9) << "trial " << trial;
-    EXPECT_NEAR(pathCost(r.cells, g.penalty, 0.05), r.cost, 1e-9);
-    ++compared;
+    if (expectBruteForceOptimum(g, start, goal, 0.05, trial)) ++compared;
   }
   EXPECT_GT(compared, 25);
 }
