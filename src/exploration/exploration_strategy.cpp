@@ -147,6 +147,10 @@ bool ExplorationStrategy::isBlacklistedFor(CellIndex cell, double now_s, GoalKin
 
 void ExplorationStrategy::clearBlacklist() { blacklist_.clear(); }
 
+void ExplorationStrategy::holdTimers(double held_s) {
+  if (tracking_ && held_s > 0.0 && std::isfinite(held_s)) last_progress_s_ += held_s;
+}
+
 bool ExplorationStrategy::reportProgress(double distance_to_goal_m, double now_s) {
   if (!std::isfinite(now_s)) {
     throw std::invalid_argument("ExplorationStrategy::reportProgress: now_s must be finite");

@@ -129,6 +129,7 @@ void Explorer::reset() {
   started_ = false;
   redecide_ = false;
   has_clock_ = false;
+  held_since_s_ = -1.0;
 }
 
 void Explorer::setThresholds(const ExplorerThresholds& t) {
@@ -205,6 +206,18 @@ void Explorer::restartMission() {
   status_.looking_around = false;
   only_blacklisted_since_s_ = -1.0;
   redecide_ = false;
+  held_since_s_ = -1.0;
+}
+
+void Explorer::holdTimers(double held_s) {
+  // Time the robot stood still on command (paused, camera silent, no pose) is not time it
+  // spent trying: the look-around turns for what was left of it, the goal keeps its commitment
+  // and progress time, and the reflexes resume their push, sampling or back-off.
+  look_around_until_s_ += held_s;
+  goal_since_s_ += held_s;
+  if (only_blacklisted_since_s_ >= 0.0) only_blacklisted_since_s_ += held_s;
+  strategy_.holdTimers(held_s);
+  reflexes_.holdTimers(held_s);
 }
 
 void Explorer::startLookAround(double now_s, bool at_goal) {
@@ -445,8 +458,13 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   if (status_.state != ExplorerState::kRunning || !finitePose(T_map_base) ||
       !health_.camera_alive) {
     // A dead camera freezes the map: walking on it would be walking blind, so stand still.
+    if (held_since_s_ < 0.0) held_since_s_ = now_s;
     has_force_ = false;
     return {};
+  }
+  if (held_since_s_ >= 0.0) {
+    holdTimers(now_s - held_since_s_);
+    held_since_s_ = -1.0;
   }
   const Eigen::Vector2d robot_xy = T_map_base.translation().head<2>();
 

@@ -77,6 +77,12 @@ void Reflexes::reset() {
   last_now_s_ = mode_since_s_ = last_near_s_ = 0.0;
 }
 
+void Reflexes::holdTimers(double held_s) {
+  if (!(held_s > 0.0) || !std::isfinite(held_s)) return;
+  mode_since_s_ += held_s;
+  last_near_s_ += held_s;
+}
+
 ReflexOutput Reflexes::output(bool replan) const {
   ReflexOutput out;
   out.mode = mode_;

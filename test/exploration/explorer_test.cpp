@@ -127,6 +127,54 @@ TEST(Explorer, DeadCameraStandsStillUntilCloudsComeBack) {
   EXPECT_TRUE(moves(explorer.update(at(0.5, 0.0), 3.0)));
 }
 
+// A camera outage longer than the progress timeout: the robot stood still on command, so its
+// goal is not blacklisted for it when the camera is back; standing still afterwards still is.
+TEST(Explorer, ACameraOutageDoesNotCountAgainstTheGoal) {
+  ExplorerParams p = quietParams();
+  p.strategy.progress_timeout_s = 3.0;
+  Explorer explorer(p);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  explorer.update(at(0.5, 0.0), 0.0);
+  ASSERT_TRUE(explorer.status().has_goal) << explorer.status().detail;
+  const CellIndex goal = explorer.lastDecision().goal;
+  explorer.update(at(0.5, 0.0), 0.5);  // the first distance to the goal: the progress timer runs
+  explorer.update(at(0.5, 0.0), 1.0);
+  explorer.setSensorHealth({false, true});
+  for (double t = 1.5; t < 20.0; t += 0.5) explorer.update(at(0.5, 0.0), t);
+  explorer.setSensorHealth({true, true});
+  for (double t = 20.0; t <= 21.0; t += 0.5) {
+    explorer.update(at(0.5, 0.0), t);
+    ASSERT_TRUE(explorer.status().has_goal) << t;
+    EXPECT_EQ(explorer.lastDecision().goal, goal) << "goal dropped at t = " << t;
+  }
+  bool dropped = false;
+  for (double t = 21.5; t < 30.0 && !dropped; t += 0.5) {
+    explorer.update(at(0.5, 0.0), t);
+    dropped = !explorer.status().has_goal || !(explorer.lastDecision().goal == goal);
+  }
+  EXPECT_TRUE(dropped) << "no progress after the outage must still blacklist the goal";
+}
+
+// A pause in the middle of the look-around: after resume() the robot turns for the rest of it.
+TEST(Explorer, APausedLookAroundTurnsForTheRestOfItAfterResume) {
+  ExplorerParams p = quietParams();
+  p.look_around_rate_rps = 0.5;  // one turn: 4 pi s = 12.6 s
+  Explorer explorer(p);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  ASSERT_TRUE(explorer.update(at(0.5, 0.0), 0.0).yaw_rate_rps > 0.0);
+  ASSERT_TRUE(explorer.update(at(0.5, 0.0), 5.0).yaw_rate_rps > 0.0);
+  explorer.pause();
+  for (double t = 6.0; t < 100.0; t += 1.0) EXPECT_FALSE(moves(explorer.update(at(0.5, 0.0), t)));
+  explorer.resume();
+  // 5 s turned before the pause, ~7.6 s left.
+  EXPECT_TRUE(explorer.status().state == ExplorerState::kRunning);
+  EXPECT_EQ(explorer.update(at(0.5, 0.0), 100.0).yaw_rate_rps, 0.5);
+  EXPECT_TRUE(explorer.status().looking_around);
+  EXPECT_EQ(explorer.update(at(0.5, 0.0), 106.0).yaw_rate_rps, 0.5);
+  explorer.update(at(0.5, 0.0), 109.0);
+  EXPECT_FALSE(explorer.status().looking_around);
+}
+
 TEST(Explorer, DeadBumperPausesProbingButTheMissionGoesOn) {
   ExplorerParams p = quietParams();
   p.min_information_gain = 1e12;  // nothing left to explore: only probing remains (Alg. 2)

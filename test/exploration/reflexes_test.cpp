@@ -61,6 +61,20 @@ TEST(Reflexes, ForceAboveFtravSamplesTwoSecondsThenBacksOffEight) {
   EXPECT_TRUE(done.request_replan);
 }
 
+TEST(Reflexes, AHoldResumesTheBackOffWhereItStopped) {
+  Reflexes r;
+  step(r, 0.0, 0.1, 3.0);  // sampling from t = 0
+  ASSERT_EQ(step(r, 2.0, 0.1).mode, ReflexMode::kBackingOff);  // backing off from t = 2
+  step(r, 5.0, 0.1);       // 3 s of the 8 s done, then the robot is held for 100 s
+  r.holdTimers(100.0);
+  EXPECT_EQ(step(r, 105.0, 0.1).mode, ReflexMode::kBackingOff);
+  EXPECT_EQ(step(r, 109.9, 0.1).mode, ReflexMode::kBackingOff);
+  EXPECT_EQ(step(r, 110.0, 0.1).mode, ReflexMode::kFollowPath);
+  r.holdTimers(std::nan(""));  // ignored, like a negative hold
+  r.holdTimers(-5.0);
+  EXPECT_EQ(r.mode(), ReflexMode::kFollowPath);
+}
+
 TEST(Reflexes, ForceTriggersSamplingEvenWithoutAnObstacleOnThePath) {
   Reflexes r;
   EXPECT_EQ(step(r, 0.0, kNone, 2.1).mode, ReflexMode::kSampling);

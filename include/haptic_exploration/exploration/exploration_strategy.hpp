@@ -161,6 +161,9 @@ class ExplorationStrategy {
   /// BlacklistEntry::visited), so cells the camera cannot see from there do not recall it.
   void reportVisited(CellIndex goal, double now_s);
   void clearBlacklist();
+  /// The robot was held still for `held_s` (paused, camera silent): the tracked goal's progress
+  /// timer resumes where it stopped, so standing still on command is not a goal's failure.
+  void holdTimers(double held_s);
   bool isBlacklisted(CellIndex cell, double now_s) const;
   const std::vector<BlacklistEntry>& blacklist() const { return blacklist_; }
   /// Changes I_thr (eq. 25) at run time; the blacklist and the goal tracking stay.

@@ -165,6 +165,7 @@ class Explorer {
   bool goalStillValid() const;
   bool replanToGoal(const Eigen::Vector2d& robot_xy, double now_s);
   void restartMission();
+  void holdTimers(double held_s);
   void maskUnprobedObstacles(const Eigen::Vector2d& robot_xy, StrategyInputs& in) const;
 
   ExplorerParams params_;
@@ -189,6 +190,7 @@ class Explorer {
   bool redecide_ = false;  // thresholds or sensor health changed: choose the goal afresh
   bool has_clock_ = false;
   double last_now_s_ = 0.0;
+  double held_since_s_ = -1.0;  // first update of the current hold (< 0: not held)
 };
 
 }  // namespace haptic_exploration

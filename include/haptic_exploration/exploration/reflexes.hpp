@@ -86,6 +86,9 @@ class Reflexes {
   /// Back to kFollowPath, forgetting all timers.
   void reset();
   ReflexMode mode() const { return mode_; }
+  /// The robot was held still for `held_s` (paused, camera silent) without updates: the mode's
+  /// timers resume where they stopped, so the hold counts neither as pushing nor as backing off.
+  void holdTimers(double held_s);
   /// Changes F_trav (the sampling trigger) at run time; the current mode and its timers stay.
   /// @throw std::invalid_argument naming the field (nothing changed) unless finite and > 0.
   void setTraversableForce(double traversable_force_n);
