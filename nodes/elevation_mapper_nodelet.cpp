@@ -27,6 +27,7 @@
 #include "map_view.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
+#include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
@@ -173,28 +174,18 @@ class ElevationMapperNode {
   }
 
   bool onSave(SaveFile::Request& req, SaveFile::Response& res) {
-    try {
+    return replyWith(res, [&] {
       map_.save(req.path);
-      res.success = true;
-      res.message = std::to_string(map_.observedCells()) + " cells written to " + req.path;
-    } catch (const std::exception& e) {
-      res.success = false;
-      res.message = e.what();
-    }
-    return true;
+      return std::to_string(map_.observedCells()) + " cells written to " + req.path;
+    });
   }
 
   bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
-    try {
-      map_.load(req.path);
+    return replyWith(res, [&] {
+      map_.load(req.path);  // the map is untouched if this throws
       tiles_.requestFull();
-      res.success = true;
-      res.message = std::to_string(map_.observedCells()) + " cells read from " + req.path;
-    } catch (const std::exception& e) {
-      res.success = false;
-      res.message = e.what();  // the map is untouched on failure
-    }
-    return true;
+      return std::to_string(map_.observedCells()) + " cells read from " + req.path;
+    });
   }
 
   bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {

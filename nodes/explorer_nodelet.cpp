@@ -39,6 +39,7 @@
 #include "mission_reporter.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
+#include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
@@ -392,56 +393,36 @@ class ExplorerNode {
   }
 
   bool onSave(SaveFile::Request& req, SaveFile::Response& res) {
-    try {
+    return replyWith(res, [&] {
       explorer_.terrain().map().save(req.path);
-      res.success = true;
-      res.message = "elevation map written to " + req.path;
-    } catch (const std::exception& e) {
-      res.success = false;
-      res.message = e.what();
-    }
-    return true;
+      return "elevation map written to " + req.path;
+    });
   }
 
   bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
-    try {
-      explorer_.terrain().map().load(req.path);
+    return replyWith(res, [&] {
+      explorer_.terrain().map().load(req.path);  // the map is untouched if this throws
       tiles_.requestFull();
-      res.success = true;
-      res.message = "elevation map read from " + req.path;
-    } catch (const std::exception& e) {
-      res.success = false;
-      res.message = e.what();  // the map is untouched on failure
-    }
-    return true;
+      return "elevation map read from " + req.path;
+    });
   }
 
   bool onSaveState(SaveFile::Request& req, SaveFile::Response& res) {
-    try {
+    return replyWith(res, [&] {
       explorer_.saveState(req.path);
-      res.success = true;
-      res.message = "map written to " + req.path + ", haptic cells and training set to " +
-                    TerrainModel::hapticStatePath(req.path);
-    } catch (const std::exception& e) {
-      res.success = false;
-      res.message = e.what();
-    }
-    return true;
+      return "map written to " + req.path + ", haptic cells and training set to " +
+             TerrainModel::hapticStatePath(req.path);
+    });
   }
 
   bool onLoadState(LoadFile::Request& req, LoadFile::Response& res) {
-    try {
-      explorer_.loadState(req.path);
+    return replyWith(res, [&] {
+      explorer_.loadState(req.path);  // nothing is replaced if this throws
       tiles_.requestFull();
       const ExplorerStatus& s = explorer_.status();
-      res.success = true;
-      res.message = "resumed from " + req.path + ": " + std::to_string(s.haptic_cells) +
-                    " haptic cells, " + std::to_string(s.training_samples) + " training samples";
-    } catch (const std::exception& e) {
-      res.success = false;
-      res.message = e.what();  // nothing was replaced
-    }
-    return true;
+      return "resumed from " + req.path + ": " + std::to_string(s.haptic_cells) +
+             " haptic cells, " + std::to_string(s.training_samples) + " training samples";
+    });
   }
 
   struct Less {

@@ -17,17 +17,19 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <limits>
-#include <set>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <set>
+#include <stdexcept>
 
 #include "conversions.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "haptic_fields.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
+#include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
@@ -171,22 +173,13 @@ class HapticFuserNode {
   }
 
   bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
-    std::ifstream in(req.path);
-    if (!in) {
-      res.success = false;
-      res.message = "cannot read " + req.path;
-      return true;
-    }
-    try {
-      haptic_ = HapticMap::load(in, config_.haptic);
+    return replyWith(res, [&] {
+      std::ifstream in(req.path);
+      if (!in) throw std::runtime_error("cannot read " + req.path);
+      haptic_ = HapticMap::load(in, config_.haptic);  // haptic_ is untouched if this throws
       tiles_.requestFull();
-      res.success = true;
-      res.message = std::to_string(haptic_.size()) + " cells read from " + req.path;
-    } catch (const std::exception& e) {
-      res.success = false;
-      res.message = e.what();
-    }
-    return true;
+      return std::to_string(haptic_.size()) + " cells read from " + req.path;
+    });
   }
 
   bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
