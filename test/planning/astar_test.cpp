@@ -158,6 +158,27 @@ TEST(PlanPath, StaysOptimalWhenCoarseBucketsPopOutOfKeyOrder) {
   EXPECT_GT(compared, 25);
 }
 
+// A third of the cells cost 50-100 to enter, far beyond the queue's window of buckets (capped
+// at one straight step): those keys wait in the overflow heap and must still pop in order.
+TEST(PlanPath, StaysOptimalWithPenaltiesFarBeyondTheQueueWindow) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 8 + static_cast<int>(rng() % 20), h = 8 + static_cast<int>(rng() % 20);
+    RandomGrid g = makeRandomGrid(rng, w, h, 0.15);
+    for (float& v : g.penalty.data()) {
+      if (u(rng) < 0.3) v = static_cast<float>(50.0 + 50.0 * u(rng));
+    }
+    const CellIndex start{0, 0};
+    const CellIndex goal{w - 1, h - 1};
+    g.free[start] = 1;
+    g.free[goal] = 1;
+    if (expectBruteForceOptimum(g, start, goal, 0.05, trial)) ++compared;
+  }
+  EXPECT_GT(compared, 25);
+}
+
 // Every cell carries a penalty of at least 0.1, so the heuristic adds 0.1 per remaining step:
 // paths must stay optimal (an over-estimate would show up as a cost above the reference).
 TEST(PlanPath, StaysOptimalWhenEveryCellHasAPenalty) {

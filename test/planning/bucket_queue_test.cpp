@@ -13,10 +13,10 @@ namespace haptic_exploration {
 namespace {
 
 // Dijkstra/A*-like use, mirrored by a plain vector: every push lies in [last pop, last pop +
-// max_step]. With span >= max_step the window holds everything; with a span far too small most
-// keys go through the overflow list. Either way every pop must come from the lowest occupied
-// bucket, and within a bucket entries pop in push order.
-void expectBucketOrder(double span, double max_step, int pushes_per_pop) {
+// max_step]. With span >= max_step the window holds everything, and entries of a bucket pop in
+// push order; with a span far too small most keys go through the overflow heap and join their
+// bucket in key order. Either way every pop must come from the lowest occupied bucket.
+void expectBucketOrder(double span, double max_step, int pushes_per_pop, bool push_order) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> step(0.0, max_step);
   struct Pushed {
@@ -37,13 +37,17 @@ void expectBucketOrder(double span, double max_step, int pushes_per_pop) {
     const int v = popped.id;
     long long lowest = std::numeric_limits<long long>::max();
     for (const Pushed& e : reference) lowest = std::min(lowest, bucket(e.key));
-    // The first pushed entry of the lowest bucket.
-    const auto expected = std::find_if(reference.begin(), reference.end(),
-                                       [&](const Pushed& e) { return bucket(e.key) == lowest; });
-    ASSERT_NE(expected, reference.end());
-    ASSERT_EQ(v, expected->id) << "popped out of bucket order";
-    ASSERT_EQ(key, expected->key);
-    reference.erase(expected);
+    const auto popped_entry = std::find_if(reference.begin(), reference.end(),
+                                           [&](const Pushed& e) { return e.id == v; });
+    ASSERT_NE(popped_entry, reference.end());
+    ASSERT_EQ(key, popped_entry->key);
+    ASSERT_EQ(bucket(key), lowest) << "popped out of bucket order";
+    if (push_order) {  // the first pushed entry of the lowest bucket
+      const auto first = std::find_if(reference.begin(), reference.end(),
+                                      [&](const Pushed& e) { return bucket(e.key) == lowest; });
+      ASSERT_EQ(v, first->id) << "popped out of push order within the bucket";
+    }
+    reference.erase(popped_entry);
     if (next_id < 3000) {
       for (int k = 0; k < pushes_per_pop; ++k) {
         const double pushed = key + step(rng);
@@ -56,15 +60,33 @@ void expectBucketOrder(double span, double max_step, int pushes_per_pop) {
   EXPECT_EQ(queue.size(), 0u);
 }
 
-TEST(BucketQueue, PopsInBucketOrderWithinTheSpan) { expectBucketOrder(0.2, 0.2, 3); }
+TEST(BucketQueue, PopsInBucketOrderWithinTheSpan) { expectBucketOrder(0.2, 0.2, 3, true); }
 
 TEST(BucketQueue, KeysBeyondATooSmallSpanStayInBucketOrder) {
-  expectBucketOrder(0.001, 0.2, 3);
+  expectBucketOrder(0.001, 0.2, 3, false);
+}
+
+// Buckets capped far narrower than the span (a few dear cells): the far keys wait in the
+// overflow heap; each advance looks at its least key only, and the order still holds.
+TEST(BucketQueue, ManyFarKeysWaitInTheOverflowHeapInOrder) {
+  BucketQueue<int> queue;
+  queue.reset(1e6, 0.01);  // a window of 2.48
+  for (int i = 0; i < 2000; ++i) queue.push(1000.0 + (i * 7919 % 2000), i);  // far, shuffled
+  queue.push(0.5, -1);
+  EXPECT_EQ(queue.pop(), -1);
+  double last = -1.0;
+  for (int i = 0; i < 2000; ++i) {
+    const int v = queue.pop();
+    const double key = 1000.0 + (v * 7919 % 2000);
+    EXPECT_GE(key, last);
+    last = key;
+  }
+  EXPECT_TRUE(queue.empty());
 }
 
 TEST(BucketQueue, ABucketBeyondItsInlineSlotsPopsInPushOrder) {
   BucketQueue<int> queue;
-  queue.reset(1.0);
+  queue.reset(4.0);  // keys 1 and 2 both within the window
   queue.push(1.0, 100);
   for (int i = 0; i < 40; ++i) queue.push(2.0, i);  // one bucket, far more than its slots
   EXPECT_EQ(queue.pop(), 100);

@@ -10,7 +10,10 @@
 namespace haptic_exploration {
 namespace {
 
-TEST(CostToAll, AgreesWithAStarToEveryCellOfRandomSeededGrids) {
+// Costs to every cell of random seeded grids equal A*'s (itself checked against brute force).
+// `dear_fraction` of the cells cost 50-100 to enter: far beyond the queue's window of buckets
+// (capped at half a cell step for exactness), so those keys wait in its overflow heap.
+void expectAgreementWithAStar(double dear_fraction) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int trial = 0; trial < 10; ++trial) {
@@ -18,7 +21,9 @@ TEST(CostToAll, AgreesWithAStarToEveryCellOfRandomSeededGrids) {
     GridLayer<std::uint8_t> free(origin, 20, 16, kCellPassable);
     GridLayer<float> penalty(origin, 20, 16, 0.f);
     for (auto& v : free.data()) v = u(rng) < 0.25 ? kCellBlocked : kCellPassable;
-    for (auto& v : penalty.data()) v = static_cast<float>(u(rng) * 0.2);
+    for (auto& v : penalty.data()) {
+      v = static_cast<float>(u(rng) < dear_fraction ? 50.0 + 50.0 * u(rng) : u(rng) * 0.2);
+    }
     const CellIndex start = free.cellAt(rng() % free.size());
     free[start] = kCellPassable;
     const CostField field = costToAllFrom(start, free, penalty, 0.05);
@@ -41,6 +46,10 @@ TEST(CostToAll, AgreesWithAStarToEveryCellOfRandomSeededGrids) {
     }
   }
 }
+
+TEST(CostToAll, AgreesWithAStarToEveryCellOfRandomSeededGrids) { expectAgreementWithAStar(0.0); }
+
+TEST(CostToAll, AgreesWithAStarWhenDearCellsOverflowTheQueue) { expectAgreementWithAStar(0.3); }
 
 TEST(CostToAll, TerminalCellsAreEnteredButNotCrossed) {
   // Row: S . T .   -- T terminal: reachable at cost 2, the cell behind it is not.

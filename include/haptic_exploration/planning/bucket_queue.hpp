@@ -15,8 +15,8 @@
 // The width is span / (kBuckets - kSlack), where span bounds how far above the last popped key a
 // push can land (A*: the largest edge cost plus the largest heuristic step). Keys below the
 // current bucket (rounding of a consistent heuristic) join it. Keys beyond the window (a span
-// bound that was too small) are not lost: they wait in an overflow list that is re-examined
-// when the window moves, so the order holds; only speed depends on the span being right.
+// bound that was too small, or buckets capped narrower) are not lost: they wait in an overflow
+// heap and join their bucket when the window reaches it, so the order holds.
 //
 // Storage: each bucket has kSlots inline slots in one flat array and a count in a small array
 // that stays in L1; a bucket with more entries spills into its own vector. Storage is kept
@@ -83,6 +83,7 @@ class BucketQueue {
       append(value, slot(index));
     } else {
       overflow_.push_back(Keyed{key, value});
+      std::push_heap(overflow_.begin(), overflow_.end(), Later{});
     }
   }
 
@@ -118,6 +119,9 @@ class BucketQueue {
     double key;
     Value value;
   };
+  struct Later {  // min-heap order of the overflow list
+    bool operator()(const Keyed& a, const Keyed& b) const { return a.key > b.key; }
+  };
 
   std::int64_t bucketIndex(double key) const {
     return static_cast<std::int64_t>(std::min(key * inv_width_, 4e18));  // +inf, 1e300: no UB
@@ -146,38 +150,34 @@ class BucketQueue {
     }
     return 0;
   }
-  // Empties the exhausted current bucket and moves to the next non-empty one.
+  // Empties the exhausted current bucket and moves to the next non-empty one: the next occupied
+  // bucket or the bucket of the least overflow key, whichever comes first, so buckets pop in
+  // order even when keys overflowed.
   void advance() {
     const std::size_t done = slot(current_);
     if (count_[done] > kSlots) spill_[done].clear();
     count_[done] = 0;
     cursor_ = 0;
     const std::int64_t ahead = distanceToNextOccupied();
-    if (ahead != 0) {
+    if (overflow_.empty()) {
+      assert(ahead != 0);
       current_ += ahead;
-    } else {
-      // Only far keys are left: jump the window to the smallest of them.
-      assert(!overflow_.empty());
-      double least = overflow_.front().key;
-      for (const Keyed& e : overflow_) least = std::min(least, e.key);
-      current_ = bucketIndex(least);
+      return;
     }
-    if (!overflow_.empty()) admitOverflow();
+    const std::int64_t least_overflow = bucketIndex(overflow_.front().key);
+    current_ = ahead != 0 ? std::min(current_ + ahead, least_overflow) : least_overflow;
+    admitOverflow();
   }
-  // Overflow entries whose bucket entered the window (the current one included) move in.
+  // Overflow entries whose bucket entered the window move in, least key first (a heap: only
+  // what is admitted is touched, however long the list).
   void admitOverflow() {
-    std::size_t kept = 0;
-    for (const Keyed& e : overflow_) {
-      const std::int64_t index = bucketIndex(e.key);
-      if (index <= current_) {
-        append(e.value, slot(current_));
-      } else if (index - current_ < kBuckets) {
-        append(e.value, slot(index));
-      } else {
-        overflow_[kept++] = e;
-      }
+    while (!overflow_.empty()) {
+      const std::int64_t index = std::max(bucketIndex(overflow_.front().key), current_);
+      if (index - current_ >= kBuckets) return;
+      std::pop_heap(overflow_.begin(), overflow_.end(), Later{});
+      append(overflow_.back().value, slot(index));
+      overflow_.pop_back();
     }
-    overflow_.resize(kept);
   }
 
   std::vector<Value> slots_;               // kSlots per bucket
