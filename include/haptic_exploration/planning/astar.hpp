@@ -123,6 +123,14 @@ class GridAStar {
   PlanResult search(CellIndex start, CellIndex goal, double resolution_m, Passable& passable,
                     Penalty& penalty, const SearchWindow& window, bool& touched_outside);
 
+  // The window's entry costs and flags, asked of the functors in one sweep (see sweep()).
+  struct PenaltyRange {
+    double least;  // over the window's passable cells: every step pays at least this
+    double most;   // ... and at most this, +inf aside (bounds the queue's key span)
+  };
+  template <class Passable, class Penalty>
+  PenaltyRange sweep(const SearchWindow& window, Passable& passable, Penalty& penalty);
+
   // Cell flags written by the sweep and turned into move bits by computeMoves.
   static constexpr std::uint8_t kPassable = 1;  // may be a side cell of a diagonal step
   static constexpr std::uint8_t kEnterable = 2;  // passable, inside the window, finite penalty
@@ -264,30 +272,14 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
 }
 
 template <class Passable, class Penalty>
-PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_m,
-                             Passable& passable, Penalty& penalty, const SearchWindow& window,
-                             bool& touched_outside) {
-  PlanResult result;
-  touched_outside = false;
-  if (!window.contains(start) || !passable(start)) {
-    result.status = PlanStatus::kStartBlocked;
-    return result;
-  }
-  if (!window.contains(goal) || !passable(goal)) {
-    result.status = PlanStatus::kGoalBlocked;
-    return result;
-  }
-  if (start == goal) {
-    result.status = PlanStatus::kOk;
-    result.cells.push_back(start);
-    return result;
-  }
-
+GridAStar::PenaltyRange GridAStar::sweep(const SearchWindow& window, Passable& passable,
+                                         Penalty& penalty) {
   // Padded layout: one ring of cells just outside the window removes all bounds checks. The
   // entry cost of every cell is asked of the functors once, up front, in one sequential sweep
   // (the search touches nearly all of them anyway when penalties weaken the heuristic, and the
   // hot loop then reads one array instead of calling two functors). The sweep also leaves one
-  // byte per cell with its legal diagonal moves, so no expansion tests side cells.
+  // byte of flags per cell, which computeMoves turns into its legal moves, so no expansion
+  // tests side cells.
   const int w = window.width;
   const int h = window.height;
   const std::size_t wp = static_cast<std::size_t>(w) + 2;
@@ -297,8 +289,7 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const int oy = window.origin.y;
   cells_.resize(n);
   moves_.resize(n);
-  double least_penalty = kInf;  // over the window's passable cells: every step pays at least this
-  double most_penalty = 0.0;    // ... and at most this (bounds the queue's key span)
+  PenaltyRange range{kInf, 0.0};
   const auto ringCell = [&](int lx, int ly) {
     const bool outside_passable = passable(CellIndex{ox + lx, oy + ly});
     return std::pair<Cell, std::uint8_t>{
@@ -336,14 +327,48 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
                                       std::to_string(e) + " at cell (" + std::to_string(c.x) +
                                       ", " + std::to_string(c.y) + ")");
         }
-        least_penalty = std::min(least_penalty, e);
+        range.least = std::min(range.least, e);
         if (e == kInf) continue;  // blocked, also as a side cell
-        most_penalty = std::max(most_penalty, e);
+        range.most = std::max(range.most, e);
         cell_row[lx + 1].enter = e;
         flag_row[lx + 1] = kPassable | kEnterable;
       }
     }
   }
+  return range;
+}
+
+template <class Passable, class Penalty>
+PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_m,
+                             Passable& passable, Penalty& penalty, const SearchWindow& window,
+                             bool& touched_outside) {
+  PlanResult result;
+  touched_outside = false;
+  if (!window.contains(start) || !passable(start)) {
+    result.status = PlanStatus::kStartBlocked;
+    return result;
+  }
+  if (!window.contains(goal) || !passable(goal)) {
+    result.status = PlanStatus::kGoalBlocked;
+    return result;
+  }
+  if (start == goal) {
+    result.status = PlanStatus::kOk;
+    result.cells.push_back(start);
+    return result;
+  }
+
+  const int w = window.width;
+  const int h = window.height;
+  const std::size_t wp = static_cast<std::size_t>(w) + 2;
+  const std::size_t n = wp * (static_cast<std::size_t>(h) + 2);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const int ox = window.origin.x;
+  const int oy = window.origin.y;
+  const PenaltyRange penalties = sweep(window, passable, penalty);
+  const double least_penalty = penalties.least;
+  const double most_penalty = penalties.most;
+
   const auto index = [wp](int lx, int ly) {
     return (static_cast<std::size_t>(ly) + 1) * wp + static_cast<std::size_t>(lx) + 1;
   };
