@@ -332,6 +332,20 @@ TEST(PlanPath, AStartWithAnInfinitePenaltyCanBeLeft) {
   EXPECT_EQ(r.cells.back(), (CellIndex{3, 3}));
 }
 
+// Costs so large that adding a step no longer changes them in double (1e16 + 1 == 1e16): the
+// path is still the corridor, start to goal (a walk back by costs alone would go in circles).
+TEST(PlanPath, CostsBeyondDoublePrecisionOfAStepStillGiveThePath) {
+  for (const double dear : {1e15, 1e16, 1e20}) {
+    const PlanResult r = planPath(
+        {0, 0}, {4, 0}, 1.0, [](CellIndex) { return true; },
+        [&](CellIndex c) { return c.x == 1 ? dear : 0.0; }, SearchWindow{{0, 0}, 5, 1});
+    ASSERT_EQ(r.status, PlanStatus::kOk) << dear;
+    EXPECT_NEAR(r.cost, dear + 4.0, 1e-15 * dear) << dear;
+    ASSERT_EQ(r.cells.size(), 5u) << dear;
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(r.cells[static_cast<std::size_t>(i)], (CellIndex{i, 0}));
+  }
+}
+
 TEST(PlanPath, WorksAtArbitraryCellCoordinates) {
   const auto open = [](CellIndex) { return true; };
   const auto zero = [](CellIndex) { return 0.0; };

@@ -10,7 +10,8 @@
 // The search pops cells in bucket order (BucketQueue: buckets in key order, each in push order)
 // and stays exact by re-expanding a cell that improves after its expansion and by emptying the
 // goal's bucket before it stops; see the loop for the details that make it fast (move bits from
-// the sweep, branch-free relaxation, prefetching the cell a few pops ahead, no parent array).
+// the sweep, branch-free relaxation, prefetching the cell a few pops ahead, parents in spare bits
+// of the move byte).
 //
 // The overload without a window handles arbitrary CellIndex coordinates on an unbounded grid by
 // iterative window growth: it searches a window around start and goal, and accepts the result
@@ -138,6 +139,10 @@ class GridAStar {
   // Move bits of a cell after computeMoves: bits 0-3 the diagonals NE, NW, SE, SW are legal
   // (target enterable, both side cells passable: no corner cutting), and:
   static constexpr std::uint8_t kTouchesOutside = 0x10;  // a legal move leaves the window
+  // During the search, bits 5-7 hold the move that last improved the cell (its parent). A walk
+  // back by costs alone fails once g + resolution_m == g in double (costs >= 2^53 cells).
+  static constexpr int kParentShift = 5;
+  static constexpr std::uint8_t kParentBits = 0xE0;
   void computeMoves(int w, int h);
 
   struct Cell {
@@ -410,13 +415,13 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
 
   const std::size_t sp = index(start.x - ox, start.y - oy);
   const std::size_t gp = index(gx, gy);
-  moves_[sp] |= kEnterable;  // even with an infinite penalty: the walk back must reach it
+  moves_[sp] |= kEnterable;  // even with an infinite penalty: its own moves are needed
   computeMoves(w, h);
   cells_[sp].g = 0.0;
   const std::uint32_t start_xy = pack(start.x - ox, start.y - oy);
   queue_.push(heuristic(start_xy), Queued{0.0, start_xy});
   Cell* const cell = cells_.data();
-  const std::uint8_t* const moves = moves_.data();
+  std::uint8_t* const moves = moves_.data();
   bool found = false;
   while (!queue_.empty() && !(found && !queue_.currentBucketHasMore())) {
     const Queued popped = queue_.pop();
@@ -473,6 +478,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
       const std::uint32_t nxy = xy + kPackedStep[d];
       const double ng = here[step[d]].g;
       queue_.push(ng + heuristic(nxy), Queued{ng, nxy});
+      std::uint8_t& bits_q = moves[p + static_cast<std::size_t>(step[d])];
+      bits_q = static_cast<std::uint8_t>((bits_q & ~kParentBits) | (d << kParentShift));
     }
   }
   if (!found) {
@@ -481,10 +488,7 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   }
   result.status = PlanStatus::kOk;
   result.cost = cells_[gp].g;
-  // Parents are not stored: walk back from the goal through the neighbour that reaches each
-  // cell most cheaply (the one whose relaxation set its g, or one tied with it). Moves are
-  // symmetric, and g falls by at least resolution_m per step, so the walk cannot cycle and ends
-  // at the start, the only cell with g = 0.
+  // Walk back along the moves that last improved each cell.
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   int cx = gx;
@@ -493,27 +497,15 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   for (;;) {
     result.cells.push_back(CellIndex{ox + cx, oy + cy});
     if (cp == sp) break;
-    int best = -1;
-    double best_g = kInf;
-    for (int d = 0; d < 8; ++d) {
-      if (d >= 4 && ((moves[cp] >> (d - 4)) & 1u) == 0) continue;
-      const std::size_t qp = cp + static_cast<std::size_t>(step[d]);
-      const Cell& q = cell[qp];
-      if (q.enter == kInf && qp != sp) continue;
-      const double via = q.g + (d < 4 ? resolution_m : diag);
-      if (via < best_g) {
-        best_g = via;
-        best = d;
-      }
+    if (result.cells.size() > n) {
+      // Unreachable by construction (every improvement records its move); a clear error beats
+      // walking forever if that ever breaks.
+      throw std::logic_error("GridAStar: the path back from the goal does not reach the start");
     }
-    if (best < 0 || result.cells.size() > n) {
-      // Unreachable by construction (the cell's g came from some neighbour); a clear error beats
-      // walking off the grid if that ever breaks.
-      throw std::logic_error("GridAStar: no predecessor while walking the path back");
-    }
-    cp += static_cast<std::size_t>(step[best]);
-    cx += kDx[best];
-    cy += kDy[best];
+    const int d = moves[cp] >> kParentShift;
+    cp -= static_cast<std::size_t>(step[d]);
+    cx -= kDx[d];
+    cy -= kDy[d];
   }
   std::reverse(result.cells.begin(), result.cells.end());
   return result;
