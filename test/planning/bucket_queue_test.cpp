@@ -159,6 +159,30 @@ TEST(BucketQueue, MaxWidthCapsTheBuckets) {
   EXPECT_EQ(queue.pop(), 2);
 }
 
+// Keys of 1e19 bucket widths and more have no bucket index: they must still pop in key order
+// (Dijkstra closes a cell on its first pop), after every ordinary key.
+TEST(BucketQueue, KeysBeyondAnyBucketIndexPopInKeyOrder) {
+  BucketQueue<int> queue;
+  queue.reset(1.0, 1.0);  // 1/248 wide buckets
+  queue.push(3e30, 3);
+  queue.push(1.0, 0);
+  queue.push(1e30, 1);
+  queue.push(std::numeric_limits<double>::infinity(), 4);
+  queue.push(2e30, 2);
+  EXPECT_EQ(queue.pop(), 0);
+  EXPECT_EQ(queue.pop(), 1);
+  queue.push(1.5e30, 5);  // pushed while only far keys are left: joins them in key order
+  EXPECT_FALSE(queue.currentBucketHasMore());
+  EXPECT_EQ(queue.pop(), 5);
+  EXPECT_EQ(queue.pop(), 2);
+  EXPECT_EQ(queue.pop(), 3);
+  EXPECT_EQ(queue.pop(), 4);
+  EXPECT_TRUE(queue.empty());
+  queue.reset(1.0);  // and back to buckets
+  queue.push(0.5, 7);
+  EXPECT_EQ(queue.pop(), 7);
+}
+
 TEST(BucketQueue, HugeAndInfiniteKeysStayLast) {
   BucketQueue<int> queue;
   queue.reset(1.0);

@@ -51,6 +51,30 @@ TEST(CostToAll, AgreesWithAStarToEveryCellOfRandomSeededGrids) { expectAgreement
 
 TEST(CostToAll, AgreesWithAStarWhenDearCellsOverflowTheQueue) { expectAgreementWithAStar(0.3); }
 
+// Costs beyond any bucket index (1e19 at 1 m cells): the cheaper of two dear routes still wins.
+//   y=4 BBBBBBB   route B: 10 steps, its first cell costs 1e19
+//   y=3 B#####B
+//   y=2 S#####G
+//   y=1 AAAAAAA   route A: 8 steps, its first cell costs 3e19
+//   y=0 #######
+TEST(CostToAll, CostsBeyondAnyBucketIndexStayExact) {
+  const char* rows[5] = {"#######", "AAAAAAA", "S#####G", "B#####B", "BBBBBBB"};
+  GridLayer<std::uint8_t> free({0, 0}, 7, 5, kCellBlocked);
+  GridLayer<float> penalty({0, 0}, 7, 5, 0.f);
+  for (int y = 0; y < 5; ++y) {
+    for (int x = 0; x < 7; ++x) {
+      if (rows[y][x] != '#') free[CellIndex{x, y}] = kCellPassable;
+    }
+  }
+  penalty[CellIndex{0, 1}] = 3e19f;
+  penalty[CellIndex{0, 3}] = 1e19f;
+  for (const double res : {1.0, 1e-6}) {
+    const CostField field = costToAllFrom({0, 2}, free, penalty, res);
+    EXPECT_NEAR(field.costTo({6, 2}), 1e19f + 10.0 * res, 1e-12 * 1e19) << res;
+    EXPECT_EQ(field.pathTo({6, 2}).size(), 11u) << res;
+  }
+}
+
 TEST(CostToAll, TerminalCellsAreEnteredButNotCrossed) {
   // Row: S . T .   -- T terminal: reachable at cost 2, the cell behind it is not.
   GridLayer<std::uint8_t> free({0, 0}, 4, 1, kCellPassable);

@@ -59,6 +59,7 @@ class BucketQueue {
       for (auto& s : spill_) s.clear();
     }
     overflow_.clear();
+    far_mode_ = false;
     width_ = std::min(span / static_cast<double>(kBuckets - kSlack), max_width);
     inv_width_ = 1.0 / width_;
     current_ = 0;
@@ -77,13 +78,14 @@ class BucketQueue {
     // the first pop jumps there.
     const std::int64_t index = bucketIndex(key);
     ++size_;
-    if (index <= current_) {
+    if (far_mode_ || index >= kFarIndex) {
+      pushOverflow(key, value);
+    } else if (index <= current_) {
       append(value, slot(current_));
     } else if (index - current_ < kBuckets) {
       append(value, slot(index));
     } else {
-      overflow_.push_back(Keyed{key, value});
-      std::push_heap(overflow_.begin(), overflow_.end(), Later{});
+      pushOverflow(key, value);
     }
   }
 
@@ -91,18 +93,28 @@ class BucketQueue {
   /// Precondition: !empty().
   Value pop() {
     assert(size_ > 0);
-    if (!currentBucketHasMore()) advance();
+    if (!far_mode_ && !currentBucketHasMore()) advance();
     --size_;
+    if (far_mode_) {
+      std::pop_heap(overflow_.begin(), overflow_.end(), Later{});
+      const Value v = overflow_.back().value;
+      overflow_.pop_back();
+      return v;
+    }
     return entry(slot(current_), cursor_++);
   }
 
-  /// Whether the next pop comes from the bucket of the last pop.
-  bool currentBucketHasMore() const { return cursor_ < count_[slot(current_)]; }
+  /// Whether the next pop comes from the bucket of the last pop. Always false once only keys
+  /// beyond any bucket index are left: those pop from the heap in exact key order.
+  bool currentBucketHasMore() const {
+    return !far_mode_ && cursor_ < count_[slot(current_)];
+  }
 
   /// The value that pops `ahead` pops after the next one (0: the next) if nothing is pushed
   /// before, when it lies in the current or the next bucket; else nullptr. For prefetching what
   /// the caller will read for it.
   const Value* peek(std::uint32_t ahead) const {
+    if (far_mode_) return nullptr;
     const std::size_t b = slot(current_);
     const std::uint32_t i = cursor_ + ahead;
     if (i < count_[b]) return &entry(b, i);
@@ -123,8 +135,15 @@ class BucketQueue {
     bool operator()(const Keyed& a, const Keyed& b) const { return a.key > b.key; }
   };
 
+  // Keys of 4e18 bucket widths and more (1e19 at widths of 1, +inf) have no bucket index: they
+  // stay in the overflow heap, which pops them in exact key order once nothing else is left.
+  static constexpr std::int64_t kFarIndex = 4'000'000'000'000'000'000;
   std::int64_t bucketIndex(double key) const {
-    return static_cast<std::int64_t>(std::min(key * inv_width_, 4e18));  // +inf, 1e300: no UB
+    return static_cast<std::int64_t>(std::min(key * inv_width_, static_cast<double>(kFarIndex)));
+  }
+  void pushOverflow(double key, const Value& value) {
+    overflow_.push_back(Keyed{key, value});
+    std::push_heap(overflow_.begin(), overflow_.end(), Later{});
   }
   static std::size_t slot(std::int64_t index) {
     return static_cast<std::size_t>(index & (kBuckets - 1));
@@ -165,6 +184,10 @@ class BucketQueue {
       return;
     }
     const std::int64_t least_overflow = bucketIndex(overflow_.front().key);
+    if (ahead == 0 && least_overflow >= kFarIndex) {
+      far_mode_ = true;  // until reset(): every later push is far as well, or joins the heap
+      return;
+    }
     current_ = ahead != 0 ? std::min(current_ + ahead, least_overflow) : least_overflow;
     admitOverflow();
   }
@@ -173,7 +196,7 @@ class BucketQueue {
   void admitOverflow() {
     while (!overflow_.empty()) {
       const std::int64_t index = std::max(bucketIndex(overflow_.front().key), current_);
-      if (index - current_ >= kBuckets) return;
+      if (index >= kFarIndex || index - current_ >= kBuckets) return;
       std::pop_heap(overflow_.begin(), overflow_.end(), Later{});
       append(overflow_.back().value, slot(index));
       overflow_.pop_back();
@@ -183,7 +206,8 @@ class BucketQueue {
   std::vector<Value> slots_;               // kSlots per bucket
   std::vector<std::uint32_t> count_;       // entries per bucket (inline and spilled)
   std::vector<std::vector<Value>> spill_;  // entries of a bucket beyond its kSlots
-  std::vector<Keyed> overflow_;            // keys beyond the window
+  std::vector<Keyed> overflow_;            // keys beyond the window, a min-heap
+  bool far_mode_ = false;                  // only keys without a bucket index are left
   double width_ = 1.0;
   double inv_width_ = 1.0;
   std::int64_t current_ = 0;  // index of the bucket being popped
