@@ -97,7 +97,7 @@ CostField costToAllFrom(CellIndex start, const GridLayer<std::uint8_t>& passable
   // popped from a bucket can improve an entry of the same bucket, so a cell's cost is final
   // when its first entry pops.
   BucketQueue<std::uint32_t> heap;
-  heap.reset(std::sqrt(2.0) * resolution_m + most_penalty, 0.5 * resolution_m);
+  heap.reset(std::min(std::sqrt(2.0) * resolution_m + most_penalty, 1e300), 0.5 * resolution_m);
   const std::size_t s = passable.offset(start);
   g[s] = 0.0;
   heap.push(0.0, static_cast<std::uint32_t>(s));

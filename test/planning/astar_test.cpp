@@ -357,6 +357,38 @@ TEST(PlanPath, WorksAtArbitraryCellCoordinates) {
   EXPECT_EQ(planPath({0, 0}, {100000, 0}, 0.05, open, zero).status, PlanStatus::kNoPath);
 }
 
+TEST(PlanPath, WorksNearTheEndsOfTheIntRange) {
+  const auto open = [](CellIndex) { return true; };
+  const auto zero = [](CellIndex) { return 0.0; };
+  constexpr int kMin = std::numeric_limits<int>::min();
+  constexpr int kMax = std::numeric_limits<int>::max();
+  for (const int x : {1100000000, -1100000000, 2000000000, kMin + 100, kMax - 4}) {
+    const PlanResult r = planPath({x, 0}, {x + 3, 0}, 1.0, open, zero);
+    ASSERT_EQ(r.status, PlanStatus::kOk) << x;
+    EXPECT_DOUBLE_EQ(r.cost, 3.0) << x;
+  }
+  EXPECT_THROW(planPath({kMin, 0}, {kMin + 3, 0}, 1.0, open, zero), std::invalid_argument);
+  EXPECT_THROW(planPath({0, kMax}, {0, kMax - 1}, 1.0, open, zero), std::invalid_argument);
+  // A window whose padding ring would leave the int range is refused, naming why.
+  GridAStar astar;
+  EXPECT_THROW(astar.plan({kMax - 2, 0}, {kMax - 1, 0}, 1.0, open, zero,
+                          SearchWindow{{kMax - 2, 0}, 3, 1}),
+               std::invalid_argument);
+  const PlanResult inside = astar.plan({kMax - 3, 0}, {kMax - 1, 0}, 1.0, open, zero,
+                                       SearchWindow{{kMax - 3, 0}, 3, 1});
+  EXPECT_EQ(inside.status, PlanStatus::kOk);
+}
+
+TEST(PlanPath, PenaltiesNearTheLargestDoubleStillPlan) {
+  const auto open = [](CellIndex c) { return c.y == 0 && c.x >= 0 && c.x <= 2; };
+  for (const double dear : {1e307, 1e308, std::numeric_limits<double>::max()}) {
+    const PlanResult r = planPath({0, 0}, {1, 0}, 1.0, open, [&](CellIndex) { return dear; },
+                                  SearchWindow{{0, 0}, 3, 1});
+    ASSERT_EQ(r.status, PlanStatus::kOk) << dear;
+    EXPECT_DOUBLE_EQ(r.cost, 1.0 + dear) << dear;
+  }
+}
+
 TEST(PlanPath, StatusNamesAreStable) {
   EXPECT_STREQ(toString(PlanStatus::kOk), "ok");
   EXPECT_STREQ(toString(PlanStatus::kNoPath), "no_path");

@@ -13,7 +13,8 @@
 // the sweep, branch-free relaxation, prefetching the cell a few pops ahead, parents in spare bits
 // of the move byte).
 //
-// The overload without a window handles arbitrary CellIndex coordinates on an unbounded grid by
+// The overload without a window handles any CellIndex coordinates (but the int range's two
+// extreme values, which leave no room for a padding ring) on an unbounded grid by
 // iterative window growth: it searches a window around start and goal, and accepts the result
 // only when it is provably globally optimal (its cost does not exceed a lower bound of every path
 // that leaves the window); otherwise, and when no path exists inside but a passable cell just
@@ -108,13 +109,15 @@ class GridAStar {
   /// @param penalty double(CellIndex): c_d of eq. (20) for entering a cell, >= 0; +inf acts as
   ///        blocked (also as a side cell of a diagonal step).
   /// @throw std::invalid_argument if resolution_m is not finite and > 0, the window is larger
-  ///        than 65534 cells on a side, or penalty returns NaN or a negative value.
+  ///        than 65534 cells on a side or touches the ends of the int range (its padding ring
+  ///        needs one more cell), or penalty returns NaN or a negative value.
   template <class Passable, class Penalty>
   PlanResult plan(CellIndex start, CellIndex goal, double resolution_m, Passable&& passable,
                   Penalty&& penalty, const SearchWindow& window);
 
   /// Unbounded grid: iterative window growth (see the file comment).
-  /// @throw std::invalid_argument as the windowed overload, or for invalid limits.
+  /// @throw std::invalid_argument as the windowed overload, for invalid limits, or for a start or
+  ///        goal coordinate at the very end of the int range (INT_MIN or INT_MAX).
   template <class Passable, class Penalty>
   PlanResult plan(CellIndex start, CellIndex goal, double resolution_m, Passable&& passable,
                   Penalty&& penalty, const AStarLimits& limits = {});
@@ -181,6 +184,15 @@ inline void checkResolution(double resolution_m) {
   }
 }
 
+// The search pads its window with one ring of cells, whose coordinates must be ints too.
+inline bool leavesRoomForTheRing(int origin, int side) {
+  return static_cast<std::int64_t>(origin) - 1 >= std::numeric_limits<int>::min() &&
+         static_cast<std::int64_t>(origin) + side <= std::numeric_limits<int>::max();
+}
+inline bool strictlyInsideIntRange(CellIndex c) {
+  return leavesRoomForTheRing(c.x, 1) && leavesRoomForTheRing(c.y, 1);
+}
+
 inline GridAStar& threadLocalAStar() {
   thread_local GridAStar workspace;
   return workspace;
@@ -192,13 +204,16 @@ inline double ringLowerBoundCells(CellIndex s, CellIndex t, const SearchWindow& 
   double best = std::numeric_limits<double>::infinity();
   const int x0 = w.origin.x - 1, x1 = w.origin.x + w.width;
   const int y0 = w.origin.y - 1, y1 = w.origin.y + w.height;
-  for (int x = x0; x <= x1; ++x) {
+  // The loops stop at the last cell, not past it: the ring may end at INT_MAX.
+  for (int x = x0;; ++x) {
     best = std::min(best, octileDistanceCells(s, {x, y0}) + octileDistanceCells({x, y0}, t));
     best = std::min(best, octileDistanceCells(s, {x, y1}) + octileDistanceCells({x, y1}, t));
+    if (x == x1) break;
   }
-  for (int y = y0; y <= y1; ++y) {
+  for (int y = y0;; ++y) {
     best = std::min(best, octileDistanceCells(s, {x0, y}) + octileDistanceCells({x0, y}, t));
     best = std::min(best, octileDistanceCells(s, {x1, y}) + octileDistanceCells({x1, y}, t));
+    if (y == y1) break;
   }
   return best;
 }
@@ -214,6 +229,12 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
                                 std::to_string(window.width) + " x " +
                                 std::to_string(window.height));
   }
+  if (!detail::leavesRoomForTheRing(window.origin.x, window.width) ||
+      !detail::leavesRoomForTheRing(window.origin.y, window.height)) {
+    throw std::invalid_argument(
+        "GridAStar::plan: the window must end at least one cell inside the int range, got origin (" +
+        std::to_string(window.origin.x) + ", " + std::to_string(window.origin.y) + ")");
+  }
   bool touched_outside = false;
   return search(start, goal, resolution_m, passable, penalty, window, touched_outside);
 }
@@ -224,6 +245,11 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
   detail::checkResolution(resolution_m);
   if (const std::string error = limits.validate(); !error.empty()) {
     throw std::invalid_argument(error);
+  }
+  if (!detail::strictlyInsideIntRange(start) || !detail::strictlyInsideIntRange(goal)) {
+    throw std::invalid_argument(
+        "planPath: start and goal must lie strictly inside the int range (a window around them "
+        "needs one more cell on each side)");
   }
   // Blocked endpoints are answered without any window.
   if (!passable(start)) return PlanResult{PlanStatus::kStartBlocked, {}, 0.0, 0};
@@ -253,14 +279,15 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
       margin = lo;
       at_cap = true;
     }
-    const auto clampInt = [](std::int64_t v) {
-      return static_cast<int>(std::clamp<std::int64_t>(
-          v, std::numeric_limits<int>::min() / 2, std::numeric_limits<int>::max() / 2));
-    };
-    const SearchWindow window{{clampInt(std::min<std::int64_t>(start.x, goal.x) - margin),
-                               clampInt(std::min<std::int64_t>(start.y, goal.y) - margin)},
-                              static_cast<int>(span_x + 1 + 2 * margin),
-                              static_cast<int>(span_y + 1 + 2 * margin)};
+    // Clipped to the int range less one cell, which the padding ring needs.
+    constexpr std::int64_t kLowest = std::numeric_limits<int>::min() + std::int64_t{1};
+    constexpr std::int64_t kHighest = std::numeric_limits<int>::max() - std::int64_t{1};
+    const std::int64_t x0 = std::max(std::min<std::int64_t>(start.x, goal.x) - margin, kLowest);
+    const std::int64_t y0 = std::max(std::min<std::int64_t>(start.y, goal.y) - margin, kLowest);
+    const std::int64_t x1 = std::min(std::max<std::int64_t>(start.x, goal.x) + margin, kHighest);
+    const std::int64_t y1 = std::min(std::max<std::int64_t>(start.y, goal.y) + margin, kHighest);
+    const SearchWindow window{{static_cast<int>(x0), static_cast<int>(y0)},
+                              static_cast<int>(x1 - x0 + 1), static_cast<int>(y1 - y0 + 1)};
     bool touched_outside = false;
     PlanResult result = search(start, goal, resolution_m, passable, penalty, window,
                                touched_outside);
@@ -392,7 +419,7 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   // Buckets are at most one straight step wide: within a bucket cells pop in push order, and a
   // wide bucket (one dear cell inflates the span) would turn the search into a label-correcting
   // one that re-expands many cells.
-  queue_.reset(diag + most_penalty + straight + diag_extra, resolution_m);
+  queue_.reset(std::min(diag + most_penalty + straight + diag_extra, 1e300), resolution_m);
   const auto heuristic = [&](std::uint32_t xy) {
     const int dx = std::abs(static_cast<int>(xy & 0xFFFFu) - gx);
     const int dy = std::abs(static_cast<int>(xy >> 16) - gy);
