@@ -181,8 +181,16 @@ double ourAStarCost(Penalty kind, std::size_t* expansions = nullptr) {
                                                          : std::numeric_limits<double>::infinity();
 }
 
+// BGL's path cost, computed once per penalty field: a BGL search right before the timed loop
+// would leave the caches full of its graph and slow the first timed iterations.
+double boostReferenceCost(Penalty kind) {
+  static const double mild = boostAStarCost(Penalty::kMild);
+  static const double robot = boostAStarCost(Penalty::kRobot);
+  return kind == Penalty::kMild ? mild : robot;
+}
+
 void BM_AStar_Ours(benchmark::State& state, Penalty kind) {
-  const double reference = boostAStarCost(kind);
+  const double reference = boostReferenceCost(kind);
   double cost = 0.0;
   std::size_t expansions = 0;
   for (auto _ : state) {
