@@ -127,6 +127,19 @@ class GridAStar {
   PlanResult search(CellIndex start, CellIndex goal, double resolution_m, Passable& passable,
                     Penalty& penalty, const SearchWindow& window, bool& touched_outside);
 
+  // The window with one ring of cells around it, row-major: cell (lx, ly) of the window is at
+  // (ly + 1) * wp + lx + 1.
+  struct Padded {
+    explicit Padded(const SearchWindow& window)
+        : w(window.width),
+          h(window.height),
+          ox(window.origin.x),
+          oy(window.origin.y),
+          wp(static_cast<std::size_t>(window.width) + 2),
+          n(wp * (static_cast<std::size_t>(window.height) + 2)) {}
+    int w, h, ox, oy;
+    std::size_t wp, n;
+  };
   // The window's entry costs and flags, asked of the functors in one sweep (see sweep()).
   struct PenaltyRange {
     double least;  // over the window's passable cells: every step pays at least this
@@ -312,13 +325,10 @@ GridAStar::PenaltyRange GridAStar::sweep(const SearchWindow& window, Passable& p
   // hot loop then reads one array instead of calling two functors). The sweep also leaves one
   // byte of flags per cell, which computeMoves turns into its legal moves, so no expansion
   // tests side cells.
-  const int w = window.width;
-  const int h = window.height;
-  const std::size_t wp = static_cast<std::size_t>(w) + 2;
-  const std::size_t n = wp * (static_cast<std::size_t>(h) + 2);
+  const Padded pad(window);
+  const int w = pad.w, h = pad.h, ox = pad.ox, oy = pad.oy;
+  const std::size_t wp = pad.wp, n = pad.n;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const int ox = window.origin.x;
-  const int oy = window.origin.y;
   cells_.resize(n);
   moves_.resize(n);
   PenaltyRange range{kInf, 0.0};
@@ -390,13 +400,10 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     return result;
   }
 
-  const int w = window.width;
-  const int h = window.height;
-  const std::size_t wp = static_cast<std::size_t>(w) + 2;
-  const std::size_t n = wp * (static_cast<std::size_t>(h) + 2);
+  const Padded pad(window);
+  const int w = pad.w, h = pad.h, ox = pad.ox, oy = pad.oy;
+  const std::size_t wp = pad.wp, n = pad.n;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const int ox = window.origin.x;
-  const int oy = window.origin.y;
   const PenaltyRange penalties = sweep(window, passable, penalty);
   const double least_penalty = penalties.least;
   const double most_penalty = penalties.most;
