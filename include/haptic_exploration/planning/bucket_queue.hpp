@@ -93,28 +93,20 @@ class BucketQueue {
   /// Precondition: !empty().
   Value pop() {
     assert(size_ > 0);
-    if (!far_mode_ && !currentBucketHasMore()) advance();
     --size_;
-    if (far_mode_) {
-      std::pop_heap(overflow_.begin(), overflow_.end(), Later{});
-      const Value v = overflow_.back().value;
-      overflow_.pop_back();
-      return v;
-    }
-    return entry(slot(current_), cursor_++);
+    if (currentBucketHasMore()) return entry(slot(current_), cursor_++);
+    return popBeyondTheBucket();
   }
 
   /// Whether the next pop comes from the bucket of the last pop. Always false once only keys
-  /// beyond any bucket index are left: those pop from the heap in exact key order.
-  bool currentBucketHasMore() const {
-    return !far_mode_ && cursor_ < count_[slot(current_)];
-  }
+  /// beyond any bucket index are left (every bucket is then empty): those pop from the heap in
+  /// exact key order.
+  bool currentBucketHasMore() const { return cursor_ < count_[slot(current_)]; }
 
   /// The value that pops `ahead` pops after the next one (0: the next) if nothing is pushed
   /// before, when it lies in the current or the next bucket; else nullptr. For prefetching what
   /// the caller will read for it.
   const Value* peek(std::uint32_t ahead) const {
-    if (far_mode_) return nullptr;
     const std::size_t b = slot(current_);
     const std::uint32_t i = cursor_ + ahead;
     if (i < count_[b]) return &entry(b, i);
@@ -144,6 +136,16 @@ class BucketQueue {
   void pushOverflow(double key, const Value& value) {
     overflow_.push_back(Keyed{key, value});
     std::push_heap(overflow_.begin(), overflow_.end(), Later{});
+  }
+  // The next bucket, or the heap once only far keys are left; out of line, so that pop()'s
+  // common case inlines into the search loop.
+  [[gnu::noinline]] Value popBeyondTheBucket() {
+    if (!far_mode_) advance();
+    if (!far_mode_) return entry(slot(current_), cursor_++);
+    std::pop_heap(overflow_.begin(), overflow_.end(), Later{});
+    const Value v = overflow_.back().value;
+    overflow_.pop_back();
+    return v;
   }
   static std::size_t slot(std::int64_t index) {
     return static_cast<std::size_t>(index & (kBuckets - 1));
