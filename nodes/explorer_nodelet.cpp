@@ -147,14 +147,9 @@ class ExplorerNode {
       try {
         // Live: the map, the haptic cells and the training set stay; the layers and the goal
         // are recomputed with the new values.
-        explorer_.setThresholds({c.t_trav_m, c.f_trav_n, c.i_thr_nat});
-        auto& p = config_.explorer;  // and a ~reset starts from them
-        p.terrain.geometry.max_step_height_m = c.t_trav_m;
-        p.terrain.haptic.traversable_force_N = c.f_trav_n;
-        p.terrain.predictor.traversable_force_N = c.f_trav_n;
-        p.terrain.predictor.entropy_threshold_nat = c.i_thr_nat;
-        p.reflexes.traversable_force_n = c.f_trav_n;
-        p.strategy.prediction_entropy_threshold_nat = c.i_thr_nat;
+        const ExplorerThresholds applied{c.t_trav_m, c.f_trav_n, c.i_thr_nat};
+        explorer_.setThresholds(applied);
+        config_.explorer = withThresholds(config_.explorer, applied);  // a ~reset starts here
         ROS_INFO("explorer: t_trav %.3f m, F_trav %.2f N, I_thr %.3f nat applied", c.t_trav_m,
                  c.f_trav_n, c.i_thr_nat);
       } catch (const std::invalid_argument& e) {

@@ -132,14 +132,18 @@ void Explorer::reset() {
   held_since_s_ = -1.0;
 }
 
+ExplorerParams withThresholds(ExplorerParams p, const ExplorerThresholds& t) {
+  p.terrain.geometry.max_step_height_m = t.step_height_m;
+  p.terrain.haptic.traversable_force_N = t.traversable_force_N;
+  p.terrain.predictor.traversable_force_N = t.traversable_force_N;
+  p.terrain.predictor.entropy_threshold_nat = t.entropy_threshold_nat;
+  p.strategy.prediction_entropy_threshold_nat = t.entropy_threshold_nat;
+  p.reflexes.traversable_force_n = t.traversable_force_N;
+  return p;
+}
+
 void Explorer::setThresholds(const ExplorerThresholds& t) {
-  ExplorerParams next = params_;
-  next.terrain.geometry.max_step_height_m = t.step_height_m;
-  next.terrain.haptic.traversable_force_N = t.traversable_force_N;
-  next.terrain.predictor.traversable_force_N = t.traversable_force_N;
-  next.terrain.predictor.entropy_threshold_nat = t.entropy_threshold_nat;
-  next.strategy.prediction_entropy_threshold_nat = t.entropy_threshold_nat;
-  next.reflexes.traversable_force_n = t.traversable_force_N;
+  const ExplorerParams next = withThresholds(params_, t);
   if (const std::string m = next.validate(); !m.empty()) {
     throw std::invalid_argument("Explorer::setThresholds: " + m);
   }

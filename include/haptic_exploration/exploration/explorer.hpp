@@ -69,6 +69,10 @@ struct ExplorerThresholds {
   double entropy_threshold_nat = 0.26; ///< I_thr of Alg. 2 / eq. (25) [nat]
 };
 
+/// `params` with t_trav, F_trav and I_thr set in every component that uses them (terrain,
+/// predictor, reflexes, strategy); not validated.
+ExplorerParams withThresholds(ExplorerParams params, const ExplorerThresholds& thresholds);
+
 /// Whether the sensors still deliver, as the caller judges it (the ROS node watches the arrival
 /// of messages on the wall clock; a simulation that lags must not look like a dead sensor).
 struct SensorHealth {
