@@ -12,8 +12,8 @@
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/astar_search.hpp>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <memory>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
@@ -79,7 +79,8 @@ const World& world(Penalty kind = Penalty::kMild) {
   return kind == Penalty::kMild ? mild : robot;
 }
 
-// ---- Boost Graph Library anchor ------------------------------------------------------------------
+// ---- Boost Graph Library anchor
+// ------------------------------------------------------------------
 using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::directedS, boost::no_property,
                                     boost::property<boost::edge_weight_t, double>>;
 using Vertex = boost::graph_traits<Graph>::vertex_descriptor;
@@ -154,8 +155,8 @@ double boostAStarCost(Penalty kind) {
   try {
     boost::astar_search(
         g, s, OctileHeuristic(w.goal),
-        boost::predecessor_map(boost::make_iterator_property_map(pred.begin(),
-                                                                 boost::get(boost::vertex_index, g)))
+        boost::predecessor_map(
+            boost::make_iterator_property_map(pred.begin(), boost::get(boost::vertex_index, g)))
             .distance_map(
                 boost::make_iterator_property_map(dist.begin(), boost::get(boost::vertex_index, g)))
             .rank_map(
@@ -173,9 +174,9 @@ double ourAStarCost(Penalty kind, std::size_t* expansions = nullptr) {
   const World& w = world(kind);
   const auto passable = [&](CellIndex c) { return w.free.valueOr(c, 0) != 0; };
   const auto penalty = [&](CellIndex c) { return static_cast<double>(w.penalty[c]); };
-  const haptic_exploration::PlanResult r = haptic_exploration::planPath(
-      w.start, w.goal, kResolution, passable, penalty,
-      haptic_exploration::SearchWindow{{0, 0}, kSide, kSide});
+  const haptic_exploration::PlanResult r =
+      haptic_exploration::planPath(w.start, w.goal, kResolution, passable, penalty,
+                                   haptic_exploration::SearchWindow{{0, 0}, kSide, kSide});
   if (expansions) *expansions = r.expansions;
   return r.status == haptic_exploration::PlanStatus::kOk ? r.cost
                                                          : std::numeric_limits<double>::infinity();

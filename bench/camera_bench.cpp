@@ -11,13 +11,12 @@
 // the speed ratio of each resolution.
 
 #include <benchmark/benchmark.h>
-
 #include <btBulletCollisionCommon.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 #include <map>
 #include <memory>
 #include <set>
@@ -40,24 +39,28 @@ using haptic_exploration::sim::RgbdFrame;
 constexpr double kPi = 3.14159265358979323846;
 
 // Box with yaw about its vertical axis, 12 triangles wound counter-clockwise seen from outside.
-ColoredMesh box(const Eigen::Vector3f& centre, const Eigen::Vector3f& size, float yaw_rad, Rgb8 color) {
+ColoredMesh box(const Eigen::Vector3f& centre, const Eigen::Vector3f& size, float yaw_rad,
+                Rgb8 color) {
   ColoredMesh m;
   m.vertices_world.resize(3, 8);
   const Eigen::Matrix3f R = Eigen::AngleAxisf(yaw_rad, Eigen::Vector3f::UnitZ()).toRotationMatrix();
   for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3f corner((i & 1) ? 0.5f : -0.5f, (i & 2) ? 0.5f : -0.5f, (i & 4) ? 0.5f : -0.5f);
+    const Eigen::Vector3f corner((i & 1) ? 0.5f : -0.5f, (i & 2) ? 0.5f : -0.5f,
+                                 (i & 4) ? 0.5f : -0.5f);
     m.vertices_world.col(i) = centre + R * corner.cwiseProduct(size);
   }
-  m.triangles = {0, 2, 3, 0, 3, 1,  4, 5, 7, 4, 7, 6,  0, 1, 5, 0, 5, 4,
-                 2, 6, 7, 2, 7, 3,  0, 4, 6, 0, 6, 2,  1, 3, 7, 1, 7, 5};
+  m.triangles = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
   m.triangle_colors.assign(12, color);
   return m;
 }
 
 ColoredMesh wallBetween(float x0, float y0, float x1, float y1, float z0, float z1) {
   const float thickness = 0.1f;
-  const Eigen::Vector3f lo(std::min(x0, x1) - 0.5f * thickness, std::min(y0, y1) - 0.5f * thickness, z0);
-  const Eigen::Vector3f hi(std::max(x0, x1) + 0.5f * thickness, std::max(y0, y1) + 0.5f * thickness, z1);
+  const Eigen::Vector3f lo(std::min(x0, x1) - 0.5f * thickness, std::min(y0, y1) - 0.5f * thickness,
+                           z0);
+  const Eigen::Vector3f hi(std::max(x0, x1) + 0.5f * thickness, std::max(y0, y1) + 0.5f * thickness,
+                           z1);
   return box(0.5f * (lo + hi), hi - lo, 0.0f, Rgb8{235, 235, 230});
 }
 
@@ -95,15 +98,16 @@ ColoredMesh curtain(float x_plane, float y0, float y1, float z_top, float height
 // curtain.
 std::vector<ColoredMesh> arenaScene() {
   std::vector<ColoredMesh> scene;
-  scene.push_back(box({5.0f, 2.0f, -0.05f}, {10.4f, 4.4f, 0.1f}, 0.0f, Rgb8{170, 160, 140}));  // floor
+  scene.push_back(
+      box({5.0f, 2.0f, -0.05f}, {10.4f, 4.4f, 0.1f}, 0.0f, Rgb8{170, 160, 140}));  // floor
   const float h = 1.0f;
   scene.push_back(wallBetween(0.f, 0.f, 5.f, 0.f, 0.f, h));
   scene.push_back(wallBetween(0.f, 4.f, 5.f, 4.f, 0.f, h));
   scene.push_back(wallBetween(0.f, 0.f, 0.f, 4.f, 0.f, h));
-  scene.push_back(wallBetween(5.f, 0.f, 5.f, 1.5f, 0.f, h));   // room/corridor wall, left of door
-  scene.push_back(wallBetween(5.f, 2.5f, 5.f, 4.f, 0.f, h));   // right of door
+  scene.push_back(wallBetween(5.f, 0.f, 5.f, 1.5f, 0.f, h));     // room/corridor wall, left of door
+  scene.push_back(wallBetween(5.f, 2.5f, 5.f, 4.f, 0.f, h));     // right of door
   scene.push_back(wallBetween(5.f, 1.5f, 5.f, 2.5f, 0.65f, h));  // lintel over curtain 1
-  scene.push_back(wallBetween(5.f, 1.5f, 10.f, 1.5f, 0.f, h));  // corridor walls
+  scene.push_back(wallBetween(5.f, 1.5f, 10.f, 1.5f, 0.f, h));   // corridor walls
   scene.push_back(wallBetween(5.f, 2.5f, 10.f, 2.5f, 0.f, h));
   scene.push_back(wallBetween(10.f, 1.5f, 10.f, 2.5f, 0.f, h));
   scene.push_back(wallBetween(7.5f, 1.5f, 7.5f, 2.5f, 0.65f, h));  // lintel over curtain 2
@@ -138,9 +142,9 @@ Eigen::Isometry3d cameraPose(double x, double y, double yaw_deg) {
 // Poses a mission passes through: across the room, up to and into curtain 1 (the last two put
 // the cloth at 0.6 m and inside the near range), at a wall, along the corridor.
 std::vector<Eigen::Isometry3d> cameraPoses() {
-  return {cameraPose(0.5, 2.0, 0.0),   cameraPose(2.5, 2.0, 0.0),  cameraPose(4.4, 2.0, 0.0),
-          cameraPose(4.85, 2.0, 0.0),  cameraPose(0.6, 0.5, 45.0), cameraPose(3.5, 3.4, 90.0),
-          cameraPose(6.0, 2.0, 0.0),   cameraPose(3.4, 2.2, 160.0)};
+  return {cameraPose(0.5, 2.0, 0.0),  cameraPose(2.5, 2.0, 0.0),  cameraPose(4.4, 2.0, 0.0),
+          cameraPose(4.85, 2.0, 0.0), cameraPose(0.6, 0.5, 45.0), cameraPose(3.5, 3.4, 90.0),
+          cameraPose(6.0, 2.0, 0.0),  cameraPose(3.4, 2.2, 160.0)};
 }
 
 std::size_t triangleCount(const std::vector<ColoredMesh>& scene) {
@@ -157,7 +161,8 @@ class BulletDepthCamera {
     for (const ColoredMesh& m : scene) {
       for (std::size_t t = 0; t + 2 < m.triangles.size(); t += 3) {
         const auto v = [&](int k) {
-          const Eigen::Vector3f p = m.vertices_world.col(m.triangles[t + static_cast<std::size_t>(k)]);
+          const Eigen::Vector3f p =
+              m.vertices_world.col(m.triangles[t + static_cast<std::size_t>(k)]);
           return btVector3(p.x(), p.y(), p.z());
         };
         mesh_.addTriangle(v(0), v(1), v(2));
@@ -170,12 +175,15 @@ class BulletDepthCamera {
   }
 
   /// z of the first hit along the ray through image point (u, v) [m], 0 if none within reach.
-  double rayDepth(const haptic_exploration::sim::CameraIntrinsics& k, const Eigen::Isometry3d& T_world_optical,
-                  double u, double v, double reach) {
+  double rayDepth(const haptic_exploration::sim::CameraIntrinsics& k,
+                  const Eigen::Isometry3d& T_world_optical, double u, double v, double reach) {
     const Eigen::Vector3d o = T_world_optical.translation();
-    const Eigen::Vector3d end = T_world_optical * (reach * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0));
-    const btVector3 from(static_cast<btScalar>(o.x()), static_cast<btScalar>(o.y()), static_cast<btScalar>(o.z()));
-    const btVector3 to(static_cast<btScalar>(end.x()), static_cast<btScalar>(end.y()), static_cast<btScalar>(end.z()));
+    const Eigen::Vector3d end =
+        T_world_optical * (reach * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0));
+    const btVector3 from(static_cast<btScalar>(o.x()), static_cast<btScalar>(o.y()),
+                         static_cast<btScalar>(o.z()));
+    const btVector3 to(static_cast<btScalar>(end.x()), static_cast<btScalar>(end.y()),
+                       static_cast<btScalar>(end.z()));
     btCollisionWorld::ClosestRayResultCallback hit(from, to);
     world_.rayTest(from, to, hit);
     return hit.hasHit() ? hit.m_closestHitFraction * reach : 0.0;
@@ -187,7 +195,8 @@ class BulletDepthCamera {
     depth.assign(static_cast<std::size_t>(k.width * k.height), 0.0f);
     const double reach = 1.01 * params.max_range_m;  // rays end just past z = max range
     const Eigen::Vector3d o = T_world_optical.translation();
-    const btVector3 from(static_cast<btScalar>(o.x()), static_cast<btScalar>(o.y()), static_cast<btScalar>(o.z()));
+    const btVector3 from(static_cast<btScalar>(o.x()), static_cast<btScalar>(o.y()),
+                         static_cast<btScalar>(o.z()));
     for (int v = 0; v < k.height; ++v) {
       for (int u = 0; u < k.width; ++u) {
         const Eigen::Vector3d ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);  // z = 1
@@ -254,7 +263,8 @@ const Walk& simulatorWalk() {
     w.name = "simulator arena_indoor";
     haptic_exploration::sim::SimulatorParams params;
     params.include_robot_in_scene = true;
-    haptic_exploration::sim::Simulator sim(haptic_exploration::sim::loadWorld("arena_indoor"), params);
+    haptic_exploration::sim::Simulator sim(haptic_exploration::sim::loadWorld("arena_indoor"),
+                                           params);
     for (int i = 0; i < 24; ++i) {
       // Weaving a little (heading within about +-6 deg) so the views vary, net straight ahead.
       sim.setCommand({0.3, 0.0, 0.2 * std::cos(2.0 * kPi * i / 8.0)});
@@ -289,7 +299,10 @@ void BM_RasterizerFrame(benchmark::State& state) {
 }
 // Args: width, height, walk (0 = synthetic arena, 1 = simulator arena_indoor).
 BENCHMARK(BM_RasterizerFrame)
-    ->Args({320, 240, 0})->Args({640, 480, 0})->Args({320, 240, 1})->Args({640, 480, 1})
+    ->Args({320, 240, 0})
+    ->Args({640, 480, 0})
+    ->Args({320, 240, 1})
+    ->Args({640, 480, 1})
     ->Unit(benchmark::kMillisecond);
 
 // The rasterisation alone (transform, cull, clip, fill), without the depth/noise/cloud pass.
@@ -315,14 +328,17 @@ void BM_RasterizeOnly(benchmark::State& state) {
   state.SetLabel(walk.name);
 }
 BENCHMARK(BM_RasterizeOnly)
-    ->Args({320, 240, 0})->Args({640, 480, 0})->Args({320, 240, 1})->Args({640, 480, 1})
+    ->Args({320, 240, 0})
+    ->Args({640, 480, 0})
+    ->Args({320, 240, 1})
+    ->Args({640, 480, 1})
     ->Unit(benchmark::kMillisecond);
 
 void BM_BulletRayCastFrame(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   const Walk& walk = walkFor(static_cast<int>(state.range(2)));
   const RgbdCameraParams params = paramsFor(w, h, /*noise=*/false);
-  RgbdCamera camera(params);  // only for the intrinsics
+  RgbdCamera camera(params);                               // only for the intrinsics
   std::vector<std::unique_ptr<BulletDepthCamera>> bullet;  // one BVH per frame, built untimed
   for (const auto& frame_scene : walk.scenes) {
     bullet.push_back(std::make_unique<BulletDepthCamera>(frame_scene));
@@ -339,7 +355,10 @@ void BM_BulletRayCastFrame(benchmark::State& state) {
   state.SetLabel(walk.name + ": depth only, rayTest per pixel");
 }
 BENCHMARK(BM_BulletRayCastFrame)
-    ->Args({320, 240, 0})->Args({640, 480, 0})->Args({320, 240, 1})->Args({640, 480, 1})
+    ->Args({320, 240, 0})
+    ->Args({640, 480, 0})
+    ->Args({320, 240, 1})
+    ->Args({640, 480, 1})
     ->Unit(benchmark::kMillisecond);
 
 // Depth agreement, noise off, over all frames of a walk: pixels both valid, and pixels only one
@@ -378,7 +397,8 @@ void reportAgreement(const Walk& walk, int width, int height) {
         const double v = static_cast<double>(p / static_cast<std::size_t>(k.width));
         const double reach = 1.01 * params.max_range_m;
         double lo = 1e9, hi = -1e9;
-        for (const auto& [du, dv] : {std::pair{0.25, 0.0}, {-0.25, 0.0}, {0.0, 0.25}, {0.0, -0.25}}) {
+        for (const auto& [du, dv] :
+             {std::pair{0.25, 0.0}, {-0.25, 0.0}, {0.0, 0.25}, {0.0, -0.25}}) {
           const double z = bullet.rayDepth(k, pose, u + du, v + dv, reach);
           lo = std::min(lo, z);
           hi = std::max(hi, z);
@@ -387,7 +407,8 @@ void reportAgreement(const Walk& walk, int width, int height) {
           return std::abs(z - params.min_range_m) < 1e-4 || std::abs(z - params.max_range_m) < 1e-4;
         };
         at_silhouette += hi - lo > 0.02 ? 1 : 0;
-        at_range_limit += hi - lo <= 0.02 && (at_limit(frame.depth_m[p]) || at_limit(depth[p])) ? 1 : 0;
+        at_range_limit +=
+            hi - lo <= 0.02 && (at_limit(frame.depth_m[p]) || at_limit(depth[p])) ? 1 : 0;
       }
     }
   }
@@ -395,21 +416,25 @@ void reportAgreement(const Walk& walk, int width, int height) {
   double sum = 0.0;
   for (const double d : diffs) sum += d;
   const auto quantile = [&](double q) {
-    return diffs.empty() ? 0.0 : diffs[static_cast<std::size_t>(q * static_cast<double>(diffs.size() - 1))];
+    return diffs.empty()
+               ? 0.0
+               : diffs[static_cast<std::size_t>(q * static_cast<double>(diffs.size() - 1))];
   };
   const std::size_t over_2cm =
       static_cast<std::size_t>(diffs.end() - std::upper_bound(diffs.begin(), diffs.end(), 0.02));
   std::printf(
-      "depth agreement, %s, %dx%d, %zu frames: %zu pixels both valid; |raster - bullet| mean %.4f mm, "
+      "depth agreement, %s, %dx%d, %zu frames: %zu pixels both valid; |raster - bullet| mean %.4f "
+      "mm, "
       "p99 %.4f mm, p99.9 %.3f mm, max %.1f mm; %zu pixels (%.4f%%) differ by > 2 cm; %zu pixels "
-      "(%.4f%%) valid in only one; of these %zu disagreements %zu are at silhouettes, %zu at a range "
+      "(%.4f%%) valid in only one; of these %zu disagreements %zu are at silhouettes, %zu at a "
+      "range "
       "limit\n",
       walk.name.c_str(), width, height, walk.frames(), diffs.size(),
       1e3 * sum / std::max<double>(1.0, static_cast<double>(diffs.size())), 1e3 * quantile(0.99),
       1e3 * quantile(0.999), 1e3 * (diffs.empty() ? 0.0 : diffs.back()), over_2cm,
       100.0 * static_cast<double>(over_2cm) / static_cast<double>(pixels), only_one,
-      100.0 * static_cast<double>(only_one) / static_cast<double>(pixels), disagreements, at_silhouette,
-      at_range_limit);
+      100.0 * static_cast<double>(only_one) / static_cast<double>(pixels), disagreements,
+      at_silhouette, at_range_limit);
 }
 
 // Console output plus closing lines: how many times faster the rasteriser is, per walk and size.
@@ -446,8 +471,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
         std::printf(
             "%s, %s: rasteriser %.3f ms/frame (CPU %.3f ms), Bullet ray casts %.2f ms/frame "
             "(CPU %.2f ms): %.1fx faster in wall time, %.1fx in CPU time\n",
-            walkFor(which).name.c_str(), size, raster->second, raster_cpu, bullet->second, bullet_cpu,
-            bullet->second / raster->second, bullet_cpu / raster_cpu);
+            walkFor(which).name.c_str(), size, raster->second, raster_cpu, bullet->second,
+            bullet_cpu, bullet->second / raster->second, bullet_cpu / raster_cpu);
       }
     }
   }

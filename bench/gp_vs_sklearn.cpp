@@ -184,12 +184,17 @@ void configs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"n", "d", "m"})->Unit(benchmark::kMillisecond);
 }
 
-BENCHMARK(BM_GpAdd)->ArgsProduct({{50, 200, 1000}, {2, 8}})->ArgNames({"n", "d"})
+BENCHMARK(BM_GpAdd)
+    ->ArgsProduct({{50, 200, 1000}, {2, 8}})
+    ->ArgNames({"n", "d"})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RefreshPosterior)->Apply(configs);
 BENCHMARK(BM_FullPredict)->Apply(configs);
 // Fixed iterations: every iteration adds a sample, so n runs from 200 to 300.
-BENCHMARK(BM_ForcePredictorNewHapticCell)->Arg(200)->ArgName("n")->Iterations(100)
+BENCHMARK(BM_ForcePredictorNewHapticCell)
+    ->Arg(200)
+    ->ArgName("n")
+    ->Iterations(100)
     ->Unit(benchmark::kMillisecond);
 
 // Reading every obstacle cell's prediction (what a planner or a publisher does after a change).

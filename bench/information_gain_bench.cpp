@@ -42,7 +42,8 @@ Scene arena() {
       const bool seen = x < 80 || (x < 100 && y < 40);  // about 60 % explored
       if (!seen) continue;
       const bool wall = x == 0 || y == 0 || y == h - 1 || (x == 70 && y > 30);  // + inner wall
-      const bool box = (x >= 30 && x < 40 && y >= 40 && y < 52) || (x >= 55 && x < 62 && y >= 10 && y < 20);
+      const bool box =
+          (x >= 30 && x < 40 && y >= 40 && y < 52) || (x >= 55 && x < 62 && y >= 10 && y < 20);
       float e = noise(rng);
       if (wall) e = 0.5f;
       if (box) e = 0.3f;
@@ -100,8 +101,14 @@ GridLayer<float> naiveField(const Scene& s, const InformationGainParams& p) {
         bool seen = true;
         while (true) {
           const int e2 = 2 * err;
-          if (e2 > -ady) { err -= ady; x += sx; }
-          if (e2 < adx) { err += adx; y += sy; }
+          if (e2 > -ady) {
+            err -= ady;
+            x += sx;
+          }
+          if (e2 < adx) {
+            err += adx;
+            y += sy;
+          }
           if (x == tx && y == ty) break;
           const float e = s.elevation[CellIndex{src.x + x, src.y + y}];
           if (!std::isnan(e) && (e - z) / (std::hypot(x, y) * p.resolution_m) > visible) {

@@ -7,7 +7,6 @@
 // Run: ./build/bench/map_bench --benchmark_counters_tabular=true
 
 #include <benchmark/benchmark.h>
-
 #include <octomap/ColorOcTree.h>
 
 #include <cmath>
@@ -49,7 +48,8 @@ const Frame& vgaFrame() {
     options.max_range_m = kMaxRange;
     options.keep_invalid = true;
     f.cloud = synthetic::render(scene, f.T_map_sensor, synthetic::intrinsics(640, 480), options);
-    for (Eigen::Index i = 0; i < f.cloud.size(); ++i) f.valid += std::isfinite(f.cloud.points(0, i));
+    for (Eigen::Index i = 0; i < f.cloud.size(); ++i)
+      f.valid += std::isfinite(f.cloud.points(0, i));
     return f;
   }();
   return frame;
@@ -200,7 +200,9 @@ void BM_OctoMap_ColorOcTreeInsertPointCloudRayCasting(benchmark::State& state) {
   state.counters["bytes_per_cell"] =
       static_cast<double>(tree.memoryUsage()) / static_cast<double>(tree.getNumLeafNodes());
 }
-BENCHMARK(BM_OctoMap_ColorOcTreeInsertPointCloudRayCasting)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_OctoMap_ColorOcTreeInsertPointCloudRayCasting)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 

@@ -30,11 +30,10 @@ constexpr double kControl_s = 0.1;
 void runWalk(benchmark::State& state, bool with_curtains, bool with_camera, hs::RobotModel model) {
   hs::WorldDescription world = hs::loadWorld("arena_indoor");
   if (!with_curtains) {
-    world.objects.erase(std::remove_if(world.objects.begin(), world.objects.end(),
-                                       [](const hs::WorldObject& o) {
-                                         return o.kind == hs::ObjectKind::kCloth;
-                                       }),
-                        world.objects.end());
+    world.objects.erase(
+        std::remove_if(world.objects.begin(), world.objects.end(),
+                       [](const hs::WorldObject& o) { return o.kind == hs::ObjectKind::kCloth; }),
+        world.objects.end());
   }
   hs::SimulatorParams params;
   params.robot_model = model;

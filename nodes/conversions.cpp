@@ -63,7 +63,8 @@ ColoredPointCloud fromPointCloud2(const sensor_msgs::PointCloud2& msg) {
   }
   const std::uint64_t n = static_cast<std::uint64_t>(msg.width) * msg.height;
   // The iterators step by point_step over the whole buffer: rows must not be padded.
-  if (msg.height > 0 && static_cast<std::uint64_t>(msg.row_step) != msg.width * std::uint64_t{msg.point_step}) {
+  if (msg.height > 0 &&
+      static_cast<std::uint64_t>(msg.row_step) != msg.width * std::uint64_t{msg.point_step}) {
     throw std::invalid_argument("PointCloud2 row_step " + std::to_string(msg.row_step) +
                                 " != width * point_step " +
                                 std::to_string(std::uint64_t{msg.width} * msg.point_step) +
@@ -104,9 +105,9 @@ sensor_msgs::PointCloud2 toPointCloud2(const ColoredPointCloud& cloud,
     width = static_cast<std::uint32_t>(n);
     height = n == 0 ? 0 : 1;
   } else if (std::uint64_t{width} * height != n) {
-    throw std::invalid_argument("toPointCloud2: width * height = " +
-                                std::to_string(std::uint64_t{width} * height) +
-                                " != cloud.size() = " + std::to_string(n));
+    throw std::invalid_argument(
+        "toPointCloud2: width * height = " + std::to_string(std::uint64_t{width} * height) +
+        " != cloud.size() = " + std::to_string(n));
   }
   sensor_msgs::PointCloud2 msg;
   msg.header = header;
@@ -154,8 +155,7 @@ Eigen::Isometry3d toIsometry(const geometry_msgs::Transform& msg) {
 
 Eigen::Isometry3d toIsometry(const geometry_msgs::Pose& msg) {
   geometry_msgs::Pose normalised = msg;
-  Eigen::Quaterniond q(msg.orientation.w, msg.orientation.x, msg.orientation.y,
-                       msg.orientation.z);
+  Eigen::Quaterniond q(msg.orientation.w, msg.orientation.x, msg.orientation.y, msg.orientation.z);
   q.normalize();
   normalised.orientation.w = q.w();
   normalised.orientation.x = q.x();
@@ -172,9 +172,8 @@ geometry_msgs::Transform toTransformMsg(const Eigen::Isometry3d& T) {
 
 geometry_msgs::Pose toPoseMsg(const Eigen::Isometry3d& T) { return tf2::toMsg(T); }
 
-nav_msgs::OccupancyGrid toOccupancyGrid(const GridLayer<float>& traversability,
-                                        double resolution_m, const std_msgs::Header& header,
-                                        double origin_z_m) {
+nav_msgs::OccupancyGrid toOccupancyGrid(const GridLayer<float>& traversability, double resolution_m,
+                                        const std_msgs::Header& header, double origin_z_m) {
   if (!(resolution_m > 0.0)) {
     throw std::invalid_argument("toOccupancyGrid: resolution_m must be > 0, got " +
                                 std::to_string(resolution_m));
@@ -194,9 +193,10 @@ nav_msgs::OccupancyGrid toOccupancyGrid(const GridLayer<float>& traversability,
   const auto& values = traversability.data();
   for (std::size_t i = 0; i < values.size(); ++i) {
     const float t = values[i];
-    msg.data[i] = std::isnan(t) ? kOccupancyUnknown
-                                : static_cast<std::int8_t>(std::lround(
-                                      100.0f * (1.0f - std::clamp(t, 0.0f, 1.0f))));
+    msg.data[i] =
+        std::isnan(t)
+            ? kOccupancyUnknown
+            : static_cast<std::int8_t>(std::lround(100.0f * (1.0f - std::clamp(t, 0.0f, 1.0f))));
   }
   return msg;
 }
@@ -218,9 +218,9 @@ GridLayer<float> fromOccupancyGrid(const nav_msgs::OccupancyGrid& msg) {
     throw std::invalid_argument("fromOccupancyGrid: data.size() " +
                                 std::to_string(msg.data.size()) + " != width * height");
   }
-  GridLayer<float> layer(CellIndex{static_cast<int>(std::lround(cx)),
-                                   static_cast<int>(std::lround(cy))},
-                         static_cast<int>(msg.info.width), static_cast<int>(msg.info.height));
+  GridLayer<float> layer(
+      CellIndex{static_cast<int>(std::lround(cx)), static_cast<int>(std::lround(cy))},
+      static_cast<int>(msg.info.width), static_cast<int>(msg.info.height));
   for (std::size_t i = 0; i < msg.data.size(); ++i) {
     const std::int8_t v = msg.data[i];
     layer.data()[i] = v < 0 ? std::numeric_limits<float>::quiet_NaN() : 1.0f - v / 100.0f;

@@ -2,12 +2,13 @@
 // Free functions between ROS messages and the core's plain types: what every node calls before
 // and after the core. No algorithm here, only layout changes (cartographer_ros' msg_conversion).
 
-#include <Eigen/Geometry>
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Transform.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Header.h>
+
+#include <Eigen/Geometry>
 
 #include "haptic_exploration/map/colored_point_cloud.hpp"
 #include "haptic_exploration/map/grid_layer.hpp"
@@ -44,9 +45,8 @@ constexpr std::int8_t kOccupancyUnknown = -1;
 /// whose occupancy is round(100 * (1 - traversability)); the grid's origin is the map-frame
 /// corner of cell layer.origin() at height origin_z_m. Values outside [0, 1] are clamped.
 /// @throw std::invalid_argument if resolution_m is not positive.
-nav_msgs::OccupancyGrid toOccupancyGrid(const GridLayer<float>& traversability,
-                                        double resolution_m, const std_msgs::Header& header,
-                                        double origin_z_m = 0.0);
+nav_msgs::OccupancyGrid toOccupancyGrid(const GridLayer<float>& traversability, double resolution_m,
+                                        const std_msgs::Header& header, double origin_z_m = 0.0);
 
 /// The inverse of toOccupancyGrid (to 1/100 resolution): traversability = 1 - occupancy / 100,
 /// NaN for unknown cells. The grid's origin must be axis-aligned and on the cell lattice.

@@ -10,7 +10,6 @@
 #include <haptic_exploration/SaveFile.h>
 #include <message_filters/subscriber.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -21,6 +20,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "conversions.hpp"
 #include "map_fields.hpp"
@@ -33,19 +33,22 @@
 
 namespace haptic_exploration::nodes {
 
-
 class ElevationMapperNode {
  public:
   ElevationMapperNode(ros::NodeHandle nh, ros::NodeHandle pnh, ElevationMapperSettings config)
-      : nh_(nh), pnh_(pnh), config_(std::move(config)), map_(config_.map),
+      : nh_(nh),
+        pnh_(pnh),
+        config_(std::move(config)),
+        map_(config_.map),
         view_(config_.f_trav_n),
         tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),
-        tf_listener_(tf_buffer_), reconfigure_(reconfigure_mutex_, pnh_) {
+        tf_listener_(tf_buffer_),
+        reconfigure_(reconfigure_mutex_, pnh_) {
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
     grid_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("traversability", 1, true);
-    haptic_sub_ = nh_.subscribe("haptic_fuser/haptic_updates", 10,
-                                &ElevationMapperNode::onHaptic, this);
+    haptic_sub_ =
+        nh_.subscribe("haptic_fuser/haptic_updates", 10, &ElevationMapperNode::onHaptic, this);
     prediction_sub_ = nh_.subscribe("force_learner/prediction_updates", 10,
                                     &ElevationMapperNode::onPrediction, this);
     cloud_sub_.subscribe(nh_, "camera/depth/color/points", 2);
@@ -55,9 +58,10 @@ class ElevationMapperNode {
     cloud_filter_->registerFailureCallback(
         [this](const sensor_msgs::PointCloud2ConstPtr& msg,
                tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
-          ROS_WARN_THROTTLE(5.0, "elevation_mapper: dropped a cloud in frame '%s': no transform "
-                            "to '%s' (%s)", msg->header.frame_id.c_str(),
-                            config_.map_frame.c_str(),
+          ROS_WARN_THROTTLE(5.0,
+                            "elevation_mapper: dropped a cloud in frame '%s': no transform "
+                            "to '%s' (%s)",
+                            msg->header.frame_id.c_str(), config_.map_frame.c_str(),
                             reason == tf2_ros::filter_failure_reasons::OutTheBack
                                 ? "older than the tf buffer"
                                 : "unknown frame or queue full");

@@ -19,7 +19,6 @@
 #include <message_filters/subscriber.h>
 #include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -33,6 +32,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <pluginlib/class_list_macros.hpp>
 
 #include "conversions.hpp"
 #include "map_view.hpp"
@@ -48,10 +48,14 @@ namespace haptic_exploration::nodes {
 class ExplorerNode {
  public:
   ExplorerNode(ros::NodeHandle nh, ros::NodeHandle pnh, ExplorerSettings config)
-      : nh_(nh), pnh_(pnh), config_(std::move(config)), explorer_(withLearning(config_)),
+      : nh_(nh),
+        pnh_(pnh),
+        config_(std::move(config)),
+        explorer_(withLearning(config_)),
         tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),
-        tf_listener_(tf_buffer_), reconfigure_(reconfigure_mutex_, pnh_) {
+        tf_listener_(tf_buffer_),
+        reconfigure_(reconfigure_mutex_, pnh_) {
     if (!config_.autostart) explorer_.pause();
     cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
     status_pub_ = pnh_.advertise<MissionStatus>("status", 10);
@@ -76,15 +80,18 @@ class ExplorerNode {
     force_filter_->registerCallback(&ExplorerNode::onForce, this);
     auto trigger = [this](const char* name, void (ExplorerNode::*action)()) {
       return pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
-          name, [this, name, action](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+          name,
+          [this, name, action](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
             (this->*action)();
             res.success = true;
             res.message = std::string(name) + ": " + toString(explorer_.status().state);
             return true;
           });
     };
-    services_ = {trigger("start", &ExplorerNode::start), trigger("pause", &ExplorerNode::pause),
-                 trigger("resume", &ExplorerNode::start), trigger("stop", &ExplorerNode::stop),
+    services_ = {trigger("start", &ExplorerNode::start),
+                 trigger("pause", &ExplorerNode::pause),
+                 trigger("resume", &ExplorerNode::start),
+                 trigger("stop", &ExplorerNode::stop),
                  trigger("reset", &ExplorerNode::reset),
                  pnh_.advertiseService("save_map", &ExplorerNode::onSave, this),
                  pnh_.advertiseService("load_map", &ExplorerNode::onLoad, this),
@@ -120,7 +127,8 @@ class ExplorerNode {
     cmd_pub_.publish(geometry_msgs::Twist());
   }
   void reset() {
-    explorer_ = haptic_exploration::Explorer(withLearning(config_));  // thresholds changed at run time apply here
+    explorer_ = haptic_exploration::Explorer(
+        withLearning(config_));  // thresholds changed at run time apply here
     if (!config_.autostart) explorer_.pause();
     tiles_.reset();
     view_.clear();
@@ -153,9 +161,10 @@ class ExplorerNode {
         ROS_INFO("explorer: t_trav %.3f m, F_trav %.2f N, I_thr %.3f nat applied", c.t_trav_m,
                  c.f_trav_n, c.i_thr_nat);
       } catch (const std::invalid_argument& e) {
-        ROS_WARN("explorer: thresholds refused (%s); keeping t_trav %.3f m, F_trav %.2f N, "
-                 "I_thr %.3f nat", e.what(), old.step_height_m, old.traversable_force_N,
-                 old.entropy_threshold_nat);
+        ROS_WARN(
+            "explorer: thresholds refused (%s); keeping t_trav %.3f m, F_trav %.2f N, "
+            "I_thr %.3f nat",
+            e.what(), old.step_height_m, old.traversable_force_N, old.entropy_threshold_nat);
         c.t_trav_m = old.step_height_m;  // dynamic_reconfigure shows the values in force
         c.f_trav_n = old.traversable_force_N;
         c.i_thr_nat = old.entropy_threshold_nat;
@@ -229,7 +238,8 @@ class ExplorerNode {
       published_decisions_ = explorer_.status().decisions;
       publishDecision(now);
     }
-    if (reporter_ && !reporter_->written() && reporter_->update(explorer_, robot_map, now.toSec())) {
+    if (reporter_ && !reporter_->written() &&
+        reporter_->update(explorer_, robot_map, now.toSec())) {
       cmd_pub_.publish(geometry_msgs::Twist());
       ros::requestShutdown();  // the mission is over: the launch ends with this required node
     }
@@ -246,14 +256,18 @@ class ExplorerNode {
     health.bumper_alive = bumper_silent_s_ <= config_.bumper_timeout_s;
     const SensorHealth before = explorer_.sensorHealth();
     if (!health.camera_alive) {
-      ROS_WARN_THROTTLE(10.0, "explorer: no cloud for %.0f s (wall): standing still until clouds "
-                        "come back", camera_silent_s_);
+      ROS_WARN_THROTTLE(10.0,
+                        "explorer: no cloud for %.0f s (wall): standing still until clouds "
+                        "come back",
+                        camera_silent_s_);
     } else if (!before.camera_alive) {
       ROS_INFO("explorer: clouds are back, moving on");
     }
     if (!health.bumper_alive) {
-      ROS_WARN_THROTTLE(10.0, "explorer: no bumper force for %.0f s (wall): learning pauses, "
-                        "exploration goes on", bumper_silent_s_);
+      ROS_WARN_THROTTLE(10.0,
+                        "explorer: no bumper force for %.0f s (wall): learning pauses, "
+                        "exploration goes on",
+                        bumper_silent_s_);
     } else if (!before.bumper_alive) {
       ROS_INFO("explorer: bumper forces are back, learning resumes");
     }
@@ -375,8 +389,7 @@ class ExplorerNode {
       for (const auto& kv : tiles) origins.push_back(kv.first);
       return origins;
     };
-    const auto update =
-        tiles_.publish(ros::Time::now(), L.resolution_m, encode, all_tiles);
+    const auto update = tiles_.publish(ros::Time::now(), L.resolution_m, encode, all_tiles);
     if (update) view_.geometry.apply(*update);
     std_msgs::Header header;
     header.stamp = ros::Time::now();
@@ -458,11 +471,12 @@ class Explorer : public nodelet::Nodelet {
     try {
       ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
       visitFields(reader, config);
-      for (const char* key : {"t_trav_m", "f_trav_n", "i_thr_nat", "linear_speed_mps",
-                              "angular_speed_radps"}) {
+      for (const char* key :
+           {"t_trav_m", "f_trav_n", "i_thr_nat", "linear_speed_mps", "angular_speed_radps"}) {
         reader.markRead(key);  // dynamic_reconfigure's copies
       }
-      std::unique_ptr<MissionReporter> reporter = MissionReporter::fromParams(reader, config.learning);
+      std::unique_ptr<MissionReporter> reporter =
+          MissionReporter::fromParams(reader, config.learning);
       reader.warnUnread();
       requireValid(config, reader.ns());
       node_ = std::make_unique<ExplorerNode>(getNodeHandle(), getPrivateNodeHandle(),

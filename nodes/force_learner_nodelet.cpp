@@ -5,7 +5,6 @@
 // and reloading the elevation and haptic maps restores the learner too.
 
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
 #include <cmath>
@@ -13,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <pluginlib/class_list_macros.hpp>
 #include <set>
 
 #include "learning_fields.hpp"
@@ -23,11 +23,13 @@
 
 namespace haptic_exploration::nodes {
 
-
 class ForceLearnerNode {
  public:
   ForceLearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh, ForceLearnerSettings config)
-      : nh_(nh), pnh_(pnh), config_(std::move(config)), predictor_(config_.predictor),
+      : nh_(nh),
+        pnh_(pnh),
+        config_(std::move(config)),
+        predictor_(config_.predictor),
         disc_(histogramDiscOffsets(config_.histogram)),
         tiles_(pnh_, "prediction_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s) {
@@ -132,9 +134,11 @@ class ForceLearnerNode {
       }
     }
     if (trained) {
-      ROS_INFO_THROTTLE(5.0, "force_learner: %zu training samples, %zu apparent obstacles "
-                        "(%zu distinct descriptors)", predictor_.trainingSize(),
-                        predictor_.obstacleCount(), predictor_.distinctDescriptorCount());
+      ROS_INFO_THROTTLE(5.0,
+                        "force_learner: %zu training samples, %zu apparent obstacles "
+                        "(%zu distinct descriptors)",
+                        predictor_.trainingSize(), predictor_.obstacleCount(),
+                        predictor_.distinctDescriptorCount());
       tiles_.requestFull();  // every prediction moved
     }
   }

@@ -7,7 +7,6 @@
 #include <haptic_exploration/LoadFile.h>
 #include <haptic_exploration/SaveFile.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
@@ -21,6 +20,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <pluginlib/class_list_macros.hpp>
 #include <set>
 #include <stdexcept>
 
@@ -35,12 +35,13 @@
 
 namespace haptic_exploration::nodes {
 
-
 class HapticFuserNode {
  public:
   /// @throw std::invalid_argument for a bad calibration table.
   HapticFuserNode(ros::NodeHandle nh, ros::NodeHandle pnh, HapticFuserSettings config)
-      : nh_(nh), pnh_(pnh), config_(std::move(config)),
+      : nh_(nh),
+        pnh_(pnh),
+        config_(std::move(config)),
         calibration_(config_.calibration_kind == "spline"
                          ? BumperCalibration::fromTable(config_.calibration_torques_Nm,
                                                         config_.calibration_forces_N)
@@ -88,8 +89,7 @@ class HapticFuserNode {
         const ros::Time newest = pending_.back().first;
         if ((newest - stamp).toSec() < kMaxWait_s) return;  // wait for tf to catch up
         ROS_WARN_THROTTLE(5.0, "haptic_fuser: reading dropped, no transform %s <- %s at %.3f s",
-                          config_.map_frame.c_str(), config_.bumper_frame.c_str(),
-                          stamp.toSec());
+                          config_.map_frame.c_str(), config_.bumper_frame.c_str(), stamp.toSec());
       } else {
         const Eigen::Isometry3d T_map_bumper = toIsometry(
             tf_buffer_.lookupTransform(config_.map_frame, config_.bumper_frame, stamp).transform);
@@ -158,8 +158,10 @@ class HapticFuserNode {
   void checkBumper() {
     const double silent_s = (ros::WallTime::now() - last_reading_wall_).toSec();
     if (silent_s > config_.bumper_timeout_s) {
-      ROS_WARN_THROTTLE(10.0, "haptic_fuser: no bumper reading for %.1f s (wall): haptic "
-                        "learning is paused until the bumper is back", silent_s);
+      ROS_WARN_THROTTLE(10.0,
+                        "haptic_fuser: no bumper reading for %.1f s (wall): haptic "
+                        "learning is paused until the bumper is back",
+                        silent_s);
     }
   }
 

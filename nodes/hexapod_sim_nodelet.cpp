@@ -8,7 +8,6 @@
 #include <haptic_exploration/MissionStatus.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
@@ -22,6 +21,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <pluginlib/class_list_macros.hpp>
 #include <thread>
 
 #include "conversions.hpp"
@@ -32,7 +32,6 @@
 #include "sim_fields.hpp"
 
 namespace haptic_exploration::nodes {
-
 
 namespace {
 
@@ -138,8 +137,8 @@ class HexapodSimNode {
     std::vector<geometry_msgs::TransformStamped> frames;
     frames.push_back(stampedTransform(sim_->T_base_camera_optical() * T_link_optical().inverse(),
                                       config_.base_frame, config_.camera_frame, ros::Time(0)));
-    frames.push_back(stampedTransform(T_link_optical(), config_.camera_frame,
-                                      config_.optical_frame, ros::Time(0)));
+    frames.push_back(stampedTransform(T_link_optical(), config_.camera_frame, config_.optical_frame,
+                                      ros::Time(0)));
     if (!config_.map_frame.empty()) {
       frames.push_back(stampedTransform(Eigen::Isometry3d::Identity(), config_.map_frame,
                                         config_.odom_frame, ros::Time(0)));
@@ -156,7 +155,7 @@ class HexapodSimNode {
     trunk.type = visualization_msgs::Marker::CUBE;
     trunk.pose.orientation.w = 1.0;
     trunk.frame_locked = true;  // follow base_link as it moves (the marker is latched once)
-    trunk.scale.x = 0.30;  // the trunk box of the sim's fast model, 40 cm footprint with legs
+    trunk.scale.x = 0.30;       // the trunk box of the sim's fast model, 40 cm footprint with legs
     trunk.scale.y = 0.34;
     trunk.scale.z = 0.10;
     trunk.color.r = 0.2f;
@@ -307,8 +306,8 @@ class HexapodSimNode {
   ros::Subscriber cmd_sub_, lockstep_sub_;
   std::mutex ack_mutex_;
   std::condition_variable ack_cv_;
-  double ack_s_ = 0.0;             // consumer's latest clock [s]
-  std::uint64_t acks_ = 0;         // messages received on the lockstep topic
+  double ack_s_ = 0.0;      // consumer's latest clock [s]
+  std::uint64_t acks_ = 0;  // messages received on the lockstep topic
   std::uint64_t acks_when_freed_ = 0;
   bool free_running_ = false;
   ros::ServiceServer reset_srv_;

@@ -127,7 +127,7 @@ sensor_msgs::CameraInfo toCameraInfo(const sim::CameraIntrinsics& intrinsics,
   msg.K = {intrinsics.fx, 0.0, intrinsics.cx, 0.0, intrinsics.fy, intrinsics.cy, 0.0, 0.0, 1.0};
   msg.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
   msg.P = {intrinsics.fx, 0.0, intrinsics.cx, 0.0, 0.0, intrinsics.fy,
-           intrinsics.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+           intrinsics.cy, 0.0, 0.0,           0.0, 1.0, 0.0};
   return msg;
 }
 

@@ -15,16 +15,15 @@ std::size_t cellsOf(const ElevationTile& t) { return std::size_t{t.size} * t.siz
 
 void checkTile(const ElevationTile& t) {
   const std::size_t n = cellsOf(t);
-  const std::vector<float>* layers[] = {&t.elevation_m,       &t.variance_m2,    &t.p_geom,
-                                        &t.traversability,    &t.predicted_force_n,
-                                        &t.entropy_nat,       &t.haptic_force_n,
-                                        &t.haptic_variance_n2};
+  const std::vector<float>* layers[] = {&t.elevation_m,    &t.variance_m2,       &t.p_geom,
+                                        &t.traversability, &t.predicted_force_n, &t.entropy_nat,
+                                        &t.haptic_force_n, &t.haptic_variance_n2};
   for (const auto* layer : layers) {
     if (!layer->empty() && layer->size() != n) {
       throw std::invalid_argument("ElevationTile at (" + std::to_string(t.x0) + ", " +
                                   std::to_string(t.y0) + "): a layer holds " +
-                                  std::to_string(layer->size()) + " values, size^2 = " +
-                                  std::to_string(n));
+                                  std::to_string(layer->size()) +
+                                  " values, size^2 = " + std::to_string(n));
     }
   }
   if (!t.rgb.empty() && t.rgb.size() != 3 * n) {

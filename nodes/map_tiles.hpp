@@ -39,9 +39,9 @@ std::pair<CellIndex, CellIndex> tileAlignedBox(CellIndex min, CellIndex max, int
 /// is as good as the new one (the stereo noise alone moves a fused height by millimetres).
 struct TileTolerance {
   float elevation_m = 0.01;
-  float force_n = 0.05;       ///< predicted and haptic force
+  float force_n = 0.05;  ///< predicted and haptic force
   float entropy_nat = 0.02;
-  int color_levels = 8;       ///< per channel, of 255
+  int color_levels = 8;  ///< per channel, of 255
 };
 
 /// True when b differs from a by more than the tolerance in some cell of some layer: a value

@@ -31,7 +31,8 @@ float MapView::traversability(CellIndex c) const {
   const float geom = geometry.value(c, &ElevationTile::p_geom);
   if (std::isnan(geom)) return kNaN;
   const ElevationTile* t = geometry.tileAt(c);
-  if (t != nullptr && !t->traversability.empty()) return geometry.value(c, &ElevationTile::traversability);
+  if (t != nullptr && !t->traversability.empty())
+    return geometry.value(c, &ElevationTile::traversability);
   return static_cast<float>(fusedTraversability(
       belowForce(layerValue(c, &ElevationTile::haptic_force_n, haptic), f_trav_n_),
       geom < 0.5f ? GeometricTraversability::kObstacle : GeometricTraversability::kTraversable,
@@ -49,8 +50,8 @@ sensor_msgs::PointCloud2 MapView::toCloud(const std_msgs::Header& header) const 
   using F = sensor_msgs::PointField;
   modifier.setPointCloud2Fields(10, "x", 1, F::FLOAT32, "y", 1, F::FLOAT32, "z", 1, F::FLOAT32,
                                 "rgb", 1, F::FLOAT32, "elevation", 1, F::FLOAT32, "p_geom", 1,
-                                F::FLOAT32, "traversability", 1, F::FLOAT32, "predicted_force_n",
-                                1, F::FLOAT32, "entropy_nat", 1, F::FLOAT32, "haptic_force_n", 1,
+                                F::FLOAT32, "traversability", 1, F::FLOAT32, "predicted_force_n", 1,
+                                F::FLOAT32, "entropy_nat", 1, F::FLOAT32, "haptic_force_n", 1,
                                 F::FLOAT32);
   modifier.resize(n);
   msg.is_dense = false;

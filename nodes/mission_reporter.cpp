@@ -21,7 +21,8 @@ double steadySeconds() {
 
 std::string MissionReportSettings::validate() const {
   if (!dir.empty() && world.empty()) return "world must name the simulated world";
-  if (!(max_sim_time_s >= 0.0) || !std::isfinite(max_sim_time_s)) return "max_sim_time_s must be >= 0";
+  if (!(max_sim_time_s >= 0.0) || !std::isfinite(max_sim_time_s))
+    return "max_sim_time_s must be >= 0";
   if (!(progress_period_s >= 0.0)) return "progress_period_s must be >= 0";
   tools::MissionRecorderParams p;
   p.record_period_s = record_period_s;
@@ -41,7 +42,8 @@ std::unique_ptr<MissionReporter> MissionReporter::fromParams(ParamReader& reader
 }
 
 MissionReporter::MissionReporter(MissionReportSettings settings, bool learning)
-    : settings_(std::move(settings)), learning_(learning),
+    : settings_(std::move(settings)),
+      learning_(learning),
       next_progress_s_(settings_.progress_period_s) {
   sim::WorldDescription world = sim::loadWorld(settings_.world);
   // The simulator's odom frame (= the explorer's map frame, hexapod_sim publishes map -> odom
@@ -60,8 +62,8 @@ MissionReporter::MissionReporter(MissionReportSettings settings, bool learning)
 
 MissionReporter::~MissionReporter() = default;
 
-bool MissionReporter::update(const Explorer& explorer, const std::optional<Eigen::Vector2d>& robot_map,
-                             double sim_time_s) {
+bool MissionReporter::update(const Explorer& explorer,
+                             const std::optional<Eigen::Vector2d>& robot_map, double sim_time_s) {
   if (written_) return true;
   if (wall_start_s_ < 0.0) wall_start_s_ = steadySeconds();
   last_sim_time_s_ = sim_time_s;
@@ -70,10 +72,12 @@ bool MissionReporter::update(const Explorer& explorer, const std::optional<Eigen
   if (s && settings_.progress_period_s > 0.0 && sim_time_s + 1e-9 >= next_progress_s_) {
     // The mission tool's progress line.
     next_progress_s_ = sim_time_s + settings_.progress_period_s;
-    ROS_INFO("mission: t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
-             "obstacles %5zu (sure %5zu, passable %5zu)", s->sim_time_s, s->explored_area_m2,
-             s->reason.c_str(), s->reflex.c_str(), s->haptic_readings, s->predictions.obstacle_cells,
-             s->predictions.sure, s->predictions.traversable);
+    ROS_INFO(
+        "mission: t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
+        "obstacles %5zu (sure %5zu, passable %5zu)",
+        s->sim_time_s, s->explored_area_m2, s->reason.c_str(), s->reflex.c_str(),
+        s->haptic_readings, s->predictions.obstacle_cells, s->predictions.sure,
+        s->predictions.traversable);
   }
   std::string reason = tools::endReason(explorer);
   if (reason.empty() && settings_.max_sim_time_s > 0.0 && sim_time_s >= settings_.max_sim_time_s) {
@@ -115,11 +119,12 @@ void MissionReporter::write(const Explorer& explorer, const std::string& reason)
   context.driver = "ros";
   context.robot_map = robot_map_;
   const auto files = tools::writeMissionReport(context, explorer, result, settings_.dir);
-  ROS_INFO("explorer: mission over (%s) at %.1f s sim time, %.1f s wall: explored %.1f of %.1f m^2 "
-           "(%.0f %%), %zu haptic samples; wrote %zu files to %s/",
-           reason.c_str(), result.sim_time_s, result.wall_time_s, result.explored_area_m2,
-           result.reachable_area_m2, 100.0 * result.explored_fraction, result.haptic_samples,
-           files.size(), settings_.dir.c_str());
+  ROS_INFO(
+      "explorer: mission over (%s) at %.1f s sim time, %.1f s wall: explored %.1f of %.1f m^2 "
+      "(%.0f %%), %zu haptic samples; wrote %zu files to %s/",
+      reason.c_str(), result.sim_time_s, result.wall_time_s, result.explored_area_m2,
+      result.reachable_area_m2, 100.0 * result.explored_fraction, result.haptic_samples,
+      files.size(), settings_.dir.c_str());
 }
 
 }  // namespace haptic_exploration::nodes

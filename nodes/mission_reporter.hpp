@@ -29,8 +29,8 @@ struct MissionReportSettings {
   std::uint32_t seed = 1;              ///< recorded in the report (the simulator's seed)
   /// > 0: the mission ends at this sim time ("max_sim_time"): report, then ROS shuts down.
   double max_sim_time_s = 0.0;
-  double record_period_s = 1.0;        ///< time series resolution [s of sim time]
-  double progress_period_s = 30.0;     ///< a progress line (ROS_INFO) this often; 0: none
+  double record_period_s = 1.0;     ///< time series resolution [s of sim time]
+  double progress_period_s = 30.0;  ///< a progress line (ROS_INFO) this often; 0: none
   /// A section counts as explored when this fraction of its reachable floor was observed.
   double section_explored_fraction = 0.5;
   std::string validate() const;

@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "exploration_fields.hpp"
+#include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "haptic_fields.hpp"
 #include "learning_fields.hpp"
 #include "map_fields.hpp"
@@ -86,12 +86,12 @@ struct ElevationMapperSettings {
   ElevationMapParams map;
   GeometricTraversabilityParams traversability;
   std::string map_frame = "map";
-  int tile_size = 16;                  ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
-  double update_rate_hz = 2.0;         ///< changed tiles out (Table 2: mapping at 2 Hz)
-  double view_rate_hz = 1.0;           ///< ~map_cloud and ~traversability out
-  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
-  double f_trav_n = 2.0;               ///< F_trav (Table 3) for the displayed traversability
-  int cloud_queue_size = 5;            ///< clouds waiting for their transform
+  int tile_size = 16;                 ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
+  double update_rate_hz = 2.0;        ///< changed tiles out (Table 2: mapping at 2 Hz)
+  double view_rate_hz = 1.0;          ///< ~map_cloud and ~traversability out
+  double full_update_period_s = 0.0;  ///< > 0: a full update this often (else on connect only)
+  double f_trav_n = 2.0;              ///< F_trav (Table 3) for the displayed traversability
+  int cloud_queue_size = 5;           ///< clouds waiting for their transform
   std::string validate() const {
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
@@ -130,8 +130,8 @@ struct HapticFuserSettings {
   std::string joint_name = "bumper_hinge";  ///< empty: the first joint of the message
   int tile_size = 16;
   double update_rate_hz = 2.0;
-  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
-  double bumper_timeout_s = 1.0;  ///< warn when no reading came for this long
+  double full_update_period_s = 0.0;  ///< > 0: a full update this often (else on connect only)
+  double bumper_timeout_s = 1.0;      ///< warn when no reading came for this long
   std::string validate() const {
     if (calibration_kind != "spline" && calibration_kind != "polynomial") {
       return "calibration_kind must be spline or polynomial, got '" + calibration_kind + "'";
@@ -168,8 +168,8 @@ struct ForceLearnerSettings {
   HistogramDescriptorParams histogram;  ///< A^hist disc (descriptor: hist)
   std::string map_frame = "map";
   int tile_size = 16;
-  double update_rate_hz = 1.0;          ///< predictions out (paper: GP relearnt at 0.03 Hz)
-  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
+  double update_rate_hz = 1.0;        ///< predictions out (paper: GP relearnt at 0.03 Hz)
+  double full_update_period_s = 0.0;  ///< > 0: a full update this often (else on connect only)
   std::string validate() const {
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
@@ -194,14 +194,14 @@ struct ExplorerSettings {
   ExplorerParams explorer;
   std::string map_frame = "map";
   std::string base_frame = "base_link";
-  double control_rate_hz = 10.0;       ///< update() and cmd_vel rate (ROS time)
-  double map_rate_hz = 1.0;            ///< changed tiles, ~map_cloud and ~traversability out
-  double full_update_period_s = 0.0;   ///< > 0: a full update this often (else on connect only)
+  double control_rate_hz = 10.0;      ///< update() and cmd_vel rate (ROS time)
+  double map_rate_hz = 1.0;           ///< changed tiles, ~map_cloud and ~traversability out
+  double full_update_period_s = 0.0;  ///< > 0: a full update this often (else on connect only)
   int tile_size = 16;
   int cloud_queue_size = 5;
-  bool autostart = true;               ///< false: paused until ~start
-  bool learning = true;                ///< false: the paper's baseline (overrides terrain's)
-  double max_linear_mps = 0.1;         ///< cmd_vel clamp, dynamic_reconfigure-able
+  bool autostart = true;        ///< false: paused until ~start
+  bool learning = true;         ///< false: the paper's baseline (overrides terrain's)
+  double max_linear_mps = 0.1;  ///< cmd_vel clamp, dynamic_reconfigure-able
   double max_angular_rps = 0.5;
   /// No cloud for this long (wall clock) -> the camera counts as stopped: a throttled warning
   /// and the robot stands still until clouds come back [s].

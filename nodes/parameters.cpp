@@ -27,13 +27,20 @@ std::vector<std::string> splitKey(const std::string& key) {
 
 const char* typeName(XmlRpcValue::Type type) {
   switch (type) {
-    case XmlRpcValue::TypeBoolean: return "a bool";
-    case XmlRpcValue::TypeInt: return "an int";
-    case XmlRpcValue::TypeDouble: return "a double";
-    case XmlRpcValue::TypeString: return "a string";
-    case XmlRpcValue::TypeArray: return "a list";
-    case XmlRpcValue::TypeStruct: return "a namespace";
-    default: return "another type";
+    case XmlRpcValue::TypeBoolean:
+      return "a bool";
+    case XmlRpcValue::TypeInt:
+      return "an int";
+    case XmlRpcValue::TypeDouble:
+      return "a double";
+    case XmlRpcValue::TypeString:
+      return "a string";
+    case XmlRpcValue::TypeArray:
+      return "a list";
+    case XmlRpcValue::TypeStruct:
+      return "a namespace";
+    default:
+      return "another type";
   }
 }
 
@@ -192,8 +199,7 @@ bool ParamReader::read(const std::string& key, std::vector<std::string>& value) 
   return true;
 }
 
-ParamReader::Scope::Scope(ParamReader& reader, const std::string& sub_namespace)
-    : reader_(reader) {
+ParamReader::Scope::Scope(ParamReader& reader, const std::string& sub_namespace) : reader_(reader) {
   reader_.push(sub_namespace);
 }
 

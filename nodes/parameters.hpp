@@ -11,11 +11,11 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <utility>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ros {
@@ -85,8 +85,14 @@ class ParamReader {
   }
 
   /// Field lists read below `sub_namespace` until the matching pop() (Scope does both).
-  void push(const std::string& sub_namespace) { prefixes_.push_back(prefix_); prefix_ += sub_namespace + "/"; }
-  void pop() { prefix_ = prefixes_.back(); prefixes_.pop_back(); }
+  void push(const std::string& sub_namespace) {
+    prefixes_.push_back(prefix_);
+    prefix_ += sub_namespace + "/";
+  }
+  void pop() {
+    prefix_ = prefixes_.back();
+    prefixes_.pop_back();
+  }
 
   /// Field lists called inside this scope read below `sub_namespace` ("map" -> "map/...").
   class Scope {

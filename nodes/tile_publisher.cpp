@@ -5,9 +5,11 @@
 namespace haptic_exploration::nodes {
 
 TileUpdatePublisher::TileUpdatePublisher(ros::NodeHandle& nh, const std::string& topic,
-                                         std::string frame_id, int tile_size,
-                                         double full_period_s, TileTolerance tolerance)
-    : frame_id_(std::move(frame_id)), tile_size_(tile_size), full_period_s_(full_period_s),
+                                         std::string frame_id, int tile_size, double full_period_s,
+                                         TileTolerance tolerance)
+    : frame_id_(std::move(frame_id)),
+      tile_size_(tile_size),
+      full_period_s_(full_period_s),
       tolerance_(tolerance) {
   publisher_ = nh.advertise<ElevationMapUpdate>(
       topic, 10, [this](const ros::SingleSubscriberPublisher&) { full_pending_ = true; });

@@ -44,7 +44,8 @@ class TileUpdatePublisher {
     if (!full && dirty_.empty()) return nullptr;
     auto update = makeUpdate(stamp, resolution_m, full);
     const std::vector<CellIndex> origins =
-        full ? std::vector<CellIndex>(all_tiles()) : std::vector<CellIndex>(dirty_.begin(), dirty_.end());
+        full ? std::vector<CellIndex>(all_tiles())
+             : std::vector<CellIndex>(dirty_.begin(), dirty_.end());
     if (full) sent_.clear();
     for (const CellIndex origin : origins) {
       std::optional<ElevationTile> tile = encode(origin);

@@ -9,10 +9,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -88,7 +88,8 @@ double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(
 synthetic::Scene arena(bool curtain_open) {
   synthetic::Scene s;
   s.floor_color = {150, 150, 140};
-  const Rgb8 white{235, 235, 230}, brown{139, 90, 43}, dark_brown{110, 70, 35}, purple{120, 50, 150};
+  const Rgb8 white{235, 235, 230}, brown{139, 90, 43}, dark_brown{110, 70, 35},
+      purple{120, 50, 150};
   s.boxes.push_back({{-0.05, -0.05, 0.0}, {4.05, 0.0, 0.5}, white});
   s.boxes.push_back({{-0.05, 3.0, 0.0}, {4.05, 3.05, 0.5}, white});
   s.boxes.push_back({{-0.05, -0.05, 0.0}, {0.0, 3.05, 0.5}, white});
@@ -153,8 +154,9 @@ int main(int argc, char** argv) {
   render.noise_sigma_range2_per_m = params.noise_sigma_range2_per_m;
   std::mt19937 rng(42);
 
-  std::printf("haptic_exploration_map_demo: %d frames of %dx%d from a camera 0.3 m above the floor\n",
-              opt.frames, opt.width, opt.height);
+  std::printf(
+      "haptic_exploration_map_demo: %d frames of %dx%d from a camera 0.3 m above the floor\n",
+      opt.frames, opt.width, opt.height);
   std::size_t points = 0, carved = 0, carving_runs = 0;
   Clock::duration render_time{}, integrate_time{};
   std::clock_t integrate_cpu = 0;
@@ -174,15 +176,16 @@ int main(int argc, char** argv) {
     carved += stats.cells_carved;
     carving_runs += stats.carving_ran ? 1 : 0;
   }
-  std::printf("  fused %zu points into %zu cells (%.1f kB, %.1f bytes/cell; OctoMap carving %.1f kB)\n",
-              points, map.observedCells(), map.memoryBytes() / 1024.0,
-              static_cast<double>(map.memoryBytes()) / map.observedCells(),
-              map.carvingMemoryBytes() / 1024.0);
+  std::printf(
+      "  fused %zu points into %zu cells (%.1f kB, %.1f bytes/cell; OctoMap carving %.1f kB)\n",
+      points, map.observedCells(), map.memoryBytes() / 1024.0,
+      static_cast<double>(map.memoryBytes()) / map.observedCells(),
+      map.carvingMemoryBytes() / 1024.0);
   const double cpu_ms = 1000.0 * static_cast<double>(integrate_cpu) / CLOCKS_PER_SEC;
-  std::printf("  integrate: %.2f ms CPU (%.2f ms wall) per frame, incl. OctoMap carving on %zu "
-              "frames that lowered %zu cells; rendering took %.1f ms wall\n",
-              cpu_ms / opt.frames, ms(integrate_time) / opt.frames, carving_runs, carved,
-              ms(render_time));
+  std::printf(
+      "  integrate: %.2f ms CPU (%.2f ms wall) per frame, incl. OctoMap carving on %zu "
+      "frames that lowered %zu cells; rendering took %.1f ms wall\n",
+      cpu_ms / opt.frames, ms(integrate_time) / opt.frames, carving_runs, carved, ms(render_time));
 
   CellIndex lo, hi;
   if (!map.bounds(lo, hi)) {
@@ -191,8 +194,8 @@ int main(int argc, char** argv) {
   }
   const GeometricTraversabilityParams geom_params;
   const ObstacleDistanceParams distance_params;
-  (void)computeObstacleDistance(geometricTraversability(map, lo, hi, geom_params),
-                                map.resolution(), distance_params);  // warm-up: OpenCV init
+  (void)computeObstacleDistance(geometricTraversability(map, lo, hi, geom_params), map.resolution(),
+                                distance_params);  // warm-up: OpenCV init
   const auto t2 = Clock::now();
   const auto geom = geometricTraversability(map, lo, hi, geom_params);
   const auto t3 = Clock::now();
@@ -254,10 +257,11 @@ int main(int argc, char** argv) {
   written.push_back(map_path.string() + " (reloaded: " + std::to_string(reloaded.observedCells()) +
                     " cells)");
 
-  std::printf("  window %d x %d cells (%.2f m x %.2f m): %zu traversable, %zu obstacle, %zu too "
-              "close (robot radius %.2f m), %zu unknown\n",
-              w, h, w * map.resolution(), h * map.resolution(), n_trav, n_obst, n_close,
-              distance_params.robot_radius_m, n_unknown);
+  std::printf(
+      "  window %d x %d cells (%.2f m x %.2f m): %zu traversable, %zu obstacle, %zu too "
+      "close (robot radius %.2f m), %zu unknown\n",
+      w, h, w * map.resolution(), h * map.resolution(), n_trav, n_obst, n_close,
+      distance_params.robot_radius_m, n_unknown);
   std::printf("  p_geom (eq. 5-6, t_trav = %.2f m): %.2f ms; distance + c_d (eq. 20): %.2f ms\n",
               geom_params.max_step_height_m, ms(t3 - t2), ms(t4 - t3));
   for (const auto& f : written) std::printf("  wrote %s\n", f.c_str());

@@ -57,24 +57,26 @@ int main(int argc, char** argv) {
   try {
     makeOutputDirectory(out);
     MissionRunner runner(params);
-    std::printf("mission: world %s, mode %s, seed %u, max sim time %.0f s, reachable floor %.1f m^2\n",
-                runner.world().name.c_str(), params.learning ? "proposed" : "baseline",
-                params.seed, params.max_sim_time_s, runner.world().reachableFloorArea_m2(0.02));
+    std::printf(
+        "mission: world %s, mode %s, seed %u, max sim time %.0f s, reachable floor %.1f m^2\n",
+        runner.world().name.c_str(), params.learning ? "proposed" : "baseline", params.seed,
+        params.max_sim_time_s, runner.world().reachableFloorArea_m2(0.02));
     std::fflush(stdout);
     const MissionResult result = runner.run(
         [](const MissionSample& s) {
-          std::printf("  t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
-                      "obstacles %5zu (sure %5zu, passable %5zu)%s%s\n",
-                      s.sim_time_s, s.explored_area_m2, s.reason.c_str(), s.reflex.c_str(),
-                      s.haptic_readings, s.predictions.obstacle_cells, s.predictions.sure,
-                      s.predictions.traversable, s.detail.empty() ? "" : "  ",
-                      s.detail.c_str());
+          std::printf(
+              "  t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
+              "obstacles %5zu (sure %5zu, passable %5zu)%s%s\n",
+              s.sim_time_s, s.explored_area_m2, s.reason.c_str(), s.reflex.c_str(),
+              s.haptic_readings, s.predictions.obstacle_cells, s.predictions.sure,
+              s.predictions.traversable, s.detail.empty() ? "" : "  ", s.detail.c_str());
           std::fflush(stdout);
         },
         progress_period);
     const auto files = writeMissionReport(runner, result, out);
     std::printf("finished: %s (%s) after %.0f s sim (%.1f s wall, %.1fx real time)\n",
-                result.finished_reason.c_str(), runner.explorer().status().detail.c_str(), result.sim_time_s, result.wall_time_s,
+                result.finished_reason.c_str(), runner.explorer().status().detail.c_str(),
+                result.sim_time_s, result.wall_time_s,
                 result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0);
     std::printf("explored %.1f of %.1f m^2 reachable (%.0f %%); sections:", result.explored_area_m2,
                 result.reachable_area_m2, 100.0 * result.explored_fraction);
@@ -87,11 +89,12 @@ int main(int argc, char** argv) {
                 result.haptic_samples, result.haptic_cells, result.samplings, result.decisions);
     for (const ObjectResult& o : result.objects) {
       if (o.predicted_cells == 0 && o.haptic_cells == 0) continue;
-      std::printf("object %-22s %-6s truth %5.1f N: %4zu cells predicted %5.2f N (%3.0f %% passable, "
-                  "%.2f nat), %3zu haptic cells %6.2f N\n",
-                  o.name.c_str(), o.kind.c_str(), o.push_force_N, o.predicted_cells,
-                  o.mean_predicted_force_N, 100.0 * o.traversable_fraction, o.mean_entropy_nat,
-                  o.haptic_cells, o.mean_haptic_force_N);
+      std::printf(
+          "object %-22s %-6s truth %5.1f N: %4zu cells predicted %5.2f N (%3.0f %% passable, "
+          "%.2f nat), %3zu haptic cells %6.2f N\n",
+          o.name.c_str(), o.kind.c_str(), o.push_force_N, o.predicted_cells,
+          o.mean_predicted_force_N, 100.0 * o.traversable_fraction, o.mean_entropy_nat,
+          o.haptic_cells, o.mean_haptic_force_N);
     }
     std::printf("wrote %zu files to %s/\n", files.size(), out.c_str());
     return 0;

@@ -115,9 +115,9 @@ int main(int argc, char** argv) {
     options.gp.lengthscale = lengthscale > 0.0 ? lengthscale : (descriptor == "ab" ? 1.0 : 0.4);
     const ReplayResult result = runSequentialReplay(data, options);
     std::cout << "dataset " << dataset_path << ": " << data.samples.size() << " rows, "
-              << data.terrains.size() << " terrains, d = " << data.feature_dim
-              << ", descriptor " << descriptor << ", l_exp = " << options.gp.lengthscale
-              << ", test fraction " << options.test_fraction << ", seed " << options.seed << "\n\n"
+              << data.terrains.size() << " terrains, d = " << data.feature_dim << ", descriptor "
+              << descriptor << ", l_exp = " << options.gp.lengthscale << ", test fraction "
+              << options.test_fraction << ", seed " << options.seed << "\n\n"
               << formatReplayTable(result);
     if (!json_path.empty()) {
       std::ofstream out(json_path);

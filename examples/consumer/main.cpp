@@ -1,5 +1,4 @@
 #include <cstdio>
-
 #include <haptic_exploration/version.hpp>
 
 int main() {

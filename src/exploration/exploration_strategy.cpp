@@ -179,7 +179,8 @@ void ExplorationStrategy::trackGoal(const ExplorationDecision& decision, double 
   if (tracking_ && decision.goal == tracked_goal_) return;  // same goal: keep its progress timer
   tracking_ = true;
   tracked_goal_ = decision.goal;
-  tracked_kind_ = decision.reason == DecisionReason::kExplore ? GoalKind::kExplore : GoalKind::kProbe;
+  tracked_kind_ =
+      decision.reason == DecisionReason::kExplore ? GoalKind::kExplore : GoalKind::kProbe;
   best_distance_m_ = std::numeric_limits<double>::infinity();
   last_progress_s_ = now_s;
 }
@@ -261,7 +262,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   std::size_t skipped_blacklisted = 0;
   std::size_t skipped_explore = 0;  // of which explore goals that failed
   std::size_t visited_explore = 0;  // ... and explore goals that were visited
-  bool unreachable_work = false;  // something is left to do, but not from here
+  bool unreachable_work = false;    // something is left to do, but not from here
   const auto report = [this](std::vector<GoalCandidate>& all) {
     if (all.size() > static_cast<std::size_t>(params_.max_reported_candidates)) {
       all.resize(static_cast<std::size_t>(params_.max_reported_candidates));
@@ -298,8 +299,9 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
         g.blacklisted = isBlacklistedFor(g.cell, in.now_s, GoalKind::kExplore, false);
         candidates.push_back(g);
       }
-      std::stable_sort(candidates.begin(), candidates.end(),
-                       [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
+      std::stable_sort(
+          candidates.begin(), candidates.end(),
+          [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
       for (const GoalCandidate& g : candidates) {
         if (g.blacklisted) {
           ++skipped_blacklisted;
@@ -379,8 +381,9 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
                          return a.value > b.value || (a.value == b.value && a.cost < b.cost);
                        });
     } else {
-      std::stable_sort(candidates.begin(), candidates.end(),
-                       [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
+      std::stable_sort(
+          candidates.begin(), candidates.end(),
+          [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
     }
     for (const GoalCandidate& g : candidates) {
       if (g.blacklisted) {
@@ -393,14 +396,14 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
         return dx * dx + dy * dy <= clearance_cells * clearance_cells;
       };
       const auto canEnter = [&](CellIndex c) {
-        return passable.contains(c) && (passable[c] == kCellPassable || cleared(c) || c == in.robot);
+        return passable.contains(c) &&
+               (passable[c] == kCellPassable || cleared(c) || c == in.robot);
       };
       const auto penalty = [&](CellIndex c) {
         return in.penalty.empty() ? 0.0 : static_cast<double>(in.penalty[c]);
       };
-      const PlanResult plan =
-          planPath(in.robot, g.cell, in.resolution_m, canEnter, penalty,
-                   SearchWindow{trav.origin(), trav.width(), trav.height()});
+      const PlanResult plan = planPath(in.robot, g.cell, in.resolution_m, canEnter, penalty,
+                                       SearchWindow{trav.origin(), trav.width(), trav.height()});
       if (plan.status != PlanStatus::kOk) {  // cannot happen after approachCost; be safe
         unreachable_work = true;
         continue;

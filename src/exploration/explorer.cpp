@@ -1,10 +1,10 @@
 #include "haptic_exploration/exploration/explorer.hpp"
 
-#include "haptic_exploration/planning/astar.hpp"
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "haptic_exploration/planning/astar.hpp"
 
 namespace haptic_exploration {
 namespace {
@@ -52,10 +52,14 @@ std::string ExplorerParams::validate() const {
 
 const char* toString(ExplorerState state) {
   switch (state) {
-    case ExplorerState::kRunning: return "running";
-    case ExplorerState::kPaused: return "paused";
-    case ExplorerState::kFinished: return "finished";
-    case ExplorerState::kStopped: return "stopped";
+    case ExplorerState::kRunning:
+      return "running";
+    case ExplorerState::kPaused:
+      return "paused";
+    case ExplorerState::kFinished:
+      return "finished";
+    case ExplorerState::kStopped:
+      return "stopped";
   }
   return "unknown";
 }
@@ -79,8 +83,10 @@ void Explorer::addCloud(const Eigen::Isometry3d& T_map_sensor,
 
 void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N,
                               double stamp_s) {
-  if (!std::isfinite(force_N)) throw std::invalid_argument("Explorer: bumper force_N is not finite");
-  if (!finitePose(T_map_bumper)) throw std::invalid_argument("Explorer: T_map_bumper is not finite");
+  if (!std::isfinite(force_N))
+    throw std::invalid_argument("Explorer: bumper force_N is not finite");
+  if (!finitePose(T_map_bumper))
+    throw std::invalid_argument("Explorer: T_map_bumper is not finite");
   // A bumper declared dead (setSensorHealth) is not trusted: a stray reading neither triggers
   // the sampling reflex nor becomes haptic ground truth.
   if (!health_.bumper_alive) return;
@@ -286,9 +292,9 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
     // Baseline (or a dead bumper): apparent obstacles are untraversable and never probed, so
     // the mission ends when geometric exploration does. An all-NaN entropy layer with "learned"
     // gives no probe goal (eq. 25 finds nothing above I_thr).
-    in.predicted_entropy = GridLayer<float>(layers.traversable.origin(), layers.traversable.width(),
-                                            layers.traversable.height(),
-                                            std::numeric_limits<float>::quiet_NaN());
+    in.predicted_entropy =
+        GridLayer<float>(layers.traversable.origin(), layers.traversable.width(),
+                         layers.traversable.height(), std::numeric_limits<float>::quiet_NaN());
     in.predictor_learned = true;
   }
   return in;
@@ -378,12 +384,14 @@ bool Explorer::goalStillValid() const {
   const CellIndex g = decision_.goal;
   switch (decision_.reason) {
     case DecisionReason::kExplore:
-      return layers.information_gain.valueOr(g, 0.f) > std::max(0.0, params_.min_information_gain) &&
+      return layers.information_gain.valueOr(g, 0.f) >
+                 std::max(0.0, params_.min_information_gain) &&
              layers.traversable.valueOr(g, 0) == 1;
     case DecisionReason::kProbeInit:
       return !terrain_.predictor().learned() &&
              layers.geometric.valueOr(g, kGeomUnknown) == kGeomObstacle &&
-             !std::isfinite(layers.haptic_force.valueOr(g, std::numeric_limits<float>::quiet_NaN()));
+             !std::isfinite(
+                 layers.haptic_force.valueOr(g, std::numeric_limits<float>::quiet_NaN()));
     case DecisionReason::kProbeEntropy:
       return layers.predicted_entropy.valueOr(g, std::numeric_limits<float>::quiet_NaN()) >
              params_.strategy.prediction_entropy_threshold_nat;
@@ -414,7 +422,9 @@ bool Explorer::replanToGoal(const Eigen::Vector2d& robot_xy, double now_s) {
         return geometric.valueOr(c, kGeomUnknown) == kGeomObstacle &&
                rx * rx + ry * ry <= clearance * clearance;
       },
-      [&](CellIndex c) { return in.penalty.empty() ? 0.0 : static_cast<double>(in.penalty.valueOr(c, 0.f)); },
+      [&](CellIndex c) {
+        return in.penalty.empty() ? 0.0 : static_cast<double>(in.penalty.valueOr(c, 0.f));
+      },
       windowOf(in.traversable));
   if (plan.status != PlanStatus::kOk) return false;
   std::vector<Eigen::Vector2d> path;
@@ -475,12 +485,11 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   ReflexInputs reflex_in;
   reflex_in.now_s = now_s;
   reflex_in.bumper_force_n = has_force_ && health_.bumper_alive
-                                ? latest_force_N_
-                                : std::numeric_limits<double>::quiet_NaN();
+                                 ? latest_force_N_
+                                 : std::numeric_limits<double>::quiet_NaN();
   // A dead bumper starts no push: there would be no force to stop it at a rigid obstacle.
-  reflex_in.obstacle_distance_m = health_.bumper_alive
-                                      ? obstacleAheadDistance(robot_xy)
-                                      : std::numeric_limits<double>::infinity();
+  reflex_in.obstacle_distance_m = health_.bumper_alive ? obstacleAheadDistance(robot_xy)
+                                                       : std::numeric_limits<double>::infinity();
   has_force_ = false;
   const ReflexMode before = reflexes_.mode();
   const ReflexOutput reflex = reflexes_.update(reflex_in);
@@ -546,7 +555,8 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     return cmd;
   }
   VelocityCommand look_around;
-  if (decision_.reason == DecisionReason::kBlocked) look_around.yaw_rate_rps = params_.blocked_turn_rate_rps;
+  if (decision_.reason == DecisionReason::kBlocked)
+    look_around.yaw_rate_rps = params_.blocked_turn_rate_rps;
   return look_around;
 }
 

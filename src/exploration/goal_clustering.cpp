@@ -20,8 +20,8 @@ struct Cluster {
 };
 
 std::int64_t bucketKey(std::int64_t bx, std::int64_t by) {
-  const std::uint64_t key = (static_cast<std::uint64_t>(bx) << 32) ^
-                            (static_cast<std::uint64_t>(by) & 0xFFFFFFFFull);
+  const std::uint64_t key =
+      (static_cast<std::uint64_t>(bx) << 32) ^ (static_cast<std::uint64_t>(by) & 0xFFFFFFFFull);
   return static_cast<std::int64_t>(key);
 }
 

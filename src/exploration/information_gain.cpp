@@ -132,7 +132,8 @@ void InformationGainField::buildRayTree() {
   // Pre-order layout: a subtree is the contiguous range [i, subtree_end[i]).
   const std::size_t n = tdx.size();
   std::vector<std::vector<int>> children(n);
-  for (std::size_t i = 1; i < n; ++i) children[static_cast<std::size_t>(tparent[i])].push_back(int(i));
+  for (std::size_t i = 1; i < n; ++i)
+    children[static_cast<std::size_t>(tparent[i])].push_back(int(i));
   std::vector<int> order;
   order.reserve(n);
   std::vector<int> new_index(n, -1);
@@ -308,8 +309,7 @@ float InformationGainField::sourceGain(int px, int py, float ground_m) const {
 }
 
 void InformationGainField::computeSources(const GridLayer<float>& elevation,
-                                          const GridLayer<std::uint8_t>& traversable,
-                                          CellBox box) {
+                                          const GridLayer<std::uint8_t>& traversable, CellBox box) {
   const int w = elevation.width(), h = elevation.height();
   const CellIndex o = elevation.origin();
   const int x0 = std::max(box.min.x - o.x, 0), x1 = std::min(box.max.x - o.x, w - 1);
@@ -370,8 +370,8 @@ const GridLayer<float>& InformationGainField::update(const GridLayer<float>& ele
     throw std::invalid_argument(
         "InformationGainField: traversable must have the elevation layer's origin and size");
   }
-  if (!has_field_ || field_.origin() != elevation.origin() ||
-      field_.width() != elevation.width() || field_.height() != elevation.height()) {
+  if (!has_field_ || field_.origin() != elevation.origin() || field_.width() != elevation.width() ||
+      field_.height() != elevation.height()) {
     return compute(elevation, traversable);
   }
   if (changed.max.x < changed.min.x || changed.max.y < changed.min.y || elevation.empty()) {

@@ -134,7 +134,8 @@ ReflexOutput Reflexes::update(const ReflexInputs& in) {
       } else if (near) {
         mode_ = ReflexMode::kPushThrough;
         last_near_s_ = now;
-      } else if (mode_ == ReflexMode::kPushThrough && now - last_near_s_ >= params_.push_timeout_s) {
+      } else if (mode_ == ReflexMode::kPushThrough &&
+                 now - last_near_s_ >= params_.push_timeout_s) {
         mode_ = ReflexMode::kFollowPath;
         replan = true;
       }

@@ -40,7 +40,6 @@ GridLayer<std::uint8_t> depressions(const GridLayer<float>& elevation,
   return out;
 }
 
-
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 std::string prefixed(const std::string& prefix, const std::string& message) {
@@ -69,7 +68,8 @@ std::string TerrainModelParams::validate() const {
   if (std::abs(haptic.traversable_force_N - predictor.traversable_force_N) > 1e-12) {
     return "haptic.traversable_force_N must equal predictor.traversable_force_N (F_trav)";
   }
-  if (!(max_training_force_N > predictor.traversable_force_N) || !std::isfinite(max_training_force_N)) {
+  if (!(max_training_force_N > predictor.traversable_force_N) ||
+      !std::isfinite(max_training_force_N)) {
     return "max_training_force_N must be finite and above predictor.traversable_force_N";
   }
   if (!(window_margin_m >= 0.0) || !std::isfinite(window_margin_m)) {
@@ -109,11 +109,12 @@ std::size_t TerrainModel::addBumperForce(const Eigen::Isometry3d& T_map_bumper, 
 
 std::optional<Eigen::VectorXd> TerrainModel::descriptor(CellIndex cell) const {
   if (params_.predictor.descriptor == DescriptorKind::kHistogram) {
-    const auto h = histogramDescriptor(cell, histogram_disc_, [&](CellIndex q) -> std::optional<Rgb8> {
-      const ElevationCell* c = map_.find(q);
-      if (c == nullptr) return std::nullopt;
-      return c->color;
-    });
+    const auto h =
+        histogramDescriptor(cell, histogram_disc_, [&](CellIndex q) -> std::optional<Rgb8> {
+          const ElevationCell* c = map_.find(q);
+          if (c == nullptr) return std::nullopt;
+          return c->color;
+        });
     if (!h) return std::nullopt;
     return Eigen::VectorXd(*h);
   }
@@ -246,8 +247,8 @@ void TerrainModel::fuseLayers(const Eigen::Vector2d& cleared_center, double clea
       if ((center - cleared_center).squaredNorm() <= cleared_r2) p_hat = 1.0;
     }
     layers_.traversable.data()[i] = p_hat > 0.5 ? 1 : 0;
-    distance_input.data()[i] = p_hat > 0.5 ? (p_geom == kGeomUnknown ? kGeomUnknown : kGeomTraversable)
-                                           : kGeomObstacle;
+    distance_input.data()[i] =
+        p_hat > 0.5 ? (p_geom == kGeomUnknown ? kGeomUnknown : kGeomTraversable) : kGeomObstacle;
   }
   ObstacleDistanceLayers distance = computeObstacleDistance(distance_input, res, params_.distance);
   layers_.obstacle_distance_m = std::move(distance.distance_m);
@@ -380,21 +381,21 @@ void TerrainModel::loadState(const std::string& path) {
     std::istringstream header(line);
     std::string magic;
     int version = 0, file_dim = 0;
-    if (!(header >> magic >> version >> file_dim >> count) || magic != "training" ||
-        version != 1) {
+    if (!(header >> magic >> version >> file_dim >> count) || magic != "training" || version != 1) {
       stateFail(haptic_path, "expected 'training 1 <descriptor_dim> <count>', got '" + line + "'");
     }
     if (file_dim != dim) {
       stateFail(haptic_path, "training descriptors have " + std::to_string(file_dim) +
-                                 " entries, this predictor's descriptor has " + std::to_string(dim));
+                                 " entries, this predictor's descriptor has " +
+                                 std::to_string(dim));
     }
   }
   ForcePredictor predictor(params_.predictor);
   std::unordered_set<CellIndex, CellIndexHash> trained;
   Eigen::VectorXd d(dim);
   for (std::size_t i = 0; i < count; ++i) {
-    const std::string where = "training sample " + std::to_string(i + 1) + " of " +
-                              std::to_string(count) + ": ";
+    const std::string where =
+        "training sample " + std::to_string(i + 1) + " of " + std::to_string(count) + ": ";
     if (!std::getline(in, line)) stateFail(haptic_path, where + "missing (file truncated?)");
     std::istringstream s(line);
     CellIndex c;
@@ -420,7 +421,8 @@ void TerrainModel::loadState(const std::string& path) {
       stateFail(haptic_path, where + e.what());
     }
   }
-  if (in >> line) stateFail(haptic_path, "unexpected content after the training set: '" + line + "'");
+  if (in >> line)
+    stateFail(haptic_path, "unexpected content after the training set: '" + line + "'");
 
   map_ = std::move(map);
   haptics_ = std::move(*haptics);

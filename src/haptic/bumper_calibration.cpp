@@ -73,14 +73,16 @@ BumperCalibration BumperCalibration::fromTable(const std::vector<double>& torque
   for (Eigen::Index i = 1; i < n; ++i) {
     const auto u = static_cast<std::size_t>(i);
     if (!(torques_Nm[u] > torques_Nm[u - 1])) {
-      throw std::invalid_argument("BumperCalibration::fromTable: torques_Nm must be strictly "
-                                  "increasing, but torques_Nm[" + std::to_string(i) + "] = " +
-                                  num(torques_Nm[u]) + " <= " + num(torques_Nm[u - 1]));
+      throw std::invalid_argument(
+          "BumperCalibration::fromTable: torques_Nm must be strictly "
+          "increasing, but torques_Nm[" +
+          std::to_string(i) + "] = " + num(torques_Nm[u]) + " <= " + num(torques_Nm[u - 1]));
     }
     if (forces_N[u] < forces_N[u - 1]) {
-      throw std::invalid_argument("BumperCalibration::fromTable: forces_N must not decrease, but "
-                                  "forces_N[" + std::to_string(i) + "] = " + num(forces_N[u]) +
-                                  " < " + num(forces_N[u - 1]));
+      throw std::invalid_argument(
+          "BumperCalibration::fromTable: forces_N must not decrease, but "
+          "forces_N[" +
+          std::to_string(i) + "] = " + num(forces_N[u]) + " < " + num(forces_N[u - 1]));
     }
   }
   const Eigen::Map<const Eigen::ArrayXd> t(torques_Nm.data(), n);
@@ -117,8 +119,10 @@ BumperCalibration BumperCalibration::fromPolynomialFit(const std::vector<double>
   std::sort(distinct.begin(), distinct.end());
   distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
   if (distinct.size() < 4) {
-    throw std::invalid_argument("BumperCalibration::fromPolynomialFit: a cubic needs >= 4 "
-                                "distinct torques, got " + std::to_string(distinct.size()));
+    throw std::invalid_argument(
+        "BumperCalibration::fromPolynomialFit: a cubic needs >= 4 "
+        "distinct torques, got " +
+        std::to_string(distinct.size()));
   }
   const auto n = static_cast<Eigen::Index>(torques_Nm.size());
   Eigen::MatrixXd A(n, 4);
@@ -198,8 +202,8 @@ BumperCalibration BumperCalibration::fromYaml(const std::string& yaml_text_or_pa
     try {
       return root[key].as<std::vector<double>>();
     } catch (const YAML::Exception& e) {
-      throw std::invalid_argument(who + ": key '" + key + "' must be a list of numbers: " +
-                                  e.what());
+      throw std::invalid_argument(who + ": key '" + key +
+                                  "' must be a list of numbers: " + e.what());
     }
   };
   const std::string kind = root["kind"].as<std::string>();
@@ -217,8 +221,8 @@ BumperCalibration BumperCalibration::fromYaml(const std::string& yaml_text_or_pa
     }
     return fromPolynomialFit(readList("torques_Nm"), readList("forces_N"));
   }
-  throw std::invalid_argument(who + ": key 'kind' must be 'spline' or 'polynomial', got '" +
-                              kind + "'");
+  throw std::invalid_argument(who + ": key 'kind' must be 'spline' or 'polynomial', got '" + kind +
+                              "'");
 }
 
 }  // namespace haptic_exploration

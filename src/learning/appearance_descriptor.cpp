@@ -14,16 +14,21 @@ namespace {
 struct Entry {
   std::uint8_t L, a, b, prototype;
 };
-constexpr int kBlockBits = 4;                  // 16 values per channel per block
-constexpr int kBlockSide = 1 << kBlockBits;    // 16
+constexpr int kBlockBits = 4;                                     // 16 values per channel per block
+constexpr int kBlockSide = 1 << kBlockBits;                       // 16
 constexpr int kBlockSize = kBlockSide * kBlockSide * kBlockSide;  // 4096 colours
 constexpr int kBlocksPerSide = 256 / kBlockSide;
 constexpr int kBlockCount = kBlocksPerSide * kBlocksPerSide * kBlocksPerSide;
 using Block = std::array<Entry, kBlockSize>;
 
-constexpr std::array<Rgb8, kColorPrototypeCount> kPrototypeRgb{{
-    {255, 255, 255}, {0, 0, 0}, {128, 128, 128}, {0, 0, 255},
-    {0, 128, 0}, {255, 0, 0}, {150, 75, 0}, {255, 0, 255}}};
+constexpr std::array<Rgb8, kColorPrototypeCount> kPrototypeRgb{{{255, 255, 255},
+                                                                {0, 0, 0},
+                                                                {128, 128, 128},
+                                                                {0, 0, 255},
+                                                                {0, 128, 0},
+                                                                {255, 0, 0},
+                                                                {150, 75, 0},
+                                                                {255, 0, 255}}};
 constexpr std::array<const char*, kColorPrototypeCount> kPrototypeNames{
     {"white", "black", "grey", "blue", "green", "red", "brown", "magenta"}};
 
@@ -184,8 +189,9 @@ std::optional<HistogramDescriptor> histogramDescriptor(const GridLayer<Rgb8>& co
                                                        const HistogramDescriptorParams& params) {
   if (colors.origin() != observed.origin() || colors.width() != observed.width() ||
       colors.height() != observed.height()) {
-    throw std::invalid_argument("histogramDescriptor: colors and observed layers cover "
-                                "different windows");
+    throw std::invalid_argument(
+        "histogramDescriptor: colors and observed layers cover "
+        "different windows");
   }
   const std::vector<CellIndex> offsets = histogramDiscOffsets(params);
   return histogramDescriptor(centre, offsets, [&](CellIndex c) -> std::optional<Rgb8> {

@@ -213,9 +213,8 @@ Prediction GaussianProcess::predict(const Eigen::Ref<const Eigen::VectorXd>& x) 
 void GaussianProcess::predict(const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen::VectorXd& mean,
                               Eigen::VectorXd& variance) const {
   if (Xq.cols() != input_dim_) {
-    throw std::invalid_argument("GaussianProcess: predict: Xq has " +
-                                std::to_string(Xq.cols()) + " columns, expected " +
-                                std::to_string(input_dim_));
+    throw std::invalid_argument("GaussianProcess: predict: Xq has " + std::to_string(Xq.cols()) +
+                                " columns, expected " + std::to_string(input_dim_));
   }
   if (!Xq.allFinite()) {
     throw std::invalid_argument("GaussianProcess: predict: Xq has a non-finite entry");

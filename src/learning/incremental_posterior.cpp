@@ -9,8 +9,8 @@
 
 namespace haptic_exploration {
 namespace {
-constexpr Eigen::Index kBlock = 512;         // queries per blocked triangular solve
-constexpr std::size_t kRowBlock = 1024;      // rows per pass of the fused refresh (fits L1/L2)
+constexpr Eigen::Index kBlock = 512;     // queries per blocked triangular solve
+constexpr std::size_t kRowBlock = 1024;  // rows per pass of the fused refresh (fits L1/L2)
 constexpr std::size_t kWidth = detail::ColumnPanels::kWidth;
 
 std::size_t panelsFor(std::size_t columns) { return (columns + kWidth - 1) / kWidth; }
@@ -178,8 +178,8 @@ std::size_t IncrementalPosterior::addQuery(const Eigen::Ref<const Eigen::VectorX
 
 void IncrementalPosterior::removeQuery(std::size_t slot) {
   if (!inUse(slot)) {
-    throw std::invalid_argument("IncrementalPosterior: removeQuery: slot " +
-                                std::to_string(slot) + " is not in use");
+    throw std::invalid_argument("IncrementalPosterior: removeQuery: slot " + std::to_string(slot) +
+                                " is not in use");
   }
   used_[slot] = 0;
   free_slots_.push_back(slot);

@@ -91,8 +91,8 @@ TerrainDataset parseTerrainCsv(std::istream& in, const std::string& source) {
       continue;
     }
     if (cells.size() != columns) {
-      fail(line_no, "expected " + std::to_string(columns) + " columns, got " +
-                        std::to_string(cells.size()));
+      fail(line_no,
+           "expected " + std::to_string(columns) + " columns, got " + std::to_string(cells.size()));
     }
     if (cells[0].empty()) fail(line_no, "empty terrain name");
     TerrainSample s;
@@ -164,8 +164,8 @@ ReplayResult runSequentialReplay(const TerrainDataset& dataset, const ReplayOpti
       std::shuffle(rows[t].begin(), rows[t].end(), rng);
       const auto n = rows[t].size();
       const auto n_test = std::clamp<std::size_t>(
-          static_cast<std::size_t>(std::lround(options.test_fraction * static_cast<double>(n))),
-          1, n - 1);
+          static_cast<std::size_t>(std::lround(options.test_fraction * static_cast<double>(n))), 1,
+          n - 1);
       test[t].assign(rows[t].begin(), rows[t].begin() + static_cast<std::ptrdiff_t>(n_test));
       train[t].assign(rows[t].begin() + static_cast<std::ptrdiff_t>(n_test), rows[t].end());
     }
@@ -225,10 +225,10 @@ std::string replayResultToJson(const ReplayResult& r) {
   }
   o << "],\n  \"ground_truth\": {";
   for (std::size_t t = 0; t < r.terrains.size(); ++t) {
-    o << (t ? ", " : "") << jsonString(r.terrains[t]) << ": {\"mean\": "
-      << jsonNumber(r.ground_truth_mean_N[t]) << ", \"stddev\": "
-      << jsonNumber(r.ground_truth_stddev_N[t]) << ", \"train\": " << r.train_size[t]
-      << ", \"test\": " << r.test_size[t] << "}";
+    o << (t ? ", " : "") << jsonString(r.terrains[t])
+      << ": {\"mean\": " << jsonNumber(r.ground_truth_mean_N[t])
+      << ", \"stddev\": " << jsonNumber(r.ground_truth_stddev_N[t])
+      << ", \"train\": " << r.train_size[t] << ", \"test\": " << r.test_size[t] << "}";
   }
   o << "},\n  \"steps\": [";
   for (std::size_t s = 0; s < r.steps.size(); ++s) {

@@ -1,6 +1,7 @@
 #include "haptic_exploration/map/elevation_map.hpp"
 
 #include <fcntl.h>
+#include <octomap/ColorOcTree.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,7 +13,6 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <octomap/ColorOcTree.h>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -142,7 +142,7 @@ struct ElevationMap::Carver {
   Carver(const Carver& other) : tree(other.tree) {}
   Carver& operator=(const Carver&) = delete;
   octomap::ColorOcTree tree;
-  octomap::Pointcloud scan;       // reused buffers: no allocation per cloud once warm
+  octomap::Pointcloud scan;  // reused buffers: no allocation per cloud once warm
   std::vector<Rgb8> scan_colors;
   octomap::KeySet free_cells;
   octomap::KeySet occupied_cells;
@@ -415,7 +415,8 @@ IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
     if (top_band) {
       const int lx = ci.x - ox, ly = ci.y - oy;
       if (lx >= 0 && ly >= 0 && lx < side && ly < side &&
-          z < top_scratch_[static_cast<std::size_t>(ly) * side + lx] - band_sigmas * sigma - band_slack) {
+          z < top_scratch_[static_cast<std::size_t>(ly) * side + lx] - band_sigmas * sigma -
+                  band_slack) {
         ++gated;  // a side face below this cloud's top of the cell
         continue;
       }
@@ -654,7 +655,8 @@ void ElevationMap::load(const std::string& path) {
     fail("truncated: " + std::to_string(buf.size()) + " bytes is shorter than the header", path);
   }
   const unsigned char* p = buf.data();
-  if (std::memcmp(p, kMagic, sizeof(kMagic)) != 0) fail("bad magic: not an elevation map file", path);
+  if (std::memcmp(p, kMagic, sizeof(kMagic)) != 0)
+    fail("bad magic: not an elevation map file", path);
   const auto version = get<std::uint32_t>(p + 8);
   if (version != kFileVersion) {
     fail("unsupported file version " + std::to_string(version) + " (this build reads version " +
@@ -667,8 +669,8 @@ void ElevationMap::load(const std::string& path) {
   const auto epoch = get<double>(p + 28);
   const auto count = get<std::uint64_t>(p + 36);
   if (record_bytes != kRecordBytes) {
-    fail("corrupt header: record size " + std::to_string(record_bytes) + " != " +
-             std::to_string(kRecordBytes),
+    fail("corrupt header: record size " + std::to_string(record_bytes) +
+             " != " + std::to_string(kRecordBytes),
          path);
   }
   const std::uint64_t max_count = (buf.size() - kHeaderBytes - kCrcBytes) / kRecordBytes;

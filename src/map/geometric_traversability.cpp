@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <string>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "haptic_exploration/map/elevation_map.hpp"
 
@@ -35,9 +35,9 @@ void computeBox(const GridLayer<float>& elevation, CellIndex min, CellIndex max,
           for (int dx = -1; dx <= 1; ++dx) {
             if (dx == 0 && dy == 0) continue;
             const float hn = elevation.valueOr({x + dx, y + dy}, nan);
-            const bool blocked = std::isnan(hn)
-                                     ? unknown_blocks
-                                     : std::fabs(static_cast<double>(h) - hn) > t_trav;  // eq. (5)-(6)
+            const bool blocked =
+                std::isnan(hn) ? unknown_blocks
+                               : std::fabs(static_cast<double>(h) - hn) > t_trav;  // eq. (5)-(6)
             if (blocked) {
               value = kGeomObstacle;
               break;

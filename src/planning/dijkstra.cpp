@@ -1,11 +1,11 @@
 #include "haptic_exploration/planning/dijkstra.hpp"
 
-#include "haptic_exploration/planning/bucket_queue.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "haptic_exploration/planning/bucket_queue.hpp"
 
 namespace haptic_exploration {
 namespace {
@@ -13,7 +13,6 @@ namespace {
 constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
 constexpr std::uint8_t kNoParent = 8;
-
 
 }  // namespace
 
@@ -49,9 +48,9 @@ CostField costToAllFrom(CellIndex start, const GridLayer<std::uint8_t>& passable
   }
   if (std::isnan(max_cost_m)) throw std::invalid_argument("costToAllFrom: max_cost_m is NaN");
   const bool has_penalty = !penalty.empty();
-  if (has_penalty && (penalty.width() != passable.width() ||
-                      penalty.height() != passable.height() ||
-                      penalty.origin() != passable.origin())) {
+  if (has_penalty &&
+      (penalty.width() != passable.width() || penalty.height() != passable.height() ||
+       penalty.origin() != passable.origin())) {
     throw std::invalid_argument(
         "costToAllFrom: penalty layer must be empty or match the passable layer's geometry");
   }
@@ -114,8 +113,8 @@ CostField costToAllFrom(CellIndex start, const GridLayer<std::uint8_t>& passable
       const int nx = x + kDx[d];
       const int ny = y + kDy[d];
       if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-      const std::size_t q = static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) +
-                            static_cast<std::size_t>(nx);
+      const std::size_t q =
+          static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) + static_cast<std::size_t>(nx);
       const std::uint8_t v = pass[q];
       if (d < 4) {
         orth[d] = v == kCellPassable;

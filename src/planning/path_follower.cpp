@@ -143,8 +143,9 @@ VelocityCommand PathFollower::compute(const Eigen::Vector3d& pose_xy_yaw) {
     return cmd;
   }
   status_ = Status::kWalking;
-  const double slow =
-      params_.slowdown_distance_m > 0.0 ? std::min(1.0, to_goal / params_.slowdown_distance_m) : 1.0;
+  const double slow = params_.slowdown_distance_m > 0.0
+                          ? std::min(1.0, to_goal / params_.slowdown_distance_m)
+                          : 1.0;
   cmd.vx_mps = params_.max_linear_mps * slow * std::max(0.0, std::cos(error));
   return cmd;
 }

@@ -70,9 +70,8 @@ void appendFloor(ColoredMesh& mesh, double size_m, double tile_m, Rgb8 color) {
   mesh.vertices_world.conservativeResize(3, base + (n + 1) * (n + 1));
   for (int j = 0; j <= n; ++j) {
     for (int i = 0; i <= n; ++i) {
-      mesh.vertices_world.col(base + j * (n + 1) + i) =
-          Eigen::Vector3f(static_cast<float>(origin + i * step),
-                          static_cast<float>(origin + j * step), 0.0f);
+      mesh.vertices_world.col(base + j * (n + 1) + i) = Eigen::Vector3f(
+          static_cast<float>(origin + i * step), static_cast<float>(origin + j * step), 0.0f);
     }
   }
   for (int j = 0; j < n; ++j) {
@@ -91,8 +90,8 @@ void appendSegmentBox(ColoredMesh& mesh, const Eigen::Vector3d& a, const Eigen::
   const double length = d.norm();
   if (length < 1e-9) return;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / length)
-                   .toRotationMatrix();
+  T.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / length).toRotationMatrix();
   T.translation() = 0.5 * (a + b);
   appendBox(mesh, T, Eigen::Vector3d(width_m, width_m, length), color);
 }

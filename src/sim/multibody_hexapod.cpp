@@ -25,13 +25,12 @@ btVector3 boxInertia(double mass, const btVector3& size) {
 
 }  // namespace
 
-MultibodyHexapod::MultibodyHexapod(btMultiBodyDynamicsWorld* world,
-                                   const btTransform& T_world_base,
+MultibodyHexapod::MultibodyHexapod(btMultiBodyDynamicsWorld* world, const btTransform& T_world_base,
                                    const MultibodyHexapodConfig& config)
     : world_(world), config_(config) {
   const btVector3 base_size(kBaseLength_m, kBaseWidth_m, kBaseHeight_m);
-  body_ = new btMultiBody(3 * kLegs, config.base_mass_kg, boxInertia(config.base_mass_kg, base_size),
-                          false, false);
+  body_ = new btMultiBody(3 * kLegs, config.base_mass_kg,
+                          boxInertia(config.base_mass_kg, base_size), false, false);
   body_->setBaseWorldTransform(T_world_base);
   body_->setHasSelfCollision(false);
   body_->setLinearDamping(0.0);
@@ -60,8 +59,8 @@ MultibodyHexapod::MultibodyHexapod(btMultiBodyDynamicsWorld* world,
     body_->setupRevolute(coxa, m_coxa, boxInertia(m_coxa, btVector3(kCoxa_m, 0.03, 0.03)), -1,
                          parent_to_coxa, btVector3(0, 0, 1), hips_[leg],
                          btVector3(0.5 * kCoxa_m, 0, 0), true);
-    body_->setupRevolute(femur, m_femur, boxInertia(m_femur, btVector3(kFemur_m, 0.03, 0.03)),
-                         coxa, btQuaternion::getIdentity(), btVector3(0, 1, 0),
+    body_->setupRevolute(femur, m_femur, boxInertia(m_femur, btVector3(kFemur_m, 0.03, 0.03)), coxa,
+                         btQuaternion::getIdentity(), btVector3(0, 1, 0),
                          btVector3(0.5 * kCoxa_m, 0, 0), btVector3(0.5 * kFemur_m, 0, 0), true);
     body_->setupRevolute(tibia, m_tibia, boxInertia(m_tibia, btVector3(kTibia_m, 0.02, 0.02)),
                          femur, btQuaternion::getIdentity(), btVector3(0, 1, 0),
@@ -168,8 +167,8 @@ void MultibodyHexapod::control(double vx, double vy, double yaw_rate, double dt)
     const double p = std::fmod(phase_ + (group_a ? 0.0 : 0.5), 1.0);
     const btVector3& n = neutral_[leg];
     // Body displacement over one stance at the reference velocity, seen at this foot.
-    const btVector3 stride(half_cycle * (vx - yaw_rate * n.y()), half_cycle * (vy + yaw_rate * n.x()),
-                           0.0);
+    const btVector3 stride(half_cycle * (vx - yaw_rate * n.y()),
+                           half_cycle * (vy + yaw_rate * n.x()), 0.0);
     btVector3 foot;
     if (p < 0.5) {  // stance: from +stride/2 to -stride/2
       const double u = p / 0.5;

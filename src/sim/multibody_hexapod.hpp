@@ -15,11 +15,11 @@
 namespace haptic_exploration::sim::detail {
 
 struct MultibodyHexapodConfig {
-  double base_mass_kg = 1.0;          ///< trunk with electronics and battery
-  double leg_mass_kg = 0.17;          ///< coxa + femur + tibia (6 legs: ~1 kg, total ~2 kg)
-  double body_height_m = 0.12;        ///< commanded trunk height over the floor
-  double joint_torque_limit_Nm = 1.5; ///< Dynamixel AX-12 stall torque
-  double foot_friction = 0.875;       ///< x ground friction 0.8 = 0.7 Coulomb coefficient
+  double base_mass_kg = 1.0;           ///< trunk with electronics and battery
+  double leg_mass_kg = 0.17;           ///< coxa + femur + tibia (6 legs: ~1 kg, total ~2 kg)
+  double body_height_m = 0.12;         ///< commanded trunk height over the floor
+  double joint_torque_limit_Nm = 1.5;  ///< Dynamixel AX-12 stall torque
+  double foot_friction = 0.875;        ///< x ground friction 0.8 = 0.7 Coulomb coefficient
   double gait_cycle_s = 0.8;
   double step_height_m = 0.04;
   int collision_group = 0;

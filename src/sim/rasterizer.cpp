@@ -63,8 +63,10 @@ Rasterizer::Rasterizer(const CameraIntrinsics& intrinsics, float near_clip_m)
   };
   if (intrinsics.width <= 0) throw bad("intrinsics.width", intrinsics.width);
   if (intrinsics.height <= 0) throw bad("intrinsics.height", intrinsics.height);
-  if (!(intrinsics.fx > 0.0) || !std::isfinite(intrinsics.fx)) throw bad("intrinsics.fx", intrinsics.fx);
-  if (!(intrinsics.fy > 0.0) || !std::isfinite(intrinsics.fy)) throw bad("intrinsics.fy", intrinsics.fy);
+  if (!(intrinsics.fx > 0.0) || !std::isfinite(intrinsics.fx))
+    throw bad("intrinsics.fx", intrinsics.fx);
+  if (!(intrinsics.fy > 0.0) || !std::isfinite(intrinsics.fy))
+    throw bad("intrinsics.fy", intrinsics.fy);
   if (!std::isfinite(intrinsics.cx)) throw bad("intrinsics.cx", intrinsics.cx);
   if (!std::isfinite(intrinsics.cy)) throw bad("intrinsics.cy", intrinsics.cy);
   if (!(near_clip_m >= kMinNearClipM) || !std::isfinite(near_clip_m)) {
@@ -73,10 +75,13 @@ Rasterizer::Rasterizer(const CameraIntrinsics& intrinsics, float near_clip_m)
   // Image extent: pixel centres 0..width-1, so edges at -0.5 and width-0.5; two pixels margin.
   const double margin_px = 2.0;
   min_x_over_z_ = static_cast<float>((-0.5 - margin_px - intrinsics.cx) / intrinsics.fx);
-  max_x_over_z_ = static_cast<float>((intrinsics.width - 0.5 + margin_px - intrinsics.cx) / intrinsics.fx);
+  max_x_over_z_ =
+      static_cast<float>((intrinsics.width - 0.5 + margin_px - intrinsics.cx) / intrinsics.fx);
   min_y_over_z_ = static_cast<float>((-0.5 - margin_px - intrinsics.cy) / intrinsics.fy);
-  max_y_over_z_ = static_cast<float>((intrinsics.height - 0.5 + margin_px - intrinsics.cy) / intrinsics.fy);
-  const std::size_t n = static_cast<std::size_t>(intrinsics.width) * static_cast<std::size_t>(intrinsics.height);
+  max_y_over_z_ =
+      static_cast<float>((intrinsics.height - 0.5 + margin_px - intrinsics.cy) / intrinsics.fy);
+  const std::size_t n =
+      static_cast<std::size_t>(intrinsics.width) * static_cast<std::size_t>(intrinsics.height);
   inverse_depth_.assign(n, 0.0f);
   color_.assign(n, Rgb8{});
 }
@@ -107,12 +112,12 @@ Rasterizer::Vertex Rasterizer::makeVertex(const Eigen::Vector3f& p) const {
 
 void Rasterizer::project(Vertex& v) const {
   const float inv_z = 1.0f / v.p.z();
-  const float u = std::clamp(static_cast<float>(intrinsics_.fx) * v.p.x() * inv_z +
-                                 static_cast<float>(intrinsics_.cx),
-                             -kMaxAbsPixel, kMaxAbsPixel);
-  const float w = std::clamp(static_cast<float>(intrinsics_.fy) * v.p.y() * inv_z +
-                                 static_cast<float>(intrinsics_.cy),
-                             -kMaxAbsPixel, kMaxAbsPixel);
+  const float u = std::clamp(
+      static_cast<float>(intrinsics_.fx) * v.p.x() * inv_z + static_cast<float>(intrinsics_.cx),
+      -kMaxAbsPixel, kMaxAbsPixel);
+  const float w = std::clamp(
+      static_cast<float>(intrinsics_.fy) * v.p.y() * inv_z + static_cast<float>(intrinsics_.cy),
+      -kMaxAbsPixel, kMaxAbsPixel);
   if (!std::isfinite(u) || !std::isfinite(w)) {  // NaN survives the clamp
     v.outcode |= kInvalid;
     return;
@@ -193,7 +198,9 @@ void Rasterizer::drawTriangle(const Vertex& a, const Vertex& b, const Vertex& c,
   InverseDepthPlane plane;
   plane.du = n.x() / (intrinsics_.fx * d);
   plane.dv = n.y() / (intrinsics_.fy * d);
-  plane.c = (n.z() - n.x() * intrinsics_.cx / intrinsics_.fx - n.y() * intrinsics_.cy / intrinsics_.fy) / d;
+  plane.c =
+      (n.z() - n.x() * intrinsics_.cx / intrinsics_.fx - n.y() * intrinsics_.cy / intrinsics_.fy) /
+      d;
   if ((a.outcode | b.outcode | c.outcode) & kNear) {
     ++stats_.clipped;
     clipAndDraw(a, b, c, color, plane);
@@ -263,10 +270,10 @@ void Rasterizer::fill(const Vertex& a_in, const Vertex& b_in, const Vertex& c_in
   // positive inside. E_0 / area is the barycentric weight of a, and so on.
   const Vertex* from[3] = {b, c, a};
   const Vertex* to[3] = {c, a, b};
-  std::int64_t e_row[3];    // E_i at (x0, row)
-  std::int64_t step_x[3];   // E_i increment per pixel to the right
-  std::int64_t step_y[3];   // E_i increment per row down
-  std::int64_t thresh[3];   // pixel inside iff E_i >= thresh_i
+  std::int64_t e_row[3];   // E_i at (x0, row)
+  std::int64_t step_x[3];  // E_i increment per pixel to the right
+  std::int64_t step_y[3];  // E_i increment per row down
+  std::int64_t thresh[3];  // pixel inside iff E_i >= thresh_i
   double inv_step_x[3];
   const std::int64_t px0 = std::int64_t{x0} * kSubpixel;
   const std::int64_t py0 = std::int64_t{y0} * kSubpixel;
@@ -308,7 +315,7 @@ void Rasterizer::fill(const Vertex& a_in, const Vertex& b_in, const Vertex& c_in
         continue;
       }
       const double root = std::clamp(static_cast<double>(thresh[i] - e_row[i]) * inv_step_x[i],
-                                      -2.0, static_cast<double>(span_max) + 2.0);
+                                     -2.0, static_cast<double>(span_max) + 2.0);
       if (step_x[i] > 0) {
         lo = std::max(lo, static_cast<int>(std::floor(root)));
       } else {

@@ -82,8 +82,8 @@ std::string RgbdCameraParams::validate() const {
   } else if (!(min_range_m > 0.0) || !finite(min_range_m)) {
     msg << "min_range_m = " << min_range_m << " must be positive and finite";
   } else if (!(max_range_m > min_range_m) || !finite(max_range_m)) {
-    msg << "max_range_m = " << max_range_m << " must be finite and greater than min_range_m = "
-        << min_range_m;
+    msg << "max_range_m = " << max_range_m
+        << " must be finite and greater than min_range_m = " << min_range_m;
   } else if (!(rate_hz > 0.0) || !finite(rate_hz)) {
     msg << "rate_hz = " << rate_hz << " must be positive and finite";
   } else if (!(depth_noise_coeff_per_m >= 0.0) || !finite(depth_noise_coeff_per_m)) {

@@ -25,12 +25,12 @@
 
 #include "haptic_exploration/sim/simulator.hpp"
 
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodySliderConstraint.h>
 #include <BulletSoftBody/btSoftBodyHelpers.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
 #include <BulletSoftBody/btSoftMultiBodyDynamicsWorld.h>
 #include <BulletSoftBody/btSoftRigidDynamicsWorld.h>
-#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
-#include <BulletDynamics/Featherstone/btMultiBodySliderConstraint.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -53,11 +53,11 @@ constexpr double kDegToRad = M_PI / 180.0;
 // Robot geometry [m].
 const Eigen::Vector3d kTrunkSize(0.30, 0.34, 0.10);
 const Eigen::Vector3d kPlateSize(0.01, 0.30, 0.08);  // thickness, width (r_hist = 0.15), height
-constexpr double kPlateMass_kg = 0.05;  // 3D-printed plate and arms
-constexpr double kPlateCentreHeight_m = 0.09;  // plate spans 5-13 cm above the floor
-constexpr double kPlateGap_m = 0.035;          // trunk front face to plate centre
-constexpr double kYawLever_m = 0.15;           // traction torque arm for turning
-constexpr double kMaxAccel_mps2 = 1.5;         // reference velocity slew rate
+constexpr double kPlateMass_kg = 0.05;               // 3D-printed plate and arms
+constexpr double kPlateCentreHeight_m = 0.09;        // plate spans 5-13 cm above the floor
+constexpr double kPlateGap_m = 0.035;                // trunk front face to plate centre
+constexpr double kYawLever_m = 0.15;                 // traction torque arm for turning
+constexpr double kMaxAccel_mps2 = 1.5;               // reference velocity slew rate
 constexpr double kMaxYawAccel_rps2 = 6.0;
 
 constexpr double kGroundFriction = 0.8;  // Bullet multiplies the two friction coefficients
@@ -124,7 +124,7 @@ struct Cloth {
 
 // A settled curtain far from the robot is put to sleep (Bullet then skips its integration,
 // like rigid-body island sleeping); it wakes well before the robot can reach it.
-constexpr double kClothWakeDistance_m = 0.7;   // robot centre to the curtain's rest footprint
+constexpr double kClothWakeDistance_m = 0.7;  // robot centre to the curtain's rest footprint
 constexpr double kClothSleepDistance_m = 1.0;
 constexpr double kClothSleepSpeed_mps = 0.01;  // every node slower than this to sleep
 // (and never in the first simulated second, in which the freshly built sheet settles)
@@ -185,7 +185,8 @@ std::string SimulatorParams::validate() const {
   }
   if (!positive(camera_height_m)) return "camera_height_m must be > 0";
   if (!std::isfinite(camera_forward_m)) return "camera_forward_m must be finite";
-  if (!(std::abs(camera_pitch_down_deg) < 89.0)) return "camera_pitch_down_deg must be in (-89, 89)";
+  if (!(std::abs(camera_pitch_down_deg) < 89.0))
+    return "camera_pitch_down_deg must be in (-89, 89)";
   return {};
 }
 
@@ -232,7 +233,7 @@ struct Simulator::Impl {
   double ref_vx = 0.0, ref_vy = 0.0, ref_yaw_rate = 0.0;  // in base_link
   btVector3 track_error_m{0, 0, 0};  // gait reference position minus body position (world)
   double track_error_yaw = 0.0;      // same for the heading [rad]
-  double servo_torque_Nm = 0.0;  // last reading (noise-free), > 0 pushed back
+  double servo_torque_Nm = 0.0;      // last reading (noise-free), > 0 pushed back
   double gait_phase = 0.0;
 
   std::vector<BumperSample> bumper_queue;
@@ -355,17 +356,23 @@ struct Simulator::Impl {
 
     for (const WorldObject& o : world.objects) {
       switch (o.kind) {
-        case ObjectKind::kRigid: buildRigid(o); break;
-        case ObjectKind::kCloth: buildCloth(o); break;
-        case ObjectKind::kStalks: buildStalks(o); break;
+        case ObjectKind::kRigid:
+          buildRigid(o);
+          break;
+        case ObjectKind::kCloth:
+          buildCloth(o);
+          break;
+        case ObjectKind::kStalks:
+          buildStalks(o);
+          break;
       }
     }
     buildRobot();
   }
 
   void buildRigid(const WorldObject& o) {
-    const Eigen::Isometry3d T = planarPose(o.position_m.x(), o.position_m.y(), o.position_m.z(),
-                                           o.yaw_deg * kDegToRad);
+    const Eigen::Isometry3d T =
+        planarPose(o.position_m.x(), o.position_m.y(), o.position_m.z(), o.yaw_deg * kDegToRad);
     ColoredMesh mesh;
     if (o.shape == RigidShape::kCylinder) {
       const double r = 0.5 * o.size_m.x();
@@ -383,8 +390,8 @@ struct Simulator::Impl {
   }
 
   void buildCloth(const WorldObject& o) {
-    const Eigen::Isometry3d T = planarPose(o.position_m.x(), o.position_m.y(), o.position_m.z(),
-                                           o.yaw_deg * kDegToRad);
+    const Eigen::Isometry3d T =
+        planarPose(o.position_m.x(), o.position_m.y(), o.position_m.z(), o.yaw_deg * kDegToRad);
     const double w = o.size_m.x(), h = o.size_m.z();
     const int nx = std::max(3, static_cast<int>(std::lround(w / o.node_spacing_m)) + 1);
     const int nz = std::max(3, static_cast<int>(std::lround(h / o.node_spacing_m)) + 1);
@@ -393,8 +400,8 @@ struct Simulator::Impl {
     const btVector3 c10 = toBt(T * Eigen::Vector3d(w / 2, 0, h / 2));
     const btVector3 c01 = toBt(T * Eigen::Vector3d(-w / 2, 0, -h / 2));
     const btVector3 c11 = toBt(T * Eigen::Vector3d(w / 2, 0, -h / 2));
-    btSoftBody* sb = btSoftBodyHelpers::CreatePatch(softInfo(), c00, c10, c01, c11,
-                                                    nx, nz, 0, true);
+    btSoftBody* sb =
+        btSoftBodyHelpers::CreatePatch(softInfo(), c00, c10, c01, c11, nx, nz, 0, true);
     sb->getCollisionShape()->setMargin(kClothMargin_m);
     sb->m_materials[0]->m_kLST = kClothLinkStiffness;
     sb->m_cfg.kDP = kClothDamping;
@@ -437,8 +444,8 @@ struct Simulator::Impl {
       config.gait_cycle_s = params.gait_cycle_s;
       config.collision_group = kGroupRobot;
       config.collision_mask = robot_mask;
-      hexapod = std::make_unique<detail::MultibodyHexapod>(soft_mb_world, toBt(T_world_base),
-                                                           config);
+      hexapod =
+          std::make_unique<detail::MultibodyHexapod>(soft_mb_world, toBt(T_world_base), config);
       buildPlate(T_world_base, robot_mask);
       T_world_odom = T_world_base;
       T_world_base_at_last_odom = T_world_base;
@@ -487,7 +494,7 @@ struct Simulator::Impl {
       return;
     }
     auto joint = std::make_unique<btGeneric6DofSpring2Constraint>(*trunk, *plate, frame_in_trunk,
-                                                                 frame_in_plate);
+                                                                  frame_in_plate);
     joint->setLinearLowerLimit(btVector3(-L * std::sin(stop), 0, 0));
     joint->setLinearUpperLimit(btVector3(L * std::sin(stop), 0, 0));
     joint->setAngularLowerLimit(btVector3(0, 0, 0));
@@ -578,9 +585,9 @@ struct Simulator::Impl {
     // Bumper servo: explicit PD torque towards the preset position, limited.
     double angle = 0.0, rate = 0.0;
     hingeState(angle, rate);
-    const double servo = clampAbs(-params.bumper_kp_Nm_per_rad * angle -
-                                      params.bumper_kd_Nms_per_rad * rate,
-                                  params.bumper_torque_limit_Nm);
+    const double servo =
+        clampAbs(-params.bumper_kp_Nm_per_rad * angle - params.bumper_kd_Nms_per_rad * rate,
+                 params.bumper_torque_limit_Nm);
     // The servo torque reaches the plate through the arm as a force along x:
     // F = tau / (L cos theta) (virtual work, dx = L cos theta dtheta).
     const double force_x = -servo / (params.bumper_arm_length_m * std::max(0.2, std::cos(angle)));
@@ -614,8 +621,8 @@ struct Simulator::Impl {
       } else if (!cloth.sleeping && distance > kClothSleepDistance_m && time() > 1.0) {
         bool settled = true;
         for (int i = 0; i < cloth.body->m_nodes.size() && settled; ++i) {
-          settled = cloth.body->m_nodes[i].m_v.length2() <
-                    kClothSleepSpeed_mps * kClothSleepSpeed_mps;
+          settled =
+              cloth.body->m_nodes[i].m_v.length2() < kClothSleepSpeed_mps * kClothSleepSpeed_mps;
         }
         if (settled) {
           cloth.sleeping = true;
@@ -637,8 +644,8 @@ struct Simulator::Impl {
     if (step_index >= next_bumper_step) {
       sampleBumper();
       ++bumper_samples_taken;
-      next_bumper_step = static_cast<long long>(
-          std::ceil(bumper_samples_taken * bumper_period_steps - 1e-9));
+      next_bumper_step =
+          static_cast<long long>(std::ceil(bumper_samples_taken * bumper_period_steps - 1e-9));
     }
     if (step_index >= next_odom_step) {
       sampleOdometry();
@@ -710,15 +717,17 @@ struct Simulator::Impl {
       return;
     }
     const double target_wall_s = (time() - sim_time_at_wall_start) / params.real_time_factor;
-    const auto target = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                         std::chrono::duration<double>(target_wall_s));
+    const auto target =
+        wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(target_wall_s));
     if (target > now) std::this_thread::sleep_until(target);
   }
 
   void appendRobot(std::vector<ColoredMesh>& out) const;
 };
 
-// ---- stalks --------------------------------------------------------------------------------------
+// ---- stalks
+// --------------------------------------------------------------------------------------
 
 // Root (and inter-segment) spring stiffness [N m/rad] that makes the bumper read the patch's
 // push_force_N. Quasi-statically every stalk the plate bends pushes back in proportion to its
@@ -732,8 +741,8 @@ double stalkRootStiffness(const WorldObject& o) {
 }
 
 void Simulator::Impl::buildStalks(const WorldObject& o) {
-  const Eigen::Isometry3d T = planarPose(o.position_m.x(), o.position_m.y(), o.position_m.z(),
-                                         o.yaw_deg * kDegToRad);
+  const Eigen::Isometry3d T =
+      planarPose(o.position_m.x(), o.position_m.y(), o.position_m.z(), o.yaw_deg * kDegToRad);
   // The layout belongs to the world, not to the sensor noise: seeded from the object's name.
   std::seed_seq seq(o.name.begin(), o.name.end());
   std::mt19937 layout_rng(seq);
@@ -759,9 +768,9 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
       for (int s = 0; s < o.stalk_segments; ++s) {
         const Eigen::Vector3d centre = root + Eigen::Vector3d(0, 0, (s + 0.5) * seg_len);
         auto shape = std::make_unique<btCapsuleShapeZ>(radius, std::max(0.0, seg_len - 2 * radius));
-        btRigidBody* seg = addBody(std::move(shape), kStalkSegmentMass_kg,
-                                   planarPose(centre.x(), centre.y(), centre.z(), 0.0),
-                                   kGroupStalk, kGroupRobot);
+        btRigidBody* seg =
+            addBody(std::move(shape), kStalkSegmentMass_kg,
+                    planarPose(centre.x(), centre.y(), centre.z(), 0.0), kGroupStalk, kGroupRobot);
         // Stalks stand by their own stiffness; gravity would only turn them into inverted
         // pendulums and couple the calibration to their mass.
         seg->setFlags(seg->getFlags() | BT_DISABLE_WORLD_GRAVITY);
@@ -773,8 +782,8 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
         frame_below.setOrigin(joint_in_below);
         frame_seg.setIdentity();
         frame_seg.setOrigin(btVector3(0, 0, -0.5 * seg_len));
-        auto joint = std::make_unique<btGeneric6DofSpring2Constraint>(*below, *seg, frame_below,
-                                                                     frame_seg);
+        auto joint =
+            std::make_unique<btGeneric6DofSpring2Constraint>(*below, *seg, frame_below, frame_seg);
         joint->setLinearLowerLimit(btVector3(0, 0, 0));
         joint->setLinearUpperLimit(btVector3(0, 0, 0));
         joint->setAngularLowerLimit(btVector3(-1.4, -1.4, 0));
@@ -839,7 +848,8 @@ void Simulator::Impl::appendRobot(std::vector<ColoredMesh>& out) const {
   out.push_back(std::move(mesh));
 }
 
-// ---- public API ----------------------------------------------------------------------------------
+// ---- public API
+// ----------------------------------------------------------------------------------
 
 Simulator::Simulator(const WorldDescription& world, SimulatorParams params) {
   const std::string error = params.validate();
@@ -849,7 +859,8 @@ Simulator::Simulator(const WorldDescription& world, SimulatorParams params) {
   }
   for (const auto& o : world.objects) {
     if (!o.size_m.allFinite() || !o.position_m.allFinite()) {
-      throw std::invalid_argument("WorldDescription: object '" + o.name + "' has non-finite pose/size");
+      throw std::invalid_argument("WorldDescription: object '" + o.name +
+                                  "' has non-finite pose/size");
     }
     if (o.kind == ObjectKind::kCloth && !(o.mass_kg > 0.0)) {
       throw std::invalid_argument("WorldDescription: cloth '" + o.name + "' needs mass_kg > 0");
@@ -990,7 +1001,8 @@ double Simulator::clothMaxDisplacement_m(const std::string& name) const {
     if (cloth.name != name) continue;
     double max_d = 0.0;
     for (int i = 0; i < cloth.body->m_nodes.size(); ++i) {
-      max_d = std::max(max_d, (toEigen(cloth.body->m_nodes[i].m_x) - cloth.rest_positions[i]).norm());
+      max_d =
+          std::max(max_d, (toEigen(cloth.body->m_nodes[i].m_x) - cloth.rest_positions[i]).norm());
     }
     return max_d;
   }

@@ -116,8 +116,8 @@ WorldObject readObject(const Reader& r, const YAML::Node& node, const std::strin
   const std::string kind_key = Reader::join(path, "kind");
   const YAML::Node kind_node = r.required(node, path, "kind");
   const std::string kind = r.text(kind_node, kind_key);
-  std::set<std::string> known = {"name", "kind", "position_m", "yaw_deg", "size_m",
-                                 "color_rgb", "push_force_N"};
+  std::set<std::string> known = {"name",   "kind",      "position_m",  "yaw_deg",
+                                 "size_m", "color_rgb", "push_force_N"};
   if (kind == "rigid") {
     o.kind = ObjectKind::kRigid;
     known.insert("shape");
@@ -170,8 +170,7 @@ WorldObject readObject(const Reader& r, const YAML::Node& node, const std::strin
     case ObjectKind::kCloth: {
       o.mass_kg = r.positive(r.required(node, path, "mass_kg"), Reader::join(path, "mass_kg"));
       if (node["node_spacing_m"]) {
-        o.node_spacing_m =
-            r.positive(node["node_spacing_m"], Reader::join(path, "node_spacing_m"));
+        o.node_spacing_m = r.positive(node["node_spacing_m"], Reader::join(path, "node_spacing_m"));
       }
       if (o.size_m[0] <= 0.0 || o.size_m[2] <= 0.0) {
         r.fail(size, size_key, "cloth width (x) and height (z) must be > 0");
@@ -308,7 +307,8 @@ WorldDescription parse(const YAML::Node& root, const std::string& source) {
 }
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 }  // namespace

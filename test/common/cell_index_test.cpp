@@ -1,8 +1,9 @@
+#include "haptic_exploration/map/cell_index.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unordered_set>
 
-#include "haptic_exploration/map/cell_index.hpp"
 #include "haptic_exploration/version.hpp"
 
 namespace haptic_exploration {

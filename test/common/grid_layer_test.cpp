@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "haptic_exploration/map/grid_layer.hpp"
+
+#include <gtest/gtest.h>
 
 namespace haptic_exploration {
 namespace {

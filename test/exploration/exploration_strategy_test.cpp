@@ -65,7 +65,7 @@ TEST(ExplorationStrategy, UnreachableInformativeCellsAreNotGoals) {
   const ExplorationDecision d = strategy.decide(in);
   EXPECT_EQ(d.reason, DecisionReason::kFinished);  // work left, none reachable, no obstacles
   EXPECT_NE(d.detail.find("unreachable"), std::string::npos);
-  fillBox(in.information_gain, 2, 2, 6, 6, 1.0f);   // reachable
+  fillBox(in.information_gain, 2, 2, 6, 6, 1.0f);  // reachable
   EXPECT_EQ(strategy.decide(in).goal, (CellIndex{4, 4}));
 }
 
@@ -156,7 +156,7 @@ TEST(ExplorationStrategy, AFailedProbeDoesNotBlacklistExploringBesideIt) {
   ExplorationStrategy strategy;  // blacklist radius 0.5 m = 10 cells
   const ExplorationDecision probe = strategy.decide(in);
   ASSERT_EQ(probe.reason, DecisionReason::kProbeEntropy);
-  strategy.reportFailure(probe.goal, in.now_s);  // the tracked goal: a probe failure
+  strategy.reportFailure(probe.goal, in.now_s);       // the tracked goal: a probe failure
   fillBox(in.information_gain, 40, 18, 44, 22, 1.f);  // informative cells 3-7 cells away
   const ExplorationDecision explore = strategy.decide(in);
   ASSERT_EQ(explore.reason, DecisionReason::kExplore) << explore.detail;
@@ -167,7 +167,7 @@ TEST(ExplorationStrategy, AFailedProbeDoesNotBlacklistExploringBesideIt) {
 
 TEST(ExplorationStrategy, GoalsUnderTheRobotAreSkipped) {
   StrategyInputs in = room();
-  fillBox(in.information_gain, 3, 18, 7, 22, 1.f);     // around the robot at (5, 20)
+  fillBox(in.information_gain, 3, 18, 7, 22, 1.f);  // around the robot at (5, 20)
   fillBox(in.information_gain, 30, 18, 34, 22, 1.f);
   ExplorationStrategy strategy;
   EXPECT_EQ(strategy.decide(in).goal, (CellIndex{32, 20}));
@@ -207,7 +207,7 @@ TEST(ExplorationStrategy, NoProgressWithinTimeoutBlacklistsTheGoal) {
   ExplorationStrategy strategy;  // progress timeout 30 s, min progress 0.1 m
   ASSERT_TRUE(strategy.decide(in).hasGoal());
   EXPECT_FALSE(strategy.reportProgress(1.0, 100.0));
-  EXPECT_FALSE(strategy.reportProgress(0.8, 110.0));  // progress
+  EXPECT_FALSE(strategy.reportProgress(0.8, 110.0));   // progress
   EXPECT_FALSE(strategy.reportProgress(0.75, 139.0));  // < 0.1 m better: no progress
   EXPECT_TRUE(strategy.reportProgress(0.75, 140.0));   // 30 s since the last progress
   EXPECT_TRUE(strategy.isBlacklisted({22, 20}, 140.0));
@@ -279,7 +279,6 @@ TEST(ExplorationStrategy, ComputesInformationGainFromElevationWhenNotGiven) {
   ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
   EXPECT_LT(d.goal.x, 30);
 }
-
 
 TEST(ExplorationStrategy, RaisingIthrAtRunTimeEndsProbing) {
   StrategyInputs in = room();

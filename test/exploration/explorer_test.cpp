@@ -1,7 +1,6 @@
 // The Explorer facade at run time: thresholds changed live (dynamic_reconfigure), sensors that
 // stop, goals that become unreachable, and a saved state a restarted stack resumes from.
 #include "haptic_exploration/exploration/explorer.hpp"
-#include "floor_and_wall_scene.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,14 +11,16 @@
 #include <stdexcept>
 #include <string>
 
+#include "floor_and_wall_scene.hpp"
+
 namespace haptic_exploration {
 namespace {
 
 using test_scene::bumperAt;
+using test_scene::floorAndWall;
 using test_scene::kFloor;
 using test_scene::kPurple;
 using test_scene::kWood;
-using test_scene::floorAndWall;
 
 ExplorerParams quietParams() {
   ExplorerParams p;
@@ -34,7 +35,6 @@ Eigen::Isometry3d at(double x, double y) {
   T.translation() = Eigen::Vector3d(x, y, 0.0);
   return T;
 }
-
 
 bool moves(const VelocityCommand& c) {
   return c.vx_mps != 0.0 || c.vy_mps != 0.0 || c.yaw_rate_rps != 0.0;

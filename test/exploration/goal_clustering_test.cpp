@@ -22,7 +22,7 @@ std::vector<CellIndex> block(int x0, int y0, int w, int h) {
 }
 
 TEST(ClusterGoals, TwoDistantBlobsGiveTwoClustersWithCentralRepresentatives) {
-  std::vector<CellIndex> cells = block(0, 0, 5, 5);       // 25 cells around (2, 2)
+  std::vector<CellIndex> cells = block(0, 0, 5, 5);        // 25 cells around (2, 2)
   const std::vector<CellIndex> far = block(100, 0, 3, 5);  // 15 cells around (101, 2), 5 m away
   cells.insert(cells.end(), far.begin(), far.end());
   const std::vector<GoalCluster> clusters = clusterGoals(cells, params());

@@ -32,8 +32,8 @@ TEST(Reflexes, WalksForwardWithinQuarterMetreOfAnObstacleAsSection51) {
 TEST(Reflexes, PushStopsTenSecondsAfterLeavingTheVicinity) {
   Reflexes r;
   step(r, 0.0, 0.1);
-  step(r, 4.0, 0.0);      // inside the obstacle
-  step(r, 5.0, 0.2);      // last time in the vicinity
+  step(r, 4.0, 0.0);  // inside the obstacle
+  step(r, 5.0, 0.2);  // last time in the vicinity
   EXPECT_EQ(step(r, 6.0, 0.5).mode, ReflexMode::kPushThrough);
   EXPECT_EQ(step(r, 14.9, 0.8).mode, ReflexMode::kPushThrough);
   const ReflexOutput end = step(r, 15.0, 0.9);
@@ -63,9 +63,9 @@ TEST(Reflexes, ForceAboveFtravSamplesTwoSecondsThenBacksOffEight) {
 
 TEST(Reflexes, AHoldResumesTheBackOffWhereItStopped) {
   Reflexes r;
-  step(r, 0.0, 0.1, 3.0);  // sampling from t = 0
+  step(r, 0.0, 0.1, 3.0);                                      // sampling from t = 0
   ASSERT_EQ(step(r, 2.0, 0.1).mode, ReflexMode::kBackingOff);  // backing off from t = 2
-  step(r, 5.0, 0.1);       // 3 s of the 8 s done, then the robot is held for 100 s
+  step(r, 5.0, 0.1);  // 3 s of the 8 s done, then the robot is held for 100 s
   r.holdTimers(100.0);
   EXPECT_EQ(step(r, 105.0, 0.1).mode, ReflexMode::kBackingOff);
   EXPECT_EQ(step(r, 109.9, 0.1).mode, ReflexMode::kBackingOff);
@@ -123,7 +123,6 @@ TEST(ReflexParams, ValidationNamesTheField) {
   p.backoff_duration_s = -1.0;
   EXPECT_NE(p.validate().find("backoff_duration_s"), std::string::npos);
 }
-
 
 TEST(Reflexes, RaisingFtravAtRunTimeMovesTheSamplingTrigger) {
   Reflexes r;

@@ -1,5 +1,6 @@
-#include <gtest/gtest.h>
+#include "haptic_exploration/exploration/terrain_model.hpp"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -8,18 +9,17 @@
 #include <iterator>
 #include <string>
 
-#include "haptic_exploration/exploration/explorer.hpp"
-#include "haptic_exploration/exploration/terrain_model.hpp"
 #include "floor_and_wall_scene.hpp"
+#include "haptic_exploration/exploration/explorer.hpp"
 
 namespace haptic_exploration {
 namespace {
 
 using test_scene::bumperAt;
+using test_scene::floorAndWall;
 using test_scene::kFloor;
 using test_scene::kPurple;
 using test_scene::kWood;
-using test_scene::floorAndWall;
 
 TerrainModelParams noCarving() {
   TerrainModelParams p;
@@ -32,7 +32,6 @@ Eigen::Isometry3d sensorAbove() {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   return T;  // points are already in the map frame
 }
-
 
 TEST(TerrainModel, WallCellsAreApparentObstaclesAndUntraversableBeforeLearning) {
   TerrainModel model(noCarving());
@@ -224,7 +223,6 @@ TEST(ExplorerParams, InvalidValuesNameTheField) {
   EXPECT_NE(p.validate().find("traversable_force"), std::string::npos);
   EXPECT_THROW(Explorer{p}, std::invalid_argument);
 }
-
 
 /// floorAndWall with the wall `height_m` tall and coloured `low` for y < 0, `high` for y >= 0.
 ColoredPointCloud floorAndStep(float height_m, Rgb8 low, Rgb8 high) {

@@ -146,7 +146,7 @@ TEST(HapticMap, RaisingFtravFlipsPHapticOfAFusedCell) {
   map.addCellReading({1, 1}, 3.0, 0.0);
   EXPECT_EQ(map.traversable({1, 1}), std::optional<bool>(false));  // eq. (2): 3 N > 2 N
   map.setTraversableForce(3.0);
-  EXPECT_EQ(map.traversable({1, 1}), std::optional<bool>(true));   // 3 N <= 3 N
+  EXPECT_EQ(map.traversable({1, 1}), std::optional<bool>(true));  // 3 N <= 3 N
   EXPECT_NEAR(map.find({1, 1})->force_N, 3.0, 1e-12);
   EXPECT_THROW(map.setTraversableForce(-0.5), std::invalid_argument);
   EXPECT_EQ(map.params().traversable_force_N, 3.0);

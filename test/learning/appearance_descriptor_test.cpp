@@ -87,12 +87,12 @@ TEST(AppearanceDescriptor, ScaleSeparatesIndoorMaterialsAtUnitLengthscale) {
   // also under any pair of sim lightings
   for (float ka = 0.75f; ka <= 1.0f; ka += 0.05f) {
     for (float kb = 0.75f; kb <= 1.0f; kb += 0.05f) {
-      EXPECT_LT(kernelLexp1(abDescriptor(shade(kBrownWood, ka)),
-                            abDescriptor(shade(kWhiteWall, kb))),
-                0.1);
-      EXPECT_LT(kernelLexp1(abDescriptor(shade(kPurpleFabric, ka)),
-                            abDescriptor(shade(kBrownWood, kb))),
-                0.1);
+      EXPECT_LT(
+          kernelLexp1(abDescriptor(shade(kBrownWood, ka)), abDescriptor(shade(kWhiteWall, kb))),
+          0.1);
+      EXPECT_LT(
+          kernelLexp1(abDescriptor(shade(kPurpleFabric, ka)), abDescriptor(shade(kBrownWood, kb))),
+          0.1);
     }
   }
 }
@@ -111,7 +111,7 @@ TEST(AppearanceDescriptor, PrototypesAreTheirOwnNearestAndTypicalColoursMapSensi
     const auto p = static_cast<ColorPrototype>(i);
     EXPECT_EQ(nearestPrototype(prototypeColor(p)), p) << prototypeName(p);
   }
-  EXPECT_EQ(nearestPrototype({80, 110, 40}), ColorPrototype::kGreen);   // grass
+  EXPECT_EQ(nearestPrototype({80, 110, 40}), ColorPrototype::kGreen);  // grass
   EXPECT_EQ(nearestPrototype({20, 20, 25}), ColorPrototype::kBlack);
   EXPECT_EQ(nearestPrototype({240, 240, 235}), ColorPrototype::kWhite);
   EXPECT_EQ(nearestPrototype({130, 70, 20}), ColorPrototype::kBrown);

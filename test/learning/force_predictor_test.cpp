@@ -52,7 +52,7 @@ TEST(ForcePredictor, LearnsTraversableFabricAndRigidWood) {
   EXPECT_LT(w->entropy_nat, 0.26);
   EXPECT_GT(u->entropy_nat, 1.0);  // the wall has not been touched: uncertain
   EXPECT_NEAR(u->mean_N, (4 * 1.1 + 4 * 13.0) / 8.0, 0.5);  // ~ the training mean far away
-  const auto h = p.prediction({100, 0});  // haptic ground truth
+  const auto h = p.prediction({100, 0});                    // haptic ground truth
   ASSERT_TRUE(h);
   EXPECT_TRUE(h->from_haptics);
   EXPECT_EQ(h->variance, 0.0);
@@ -150,7 +150,6 @@ TEST(ForcePredictor, HistogramDefaultsAndBadInput) {
   q.descriptor_quantum = 0.0;
   EXPECT_THROW(ForcePredictor{q}, std::invalid_argument);
 }
-
 
 TEST(ForcePredictor, RaisingFtravFlipsAKeptPredictionAndKeepsTheTrainingSet) {
   ForcePredictor p;

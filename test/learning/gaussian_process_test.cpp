@@ -27,8 +27,7 @@ double kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Gaussian
 
 // Reference: the textbook formulas with a dense inverse-free LDLT solve.
 void densePosterior(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const Eigen::MatrixXd& Xq,
-                    const GaussianProcessParams& p, Eigen::VectorXd& mean,
-                    Eigen::VectorXd& var) {
+                    const GaussianProcessParams& p, Eigen::VectorXd& mean, Eigen::VectorXd& var) {
   const Eigen::Index n = X.rows();
   Eigen::MatrixXd K(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
@@ -115,8 +114,7 @@ TEST_P(GaussianProcessRandom, PosteriorVarianceNeverExceedsPrior) {
 }
 
 INSTANTIATE_TEST_SUITE_P(DimsAndLengthscales, GaussianProcessRandom,
-                         ::testing::Combine(::testing::Values(2, 8),
-                                            ::testing::Values(0.4, 1.0)));
+                         ::testing::Combine(::testing::Values(2, 8), ::testing::Values(0.4, 1.0)));
 
 TEST(GaussianProcess, FarFromDataPredictsTrainingMeanWithPriorEntropy) {
   GaussianProcess gp(2);

@@ -52,8 +52,8 @@ TEST_P(ReplaySequence, LearnedTerrainsBecomeKnownAndUnlearnedOnesDoNot) {
     for (const TerrainScore& s : step.terrains) {
       const bool was_learned =
           std::find(learned.begin(), learned.end(), s.terrain) != learned.end();
-      EXPECT_EQ(s.known, was_learned) << "after " << step.learned << ": " << s.terrain
-                                      << " entropy " << s.entropy_nat;
+      EXPECT_EQ(s.known, was_learned)
+          << "after " << step.learned << ": " << s.terrain << " entropy " << s.entropy_nat;
       if (was_learned) {
         EXPECT_LT(s.rmse_N, 1.0) << s.terrain;
       } else {

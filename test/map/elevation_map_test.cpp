@@ -41,7 +41,8 @@ std::vector<unsigned char> readFile(const std::string& path) {
 
 void writeFile(const std::string& path, const std::vector<unsigned char>& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
 }
 
 // A cloud of the given map-frame points as seen by a sensor at `origin` with identity rotation.
@@ -63,8 +64,7 @@ Eigen::Isometry3d at(const Eigen::Vector3d& origin) {
 }
 
 void integrateViews(ElevationMap& map, const Scene& scene,
-                    const std::vector<Eigen::Isometry3d>& poses, int repeat = 1,
-                    double t0 = 0.0) {
+                    const std::vector<Eigen::Isometry3d>& poses, int repeat = 1, double t0 = 0.0) {
   const auto k = synthetic::intrinsics(320, 240);
   double t = t0;
   for (int r = 0; r < repeat; ++r)
@@ -226,9 +226,8 @@ TEST(ElevationMap, RemovedBoxIsCarvedDownToTheFloor) {
   Scene with_box;
   with_box.boxes.push_back({{1.0125, -0.2125, 0.0}, {1.4125, 0.2125, 0.3}, {139, 90, 43}});
   const Scene without_box;
-  const std::vector<Eigen::Isometry3d> poses = {
-      synthetic::cameraPose({0.0, 0.0, 0.5}, 0.0, 0.35),
-      synthetic::cameraPose({0.0, 0.3, 0.5}, -0.2, 0.35)};
+  const std::vector<Eigen::Isometry3d> poses = {synthetic::cameraPose({0.0, 0.0, 0.5}, 0.0, 0.35),
+                                                synthetic::cameraPose({0.0, 0.3, 0.5}, -0.2, 0.35)};
   for (ElevationMap* map : {&carving, &phantom}) {
     integrateViews(*map, with_box, poses, 2);
     const ElevationCell* top = map->find(Eigen::Vector2d(1.2, 0.0));
@@ -342,7 +341,8 @@ TEST(ElevationMap, InvalidParametersThrowNamingTheField) {
       {"noise_sigma_range2_per_m", [](ElevationMapParams& p) { p.noise_sigma_range2_per_m = -1; }},
       {"min_variance_m2", [](ElevationMapParams& p) { p.min_variance_m2 = 0.0; }},
       {"outlier_gate_sigmas", [](ElevationMapParams& p) { p.outlier_gate_sigmas = 0.0; }},
-      {"rejection_variance_growth", [](ElevationMapParams& p) { p.rejection_variance_growth = 0.5; }},
+      {"rejection_variance_growth",
+       [](ElevationMapParams& p) { p.rejection_variance_growth = 0.5; }},
       {"color_min_weight", [](ElevationMapParams& p) { p.color_min_weight = 1.5; }},
       {"carving_every_n_clouds", [](ElevationMapParams& p) { p.carving_every_n_clouds = 0; }},
       {"carving_resolution_m", [](ElevationMapParams& p) { p.carving_resolution_m = 0.0; }},

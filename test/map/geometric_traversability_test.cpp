@@ -134,12 +134,13 @@ TEST(GeometricTraversability, IncrementalUpdateEqualsFullRecompute) {
   T.translation() = origin;
   const auto stats = map.integrate(T, cloud, 1.0);
   ASSERT_TRUE(stats.changed());
-  const std::size_t n = updateGeometricTraversability(map, stats.changed_min, stats.changed_max, layer);
+  const std::size_t n =
+      updateGeometricTraversability(map, stats.changed_min, stats.changed_max, layer);
   EXPECT_EQ(n, 36u);  // 4x4 changed cells grown by one ring
   const auto full = geometricTraversability(map, lo, hi);
   EXPECT_EQ(layer.data(), full.data());
-  EXPECT_EQ(layer[map.toIndex({0.7, 0.5})], kGeomTraversable);   // the new box's top
-  EXPECT_EQ(layer[map.toIndex({0.62, 0.42})], kGeomObstacle);    // its rim
+  EXPECT_EQ(layer[map.toIndex({0.7, 0.5})], kGeomTraversable);  // the new box's top
+  EXPECT_EQ(layer[map.toIndex({0.62, 0.42})], kGeomObstacle);   // its rim
   EXPECT_EQ(updateGeometricTraversability(map, {1000, 1000}, {1001, 1001}, layer), 0u);
 }
 
@@ -161,8 +162,7 @@ TEST(GeometricTraversability, FusedStepsOf10And14cmAreClimbableAndBlockingRespec
       EXPECT_EQ(p[(CellIndex{x, y})], kGeomTraversable) << x << ", " << y;
     // The 0.14 m edge lies inside cell 30, which takes the top height: the step is between
     // cells 29 and 30, and eq. (6) marks both sides of it.
-    for (int x = 29; x <= 30; ++x)
-      EXPECT_EQ(p[(CellIndex{x, y})], kGeomObstacle) << x << ", " << y;
+    for (int x = 29; x <= 30; ++x) EXPECT_EQ(p[(CellIndex{x, y})], kGeomObstacle) << x << ", " << y;
     EXPECT_EQ(p[(CellIndex{31, y})], kGeomTraversable);
     EXPECT_EQ(p[(CellIndex{26, y})], kGeomTraversable);
     EXPECT_EQ(p[(CellIndex{34, y})], kGeomTraversable);

@@ -18,7 +18,8 @@ GridLayer<std::int8_t> randomLayer(std::mt19937& rng, int w, int h, double p_obs
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (auto& v : layer.data()) {
     const double r = u(rng);
-    v = r < p_obstacle ? kGeomObstacle : (r < p_obstacle + p_unknown ? kGeomUnknown : kGeomTraversable);
+    v = r < p_obstacle ? kGeomObstacle
+                       : (r < p_obstacle + p_unknown ? kGeomUnknown : kGeomTraversable);
   }
   return layer;
 }

@@ -39,8 +39,7 @@ struct Scene {
 };
 
 /// Intrinsics of a D435-like colour stream at width x height with the given horizontal FOV.
-inline sim::CameraIntrinsics intrinsics(int width = 640, int height = 480,
-                                        double hfov_deg = 69.4) {
+inline sim::CameraIntrinsics intrinsics(int width = 640, int height = 480, double hfov_deg = 69.4) {
   sim::CameraIntrinsics k;
   k.width = width;
   k.height = height;
@@ -98,11 +97,11 @@ inline double castRay(const Scene& scene, const Eigen::Vector3d& o, const Eigen:
 }
 
 struct RenderOptions {
-  double max_range_m = 4.0;        ///< no return beyond (as the D435 reports 0 depth)
-  bool keep_invalid = false;       ///< emit NaN points for pixels without a return
-  double noise_sigma_base_m = 0.0; ///< depth noise sigma = base + range2 * z^2 along the ray
+  double max_range_m = 4.0;         ///< no return beyond (as the D435 reports 0 depth)
+  bool keep_invalid = false;        ///< emit NaN points for pixels without a return
+  double noise_sigma_base_m = 0.0;  ///< depth noise sigma = base + range2 * z^2 along the ray
   double noise_sigma_range2_per_m = 0.0;
-  int pixel_stride = 1;            ///< render every n-th pixel in both directions
+  int pixel_stride = 1;  ///< render every n-th pixel in both directions
 };
 
 /// The coloured cloud the camera at T_world_optical sees, in the optical frame.
@@ -131,7 +130,8 @@ inline ColoredPointCloud render(const Scene& scene, const Eigen::Isometry3d& T_w
         }
         continue;
       }
-      if (rng != nullptr && (options.noise_sigma_base_m > 0 || options.noise_sigma_range2_per_m > 0)) {
+      if (rng != nullptr &&
+          (options.noise_sigma_base_m > 0 || options.noise_sigma_range2_per_m > 0)) {
         const double z = p_optical.z();
         const double sigma = options.noise_sigma_base_m + options.noise_sigma_range2_per_m * z * z;
         p_optical *= (z + sigma * unit(*rng)) / z;
@@ -142,7 +142,8 @@ inline ColoredPointCloud render(const Scene& scene, const Eigen::Isometry3d& T_w
   }
   ColoredPointCloud cloud;
   cloud.resize(static_cast<Eigen::Index>(pts.size()));
-  for (std::size_t i = 0; i < pts.size(); ++i) cloud.points.col(static_cast<Eigen::Index>(i)) = pts[i];
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    cloud.points.col(static_cast<Eigen::Index>(i)) = pts[i];
   cloud.colors = std::move(cols);
   return cloud;
 }

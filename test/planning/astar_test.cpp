@@ -17,8 +17,7 @@ constexpr double kSqrt2 = 1.4142135623730951;
 // Brute force reference: Bellman-Ford style relaxation until nothing changes, on the same
 // eq. (20) edges and corner rule, written independently of the planner.
 std::vector<double> bruteForceCosts(const GridLayer<std::uint8_t>& free,
-                                    const GridLayer<float>& penalty, CellIndex start,
-                                    double res) {
+                                    const GridLayer<float>& penalty, CellIndex start, double res) {
   const int w = free.width(), h = free.height();
   std::vector<double> cost(free.size(), std::numeric_limits<double>::infinity());
   cost[free.offset(start)] = 0.0;
@@ -232,9 +231,7 @@ TEST(PlanPath, NeverCutsCorners) {
   EXPECT_EQ(r.cells[1], (CellIndex{0, 1}));
 
   // Both side cells blocked: no path at all (diagonal squeeze is not allowed).
-  const auto squeeze = [](CellIndex c) {
-    return (c.x == 0 && c.y == 0) || (c.x == 1 && c.y == 1);
-  };
+  const auto squeeze = [](CellIndex c) { return (c.x == 0 && c.y == 0) || (c.x == 1 && c.y == 1); };
   EXPECT_EQ(planPath({0, 0}, {1, 1}, 1.0, squeeze, zero).status, PlanStatus::kNoPath);
 }
 
@@ -371,19 +368,19 @@ TEST(PlanPath, WorksNearTheEndsOfTheIntRange) {
   EXPECT_THROW(planPath({0, kMax}, {0, kMax - 1}, 1.0, open, zero), std::invalid_argument);
   // A window whose padding ring would leave the int range is refused, naming why.
   GridAStar astar;
-  EXPECT_THROW(astar.plan({kMax - 2, 0}, {kMax - 1, 0}, 1.0, open, zero,
-                          SearchWindow{{kMax - 2, 0}, 3, 1}),
-               std::invalid_argument);
-  const PlanResult inside = astar.plan({kMax - 3, 0}, {kMax - 1, 0}, 1.0, open, zero,
-                                       SearchWindow{{kMax - 3, 0}, 3, 1});
+  EXPECT_THROW(
+      astar.plan({kMax - 2, 0}, {kMax - 1, 0}, 1.0, open, zero, SearchWindow{{kMax - 2, 0}, 3, 1}),
+      std::invalid_argument);
+  const PlanResult inside =
+      astar.plan({kMax - 3, 0}, {kMax - 1, 0}, 1.0, open, zero, SearchWindow{{kMax - 3, 0}, 3, 1});
   EXPECT_EQ(inside.status, PlanStatus::kOk);
 }
 
 TEST(PlanPath, PenaltiesNearTheLargestDoubleStillPlan) {
   const auto open = [](CellIndex c) { return c.y == 0 && c.x >= 0 && c.x <= 2; };
   for (const double dear : {1e307, 1e308, std::numeric_limits<double>::max()}) {
-    const PlanResult r = planPath({0, 0}, {1, 0}, 1.0, open, [&](CellIndex) { return dear; },
-                                  SearchWindow{{0, 0}, 3, 1});
+    const PlanResult r = planPath(
+        {0, 0}, {1, 0}, 1.0, open, [&](CellIndex) { return dear; }, SearchWindow{{0, 0}, 3, 1});
     ASSERT_EQ(r.status, PlanStatus::kOk) << dear;
     EXPECT_DOUBLE_EQ(r.cost, 1.0 + dear) << dear;
   }

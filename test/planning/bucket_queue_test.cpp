@@ -70,7 +70,7 @@ TEST(BucketQueue, KeysBeyondATooSmallSpanStayInBucketOrder) {
 // overflow heap; each advance looks at its least key only, and the order still holds.
 TEST(BucketQueue, ManyFarKeysWaitInTheOverflowHeapInOrder) {
   BucketQueue<int> queue;
-  queue.reset(1e6, 0.01);  // a window of 2.48
+  queue.reset(1e6, 0.01);                                                    // a window of 2.48
   for (int i = 0; i < 2000; ++i) queue.push(1000.0 + (i * 7919 % 2000), i);  // far, shuffled
   queue.push(0.5, -1);
   EXPECT_EQ(queue.pop(), -1);
@@ -110,7 +110,7 @@ TEST(BucketQueue, PeekSeesTheNextPopsOfThisAndTheNextBucket) {
   ASSERT_NE(queue.peek(0), nullptr);
   EXPECT_EQ(*queue.peek(0), 1);
   EXPECT_EQ(*queue.peek(1), 2);
-  EXPECT_EQ(*queue.peek(2), 3);   // the next bucket
+  EXPECT_EQ(*queue.peek(2), 3);       // the next bucket
   EXPECT_EQ(queue.peek(3), nullptr);  // two buckets on: not looked for
   EXPECT_EQ(queue.pop(), 1);
   EXPECT_EQ(*queue.peek(0), 2);

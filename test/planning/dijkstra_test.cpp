@@ -103,8 +103,7 @@ TEST(CostToAll, MaxCostLimitsTheSearch) {
 
 TEST(CostToAll, BadArgumentsThrow) {
   GridLayer<std::uint8_t> free({0, 0}, 3, 3, kCellPassable);
-  EXPECT_THROW(costToAll({0, 0}, free, GridLayer<float>({0, 0}, 2, 3), 1.0),
-               std::invalid_argument);
+  EXPECT_THROW(costToAll({0, 0}, free, GridLayer<float>({0, 0}, 2, 3), 1.0), std::invalid_argument);
   EXPECT_THROW(costToAll({0, 0}, free, GridLayer<float>({0, 0}, 3, 3, -1.f), 1.0),
                std::invalid_argument);
   EXPECT_THROW(costToAll({0, 0}, free, GridLayer<float>(), -1.0), std::invalid_argument);

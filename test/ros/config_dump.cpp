@@ -14,20 +14,22 @@ int main(int argc, char** argv) {
     return 2;
   }
   int status = 0;
-  forEachNodeConfig([&](const std::string& name, auto& settings, const std::set<std::string>& omit) {
-    YamlWriter writer(omit, table3Comments());
-    visitFields(writer, settings);
-    const std::string path = std::string(argv[1]) + "/" + name + ".yaml";
-    std::ofstream out(path);
-    out << "# " << name << " parameters (private namespace). Generated from the core's config\n"
-        << "# structs by `rosrun haptic_exploration config_dump config`; every value is the\n"
-        << "# struct's own default (Table 3 of the paper where it gives one). Edit freely: unknown\n"
-        << "# keys are warned about and invalid values stop the node naming the field.\n"
-        << writer.text();
-    if (!out) {
-      std::cerr << "cannot write " << path << "\n";
-      status = 1;
-    }
-  });
+  forEachNodeConfig(
+      [&](const std::string& name, auto& settings, const std::set<std::string>& omit) {
+        YamlWriter writer(omit, table3Comments());
+        visitFields(writer, settings);
+        const std::string path = std::string(argv[1]) + "/" + name + ".yaml";
+        std::ofstream out(path);
+        out << "# " << name << " parameters (private namespace). Generated from the core's config\n"
+            << "# structs by `rosrun haptic_exploration config_dump config`; every value is the\n"
+            << "# struct's own default (Table 3 of the paper where it gives one). Edit freely: "
+               "unknown\n"
+            << "# keys are warned about and invalid values stop the node naming the field.\n"
+            << writer.text();
+        if (!out) {
+          std::cerr << "cannot write " << path << "\n";
+          status = 1;
+        }
+      });
   return status;
 }

@@ -126,9 +126,9 @@ TEST(ParamReader, WrongTypesThrowNamingTheParameter) {
   EXPECT_THROW(reader.read("max_samples", n), ParamError);
   EXPECT_THROW(reader.read("descriptor", s), ParamError);
   EXPECT_THROW(reader.read("torque_nm", list), ParamError);
-  EXPECT_THROW(reader.read("sub", d), ParamError);        // a namespace, not a value
-  EXPECT_THROW(reader.read("sub/x/y", d), ParamError);    // a path through a leaf
-  EXPECT_TRUE(b);  // untouched on error
+  EXPECT_THROW(reader.read("sub", d), ParamError);      // a namespace, not a value
+  EXPECT_THROW(reader.read("sub/x/y", d), ParamError);  // a path through a leaf
+  EXPECT_TRUE(b);                                       // untouched on error
 }
 
 TEST(ParamReader, NonStructTreeIsRefused) {

@@ -29,23 +29,25 @@ TEST(EscapeMission, RobotWalksTheMapGrowsAndTheStackPublishesItsViews) {
   bool has_odom = false;
   std::size_t tiles = 0, full_updates = 0, paths = 0;
   std::size_t grid_cells = 0;
-  auto s1 = nh.subscribe<MissionStatus>("/explorer/status", 10, [&](const MissionStatus::ConstPtr& m) {
-    status = *m;
-    if (!has_status) first_area = m->explored_area_m2;
-    has_status = true;
-  });
-  auto s2 = nh.subscribe<nav_msgs::Odometry>("/odom", 10, [&](const nav_msgs::Odometry::ConstPtr& m) {
-    odom = *m;
-    has_odom = true;
-  });
+  auto s1 =
+      nh.subscribe<MissionStatus>("/explorer/status", 10, [&](const MissionStatus::ConstPtr& m) {
+        status = *m;
+        if (!has_status) first_area = m->explored_area_m2;
+        has_status = true;
+      });
+  auto s2 =
+      nh.subscribe<nav_msgs::Odometry>("/odom", 10, [&](const nav_msgs::Odometry::ConstPtr& m) {
+        odom = *m;
+        has_odom = true;
+      });
   auto s3 = nh.subscribe<ElevationMapUpdate>("/explorer/map_updates", 10,
                                              [&](const ElevationMapUpdate::ConstPtr& m) {
                                                tiles += m->tiles.size();
                                                full_updates += m->full ? 1 : 0;
                                              });
-  auto s4 = nh.subscribe<nav_msgs::Path>("/explorer/path", 1, [&](const nav_msgs::Path::ConstPtr& m) {
-    paths += m->poses.empty() ? 0 : 1;
-  });
+  auto s4 = nh.subscribe<nav_msgs::Path>(
+      "/explorer/path", 1,
+      [&](const nav_msgs::Path::ConstPtr& m) { paths += m->poses.empty() ? 0 : 1; });
   auto s5 = nh.subscribe<nav_msgs::OccupancyGrid>(
       "/explorer/traversability", 1,
       [&](const nav_msgs::OccupancyGrid::ConstPtr& m) { grid_cells = m->data.size(); });
@@ -62,12 +64,14 @@ TEST(EscapeMission, RobotWalksTheMapGrowsAndTheStackPublishesItsViews) {
                paths > 0 && tiles > 0;
       },
       budget);
-  ROS_INFO("mission probe: sim %.1f s, explored %.2f m^2 (from %.2f), %u haptic samples, reason "
-           "%s (%s), %zu tiles (%zu full updates), %zu paths, grid %zu cells",
-           status.mission_time_s, status.explored_area_m2, first_area, status.haptic_samples,
-           status.reason.c_str(), status.detail.c_str(), tiles, full_updates, paths, grid_cells);
+  ROS_INFO(
+      "mission probe: sim %.1f s, explored %.2f m^2 (from %.2f), %u haptic samples, reason "
+      "%s (%s), %zu tiles (%zu full updates), %zu paths, grid %zu cells",
+      status.mission_time_s, status.explored_area_m2, first_area, status.haptic_samples,
+      status.reason.c_str(), status.detail.c_str(), tiles, full_updates, paths, grid_cells);
   EXPECT_TRUE(walked) << "explored " << status.explored_area_m2 << " m^2 (want > "
-                      << min_explored_m2 << "), " << status.haptic_samples << " haptic samples, moved "
+                      << min_explored_m2 << "), " << status.haptic_samples
+                      << " haptic samples, moved "
                       << std::hypot(odom.pose.pose.position.x - x0, odom.pose.pose.position.y - y0)
                       << " m";
   EXPECT_GT(full_updates, 0u);  // a new subscriber gets the whole map

@@ -64,7 +64,7 @@ TEST_F(Robustness, BadCloudsAreDroppedWithoutHarm) {
   header.frame_id = "camera_color_optical_frame";
   cloud_pub_.publish(nodes::toPointCloud2(cloud, header));  // NaN points: skipped, rest fused
   cloud_pub_.publish(nodes::toPointCloud2(ColoredPointCloud{}, header));  // empty
-  sensor_msgs::PointCloud2 bare;  // no fields at all
+  sensor_msgs::PointCloud2 bare;                                          // no fields at all
   bare.header = header;
   cloud_pub_.publish(bare);
   sensor_msgs::PointCloud2 lying = nodes::toPointCloud2(cloud, header);

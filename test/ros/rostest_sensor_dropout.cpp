@@ -87,7 +87,8 @@ class SensorDropout : public testing::Test {
  protected:
   void SetUp() override {
     tf_.sendTransform(std::vector<geometry_msgs::TransformStamped>{
-        transform("map", "base_link", 0.5, 0.0, 0.0), transform("base_link", "bumper_link", 0.25, 0.0, 0.05),
+        transform("map", "base_link", 0.5, 0.0, 0.0),
+        transform("base_link", "bumper_link", 0.25, 0.0, 0.05),
         transform("map", "test_camera", 0.0, 0.0, 0.0)});
     status_sub_ = nh_.subscribe<MissionStatus>("/explorer/status", 10,
                                                [this](const MissionStatus::ConstPtr& m) {
@@ -99,13 +100,12 @@ class SensorDropout : public testing::Test {
                                                      ++commands_;
                                                      if (moving(*m)) ++moving_commands_;
                                                    });
-    log_sub_ = nh_.subscribe<rosgraph_msgs::Log>("/rosout", 100,
-                                                 [this](const rosgraph_msgs::Log::ConstPtr& m) {
-                                                   if (m->name == "/explorer" &&
-                                                       m->level == rosgraph_msgs::Log::WARN) {
-                                                     warnings_.push_back(m->msg);
-                                                   }
-                                                 });
+    log_sub_ = nh_.subscribe<rosgraph_msgs::Log>(
+        "/rosout", 100, [this](const rosgraph_msgs::Log::ConstPtr& m) {
+          if (m->name == "/explorer" && m->level == rosgraph_msgs::Log::WARN) {
+            warnings_.push_back(m->msg);
+          }
+        });
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/camera/depth/color/points", 2);
     force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("/bumper/force", 50);
     std_msgs::Header header;
@@ -123,16 +123,20 @@ class SensorDropout : public testing::Test {
       w.header.frame_id = "bumper_link";
       force_pub_.publish(w);
     });
-    ASSERT_TRUE(spinUntilFast([this] {
-      return statuses_ > 0 && status_.camera_alive && status_.bumper_alive && status_.decisions > 0 &&
-             status_.explored_area_m2 > 1.0;
-    }, 60.0)) << "explorer did not come up: " << status_.state << " / " << status_.detail;
+    ASSERT_TRUE(spinUntilFast(
+        [this] {
+          return statuses_ > 0 && status_.camera_alive && status_.bumper_alive &&
+                 status_.decisions > 0 && status_.explored_area_m2 > 1.0;
+        },
+        60.0))
+        << "explorer did not come up: " << status_.state << " / " << status_.detail;
   }
 
   // The node still answers: status keeps coming.
   void expectAlive(const char* after) {
     const std::size_t s = statuses_;
-    EXPECT_TRUE(spinUntilFast([&] { return statuses_ > s + 5; }, 20.0)) << "explorer silent after " << after;
+    EXPECT_TRUE(spinUntilFast([&] { return statuses_ > s + 5; }, 20.0))
+        << "explorer silent after " << after;
   }
 
   ros::NodeHandle nh_;
@@ -164,11 +168,13 @@ TEST_F(SensorDropout, ASilentBumperPausesLearningWhileExplorationGoesOn) {
   const std::uint32_t samples = status_.haptic_samples;
   moving_commands_ = 0;
   bool probed = false;
-  spinUntilFast([&] {
-    probed = probed || status_.reflex == "push_through" || status_.reflex == "sampling" ||
-             status_.reason == "probe_init" || status_.reason == "probe_entropy";
-    return false;
-  }, 3.0);
+  spinUntilFast(
+      [&] {
+        probed = probed || status_.reflex == "push_through" || status_.reflex == "sampling" ||
+                 status_.reason == "probe_init" || status_.reason == "probe_entropy";
+        return false;
+      },
+      3.0);
   EXPECT_EQ(status_.state, "running");
   EXPECT_TRUE(status_.camera_alive);
   EXPECT_FALSE(probed) << "probing with a dead bumper";
@@ -182,7 +188,8 @@ TEST_F(SensorDropout, ASilentCameraStopsTheRobotUntilCloudsComeBack) {
   camera_on_ = false;
   ASSERT_TRUE(spinUntilFast([this] { return !status_.camera_alive; }, 10.0))
       << "camera silent for " << status_.camera_silent_s << " s but reported alive";
-  EXPECT_TRUE(spinUntilFast([this] { return warned("no cloud for"); }, 5.0)) << "no warning on /rosout";
+  EXPECT_TRUE(spinUntilFast([this] { return warned("no cloud for"); }, 5.0))
+      << "no warning on /rosout";
   spinFor(0.3);  // commands already in flight
   const std::size_t commands = commands_;
   moving_commands_ = 0;

@@ -27,8 +27,9 @@ TEST(Bumper, RestsAtZeroTorqueInFreeSpace) {
 
 TEST(Bumper, WallReadsAboveFtravAndTheRobotStalls) {
   // Fast model: the wall takes the whole traction force.
-  hs::Simulator sim(worldWith("  - {name: wall, kind: rigid, position_m: [1.0, 0, 0.5], "
-                              "size_m: [0.1, 3, 1], color_rgb: [235, 235, 230]}\n"));
+  hs::Simulator sim(
+      worldWith("  - {name: wall, kind: rigid, position_m: [1.0, 0, 0.5], "
+                "size_m: [0.1, 3, 1], color_rgb: [235, 235, 230]}\n"));
   sim.setCommand({0.2, 0.0, 0.0});
   sim.advance(5.0);  // reaches the wall after ~3.9 s
   sim.takeBumperSamples();
@@ -50,9 +51,9 @@ TEST(Bumper, WallReadsAboveFtravAndTheRobotStalls) {
 }
 
 TEST(Bumper, CurtainReadsBelowFtravAndTheRobotPassesThrough) {
-  hs::Simulator sim(worldWith(
-      "  - {name: curtain, kind: cloth, position_m: [1.0, 0, 0.33], yaw_deg: 90, "
-      "size_m: [0.76, 0, 0.6], color_rgb: [110, 40, 140], mass_kg: 0.75}\n"));
+  hs::Simulator sim(
+      worldWith("  - {name: curtain, kind: cloth, position_m: [1.0, 0, 0.33], yaw_deg: 90, "
+                "size_m: [0.76, 0, 0.6], color_rgb: [110, 40, 140], mass_kg: 0.75}\n"));
   sim.setCommand({0.2, 0.0, 0.0});
   sim.advance(3.5);  // just before contact
   sim.takeBumperSamples();
@@ -137,10 +138,10 @@ TEST_P(BumperModels, WallReadsAboveFtravAndTheRobotStalls) {
 TEST_P(BumperModels, CurtainReadsBelowFtravAndTheRobotPassesThrough) {
   hs::SimulatorParams params;
   params.robot_model = GetParam();
-  hs::Simulator sim(worldWith(
-      "  - {name: curtain, kind: cloth, position_m: [1.0, 0, 0.33], yaw_deg: 90, "
-      "size_m: [0.76, 0, 0.6], color_rgb: [110, 40, 140], mass_kg: 0.75}\n"),
-                    params);
+  hs::Simulator sim(
+      worldWith("  - {name: curtain, kind: cloth, position_m: [1.0, 0, 0.33], yaw_deg: 90, "
+                "size_m: [0.76, 0, 0.6], color_rgb: [110, 40, 140], mass_kg: 0.75}\n"),
+      params);
   sim.setCommand({0.2, 0.0, 0.0});
   sim.advance(3.5);
   sim.takeBumperSamples();

@@ -2,8 +2,6 @@
 // culling and perspective-correct depth, checked against analytic values and a brute-force
 // per-pixel ray caster written here independently of the rasteriser.
 
-#include "haptic_exploration/sim/rasterizer.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +12,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "haptic_exploration/sim/rasterizer.hpp"
 
 namespace haptic_exploration::sim {
 namespace {
@@ -31,8 +31,8 @@ CameraIntrinsics smallIntrinsics(int width = 64, int height = 48) {
 }
 
 Eigen::Vector3f rayThroughPixel(const CameraIntrinsics& k, int u, int v) {
-  return Eigen::Vector3f(static_cast<float>((u - k.cx) / k.fx), static_cast<float>((v - k.cy) / k.fy),
-                         1.0f);
+  return Eigen::Vector3f(static_cast<float>((u - k.cx) / k.fx),
+                         static_cast<float>((v - k.cy) / k.fy), 1.0f);
 }
 
 Rgb8 idColor(std::size_t id) {
@@ -252,8 +252,8 @@ TEST(Rasterizer, CullsTrianglesOutsideOnePlaneOnly) {
   const CameraIntrinsics k = smallIntrinsics();
   Rasterizer r(k, 0.01f);
   r.clear(Rgb8{});
-  r.drawTriangle({0.f, 0.f, -1.f}, {1.f, 0.f, -1.f}, {0.f, 1.f, -1.f}, Rgb8{9, 9, 9});   // behind
-  r.drawTriangle({-9.f, 0.f, 1.f}, {-8.f, 0.f, 1.f}, {-9.f, 1.f, 2.f}, Rgb8{9, 9, 9});   // far left
+  r.drawTriangle({0.f, 0.f, -1.f}, {1.f, 0.f, -1.f}, {0.f, 1.f, -1.f}, Rgb8{9, 9, 9});  // behind
+  r.drawTriangle({-9.f, 0.f, 1.f}, {-8.f, 0.f, 1.f}, {-9.f, 1.f, 2.f}, Rgb8{9, 9, 9});  // far left
   EXPECT_EQ(r.stats().culled, 2u);
   // A triangle whose three vertices are all outside the frustum, each beyond a different plane,
   // while it covers the whole view: must not be culled.

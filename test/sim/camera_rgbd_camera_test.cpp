@@ -1,14 +1,14 @@
 // The simulated D435-like RGB-D camera: analytic depth of planes, noise statistics, colours,
 // near-plane clipping, back-projection, range limits, parameter validation and determinism.
 
-#include "haptic_exploration/sim/rgbd_camera.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "haptic_exploration/sim/rgbd_camera.hpp"
 
 namespace haptic_exploration::sim {
 namespace {
@@ -31,8 +31,8 @@ ColoredMesh boxMesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, Rgb8 c
     m.vertices_world.col(i) = Eigen::Vector3f((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(),
                                               (i & 4) ? hi.z() : lo.z());
   }
-  m.triangles = {0, 2, 3, 0, 3, 1,  4, 5, 7, 4, 7, 6,  0, 1, 5, 0, 5, 4,
-                 2, 6, 7, 2, 7, 3,  0, 4, 6, 0, 6, 2,  1, 3, 7, 1, 7, 5};
+  m.triangles = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                 2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
   m.triangle_colors.assign(12, color);
   return m;
 }
@@ -40,7 +40,8 @@ ColoredMesh boxMesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, Rgb8 c
 // A wall facing the camera at z = distance in the optical frame, much larger than the view.
 ColoredMesh frontWall(float distance, Rgb8 color) {
   const float s = 10.0f * distance;
-  return quadMesh({-s, -s, distance}, {s, -s, distance}, {s, s, distance}, {-s, s, distance}, color);
+  return quadMesh({-s, -s, distance}, {s, -s, distance}, {s, s, distance}, {-s, s, distance},
+                  color);
 }
 
 RgbdCameraParams noiseless() {
@@ -62,7 +63,8 @@ Eigen::Isometry3d forwardCamera(const Eigen::Vector3d& position) {
 }
 
 std::size_t pixel(const CameraIntrinsics& k, int u, int v) {
-  return static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width) + static_cast<std::size_t>(u);
+  return static_cast<std::size_t>(v) * static_cast<std::size_t>(k.width) +
+         static_cast<std::size_t>(u);
 }
 
 TEST(RgbdCamera, IntrinsicsFollowTheFieldOfView) {
@@ -79,8 +81,8 @@ TEST(RgbdCamera, IntrinsicsFollowTheFieldOfView) {
 
 TEST(RgbdCamera, PlaneAtKnownDistanceGivesItsDistanceAsDepthEverywhere) {
   RgbdCamera camera(noiseless());
-  const RgbdFrame frame = camera.render({frontWall(2.0f, Rgb8{200, 200, 200})},
-                                        Eigen::Isometry3d::Identity(), 1.25);
+  const RgbdFrame frame =
+      camera.render({frontWall(2.0f, Rgb8{200, 200, 200})}, Eigen::Isometry3d::Identity(), 1.25);
   EXPECT_DOUBLE_EQ(frame.stamp_s, 1.25);
   ASSERT_EQ(frame.depth_m.size(), 320u * 240u);
   ASSERT_EQ(frame.color.size(), 320u * 240u);
@@ -207,8 +209,8 @@ TEST(RgbdCamera, ObliquePlaneDepthMatchesTheRayPlaneIntersection) {
       const Eigen::Vector3d ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);  // z = 1
       const double z_wall = d_wall / n_wall.cast<double>().dot(ray);
       const Eigen::Vector3d p_wall = z_wall * ray;
-      const bool on_wall = z_wall > 0 && std::abs(p_wall.x() * c40) <= 2.0 &&
-                           p_wall.y() >= -3.0 && p_wall.y() <= 0.5;
+      const bool on_wall = z_wall > 0 && std::abs(p_wall.x() * c40) <= 2.0 && p_wall.y() >= -3.0 &&
+                           p_wall.y() <= 0.5;
       const double z_floor = ray.y() > 0 ? 0.5 / ray.y() : 1e9;
       const double z_true = on_wall ? std::min(z_wall, z_floor) : z_floor;
       const float d = frame.depth_m[pixel(k, u, v)];
@@ -241,9 +243,8 @@ TEST(RgbdCamera, ColoursOfKnownObjectsAppearWhereExpected) {
   RgbdCamera camera(noiseless());
   const Rgb8 white{255, 255, 255}, brown{139, 90, 43}, purple{128, 0, 128};
   const std::vector<ColoredMesh> scene = {
-      frontWall(3.5f, white),
-      boxMesh({-1.2f, -0.4f, 2.0f}, {-0.6f, 0.4f, 2.6f}, brown),  // left
-      boxMesh({0.6f, -0.4f, 2.0f}, {1.2f, 0.4f, 2.6f}, purple)};  // right
+      frontWall(3.5f, white), boxMesh({-1.2f, -0.4f, 2.0f}, {-0.6f, 0.4f, 2.6f}, brown),  // left
+      boxMesh({0.6f, -0.4f, 2.0f}, {1.2f, 0.4f, 2.6f}, purple)};                          // right
   const RgbdFrame frame = camera.render(scene, Eigen::Isometry3d::Identity(), 0.0);
   const CameraIntrinsics& k = frame.intrinsics;
   const auto project = [&](float x, float y, float z) {
@@ -291,9 +292,10 @@ TEST(RgbdCamera, LightingVariesTheSameMaterialWithOrientation) {
   RgbdCameraParams defaults = noiseless();
   defaults.lighting_enabled = true;
   RgbdCamera lit(defaults);
-  const RgbdFrame floor = lit.render({quadMesh({-10.f, -10.f, 0.f}, {10.f, -10.f, 0.f}, {10.f, 10.f, 0.f},
-                                               {-10.f, 10.f, 0.f}, Rgb8{200, 100, 0})},
-                                     forwardCamera({0.0, 0.0, 0.3}), 0.0);
+  const RgbdFrame floor =
+      lit.render({quadMesh({-10.f, -10.f, 0.f}, {10.f, -10.f, 0.f}, {10.f, 10.f, 0.f},
+                           {-10.f, 10.f, 0.f}, Rgb8{200, 100, 0})},
+                 forwardCamera({0.0, 0.0, 0.3}), 0.0);
   const double k_floor = 0.75 + 0.25 / std::sqrt(0.09 + 0.04 + 1.0);
   EXPECT_EQ(floor.color[pixel(k, 160, 200)],
             (Rgb8{static_cast<std::uint8_t>(std::lround(200 * k_floor)),
@@ -396,8 +398,9 @@ TEST(RgbdCamera, OutOfRangeReturnsZeroDepthAndNoPoint) {
 
 TEST(RgbdCamera, GeometryBehindTheCameraIsCulled) {
   RgbdCamera camera(noiseless());
-  const RgbdFrame frame = camera.render({boxMesh({-1.f, -1.f, -3.f}, {1.f, 1.f, -2.f}, Rgb8{9, 9, 9})},
-                                        Eigen::Isometry3d::Identity(), 0.0);
+  const RgbdFrame frame =
+      camera.render({boxMesh({-1.f, -1.f, -3.f}, {1.f, 1.f, -2.f}, Rgb8{9, 9, 9})},
+                    Eigen::Isometry3d::Identity(), 0.0);
   EXPECT_EQ(camera.lastStats().culled, 12u);
   EXPECT_EQ(frame.cloud_optical.size(), 0);
 }
@@ -411,7 +414,8 @@ ColoredMesh cloth(float z0, float bulge, Rgb8 color) {
   for (int j = 0; j < nv; ++j) {
     for (int i = 0; i < nu; ++i) {
       const float s = static_cast<float>(i) / (nu - 1), t = static_cast<float>(j) / (nv - 1);
-      const float bump = bulge * std::sin(static_cast<float>(M_PI) * s) * std::sin(static_cast<float>(M_PI) * t);
+      const float bump =
+          bulge * std::sin(static_cast<float>(M_PI) * s) * std::sin(static_cast<float>(M_PI) * t);
       m.vertices_world.col(j * nu + i) = Eigen::Vector3f(-0.5f + s, -0.3f + 0.6f * t, z0 - bump);
     }
   }
@@ -435,8 +439,9 @@ TEST(RgbdCamera, ClothAppearsAsItDeformsAndFromBothSides) {
   EXPECT_EQ(flat.color[centre], purple);
   EXPECT_NEAR(flat.depth_m[centre], 1.0f, 1e-3f);
   // The same mesh with its nodes moved: the image follows the new vertex positions.
-  const RgbdFrame pushed = camera.render({frontWall(3.0f, Rgb8{1, 1, 1}), cloth(1.0f, 0.3f, purple)},
-                                         Eigen::Isometry3d::Identity(), 0.1);
+  const RgbdFrame pushed =
+      camera.render({frontWall(3.0f, Rgb8{1, 1, 1}), cloth(1.0f, 0.3f, purple)},
+                    Eigen::Isometry3d::Identity(), 0.1);
   EXPECT_NEAR(pushed.depth_m[centre], 0.7f, 0.01f);  // the bulge's apex, between nodes
   // Seen from behind (camera turned around, cloth behind it): two-sided, so still drawn.
   Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
@@ -497,8 +502,9 @@ TEST(RgbdCamera, MalformedMeshThrowsNamingTheMesh) {
 }
 
 TEST(RgbdCamera, SameSeedGivesTheSameFramesAndOtherSeedsDiffer) {
-  const std::vector<ColoredMesh> scene = {frontWall(2.5f, Rgb8{100, 100, 100}),
-                                          boxMesh({-0.5f, -0.5f, 1.5f}, {0.5f, 0.5f, 2.f}, Rgb8{200, 0, 0})};
+  const std::vector<ColoredMesh> scene = {
+      frontWall(2.5f, Rgb8{100, 100, 100}),
+      boxMesh({-0.5f, -0.5f, 1.5f}, {0.5f, 0.5f, 2.f}, Rgb8{200, 0, 0})};
   RgbdCameraParams params;
   RgbdCamera a(params), b(params);
   params.seed = 2;

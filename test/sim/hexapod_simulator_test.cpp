@@ -171,10 +171,10 @@ TEST(HexapodSimulator, CameraLooksForwardAndSlightlyDownFrom25cm) {
   hs::Simulator sim(worldWith("  []\n"));
   const Eigen::Isometry3d T = sim.T_base_camera_optical();
   const Eigen::Vector3d optical_z_in_base = T.linear().col(2);
-  EXPECT_GT(optical_z_in_base.x(), 0.9);                                  // forward
+  EXPECT_GT(optical_z_in_base.x(), 0.9);                                      // forward
   EXPECT_NEAR(std::asin(-optical_z_in_base.z()), 15.0 * M_PI / 180.0, 1e-9);  // 15 deg down
-  EXPECT_NEAR(T.linear().col(0).y(), -1.0, 1e-9);                         // x right
-  EXPECT_LT(T.linear().col(1).z(), -0.9);                                 // y down
+  EXPECT_NEAR(T.linear().col(0).y(), -1.0, 1e-9);                             // x right
+  EXPECT_LT(T.linear().col(1).z(), -0.9);                                     // y down
   EXPECT_NEAR(sim.cameraPose().translation().z(), 0.25, 1e-6);
 }
 
@@ -222,7 +222,7 @@ TEST(HexapodSimulator, WalksFromTheOfficeThroughTheCurtainIntoSection2) {
   }
   peak = sim_test::maxMovingMean(all, 30);
   EXPECT_EQ(world.sectionAt(sim.T_world_base().translation().head<2>()), 1);
-  EXPECT_GT(peak, 0.08);                              // the curtain was felt
-  EXPECT_LT(sim_test::table4Force_N(peak), 2.0);      // and read as traversable
+  EXPECT_GT(peak, 0.08);                          // the curtain was felt
+  EXPECT_LT(sim_test::table4Force_N(peak), 2.0);  // and read as traversable
   EXPECT_GT(sim.clothMaxDisplacement_m("curtain_room_exit"), 0.0);
 }

@@ -53,7 +53,7 @@ TEST(WorldLoader, ArenaIndoorHasThreeSectionsAndTwoPurpleCurtains) {
     ++cloths;
     EXPECT_GT(o.color.r, o.color.g);  // purple: red and blue over green
     EXPECT_GT(o.color.b, o.color.g);
-    EXPECT_LT(o.push_force_N, 2.0);   // below F_trav: traversable
+    EXPECT_LT(o.push_force_N, 2.0);  // below F_trav: traversable
   }
   EXPECT_EQ(cloths, 2);
   // The robot starts in section 1; the sections do not overlap.
@@ -138,7 +138,8 @@ TEST(WorldLoader, UnknownKindAndYamlSyntaxErrorsGiveLines) {
   const std::string kind = loadError(
       "robot_start: {position_m: [0, 0]}\n"
       "objects:\n"
-      "  - {name: c, kind: jelly, position_m: [1, 0, 0.3], size_m: [1, 1, 1], color_rgb: [0, 0, 0]}\n");
+      "  - {name: c, kind: jelly, position_m: [1, 0, 0.3], size_m: [1, 1, 1], color_rgb: [0, 0, "
+      "0]}\n");
   EXPECT_NE(kind.find("objects[0].kind"), std::string::npos) << kind;
   EXPECT_NE(kind.find("line 3"), std::string::npos) << kind;
   const std::string syntax = loadError("robot_start: {position_m: [0, 0]\nobjects: [\n");

@@ -1,3 +1,5 @@
+#include "common/mission_recorder.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "common/mission_recorder.hpp"
 #include "common/mission_report.hpp"
 #include "haptic_exploration/sim/world_loader.hpp"
 
@@ -20,9 +21,9 @@ MissionRecorder arenaRecorder(MissionRecorderParams params = {}) {
 TEST(MissionRecorder, RecordsOnTheRecordPeriodGridAndOnceAfterAGap) {
   MissionRecorder recorder = arenaRecorder();
   const Explorer explorer;
-  EXPECT_NE(recorder.record(explorer, 0.1), nullptr);   // the first call always records
+  EXPECT_NE(recorder.record(explorer, 0.1), nullptr);  // the first call always records
   EXPECT_EQ(recorder.record(explorer, 0.5), nullptr);
-  EXPECT_NE(recorder.record(explorer, 1.0), nullptr);   // t = 1 s of the grid 0, 1, 2, ...
+  EXPECT_NE(recorder.record(explorer, 1.0), nullptr);  // t = 1 s of the grid 0, 1, 2, ...
   EXPECT_EQ(recorder.record(explorer, 1.9), nullptr);
   // A ROS node that lagged from 2 s to 5.3 s records once and resumes a period later.
   EXPECT_NE(recorder.record(explorer, 5.3), nullptr);
@@ -97,7 +98,8 @@ TEST(MissionReport, ContextNamesTheDriverAndTheMode) {
   context.learning = false;
   context.seed = 9;
   context.driver = "ros";
-  const std::string out = (std::filesystem::temp_directory_path() / "he_report_context_test").string();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "he_report_context_test").string();
   std::filesystem::remove_all(out);
   const std::vector<std::string> files = writeMissionReport(context, explorer, result, out);
   // No map yet: report.json and the four time-series figures.

@@ -1,3 +1,5 @@
+#include "common/mission_runner.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -6,8 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-
-#include "common/mission_runner.hpp"
 
 namespace haptic_exploration::tools {
 namespace {
@@ -25,9 +25,10 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
   const MissionResult result = runner.run();
   EXPECT_EQ(result.finished_reason, "max_sim_time");
   EXPECT_NEAR(result.sim_time_s, 30.0, 0.2);
-  EXPECT_GT(result.camera_frames, 140u);      // 5 Hz
-  EXPECT_GT(result.bumper_readings, 8900u);   // 300 Hz
-  EXPECT_GT(result.explored_area_m2, 3.0);    // the office is ~12 m^2; the first look-around sees much
+  EXPECT_GT(result.camera_frames, 140u);     // 5 Hz
+  EXPECT_GT(result.bumper_readings, 8900u);  // 300 Hz
+  EXPECT_GT(result.explored_area_m2,
+            3.0);  // the office is ~12 m^2; the first look-around sees much
   EXPECT_LE(result.explored_fraction, 1.0);
   ASSERT_EQ(result.sections.size(), 3u);
   EXPECT_GT(result.sections[0].explored_area_m2, result.sections[2].explored_area_m2);
@@ -46,8 +47,9 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
   EXPECT_NEAR(runner.explorer().params().max_explore_distance_m, std::hypot(13.0, 1.0), 1e-9);
 
   // Per process: several checkouts may run their tests at once.
-  const std::string out = (std::filesystem::temp_directory_path() /
-                           ("he_mission_test_" + std::to_string(::getpid()))).string();
+  const std::string out =
+      (std::filesystem::temp_directory_path() / ("he_mission_test_" + std::to_string(::getpid())))
+          .string();
   std::filesystem::remove_all(out);
   const std::vector<std::string> files = writeMissionReport(runner, result, out);
   EXPECT_GE(files.size(), 10u);
@@ -72,7 +74,8 @@ TEST(MissionRunner, SameSeedSameMission) {
   EXPECT_EQ(ra.explored_area_m2, rb.explored_area_m2);
   EXPECT_EQ(ra.bumper_readings, rb.bumper_readings);
   EXPECT_EQ(a.simulator().T_world_base().matrix(), b.simulator().T_world_base().matrix());
-  EXPECT_EQ(a.explorer().terrain().map().observedCells(), b.explorer().terrain().map().observedCells());
+  EXPECT_EQ(a.explorer().terrain().map().observedCells(),
+            b.explorer().terrain().map().observedCells());
 }
 
 TEST(MissionRunner, BadInputsAreNamed) {

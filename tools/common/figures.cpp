@@ -13,7 +13,7 @@ namespace {
 
 constexpr int kMarginLeft = 80;
 constexpr int kMarginRight = 190;  // room for the legend
-constexpr int kMarginTop = 56;  // title, then the y-axis label below it
+constexpr int kMarginTop = 56;     // title, then the y-axis label below it
 constexpr int kMarginBottom = 60;
 const cv::Scalar kInk(40, 40, 40);
 const cv::Scalar kGrid(220, 220, 220);
@@ -255,7 +255,8 @@ cv::Mat withColorBar(const cv::Mat& image, const std::string& label, double min,
   const int w = std::max(100, image.cols - 140);
   for (int i = 0; i < w; ++i) {
     const cv::Vec3b c = colorScale(static_cast<double>(i) / (w - 1));
-    cv::line(out, {x0 + i, image.rows + 8}, {x0 + i, image.rows + 24}, cv::Scalar(c[0], c[1], c[2]));
+    cv::line(out, {x0 + i, image.rows + 8}, {x0 + i, image.rows + 24},
+             cv::Scalar(c[0], c[1], c[2]));
   }
   putText(out, formatTick(min), {x0, image.rows + 42}, 0.42);
   putText(out, formatTick(max), {x0 + w - 30, image.rows + 42}, 0.42);

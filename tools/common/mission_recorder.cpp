@@ -8,7 +8,8 @@
 namespace haptic_exploration::tools {
 
 std::string MissionRecorderParams::validate() const {
-  if (!(record_period_s > 0.0) || !std::isfinite(record_period_s)) return "record_period_s must be > 0";
+  if (!(record_period_s > 0.0) || !std::isfinite(record_period_s))
+    return "record_period_s must be > 0";
   if (!(section_explored_fraction > 0.0 && section_explored_fraction <= 1.0)) {
     return "section_explored_fraction must be in (0, 1]";
   }
@@ -61,7 +62,8 @@ void MissionRecorder::exploredAreas(const Explorer& explorer, MissionResult& res
   std::vector<double> explored(world_.sections.size(), 0.0);
   map.forEachCell([&](CellIndex c, const ElevationCell&) {
     const Eigen::Vector2d center = map.cellCenter(c);
-    const Eigen::Vector2d p_world = (T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0)).head<2>();
+    const Eigen::Vector2d p_world =
+        (T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0)).head<2>();
     const int s = world_.sectionAt(p_world);
     if (s < 0 || world_.insideRigidFootprint(p_world)) return;
     explored[static_cast<std::size_t>(s)] += cell_area;
@@ -152,7 +154,7 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
     if (wall) continue;
     ObjectResult r;
     r.name = o.name;
-    r.kind = o.kind == sim::ObjectKind::kRigid ? "rigid"
+    r.kind = o.kind == sim::ObjectKind::kRigid   ? "rigid"
              : o.kind == sim::ObjectKind::kCloth ? "cloth"
                                                  : "stalks";
     r.push_force_N = o.push_force_N;
@@ -179,7 +181,8 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
     const auto mean = [&](double sum, std::size_t n) { return n > 0 ? sum / n : nan; };
     r.mean_predicted_force_N = mean(force_sum, r.predicted_cells);
     r.mean_entropy_nat = mean(entropy_sum, r.predicted_cells);
-    r.traversable_fraction = r.predicted_cells > 0 ? static_cast<double>(traversable) / r.predicted_cells : 0.0;
+    r.traversable_fraction =
+        r.predicted_cells > 0 ? static_cast<double>(traversable) / r.predicted_cells : 0.0;
     r.mean_haptic_force_N = mean(haptic_sum, r.haptic_cells);
     result.objects.push_back(r);
   }

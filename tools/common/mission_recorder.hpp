@@ -40,9 +40,9 @@ struct SectionResult {
 /// cells whose centre lies in the object's footprint (grown by one cell).
 struct ObjectResult {
   std::string name;
-  std::string kind;                 ///< "rigid", "cloth" or "stalks"
-  double push_force_N = 0.0;        ///< the world's ground truth (NaN if not given)
-  std::size_t predicted_cells = 0;  ///< apparent obstacles with a prediction (eq. 12)
+  std::string kind;                     ///< "rigid", "cloth" or "stalks"
+  double push_force_N = 0.0;            ///< the world's ground truth (NaN if not given)
+  std::size_t predicted_cells = 0;      ///< apparent obstacles with a prediction (eq. 12)
   double mean_predicted_force_N = 0.0;  ///< over predicted_cells (NaN if none)
   double traversable_fraction = 0.0;    ///< of predicted_cells with mu_F <= F_trav
   double mean_entropy_nat = 0.0;        ///< over predicted_cells (NaN if none)
@@ -63,7 +63,7 @@ struct MissionResult {
   std::vector<SectionResult> sections;
   std::size_t haptic_samples = 0;  ///< bumper readings fused into the haptic model
   std::size_t haptic_cells = 0;
-  std::size_t samplings = 0;       ///< sampling reflexes triggered
+  std::size_t samplings = 0;  ///< sampling reflexes triggered
   std::size_t decisions = 0;
   std::size_t camera_frames = 0;
   std::size_t bumper_readings = 0;

@@ -1,10 +1,10 @@
 // report.json and the PNG figures of a mission: maps as in Fig. 3-4 and 7-9, explored area vs
 // time, and the evolution of the predictions (Fig. 11) and of their entropies (Fig. 12).
 
+#include "common/mission_report.hpp"
+
 #include <cmath>
 #include <nlohmann/json.hpp>
-
-#include "common/mission_report.hpp"
 
 #include "common/figures.hpp"
 #include "common/mission_runner.hpp"
@@ -14,11 +14,11 @@ namespace haptic_exploration::tools {
 namespace {
 
 const cv::Vec3b kUnknown(225, 225, 225);
-const cv::Vec3b kFree(90, 190, 90);           // green: traversable (Fig. 3b)
-const cv::Vec3b kObstacle(60, 60, 215);       // red: untraversable obstacle
-const cv::Vec3b kTooClose(60, 215, 235);      // yellow: too close to an obstacle
+const cv::Vec3b kFree(90, 190, 90);               // green: traversable (Fig. 3b)
+const cv::Vec3b kObstacle(60, 60, 215);           // red: untraversable obstacle
+const cv::Vec3b kTooClose(60, 215, 235);          // yellow: too close to an obstacle
 const cv::Vec3b kPassableObstacle(220, 140, 40);  // blue: apparent obstacle learned traversable
-const cv::Vec3b kGround(235, 215, 170);       // light blue ground (Fig. 3a)
+const cv::Vec3b kGround(235, 215, 170);           // light blue ground (Fig. 3a)
 const cv::Vec3b kRobot(0, 0, 0);
 const cv::Vec3b kPath(200, 60, 200);
 
@@ -40,8 +40,9 @@ struct MapFigure {
     return renderMap(
         title, g.width(), g.height(), layers.resolution_m,
         [&](int col, int row) {
-          const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(g.width()) +
-                                static_cast<std::size_t>(col);
+          const std::size_t i =
+              static_cast<std::size_t>(row) * static_cast<std::size_t>(g.width()) +
+              static_cast<std::size_t>(col);
           return marks[i] ? overlay_color : color(i);
         },
         legend, g.width() > 250 ? 2 : 4);
@@ -49,9 +50,13 @@ struct MapFigure {
 };
 
 nlohmann::json summaryJson(const PredictionSummary& p) {
-  return {{"obstacle_cells", p.obstacle_cells}, {"haptic_cells", p.haptic_cells},
-          {"training_samples", p.training_samples}, {"sure", p.sure}, {"unsure", p.unsure},
-          {"traversable", p.traversable}, {"untraversable", p.untraversable}};
+  return {{"obstacle_cells", p.obstacle_cells},
+          {"haptic_cells", p.haptic_cells},
+          {"training_samples", p.training_samples},
+          {"sure", p.sure},
+          {"unsure", p.unsure},
+          {"traversable", p.traversable},
+          {"untraversable", p.untraversable}};
 }
 
 }  // namespace
@@ -76,9 +81,11 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   nlohmann::json sections = nlohmann::json::array();
   for (const SectionResult& s : result.sections) {
     if (s.explored) explored_names.push_back(s.name);
-    sections.push_back({{"name", s.name}, {"reachable_area_m2", s.reachable_area_m2},
+    sections.push_back({{"name", s.name},
+                        {"reachable_area_m2", s.reachable_area_m2},
                         {"explored_area_m2", s.explored_area_m2},
-                        {"explored_fraction", s.reachable_area_m2 > 0 ? s.explored_area_m2 / s.reachable_area_m2 : 0.0},
+                        {"explored_fraction",
+                         s.reachable_area_m2 > 0 ? s.explored_area_m2 / s.reachable_area_m2 : 0.0},
                         {"explored", s.explored}});
   }
   report["sections_explored"] = explored_names;
@@ -91,14 +98,19 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   report["bumper_readings"] = result.bumper_readings;
   report["sim_time_s"] = result.sim_time_s;
   report["wall_time_s"] = result.wall_time_s;
-  report["real_time_factor"] = result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0;
+  report["real_time_factor"] =
+      result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0;
   report["finished_reason"] = result.finished_reason;
   report["finished_detail"] = result.finished_detail;
   // NaN is not JSON: objects without such cells report null.
-  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  const auto number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
   nlohmann::json objects = nlohmann::json::array();
   for (const ObjectResult& o : result.objects) {
-    objects.push_back({{"name", o.name}, {"kind", o.kind}, {"push_force_N", number(o.push_force_N)},
+    objects.push_back({{"name", o.name},
+                       {"kind", o.kind},
+                       {"push_force_N", number(o.push_force_N)},
                        {"predicted_cells", o.predicted_cells},
                        {"mean_predicted_force_N", number(o.mean_predicted_force_N)},
                        {"traversable_fraction", o.traversable_fraction},
@@ -110,9 +122,12 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   report["final_predictions"] = summaryJson(explorer.terrain().predictionSummary());
   nlohmann::json series = nlohmann::json::array();
   for (const MissionSample& s : result.series) {
-    series.push_back({{"sim_time_s", s.sim_time_s}, {"explored_area_m2", s.explored_area_m2},
-                      {"observed_area_m2", s.observed_area_m2}, {"reason", s.reason},
-                      {"reflex", s.reflex}, {"haptic_readings", s.haptic_readings},
+    series.push_back({{"sim_time_s", s.sim_time_s},
+                      {"explored_area_m2", s.explored_area_m2},
+                      {"observed_area_m2", s.observed_area_m2},
+                      {"reason", s.reason},
+                      {"reflex", s.reflex},
+                      {"haptic_readings", s.haptic_readings},
                       {"predictions", summaryJson(s.predictions)}});
   }
   report["series"] = series;
@@ -138,74 +153,107 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
     }
     // Fig. 3b / 7-9a: traversability with the learned passable obstacles (Fig. 1's blue).
     written.push_back(path("traversability.png"));
-    writePng(written.back(), fig.render(
-        "Traversability (eq. 4): free, obstacle, too close, learned passable; path and robot",
-        [&](std::size_t i) {
-          if (geo[i] == kGeomUnknown) return kUnknown;
-          if (trav[i] == 0) return kObstacle;
-          if (geo[i] == kGeomObstacle) return kPassableObstacle;
-          if (!layers.too_close.empty() && layers.too_close.data()[i]) return kTooClose;
-          return kFree;
-        },
-        {{"unknown", kUnknown}, {"traversable", kFree}, {"obstacle", kObstacle},
-         {"too close", kTooClose}, {"obstacle, passable", kPassableObstacle}, {"path / robot", kPath}},
-        path_cells));
+    writePng(
+        written.back(),
+        fig.render(
+            "Traversability (eq. 4): free, obstacle, too close, learned passable; path and robot",
+            [&](std::size_t i) {
+              if (geo[i] == kGeomUnknown) return kUnknown;
+              if (trav[i] == 0) return kObstacle;
+              if (geo[i] == kGeomObstacle) return kPassableObstacle;
+              if (!layers.too_close.empty() && layers.too_close.data()[i]) return kTooClose;
+              return kFree;
+            },
+            {{"unknown", kUnknown},
+             {"traversable", kFree},
+             {"obstacle", kObstacle},
+             {"too close", kTooClose},
+             {"obstacle, passable", kPassableObstacle},
+             {"path / robot", kPath}},
+            path_cells));
     // Fig. 3a / 7-9c: colour features of the obstacles, ground in light blue.
     written.push_back(path("color_features.png"));
-    writePng(written.back(), fig.render(
-        "Coloured elevation map: obstacle colours (ground light blue)",
-        [&](std::size_t i) {
-          if (geo[i] == kGeomUnknown) return kUnknown;
-          if (geo[i] == kGeomTraversable) return kGround;
-          const Rgb8 c = layers.color.data()[i];
-          return cv::Vec3b(c.b, c.g, c.r);
-        },
-        {{"unknown", kUnknown}, {"ground", kGround}}));
+    writePng(written.back(),
+             fig.render("Coloured elevation map: obstacle colours (ground light blue)",
+                        [&](std::size_t i) {
+                          if (geo[i] == kGeomUnknown) return kUnknown;
+                          if (geo[i] == kGeomTraversable) return kGround;
+                          const Rgb8 c = layers.color.data()[i];
+                          return cv::Vec3b(c.b, c.g, c.r);
+                        },
+                        {{"unknown", kUnknown}, {"ground", kGround}}));
     // Elevation.
     float zmax = 0.05f;
     for (float z : layers.elevation.data()) {
       if (std::isfinite(z)) zmax = std::max(zmax, z);
     }
     written.push_back(path("elevation.png"));
-    writePng(written.back(), withColorBar(fig.render("Elevation [m]", [&](std::size_t i) {
-      return valid(layers.elevation, i) ? colorScale(layers.elevation.data()[i] / zmax) : kUnknown;
-    }, {{"unknown", kUnknown}}), "elevation [m]", 0.0, zmax));
+    writePng(written.back(),
+             withColorBar(fig.render("Elevation [m]",
+                                     [&](std::size_t i) {
+                                       return valid(layers.elevation, i)
+                                                  ? colorScale(layers.elevation.data()[i] / zmax)
+                                                  : kUnknown;
+                                     },
+                                     {{"unknown", kUnknown}}),
+                          "elevation [m]", 0.0, zmax));
     // Fig. 4a: measured force.
     written.push_back(path("haptic_force.png"));
-    writePng(written.back(), withColorBar(fig.render("Measured force to pass through [N] (Fig. 4a)",
-        [&](std::size_t i) {
-          if (valid(layers.haptic_force, i)) {
-            return colorScale(std::log10(1.0 + layers.haptic_force.data()[i]) / 2.0);
-          }
-          return geo[i] == kGeomUnknown ? kUnknown : cv::Vec3b(250, 250, 250);
-        }, {{"unknown", kUnknown}}), "log10(1 + F) [N]", 0.0, 2.0));
+    writePng(written.back(),
+             withColorBar(fig.render("Measured force to pass through [N] (Fig. 4a)",
+                                     [&](std::size_t i) {
+                                       if (valid(layers.haptic_force, i)) {
+                                         return colorScale(
+                                             std::log10(1.0 + layers.haptic_force.data()[i]) / 2.0);
+                                       }
+                                       return geo[i] == kGeomUnknown ? kUnknown
+                                                                     : cv::Vec3b(250, 250, 250);
+                                     },
+                                     {{"unknown", kUnknown}}),
+                          "log10(1 + F) [N]", 0.0, 2.0));
     // Fig. 4b: predicted force.
     written.push_back(path("predicted_force.png"));
-    writePng(written.back(), withColorBar(fig.render("Predicted force to pass through [N] (Fig. 4b)",
-        [&](std::size_t i) {
-          if (valid(layers.predicted_force, i)) {
-            return colorScale(std::log10(1.0 + std::max(0.f, layers.predicted_force.data()[i])) / 2.0);
-          }
-          return geo[i] == kGeomUnknown ? kUnknown : cv::Vec3b(250, 250, 250);
-        }, {{"unknown", kUnknown}}), "log10(1 + mu_F) [N]", 0.0, 2.0));
+    writePng(
+        written.back(),
+        withColorBar(
+            fig.render("Predicted force to pass through [N] (Fig. 4b)",
+                       [&](std::size_t i) {
+                         if (valid(layers.predicted_force, i)) {
+                           return colorScale(
+                               std::log10(1.0 + std::max(0.f, layers.predicted_force.data()[i])) /
+                               2.0);
+                         }
+                         return geo[i] == kGeomUnknown ? kUnknown : cv::Vec3b(250, 250, 250);
+                       },
+                       {{"unknown", kUnknown}}),
+            "log10(1 + mu_F) [N]", 0.0, 2.0));
     // Fig. 4c: differential entropy.
     written.push_back(path("prediction_entropy.png"));
-    writePng(written.back(), withColorBar(fig.render("Differential entropy of prediction [nat] (Fig. 4c)",
-        [&](std::size_t i) {
-          if (valid(layers.predicted_entropy, i)) {
-            return colorScale((layers.predicted_entropy.data()[i] - kEntropyMin) / (kEntropyMax - kEntropyMin));
-          }
-          return geo[i] == kGeomUnknown ? kUnknown : cv::Vec3b(250, 250, 250);
-        }, {{"unknown", kUnknown}}), "entropy [nat]", kEntropyMin, kEntropyMax));
+    writePng(written.back(),
+             withColorBar(fig.render("Differential entropy of prediction [nat] (Fig. 4c)",
+                                     [&](std::size_t i) {
+                                       if (valid(layers.predicted_entropy, i)) {
+                                         return colorScale(
+                                             (layers.predicted_entropy.data()[i] - kEntropyMin) /
+                                             (kEntropyMax - kEntropyMin));
+                                       }
+                                       return geo[i] == kGeomUnknown ? kUnknown
+                                                                     : cv::Vec3b(250, 250, 250);
+                                     },
+                                     {{"unknown", kUnknown}}),
+                          "entropy [nat]", kEntropyMin, kEntropyMax));
     // Fig. 3c: information gain of the geometric model.
     float imax = 1e-3f;
     for (float v : layers.information_gain.data()) imax = std::max(imax, v);
     written.push_back(path("information_gain.png"));
-    writePng(written.back(), withColorBar(fig.render("Information gain I_model (eq. 8) (Fig. 3c)",
-        [&](std::size_t i) {
-          if (geo[i] == kGeomUnknown) return kUnknown;
-          return colorScale(layers.information_gain.data()[i] / imax);
-        }, {{"unknown", kUnknown}}), "I_model", 0.0, imax));
+    writePng(written.back(),
+             withColorBar(fig.render("Information gain I_model (eq. 8) (Fig. 3c)",
+                                     [&](std::size_t i) {
+                                       if (geo[i] == kGeomUnknown) return kUnknown;
+                                       return colorScale(layers.information_gain.data()[i] / imax);
+                                     },
+                                     {{"unknown", kUnknown}}),
+                          "I_model", 0.0, imax));
   }
 
   // ---- time series ----
@@ -231,25 +279,32 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
     times.push_back(s.sim_time_s);
     histograms.push_back(s.entropy_histogram);
   }
-  PlotSeries reachable{"reachable floor", {0.0, result.sim_time_s}, {result.reachable_area_m2, result.reachable_area_m2},
+  PlotSeries reachable{"reachable floor",
+                       {0.0, result.sim_time_s},
+                       {result.reachable_area_m2, result.reachable_area_m2},
                        cv::Scalar(120, 120, 120)};
   written.push_back(path("explored_area.png"));
   writePng(written.back(), renderLinePlot({"Explored area vs time", "sim time [s]", "area [m^2]"},
                                           {explored, observed, reachable}));
   written.push_back(path("prediction_certainty.png"));
-  writePng(written.back(), renderStackedPlot({"Predictions of apparent obstacles: sure vs unsure (Fig. 11)",
-                                              "sim time [s]", "fraction of cells"}, {sure, unsure}));
+  writePng(written.back(),
+           renderStackedPlot({"Predictions of apparent obstacles: sure vs unsure (Fig. 11)",
+                              "sim time [s]", "fraction of cells"},
+                             {sure, unsure}));
   written.push_back(path("prediction_traversability.png"));
   writePng(written.back(), renderStackedPlot({"Predictions: traversable vs untraversable (Fig. 11)",
-                                              "sim time [s]", "fraction of cells"}, {trav, untrav}));
+                                              "sim time [s]", "fraction of cells"},
+                                             {trav, untrav}));
   written.push_back(path("entropy_evolution.png"));
-  writePng(written.back(), renderHistogramEvolution({"Prediction entropy distribution over time (Fig. 12)",
-                                                     "sim time [s]", "entropy [nat]"},
-                                                    times, histograms, kEntropyMin, kEntropyMax));
+  writePng(written.back(),
+           renderHistogramEvolution({"Prediction entropy distribution over time (Fig. 12)",
+                                     "sim time [s]", "entropy [nat]"},
+                                    times, histograms, kEntropyMin, kEntropyMax));
   return written;
 }
 
-std::vector<std::string> writeMissionReport(const MissionRunner& runner, const MissionResult& result,
+std::vector<std::string> writeMissionReport(const MissionRunner& runner,
+                                            const MissionResult& result,
                                             const std::string& out_dir) {
   MissionReportContext context;
   context.world = runner.world().name;

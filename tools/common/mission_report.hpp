@@ -15,8 +15,8 @@ namespace haptic_exploration::tools {
 
 /// What the report says about the run besides the result.
 struct MissionReportContext {
-  std::string world;            ///< world name
-  bool learning = true;         ///< false = the paper's baseline ("mode": "baseline")
+  std::string world;     ///< world name
+  bool learning = true;  ///< false = the paper's baseline ("mode": "baseline")
   std::uint32_t seed = 1;
   std::string driver = "mission_tool";  ///< who ran it: "mission_tool" or "ros"
   /// The robot's position in the map frame at the end, drawn on the traversability map.

@@ -18,15 +18,18 @@ std::string prefixed(const std::string& prefix, const std::string& message) {
 
 std::string MissionParams::validate() const {
   if (world.empty()) return "world must name a world or a YAML file";
-  if (!(max_sim_time_s > 0.0) || !std::isfinite(max_sim_time_s)) return "max_sim_time_s must be > 0";
-  if (!(control_period_s > 0.0) || !std::isfinite(control_period_s)) return "control_period_s must be > 0";
-  if (!(record_period_s > 0.0) || !std::isfinite(record_period_s)) return "record_period_s must be > 0";
+  if (!(max_sim_time_s > 0.0) || !std::isfinite(max_sim_time_s))
+    return "max_sim_time_s must be > 0";
+  if (!(control_period_s > 0.0) || !std::isfinite(control_period_s))
+    return "control_period_s must be > 0";
+  if (!(record_period_s > 0.0) || !std::isfinite(record_period_s))
+    return "record_period_s must be > 0";
   if (!(section_explored_fraction > 0.0 && section_explored_fraction <= 1.0)) {
     return "section_explored_fraction must be in (0, 1]";
   }
-  for (const std::string& m : {prefixed("simulator", simulator.validate()),
-                               prefixed("camera", camera.validate()),
-                               prefixed("explorer", explorer.validate())}) {
+  for (const std::string& m :
+       {prefixed("simulator", simulator.validate()), prefixed("camera", camera.validate()),
+        prefixed("explorer", explorer.validate())}) {
     if (!m.empty()) return m;
   }
   return {};
@@ -98,7 +101,8 @@ MissionResult MissionRunner::run(const std::function<void(const MissionSample&)>
       simulator_->collectSceneMeshes(meshes);
       camera_.render(meshes, simulator_->cameraPose(), now, frame);
       // The map frame is odom (the paper localises with the T265 alone).
-      explorer_->addCloud(T_odom_base * simulator_->T_base_camera_optical(), frame.cloud_optical, now);
+      explorer_->addCloud(T_odom_base * simulator_->T_base_camera_optical(), frame.cloud_optical,
+                          now);
       ++camera_frames;
     }
     const VelocityCommand cmd = explorer_->update(T_odom_base, now);

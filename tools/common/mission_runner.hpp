@@ -30,8 +30,8 @@ struct MissionParams {
   bool learning = true;                ///< false = the paper's baseline
   std::uint32_t seed = 1;
   double max_sim_time_s = 1800.0;
-  double control_period_s = 0.1;       ///< locomotion at 10 Hz (Table 2)
-  double record_period_s = 1.0;        ///< time series resolution of the report
+  double control_period_s = 0.1;  ///< locomotion at 10 Hz (Table 2)
+  double record_period_s = 1.0;   ///< time series resolution of the report
   /// A section counts as explored when this fraction of its reachable floor was observed.
   double section_explored_fraction = 0.5;
   sim::SimulatorParams simulator{};
@@ -71,7 +71,8 @@ class MissionRunner {
 
 /// Writes report.json and the PNG figures of a finished mission into `out_dir`; returns the
 /// files written. @throw std::runtime_error naming a file that cannot be written.
-std::vector<std::string> writeMissionReport(const MissionRunner& runner, const MissionResult& result,
+std::vector<std::string> writeMissionReport(const MissionRunner& runner,
+                                            const MissionResult& result,
                                             const std::string& out_dir);
 
 }  // namespace haptic_exploration::tools

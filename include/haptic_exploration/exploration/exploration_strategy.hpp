@@ -102,10 +102,10 @@ struct GoalCandidate {
 
 struct ExplorationDecision {
   DecisionReason reason = DecisionReason::kFinished;
-  CellIndex goal{};                ///< valid when hasGoal()
-  std::vector<CellIndex> path;     ///< robot cell to goal inclusive
-  double cost = 0.0;               ///< eq. (21) cost of `path`
-  double value = 0.0;              ///< value of the chosen candidate
+  CellIndex goal{};             ///< valid when hasGoal()
+  std::vector<CellIndex> path;  ///< robot cell to goal inclusive
+  double cost = 0.0;            ///< eq. (21) cost of `path`
+  double value = 0.0;           ///< value of the chosen candidate
   /// Cells treated as traversable for a prediction goal's path (Section 4.5).
   std::vector<CellIndex> cleared;
   /// Candidates of the branch that decided, for visualisation.

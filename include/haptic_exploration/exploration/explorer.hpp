@@ -64,9 +64,9 @@ struct ExplorerParams {
 
 /// The thresholds of Table 3 that can change while a mission runs (dynamic_reconfigure).
 struct ExplorerThresholds {
-  double step_height_m = 0.12;         ///< t_trav of eq. (5-6) [m]
-  double traversable_force_N = 2.0;    ///< F_trav of eq. (2), (4) and reflex 2 [N]
-  double entropy_threshold_nat = 0.26; ///< I_thr of Alg. 2 / eq. (25) [nat]
+  double step_height_m = 0.12;          ///< t_trav of eq. (5-6) [m]
+  double traversable_force_N = 2.0;     ///< F_trav of eq. (2), (4) and reflex 2 [N]
+  double entropy_threshold_nat = 0.26;  ///< I_thr of Alg. 2 / eq. (25) [nat]
 };
 
 /// `params` with t_trav, F_trav and I_thr set in every component that uses them (terrain,
@@ -91,18 +91,18 @@ struct ExplorerStatus {
   ExplorerState state = ExplorerState::kRunning;
   DecisionReason reason = DecisionReason::kBlocked;  ///< of the latest decision
   ReflexMode reflex = ReflexMode::kFollowPath;
-  std::string detail;                 ///< the latest decision's explanation
+  std::string detail;  ///< the latest decision's explanation
   bool has_goal = false;
   Eigen::Vector2d goal_map = Eigen::Vector2d::Zero();
   double observed_area_m2 = 0.0;
-  std::size_t haptic_readings = 0;    ///< bumper readings fused into the haptic model
-  std::size_t haptic_cells = 0;       ///< cells with haptic ground truth
-  std::size_t training_samples = 0;   ///< GP training set size
-  std::size_t decisions = 0;          ///< goal decisions taken
-  std::size_t samplings = 0;          ///< times the sampling reflex triggered
-  bool looking_around = false;        ///< turning on the spot at a reached goal
-  bool camera_alive = true;           ///< see SensorHealth
-  bool bumper_alive = true;           ///< see SensorHealth
+  std::size_t haptic_readings = 0;   ///< bumper readings fused into the haptic model
+  std::size_t haptic_cells = 0;      ///< cells with haptic ground truth
+  std::size_t training_samples = 0;  ///< GP training set size
+  std::size_t decisions = 0;         ///< goal decisions taken
+  std::size_t samplings = 0;         ///< times the sampling reflex triggered
+  bool looking_around = false;       ///< turning on the spot at a reached goal
+  bool camera_alive = true;          ///< see SensorHealth
+  bool bumper_alive = true;          ///< see SensorHealth
   double last_update_s = 0.0;
 };
 

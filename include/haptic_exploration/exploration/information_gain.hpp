@@ -95,8 +95,8 @@ class InformationGainField {
  private:
   void buildRayTree();
   void prepare(const GridLayer<float>& elevation, CellBox box);
-  void computeSources(const GridLayer<float>& elevation,
-                      const GridLayer<std::uint8_t>& traversable, CellBox box);
+  void computeSources(const GridLayer<float>& elevation, const GridLayer<std::uint8_t>& traversable,
+                      CellBox box);
   template <bool kSkipEmpty>
   float sourceGain(int padded_x, int padded_y, float ground_m) const;
 
@@ -108,15 +108,15 @@ class InformationGainField {
   std::vector<int> dx_, dy_;
   std::vector<int> parent_;
   std::vector<int> subtree_end_;
-  std::vector<float> inv_distance_;  // 1 / D [1/m]
+  std::vector<float> inv_distance_;   // 1 / D [1/m]
   std::vector<float> visible_slope_;  // -camera_height / D: a target is seen up to this slope
-  float min_visible_slope_ = 0.f;      // at D = sensor range: beyond it everything is hidden
+  float min_visible_slope_ = 0.f;     // at D = sensor range: beyond it everything is hidden
   // Bounding box of each node's subtree (relative cells), to skip subtrees without unknown cells
   // through the integral image; only for nodes with large subtrees (else box_min_x_ > box_max_x_).
   std::vector<int> box_min_x_, box_max_x_, box_min_y_, box_max_y_;
   std::vector<std::uint8_t> box_check_;
   std::vector<std::ptrdiff_t> box_offsets_;  // 4 per node: integral corners for the current stride
-  std::vector<std::ptrdiff_t> offset_;  // dy * stride + dx for the current padded stride
+  std::vector<std::ptrdiff_t> offset_;       // dy * stride + dx for the current padded stride
   std::ptrdiff_t offset_stride_ = -1;
   mutable std::vector<float> max_slope_;
 

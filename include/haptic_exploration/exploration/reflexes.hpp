@@ -101,8 +101,8 @@ class Reflexes {
   ReflexMode mode_ = ReflexMode::kFollowPath;
   bool has_time_ = false;
   double last_now_s_ = 0.0;
-  double mode_since_s_ = 0.0;    // entry time of sampling / backing off
-  double last_near_s_ = 0.0;     // last time within the obstacle vicinity while pushing
+  double mode_since_s_ = 0.0;  // entry time of sampling / backing off
+  double last_near_s_ = 0.0;   // last time within the obstacle vicinity while pushing
 };
 
 }  // namespace haptic_exploration

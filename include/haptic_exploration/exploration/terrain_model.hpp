@@ -53,34 +53,34 @@ struct TerrainModelParams {
 /// Every layer the planner, the strategy and the figures use, all over one window.
 struct TerrainLayers {
   double resolution_m = 0.05;
-  GridLayer<float> elevation;             ///< fused height [m], NaN = unobserved
-  GridLayer<Rgb8> color;                  ///< top-surface colour (black where unobserved)
-  GridLayer<std::int8_t> geometric;       ///< p_geom: -1 unknown, 0 apparent obstacle, 1 free (eq. 5)
+  GridLayer<float> elevation;        ///< fused height [m], NaN = unobserved
+  GridLayer<Rgb8> color;             ///< top-surface colour (black where unobserved)
+  GridLayer<std::int8_t> geometric;  ///< p_geom: -1 unknown, 0 apparent obstacle, 1 free (eq. 5)
   /// 1 = a p_geom = 0 cell that is a depression, not an obstacle: the body of its step (the
   /// tallest cell of its 3x3 neighbourhood) rises less than half of t_trav above the lowest
   /// geometrically free cell of its 5x5 neighbourhood, as at a hole or a drop-off. Nothing there
   /// can be pushed, so it stays untraversable and is neither learned nor predicted nor probed.
   GridLayer<std::uint8_t> depression;
-  GridLayer<std::uint8_t> traversable;    ///< p_hat of eq. (4): 1 passable, 0 not
-  GridLayer<float> haptic_force;          ///< fused force F_k [N] of haptic cells, NaN elsewhere
-  GridLayer<float> predicted_force;       ///< mu_F [N] of apparent obstacles, NaN elsewhere
-  GridLayer<float> predicted_variance;    ///< sigma_F^2 of apparent obstacles, NaN elsewhere
-  GridLayer<float> predicted_entropy;     ///< I_predict [nat] (eq. 13) of apparent obstacles
-                                          ///< without haptic truth, NaN elsewhere
-  GridLayer<float> obstacle_distance_m;   ///< to the closest p_hat = 0 cell
-  GridLayer<std::uint8_t> too_close;      ///< within the robot radius of a p_hat = 0 cell
-  GridLayer<float> penalty;               ///< c_d of eq. (20)
-  GridLayer<float> information_gain;      ///< I_model of eq. (8) for p_hat = 1 cells
+  GridLayer<std::uint8_t> traversable;   ///< p_hat of eq. (4): 1 passable, 0 not
+  GridLayer<float> haptic_force;         ///< fused force F_k [N] of haptic cells, NaN elsewhere
+  GridLayer<float> predicted_force;      ///< mu_F [N] of apparent obstacles, NaN elsewhere
+  GridLayer<float> predicted_variance;   ///< sigma_F^2 of apparent obstacles, NaN elsewhere
+  GridLayer<float> predicted_entropy;    ///< I_predict [nat] (eq. 13) of apparent obstacles
+                                         ///< without haptic truth, NaN elsewhere
+  GridLayer<float> obstacle_distance_m;  ///< to the closest p_hat = 0 cell
+  GridLayer<std::uint8_t> too_close;     ///< within the robot radius of a p_hat = 0 cell
+  GridLayer<float> penalty;              ///< c_d of eq. (20)
+  GridLayer<float> information_gain;     ///< I_model of eq. (8) for p_hat = 1 cells
 };
 
 /// Counts of the predictions over the apparent obstacles, as in Fig. 11.
 struct PredictionSummary {
-  std::size_t obstacle_cells = 0;      ///< p_geom = 0 cells without haptic ground truth
-  std::size_t haptic_cells = 0;        ///< cells with haptic ground truth
-  std::size_t training_samples = 0;    ///< GP training set size
-  std::size_t sure = 0;                ///< entropy below I_thr
+  std::size_t obstacle_cells = 0;    ///< p_geom = 0 cells without haptic ground truth
+  std::size_t haptic_cells = 0;      ///< cells with haptic ground truth
+  std::size_t training_samples = 0;  ///< GP training set size
+  std::size_t sure = 0;              ///< entropy below I_thr
   std::size_t unsure = 0;
-  std::size_t traversable = 0;         ///< mu_F <= F_trav
+  std::size_t traversable = 0;  ///< mu_F <= F_trav
   std::size_t untraversable = 0;
 };
 

@@ -23,10 +23,10 @@
 namespace haptic_exploration {
 
 struct HapticMapParams {
-  double cell_size_m = 0.05;          ///< d_nu (Table 3); must equal the elevation map's
-  double bumper_width_m = 0.30;       ///< front-edge width (r_hist = half of it, Table 3)
-  double traversable_force_N = 2.0;   ///< F_trav of eq. (2) (Table 3)
-  KalmanForceFuserParams fuser;       ///< eq. (9) variances (Table 3)
+  double cell_size_m = 0.05;         ///< d_nu (Table 3); must equal the elevation map's
+  double bumper_width_m = 0.30;      ///< front-edge width (r_hist = half of it, Table 3)
+  double traversable_force_N = 2.0;  ///< F_trav of eq. (2) (Table 3)
+  KalmanForceFuserParams fuser;      ///< eq. (9) variances (Table 3)
   /// Empty if valid, else a message naming the bad field.
   std::string validate() const;
 };

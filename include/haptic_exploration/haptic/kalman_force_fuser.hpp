@@ -15,9 +15,9 @@ struct KalmanForceFuserParams {
 
 /// The filter state of one cell.
 struct FusedForce {
-  double force_N = 0.0;           ///< F_k [N]
-  double variance = 0.0;          ///< sigma_k^2 [N^2]
-  std::uint32_t measurements = 0; ///< k
+  double force_N = 0.0;            ///< F_k [N]
+  double variance = 0.0;           ///< sigma_k^2 [N^2]
+  std::uint32_t measurements = 0;  ///< k
 };
 
 /// eq. (9): F_k = (s F_{k-1} + sigma_{k-1}^2 z_k) / (s + sigma_{k-1}^2),

@@ -78,8 +78,8 @@ ColorPrototype nearestPrototype(Rgb8 rgb);
 using HistogramDescriptor = Eigen::Matrix<double, kColorPrototypeCount, 1>;
 
 struct HistogramDescriptorParams {
-  double radius_m = 0.15;    ///< r_hist (Table 3: half the bumper width)
-  double cell_size_m = 0.05; ///< d_nu of the grid the colours come from
+  double radius_m = 0.15;     ///< r_hist (Table 3: half the bumper width)
+  double cell_size_m = 0.05;  ///< d_nu of the grid the colours come from
   /// Empty if valid, else a message naming the bad field.
   std::string validate() const;
 };

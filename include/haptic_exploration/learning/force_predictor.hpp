@@ -60,11 +60,11 @@ struct ForcePredictorParams {
 
 /// What the learning module reports for one cell.
 struct ForcePrediction {
-  double mean_N = 0.0;      ///< mu_F [N] (haptic cells: the fused force)
-  double variance = 0.0;    ///< sigma_F^2 [N^2], latent (haptic cells: 0)
-  double entropy_nat = 0.0; ///< I_predict, eq. (13) [nat] (haptic cells: -inf, "undefined")
-  bool traversable = false; ///< p_predict (haptic cells: p_haptic); false until learned()
-  bool from_haptics = false;///< true if the cell carries haptic ground truth
+  double mean_N = 0.0;        ///< mu_F [N] (haptic cells: the fused force)
+  double variance = 0.0;      ///< sigma_F^2 [N^2], latent (haptic cells: 0)
+  double entropy_nat = 0.0;   ///< I_predict, eq. (13) [nat] (haptic cells: -inf, "undefined")
+  bool traversable = false;   ///< p_predict (haptic cells: p_haptic); false until learned()
+  bool from_haptics = false;  ///< true if the cell carries haptic ground truth
 };
 
 class ForcePredictor {

@@ -52,14 +52,14 @@ struct TerrainScore {
 };
 
 struct ReplayStep {
-  std::string learned;                ///< the terrain presented in this step
-  std::vector<TerrainScore> terrains; ///< every terrain, in dataset order
+  std::string learned;                 ///< the terrain presented in this step
+  std::vector<TerrainScore> terrains;  ///< every terrain, in dataset order
 };
 
 struct ReplayResult {
   std::vector<std::string> sequence;
-  std::vector<std::string> terrains;          ///< dataset order
-  std::vector<double> ground_truth_mean_N;    ///< per terrain, over its test set
+  std::vector<std::string> terrains;        ///< dataset order
+  std::vector<double> ground_truth_mean_N;  ///< per terrain, over its test set
   std::vector<double> ground_truth_stddev_N;
   std::vector<std::size_t> train_size, test_size;
   std::vector<ReplayStep> steps;

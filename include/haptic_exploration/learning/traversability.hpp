@@ -8,9 +8,9 @@ namespace haptic_exploration {
 
 /// p_geom as the exteroceptive module reports it (eq. 5), with "unobserved".
 enum class GeometricTraversability : std::int8_t {
-  kUnknown = -1,      ///< cell not observed
-  kObstacle = 0,      ///< apparent obstacle, p_geom = 0
-  kTraversable = 1,   ///< p_geom = 1
+  kUnknown = -1,     ///< cell not observed
+  kObstacle = 0,     ///< apparent obstacle, p_geom = 0
+  kTraversable = 1,  ///< p_geom = 1
 };
 
 /// eq. (4): p_haptic if known; else, for an apparent obstacle (p_geom = 0), p_predict (an

@@ -60,7 +60,8 @@ struct ElevationMapParams {
   /// information gain sees over. 0 disables.
   double top_band_sigmas = 3.0;
   /// Colour: running mean over the first 1/color_min_weight fused points, then an exponential
-  /// moving average with this weight (8-bit storage: the rounding error stays <= 0.5/weight levels).
+  /// moving average with this weight (8-bit storage: the rounding error stays <= 0.5/weight
+  /// levels).
   double color_min_weight = 1.0 / 16.0;
 
   /// Free-space carving through an octomap::ColorOcTree (see ElevationMap::integrate).
@@ -85,10 +86,11 @@ struct ElevationMapParams {
 
 /// One observed cell: 16 bytes, so a full 8x8 tile costs ~16.3 bytes per cell.
 struct ElevationCell {
-  float height_m = 0.0f;       ///< fused height of the top surface in the map frame [m]
-  float variance_m2 = 0.0f;    ///< variance of height_m [m^2]
-  float last_update_s = 0.0f;  ///< time of the last point, relative to ElevationMap::epochStamp() [s]
-  Rgb8 color;                  ///< running-mean colour of the top surface
+  float height_m = 0.0f;     ///< fused height of the top surface in the map frame [m]
+  float variance_m2 = 0.0f;  ///< variance of height_m [m^2]
+  float last_update_s =
+      0.0f;    ///< time of the last point, relative to ElevationMap::epochStamp() [s]
+  Rgb8 color;  ///< running-mean colour of the top surface
   std::uint8_t observations = 0;  ///< fused measurements, saturating at 255
 };
 static_assert(sizeof(ElevationCell) == 16, "ElevationCell must stay 16 bytes (memory target)");

@@ -12,7 +12,8 @@
 
 namespace haptic_exploration {
 
-/// Row-major dense layer covering cells [origin.x, origin.x + width) x [origin.y, origin.y + height).
+/// Row-major dense layer covering cells [origin.x, origin.x + width) x [origin.y, origin.y +
+/// height).
 template <class T>
 class GridLayer {
  public:
@@ -51,7 +52,9 @@ class GridLayer {
   T& operator[](CellIndex c) { return data_[offset(c)]; }
   const T& operator[](CellIndex c) const { return data_[offset(c)]; }
   /// Value at c, or `outside` when c is not in the window.
-  T valueOr(CellIndex c, const T& outside) const { return contains(c) ? data_[offset(c)] : outside; }
+  T valueOr(CellIndex c, const T& outside) const {
+    return contains(c) ? data_[offset(c)] : outside;
+  }
 
   std::vector<T>& data() { return data_; }
   const std::vector<T>& data() const { return data_; }

@@ -149,9 +149,9 @@ class GridAStar {
   PenaltyRange sweep(const SearchWindow& window, Passable& passable, Penalty& penalty);
 
   // Cell flags written by the sweep and turned into move bits by computeMoves.
-  static constexpr std::uint8_t kPassable = 1;  // may be a side cell of a diagonal step
+  static constexpr std::uint8_t kPassable = 1;   // may be a side cell of a diagonal step
   static constexpr std::uint8_t kEnterable = 2;  // passable, inside the window, finite penalty
-  static constexpr std::uint8_t kOutside = 4;   // passable, outside the window
+  static constexpr std::uint8_t kOutside = 4;    // passable, outside the window
   // Move bits of a cell after computeMoves: bits 0-3 the diagonals NE, NW, SE, SW are legal
   // (target enterable, both side cells passable: no corner cutting), and:
   static constexpr std::uint8_t kTouchesOutside = 0x10;  // a legal move leaves the window
@@ -165,11 +165,11 @@ class GridAStar {
     double g;      // best path cost found so far
     double enter;  // penalty of entering; +inf if the cell cannot be entered
   };
-  std::vector<Cell> cells_;             // one record per padded cell (4 to a cache line)
-  std::vector<std::uint8_t> moves_;     // flags, then move bits, per padded cell
-  std::vector<std::uint8_t> scratch_;   // two rows of flags for computeMoves
+  std::vector<Cell> cells_;            // one record per padded cell (4 to a cache line)
+  std::vector<std::uint8_t> moves_;    // flags, then move bits, per padded cell
+  std::vector<std::uint8_t> scratch_;  // two rows of flags for computeMoves
   struct Queued {
-    double g;         // the cell's cost when pushed: the entry is stale once the cell's is lower
+    double g;          // the cell's cost when pushed: the entry is stale once the cell's is lower
     std::uint32_t xy;  // local x | local y << 16 (window sides <= 65534)
   };
   BucketQueue<Queued> queue_;
@@ -245,7 +245,8 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
   if (!detail::leavesRoomForTheRing(window.origin.x, window.width) ||
       !detail::leavesRoomForTheRing(window.origin.y, window.height)) {
     throw std::invalid_argument(
-        "GridAStar::plan: the window must end at least one cell inside the int range, got origin (" +
+        "GridAStar::plan: the window must end at least one cell inside the int range, got origin "
+        "(" +
         std::to_string(window.origin.x) + ", " + std::to_string(window.origin.y) + ")");
   }
   bool touched_outside = false;
@@ -300,10 +301,11 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
     const std::int64_t x1 = std::min(std::max<std::int64_t>(start.x, goal.x) + margin, kHighest);
     const std::int64_t y1 = std::min(std::max<std::int64_t>(start.y, goal.y) + margin, kHighest);
     const SearchWindow window{{static_cast<int>(x0), static_cast<int>(y0)},
-                              static_cast<int>(x1 - x0 + 1), static_cast<int>(y1 - y0 + 1)};
+                              static_cast<int>(x1 - x0 + 1),
+                              static_cast<int>(y1 - y0 + 1)};
     bool touched_outside = false;
-    PlanResult result = search(start, goal, resolution_m, passable, penalty, window,
-                               touched_outside);
+    PlanResult result =
+        search(start, goal, resolution_m, passable, penalty, window, touched_outside);
     expansions += result.expansions;
     result.expansions = expansions;
     if (result.status == PlanStatus::kOk) {

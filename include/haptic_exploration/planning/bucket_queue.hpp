@@ -116,7 +116,7 @@ class BucketQueue {
   }
 
  private:
-  static constexpr std::int64_t kSlack = 8;  // buckets of headroom for rounding
+  static constexpr std::int64_t kSlack = 8;    // buckets of headroom for rounding
   static constexpr std::uint32_t kSlots = 32;  // inline entries per bucket
 
   struct Keyed {

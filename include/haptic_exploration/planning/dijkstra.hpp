@@ -38,8 +38,8 @@ class CostField {
   std::size_t expansions() const { return expansions_; }
 
  private:
-  friend CostField costToAllFrom(CellIndex, const GridLayer<std::uint8_t>&,
-                                 const GridLayer<float>&, double, double);
+  friend CostField costToAllFrom(CellIndex, const GridLayer<std::uint8_t>&, const GridLayer<float>&,
+                                 double, double);
   CellIndex start_{};
   GridLayer<double> cost_;
   GridLayer<std::uint8_t> parent_;  // direction code of the step into the cell, 8 = none

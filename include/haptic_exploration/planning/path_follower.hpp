@@ -12,7 +12,7 @@
 namespace haptic_exploration {
 
 struct PathFollowerParams {
-  double max_linear_mps = 0.1;  ///< forward speed limit [m/s] (a small hexapod walks ~0.1 m/s)
+  double max_linear_mps = 0.1;   ///< forward speed limit [m/s] (a small hexapod walks ~0.1 m/s)
   double max_angular_rps = 0.5;  ///< yaw-rate limit [rad/s]
   /// Heading errors above this turn in place (no forward motion) [rad].
   double turn_in_place_threshold_rad = 0.6;

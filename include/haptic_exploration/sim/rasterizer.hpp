@@ -5,8 +5,8 @@
 // Pipeline per triangle: transform to the optical frame (REP-103: z forward, x right, y down),
 // reject it when all three vertices lie outside one frustum plane, clip it against the near plane
 // z = near_clip_m (Sutherland-Hodgman; a triangle crossing the plane becomes one or two triangles,
-// never dropped), project, snap to 1/256 pixel, then fill with exact integer edge functions over its
-// bounding box, one span per row, with a top-left-style tie-break so a pixel centre on an edge
+// never dropped), project, snap to 1/256 pixel, then fill with exact integer edge functions over
+// its bounding box, one span per row, with a top-left-style tie-break so a pixel centre on an edge
 // shared by two triangles is drawn by exactly one of them (no cracks, no double hits). Depth is
 // perspective-correct: 1/z is affine in image coordinates, so it is stepped linearly along each
 // span, with its coefficients taken from the triangle's 3D plane (exact at every pixel centre,
@@ -34,8 +34,9 @@ namespace haptic_exploration::sim {
 /// every triangle keeps its colour exactly.
 struct RasterizerLight {
   bool enabled = true;
-  Eigen::Vector3f toward_light_optical = Eigen::Vector3f(0.0f, -1.0f, 0.0f);  ///< unit, optical frame
-  float ambient = 0.75f;  ///< [0, 1] fraction of the colour that every face gets
+  Eigen::Vector3f toward_light_optical =
+      Eigen::Vector3f(0.0f, -1.0f, 0.0f);  ///< unit, optical frame
+  float ambient = 0.75f;                   ///< [0, 1] fraction of the colour that every face gets
   float diffuse = 0.25f;  ///< [0, 1] extra fraction for a face turned fully toward the light
 };
 

@@ -26,8 +26,8 @@
 namespace haptic_exploration::sim {
 
 struct RgbdCameraParams {
-  int width = 320;                  ///< [px] image columns (D435 colour stream 320x240 mode)
-  int height = 240;                 ///< [px] image rows
+  int width = 320;                   ///< [px] image columns (D435 colour stream 320x240 mode)
+  int height = 240;                  ///< [px] image rows
   double horizontal_fov_deg = 87.0;  ///< D435 depth FoV 87 x 58 deg; fx = (width/2) / tan(hfov/2)
   double vertical_fov_deg = 58.0;    ///< fy = (height/2) / tan(vfov/2)
   /// Depth returns with z outside [min_range_m, max_range_m] read 0 (no return), as the D435's
@@ -35,12 +35,13 @@ struct RgbdCameraParams {
   /// still drawn (it occludes and has colour), it just gives no depth.
   double min_range_m = 0.2;
   double max_range_m = 4.0;
-  double rate_hz = 5.0;              ///< [Hz] frame rate; the simulator decides when to render
-  /// Depth noise: z_noisy = z + N(0, sigma_z^2), sigma_z = depth_noise_coeff_per_m * z^2 [m], i.i.d.
-  /// per pixel. Intel's white paper "Tuning depth cameras for best performance" (Grunnet-Jepsen
-  /// et al., D400 series) gives the stereo RMS error as z^2 * subpixel / (f_px * baseline); for
-  /// the D435 (baseline 50 mm, f_px = 424 / tan(43.5 deg) = 446.8 px at 848 x 480, subpixel 0.08)
-  /// that is 0.0036 z^2: 3.6 mm at 1 m, 14 mm at 2 m, 57 mm at 4 m. 0 disables the noise.
+  double rate_hz = 5.0;  ///< [Hz] frame rate; the simulator decides when to render
+  /// Depth noise: z_noisy = z + N(0, sigma_z^2), sigma_z = depth_noise_coeff_per_m * z^2 [m],
+  /// i.i.d. per pixel. Intel's white paper "Tuning depth cameras for best performance"
+  /// (Grunnet-Jepsen et al., D400 series) gives the stereo RMS error as z^2 * subpixel / (f_px *
+  /// baseline); for the D435 (baseline 50 mm, f_px = 424 / tan(43.5 deg) = 446.8 px at 848 x 480,
+  /// subpixel 0.08) that is 0.0036 z^2: 3.6 mm at 1 m, 14 mm at 2 m, 57 mm at 4 m. 0 disables the
+  /// noise.
   double depth_noise_coeff_per_m = 0.0036;
   /// Geometry nearer than this plane is clipped away (not drawn at all) [m]; must be in
   /// [1e-4, min_range_m]. Triangles crossing it are clipped, never dropped.
@@ -52,10 +53,10 @@ struct RgbdCameraParams {
   /// gets 0.98, an axis-aligned wall 0.80-0.82. false keeps every triangle's colour exactly.
   bool lighting_enabled = true;
   Eigen::Vector3d light_direction_world = Eigen::Vector3d(0.3, 0.2, -1.0);  ///< light travel, world
-  double ambient = 0.75;             ///< [0, 1]
-  double diffuse = 0.25;             ///< [0, 1]
-  Rgb8 background_color{0, 0, 0};    ///< colour of pixels that see no triangle
-  std::uint32_t seed = 1;            ///< depth-noise seed: same seed, same frames
+  double ambient = 0.75;                                                    ///< [0, 1]
+  double diffuse = 0.25;                                                    ///< [0, 1]
+  Rgb8 background_color{0, 0, 0};  ///< colour of pixels that see no triangle
+  std::uint32_t seed = 1;          ///< depth-noise seed: same seed, same frames
 
   /// Empty if valid, else a message naming the first bad field.
   std::string validate() const;
@@ -79,8 +80,8 @@ class RgbdCamera {
   /// Renders the scene seen from the optical frame at T_world_optical (REP-103: z forward, x right,
   /// y down). Depth is z (not range along the ray), as RealSense's aligned depth.
   /// @throws std::invalid_argument if a mesh is malformed (names scene_world[i] and the field).
-  RgbdFrame render(const std::vector<ColoredMesh>& scene_world, const Eigen::Isometry3d& T_world_optical,
-                   double stamp_s);
+  RgbdFrame render(const std::vector<ColoredMesh>& scene_world,
+                   const Eigen::Isometry3d& T_world_optical, double stamp_s);
   /// Same, into `out`, reusing its storage: colour and depth never reallocate once sized; the
   /// cloud's Eigen matrix reallocates only when the number of valid pixels changes (Eigen
   /// matrices have no spare capacity).

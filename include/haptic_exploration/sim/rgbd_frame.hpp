@@ -21,11 +21,11 @@ struct CameraIntrinsics {
 };
 
 struct RgbdFrame {
-  double stamp_s = 0.0;                                   ///< sim time
+  double stamp_s = 0.0;  ///< sim time
   CameraIntrinsics intrinsics;
-  std::vector<Rgb8> color;                                ///< row-major, width*height
-  std::vector<float> depth_m;                             ///< row-major; 0 = no return (as realsense)
-  ColoredPointCloud cloud_optical;                        ///< valid pixels only
+  std::vector<Rgb8> color;          ///< row-major, width*height
+  std::vector<float> depth_m;       ///< row-major; 0 = no return (as realsense)
+  ColoredPointCloud cloud_optical;  ///< valid pixels only
   Eigen::Isometry3d T_world_optical = Eigen::Isometry3d::Identity();  ///< ground-truth pose
 };
 

@@ -11,7 +11,8 @@ namespace haptic_exploration::sim {
 
 struct ColoredMesh {
   Eigen::Matrix3Xf vertices_world;  ///< [m], one vertex a column
-  std::vector<int> triangles;       ///< 3 vertex indices per triangle (counter-clockwise seen from outside)
+  std::vector<int>
+      triangles;  ///< 3 vertex indices per triangle (counter-clockwise seen from outside)
   std::vector<Rgb8> triangle_colors;  ///< one colour per triangle
 };
 

@@ -39,21 +39,21 @@ struct SimulatorParams {
   // ---- time ----
   /// Physics step [s]. The cloth forces depend on it; the calibration (tests, docs) is at 1/300 s.
   double physics_step_s = 1.0 / 300.0;
-  double bumper_rate_hz = 300.0;            ///< bumper servo torque sampling rate (paper: 300 Hz)
-  double odometry_rate_hz = 200.0;          ///< T265 pose rate
-  double real_time_factor = 0.0;            ///< 0 = as fast as possible; else sim s per wall s
-  std::uint32_t seed = 1;                   ///< seeds every random source (sensor noise, stalks)
+  double bumper_rate_hz = 300.0;    ///< bumper servo torque sampling rate (paper: 300 Hz)
+  double odometry_rate_hz = 200.0;  ///< T265 pose rate
+  double real_time_factor = 0.0;    ///< 0 = as fast as possible; else sim s per wall s
+  std::uint32_t seed = 1;           ///< seeds every random source (sensor noise, stalks)
   RobotModel robot_model = RobotModel::kFast;
 
   // ---- sensors ----
-  double bumper_torque_noise_Nm = 0.005;    ///< std dev of the Gaussian torque reading noise
-  double odom_scale_drift = 0.0;            ///< relative error of odometry translation (0.01 = 1 %)
-  double odom_yaw_drift_rad_per_m = 0.0;    ///< yaw error accumulated per metre travelled
-  double odom_noise_m = 0.0;                ///< std dev of per-sample translation random walk [m]
+  double bumper_torque_noise_Nm = 0.005;  ///< std dev of the Gaussian torque reading noise
+  double odom_scale_drift = 0.0;          ///< relative error of odometry translation (0.01 = 1 %)
+  double odom_yaw_drift_rad_per_m = 0.0;  ///< yaw error accumulated per metre travelled
+  double odom_noise_m = 0.0;              ///< std dev of per-sample translation random walk [m]
 
   // ---- robot (paper: fits a 40 cm square, ~2 kg) ----
-  double robot_mass_kg = 2.0;               ///< trunk + legs (multibody: half in the legs)
-  double trunk_height_m = 0.12;             ///< height of base_link (trunk centre) above the floor
+  double robot_mass_kg = 2.0;    ///< trunk + legs (multibody: half in the legs)
+  double trunk_height_m = 0.12;  ///< height of base_link (trunk centre) above the floor
   /// Traction coefficient mu. Fast model: the legs push at most mu * m * g horizontally (14.4 N
   /// with the plate, what the bumper reads against the rigid outdoor obstacles of Table 5).
   /// Multibody model: the Coulomb coefficient between feet and ground.
@@ -62,9 +62,9 @@ struct SimulatorParams {
   /// frequency 2 / tau). It also sets the legs' compliance: a stalled robot stores at most
   /// traction / (m (2 / tau)^2) = 1.1 cm of tracking error, released at once when it backs off.
   double velocity_time_constant_s = 0.08;
-  double max_speed_mps = 0.3;               ///< commands are clamped to this speed
-  double max_yaw_rate_rps = 1.0;            ///< and this yaw rate
-  double gait_cycle_s = 0.8;                ///< tripod gait period (fast model: leg animation)
+  double max_speed_mps = 0.3;     ///< commands are clamped to this speed
+  double max_yaw_rate_rps = 1.0;  ///< and this yaw rate
+  double gait_cycle_s = 0.8;      ///< tripod gait period (fast model: leg animation)
 
   // ---- haptic bumper (parallelogram hinge approximated by one hinge, see simulator.cpp) ----
   /// Hinge-to-plate lever arm [m]: torque = F * arm, so 0.165 m reproduces Table 4's slope
@@ -76,11 +76,11 @@ struct SimulatorParams {
   double bumper_max_deflection_deg = 25.0;  ///< mechanical stop of the hinge
 
   // ---- camera mount (forward D435) ----
-  double camera_height_m = 0.25;            ///< above the floor
-  double camera_forward_m = 0.12;           ///< ahead of base_link
-  double camera_pitch_down_deg = 15.0;      ///< tilt below the horizon
+  double camera_height_m = 0.25;        ///< above the floor
+  double camera_forward_m = 0.12;       ///< ahead of base_link
+  double camera_pitch_down_deg = 15.0;  ///< tilt below the horizon
 
-  bool include_robot_in_scene = false;      ///< collectSceneMeshes also emits trunk/legs/bumper
+  bool include_robot_in_scene = false;  ///< collectSceneMeshes also emits trunk/legs/bumper
 
   /// Empty when valid, else a message naming the first bad field.
   std::string validate() const;
@@ -95,8 +95,8 @@ struct BaseVelocity {
 
 /// One bumper servo reading (what /bumper/joint_states carries as effort).
 struct BumperSample {
-  double stamp_s = 0.0;     ///< sim time
-  double torque_Nm = 0.0;   ///< servo torque holding the plate, + noise; > 0 when pushed back
+  double stamp_s = 0.0;    ///< sim time
+  double torque_Nm = 0.0;  ///< servo torque holding the plate, + noise; > 0 when pushed back
   Eigen::Isometry3d T_odom_bumper = Eigen::Isometry3d::Identity();  ///< plate pose at the sample
 };
 

@@ -30,7 +30,7 @@ enum class RigidShape {
 /// One obstacle. The object frame is the world frame shifted to `position_m` and turned by
 /// `yaw_deg` about world z.
 struct WorldObject {
-  std::string name;                     ///< unique within the world; used in error messages
+  std::string name;  ///< unique within the world; used in error messages
   ObjectKind kind = ObjectKind::kRigid;
   RigidShape shape = RigidShape::kBox;  ///< rigid objects only
   /// Rigid: centre of the shape. Cloth: centre of the hanging sheet (its top edge is pinned at
@@ -40,8 +40,8 @@ struct WorldObject {
   /// Rigid box: extents [x, y, z]. Cloth: [width along object x, unused (thickness), height].
   /// Stalks: patch extents [x, y] and the stalk height z.
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
-  Rgb8 color;                          ///< main colour (sRGB)
-  std::vector<Rgb8> extra_colors;      ///< stalks only: further colours mixed in (e.g. hay)
+  Rgb8 color;                      ///< main colour (sRGB)
+  std::vector<Rgb8> extra_colors;  ///< stalks only: further colours mixed in (e.g. hay)
   /// Ground-truth force to push through [N] (Table 5), for reports and learning checks.
   /// Stalks: the simulator sets the stalk stiffness from it. Cloth: informative; the sheet's
   /// behaviour follows from mass_kg and the file states the mean reading measured at the shipped
@@ -49,7 +49,7 @@ struct WorldObject {
   /// traction allows). NaN when the file does not state it.
   double push_force_N = std::numeric_limits<double>::quiet_NaN();
   // ---- cloth only ----
-  double mass_kg = 0.0;     ///< total mass of the sheet (about 1 kg per 1 x 0.6 m, default)
+  double mass_kg = 0.0;          ///< total mass of the sheet (about 1 kg per 1 x 0.6 m, default)
   double node_spacing_m = 0.05;  ///< distance between neighbouring cloth nodes
   // ---- stalks only ----
   double stalk_spacing_m = 0.06;   ///< mean distance between stalk roots (jittered grid)
@@ -77,9 +77,9 @@ struct Section {
 };
 
 struct WorldDescription {
-  std::string name;         ///< `name` key, or the file stem
-  std::string source_path;  ///< file it was loaded from (empty when built in code)
-  double ground_size_m = 20.0;          ///< side of the square ground box centred at the origin
+  std::string name;             ///< `name` key, or the file stem
+  std::string source_path;      ///< file it was loaded from (empty when built in code)
+  double ground_size_m = 20.0;  ///< side of the square ground box centred at the origin
   Rgb8 ground_color{128, 128, 128};
   Eigen::Vector2d robot_start_position_m = Eigen::Vector2d::Zero();  ///< floor position
   double robot_start_yaw_deg = 0.0;
