@@ -1,22 +1,41 @@
 cmake_minimum_required(VERSION 3.16)
-project(haptic_exploration VERSION 0.1.0 LANGUAGES CXX)
+
+# The version is written once, in package.xml; CMake, the library and the installed CMake
+# package read it from there.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/package.xml" haptic_exploration_package_xml)
+string(REGEX MATCH "<version>([0-9]+\\.[0-9]+\\.[0-9]+)</version>" _ "${haptic_exploration_package_xml}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "package.xml: no <version>MAJOR.MINOR.PATCH</version>")
+endif()
+project(haptic_exploration VERSION ${CMAKE_MATCH_1} LANGUAGES CXX)
 
 # One CMakeLists for two worlds: with catkin found, the package also builds its ROS nodes and
 # exports the core through catkin_package; without it (-DCMAKE_DISABLE_FIND_PACKAGE_catkin=ON or
 # no ROS installed) it is a plain CMake project that installs a relocatable CMake package.
+#
+# Libraries (docs/architecture.md):
+#   core        common, map, haptic, learning, planning, exploration, world   Eigen OpenCV OctoMap yaml-cpp
+#   evaluation  mission recorder, report.json, figures                       core nlohmann-json
+#   sim         Bullet hexapod world, simulated RGB-D camera                   core Bullet
+#   tools_common, test_support: what the tools and the tests share (not installed)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# A build type is chosen only when this is the top-level project: inside a catkin workspace the
+# workspace decides.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR AND NOT CMAKE_BUILD_TYPE
+   AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(BUILD_SHARED_LIBS "Build the core and sim as shared libraries" ON)
+option(BUILD_SHARED_LIBS "Build the libraries as shared libraries" ON)
+option(HAPTIC_EXPLORATION_BUILD_SIM "Build the Bullet simulator (haptic_exploration::sim)" ON)
+option(HAPTIC_EXPLORATION_BUILD_TOOLS "Build the command-line tools (needs the simulator)" ON)
 option(HAPTIC_EXPLORATION_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 option(HAPTIC_EXPLORATION_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(HAPTIC_EXPLORATION_BUILD_TOOLS "Build the command-line tools" ON)
 option(HAPTIC_EXPLORATION_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
+option(HAPTIC_EXPLORATION_WERROR "Treat compiler warnings as errors (CI)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HapticExplorationWarnings)
@@ -28,8 +47,19 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 if(HAPTIC_EXPLORATION_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Installed programs and libraries find this package's libraries next to them.
+if(NOT CMAKE_INSTALL_RPATH)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
+
+if(HAPTIC_EXPLORATION_BUILD_TOOLS AND NOT HAPTIC_EXPLORATION_BUILD_SIM)
+  message(FATAL_ERROR "HAPTIC_EXPLORATION_BUILD_TOOLS=ON needs HAPTIC_EXPLORATION_BUILD_SIM=ON "
+                      "(the mission tool drives the simulator)")
 endif()
 
 # ---- dependencies --------------------------------------------------------------------------------
@@ -37,14 +67,34 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(octomap REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(Bullet REQUIRED)
 find_package(Threads REQUIRED)
+if(HAPTIC_EXPLORATION_BUILD_SIM)
+  find_package(Bullet REQUIRED)
+endif()
 
 find_package(catkin QUIET)
 set(HAPTIC_EXPLORATION_ROS_COMPONENTS
-    roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen sensor_msgs nav_msgs geometry_msgs
+    roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen tf2_msgs sensor_msgs nav_msgs geometry_msgs
     visualization_msgs std_msgs std_srvs rosgraph_msgs message_filters message_generation
     dynamic_reconfigure)
+
+# The evaluation layer (reports) is needed by the tools, the tests and the ROS explorer; a
+# core-only build leaves it out when nlohmann-json is missing.
+if(HAPTIC_EXPLORATION_BUILD_TOOLS OR HAPTIC_EXPLORATION_BUILD_TESTS OR catkin_FOUND)
+  find_package(nlohmann_json 3 REQUIRED)
+else()
+  find_package(nlohmann_json 3 QUIET)
+endif()
+set(HAPTIC_EXPLORATION_HAVE_EVALUATION ${nlohmann_json_FOUND})
+
+set(HAPTIC_EXPLORATION_EXPORTED_LIBRARIES haptic_exploration_core)
+if(HAPTIC_EXPLORATION_HAVE_EVALUATION)
+  list(APPEND HAPTIC_EXPLORATION_EXPORTED_LIBRARIES haptic_exploration_evaluation)
+endif()
+if(HAPTIC_EXPLORATION_BUILD_SIM)
+  list(APPEND HAPTIC_EXPLORATION_EXPORTED_LIBRARIES haptic_exploration_sim)
+endif()
+
 if(catkin_FOUND)
   find_package(catkin REQUIRED COMPONENTS ${HAPTIC_EXPLORATION_ROS_COMPONENTS})
   # The package's own messages (changed map tiles, explorer status) and services; generated
@@ -54,19 +104,44 @@ if(catkin_FOUND)
   generate_messages(DEPENDENCIES std_msgs)
   # Thresholds that may be tuned while a mission runs (t_trav, F_trav, I_thr, speeds).
   generate_dynamic_reconfigure_options(cfg/ElevationMapper.cfg cfg/Explorer.cfg)
+  # CFG_EXTRAS: a package that depends on this one compiles as C++17 (Noetic's GCC 9 defaults
+  # to C++14, and the public headers need 17).
   catkin_package(
     INCLUDE_DIRS include
-    LIBRARIES haptic_exploration_core haptic_exploration_sim
+    LIBRARIES ${HAPTIC_EXPLORATION_EXPORTED_LIBRARIES}
     CATKIN_DEPENDS roscpp nodelet tf2_ros sensor_msgs nav_msgs geometry_msgs visualization_msgs
                    std_msgs std_srvs message_runtime dynamic_reconfigure
-    DEPENDS EIGEN3)
+    DEPENDS EIGEN3
+    CFG_EXTRAS haptic_exploration-extras.cmake)
 endif()
 
-# ---- core: map, haptic, learning, planning, exploration (no ROS, no Bullet) ----------------------
-file(GLOB HAPTIC_EXPLORATION_CORE_SOURCES CONFIGURE_DEPENDS
-     src/*.cpp src/map/*.cpp src/haptic/*.cpp src/learning/*.cpp src/planning/*.cpp
-     src/exploration/*.cpp)
-add_library(haptic_exploration_core ${HAPTIC_EXPLORATION_CORE_SOURCES})
+# ---- core: common, map, haptic, learning, planning, exploration, world (no ROS, no Bullet) -------
+add_library(haptic_exploration_core
+    src/version.cpp
+    src/map/elevation_map.cpp
+    src/map/geometric_traversability.cpp
+    src/map/obstacle_distance.cpp
+    src/haptic/bumper_calibration.cpp
+    src/haptic/haptic_map.cpp
+    src/haptic/kalman_force_fuser.cpp
+    src/learning/appearance_descriptor.cpp
+    src/learning/column_panels.cpp
+    src/learning/force_predictor.cpp
+    src/learning/gaussian_process.cpp
+    src/learning/incremental_posterior.cpp
+    src/learning/sequential_replay.cpp
+    src/learning/traversability.cpp
+    src/planning/astar.cpp
+    src/planning/dijkstra.cpp
+    src/planning/path_follower.cpp
+    src/exploration/exploration_strategy.cpp
+    src/exploration/explorer.cpp
+    src/exploration/goal_clustering.cpp
+    src/exploration/information_gain.cpp
+    src/exploration/reflexes.cpp
+    src/exploration/terrain_model.cpp
+    src/world/world_description.cpp
+    src/world/world_loader.cpp)
 add_library(haptic_exploration::core ALIAS haptic_exploration_core)
 set_target_properties(haptic_exploration_core PROPERTIES EXPORT_NAME core
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -80,110 +155,175 @@ target_include_directories(haptic_exploration_core SYSTEM PRIVATE ${OCTOMAP_INCL
 target_link_libraries(haptic_exploration_core
     PUBLIC Eigen3::Eigen
     PRIVATE ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp Threads::Threads)
+set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS
+    HAPTIC_EXPLORATION_VERSION="${PROJECT_VERSION}")
+# Where loadWorld("<name>") finds worlds/<name>.yaml without an environment variable (only this
+# file sees the paths, so moving the checkout recompiles one file).
+set_source_files_properties(src/world/world_loader.cpp PROPERTIES COMPILE_DEFINITIONS
+    "HAPTIC_EXPLORATION_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\";HAPTIC_EXPLORATION_SHARE_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/haptic_exploration\"")
 haptic_exploration_set_warnings(haptic_exploration_core)
 
+# ---- evaluation: mission recorder, report.json, figures (no ROS, no Bullet) ---------------------
+if(HAPTIC_EXPLORATION_HAVE_EVALUATION)
+  add_library(haptic_exploration_evaluation
+      src/evaluation/figures.cpp
+      src/evaluation/mission_recorder.cpp
+      src/evaluation/mission_report.cpp
+      src/evaluation/output_files.cpp)
+  add_library(haptic_exploration::evaluation ALIAS haptic_exploration_evaluation)
+  set_target_properties(haptic_exploration_evaluation PROPERTIES EXPORT_NAME evaluation
+                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  target_link_libraries(haptic_exploration_evaluation
+      PUBLIC haptic_exploration_core
+      PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+  haptic_exploration_set_warnings(haptic_exploration_evaluation)
+endif()
+
 # ---- sim: Bullet hexapod world (never ROS) -------------------------------------------------------
-file(GLOB HAPTIC_EXPLORATION_SIM_SOURCES CONFIGURE_DEPENDS src/sim/*.cpp)
-if(NOT HAPTIC_EXPLORATION_SIM_SOURCES)
-  set(HAPTIC_EXPLORATION_SIM_SOURCES src/sim/sim_version.cpp)
+if(HAPTIC_EXPLORATION_BUILD_SIM)
+  add_library(haptic_exploration_sim
+      src/sim/mesh_primitives.cpp
+      src/sim/multibody_hexapod.cpp
+      src/sim/rasterizer.cpp
+      src/sim/rgbd_camera.cpp
+      src/sim/simulator.cpp)
+  add_library(haptic_exploration::sim ALIAS haptic_exploration_sim)
+  set_target_properties(haptic_exploration_sim PROPERTIES EXPORT_NAME sim
+                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  target_include_directories(haptic_exploration_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+  target_link_libraries(haptic_exploration_sim
+      PUBLIC haptic_exploration_core
+      PRIVATE ${BULLET_LIBRARIES} ${OpenCV_LIBS})
+  haptic_exploration_set_warnings(haptic_exploration_sim)
 endif()
-add_library(haptic_exploration_sim ${HAPTIC_EXPLORATION_SIM_SOURCES})
-add_library(haptic_exploration::sim ALIAS haptic_exploration_sim)
-set_target_properties(haptic_exploration_sim PROPERTIES EXPORT_NAME sim
-                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-target_include_directories(haptic_exploration_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
-target_link_libraries(haptic_exploration_sim
-    PUBLIC haptic_exploration_core
-    PRIVATE ${BULLET_LIBRARIES} yaml-cpp ${OpenCV_LIBS})
-# Where loadWorld("<name>") finds worlds/<name>.yaml without an environment variable.
-target_compile_definitions(haptic_exploration_sim PRIVATE
-    HAPTIC_EXPLORATION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    HAPTIC_EXPLORATION_SHARE_DIR="${CMAKE_INSTALL_FULL_DATADIR}/haptic_exploration")
-haptic_exploration_set_warnings(haptic_exploration_sim)
 
-# ---- tools_common: code the tools share (figures, reports, argument parsing) -------------------
-find_package(nlohmann_json 3 REQUIRED)
-file(GLOB HAPTIC_EXPLORATION_TOOL_COMMON_SOURCES CONFIGURE_DEPENDS tools/common/*.cpp)
-add_library(haptic_exploration_tools_common STATIC ${HAPTIC_EXPLORATION_TOOL_COMMON_SOURCES}
-            tools/common/tool_common.hpp)
-set_target_properties(haptic_exploration_tools_common PROPERTIES POSITION_INDEPENDENT_CODE ON
-                      LINKER_LANGUAGE CXX)
-target_include_directories(haptic_exploration_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
-target_link_libraries(haptic_exploration_tools_common PUBLIC haptic_exploration_core
-                      haptic_exploration_sim ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
-haptic_exploration_set_warnings(haptic_exploration_tools_common)
+# ---- test support: synthetic scenes shared by the tests, the benchmarks and the map demo ---------
+add_library(haptic_exploration_test_support INTERFACE)
+target_include_directories(haptic_exploration_test_support INTERFACE
+    ${CMAKE_CURRENT_SOURCE_DIR}/test/support)
+target_link_libraries(haptic_exploration_test_support INTERFACE haptic_exploration_core)
 
-# ---- tools: one program per tools/*.cpp ----------------------------------------------------------
+# ---- tools --------------------------------------------------------------------------------------
 if(HAPTIC_EXPLORATION_BUILD_TOOLS)
-  file(GLOB HAPTIC_EXPLORATION_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
-  foreach(tool_source ${HAPTIC_EXPLORATION_TOOL_SOURCES})
-    get_filename_component(tool_name ${tool_source} NAME_WE)
-    add_executable(${tool_name} ${tool_source})
-    target_link_libraries(${tool_name} PRIVATE haptic_exploration_core haptic_exploration_sim
-                          haptic_exploration_tools_common ${OpenCV_LIBS} yaml-cpp)
-    haptic_exploration_set_warnings(${tool_name})
-    set_target_properties(${tool_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-    list(APPEND HAPTIC_EXPLORATION_TOOLS ${tool_name})
-  endforeach()
+  # What the tools share: the one-process mission driver and argument parsing.
+  add_library(haptic_exploration_tools_common STATIC
+      tools/common/mission_runner.cpp
+      tools/common/tool_common.cpp)
+  set_target_properties(haptic_exploration_tools_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(haptic_exploration_tools_common PUBLIC
+      ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+  target_link_libraries(haptic_exploration_tools_common PUBLIC haptic_exploration_core
+                        haptic_exploration_evaluation haptic_exploration_sim)
+  haptic_exploration_set_warnings(haptic_exploration_tools_common)
+
+  macro(haptic_exploration_tool name)
+    add_executable(${name} tools/${name}.cpp)
+    target_link_libraries(${name} PRIVATE ${ARGN})
+    haptic_exploration_set_warnings(${name})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+    list(APPEND HAPTIC_EXPLORATION_TOOLS ${name})
+  endmacro()
+  haptic_exploration_tool(haptic_exploration_mission haptic_exploration_tools_common)
+  haptic_exploration_tool(haptic_exploration_replay haptic_exploration_tools_common)
+  haptic_exploration_tool(haptic_exploration_map_demo haptic_exploration_core
+                          haptic_exploration_test_support ${OpenCV_LIBS})
 endif()
 
-# ---- unit tests: one gtest program per test/<module>/ --------------------------------------------
+# ---- unit tests: one gtest program per module, linking only what the module needs --------------
 if(HAPTIC_EXPLORATION_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  file(GLOB HAPTIC_EXPLORATION_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/test/*)
-  foreach(test_dir ${HAPTIC_EXPLORATION_TEST_DIRS})
-    get_filename_component(module ${test_dir} NAME)
-    if(NOT IS_DIRECTORY ${test_dir} OR module STREQUAL "ros")
-      continue()
-    endif()
-    file(GLOB module_test_sources CONFIGURE_DEPENDS ${test_dir}/*.cpp)
-    if(NOT module_test_sources)
-      continue()
-    endif()
-    add_executable(test_${module} ${module_test_sources})
-    target_include_directories(test_${module} SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS}
-                               ${BULLET_INCLUDE_DIRS})
-    target_link_libraries(test_${module} PRIVATE haptic_exploration_core haptic_exploration_sim
-                          GTest::gtest GTest::gtest_main ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS}
-                          yaml-cpp ${BULLET_LIBRARIES})
-    target_link_libraries(test_${module} PRIVATE haptic_exploration_tools_common)
+  macro(haptic_exploration_unit_test module)
+    cmake_parse_arguments(arg "" "" "SOURCES;LIBRARIES" ${ARGN})
+    add_executable(test_${module} ${arg_SOURCES})
+    target_link_libraries(test_${module} PRIVATE ${arg_LIBRARIES} GTest::gtest GTest::gtest_main)
     target_compile_definitions(test_${module} PRIVATE
         HAPTIC_EXPLORATION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     haptic_exploration_set_warnings(test_${module})
-    set_target_properties(test_${module} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+    set_target_properties(test_${module} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                          ${CMAKE_BINARY_DIR}/test)
     gtest_discover_tests(test_${module} DISCOVERY_MODE PRE_TEST
                          WORKING_DIRECTORY ${CMAKE_BINARY_DIR} PROPERTIES TIMEOUT 600)
-  endforeach()
+  endmacro()
+  haptic_exploration_unit_test(common
+      SOURCES test/common/cell_index_test.cpp test/common/grid_layer_test.cpp
+              test/common/version_test.cpp
+      LIBRARIES haptic_exploration_core)
+  haptic_exploration_unit_test(map
+      SOURCES test/map/elevation_map_test.cpp test/map/geometric_traversability_test.cpp
+              test/map/obstacle_distance_test.cpp test/map/quadtree_test.cpp
+      LIBRARIES haptic_exploration_core haptic_exploration_test_support)
+  haptic_exploration_unit_test(haptic
+      SOURCES test/haptic/bumper_calibration_test.cpp test/haptic/haptic_map_test.cpp
+              test/haptic/kalman_force_fuser_test.cpp
+      LIBRARIES haptic_exploration_core)
+  haptic_exploration_unit_test(learning
+      SOURCES test/learning/appearance_descriptor_test.cpp test/learning/force_predictor_test.cpp
+              test/learning/gaussian_process_test.cpp test/learning/sequential_replay_test.cpp
+              test/learning/traversability_test.cpp
+      LIBRARIES haptic_exploration_core ${OpenCV_LIBS})
+  haptic_exploration_unit_test(planning
+      SOURCES test/planning/astar_test.cpp test/planning/bucket_queue_test.cpp
+              test/planning/dijkstra_test.cpp test/planning/path_follower_test.cpp
+      LIBRARIES haptic_exploration_core)
+  haptic_exploration_unit_test(exploration
+      SOURCES test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
+              test/exploration/goal_clustering_test.cpp test/exploration/information_gain_test.cpp
+              test/exploration/reflexes_test.cpp test/exploration/terrain_model_test.cpp
+      LIBRARIES haptic_exploration_core haptic_exploration_test_support)
+  haptic_exploration_unit_test(world
+      SOURCES test/world/world_loader_test.cpp
+      LIBRARIES haptic_exploration_core)
+  haptic_exploration_unit_test(evaluation
+      SOURCES test/evaluation/mission_recorder_test.cpp
+      LIBRARIES haptic_exploration_evaluation nlohmann_json::nlohmann_json)
+  if(HAPTIC_EXPLORATION_BUILD_SIM)
+    haptic_exploration_unit_test(sim
+        SOURCES test/sim/bumper_contact_test.cpp test/sim/camera_rasterizer_test.cpp
+                test/sim/camera_rgbd_camera_test.cpp test/sim/hexapod_simulator_test.cpp
+                test/sim/stalks_test.cpp
+        LIBRARIES haptic_exploration_sim)
+  endif()
+  if(HAPTIC_EXPLORATION_BUILD_TOOLS)
+    haptic_exploration_unit_test(tools
+        SOURCES test/tools/command_line_test.cpp test/tools/mission_runner_test.cpp
+        LIBRARIES haptic_exploration_tools_common nlohmann_json::nlohmann_json)
+  endif()
 endif()
 
-# ---- benchmarks: one program per bench/*.cpp -----------------------------------------------------
+# ---- benchmarks, each beside its anchor ----------------------------------------------------------
 if(HAPTIC_EXPLORATION_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   find_package(Boost REQUIRED)
-  file(GLOB HAPTIC_EXPLORATION_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
-  foreach(bench_source ${HAPTIC_EXPLORATION_BENCH_SOURCES})
-    get_filename_component(bench_name ${bench_source} NAME_WE)
-    add_executable(${bench_name} ${bench_source})
-    target_include_directories(${bench_name} SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS}
-                               ${BULLET_INCLUDE_DIRS})
-    target_link_libraries(${bench_name} PRIVATE haptic_exploration_core haptic_exploration_sim
-                          benchmark::benchmark Boost::headers ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS}
-                          yaml-cpp ${BULLET_LIBRARIES})
-    haptic_exploration_set_warnings(${bench_name})
-    set_target_properties(${bench_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
-  endforeach()
+  macro(haptic_exploration_bench name)
+    add_executable(${name} bench/${name}.cpp)
+    target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARGN})
+    haptic_exploration_set_warnings(${name})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  endmacro()
+  haptic_exploration_bench(astar_bench haptic_exploration_core Boost::headers ${OpenCV_LIBS})
+  haptic_exploration_bench(gp_vs_sklearn haptic_exploration_core)
+  haptic_exploration_bench(haptic_fusion haptic_exploration_core)
+  haptic_exploration_bench(information_gain_bench haptic_exploration_core)
+  haptic_exploration_bench(map_bench haptic_exploration_core haptic_exploration_test_support
+                           ${OCTOMAP_LIBRARIES})
+  target_include_directories(map_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  if(HAPTIC_EXPLORATION_BUILD_SIM)
+    haptic_exploration_bench(camera_bench haptic_exploration_sim ${BULLET_LIBRARIES})
+    target_include_directories(camera_bench SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+    haptic_exploration_bench(sim_bench haptic_exploration_sim)
+  endif()
 endif()
 
 # ---- ROS nodes and nodelets (only with catkin) ---------------------------------------------------
-if(catkin_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nodes/CMakeLists.txt)
+if(catkin_FOUND)
   add_subdirectory(nodes)
 endif()
 
 # ---- install -------------------------------------------------------------------------------------
 if(catkin_FOUND)
-  install(TARGETS haptic_exploration_core haptic_exploration_sim
+  install(TARGETS ${HAPTIC_EXPLORATION_EXPORTED_LIBRARIES}
           ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
           RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -193,14 +333,12 @@ if(catkin_FOUND)
     install(TARGETS ${HAPTIC_EXPLORATION_TOOLS} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
   endif()
   foreach(share_dir launch config rviz worlds data)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${share_dir})
-      install(DIRECTORY ${share_dir} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-    endif()
+    install(DIRECTORY ${share_dir} DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
   endforeach()
 else()
   include(CMakePackageConfigHelpers)
   set(config_install_dir ${CMAKE_INSTALL_LIBDIR}/cmake/haptic_exploration)
-  install(TARGETS haptic_exploration_core haptic_exploration_sim
+  install(TARGETS ${HAPTIC_EXPLORATION_EXPORTED_LIBRARIES}
           EXPORT haptic_exploration-targets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -210,16 +348,16 @@ else()
     install(TARGETS ${HAPTIC_EXPLORATION_TOOLS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
   foreach(share_dir config worlds data)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${share_dir})
-      install(DIRECTORY ${share_dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/haptic_exploration)
-    endif()
+    install(DIRECTORY ${share_dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/haptic_exploration)
   endforeach()
   install(EXPORT haptic_exploration-targets NAMESPACE haptic_exploration::
           DESTINATION ${config_install_dir})
+  set(HAPTIC_EXPLORATION_CONFIG_HAS_SIM ${HAPTIC_EXPLORATION_BUILD_SIM})
   configure_package_config_file(cmake/haptic_exploration-config.cmake.in
       ${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config.cmake
       INSTALL_DESTINATION ${config_install_dir})
-  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config-version.cmake
+  write_basic_package_version_file(
+      ${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config-version.cmake
       COMPATIBILITY SameMajorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config.cmake
                 ${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config-version.cmake

@@ -1,8 +1,6 @@
-<library path="lib/libhaptic_exploration_nodelets">
-  <class name="haptic_exploration/HexapodSim" type="haptic_exploration::nodes::HexapodSim"
-         base_class_type="nodelet::Nodelet">
-    <description>Bullet hexapod simulator: /clock, RGB-D camera, odometry, tf, bumper torque; follows /cmd_vel.</description>
-  </class>
+<class_libraries>
+<!-- The robot stack (no simulator in it) and, apart, the Bullet simulator. -->
+<library path="lib/libhaptic_exploration_robot_nodelets">
   <class name="haptic_exploration/ElevationMapper" type="haptic_exploration::nodes::ElevationMapper"
          base_class_type="nodelet::Nodelet">
     <description>PointCloud2 + tf to the coloured 2.5D elevation map; publishes map layers, traversability grid and changed tiles.</description>
@@ -20,3 +18,10 @@
     <description>Exploration strategy (Alg. 2), A*, reflexes and path following to /cmd_vel.</description>
   </class>
 </library>
+<library path="lib/libhaptic_exploration_sim_nodelets">
+  <class name="haptic_exploration/HexapodSim" type="haptic_exploration::nodes::HexapodSim"
+         base_class_type="nodelet::Nodelet">
+    <description>Bullet hexapod simulator: /clock, RGB-D camera, odometry, tf, bumper torque; follows /cmd_vel.</description>
+  </class>
+</library>
+</class_libraries>

@@ -17,7 +17,7 @@
 #include <random>
 #include <vector>
 
-#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/map/obstacle_distance.hpp"
 #include "haptic_exploration/planning/astar.hpp"
 #include "haptic_exploration/planning/dijkstra.hpp"

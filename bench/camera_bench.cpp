@@ -26,15 +26,15 @@
 
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
-#include "haptic_exploration/sim/world_loader.hpp"
+#include "haptic_exploration/world/world_loader.hpp"
 
 namespace {
 
 using haptic_exploration::Rgb8;
+using haptic_exploration::RgbdFrame;
 using haptic_exploration::sim::ColoredMesh;
 using haptic_exploration::sim::RgbdCamera;
 using haptic_exploration::sim::RgbdCameraParams;
-using haptic_exploration::sim::RgbdFrame;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -175,7 +175,7 @@ class BulletDepthCamera {
   }
 
   /// z of the first hit along the ray through image point (u, v) [m], 0 if none within reach.
-  double rayDepth(const haptic_exploration::sim::CameraIntrinsics& k,
+  double rayDepth(const haptic_exploration::CameraIntrinsics& k,
                   const Eigen::Isometry3d& T_world_optical, double u, double v, double reach) {
     const Eigen::Vector3d o = T_world_optical.translation();
     const Eigen::Vector3d end =
@@ -190,7 +190,7 @@ class BulletDepthCamera {
   }
 
   /// Depth image (z in the optical frame, 0 = no return) by one ray per pixel centre.
-  void render(const RgbdCameraParams& params, const haptic_exploration::sim::CameraIntrinsics& k,
+  void render(const RgbdCameraParams& params, const haptic_exploration::CameraIntrinsics& k,
               const Eigen::Isometry3d& T_world_optical, std::vector<float>& depth) {
     depth.assign(static_cast<std::size_t>(k.width * k.height), 0.0f);
     const double reach = 1.01 * params.max_range_m;  // rays end just past z = max range
@@ -263,7 +263,7 @@ const Walk& simulatorWalk() {
     w.name = "simulator arena_indoor";
     haptic_exploration::sim::SimulatorParams params;
     params.include_robot_in_scene = true;
-    haptic_exploration::sim::Simulator sim(haptic_exploration::sim::loadWorld("arena_indoor"),
+    haptic_exploration::sim::Simulator sim(haptic_exploration::world::loadWorld("arena_indoor"),
                                            params);
     for (int i = 0; i < 24; ++i) {
       // Weaving a little (heading within about +-6 deg) so the views vary, net straight ahead.
@@ -367,7 +367,7 @@ BENCHMARK(BM_BulletRayCastFrame)
 void reportAgreement(const Walk& walk, int width, int height) {
   const RgbdCameraParams params = paramsFor(width, height, /*noise=*/false);
   RgbdCamera camera(params);
-  const haptic_exploration::sim::CameraIntrinsics& k = camera.intrinsics();
+  const haptic_exploration::CameraIntrinsics& k = camera.intrinsics();
   std::vector<double> diffs;
   std::size_t only_one = 0, pixels = 0, disagreements = 0, at_silhouette = 0, at_range_limit = 0;
   std::vector<float> depth;

@@ -13,10 +13,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "../test/map/synthetic_scene.hpp"
 #include "haptic_exploration/map/elevation_map.hpp"
 #include "haptic_exploration/map/geometric_traversability.hpp"
 #include "haptic_exploration/map/obstacle_distance.hpp"
+#include "test_support/synthetic_scene.hpp"
 
 namespace {
 

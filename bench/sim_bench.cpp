@@ -18,9 +18,10 @@
 
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
-#include "haptic_exploration/sim/world_loader.hpp"
+#include "haptic_exploration/world/world_loader.hpp"
 
 namespace hs = haptic_exploration::sim;
+namespace hw = haptic_exploration::world;
 
 namespace {
 
@@ -28,11 +29,11 @@ constexpr double kWalkSim_s = 45.0;  // 0.3 m/s from x = -6 to the end wall at x
 constexpr double kControl_s = 0.1;
 
 void runWalk(benchmark::State& state, bool with_curtains, bool with_camera, hs::RobotModel model) {
-  hs::WorldDescription world = hs::loadWorld("arena_indoor");
+  hw::WorldDescription world = hw::loadWorld("arena_indoor");
   if (!with_curtains) {
     world.objects.erase(
         std::remove_if(world.objects.begin(), world.objects.end(),
-                       [](const hs::WorldObject& o) { return o.kind == hs::ObjectKind::kCloth; }),
+                       [](const hw::WorldObject& o) { return o.kind == hw::ObjectKind::kCloth; }),
         world.objects.end());
   }
   hs::SimulatorParams params;
@@ -45,7 +46,7 @@ void runWalk(benchmark::State& state, bool with_curtains, bool with_camera, hs::
   for (auto _ : state) {
     hs::Simulator sim(world, params);
     hs::RgbdCamera camera;
-    hs::RgbdFrame frame;
+    haptic_exploration::RgbdFrame frame;
     std::vector<hs::ColoredMesh> scene;
     double next_frame_s = 0.0;
     for (double t = 0.0; t < kWalkSim_s; t += kControl_s) {

@@ -1,6 +1,6 @@
-# ROS glue: a small conversion/parameter library, one nodelet a .cpp in one plugin library, and
-# one standalone executable per nodelet (the same generic main, loading its nodelet in-process).
-# Included from the top level only when catkin is found.
+# ROS glue: a small conversion/parameter library, one nodelet a .cpp in two plugin libraries
+# (the robot stack; the simulator), and one standalone executable per nodelet (the same generic
+# main, loading its nodelet in-process). Included from the top level only when catkin is found.
 
 set(HAPTIC_EXPLORATION_ROS_DEPS ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
@@ -14,12 +14,11 @@ target_link_libraries(haptic_exploration_ros PUBLIC haptic_exploration_core ${ca
 add_dependencies(haptic_exploration_ros ${HAPTIC_EXPLORATION_ROS_DEPS})
 haptic_exploration_set_warnings(haptic_exploration_ros)
 
-# One nodelet a .cpp (<name>_nodelet.cpp defines haptic_exploration::nodes::<Class>), all in one
-# plugin library; `rosrun haptic_exploration <name>` is the generic main loading that nodelet.
+# Two plugin libraries (nodelet_plugins.xml): the robot stack links the core, the evaluation
+# layer and ROS only (no Bullet: `ldd` shows none), the simulator nodelet is its own library.
+# `rosrun haptic_exploration <name>` is the generic main loading that nodelet in-process.
 set(HAPTIC_EXPLORATION_NODES)
-set(nodelet_sources)
 macro(haptic_exploration_node name class)
-  list(APPEND nodelet_sources ${name}_nodelet.cpp)
   add_executable(${name} standalone_main.cpp)
   target_compile_definitions(${name} PRIVATE
       HAPTIC_EXPLORATION_NODELET_TYPE="haptic_exploration/${class}"
@@ -33,24 +32,37 @@ macro(haptic_exploration_node name class)
   list(APPEND HAPTIC_EXPLORATION_NODES ${name})
 endmacro()
 
-haptic_exploration_node(hexapod_sim HexapodSim)
 haptic_exploration_node(elevation_mapper ElevationMapper)
 haptic_exploration_node(haptic_fuser HapticFuser)
 haptic_exploration_node(force_learner ForceLearner)
 haptic_exploration_node(explorer Explorer)
-
-add_library(haptic_exploration_nodelets ${nodelet_sources})
-target_link_libraries(haptic_exploration_nodelets PRIVATE haptic_exploration_ros
-                      haptic_exploration_core haptic_exploration_sim ${catkin_LIBRARIES})
-add_dependencies(haptic_exploration_nodelets ${HAPTIC_EXPLORATION_ROS_DEPS})
-# The explorer's mission report (escape_mission.launch report_dir:=) is the tools' recorder and
-# report writer, so a ROS-launched mission leaves what haptic_exploration_mission leaves.
-target_sources(haptic_exploration_nodelets PRIVATE mission_reporter.cpp)
-target_link_libraries(haptic_exploration_nodelets PRIVATE haptic_exploration_tools_common)
-haptic_exploration_set_warnings(haptic_exploration_nodelets)
-install(TARGETS haptic_exploration_nodelets
+add_library(haptic_exploration_robot_nodelets
+    elevation_mapper_nodelet.cpp
+    haptic_fuser_nodelet.cpp
+    force_learner_nodelet.cpp
+    explorer_nodelet.cpp
+    mission_reporter.cpp)
+# The explorer's mission report (report_dir:=) is the evaluation layer's recorder and report
+# writer, so a ROS-launched mission leaves what haptic_exploration_mission leaves.
+target_link_libraries(haptic_exploration_robot_nodelets PRIVATE haptic_exploration_ros
+                      haptic_exploration_core haptic_exploration_evaluation ${catkin_LIBRARIES})
+add_dependencies(haptic_exploration_robot_nodelets ${HAPTIC_EXPLORATION_ROS_DEPS})
+haptic_exploration_set_warnings(haptic_exploration_robot_nodelets)
+install(TARGETS haptic_exploration_robot_nodelets
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+if(HAPTIC_EXPLORATION_BUILD_SIM)
+  haptic_exploration_node(hexapod_sim HexapodSim)
+  add_library(haptic_exploration_sim_nodelets hexapod_sim_nodelet.cpp)
+  target_link_libraries(haptic_exploration_sim_nodelets PRIVATE haptic_exploration_ros
+                        haptic_exploration_sim ${catkin_LIBRARIES})
+  add_dependencies(haptic_exploration_sim_nodelets ${HAPTIC_EXPLORATION_ROS_DEPS})
+  haptic_exploration_set_warnings(haptic_exploration_sim_nodelets)
+  install(TARGETS haptic_exploration_sim_nodelets
+          ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+          LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+endif()
 
 install(TARGETS haptic_exploration_ros
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -82,6 +94,10 @@ if(CATKIN_ENABLE_TESTING)
                    ${ros_test_dir}/map_tiles_test.cpp)
   target_link_libraries(test_ros_units GTest::gtest_main)
   haptic_exploration_ros_test(test_ros_units)
+
+  # The robot stack runs on a robot: no Bullet and no simulator library in what it loads.
+  add_test(NAME haptic_exploration_robot_stack_has_no_simulator
+           COMMAND sh -c "ldd '$<TARGET_FILE:haptic_exploration_robot_nodelets>' > /dev/null && ! ldd '$<TARGET_FILE:haptic_exploration_robot_nodelets>' | grep -E -i 'bullet|haptic_exploration_sim'")
 
   # config/<node>.yaml generator (see test/ros/config_dump.cpp).
   add_executable(config_dump ${ros_test_dir}/config_dump.cpp)

@@ -10,8 +10,8 @@
 
 #include <Eigen/Geometry>
 
+#include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/map/colored_point_cloud.hpp"
-#include "haptic_exploration/map/grid_layer.hpp"
 
 namespace haptic_exploration::nodes {
 

@@ -25,7 +25,7 @@
 #include <thread>
 
 #include "conversions.hpp"
-#include "haptic_exploration/sim/world_loader.hpp"
+#include "haptic_exploration/world/world_loader.hpp"
 #include "image_conversions.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
@@ -62,7 +62,7 @@ class HexapodSimNode {
   /// @throw std::invalid_argument / std::runtime_error for a bad config or world file.
   HexapodSimNode(ros::NodeHandle nh, ros::NodeHandle pnh, HexapodSimSettings config)
       : nh_(nh), pnh_(pnh), config_(std::move(config)), camera_(config_.camera) {
-    world_ = sim::loadWorld(config_.world);
+    world_ = world::loadWorld(config_.world);
     sim_ = std::make_unique<sim::Simulator>(world_, config_.sim);
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>("/tf", 100);
@@ -296,10 +296,10 @@ class HexapodSimNode {
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   HexapodSimSettings config_;
-  sim::WorldDescription world_;
+  world::WorldDescription world_;
   std::unique_ptr<sim::Simulator> sim_;
   sim::RgbdCamera camera_;
-  sim::RgbdFrame frame_;
+  RgbdFrame frame_;
   std::vector<sim::ColoredMesh> meshes_;
   ros::Publisher clock_pub_, tf_pub_, odom_pub_, joint_pub_, color_pub_, color_info_pub_,
       depth_pub_, depth_info_pub_, points_pub_, markers_pub_;

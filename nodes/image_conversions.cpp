@@ -116,7 +116,7 @@ std::vector<float> fromDepthImage(const sensor_msgs::Image& msg) {
   return depth;
 }
 
-sensor_msgs::CameraInfo toCameraInfo(const sim::CameraIntrinsics& intrinsics,
+sensor_msgs::CameraInfo toCameraInfo(const CameraIntrinsics& intrinsics,
                                      const std_msgs::Header& header) {
   sensor_msgs::CameraInfo msg;
   msg.header = header;
@@ -131,11 +131,11 @@ sensor_msgs::CameraInfo toCameraInfo(const sim::CameraIntrinsics& intrinsics,
   return msg;
 }
 
-sim::CameraIntrinsics fromCameraInfo(const sensor_msgs::CameraInfo& msg) {
+CameraIntrinsics fromCameraInfo(const sensor_msgs::CameraInfo& msg) {
   if (!(msg.K[0] > 0.0) || !(msg.K[4] > 0.0)) {
     throw std::invalid_argument("fromCameraInfo: K has a non-positive focal length");
   }
-  sim::CameraIntrinsics intrinsics;
+  CameraIntrinsics intrinsics;
   intrinsics.width = static_cast<int>(msg.width);
   intrinsics.height = static_cast<int>(msg.height);
   intrinsics.fx = msg.K[0];

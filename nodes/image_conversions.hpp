@@ -8,8 +8,8 @@
 
 #include <vector>
 
-#include "haptic_exploration/map/rgb8.hpp"
-#include "haptic_exploration/sim/rgbd_frame.hpp"
+#include "haptic_exploration/common/rgb8.hpp"
+#include "haptic_exploration/common/rgbd_frame.hpp"
 
 namespace haptic_exploration::nodes {
 
@@ -31,9 +31,9 @@ sensor_msgs::Image toDepthImage(const std::vector<float>& depth_m, int width, in
 std::vector<float> fromDepthImage(const sensor_msgs::Image& msg);
 
 /// Pinhole intrinsics as an undistorted ("plumb_bob", zero D) camera_info.
-sensor_msgs::CameraInfo toCameraInfo(const sim::CameraIntrinsics& intrinsics,
+sensor_msgs::CameraInfo toCameraInfo(const CameraIntrinsics& intrinsics,
                                      const std_msgs::Header& header);
 /// @throw std::invalid_argument if K is not a pinhole matrix (zero focal length).
-sim::CameraIntrinsics fromCameraInfo(const sensor_msgs::CameraInfo& msg);
+CameraIntrinsics fromCameraInfo(const sensor_msgs::CameraInfo& msg);
 
 }  // namespace haptic_exploration::nodes

@@ -5,10 +5,10 @@
 #include <chrono>
 #include <cmath>
 
-#include "common/mission_recorder.hpp"
-#include "common/mission_report.hpp"
+#include "haptic_exploration/evaluation/mission_recorder.hpp"
+#include "haptic_exploration/evaluation/mission_report.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
-#include "haptic_exploration/sim/world_loader.hpp"
+#include "haptic_exploration/world/world_loader.hpp"
 
 namespace haptic_exploration::nodes {
 namespace {
@@ -24,7 +24,7 @@ std::string MissionReportSettings::validate() const {
   if (!(max_sim_time_s >= 0.0) || !std::isfinite(max_sim_time_s))
     return "max_sim_time_s must be >= 0";
   if (!(progress_period_s >= 0.0)) return "progress_period_s must be >= 0";
-  tools::MissionRecorderParams p;
+  evaluation::MissionRecorderParams p;
   p.record_period_s = record_period_s;
   p.section_explored_fraction = section_explored_fraction;
   return p.validate();
@@ -45,14 +45,14 @@ MissionReporter::MissionReporter(MissionReportSettings settings, bool learning)
     : settings_(std::move(settings)),
       learning_(learning),
       next_progress_s_(settings_.progress_period_s) {
-  sim::WorldDescription world = sim::loadWorld(settings_.world);
+  world::WorldDescription world = world::loadWorld(settings_.world);
   // The simulator's odom frame (= the explorer's map frame, hexapod_sim publishes map -> odom
   // as the identity) is the robot's start pose in the world.
-  const Eigen::Isometry3d T_world_map = tools::MissionRecorder::startPose(world);
-  tools::MissionRecorderParams params;
+  const Eigen::Isometry3d T_world_map = evaluation::MissionRecorder::startPose(world);
+  evaluation::MissionRecorderParams params;
   params.record_period_s = settings_.record_period_s;
   params.section_explored_fraction = settings_.section_explored_fraction;
-  recorder_ = std::make_unique<tools::MissionRecorder>(std::move(world), T_world_map, params);
+  recorder_ = std::make_unique<evaluation::MissionRecorder>(std::move(world), T_world_map, params);
   ROS_INFO("explorer: the mission report goes to %s/ (world %s%s)", settings_.dir.c_str(),
            recorder_->world().name.c_str(),
            settings_.max_sim_time_s > 0.0
@@ -68,7 +68,7 @@ bool MissionReporter::update(const Explorer& explorer,
   if (wall_start_s_ < 0.0) wall_start_s_ = steadySeconds();
   last_sim_time_s_ = sim_time_s;
   if (robot_map) robot_map_ = robot_map;
-  const tools::MissionSample* s = recorder_->record(explorer, sim_time_s);
+  const evaluation::MissionSample* s = recorder_->record(explorer, sim_time_s);
   if (s && settings_.progress_period_s > 0.0 && sim_time_s + 1e-9 >= next_progress_s_) {
     // The mission tool's progress line.
     next_progress_s_ = sim_time_s + settings_.progress_period_s;
@@ -79,7 +79,7 @@ bool MissionReporter::update(const Explorer& explorer,
         s->haptic_readings, s->predictions.obstacle_cells, s->predictions.sure,
         s->predictions.traversable);
   }
-  std::string reason = tools::endReason(explorer);
+  std::string reason = evaluation::endReason(explorer);
   if (reason.empty() && settings_.max_sim_time_s > 0.0 && sim_time_s >= settings_.max_sim_time_s) {
     reason = "max_sim_time";
   }
@@ -109,16 +109,16 @@ void MissionReporter::reset() {
 void MissionReporter::write(const Explorer& explorer, const std::string& reason) {
   written_ = true;  // once, whatever happens below
   const double wall = wall_start_s_ < 0.0 ? 0.0 : steadySeconds() - wall_start_s_;
-  tools::MissionResult result = recorder_->finish(explorer, last_sim_time_s_, reason, wall);
+  evaluation::MissionResult result = recorder_->finish(explorer, last_sim_time_s_, reason, wall);
   result.camera_frames = camera_frames_;
   result.bumper_readings = bumper_readings_;
-  tools::MissionReportContext context;
+  evaluation::MissionReportContext context;
   context.world = recorder_->world().name;
   context.learning = learning_;
   context.seed = settings_.seed;
   context.driver = "ros";
   context.robot_map = robot_map_;
-  const auto files = tools::writeMissionReport(context, explorer, result, settings_.dir);
+  const auto files = evaluation::writeMissionReport(context, explorer, result, settings_.dir);
   ROS_INFO(
       "explorer: mission over (%s) at %.1f s sim time, %.1f s wall: explored %.1f of %.1f m^2 "
       "(%.0f %%), %zu haptic samples; wrote %zu files to %s/",

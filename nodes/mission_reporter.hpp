@@ -15,7 +15,7 @@
 
 namespace haptic_exploration {
 class Explorer;
-namespace tools {
+namespace evaluation {
 class MissionRecorder;
 }
 }  // namespace haptic_exploration
@@ -80,7 +80,7 @@ class MissionReporter {
 
   MissionReportSettings settings_;
   bool learning_;
-  std::unique_ptr<tools::MissionRecorder> recorder_;
+  std::unique_ptr<evaluation::MissionRecorder> recorder_;
   std::size_t camera_frames_ = 0;
   std::size_t bumper_readings_ = 0;
   double last_sim_time_s_ = 0.0;

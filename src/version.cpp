@@ -2,6 +2,7 @@
 
 namespace haptic_exploration {
 
-const char* versionString() { return "0.1.0"; }
+// HAPTIC_EXPLORATION_VERSION comes from package.xml through CMake.
+const char* versionString() { return HAPTIC_EXPLORATION_VERSION; }
 
 }  // namespace haptic_exploration

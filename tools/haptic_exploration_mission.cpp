@@ -9,6 +9,7 @@
 
 #include "common/mission_runner.hpp"
 #include "common/tool_common.hpp"
+#include "haptic_exploration/evaluation/output_files.hpp"
 
 namespace {
 
@@ -55,15 +56,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    makeOutputDirectory(out);
+    evaluation::makeOutputDirectory(out);
     MissionRunner runner(params);
     std::printf(
         "mission: world %s, mode %s, seed %u, max sim time %.0f s, reachable floor %.1f m^2\n",
         runner.world().name.c_str(), params.learning ? "proposed" : "baseline", params.seed,
         params.max_sim_time_s, runner.world().reachableFloorArea_m2(0.02));
     std::fflush(stdout);
-    const MissionResult result = runner.run(
-        [](const MissionSample& s) {
+    const evaluation::MissionResult result = runner.run(
+        [](const evaluation::MissionSample& s) {
           std::printf(
               "  t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
               "obstacles %5zu (sure %5zu, passable %5zu)%s%s\n",
@@ -80,14 +81,14 @@ int main(int argc, char** argv) {
                 result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0);
     std::printf("explored %.1f of %.1f m^2 reachable (%.0f %%); sections:", result.explored_area_m2,
                 result.reachable_area_m2, 100.0 * result.explored_fraction);
-    for (const SectionResult& s : result.sections) {
+    for (const evaluation::SectionResult& s : result.sections) {
       std::printf(" %s %.0f%%%s", s.name.c_str(),
                   s.reachable_area_m2 > 0 ? 100.0 * s.explored_area_m2 / s.reachable_area_m2 : 0.0,
                   s.explored ? " (explored)" : "");
     }
     std::printf("\nhaptic: %zu readings in %zu cells, %zu sampling reflexes, %zu decisions\n",
                 result.haptic_samples, result.haptic_cells, result.samplings, result.decisions);
-    for (const ObjectResult& o : result.objects) {
+    for (const evaluation::ObjectResult& o : result.objects) {
       if (o.predicted_cells == 0 && o.haptic_cells == 0) continue;
       std::printf(
           "object %-22s %-6s truth %5.1f N: %4zu cells predicted %5.2f N (%3.0f %% passable, "

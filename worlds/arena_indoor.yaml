@@ -2,7 +2,7 @@
 # that cannot see each other: an office room (section 1, the start) whose only exit is a purple
 # fabric curtain into a corridor, which a second purple curtain splits into sections 2 and 3.
 #
-# Format (read by haptic_exploration::sim::loadWorld; unknown keys are errors):
+# Format (read by haptic_exploration::world::loadWorld; unknown keys are errors):
 #   name: string                     world name (defaults to the file stem)
 #   ground: {size_m, color_rgb}      square ground box centred at the origin, top face at z = 0
 #   robot_start: {position_m: [x, y], yaw_deg}

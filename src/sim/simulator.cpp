@@ -45,6 +45,11 @@
 #include "multibody_hexapod.hpp"
 
 namespace haptic_exploration::sim {
+
+using world::ObjectKind;
+using world::RigidShape;
+using world::WorldDescription;
+using world::WorldObject;
 namespace {
 
 constexpr double kGravity = 9.81;

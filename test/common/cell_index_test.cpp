@@ -1,10 +1,8 @@
-#include "haptic_exploration/map/cell_index.hpp"
+#include "haptic_exploration/common/cell_index.hpp"
 
 #include <gtest/gtest.h>
 
 #include <unordered_set>
-
-#include "haptic_exploration/version.hpp"
 
 namespace haptic_exploration {
 namespace {
@@ -22,8 +20,6 @@ TEST(CellIndex, HashSeparatesNegativeAndPositiveCoordinates) {
     for (int y = -3; y <= 3; ++y) cells.insert({x, y});
   EXPECT_EQ(cells.size(), 49u);
 }
-
-TEST(Version, MatchesProjectVersion) { EXPECT_STREQ(versionString(), "0.1.0"); }
 
 }  // namespace
 }  // namespace haptic_exploration

@@ -1,4 +1,4 @@
-#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
 
 #include <gtest/gtest.h>
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "floor_and_wall_scene.hpp"
+#include "test_support/floor_and_wall_scene.hpp"
 
 namespace haptic_exploration {
 namespace {

@@ -9,8 +9,8 @@
 #include <iterator>
 #include <string>
 
-#include "floor_and_wall_scene.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
+#include "test_support/floor_and_wall_scene.hpp"
 
 namespace haptic_exploration {
 namespace {

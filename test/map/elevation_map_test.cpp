@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "synthetic_scene.hpp"
+#include "test_support/synthetic_scene.hpp"
 
 namespace haptic_exploration {
 namespace {

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "haptic_exploration/map/elevation_map.hpp"
-#include "synthetic_scene.hpp"
+#include "test_support/synthetic_scene.hpp"
 
 namespace haptic_exploration {
 namespace {

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
 
 namespace haptic_exploration {
 namespace {

@@ -68,7 +68,7 @@ TEST(ImageConversion, Float32DepthIsMetres) {
 }
 
 TEST(ImageConversion, CameraInfoRoundTripsIntrinsics) {
-  sim::CameraIntrinsics in;
+  CameraIntrinsics in;
   in.width = 320;
   in.height = 240;
   in.fx = 168.5;

@@ -5,6 +5,7 @@
 #include "sim_test_util.hpp"
 
 namespace hs = haptic_exploration::sim;
+namespace hw = haptic_exploration::world;
 using sim_test::worldWith;
 
 namespace {
@@ -102,7 +103,7 @@ TEST(HexapodSimulator, InvalidParamsThrowNamingTheField) {
 }
 
 TEST(HexapodSimulator, StartsAtTheWorldStartPose) {
-  const hs::WorldDescription world = hs::loadWorld("arena_indoor");
+  const hw::WorldDescription world = hw::loadWorld("arena_indoor");
   hs::Simulator sim(world);
   const Eigen::Isometry3d T = sim.T_world_base();
   EXPECT_NEAR(T.translation().x(), world.robot_start_position_m.x(), 1e-6);
@@ -118,7 +119,7 @@ TEST_P(HexapodModels, SameSeedGivesSameTrajectoryAndReadings) {
     params.robot_model = GetParam();
     params.seed = seed;
     params.odom_noise_m = 0.001;
-    hs::Simulator sim(hs::loadWorld("arena_indoor"), params);
+    hs::Simulator sim(hw::loadWorld("arena_indoor"), params);
     // Walk into the first curtain's doorway region and turn a little on the way.
     sim.setCommand({0.3, 0.0, 0.0});
     sim.advance(1.5);
@@ -209,7 +210,7 @@ TEST(HexapodSimulator, SceneMeshesCarryColoursAndTheCurtainDeforms) {
 }
 
 TEST(HexapodSimulator, WalksFromTheOfficeThroughTheCurtainIntoSection2) {
-  const hs::WorldDescription world = hs::loadWorld("arena_indoor");
+  const hw::WorldDescription world = hw::loadWorld("arena_indoor");
   hs::Simulator sim(world);
   double peak = 0.0;
   std::vector<hs::BumperSample> all;

@@ -7,15 +7,16 @@
 #include <vector>
 
 #include "haptic_exploration/sim/simulator.hpp"
-#include "haptic_exploration/sim/world_loader.hpp"
+#include "haptic_exploration/world/world_loader.hpp"
 
 namespace sim_test {
 
 namespace hs = haptic_exploration::sim;
+namespace hw = haptic_exploration::world;
 
 /// A world with the robot at the origin facing +x and the given objects (YAML list items).
-inline hs::WorldDescription worldWith(const std::string& objects_yaml) {
-  return hs::loadWorldFromString("robot_start: {position_m: [0, 0]}\nobjects:\n" + objects_yaml,
+inline hw::WorldDescription worldWith(const std::string& objects_yaml) {
+  return hw::loadWorldFromString("robot_start: {position_m: [0, 0]}\nobjects:\n" + objects_yaml,
                                  "test_world");
 }
 

@@ -8,6 +8,7 @@
 #include "sim_test_util.hpp"
 
 namespace hs = haptic_exploration::sim;
+namespace hw = haptic_exploration::world;
 using sim_test::worldWith;
 
 namespace {
@@ -77,7 +78,7 @@ TEST(Stalks, StifferPatchOfTheSameLayoutReadsMore) {
 }
 
 TEST(OutdoorTerrains, TreeTrunkReadsAboutItsTable5ForceWhenTheRobotStalls) {
-  hs::WorldDescription world = hs::loadWorld("outdoor_terrains");
+  hw::WorldDescription world = hw::loadWorld("outdoor_terrains");
   world.robot_start_position_m = {-1.2, 0.0};  // facing the trunk at x = -2.2 (radius 0.225)
   world.robot_start_yaw_deg = 180.0;
   hs::Simulator sim(world);

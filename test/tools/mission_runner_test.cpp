@@ -22,7 +22,7 @@ MissionParams shortMission(double seconds, std::uint32_t seed = 3) {
 
 TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
   MissionRunner runner(shortMission(30.0));
-  const MissionResult result = runner.run();
+  const evaluation::MissionResult result = runner.run();
   EXPECT_EQ(result.finished_reason, "max_sim_time");
   EXPECT_NEAR(result.sim_time_s, 30.0, 0.2);
   EXPECT_GT(result.camera_frames, 140u);     // 5 Hz
@@ -37,7 +37,7 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
   // The report's per-object view covers the boxes and curtains, not the walls.
   const auto named = [&](const std::string& name) {
     return std::any_of(result.objects.begin(), result.objects.end(),
-                       [&](const ObjectResult& o) { return o.name == name; });
+                       [&](const evaluation::ObjectResult& o) { return o.name == name; });
   };
   EXPECT_TRUE(named("room_box_1"));
   EXPECT_TRUE(named("curtain_room_exit"));
@@ -69,8 +69,8 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
 TEST(MissionRunner, SameSeedSameMission) {
   MissionRunner a(shortMission(12.0, 7));
   MissionRunner b(shortMission(12.0, 7));
-  const MissionResult ra = a.run();
-  const MissionResult rb = b.run();
+  const evaluation::MissionResult ra = a.run();
+  const evaluation::MissionResult rb = b.run();
   EXPECT_EQ(ra.explored_area_m2, rb.explored_area_m2);
   EXPECT_EQ(ra.bumper_readings, rb.bumper_readings);
   EXPECT_EQ(a.simulator().T_world_base().matrix(), b.simulator().T_world_base().matrix());

@@ -5,7 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "haptic_exploration/sim/world_loader.hpp"
+#include "haptic_exploration/evaluation/mission_report.hpp"
+#include "haptic_exploration/world/world_loader.hpp"
 
 namespace haptic_exploration::tools {
 namespace {
@@ -37,7 +38,7 @@ std::string MissionParams::validate() const {
 
 MissionRunner::MissionRunner(MissionParams params)
     : params_(std::move(params)),
-      world_(sim::loadWorld(params_.world)),
+      world_(world::loadWorld(params_.world)),
       camera_([&] {
         if (const std::string m = params_.validate(); !m.empty()) {
           throw std::invalid_argument("MissionParams: " + m);
@@ -55,8 +56,8 @@ MissionRunner::MissionRunner(MissionParams params)
   // ground) exploring beyond them would never end, so goals stay within reach of them.
   if (params_.explorer.max_explore_distance_m == 0.0 && !world_.sections.empty()) {
     double farthest = 0.0;
-    for (const sim::Section& section : world_.sections) {
-      for (const sim::FloorPolygon& polygon : section.polygons_m) {
+    for (const world::Section& section : world_.sections) {
+      for (const world::FloorPolygon& polygon : section.polygons_m) {
         for (const Eigen::Vector2d& corner : polygon) {
           farthest = std::max(farthest, (corner - world_.robot_start_position_m).norm());
         }
@@ -66,21 +67,23 @@ MissionRunner::MissionRunner(MissionParams params)
   }
   simulator_ = std::make_unique<sim::Simulator>(world_, params_.simulator);
   explorer_ = std::make_unique<Explorer>(params_.explorer);
-  MissionRecorderParams recorder;
+  evaluation::MissionRecorderParams recorder;
   recorder.record_period_s = params_.record_period_s;
   recorder.section_explored_fraction = params_.section_explored_fraction;
-  recorder_ = std::make_unique<MissionRecorder>(world_, simulator_->T_world_odom(), recorder);
+  recorder_ =
+      std::make_unique<evaluation::MissionRecorder>(world_, simulator_->T_world_odom(), recorder);
 }
 
 MissionRunner::~MissionRunner() = default;
 
-MissionResult MissionRunner::run(const std::function<void(const MissionSample&)>& progress,
-                                 double progress_period_s) {
+evaluation::MissionResult MissionRunner::run(
+    const std::function<void(const evaluation::MissionSample&)>& progress,
+    double progress_period_s) {
   const auto wall_start = std::chrono::steady_clock::now();
   std::size_t camera_frames = 0, bumper_readings = 0;
   std::string reason = "max_sim_time";
   std::vector<sim::ColoredMesh> meshes;
-  sim::RgbdFrame frame;
+  RgbdFrame frame;
   const double frame_period = 1.0 / params_.camera.rate_hz;
   double next_frame_s = simulator_->time();
   double next_progress_s = simulator_->time() + progress_period_s;
@@ -107,22 +110,34 @@ MissionResult MissionRunner::run(const std::function<void(const MissionSample&)>
     }
     const VelocityCommand cmd = explorer_->update(T_odom_base, now);
     simulator_->setCommand({cmd.vx_mps, cmd.vy_mps, cmd.yaw_rate_rps});
-    if (const MissionSample* s = recorder_->record(*explorer_, now);
+    if (const evaluation::MissionSample* s = recorder_->record(*explorer_, now);
         s && progress && now + 1e-9 >= next_progress_s) {
       next_progress_s += progress_period_s;
       progress(*s);
     }
-    if (const std::string end = endReason(*explorer_); !end.empty()) {
+    if (const std::string end = evaluation::endReason(*explorer_); !end.empty()) {
       reason = end;
       break;
     }
   }
-  MissionResult result = recorder_->finish(
+  evaluation::MissionResult result = recorder_->finish(
       *explorer_, simulator_->time(), reason,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
   result.camera_frames = camera_frames;
   result.bumper_readings = bumper_readings;
   return result;
+}
+
+std::vector<std::string> writeMissionReport(const MissionRunner& runner,
+                                            const evaluation::MissionResult& result,
+                                            const std::string& out_dir) {
+  evaluation::MissionReportContext context;
+  context.world = runner.world().name;
+  context.learning = runner.params().learning;
+  context.seed = runner.params().seed;
+  context.driver = "mission_tool";
+  context.robot_map = runner.simulator().T_odom_base().translation().head<2>();
+  return evaluation::writeMissionReport(context, runner.explorer(), result, out_dir);
 }
 
 }  // namespace haptic_exploration::tools

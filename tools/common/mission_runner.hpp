@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "common/mission_recorder.hpp"
+#include "haptic_exploration/evaluation/mission_recorder.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
-#include "haptic_exploration/sim/world_description.hpp"
+#include "haptic_exploration/world/world_description.hpp"
 
 namespace haptic_exploration::tools {
 
@@ -26,7 +26,7 @@ inline sim::RgbdCameraParams officeCamera() {
 }
 
 struct MissionParams {
-  std::string world = "arena_indoor";  ///< world name or YAML path (sim::loadWorld)
+  std::string world = "arena_indoor";  ///< world name or YAML path (world::loadWorld)
   bool learning = true;                ///< false = the paper's baseline
   std::uint32_t seed = 1;
   double max_sim_time_s = 1800.0;
@@ -51,28 +51,29 @@ class MissionRunner {
 
   /// Runs until the explorer finishes or max_sim_time_s; `progress` (if set) is called every
   /// `progress_period_s` of sim time with the latest sample.
-  MissionResult run(const std::function<void(const MissionSample&)>& progress = {},
-                    double progress_period_s = 30.0);
+  evaluation::MissionResult run(
+      const std::function<void(const evaluation::MissionSample&)>& progress = {},
+      double progress_period_s = 30.0);
 
   const Explorer& explorer() const { return *explorer_; }
   const sim::Simulator& simulator() const { return *simulator_; }
-  const sim::WorldDescription& world() const { return world_; }
+  const world::WorldDescription& world() const { return world_; }
   const MissionParams& params() const { return params_; }
 
  private:
   MissionParams params_;
-  sim::WorldDescription world_;
+  world::WorldDescription world_;
   std::unique_ptr<sim::Simulator> simulator_;
   sim::RgbdCamera camera_;
   std::unique_ptr<Explorer> explorer_;
   BumperCalibration calibration_;
-  std::unique_ptr<MissionRecorder> recorder_;
+  std::unique_ptr<evaluation::MissionRecorder> recorder_;
 };
 
 /// Writes report.json and the PNG figures of a finished mission into `out_dir`; returns the
 /// files written. @throw std::runtime_error naming a file that cannot be written.
 std::vector<std::string> writeMissionReport(const MissionRunner& runner,
-                                            const MissionResult& result,
+                                            const evaluation::MissionResult& result,
                                             const std::string& out_dir);
 
 }  // namespace haptic_exploration::tools

@@ -38,13 +38,6 @@ class CommandLine {
   std::map<std::string, std::string> values_;
 };
 
-/// Creates `dir` (and parents). @throw std::runtime_error naming the folder if that fails.
-void makeOutputDirectory(const std::string& dir);
-
-/// Writes `text` to `path` atomically (temporary file + rename).
-/// @throw std::runtime_error naming the file if it cannot be written.
-void writeTextFileAtomically(const std::string& path, const std::string& text);
-
 /// Splits "A,B,C" into {"A","B","C"}, trimming spaces; empty items are dropped.
 std::vector<std::string> splitList(const std::string& text, char separator = ',');
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "haptic_exploration/map/cell_index.hpp"
-#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/planning/velocity_command.hpp"
 
 namespace haptic_exploration {

@@ -13,13 +13,13 @@
 #include <unordered_set>
 #include <vector>
 
+#include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/exploration/information_gain.hpp"
 #include "haptic_exploration/haptic/haptic_map.hpp"
 #include "haptic_exploration/learning/appearance_descriptor.hpp"
 #include "haptic_exploration/learning/force_predictor.hpp"
 #include "haptic_exploration/map/elevation_map.hpp"
 #include "haptic_exploration/map/geometric_traversability.hpp"
-#include "haptic_exploration/map/grid_layer.hpp"
 #include "haptic_exploration/map/obstacle_distance.hpp"
 
 namespace haptic_exploration {

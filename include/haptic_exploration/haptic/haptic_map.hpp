@@ -17,8 +17,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "haptic_exploration/common/cell_index.hpp"
 #include "haptic_exploration/haptic/kalman_force_fuser.hpp"
-#include "haptic_exploration/map/cell_index.hpp"
 
 namespace haptic_exploration {
 

@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "haptic_exploration/map/cell_index.hpp"
-#include "haptic_exploration/map/grid_layer.hpp"
-#include "haptic_exploration/map/rgb8.hpp"
+#include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
+#include "haptic_exploration/common/rgb8.hpp"
 
 namespace haptic_exploration {
 

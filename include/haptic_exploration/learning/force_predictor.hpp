@@ -28,9 +28,9 @@
 #include <utility>
 #include <vector>
 
+#include "haptic_exploration/common/cell_index.hpp"
 #include "haptic_exploration/learning/gaussian_process.hpp"
 #include "haptic_exploration/learning/incremental_posterior.hpp"
-#include "haptic_exploration/map/cell_index.hpp"
 
 namespace haptic_exploration {
 

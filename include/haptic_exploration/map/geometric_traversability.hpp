@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "haptic_exploration/map/cell_index.hpp"
-#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
 
 namespace haptic_exploration {
 

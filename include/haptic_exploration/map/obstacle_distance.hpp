@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
 
 namespace haptic_exploration {
 

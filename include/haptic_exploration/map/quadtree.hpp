@@ -25,7 +25,7 @@
 #include <utility>
 #include <vector>
 
-#include "haptic_exploration/map/cell_index.hpp"
+#include "haptic_exploration/common/cell_index.hpp"
 
 namespace haptic_exploration {
 

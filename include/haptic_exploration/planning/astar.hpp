@@ -34,8 +34,8 @@
 #include <utility>
 #include <vector>
 
-#include "haptic_exploration/map/cell_index.hpp"
-#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/planning/bucket_queue.hpp"
 
 namespace haptic_exploration {

@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "haptic_exploration/map/cell_index.hpp"
-#include "haptic_exploration/map/grid_layer.hpp"
+#include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/grid_layer.hpp"
 
 namespace haptic_exploration {
 

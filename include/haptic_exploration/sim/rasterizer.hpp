@@ -23,8 +23,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "haptic_exploration/map/rgb8.hpp"
-#include "haptic_exploration/sim/rgbd_frame.hpp"
+#include "haptic_exploration/common/rgb8.hpp"
+#include "haptic_exploration/common/rgbd_frame.hpp"
 #include "haptic_exploration/sim/scene_mesh.hpp"
 
 namespace haptic_exploration::sim {

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "haptic_exploration/map/rgb8.hpp"
+#include "haptic_exploration/common/rgb8.hpp"
 
 namespace haptic_exploration::sim {
 

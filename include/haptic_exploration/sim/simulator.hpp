@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "haptic_exploration/sim/scene_mesh.hpp"
-#include "haptic_exploration/sim/world_description.hpp"
+#include "haptic_exploration/world/world_description.hpp"
 
 namespace haptic_exploration::sim {
 
@@ -112,7 +112,7 @@ class Simulator {
  public:
   /// Builds the Bullet world. Throws std::invalid_argument when params.validate() fails or the
   /// world is unusable (e.g. an object with non-positive size).
-  explicit Simulator(const WorldDescription& world, SimulatorParams params = {});
+  explicit Simulator(const world::WorldDescription& world, SimulatorParams params = {});
   ~Simulator();
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
@@ -154,7 +154,7 @@ class Simulator {
   /// robot only if include_robot_in_scene.
   void collectSceneMeshes(std::vector<ColoredMesh>& out) const;
 
-  const WorldDescription& world() const;
+  const world::WorldDescription& world() const;
   const SimulatorParams& params() const;
 
   /// Largest displacement of a node of the named cloth from its rest position [m] (diagnostics

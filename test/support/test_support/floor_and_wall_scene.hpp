@@ -6,8 +6,8 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "haptic_exploration/common/rgb8.hpp"
 #include "haptic_exploration/map/colored_point_cloud.hpp"
-#include "haptic_exploration/map/rgb8.hpp"
 
 namespace haptic_exploration::test_scene {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "haptic_exploration/map/cell_index.hpp"
+#include "haptic_exploration/common/cell_index.hpp"
 
 namespace haptic_exploration {
 

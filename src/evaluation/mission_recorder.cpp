@@ -1,11 +1,11 @@
-#include "common/mission_recorder.hpp"
+#include "haptic_exploration/evaluation/mission_recorder.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace haptic_exploration::tools {
+namespace haptic_exploration::evaluation {
 
 std::string MissionRecorderParams::validate() const {
   if (!(record_period_s > 0.0) || !std::isfinite(record_period_s))
@@ -30,20 +30,20 @@ std::string endReason(const Explorer& explorer) {
   }
 }
 
-MissionRecorder::MissionRecorder(sim::WorldDescription world, const Eigen::Isometry3d& T_world_map,
-                                 MissionRecorderParams params)
+MissionRecorder::MissionRecorder(world::WorldDescription world,
+                                 const Eigen::Isometry3d& T_world_map, MissionRecorderParams params)
     : world_(std::move(world)), T_world_map_(T_world_map), params_(params) {
   if (const std::string m = params_.validate(); !m.empty()) {
     throw std::invalid_argument("MissionRecorderParams: " + m);
   }
-  for (const sim::Section& s : world_.sections) {
-    sim::WorldDescription one = world_;
+  for (const world::Section& s : world_.sections) {
+    world::WorldDescription one = world_;
     one.sections = {s};
     section_reachable_m2_.push_back(one.reachableFloorArea_m2(0.02));
   }
 }
 
-Eigen::Isometry3d MissionRecorder::startPose(const sim::WorldDescription& world) {
+Eigen::Isometry3d MissionRecorder::startPose(const world::WorldDescription& world) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(world.robot_start_yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
                    .toRotationMatrix();
@@ -145,18 +145,18 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
   const double grow = terrain.map().resolution();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   result.objects.clear();
-  for (const sim::WorldObject& o : world_.objects) {
+  for (const world::WorldObject& o : world_.objects) {
     // Walls (thin rigid boxes, at least 3x as long as thick) are the arena, not terrain.
     const double thin = std::min(o.size_m.x(), o.size_m.y());
     const double along = std::max(o.size_m.x(), o.size_m.y());
-    const bool wall = o.kind == sim::ObjectKind::kRigid && o.shape == sim::RigidShape::kBox &&
+    const bool wall = o.kind == world::ObjectKind::kRigid && o.shape == world::RigidShape::kBox &&
                       thin <= 0.15 && along >= 3.0 * thin;
     if (wall) continue;
     ObjectResult r;
     r.name = o.name;
-    r.kind = o.kind == sim::ObjectKind::kRigid   ? "rigid"
-             : o.kind == sim::ObjectKind::kCloth ? "cloth"
-                                                 : "stalks";
+    r.kind = o.kind == world::ObjectKind::kRigid   ? "rigid"
+             : o.kind == world::ObjectKind::kCloth ? "cloth"
+                                                   : "stalks";
     r.push_force_N = o.push_force_N;
     double force_sum = 0.0, entropy_sum = 0.0, haptic_sum = 0.0;
     std::size_t traversable = 0;
@@ -188,4 +188,4 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
   }
 }
 
-}  // namespace haptic_exploration::tools
+}  // namespace haptic_exploration::evaluation

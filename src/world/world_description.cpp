@@ -1,9 +1,9 @@
-#include "haptic_exploration/sim/world_description.hpp"
+#include "haptic_exploration/world/world_description.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace haptic_exploration::sim {
+namespace haptic_exploration::world {
 namespace {
 
 double polygonArea(const FloorPolygon& poly) {
@@ -100,4 +100,4 @@ double WorldDescription::reachableFloorArea_m2(double cell_m) const {
   return area;
 }
 
-}  // namespace haptic_exploration::sim
+}  // namespace haptic_exploration::world

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "haptic_exploration/exploration/explorer.hpp"
-#include "haptic_exploration/sim/world_description.hpp"
+#include "haptic_exploration/world/world_description.hpp"
 
-namespace haptic_exploration::tools {
+namespace haptic_exploration::evaluation {
 
 /// One row of the time series (Fig. 11-12 and explored area vs time).
 struct MissionSample {
@@ -93,11 +93,11 @@ class MissionRecorder {
   /// @param T_world_map pose of the explorer's map frame in the world (the simulator's odom
   ///        frame, i.e. the robot's start pose: startPose(world))
   /// @throw std::invalid_argument naming a bad parameter.
-  MissionRecorder(sim::WorldDescription world, const Eigen::Isometry3d& T_world_map,
+  MissionRecorder(world::WorldDescription world, const Eigen::Isometry3d& T_world_map,
                   MissionRecorderParams params = {});
 
   /// The robot's start pose in the world, where the simulator puts its odom (= map) frame.
-  static Eigen::Isometry3d startPose(const sim::WorldDescription& world);
+  static Eigen::Isometry3d startPose(const world::WorldDescription& world);
 
   /// Appends a sample of `explorer` at `sim_time_s` on the record grid (t = 0, 1, 2, ... x
   /// record_period_s; the first call always records). Returns the appended sample or nullptr.
@@ -111,7 +111,7 @@ class MissionRecorder {
   /// Forgets the time series (a mission that starts over).
   void reset();
 
-  const sim::WorldDescription& world() const { return world_; }
+  const world::WorldDescription& world() const { return world_; }
   const std::vector<MissionSample>& series() const { return series_; }
 
   /// Fills sections, explored_area_m2, reachable_area_m2 and explored_fraction of `result`
@@ -124,7 +124,7 @@ class MissionRecorder {
  private:
   MissionSample sample(const Explorer& explorer, double sim_time_s) const;
 
-  sim::WorldDescription world_;
+  world::WorldDescription world_;
   Eigen::Isometry3d T_world_map_;
   MissionRecorderParams params_;
   std::vector<double> section_reachable_m2_;
@@ -132,4 +132,4 @@ class MissionRecorder {
   double next_record_s_ = 0.0;
 };
 
-}  // namespace haptic_exploration::tools
+}  // namespace haptic_exploration::evaluation

@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "haptic_exploration/sim/world_description.hpp"
+#include "haptic_exploration/world/world_description.hpp"
 
-namespace haptic_exploration::sim {
+namespace haptic_exploration::world {
 
 /// Turns a world name or path into a file path.
 /// - A value ending in ".yaml" or containing '/' is taken as a path as it is.
@@ -28,4 +28,4 @@ WorldDescription loadWorld(const std::string& path_or_name);
 WorldDescription loadWorldFromString(const std::string& yaml_text,
                                      const std::string& source_name = "<string>");
 
-}  // namespace haptic_exploration::sim
+}  // namespace haptic_exploration::world

@@ -1,4 +1,4 @@
-#include "common/mission_recorder.hpp"
+#include "haptic_exploration/evaluation/mission_recorder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,14 +7,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "common/mission_report.hpp"
-#include "haptic_exploration/sim/world_loader.hpp"
+#include "haptic_exploration/evaluation/mission_report.hpp"
+#include "haptic_exploration/world/world_loader.hpp"
 
-namespace haptic_exploration::tools {
+namespace haptic_exploration::evaluation {
 namespace {
 
 MissionRecorder arenaRecorder(MissionRecorderParams params = {}) {
-  const sim::WorldDescription world = sim::loadWorld("arena_indoor");
+  const world::WorldDescription world = world::loadWorld("arena_indoor");
   return MissionRecorder(world, MissionRecorder::startPose(world), params);
 }
 
@@ -61,7 +61,7 @@ TEST(MissionRecorder, AnEmptyMapExploresNothingOfTheWorldsReachableFloor) {
 }
 
 TEST(MissionRecorder, StartPoseIsTheWorldsRobotStart) {
-  const sim::WorldDescription world = sim::loadWorld("arena_indoor");
+  const world::WorldDescription world = world::loadWorld("arena_indoor");
   const Eigen::Isometry3d T = MissionRecorder::startPose(world);
   EXPECT_NEAR(T.translation().x(), world.robot_start_position_m.x(), 1e-12);
   EXPECT_NEAR(T.translation().y(), world.robot_start_position_m.y(), 1e-12);
@@ -115,4 +115,4 @@ TEST(MissionReport, ContextNamesTheDriverAndTheMode) {
 }
 
 }  // namespace
-}  // namespace haptic_exploration::tools
+}  // namespace haptic_exploration::evaluation

@@ -9,9 +9,9 @@
 #include <random>
 #include <vector>
 
+#include "haptic_exploration/common/rgb8.hpp"
+#include "haptic_exploration/common/rgbd_frame.hpp"
 #include "haptic_exploration/map/colored_point_cloud.hpp"
-#include "haptic_exploration/map/rgb8.hpp"
-#include "haptic_exploration/sim/rgbd_frame.hpp"
 
 namespace haptic_exploration::synthetic {
 
@@ -39,8 +39,8 @@ struct Scene {
 };
 
 /// Intrinsics of a D435-like colour stream at width x height with the given horizontal FOV.
-inline sim::CameraIntrinsics intrinsics(int width = 640, int height = 480, double hfov_deg = 69.4) {
-  sim::CameraIntrinsics k;
+inline CameraIntrinsics intrinsics(int width = 640, int height = 480, double hfov_deg = 69.4) {
+  CameraIntrinsics k;
   k.width = width;
   k.height = height;
   k.fx = 0.5 * width / std::tan(0.5 * hfov_deg * M_PI / 180.0);
@@ -106,7 +106,7 @@ struct RenderOptions {
 
 /// The coloured cloud the camera at T_world_optical sees, in the optical frame.
 inline ColoredPointCloud render(const Scene& scene, const Eigen::Isometry3d& T_world_optical,
-                                const sim::CameraIntrinsics& k, const RenderOptions& options = {},
+                                const CameraIntrinsics& k, const RenderOptions& options = {},
                                 std::mt19937* rng = nullptr) {
   std::vector<Eigen::Vector3f> pts;
   std::vector<Rgb8> cols;

@@ -1,7 +1,7 @@
 // World files are strict: every key is checked against the list of keys the loader reads, so a
 // misspelt key fails loudly (with its line) instead of silently taking a default.
 
-#include "haptic_exploration/sim/world_loader.hpp"
+#include "haptic_exploration/world/world_loader.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace haptic_exploration::sim {
+namespace haptic_exploration::world {
 namespace {
 
 class Reader {
@@ -366,4 +366,4 @@ WorldDescription loadWorld(const std::string& path_or_name) {
   return w;
 }
 
-}  // namespace haptic_exploration::sim
+}  // namespace haptic_exploration::world

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "haptic_exploration/map/rgb8.hpp"
+#include "haptic_exploration/common/rgb8.hpp"
 
-namespace haptic_exploration::sim {
+namespace haptic_exploration::world {
 
 /// How an obstacle reacts to the robot pushing it.
 enum class ObjectKind {
@@ -97,4 +97,4 @@ struct WorldDescription {
   bool insideRigidFootprint(const Eigen::Vector2d& point_m) const;
 };
 
-}  // namespace haptic_exploration::sim
+}  // namespace haptic_exploration::world

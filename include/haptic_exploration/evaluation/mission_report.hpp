@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "common/mission_recorder.hpp"
+#include "haptic_exploration/evaluation/mission_recorder.hpp"
 
-namespace haptic_exploration::tools {
+namespace haptic_exploration::evaluation {
 
 /// What the report says about the run besides the result.
 struct MissionReportContext {
@@ -29,4 +29,4 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
                                             const Explorer& explorer, const MissionResult& result,
                                             const std::string& out_dir);
 
-}  // namespace haptic_exploration::tools
+}  // namespace haptic_exploration::evaluation

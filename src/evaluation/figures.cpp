@@ -1,4 +1,4 @@
-#include "common/figures.hpp"
+#include "figures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-namespace haptic_exploration::tools {
+namespace haptic_exploration::evaluation {
 namespace {
 
 constexpr int kMarginLeft = 80;
@@ -274,4 +274,4 @@ void writePng(const std::string& path, const cv::Mat& image) {
   if (!ok) throw std::runtime_error("cannot write '" + path + "'");
 }
 
-}  // namespace haptic_exploration::tools
+}  // namespace haptic_exploration::evaluation

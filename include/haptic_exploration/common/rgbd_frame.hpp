@@ -8,7 +8,7 @@
 
 #include "haptic_exploration/map/colored_point_cloud.hpp"
 
-namespace haptic_exploration::sim {
+namespace haptic_exploration {
 
 /// Pinhole intrinsics of the colour (and aligned depth) image, in pixels.
 struct CameraIntrinsics {
@@ -29,4 +29,4 @@ struct RgbdFrame {
   Eigen::Isometry3d T_world_optical = Eigen::Isometry3d::Identity();  ///< ground-truth pose
 };
 
-}  // namespace haptic_exploration::sim
+}  // namespace haptic_exploration

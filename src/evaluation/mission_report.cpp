@@ -1,16 +1,15 @@
 // report.json and the PNG figures of a mission: maps as in Fig. 3-4 and 7-9, explored area vs
 // time, and the evolution of the predictions (Fig. 11) and of their entropies (Fig. 12).
 
-#include "common/mission_report.hpp"
+#include "haptic_exploration/evaluation/mission_report.hpp"
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "common/figures.hpp"
-#include "common/mission_runner.hpp"
-#include "common/tool_common.hpp"
+#include "figures.hpp"
+#include "haptic_exploration/evaluation/output_files.hpp"
 
-namespace haptic_exploration::tools {
+namespace haptic_exploration::evaluation {
 namespace {
 
 const cv::Vec3b kUnknown(225, 225, 225);
@@ -303,16 +302,4 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   return written;
 }
 
-std::vector<std::string> writeMissionReport(const MissionRunner& runner,
-                                            const MissionResult& result,
-                                            const std::string& out_dir) {
-  MissionReportContext context;
-  context.world = runner.world().name;
-  context.learning = runner.params().learning;
-  context.seed = runner.params().seed;
-  context.driver = "mission_tool";
-  context.robot_map = runner.simulator().T_odom_base().translation().head<2>();
-  return writeMissionReport(context, runner.explorer(), result, out_dir);
-}
-
-}  // namespace haptic_exploration::tools
+}  // namespace haptic_exploration::evaluation

@@ -1,11 +1,11 @@
+#include "haptic_exploration/world/world_loader.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 #include <string>
 
-#include "haptic_exploration/sim/world_loader.hpp"
-
-namespace hs = haptic_exploration::sim;
+namespace hw = haptic_exploration::world;
 
 namespace {
 
@@ -14,7 +14,7 @@ const std::string kWorldsDir = std::string(HAPTIC_EXPLORATION_SOURCE_DIR) + "/wo
 // Returns the message of the runtime_error loadWorldFromString throws ("" if none).
 std::string loadError(const std::string& yaml) {
   try {
-    hs::loadWorldFromString(yaml, "test.yaml");
+    hw::loadWorldFromString(yaml, "test.yaml");
   } catch (const std::runtime_error& e) {
     return e.what();
   }
@@ -30,10 +30,10 @@ const char* kMinimal =
 }  // namespace
 
 TEST(WorldLoader, MinimalWorldLoadsWithDefaults) {
-  const hs::WorldDescription w = hs::loadWorldFromString(kMinimal);
+  const hw::WorldDescription w = hw::loadWorldFromString(kMinimal);
   ASSERT_EQ(w.objects.size(), 1u);
-  EXPECT_EQ(w.objects[0].kind, hs::ObjectKind::kRigid);
-  EXPECT_EQ(w.objects[0].shape, hs::RigidShape::kBox);
+  EXPECT_EQ(w.objects[0].kind, hw::ObjectKind::kRigid);
+  EXPECT_EQ(w.objects[0].shape, hw::RigidShape::kBox);
   EXPECT_DOUBLE_EQ(w.objects[0].size_m.y(), 2.0);
   EXPECT_EQ(w.objects[0].color, (haptic_exploration::Rgb8{255, 255, 255}));
   EXPECT_DOUBLE_EQ(w.ground_size_m, 20.0);
@@ -41,7 +41,7 @@ TEST(WorldLoader, MinimalWorldLoadsWithDefaults) {
 }
 
 TEST(WorldLoader, ArenaIndoorHasThreeSectionsAndTwoPurpleCurtains) {
-  const hs::WorldDescription w = hs::loadWorld("arena_indoor");
+  const hw::WorldDescription w = hw::loadWorld("arena_indoor");
   EXPECT_EQ(w.name, "arena_indoor");
   ASSERT_EQ(w.sections.size(), 3u);
   // About 35 m^2 in total (Section 5.2); the office room is 4 x 3.5 m.
@@ -49,7 +49,7 @@ TEST(WorldLoader, ArenaIndoorHasThreeSectionsAndTwoPurpleCurtains) {
   EXPECT_NEAR(w.sectionsArea_m2(), 35.0, 2.0);
   int cloths = 0;
   for (const auto& o : w.objects) {
-    if (o.kind != hs::ObjectKind::kCloth) continue;
+    if (o.kind != hw::ObjectKind::kCloth) continue;
     ++cloths;
     EXPECT_GT(o.color.r, o.color.g);  // purple: red and blue over green
     EXPECT_GT(o.color.b, o.color.g);
@@ -68,7 +68,7 @@ TEST(WorldLoader, ArenaIndoorHasThreeSectionsAndTwoPurpleCurtains) {
 }
 
 TEST(WorldLoader, OutdoorTerrainsCarryTable5DesignForces) {
-  const hs::WorldDescription w = hs::loadWorld(kWorldsDir + "outdoor_terrains.yaml");
+  const hw::WorldDescription w = hw::loadWorld(kWorldsDir + "outdoor_terrains.yaml");
   auto force = [&](const std::string& name) {
     for (const auto& o : w.objects) {
       if (o.name == name) return o.push_force_N;
@@ -81,11 +81,11 @@ TEST(WorldLoader, OutdoorTerrainsCarryTable5DesignForces) {
   EXPECT_DOUBLE_EQ(force("rock_1"), 12.3);
   for (const auto& o : w.objects) {
     if (o.name == "dense_grass_with_hay") {
-      EXPECT_EQ(o.kind, hs::ObjectKind::kStalks);
+      EXPECT_EQ(o.kind, hw::ObjectKind::kStalks);
       EXPECT_EQ(o.extra_colors.size(), 2u);  // hay
     }
     if (o.name == "tree_trunk") {
-      EXPECT_EQ(o.shape, hs::RigidShape::kCylinder);
+      EXPECT_EQ(o.shape, hw::RigidShape::kCylinder);
     }
   }
 }
@@ -162,18 +162,18 @@ TEST(WorldLoader, ClothWithoutMassAndDuplicateNamesAreErrors) {
 }
 
 TEST(WorldLoader, BareNameResolvesThroughEnvironmentAndMissingNameListsDirectories) {
-  EXPECT_THROW(hs::resolveWorldPath("no_such_world"), std::runtime_error);
+  EXPECT_THROW(hw::resolveWorldPath("no_such_world"), std::runtime_error);
   try {
-    hs::resolveWorldPath("no_such_world");
+    hw::resolveWorldPath("no_such_world");
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_world.yaml"), std::string::npos);
   }
-  EXPECT_EQ(hs::resolveWorldPath("some/dir/x.yaml"), "some/dir/x.yaml");
-  EXPECT_NE(hs::resolveWorldPath("arena_indoor").find("arena_indoor.yaml"), std::string::npos);
+  EXPECT_EQ(hw::resolveWorldPath("some/dir/x.yaml"), "some/dir/x.yaml");
+  EXPECT_NE(hw::resolveWorldPath("arena_indoor").find("arena_indoor.yaml"), std::string::npos);
 }
 
 TEST(WorldSection, AreaAndContainmentOfAnLShapedPolygon) {
-  hs::Section s;
+  hw::Section s;
   s.polygons_m.push_back({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}});
   EXPECT_DOUBLE_EQ(s.area_m2(), 3.0);
   EXPECT_TRUE(s.contains({0.5, 1.5}));

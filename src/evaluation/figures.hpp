@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace haptic_exploration::tools {
+namespace haptic_exploration::evaluation {
 
 struct PlotSeries {
   std::string name;
@@ -60,4 +60,4 @@ cv::Mat withColorBar(const cv::Mat& image, const std::string& label, double min,
 /// Writes a PNG. @throw std::runtime_error naming the file if it cannot be written.
 void writePng(const std::string& path, const cv::Mat& image);
 
-}  // namespace haptic_exploration::tools
+}  // namespace haptic_exploration::evaluation
