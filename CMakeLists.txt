@@ -109,8 +109,9 @@ if(catkin_FOUND)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES ${HAPTIC_EXPLORATION_EXPORTED_LIBRARIES}
-    CATKIN_DEPENDS roscpp nodelet tf2_ros sensor_msgs nav_msgs geometry_msgs visualization_msgs
-                   std_msgs std_srvs message_runtime dynamic_reconfigure
+    CATKIN_DEPENDS roscpp nodelet tf2_ros tf2_msgs sensor_msgs nav_msgs geometry_msgs
+                   visualization_msgs std_msgs std_srvs rosgraph_msgs message_runtime
+                   dynamic_reconfigure
     DEPENDS EIGEN3
     CFG_EXTRAS haptic_exploration-extras.cmake)
 endif()
@@ -230,7 +231,8 @@ if(HAPTIC_EXPLORATION_BUILD_TOOLS)
 endif()
 
 # ---- unit tests: one gtest program per module, linking only what the module needs --------------
-if(HAPTIC_EXPLORATION_BUILD_TESTS)
+# In a catkin workspace they follow CATKIN_ENABLE_TESTING, like the package's rostests.
+if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND))
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
@@ -293,7 +295,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
 endif()
 
 # ---- benchmarks, each beside its anchor ----------------------------------------------------------
-if(HAPTIC_EXPLORATION_BUILD_BENCH)
+# In a catkin workspace Google Benchmark is a test dependency: built only with testing on.
+if(HAPTIC_EXPLORATION_BUILD_BENCH AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND))
   find_package(benchmark REQUIRED)
   find_package(Boost REQUIRED)
   macro(haptic_exploration_bench name)
@@ -340,26 +343,27 @@ else()
   set(config_install_dir ${CMAKE_INSTALL_LIBDIR}/cmake/haptic_exploration)
   install(TARGETS ${HAPTIC_EXPLORATION_EXPORTED_LIBRARIES}
           EXPORT haptic_exploration-targets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(DIRECTORY include/haptic_exploration DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+          ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+          LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+          RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  install(DIRECTORY include/haptic_exploration DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
   if(HAPTIC_EXPLORATION_TOOLS)
-    install(TARGETS ${HAPTIC_EXPLORATION_TOOLS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(TARGETS ${HAPTIC_EXPLORATION_TOOLS} RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
   endif()
   foreach(share_dir config worlds data)
-    install(DIRECTORY ${share_dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/haptic_exploration)
+    install(DIRECTORY ${share_dir} DESTINATION "${CMAKE_INSTALL_DATADIR}/haptic_exploration")
   endforeach()
   install(EXPORT haptic_exploration-targets NAMESPACE haptic_exploration::
-          DESTINATION ${config_install_dir})
+          DESTINATION "${config_install_dir}")
   set(HAPTIC_EXPLORATION_CONFIG_HAS_SIM ${HAPTIC_EXPLORATION_BUILD_SIM})
   configure_package_config_file(cmake/haptic_exploration-config.cmake.in
       ${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config.cmake
-      INSTALL_DESTINATION ${config_install_dir})
+      INSTALL_DESTINATION "${config_install_dir}")
   write_basic_package_version_file(
       ${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config-version.cmake
       COMPATIBILITY SameMajorVersion)
+  #catkin_lint: ignore_once missing_file
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config.cmake
                 ${CMAKE_CURRENT_BINARY_DIR}/haptic_exploration-config-version.cmake
-          DESTINATION ${config_install_dir})
+          DESTINATION "${config_install_dir}")
 endif()

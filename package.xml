@@ -22,6 +22,7 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
+  <depend>tf2_msgs</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>sensor_msgs</depend>
@@ -38,6 +39,7 @@
   <depend>bullet</depend>
   <depend>yaml-cpp</depend>
   <depend>boost</depend>
+  <build_depend>nlohmann-json-dev</build_depend>
 
   <exec_depend>rviz</exec_depend>
   <exec_depend>rosbag</exec_depend>

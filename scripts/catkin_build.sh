@@ -27,7 +27,8 @@ ln -sfn /usr/share/catkin/cmake/toplevel.cmake "$ws/src/CMakeLists.txt"
 cmake -S "$ws/src" -B "$ws/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_DEVEL_PREFIX="$ws/devel" \
   -DCATKIN_ENABLE_TESTING=$enable_testing -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF \
-  -DHAPTIC_EXPLORATION_BUILD_TESTS=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF
+  -DHAPTIC_EXPLORATION_BUILD_TESTS=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF \
+  -DHAPTIC_EXPLORATION_WERROR=${HAPTIC_EXPLORATION_WERROR:-ON}
 cmake --build "$ws/build" -j "$HAPTIC_EXPLORATION_JOBS"
 if [ "$tests" = run ]; then
   (cd "$ws/build" && ctest --output-on-failure --no-tests=ignore)

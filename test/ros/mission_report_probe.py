@@ -16,7 +16,7 @@ import rospkg
 import rospy
 import rostest
 
-# The keys haptic_exploration_mission writes (tools/common/mission_report.cpp); the ROS report
+# The keys haptic_exploration_mission writes (src/evaluation/mission_report.cpp); the ROS report
 # has the same schema plus "driver".
 TOOL_KEYS = {"world", "mode", "seed", "explored_fraction", "explored_area_m2", "reachable_area_m2",
              "sections_explored", "sections", "haptic_samples", "haptic_cells", "samplings",
