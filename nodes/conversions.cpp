@@ -1,6 +1,7 @@
 #include "conversions.hpp"
 
 #include <sensor_msgs/point_cloud2_iterator.h>
+#include <std_msgs/ColorRGBA.h>
 #include <tf2_eigen/tf2_eigen.h>
 
 #include <algorithm>
@@ -10,6 +11,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "haptic_exploration/exploration/explorer.hpp"
 
 namespace haptic_exploration::nodes {
 namespace {
@@ -226,6 +229,125 @@ GridLayer<float> fromOccupancyGrid(const nav_msgs::OccupancyGrid& msg) {
     layer.data()[i] = v < 0 ? std::numeric_limits<float>::quiet_NaN() : 1.0f - v / 100.0f;
   }
   return layer;
+}
+
+nav_msgs::Path toPathMsg(const std::vector<Eigen::Vector2d>& path_map,
+                         const std_msgs::Header& header) {
+  nav_msgs::Path path;
+  path.header = header;
+  path.poses.reserve(path_map.size());
+  for (const Eigen::Vector2d& p : path_map) path.poses.push_back(toPoseStampedMsg(p, header));
+  return path;
+}
+
+std::vector<Eigen::Vector2d> fromPathMsg(const nav_msgs::Path& msg) {
+  std::vector<Eigen::Vector2d> path;
+  path.reserve(msg.poses.size());
+  for (const auto& pose : msg.poses) path.emplace_back(pose.pose.position.x, pose.pose.position.y);
+  return path;
+}
+
+geometry_msgs::PoseStamped toPoseStampedMsg(const Eigen::Vector2d& point_map,
+                                            const std_msgs::Header& header) {
+  geometry_msgs::PoseStamped pose;
+  pose.header = header;
+  pose.pose.position.x = point_map.x();
+  pose.pose.position.y = point_map.y();
+  pose.pose.orientation.w = 1.0;
+  return pose;
+}
+
+namespace {
+constexpr double kCandidateHeight_m = 0.05;
+constexpr double kCandidateDiameter_m = 0.08;
+std_msgs::ColorRGBA candidateColor(bool blacklisted) {
+  std_msgs::ColorRGBA color;
+  color.a = 1.0f;
+  color.r = blacklisted ? 0.5f : 0.1f;
+  color.g = blacklisted ? 0.5f : 0.8f;
+  color.b = blacklisted ? 0.5f : 1.0f;
+  return color;
+}
+void requirePositiveResolution(double resolution_m) {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
+    throw std::invalid_argument("resolution_m must be a positive number, got " +
+                                std::to_string(resolution_m));
+  }
+}
+}  // namespace
+
+visualization_msgs::MarkerArray toCandidateMarkers(const std::vector<GoalCandidate>& candidates,
+                                                   double resolution_m, const std::string& ns,
+                                                   const std_msgs::Header& header) {
+  requirePositiveResolution(resolution_m);
+  visualization_msgs::Marker clear;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  visualization_msgs::Marker marker;
+  marker.header = header;
+  marker.ns = ns;
+  marker.type = visualization_msgs::Marker::SPHERE_LIST;
+  marker.action = visualization_msgs::Marker::ADD;
+  marker.pose.orientation.w = 1.0;
+  marker.scale.x = marker.scale.y = marker.scale.z = kCandidateDiameter_m;
+  marker.points.reserve(candidates.size());
+  marker.colors.reserve(candidates.size());
+  for (const GoalCandidate& c : candidates) {
+    geometry_msgs::Point p;
+    p.x = (c.cell.x + 0.5) * resolution_m;
+    p.y = (c.cell.y + 0.5) * resolution_m;
+    p.z = kCandidateHeight_m;
+    marker.points.push_back(p);
+    marker.colors.push_back(candidateColor(c.blacklisted));
+  }
+  visualization_msgs::MarkerArray markers;
+  markers.markers = {clear, marker};
+  return markers;
+}
+
+std::vector<GoalCandidate> fromCandidateMarkers(const visualization_msgs::MarkerArray& msg,
+                                                double resolution_m) {
+  requirePositiveResolution(resolution_m);
+  if (msg.markers.size() != 2 || msg.markers[0].action != visualization_msgs::Marker::DELETEALL ||
+      msg.markers[1].type != visualization_msgs::Marker::SPHERE_LIST ||
+      msg.markers[1].points.size() != msg.markers[1].colors.size()) {
+    throw std::invalid_argument(
+        "candidate markers: expected a DELETEALL marker and one SPHERE_LIST with a colour per "
+        "point");
+  }
+  const visualization_msgs::Marker& list = msg.markers[1];
+  std::vector<GoalCandidate> candidates(list.points.size());
+  for (std::size_t i = 0; i < list.points.size(); ++i) {
+    candidates[i].cell = CellIndex{static_cast<int>(std::floor(list.points[i].x / resolution_m)),
+                                   static_cast<int>(std::floor(list.points[i].y / resolution_m))};
+    candidates[i].blacklisted = list.colors[i].g < 0.7f;
+  }
+  return candidates;
+}
+
+MissionStatus toMissionStatus(const ExplorerStatus& s, const StatusContext& context,
+                              const std_msgs::Header& header) {
+  MissionStatus msg;
+  msg.header = header;
+  msg.state = toString(s.state);
+  msg.reason = toString(s.reason);
+  msg.reflex = toString(s.reflex);
+  msg.detail = s.detail;
+  msg.running = s.state == ExplorerState::kRunning;
+  msg.finished = s.state == ExplorerState::kFinished;
+  msg.has_goal = s.has_goal;
+  msg.mission_time_s = context.mission_time_s;
+  msg.explored_area_m2 = s.observed_area_m2;
+  msg.haptic_samples = static_cast<std::uint32_t>(s.haptic_readings);
+  msg.haptic_cells = static_cast<std::uint32_t>(s.haptic_cells);
+  msg.training_samples = static_cast<std::uint32_t>(s.training_samples);
+  msg.decisions = static_cast<std::uint32_t>(s.decisions);
+  msg.samplings = static_cast<std::uint32_t>(s.samplings);
+  msg.candidate_goals = static_cast<std::uint32_t>(context.candidate_goals);
+  msg.camera_alive = s.camera_alive;
+  msg.bumper_alive = s.bumper_alive;
+  msg.camera_silent_s = context.camera_silent_s;
+  msg.bumper_silent_s = context.bumper_silent_s;
+  return msg;
 }
 
 }  // namespace haptic_exploration::nodes

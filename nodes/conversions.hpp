@@ -3,15 +3,26 @@
 // and after the core. No algorithm here, only layout changes (cartographer_ros' msg_conversion).
 
 #include <geometry_msgs/Pose.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Transform.h>
+#include <haptic_exploration/MissionStatus.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Header.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <Eigen/Geometry>
+#include <string>
+#include <vector>
 
 #include "haptic_exploration/common/grid_layer.hpp"
+#include "haptic_exploration/exploration/exploration_strategy.hpp"
 #include "haptic_exploration/map/colored_point_cloud.hpp"
+
+namespace haptic_exploration {
+struct ExplorerStatus;
+}
 
 namespace haptic_exploration::nodes {
 
@@ -53,5 +64,39 @@ nav_msgs::OccupancyGrid toOccupancyGrid(const GridLayer<float>& traversability, 
 /// @throw std::invalid_argument if the origin is rotated or not a multiple of the resolution, or
 ///        data.size() != width * height.
 GridLayer<float> fromOccupancyGrid(const nav_msgs::OccupancyGrid& msg);
+
+/// A planar path [m, map frame] as nav_msgs/Path: one pose per waypoint at z = 0 with the
+/// identity orientation, each stamped with `header`.
+nav_msgs::Path toPathMsg(const std::vector<Eigen::Vector2d>& path_map,
+                         const std_msgs::Header& header);
+/// The waypoints of a Path (x, y of each pose), the inverse of toPathMsg.
+std::vector<Eigen::Vector2d> fromPathMsg(const nav_msgs::Path& msg);
+
+/// A planar goal [m, map frame] as a PoseStamped at z = 0 with the identity orientation.
+geometry_msgs::PoseStamped toPoseStampedMsg(const Eigen::Vector2d& point_map,
+                                            const std_msgs::Header& header);
+
+/// Goal candidates for rviz: a DELETEALL marker, then one SPHERE_LIST in namespace `ns` with a
+/// point at each candidate's cell centre (z = 0.05 m, 0.08 m spheres), cyan, grey when
+/// blacklisted. @throw std::invalid_argument if resolution_m is not positive.
+visualization_msgs::MarkerArray toCandidateMarkers(const std::vector<GoalCandidate>& candidates,
+                                                   double resolution_m, const std::string& ns,
+                                                   const std_msgs::Header& header);
+/// The cells and blacklist flags of toCandidateMarkers' sphere list (cost and value are not in
+/// the markers). @throw std::invalid_argument if the array is not of that layout.
+std::vector<GoalCandidate> fromCandidateMarkers(const visualization_msgs::MarkerArray& msg,
+                                                double resolution_m);
+
+/// What the node knows beside the explorer's own status.
+struct StatusContext {
+  double mission_time_s = 0.0;  ///< since the node started or was reset
+  std::size_t candidate_goals = 0;
+  double camera_silent_s = 0.0;  ///< since the last cloud
+  double bumper_silent_s = 0.0;  ///< since the last bumper force
+};
+
+/// The explorer's status as a MissionStatus message (msg/MissionStatus.msg documents the fields).
+MissionStatus toMissionStatus(const ExplorerStatus& status, const StatusContext& context,
+                              const std_msgs::Header& header);
 
 }  // namespace haptic_exploration::nodes

@@ -275,79 +275,28 @@ class ExplorerNode {
   }
 
   void publishStatus(ros::Time now) {
-    const ExplorerStatus& s = explorer_.status();
-    MissionStatus msg;
-    msg.header.stamp = now;
-    msg.header.frame_id = config_.map_frame;
-    msg.state = toString(s.state);
-    msg.reason = toString(s.reason);
-    msg.reflex = toString(s.reflex);
-    msg.detail = s.detail;
-    msg.running = s.state == ExplorerState::kRunning;
-    msg.finished = s.state == ExplorerState::kFinished;
-    msg.has_goal = s.has_goal;
-    msg.mission_time_s = (now - start_stamp_).toSec();
-    msg.explored_area_m2 = s.observed_area_m2;
-    msg.haptic_samples = static_cast<std::uint32_t>(s.haptic_readings);
-    msg.haptic_cells = static_cast<std::uint32_t>(s.haptic_cells);
-    msg.training_samples = static_cast<std::uint32_t>(s.training_samples);
-    msg.decisions = static_cast<std::uint32_t>(s.decisions);
-    msg.samplings = static_cast<std::uint32_t>(s.samplings);
-    msg.candidate_goals = static_cast<std::uint32_t>(explorer_.lastDecision().candidates.size());
-    msg.camera_alive = s.camera_alive;
-    msg.bumper_alive = s.bumper_alive;
-    msg.camera_silent_s = camera_silent_s_;
-    msg.bumper_silent_s = bumper_silent_s_;
-    status_pub_.publish(msg);
+    std_msgs::Header header;
+    header.stamp = now;
+    header.frame_id = config_.map_frame;
+    StatusContext context;
+    context.mission_time_s = (now - start_stamp_).toSec();
+    context.candidate_goals = explorer_.lastDecision().candidates.size();
+    context.camera_silent_s = camera_silent_s_;
+    context.bumper_silent_s = bumper_silent_s_;
+    status_pub_.publish(toMissionStatus(explorer_.status(), context, header));
   }
 
   void publishDecision(ros::Time now) {
-    const double res = explorer_.terrain().layers().resolution_m;
-    nav_msgs::Path path;
-    path.header.stamp = now;
-    path.header.frame_id = config_.map_frame;
-    for (const Eigen::Vector2d& p : explorer_.path()) {
-      geometry_msgs::PoseStamped pose;
-      pose.header = path.header;
-      pose.pose.position.x = p.x();
-      pose.pose.position.y = p.y();
-      pose.pose.orientation.w = 1.0;
-      path.poses.push_back(pose);
-    }
-    path_pub_.publish(path);
+    std_msgs::Header header;
+    header.stamp = now;
+    header.frame_id = config_.map_frame;
+    path_pub_.publish(toPathMsg(explorer_.path(), header));
     const ExplorerStatus& s = explorer_.status();
-    if (s.has_goal) {
-      geometry_msgs::PoseStamped goal;
-      goal.header = path.header;
-      goal.pose.position.x = s.goal_map.x();
-      goal.pose.position.y = s.goal_map.y();
-      goal.pose.orientation.w = 1.0;
-      goal_pub_.publish(goal);
-    }
-    visualization_msgs::Marker marker;  // one sphere list: candidates, grey when blacklisted
-    marker.header = path.header;
-    marker.ns = toString(explorer_.lastDecision().reason);
-    marker.type = visualization_msgs::Marker::SPHERE_LIST;
-    marker.pose.orientation.w = 1.0;
-    marker.scale.x = marker.scale.y = marker.scale.z = 0.08;
-    for (const GoalCandidate& c : explorer_.lastDecision().candidates) {
-      geometry_msgs::Point p;
-      p.x = (c.cell.x + 0.5) * res;
-      p.y = (c.cell.y + 0.5) * res;
-      p.z = 0.05;
-      marker.points.push_back(p);
-      std_msgs::ColorRGBA color;
-      color.a = 1.0f;
-      color.r = c.blacklisted ? 0.5f : 0.1f;
-      color.g = c.blacklisted ? 0.5f : 0.8f;
-      color.b = c.blacklisted ? 0.5f : 1.0f;
-      marker.colors.push_back(color);
-    }
-    visualization_msgs::MarkerArray markers;
-    visualization_msgs::Marker clear;
-    clear.action = visualization_msgs::Marker::DELETEALL;
-    markers.markers = {clear, marker};
-    candidates_pub_.publish(markers);
+    if (s.has_goal) goal_pub_.publish(toPoseStampedMsg(s.goal_map, header));
+    const ExplorationDecision& decision = explorer_.lastDecision();
+    candidates_pub_.publish(toCandidateMarkers(decision.candidates,
+                                               explorer_.terrain().layers().resolution_m,
+                                               toString(decision.reason), header));
   }
 
   // Tiles are cut from the facade's dense layers; the publisher sends those that changed.

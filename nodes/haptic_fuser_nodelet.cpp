@@ -123,23 +123,19 @@ class HapticFuserNode {
     }
     for (const CellIndex c : haptic_.takeChangedCells()) tiles_.markDirty(c);
     const int n = tiles_.tileSize();
+    auto haptic_value = [&](double HapticCell::*field) {
+      return [this, field](CellIndex c) {
+        const HapticCell* cell = haptic_.find(c);
+        return cell ? static_cast<float>(cell->*field) : std::numeric_limits<float>::quiet_NaN();
+      };
+    };
+    TileEncoder encoder(n);
+    encoder.cellLayer(&ElevationTile::haptic_force_n, haptic_value(&HapticCell::force_N))
+        .cellLayer(&ElevationTile::haptic_variance_n2, haptic_value(&HapticCell::variance));
     auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {
-      ElevationTile tile;
-      tile.x0 = origin.x;
-      tile.y0 = origin.y;
-      tile.size = static_cast<std::uint16_t>(n);
-      tile.haptic_force_n.assign(std::size_t(n) * n, std::numeric_limits<float>::quiet_NaN());
-      tile.haptic_variance_n2 = tile.haptic_force_n;
-      bool any = false;
-      for (int dy = 0, i = 0; dy < n; ++dy) {
-        for (int dx = 0; dx < n; ++dx, ++i) {
-          if (const HapticCell* cell = haptic_.find(CellIndex{origin.x + dx, origin.y + dy})) {
-            tile.haptic_force_n[std::size_t(i)] = static_cast<float>(cell->force_N);
-            tile.haptic_variance_n2[std::size_t(i)] = static_cast<float>(cell->variance);
-            any = true;
-          }
-        }
-      }
+      ElevationTile tile = encoder.encode(origin);
+      const bool any = std::any_of(tile.haptic_force_n.begin(), tile.haptic_force_n.end(),
+                                   [](float f) { return !std::isnan(f); });
       return any ? std::optional<ElevationTile>(std::move(tile)) : std::nullopt;
     };
     auto all_tiles = [&] {

@@ -103,6 +103,11 @@ TileEncoder& TileEncoder::geomLayer(TileFloatLayer layer, const GridLayer<std::i
   return *this;
 }
 
+TileEncoder& TileEncoder::cellLayer(TileFloatLayer layer, std::function<float(CellIndex)> value) {
+  cells_.emplace_back(layer, std::move(value));
+  return *this;
+}
+
 ElevationTile TileEncoder::encode(CellIndex origin) const {
   ElevationTile tile;
   tile.x0 = origin.x;
@@ -115,6 +120,15 @@ ElevationTile TileEncoder::encode(CellIndex origin) const {
     for (int dy = 0, i = 0; dy < tile_size_; ++dy) {
       for (int dx = 0; dx < tile_size_; ++dx, ++i) {
         out[i] = values->valueOr(CellIndex{origin.x + dx, origin.y + dy}, kNaN);
+      }
+    }
+  }
+  for (const auto& [member, value] : cells_) {
+    auto& out = tile.*member;
+    out.resize(n);
+    for (int dy = 0, i = 0; dy < tile_size_; ++dy) {
+      for (int dx = 0; dx < tile_size_; ++dx, ++i) {
+        out[i] = value(CellIndex{origin.x + dx, origin.y + dy});
       }
     }
   }

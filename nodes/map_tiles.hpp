@@ -8,6 +8,7 @@
 #include <haptic_exploration/ElevationTile.h>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <utility>
 #include <vector>
@@ -59,6 +60,9 @@ class TileEncoder {
   TileEncoder& colorLayer(const GridLayer<Rgb8>* colors);
   /// p_geom as the core's int8 layer: -1 -> NaN, 0 -> 0, 1 -> 1.
   TileEncoder& geomLayer(TileFloatLayer layer, const GridLayer<std::int8_t>* values);
+  /// A layer of a sparse source (e.g. the haptic map), read cell by cell: `value(c)` is NaN
+  /// where the source has nothing.
+  TileEncoder& cellLayer(TileFloatLayer layer, std::function<float(CellIndex)> value);
 
   /// The tile at origin; cells outside a layer's window are NaN (colour: 0).
   ElevationTile encode(CellIndex origin) const;
@@ -67,6 +71,7 @@ class TileEncoder {
   int tile_size_;
   std::vector<std::pair<TileFloatLayer, const GridLayer<float>*>> floats_;
   std::vector<std::pair<TileFloatLayer, const GridLayer<std::int8_t>*>> geoms_;
+  std::vector<std::pair<TileFloatLayer, std::function<float(CellIndex)>>> cells_;
   const GridLayer<Rgb8>* colors_ = nullptr;
 };
 

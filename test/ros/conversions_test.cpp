@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 
+#include "haptic_exploration/exploration/explorer.hpp"
+
 namespace haptic_exploration::nodes {
 namespace {
 
@@ -229,6 +231,95 @@ TEST(OccupancyGridConversion, RejectsBadResolutionAndRotatedGrids) {
   msg = toOccupancyGrid(layer, 0.1, std_msgs::Header());
   msg.data.pop_back();
   EXPECT_THROW(fromOccupancyGrid(msg), std::invalid_argument);
+}
+
+std_msgs::Header mapHeader() {
+  std_msgs::Header header;
+  header.stamp = ros::Time(12.5);
+  header.frame_id = "map";
+  return header;
+}
+
+TEST(PathMsg, RoundTripsWaypointsWithTheHeaderOnEveryPose) {
+  const std::vector<Eigen::Vector2d> path{{0.0, 0.0}, {0.05, -1.25}, {3.5, 2.0}};
+  const nav_msgs::Path msg = toPathMsg(path, mapHeader());
+  ASSERT_EQ(msg.poses.size(), 3u);
+  for (const auto& pose : msg.poses) {
+    EXPECT_EQ(pose.header.frame_id, "map");
+    EXPECT_EQ(pose.header.stamp, ros::Time(12.5));
+    EXPECT_EQ(pose.pose.position.z, 0.0);
+    EXPECT_EQ(pose.pose.orientation.w, 1.0);
+  }
+  const std::vector<Eigen::Vector2d> back = fromPathMsg(msg);
+  ASSERT_EQ(back.size(), path.size());
+  for (std::size_t i = 0; i < path.size(); ++i) EXPECT_EQ(back[i], path[i]);
+  EXPECT_TRUE(fromPathMsg(toPathMsg({}, mapHeader())).empty());
+}
+
+TEST(CandidateMarkers, RoundTripCellsAndBlacklistThroughCellCentres) {
+  std::vector<GoalCandidate> candidates(3);
+  candidates[0].cell = {0, 0};
+  candidates[1].cell = {-3, 7};
+  candidates[1].blacklisted = true;
+  candidates[2].cell = {120, -45};
+  const auto msg = toCandidateMarkers(candidates, 0.05, "explore", mapHeader());
+  ASSERT_EQ(msg.markers.size(), 2u);
+  EXPECT_EQ(msg.markers[0].action, visualization_msgs::Marker::DELETEALL);
+  EXPECT_EQ(msg.markers[1].ns, "explore");
+  // Cell (-3, 7) of 5 cm cells has its centre at (-0.125, 0.375).
+  EXPECT_NEAR(msg.markers[1].points[1].x, -0.125, 1e-12);
+  EXPECT_NEAR(msg.markers[1].points[1].y, 0.375, 1e-12);
+  const std::vector<GoalCandidate> back = fromCandidateMarkers(msg, 0.05);
+  ASSERT_EQ(back.size(), 3u);
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(back[i].cell, candidates[i].cell) << i;
+    EXPECT_EQ(back[i].blacklisted, candidates[i].blacklisted) << i;
+  }
+  EXPECT_THROW(toCandidateMarkers(candidates, 0.0, "x", mapHeader()), std::invalid_argument);
+  visualization_msgs::MarkerArray wrong;
+  EXPECT_THROW(fromCandidateMarkers(wrong, 0.05), std::invalid_argument);
+}
+
+TEST(MissionStatusMsg, CarriesEveryStatusFieldAndTheNodesContext) {
+  ExplorerStatus s;
+  s.state = ExplorerState::kFinished;
+  s.reason = DecisionReason::kFinished;
+  s.detail = "nothing left";
+  s.has_goal = false;
+  s.observed_area_m2 = 42.5;
+  s.haptic_readings = 7;
+  s.haptic_cells = 3;
+  s.training_samples = 2;
+  s.decisions = 11;
+  s.samplings = 1;
+  s.camera_alive = true;
+  s.bumper_alive = false;
+  StatusContext context;
+  context.mission_time_s = 100.0;
+  context.candidate_goals = 5;
+  context.camera_silent_s = 0.2;
+  context.bumper_silent_s = 6.0;
+  const MissionStatus msg = toMissionStatus(s, context, mapHeader());
+  EXPECT_EQ(msg.header.frame_id, "map");
+  EXPECT_EQ(msg.state, toString(ExplorerState::kFinished));
+  EXPECT_EQ(msg.reason, toString(DecisionReason::kFinished));
+  EXPECT_EQ(msg.reflex, toString(ReflexMode::kFollowPath));
+  EXPECT_EQ(msg.detail, "nothing left");
+  EXPECT_FALSE(msg.running);
+  EXPECT_TRUE(msg.finished);
+  EXPECT_FALSE(msg.has_goal);
+  EXPECT_EQ(msg.mission_time_s, 100.0);
+  EXPECT_EQ(msg.explored_area_m2, 42.5);
+  EXPECT_EQ(msg.haptic_samples, 7u);
+  EXPECT_EQ(msg.haptic_cells, 3u);
+  EXPECT_EQ(msg.training_samples, 2u);
+  EXPECT_EQ(msg.decisions, 11u);
+  EXPECT_EQ(msg.samplings, 1u);
+  EXPECT_EQ(msg.candidate_goals, 5u);
+  EXPECT_TRUE(msg.camera_alive);
+  EXPECT_FALSE(msg.bumper_alive);
+  EXPECT_EQ(msg.camera_silent_s, 0.2);
+  EXPECT_EQ(msg.bumper_silent_s, 6.0);
 }
 
 }  // namespace

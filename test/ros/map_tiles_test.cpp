@@ -153,5 +153,28 @@ TEST(TileTolerance, NoiseBelowTheToleranceIsNotAChangeButNewDataIs) {
   EXPECT_TRUE(significantlyDifferent(a, b));
 }
 
+TEST(TileEncoder, SparseCellLayerReadsEachCellOfTheTileOnce) {
+  // A sparse source with values at (-1, 2) and (2, 3) only: the tile at origin (-4, 0) of size 4
+  // holds the first at row 2, column 3; the second is in the next tile.
+  auto value = [](CellIndex c) {
+    if (c == CellIndex{-1, 2}) return 1.5f;
+    if (c == CellIndex{2, 3}) return 2.5f;
+    return std::numeric_limits<float>::quiet_NaN();
+  };
+  TileEncoder encoder(4);
+  encoder.cellLayer(&ElevationTile::haptic_force_n, value);
+  const ElevationTile tile = encoder.encode(CellIndex{-4, 0});
+  ASSERT_EQ(tile.haptic_force_n.size(), 16u);
+  for (std::size_t i = 0; i < 16; ++i) {
+    if (i == 2 * 4 + 3) {
+      EXPECT_EQ(tile.haptic_force_n[i], 1.5f);
+    } else {
+      EXPECT_TRUE(std::isnan(tile.haptic_force_n[i])) << i;
+    }
+  }
+  EXPECT_TRUE(tile.elevation_m.empty());  // layers not asked for stay empty
+  EXPECT_EQ(encoder.encode(CellIndex{0, 0}).haptic_force_n[3 * 4 + 2], 2.5f);
+}
+
 }  // namespace
 }  // namespace haptic_exploration::nodes
