@@ -22,9 +22,11 @@
 #include <optional>
 #include <pluginlib/class_list_macros.hpp>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "conversions.hpp"
+#include "haptic_exploration/common/atomic_file.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "haptic_fields.hpp"
 #include "node_settings.hpp"
@@ -162,12 +164,12 @@ class HapticFuserNode {
   }
 
   bool onSave(SaveFile::Request& req, SaveFile::Response& res) {
-    std::ofstream out(req.path);
-    haptic_.save(out);
-    res.success = static_cast<bool>(out);
-    res.message = res.success ? std::to_string(haptic_.size()) + " cells written to " + req.path
-                              : "cannot write " + req.path;
-    return true;
+    return replyWith(res, [&] {
+      std::ostringstream text;
+      haptic_.save(text);
+      writeFileAtomically(req.path, text.str());  // the old file survives any failure
+      return std::to_string(haptic_.size()) + " cells written to " + req.path;
+    });
   }
 
   bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {

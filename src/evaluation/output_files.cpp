@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "haptic_exploration/common/atomic_file.hpp"
+
 namespace haptic_exploration::evaluation {
 
 void makeOutputDirectory(const std::string& dir) {
@@ -16,18 +18,7 @@ void makeOutputDirectory(const std::string& dir) {
 }
 
 void writeTextFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("error while writing '" + tmp + "'");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec)
-    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  writeFileAtomically(path, text);
 }
 
 }  // namespace haptic_exploration::evaluation

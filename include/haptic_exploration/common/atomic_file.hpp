@@ -1,0 +1,22 @@
+#pragma once
+// Files replaced so that a crash, a kill -9 or a full disk at any instant leaves either the
+// complete old file or the complete new one, never a torn or empty file.
+
+#include <string>
+#include <string_view>
+
+namespace haptic_exploration {
+
+/// The temporary file writeFileAtomically(path, ...) writes before renaming: `path` + ".partial",
+/// in the same folder (a rename never crosses file systems). One per target, so a save that was
+/// killed leaves at most this file behind and the next save of the same path reclaims it.
+std::string partialFilePath(const std::string& path);
+
+/// Replaces `path` with `bytes`: writes the temporary file (every write checked), fsyncs and
+/// closes it (checked), renames it over `path`, then fsyncs the folder so the rename itself is
+/// durable. Concurrent saves of the same path are serialised by a lock on the temporary file.
+/// On any failure the temporary file is removed, `path` is left exactly as it was, and
+/// std::runtime_error names the file and the system's reason (e.g. "No space left on device").
+void writeFileAtomically(const std::string& path, std::string_view bytes);
+
+}  // namespace haptic_exploration
