@@ -34,6 +34,7 @@
 #include <optional>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "command_gate.hpp"
 #include "conversions.hpp"
 #include "map_view.hpp"
 #include "mission_reporter.hpp"
@@ -124,7 +125,12 @@ class ExplorerNode {
   void pause() { explorer_.pause(); }
   void stop() {
     explorer_.stop();
-    cmd_pub_.publish(geometry_msgs::Twist());
+    publishCommand(geometry_msgs::Twist());
+  }
+  // Through the gate: while not running, one zero and then silence.
+  void publishCommand(const geometry_msgs::Twist& twist) {
+    const bool driving = explorer_.status().state == ExplorerState::kRunning;
+    if (const auto out = command_gate_.next(driving, twist)) cmd_pub_.publish(*out);
   }
   void reset() {
     explorer_ = haptic_exploration::Explorer(
@@ -232,7 +238,7 @@ class ExplorerNode {
     } catch (const tf2::TransformException& e) {
       ROS_WARN_THROTTLE(5.0, "explorer: no robot pose (%s): standing still", e.what());
     }
-    cmd_pub_.publish(twist);
+    publishCommand(twist);
     publishStatus(now);
     if (explorer_.status().decisions != published_decisions_) {
       published_decisions_ = explorer_.status().decisions;
@@ -399,6 +405,7 @@ class ExplorerNode {
   std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>> force_filter_;
   boost::recursive_mutex reconfigure_mutex_;
   dynamic_reconfigure::Server<haptic_exploration::ExplorerConfig> reconfigure_;
+  CommandGate command_gate_;
   ros::Publisher cmd_pub_, status_pub_, path_pub_, goal_pub_, candidates_pub_, cloud_pub_,
       grid_pub_;
   std::vector<ros::ServiceServer> services_;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "command_gate.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
 
 namespace haptic_exploration::nodes {
@@ -320,6 +321,27 @@ TEST(MissionStatusMsg, CarriesEveryStatusFieldAndTheNodesContext) {
   EXPECT_FALSE(msg.bumper_alive);
   EXPECT_EQ(msg.camera_silent_s, 0.2);
   EXPECT_EQ(msg.bumper_silent_s, 6.0);
+}
+
+TEST(CommandGate, DrivesWhileRunningThenOneZeroThenSilence) {
+  CommandGate gate;
+  geometry_msgs::Twist forward;
+  forward.linear.x = 0.1;
+  forward.angular.z = -0.3;
+  ASSERT_TRUE(gate.next(true, forward));
+  EXPECT_EQ(gate.next(true, forward)->linear.x, 0.1);
+  const auto stop = gate.next(false, forward);  // paused: the command is ignored
+  ASSERT_TRUE(stop);
+  EXPECT_EQ(stop->linear.x, 0.0);
+  EXPECT_EQ(stop->angular.z, 0.0);
+  EXPECT_FALSE(gate.next(false, forward));  // then silent, tick after tick
+  EXPECT_FALSE(gate.next(false, forward));
+  EXPECT_EQ(gate.next(true, forward)->angular.z, -0.3);  // resumed
+  geometry_msgs::Twist nan;
+  nan.linear.x = std::numeric_limits<double>::quiet_NaN();
+  const auto safe = gate.next(true, nan);
+  ASSERT_TRUE(safe);
+  EXPECT_EQ(safe->linear.x, 0.0);
 }
 
 }  // namespace
