@@ -309,7 +309,8 @@ if(HAPTIC_EXPLORATION_BUILD_BENCH AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
   haptic_exploration_bench(astar_bench haptic_exploration_core Boost::headers ${OpenCV_LIBS})
   haptic_exploration_bench(gp_vs_sklearn haptic_exploration_core)
   haptic_exploration_bench(haptic_fusion haptic_exploration_core)
-  haptic_exploration_bench(information_gain_bench haptic_exploration_core)
+  haptic_exploration_bench(information_gain_bench haptic_exploration_core
+                           haptic_exploration_test_support)
   haptic_exploration_bench(map_bench haptic_exploration_core haptic_exploration_test_support
                            ${OCTOMAP_LIBRARIES})
   target_include_directories(map_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -6,6 +6,8 @@
 #include <limits>
 #include <random>
 
+#include "test_support/information_gain_scenes.hpp"
+
 namespace haptic_exploration {
 namespace {
 
@@ -183,6 +185,26 @@ TEST(InformationGainField, RayTreeCoversTheWholeSensorDisc) {
     for (int x = -40; x <= 40; ++x) disc += (x * x + y * y <= 1600 && (x || y)) ? 1 : 0;
   }
   EXPECT_EQ(field.rayTreeSize(), disc);
+}
+
+// The field shares one ray tree between all targets of a source; the reference casts one
+// digital ray per (source, target) pair. They may differ only where two digital lines to the
+// same cell pass different cells beside a blocker: 0.47 % of the total gain on this arena
+// (walls, boxes, 60 % explored; measured 2026-12-16), bounded here at 1 %.
+TEST(InformationGainField, AgreesWithNaiveEq8RaysWithinOnePercentL1) {
+  const synthetic::InformationGainScene s = synthetic::informationGainArena();
+  const InformationGainParams p{};
+  InformationGainField field{p};
+  const GridLayer<float>& fast = field.compute(s.elevation, s.traversable);
+  const GridLayer<float> naive = synthetic::naiveInformationGain(s, p);
+  ASSERT_EQ(fast.size(), naive.size());
+  double total = 0.0, difference = 0.0;
+  for (std::size_t i = 0; i < naive.size(); ++i) {
+    total += naive.data()[i];
+    difference += std::abs(static_cast<double>(naive.data()[i]) - fast.data()[i]);
+  }
+  ASSERT_GT(total, 1000.0);  // the scene has plenty of visible unknown floor
+  EXPECT_LT(difference / total, 0.01);
 }
 
 }  // namespace
