@@ -182,11 +182,18 @@ endif()
 # ---- sim: Bullet hexapod world (never ROS) -------------------------------------------------------
 if(HAPTIC_EXPLORATION_BUILD_SIM)
   add_library(haptic_exploration_sim
+      src/sim/bumper_servo.cpp
+      src/sim/cloth.cpp
+      src/sim/locomotion.cpp
       src/sim/mesh_primitives.cpp
       src/sim/multibody_hexapod.cpp
       src/sim/rasterizer.cpp
       src/sim/rgbd_camera.cpp
-      src/sim/simulator.cpp)
+      src/sim/scene_meshes.cpp
+      src/sim/sensor_models.cpp
+      src/sim/simulator.cpp
+      src/sim/stalks.cpp
+      src/sim/world_builder.cpp)
   add_library(haptic_exploration::sim ALIAS haptic_exploration_sim)
   set_target_properties(haptic_exploration_sim PROPERTIES EXPORT_NAME sim
                         VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -282,8 +289,11 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
     haptic_exploration_unit_test(sim
         SOURCES test/sim/bumper_contact_test.cpp test/sim/camera_rasterizer_test.cpp
                 test/sim/camera_rgbd_camera_test.cpp test/sim/hexapod_simulator_test.cpp
-                test/sim/stalks_test.cpp
+                test/sim/sensor_models_test.cpp test/sim/stalks_test.cpp
+                test/sim/world_builder_test.cpp
         LIBRARIES haptic_exploration_sim)
+    # The sim's private, Bullet-free model headers (sensor_models.hpp, stalks.hpp).
+    target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/sim)
   endif()
   if(HAPTIC_EXPLORATION_BUILD_TOOLS)
     haptic_exploration_unit_test(tools

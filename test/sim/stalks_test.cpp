@@ -1,6 +1,8 @@
 // Vegetation as compliant stalks (Section 5.3, Fig. 14): the bumper reads the patch's design
 // push-through force (Table 5's ground truth) and the robot walks through it.
 
+#include "stalks.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -55,6 +57,19 @@ PushResult pushThrough(double spacing_m, double force_N, double height_m) {
 }
 
 }  // namespace
+
+TEST(Stalks, RootStiffnessFollowsThePushForceOverDensityAndBumperWidth) {
+  // k = F / (rho * w_bumper * c), rho = 1 / spacing^2, w_bumper = 0.30 m, c = 1.
+  hw::WorldObject grass;
+  grass.kind = hw::ObjectKind::kStalks;
+  grass.push_force_N = 1.1;
+  grass.stalk_spacing_m = 0.09;
+  EXPECT_NEAR(hs::detail::stalkRootStiffness(grass), 1.1 * 0.0081 / 0.30, 1e-15);  // 0.0297
+  grass.push_force_N = 2.2;  // twice the force, twice as stiff
+  EXPECT_NEAR(hs::detail::stalkRootStiffness(grass), 0.0594, 1e-15);
+  grass.stalk_spacing_m = 0.045;  // four times as many stalks share it
+  EXPECT_NEAR(hs::detail::stalkRootStiffness(grass), 0.01485, 1e-15);
+}
 
 TEST(Stalks, SparseGrassReadsItsDesignForceAndIsTraversed) {
   const PushResult r = pushThrough(0.09, 1.1, 0.30);
