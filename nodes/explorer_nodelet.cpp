@@ -400,20 +400,12 @@ class ExplorerNode {
     grid_pub_.publish(boost::make_shared<nav_msgs::OccupancyGrid>(view_.toOccupancyGrid(header)));
   }
 
-  bool onSave(SaveFile::Request& req, SaveFile::Response& res) {
-    return replyWith(res, [&] {
-      explorer_.terrain().map().save(req.path);
-      return "elevation map written to " + req.path;
-    });
-  }
+  // ~save_map / ~load_map are ~save_state / ~load_state: the explorer's map never changes
+  // without its haptic cells and training set, so a map alone is neither written nor read (the
+  // map file is still the elevation_mapper's format, so its ~load_map reads it).
+  bool onSave(SaveFile::Request& req, SaveFile::Response& res) { return onSaveState(req, res); }
 
-  bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
-    return replyWith(res, [&] {
-      explorer_.terrain().map().load(req.path);  // the map is untouched if this throws
-      tiles_.requestFull();
-      return "elevation map read from " + req.path;
-    });
-  }
+  bool onLoad(LoadFile::Request& req, LoadFile::Response& res) { return onLoadState(req, res); }
 
   bool onSaveState(SaveFile::Request& req, SaveFile::Response& res) {
     return replyWith(res, [&] {

@@ -390,6 +390,24 @@ void TerrainModel::loadState(const std::string& path) {
                                  std::to_string(dim));
     }
   }
+  // A training sample's descriptor was computed from the map's cells around it (the 3x3
+  // neighbourhood for A^AB, the r_hist disc for the histogram), and map cells are never
+  // forgotten but by reset(): a sample without one observed cell there was not trained on this
+  // map, so the two files do not belong together.
+  auto trainedOnThisMap = [&](CellIndex c) {
+    if (params_.predictor.descriptor == DescriptorKind::kHistogram) {
+      for (const CellIndex o : histogram_disc_) {
+        if (map.find(CellIndex{c.x + o.x, c.y + o.y}) != nullptr) return true;
+      }
+      return false;
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (map.find(CellIndex{c.x + dx, c.y + dy}) != nullptr) return true;
+      }
+    }
+    return false;
+  };
   ForcePredictor predictor(params_.predictor);
   std::unordered_set<CellIndex, CellIndexHash> trained;
   Eigen::VectorXd d(dim);
@@ -410,6 +428,11 @@ void TerrainModel::loadState(const std::string& path) {
     if (haptics->find(c) == nullptr) {
       stateFail(haptic_path, where + "cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
                                  ") has no haptic cell");
+    }
+    if (!trainedOnThisMap(c)) {
+      stateFail(haptic_path, where + "cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
+                                 ") has no observed cell around it in the map " + path +
+                                 ": the map and the haptic file do not belong together");
     }
     if (!trained.insert(c).second) {
       stateFail(haptic_path, where + "cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -40,14 +41,36 @@ bool moves(const VelocityCommand& c) {
   return c.vx_mps != 0.0 || c.vy_mps != 0.0 || c.yaw_rate_rps != 0.0;
 }
 
-/// An explorer that has pushed `force_N` into the wall at (1.52, 0).
+std::string statePath(const std::string& name) {
+  return testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name + ".map";
+}
+
+void removeState(const std::string& path) {
+  std::remove(path.c_str());
+  std::remove(TerrainModel::hapticStatePath(path).c_str());
+}
+
+/// The saved state (map, haptic cells, training set) of a terrain model that has seen the
+/// floor and the `wall` and read `force_N` ten times at (1.52, 0).
+std::string touchedState(Rgb8 wall, double force_N, const ExplorerParams& p,
+                         const std::string& name) {
+  TerrainModel model(p.terrain);
+  model.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(wall), 0.0);
+  model.refresh();
+  for (int i = 0; i < 10; ++i) model.addBumperForce(bumperAt(1.52, 0.0), force_N, 0.01 * i);
+  model.refresh();  // trains on the touched cells
+  const std::string path = statePath(name);
+  model.saveState(path);
+  return path;
+}
+
+/// An explorer resumed from a state in which the wall at (1.52, 0) was pushed with `force_N`,
+/// after its first step at (0.5, 0).
 Explorer touchedExplorer(Rgb8 wall, double force_N, ExplorerParams p = quietParams()) {
+  const std::string path = touchedState(wall, force_N, p, "touched");
   Explorer explorer(p);
-  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(wall), 0.0);
-  explorer.terrain().refresh();
-  for (int i = 0; i < 10; ++i) {
-    explorer.terrain().addBumperForce(bumperAt(1.52, 0.0), force_N, 0.01 * i);
-  }
+  explorer.loadState(path);
+  removeState(path);
   explorer.update(at(0.5, 0.0), 1.0);
   return explorer;
 }
@@ -276,6 +299,46 @@ TEST(Explorer, AReloadedExplorerPredictsTheSameAndResumes) {
             explorer.terrain().predictor().trainingSize());
   std::remove(path.c_str());
   std::remove(TerrainModel::hapticStatePath(path).c_str());
+}
+
+TEST(Explorer, LoadStateRefusesAMapAndHapticFileOfTwoSavesAndKeepsItsState) {
+  const ExplorerParams p = quietParams();
+  // The haptic cells and training set of one save next to the map of another that never saw
+  // the touched wall (a floor alone, shifted 5 m away).
+  const std::string touched = touchedState(kPurple, 1.0, p, "pair_touched");
+  TerrainModel elsewhere(p.terrain);
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation().x() = -5.0;
+  elsewhere.addCloud(far, floorAndWall(kWood), 0.0);
+  const std::string mixed = statePath("pair_mixed");
+  elsewhere.saveState(mixed);
+  {
+    std::ifstream in(TerrainModel::hapticStatePath(touched));
+    std::ofstream(TerrainModel::hapticStatePath(mixed)) << in.rdbuf();
+  }
+  Explorer explorer = touchedExplorer(kWood, 3.0);
+  const std::size_t observed = explorer.terrain().map().observedCells();
+  const std::size_t haptic = explorer.terrain().haptics().size();
+  const std::size_t training = explorer.terrain().predictor().trainingSize();
+  const std::vector<std::uint8_t> traversable = explorer.terrain().layers().traversable.data();
+  try {
+    explorer.loadState(mixed);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pair_mixed.map.haptic"), std::string::npos) << what;
+    EXPECT_NE(what.find("do not belong together"), std::string::npos) << what;
+  }
+  EXPECT_EQ(explorer.terrain().map().observedCells(), observed);
+  EXPECT_EQ(explorer.terrain().haptics().size(), haptic);
+  EXPECT_EQ(explorer.terrain().predictor().trainingSize(), training);
+  EXPECT_EQ(explorer.terrain().layers().traversable.data(), traversable);
+  EXPECT_EQ(explorer.status().haptic_cells, haptic);
+  // The matching pair loads.
+  EXPECT_NO_THROW(explorer.loadState(touched));
+  EXPECT_EQ(explorer.terrain().predictor().trainingSize(), explorer.status().training_samples);
+  removeState(touched);
+  removeState(mixed);
 }
 
 }  // namespace

@@ -445,6 +445,13 @@ TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
   const std::string wrong_dim = text.substr(0, training_line) + "training 1 8 0\n";
   EXPECT_NE(loadError(variant("state_dim.map", wrong_dim)).find("descriptors have 8 entries"),
             std::string::npos);
+  // The haptic file of this save next to another map (one that never saw the trained cells).
+  const std::string foreign = tempPath("state_foreign_map.map");
+  written.push_back(foreign);
+  TerrainModel(noCarving()).map().save(foreign);
+  std::ofstream(TerrainModel::hapticStatePath(foreign)) << text;
+  EXPECT_NE(loadError(foreign).find("do not belong together"), std::string::npos)
+      << loadError(foreign);
   const std::string garbage = text + "trailing words\n";
   EXPECT_NE(loadError(variant("state_trailing.map", garbage)).find("unexpected content"),
             std::string::npos);

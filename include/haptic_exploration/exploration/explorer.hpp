@@ -149,13 +149,15 @@ class Explorer {
   void saveState(const std::string& path) const;
   /// Loads what saveState() wrote, so a restarted stack resumes: the layers are refreshed, the
   /// mission continues from the loaded map (goal, blacklist and reflexes start over, and the
-  /// robot looks around first). On failure throws std::runtime_error naming the file and what
-  /// is wrong, with the current state untouched.
+  /// robot looks around first). On failure (a missing, malformed or foreign part, or a map and
+  /// a haptic file of two different saves; see TerrainModel::loadState) throws
+  /// std::runtime_error naming the file and what is wrong, with the explorer unchanged.
   void loadState(const std::string& path);
 
   const ExplorerStatus& status() const { return status_; }
+  /// Read-only: the model changes through addCloud(), addBumperForce(), update(),
+  /// setThresholds(), loadState() and reset().
   const TerrainModel& terrain() const { return terrain_; }
-  TerrainModel& terrain() { return terrain_; }
   const ExplorationDecision& lastDecision() const { return decision_; }
   /// The path being followed, in the map frame.
   const std::vector<Eigen::Vector2d>& path() const { return follower_.path(); }

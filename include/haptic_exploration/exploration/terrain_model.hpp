@@ -111,8 +111,9 @@ class TerrainModel {
   /// Entropies of every apparent-obstacle prediction (for Fig. 12).
   std::vector<float> predictionEntropies() const;
 
+  /// Read-only: the map changes through addCloud(), loadState() and reset(), which keep the
+  /// layers, the haptic cells and the training set consistent with it.
   const ElevationMap& map() const { return map_; }
-  ElevationMap& map() { return map_; }
   const HapticMap& haptics() const { return haptics_; }
   const ForcePredictor& predictor() const { return predictor_; }
   const TerrainModelParams& params() const { return params_; }
@@ -133,7 +134,8 @@ class TerrainModel {
   /// Replaces the map, the haptic cells and the training set by those saveState() wrote; the
   /// GP is rebuilt from the saved samples in their order (the same predictions), the obstacle
   /// set and the layers at the next refresh(). On any problem (missing or truncated file, wrong
-  /// format, other cell size or descriptor, a training sample without a haptic cell) throws
+  /// format, other cell size or descriptor, a training sample without a haptic cell, or one
+  /// without an observed map cell around it, i.e. files of two different saves) throws
   /// std::runtime_error naming the file and what is wrong, leaving this model untouched.
   void loadState(const std::string& path);
   /// The file next to `path` that holds the haptic cells and the training set.
