@@ -137,8 +137,12 @@ add_library(haptic_exploration_core
     src/exploration/exploration_strategy.cpp
     src/exploration/explorer.cpp
     src/exploration/goal_clustering.cpp
+    src/exploration/goal_commitment.cpp
     src/exploration/information_gain.cpp
+    src/exploration/look_around.cpp
+    src/exploration/reflex_handoff.cpp
     src/exploration/reflexes.cpp
+    src/exploration/strategy_view.cpp
     src/exploration/terrain_model.cpp
     src/world/world_description.cpp
     src/world/world_loader.cpp)
@@ -276,8 +280,10 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(exploration
       SOURCES test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
-              test/exploration/goal_clustering_test.cpp test/exploration/information_gain_test.cpp
-              test/exploration/reflexes_test.cpp test/exploration/terrain_model_test.cpp
+              test/exploration/goal_clustering_test.cpp test/exploration/goal_commitment_test.cpp
+              test/exploration/information_gain_test.cpp test/exploration/look_around_test.cpp
+              test/exploration/reflex_handoff_test.cpp test/exploration/reflexes_test.cpp
+              test/exploration/strategy_view_test.cpp test/exploration/terrain_model_test.cpp
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   haptic_exploration_unit_test(world
       SOURCES test/world/world_loader_test.cpp

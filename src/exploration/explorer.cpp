@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
-#include "haptic_exploration/planning/astar.hpp"
+#include "haptic_exploration/exploration/detail/reflex_handoff.hpp"
+#include "haptic_exploration/exploration/detail/strategy_view.hpp"
 
 namespace haptic_exploration {
 namespace {
@@ -74,7 +76,9 @@ Explorer::Explorer(ExplorerParams params)
       terrain_(params_.terrain),
       strategy_(params_.strategy),
       reflexes_(params_.reflexes),
-      follower_(params_.follower) {}
+      follower_(params_.follower),
+      look_around_(params_.look_around_rate_rps),
+      commitment_(params_.max_goal_commitment_s, params_.finish_when_only_blacklisted_s) {}
 
 void Explorer::addCloud(const Eigen::Isometry3d& T_map_sensor,
                         const ColoredPointCloud& cloud_sensor, double stamp_s) {
@@ -94,9 +98,7 @@ void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double forc
   has_force_ = true;
   // Only contact while pushing into an apparent obstacle, or the 2 s sampling after the force
   // exceeded F_trav (Sec. 5.1), is haptic ground truth for the cells under the bumper edge.
-  const ReflexMode mode = reflexes_.mode();
-  const bool probing = mode == ReflexMode::kPushThrough || mode == ReflexMode::kSampling;
-  if (probing && force_N >= params_.contact_force_N) {
+  if (detail::isHapticGroundTruth(reflexes_.mode(), force_N, params_.contact_force_N)) {
     if (terrain_.addBumperForce(T_map_bumper, force_N, stamp_s) > 0) ++status_.haptic_readings;
   }
 }
@@ -129,9 +131,8 @@ void Explorer::reset() {
   latest_force_N_ = 0.0;
   has_force_ = false;
   last_decision_s_ = -1e18;
-  looking_around_ = false;
-  look_around_at_goal_ = false;
-  only_blacklisted_since_s_ = -1.0;
+  look_around_.cancel();
+  commitment_.restart();
   started_ = false;
   redecide_ = false;
   has_clock_ = false;
@@ -183,8 +184,7 @@ void Explorer::setSensorHealth(const SensorHealth& health) {
   if (bumper_died) {
     // Pushing into or sampling an obstacle without force feedback would neither stop at a
     // rigid obstacle (reflex 2) nor teach anything: end the reflex and plan without probing.
-    const ReflexMode mode = reflexes_.mode();
-    if (mode == ReflexMode::kPushThrough || mode == ReflexMode::kSampling) {
+    if (detail::isProbing(reflexes_.mode())) {
       reflexes_.reset();
       follower_.setPath({});
     }
@@ -212,9 +212,9 @@ void Explorer::restartMission() {
   strategy_.clearBlacklist();
   follower_.setPath({});
   last_decision_s_ = -1e18;
-  looking_around_ = false;
+  look_around_.cancel();
   status_.looking_around = false;
-  only_blacklisted_since_s_ = -1.0;
+  commitment_.restart();
   redecide_ = false;
   held_since_s_ = -1.0;
 }
@@ -223,81 +223,27 @@ void Explorer::holdTimers(double held_s) {
   // Time the robot stood still on command (paused, camera silent, no pose) is not time it
   // spent trying: the look-around turns for what was left of it, the goal keeps its commitment
   // and progress time, and the reflexes resume their push, sampling or back-off.
-  look_around_until_s_ += held_s;
-  goal_since_s_ += held_s;
-  if (only_blacklisted_since_s_ >= 0.0) only_blacklisted_since_s_ += held_s;
+  look_around_.hold(held_s);
+  commitment_.hold(held_s);
   strategy_.holdTimers(held_s);
   reflexes_.holdTimers(held_s);
 }
 
 void Explorer::startLookAround(double now_s, bool at_goal) {
-  if (params_.look_around_rate_rps <= 0.0) return;
-  looking_around_ = true;
-  look_around_at_goal_ = at_goal;
-  look_around_goal_ = decision_.goal;
-  look_around_until_s_ = now_s + 2.0 * M_PI / params_.look_around_rate_rps;
-  follower_.setPath({});
+  if (look_around_.start(now_s,
+                         at_goal ? std::optional<CellIndex>(decision_.goal) : std::nullopt)) {
+    follower_.setPath({});
+  }
 }
 
 StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const {
-  const TerrainLayers& layers = terrain_.layers();
-  StrategyInputs in;
-  in.resolution_m = layers.resolution_m;
-  in.now_s = now_s;
-  in.robot = terrain_.map().toIndex(robot_xy);
-  // The robot is a 0.4 m square walking on 5 cm cells: plan through cells that are passable by
-  // eq. (4) and not within its radius of an untraversable cell, except right around the robot
-  // so that it can always leave the spot it stands on.
-  in.traversable = layers.traversable;
-  if (!layers.too_close.empty()) {
-    const double escape2 = params_.escape_radius_m * params_.escape_radius_m;
-    for (std::size_t i = 0; i < in.traversable.size(); ++i) {
-      if (layers.too_close.data()[i] == 0) continue;
-      const Eigen::Vector2d c = terrain_.map().cellCenter(in.traversable.cellAt(i));
-      if ((c - robot_xy).squaredNorm() > escape2) in.traversable.data()[i] = 0;
-    }
-  }
-  in.geometric = layers.geometric;
-  // For the strategy a depression is no apparent obstacle (nothing there to push or probe): it
-  // is passed as unknown, and p_hat = 0 keeps it untraversable.
-  for (std::size_t i = 0; i < in.geometric.size() && i < layers.depression.size(); ++i) {
-    if (layers.depression.data()[i] != 0) in.geometric.data()[i] = kGeomUnknown;
-  }
-  in.penalty = layers.penalty;
-  in.information_gain = layers.information_gain;
-  if (params_.min_information_gain > 0.0) {
-    for (float& v : in.information_gain.data()) {
-      if (v < params_.min_information_gain) v = 0.f;
-    }
-  }
-  // Exploration goals are ground the robot can stand on to look around: not the cells of an
-  // apparent obstacle it would push through (a curtain learned passable). Standing "in" a
-  // curtain the robot pushes on, overshoots and comes back, and the goal is never reached.
-  for (std::size_t i = 0; i < in.information_gain.size() && i < layers.geometric.size(); ++i) {
-    if (layers.geometric.data()[i] == kGeomObstacle) in.information_gain.data()[i] = 0.f;
-  }
-  if (params_.max_explore_distance_m > 0.0 && started_) {
-    const double r2 = params_.max_explore_distance_m * params_.max_explore_distance_m;
-    for (std::size_t i = 0; i < in.information_gain.size(); ++i) {
-      const Eigen::Vector2d c = terrain_.map().cellCenter(in.information_gain.cellAt(i));
-      if ((c - start_xy_).squaredNorm() > r2) in.information_gain.data()[i] = 0.f;
-    }
-  }
-  const bool learning = terrain_.params().learning_enabled;
-  if (learning && !health_.bumper_alive) maskUnprobedObstacles(robot_xy, in);
-  if (learning && health_.bumper_alive) {
-    in.predicted_entropy = layers.predicted_entropy;
-    in.predictor_learned = terrain_.predictor().learned();
-  } else {
-    // Baseline (or a dead bumper): apparent obstacles are untraversable and never probed, so
-    // the mission ends when geometric exploration does. An all-NaN entropy layer with "learned"
-    // gives no probe goal (eq. 25 finds nothing above I_thr).
-    in.predicted_entropy =
-        GridLayer<float>(layers.traversable.origin(), layers.traversable.width(),
-                         layers.traversable.height(), std::numeric_limits<float>::quiet_NaN());
-    in.predictor_learned = true;
-  }
-  return in;
+  detail::StrategyViewOptions options;
+  options.escape_radius_m = params_.escape_radius_m;
+  options.min_information_gain = params_.min_information_gain;
+  options.max_explore_distance_m = params_.max_explore_distance_m;
+  if (started_) options.explore_center = start_xy_;
+  options.bumper_alive = health_.bumper_alive;
+  return detail::strategyInputsFor(terrain_, robot_xy, now_s, options);
 }
 
 void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
@@ -322,7 +268,7 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
   status_.detail = decision_.detail;
   status_.has_goal = decision_.hasGoal();
   if (status_.has_goal) {
-    goal_since_s_ = now_s;
+    commitment_.commit(now_s);
     status_.goal_map = terrain_.map().cellCenter(decision_.goal);
     std::vector<Eigen::Vector2d> path;
     path.reserve(decision_.path.size());
@@ -332,71 +278,9 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     follower_.setPath({});
   }
   if (decision_.reason == DecisionReason::kFinished) status_.state = ExplorerState::kFinished;
-  if (decision_.reason == DecisionReason::kBlocked && decision_.blacklisted_goals > 0 &&
-      params_.finish_when_only_blacklisted_s > 0.0) {
-    if (only_blacklisted_since_s_ < 0.0) only_blacklisted_since_s_ = now_s;
-    if (now_s - only_blacklisted_since_s_ >= params_.finish_when_only_blacklisted_s) {
-      status_.state = ExplorerState::kFinished;
-      status_.detail = "every goal left was tried (" + decision_.detail + ")";
-    }
-  } else {
-    only_blacklisted_since_s_ = -1.0;
-  }
-}
-
-void Explorer::maskUnprobedObstacles(const Eigen::Vector2d& robot_xy, StrategyInputs& in) const {
-  // Without a bumper, eq. (4) falls back to the baseline's rule for apparent obstacles without
-  // haptic truth: untraversable, and kept at the robot's radius like any obstacle (the distance
-  // layers were computed with them passable).
-  const TerrainLayers& layers = terrain_.layers();
-  const GridLayer<std::int8_t>& geometric = layers.geometric;
-  if (geometric.empty() || in.traversable.empty()) return;
-  const double res = layers.resolution_m;
-  const int r = static_cast<int>(std::ceil(params_.terrain.distance.robot_radius_m / res));
-  const double r2 = (params_.terrain.distance.robot_radius_m / res) *
-                    (params_.terrain.distance.robot_radius_m / res);
-  const double escape2 = params_.escape_radius_m * params_.escape_radius_m;
-  std::vector<CellIndex> blocked;
-  for (std::size_t i = 0; i < geometric.size(); ++i) {
-    if (geometric.data()[i] != kGeomObstacle || layers.traversable.data()[i] == 0) continue;
-    if (std::isfinite(layers.haptic_force.data()[i])) continue;  // haptic truth: p_haptic holds
-    blocked.push_back(geometric.cellAt(i));
-  }
-  for (const CellIndex b : blocked) {
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int dx = -r; dx <= r; ++dx) {
-        if (dx * dx + dy * dy > r2) continue;
-        const CellIndex c{b.x + dx, b.y + dy};
-        if (!in.traversable.contains(c) || in.traversable[c] == 0) continue;
-        if ((terrain_.map().cellCenter(c) - robot_xy).squaredNorm() <= escape2) {
-          continue;  // the robot can always leave the spot it stands on
-        }
-        in.traversable[c] = 0;
-      }
-    }
-  }
-}
-
-bool Explorer::goalStillValid() const {
-  if (!decision_.hasGoal()) return false;
-  if (!health_.bumper_alive && decision_.reason != DecisionReason::kExplore) return false;
-  const TerrainLayers& layers = terrain_.layers();
-  const CellIndex g = decision_.goal;
-  switch (decision_.reason) {
-    case DecisionReason::kExplore:
-      return layers.information_gain.valueOr(g, 0.f) >
-                 std::max(0.0, params_.min_information_gain) &&
-             layers.traversable.valueOr(g, 0) == 1;
-    case DecisionReason::kProbeInit:
-      return !terrain_.predictor().learned() &&
-             layers.geometric.valueOr(g, kGeomUnknown) == kGeomObstacle &&
-             !std::isfinite(
-                 layers.haptic_force.valueOr(g, std::numeric_limits<float>::quiet_NaN()));
-    case DecisionReason::kProbeEntropy:
-      return layers.predicted_entropy.valueOr(g, std::numeric_limits<float>::quiet_NaN()) >
-             params_.strategy.prediction_entropy_threshold_nat;
-    default:
-      return false;
+  if (commitment_.everyGoalTried(decision_, now_s)) {
+    status_.state = ExplorerState::kFinished;
+    status_.detail = "every goal left was tried (" + decision_.detail + ")";
   }
 }
 
@@ -405,27 +289,9 @@ bool Explorer::replanToGoal(const Eigen::Vector2d& robot_xy, double now_s) {
   if (terrain_.layers().traversable.empty() || !terrain_.map().tryToIndex(robot_xy, robot)) {
     return false;
   }
-  const StrategyInputs in = strategyInputs(robot_xy, now_s);
-  const CellIndex goal = decision_.goal;
-  const bool probe = decision_.reason != DecisionReason::kExplore;
-  const double clearance = params_.strategy.prediction_goal_clearance_m / in.resolution_m;
-  const GridLayer<std::int8_t>& geometric = in.geometric;
-  const PlanResult plan = planPath(
-      robot, goal, in.resolution_m,
-      [&](CellIndex c) {
-        if (!in.traversable.contains(c)) return false;
-        if (in.traversable[c] == 1 || c == robot) return true;
-        const double dx = c.x - goal.x, dy = c.y - goal.y;
-        if (probe && dx * dx + dy * dy <= clearance * clearance) return true;  // Sec. 4.5
-        // Leaving an apparent obstacle the robot stands in (pushing through it).
-        const double rx = c.x - robot.x, ry = c.y - robot.y;
-        return geometric.valueOr(c, kGeomUnknown) == kGeomObstacle &&
-               rx * rx + ry * ry <= clearance * clearance;
-      },
-      [&](CellIndex c) {
-        return in.penalty.empty() ? 0.0 : static_cast<double>(in.penalty.valueOr(c, 0.f));
-      },
-      windowOf(in.traversable));
+  const PlanResult plan = detail::planToGoal(strategyInputs(robot_xy, now_s), robot, decision_.goal,
+                                             decision_.reason != DecisionReason::kExplore,
+                                             params_.strategy.prediction_goal_clearance_m);
   if (plan.status != PlanStatus::kOk) return false;
   std::vector<Eigen::Vector2d> path;
   path.reserve(plan.cells.size());
@@ -434,30 +300,6 @@ bool Explorer::replanToGoal(const Eigen::Vector2d& robot_xy, double now_s) {
   decision_.path = plan.cells;
   decision_.cost = plan.cost;
   return true;
-}
-
-double Explorer::obstacleAheadDistance(const Eigen::Vector2d& robot_xy) const {
-  const GridLayer<std::int8_t>& geometric = terrain_.layers().geometric;
-  const std::vector<Eigen::Vector2d>& path = follower_.path();
-  if (path.empty() || geometric.empty()) return std::numeric_limits<double>::infinity();
-  // From the path point nearest to the robot, walk forward up to the look-ahead and report the
-  // first apparent obstacle (p_geom = 0), whatever its predicted traversability: the push reflex
-  // is for exactly those cells the robot plans to walk through.
-  std::size_t nearest = 0;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const double d = (path[i] - robot_xy).squaredNorm();
-    if (d < best) best = d, nearest = i;
-  }
-  double along = 0.0;
-  for (std::size_t i = nearest; i < path.size(); ++i) {
-    if (i > nearest) along += (path[i] - path[i - 1]).norm();
-    if (along > params_.obstacle_lookahead_m) break;
-    CellIndex c;
-    if (!terrain_.map().tryToIndex(path[i], c)) continue;
-    if (geometric.valueOr(c, kGeomUnknown) == kGeomObstacle) return (path[i] - robot_xy).norm();
-  }
-  return std::numeric_limits<double>::infinity();
 }
 
 VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now_s) {
@@ -488,8 +330,11 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
                                  ? latest_force_N_
                                  : std::numeric_limits<double>::quiet_NaN();
   // A dead bumper starts no push: there would be no force to stop it at a rigid obstacle.
-  reflex_in.obstacle_distance_m = health_.bumper_alive ? obstacleAheadDistance(robot_xy)
-                                                       : std::numeric_limits<double>::infinity();
+  reflex_in.obstacle_distance_m =
+      health_.bumper_alive
+          ? detail::apparentObstacleAhead(follower_.path(), robot_xy, params_.obstacle_lookahead_m,
+                                          terrain_.layers().geometric, terrain_.map())
+          : std::numeric_limits<double>::infinity();
   has_force_ = false;
   const ReflexMode before = reflexes_.mode();
   const ReflexOutput reflex = reflexes_.update(reflex_in);
@@ -502,26 +347,30 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     start_xy_ = robot_xy;
     startLookAround(now_s, false);
   }
-  if (looking_around_ && !reflex_active) {
-    if (now_s < look_around_until_s_) {
+  if (look_around_.active() && !reflex_active) {
+    const detail::LookAround::Step turn_step = look_around_.step(now_s);
+    if (turn_step.turning) {
       status_.looking_around = true;
       VelocityCommand turn;
       turn.yaw_rate_rps = params_.look_around_rate_rps;
       return turn;
     }
-    looking_around_ = false;
     status_.looking_around = false;
     // The goal's surroundings have now been seen from it: do not pick it again at once, even if
     // cells the camera cannot see from there (under the robot, below its field of view) remain.
-    if (look_around_at_goal_) strategy_.reportVisited(look_around_goal_, now_s);
+    if (turn_step.visited_goal) strategy_.reportVisited(*turn_step.visited_goal, now_s);
     last_decision_s_ = -1e18;
   }
   const bool due = redecide_ || now_s - last_decision_s_ >= params_.replan_period_s;
   if (!reflex_active && (due || reflex.request_replan || follower_.done())) {
     terrain_.refresh();
     last_decision_s_ = now_s;
-    const bool keep = !redecide_ && !reflex.request_replan && !follower_.done() &&
-                      goalStillValid() && now_s - goal_since_s_ < params_.max_goal_commitment_s;
+    const bool keep =
+        !redecide_ && !reflex.request_replan && !follower_.done() &&
+        detail::goalStillWorthIt(decision_, terrain_.layers(), terrain_.predictor().learned(),
+                                 health_.bumper_alive, params_.min_information_gain,
+                                 params_.strategy.prediction_entropy_threshold_nat) &&
+        commitment_.withinCommitment(now_s);
     redecide_ = false;
     if (!keep || !replanToGoal(robot_xy, now_s)) {
       if (keep) strategy_.reportFailure(decision_.goal, now_s);  // no longer reachable

@@ -3,6 +3,10 @@
 // model (map, haptics, learning), the goal strategy, the reflexes and the path follower, and
 // turns sensor data and the robot pose into a velocity command. The ROS nodes and the headless
 // mission tool both drive this one class, so what is tested here is what runs on the robot.
+// Its parts, each with its own tests: the look-around (detail/look_around.hpp), the goal
+// commitment and re-planning (detail/goal_commitment.hpp), the layers as the strategy sees them
+// (detail/strategy_view.hpp) and the hand-off between path and reflexes
+// (detail/reflex_handoff.hpp).
 //
 // Frames: everything is in the `map` frame (z up); the robot pose is T_map_base.
 
@@ -10,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "haptic_exploration/exploration/detail/goal_commitment.hpp"
+#include "haptic_exploration/exploration/detail/look_around.hpp"
 #include "haptic_exploration/exploration/exploration_strategy.hpp"
 #include "haptic_exploration/exploration/reflexes.hpp"
 #include "haptic_exploration/exploration/terrain_model.hpp"
@@ -165,32 +171,25 @@ class Explorer {
 
  private:
   void decide(const Eigen::Vector2d& robot_xy, double now_s);
-  double obstacleAheadDistance(const Eigen::Vector2d& robot_xy) const;
   StrategyInputs strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const;
   void startLookAround(double now_s, bool at_goal);
-  bool goalStillValid() const;
   bool replanToGoal(const Eigen::Vector2d& robot_xy, double now_s);
   void restartMission();
   void holdTimers(double held_s);
-  void maskUnprobedObstacles(const Eigen::Vector2d& robot_xy, StrategyInputs& in) const;
 
   ExplorerParams params_;
   TerrainModel terrain_;
   ExplorationStrategy strategy_;
   Reflexes reflexes_;
   PathFollower follower_;
+  detail::LookAround look_around_;
+  detail::GoalCommitment commitment_;
   ExplorationDecision decision_;
   ExplorerStatus status_;
   SensorHealth health_;
   double latest_force_N_ = 0.0;
   bool has_force_ = false;
   double last_decision_s_ = -1e18;
-  double goal_since_s_ = 0.0;
-  double only_blacklisted_since_s_ = -1.0;  // < 0: not in that state
-  bool looking_around_ = false;
-  bool look_around_at_goal_ = false;  // blacklist the goal once the look-around ends
-  CellIndex look_around_goal_{};
-  double look_around_until_s_ = 0.0;
   bool started_ = false;
   Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();  // robot position when started_ was set
   bool redecide_ = false;  // thresholds or sensor health changed: choose the goal afresh

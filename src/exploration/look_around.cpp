@@ -1,0 +1,45 @@
+#include "haptic_exploration/exploration/detail/look_around.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace haptic_exploration::detail {
+
+LookAround::LookAround(double rate_rps) : rate_rps_(rate_rps) {
+  if (!std::isfinite(rate_rps) || rate_rps < 0.0) {
+    throw std::invalid_argument("LookAround: rate_rps must be finite and >= 0, got " +
+                                std::to_string(rate_rps));
+  }
+}
+
+bool LookAround::start(double now_s, std::optional<CellIndex> visited_goal) {
+  if (rate_rps_ <= 0.0) return false;
+  active_ = true;
+  goal_ = visited_goal;
+  end_s_ = now_s + 2.0 * M_PI / rate_rps_;
+  return true;
+}
+
+LookAround::Step LookAround::step(double now_s) {
+  Step s;
+  if (!active_) return s;
+  if (now_s < end_s_) {
+    s.turning = true;
+    return s;
+  }
+  active_ = false;
+  s.ended = true;
+  s.visited_goal = goal_;
+  goal_.reset();
+  return s;
+}
+
+void LookAround::hold(double held_s) { end_s_ += held_s; }
+
+void LookAround::cancel() {
+  active_ = false;
+  goal_.reset();
+}
+
+}  // namespace haptic_exploration::detail

@@ -1,0 +1,158 @@
+// The Explorer's goal commitment: how long a goal is kept, when it is still worth going to,
+// re-planning to it with the Sec. 4.5 clearance, and the end of a mission with only
+// blacklisted goals left.
+#include "haptic_exploration/exploration/detail/goal_commitment.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace haptic_exploration::detail {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+ExplorationDecision blockedWithBlacklisted(std::size_t blacklisted) {
+  ExplorationDecision d;
+  d.reason = DecisionReason::kBlocked;
+  d.blacklisted_goals = blacklisted;
+  return d;
+}
+
+TEST(GoalCommitment, AGoalIsKeptForLessThanTheCommitmentTimeHeldTimeNotCounted) {
+  GoalCommitment c(60.0, 0.0);
+  c.commit(10.0);
+  EXPECT_TRUE(c.withinCommitment(69.9));
+  EXPECT_FALSE(c.withinCommitment(70.0));
+  c.hold(5.0);  // paused for 5 s
+  EXPECT_TRUE(c.withinCommitment(74.9));
+  EXPECT_FALSE(c.withinCommitment(75.0));
+}
+
+TEST(GoalCommitment, OnlyBlacklistedGoalsForTheConfiguredTimeEndTheMission) {
+  GoalCommitment c(60.0, 30.0);
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(2), 100.0));
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(1), 129.9));
+  EXPECT_TRUE(c.everyGoalTried(blockedWithBlacklisted(1), 130.0));
+  // A decision with a goal (or blocked without blacklisted goals) starts the count over.
+  ExplorationDecision explore;
+  explore.reason = DecisionReason::kExplore;
+  EXPECT_FALSE(c.everyGoalTried(explore, 131.0));
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(1), 140.0));
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(0), 175.0));
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(1), 180.0));
+  // Held time does not count; restart() forgets the count.
+  c.hold(10.0);
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(1), 219.9));
+  EXPECT_TRUE(c.everyGoalTried(blockedWithBlacklisted(1), 220.0));
+  c.restart();
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(1), 221.0));
+}
+
+TEST(GoalCommitment, ZeroFinishTimeNeverEndsTheMissionAndBadTimesThrow) {
+  GoalCommitment c(60.0, 0.0);
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(3), 0.0));
+  EXPECT_FALSE(c.everyGoalTried(blockedWithBlacklisted(3), 1e6));
+  EXPECT_THROW(GoalCommitment(0.0, 1.0), std::invalid_argument);
+  EXPECT_THROW(GoalCommitment(1.0, -1.0), std::invalid_argument);
+  EXPECT_THROW(GoalCommitment(std::nan(""), 1.0), std::invalid_argument);
+}
+
+/// 3 x 1 layers over cells (0, 0), (1, 0), (2, 0).
+TerrainLayers rowLayers() {
+  TerrainLayers l;
+  l.traversable = GridLayer<std::uint8_t>({0, 0}, 3, 1, 1);
+  l.geometric = GridLayer<std::int8_t>({0, 0}, 3, 1, kGeomTraversable);
+  l.information_gain = GridLayer<float>({0, 0}, 3, 1, 0.f);
+  l.haptic_force = GridLayer<float>({0, 0}, 3, 1, kNaN);
+  l.predicted_entropy = GridLayer<float>({0, 0}, 3, 1, kNaN);
+  return l;
+}
+
+ExplorationDecision goalAt(DecisionReason reason, CellIndex goal) {
+  ExplorationDecision d;
+  d.reason = reason;
+  d.goal = goal;
+  return d;
+}
+
+TEST(GoalStillWorthIt, AnExplorationGoalWhileInformativeAndTraversable) {
+  TerrainLayers l = rowLayers();
+  const ExplorationDecision d = goalAt(DecisionReason::kExplore, {1, 0});
+  l.information_gain[{1, 0}] = 12.f;
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 10.0, 0.26));
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, false, 10.0, 0.26));  // no bumper needed
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 12.0, 0.26));  // not above the minimum
+  l.information_gain[{1, 0}] = 0.5f;
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 0.0, 0.26));   // Alg. 2: I_model > 0
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, -1.0, 0.26));  // (never below 0)
+  l.traversable[{1, 0}] = 0;
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 0.0, 0.26));
+  // Outside the layers: nothing known there any more.
+  EXPECT_FALSE(
+      goalStillWorthIt(goalAt(DecisionReason::kExplore, {5, 0}), l, false, true, 0.0, 0.26));
+}
+
+TEST(GoalStillWorthIt, AProbeInitGoalWhileUnprobedAndThePredictorUnlearned) {
+  TerrainLayers l = rowLayers();
+  l.geometric[{2, 0}] = kGeomObstacle;
+  const ExplorationDecision d = goalAt(DecisionReason::kProbeInit, {2, 0});
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 10.0, 0.26));
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.26));    // learned: eq. 26 is over
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, false, 10.0, 0.26));  // probing needs the bumper
+  l.haptic_force[{2, 0}] = 1.5f;                                   // probed
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 10.0, 0.26));
+}
+
+TEST(GoalStillWorthIt, AProbeEntropyGoalWhileAboveIthrAndNoGoalNever) {
+  TerrainLayers l = rowLayers();
+  const ExplorationDecision d = goalAt(DecisionReason::kProbeEntropy, {0, 0});
+  l.predicted_entropy[{0, 0}] = 0.3f;
+  EXPECT_TRUE(goalStillWorthIt(d, l, true, true, 10.0, 0.26));
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.35));
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, false, 10.0, 0.26));
+  EXPECT_FALSE(
+      goalStillWorthIt(goalAt(DecisionReason::kFinished, {0, 0}), l, true, true, 0.0, 0.0));
+  EXPECT_FALSE(goalStillWorthIt(goalAt(DecisionReason::kBlocked, {0, 0}), l, true, true, 0.0, 0.0));
+}
+
+/// 10 x 1 corridor at 5 cm: free cells 0..6, an apparent obstacle 7..9.
+StrategyInputs corridor() {
+  StrategyInputs in;
+  in.resolution_m = 0.05;
+  in.traversable = GridLayer<std::uint8_t>({0, 0}, 10, 1, 1);
+  in.geometric = GridLayer<std::int8_t>({0, 0}, 10, 1, kGeomTraversable);
+  for (int x = 7; x < 10; ++x) {
+    in.traversable[{x, 0}] = 0;
+    in.geometric[{x, 0}] = kGeomObstacle;
+  }
+  return in;
+}
+
+TEST(PlanToGoal, AProbeGoalIsReachedThroughItsClearanceAndAnExplorationGoalIsNot) {
+  const StrategyInputs in = corridor();
+  // The probe goal (9, 0) with 0.15 m = 3 cells of clearance: cells 7, 8, 9 are passable.
+  const PlanResult probe = planToGoal(in, {0, 0}, {9, 0}, true, 0.15);
+  ASSERT_EQ(probe.status, PlanStatus::kOk);
+  EXPECT_EQ(probe.cells.size(), 10u);
+  EXPECT_NEAR(probe.cost, 9 * 0.05, 1e-9);
+  // 0.05 m = 1 cell clears only cells 8 and 9: cell 7 blocks the way.
+  EXPECT_NE(planToGoal(in, {0, 0}, {9, 0}, true, 0.05).status, PlanStatus::kOk);
+  // The same cell as an exploration goal is not passable.
+  EXPECT_NE(planToGoal(in, {0, 0}, {9, 0}, false, 0.15).status, PlanStatus::kOk);
+}
+
+TEST(PlanToGoal, ARobotInsideAnApparentObstacleMayLeaveThroughIt) {
+  const StrategyInputs in = corridor();
+  // Standing at (9, 0), pushing through: the obstacle cells within 0.15 m of it let it out.
+  const PlanResult out = planToGoal(in, {9, 0}, {2, 0}, false, 0.15);
+  ASSERT_EQ(out.status, PlanStatus::kOk);
+  EXPECT_EQ(out.cells.front(), (CellIndex{9, 0}));
+  EXPECT_EQ(out.cells.back(), (CellIndex{2, 0}));
+  EXPECT_NE(planToGoal(in, {9, 0}, {2, 0}, false, 0.05).status, PlanStatus::kOk);
+}
+
+}  // namespace
+}  // namespace haptic_exploration::detail
