@@ -66,7 +66,7 @@ struct SimulatorParams {
   double max_yaw_rate_rps = 1.0;  ///< and this yaw rate
   double gait_cycle_s = 0.8;      ///< tripod gait period (fast model: leg animation)
 
-  // ---- haptic bumper (parallelogram hinge approximated by one hinge, see simulator.cpp) ----
+  // ---- haptic bumper (parallelogram hinge approximated by one slider, see simulator_impl.hpp) --
   /// Hinge-to-plate lever arm [m]: torque = F * arm, so 0.165 m reproduces Table 4's slope
   /// (0.17 N m -> 1.05 N, 0.34 -> 2.02, 0.51 -> 3.10).
   double bumper_arm_length_m = 0.165;
