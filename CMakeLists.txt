@@ -139,8 +139,12 @@ add_library(haptic_exploration_core
     src/exploration/exploration_strategy.cpp
     src/exploration/explorer.cpp
     src/exploration/goal_clustering.cpp
+    src/exploration/goal_commitment.cpp
     src/exploration/information_gain.cpp
+    src/exploration/look_around.cpp
+    src/exploration/reflex_handoff.cpp
     src/exploration/reflexes.cpp
+    src/exploration/strategy_view.cpp
     src/exploration/terrain_model.cpp
     src/world/world_description.cpp
     src/world/world_loader.cpp)
@@ -184,11 +188,18 @@ endif()
 # ---- sim: Bullet hexapod world (never ROS) -------------------------------------------------------
 if(HAPTIC_EXPLORATION_BUILD_SIM)
   add_library(haptic_exploration_sim
+      src/sim/bumper_servo.cpp
+      src/sim/cloth.cpp
+      src/sim/locomotion.cpp
       src/sim/mesh_primitives.cpp
       src/sim/multibody_hexapod.cpp
       src/sim/rasterizer.cpp
       src/sim/rgbd_camera.cpp
-      src/sim/simulator.cpp)
+      src/sim/scene_meshes.cpp
+      src/sim/sensor_models.cpp
+      src/sim/simulator.cpp
+      src/sim/stalks.cpp
+      src/sim/world_builder.cpp)
   add_library(haptic_exploration::sim ALIAS haptic_exploration_sim)
   set_target_properties(haptic_exploration_sim PROPERTIES EXPORT_NAME sim
                         VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -272,8 +283,10 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(exploration
       SOURCES test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
-              test/exploration/goal_clustering_test.cpp test/exploration/information_gain_test.cpp
-              test/exploration/reflexes_test.cpp test/exploration/terrain_model_test.cpp
+              test/exploration/goal_clustering_test.cpp test/exploration/goal_commitment_test.cpp
+              test/exploration/information_gain_test.cpp test/exploration/look_around_test.cpp
+              test/exploration/reflex_handoff_test.cpp test/exploration/reflexes_test.cpp
+              test/exploration/strategy_view_test.cpp test/exploration/terrain_model_test.cpp
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   haptic_exploration_unit_test(world
       SOURCES test/world/world_loader_test.cpp
@@ -285,8 +298,11 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
     haptic_exploration_unit_test(sim
         SOURCES test/sim/bumper_contact_test.cpp test/sim/camera_rasterizer_test.cpp
                 test/sim/camera_rgbd_camera_test.cpp test/sim/hexapod_simulator_test.cpp
-                test/sim/stalks_test.cpp
+                test/sim/sensor_models_test.cpp test/sim/stalks_test.cpp
+                test/sim/world_builder_test.cpp
         LIBRARIES haptic_exploration_sim)
+    # The sim's private, Bullet-free model headers (sensor_models.hpp, stalks.hpp).
+    target_include_directories(test_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/sim)
   endif()
   if(HAPTIC_EXPLORATION_BUILD_TOOLS)
     haptic_exploration_unit_test(tools
