@@ -130,6 +130,7 @@ add_library(haptic_exploration_core
     src/learning/gaussian_process.cpp
     src/learning/incremental_posterior.cpp
     src/learning/sequential_replay.cpp
+    src/learning/training_set.cpp
     src/learning/traversability.cpp
     src/planning/astar.cpp
     src/planning/dijkstra.cpp
@@ -261,7 +262,7 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
   haptic_exploration_unit_test(learning
       SOURCES test/learning/appearance_descriptor_test.cpp test/learning/force_predictor_test.cpp
               test/learning/gaussian_process_test.cpp test/learning/sequential_replay_test.cpp
-              test/learning/traversability_test.cpp
+              test/learning/training_set_test.cpp test/learning/traversability_test.cpp
       LIBRARIES haptic_exploration_core ${OpenCV_LIBS})
   haptic_exploration_unit_test(planning
       SOURCES test/planning/astar_test.cpp test/planning/bucket_queue_test.cpp

@@ -8,37 +8,12 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_set>
 
 #include "haptic_exploration/learning/traversability.hpp"
 
 namespace haptic_exploration {
 namespace {
-
-// The depression layer (see TerrainLayers::depression).
-GridLayer<std::uint8_t> depressions(const GridLayer<float>& elevation,
-                                    const GridLayer<std::int8_t>& geometric, double min_rise_m) {
-  GridLayer<std::uint8_t> out(geometric.origin(), geometric.width(), geometric.height(), 0);
-  for (std::size_t i = 0; i < geometric.size(); ++i) {
-    if (geometric.data()[i] != kGeomObstacle) continue;
-    const CellIndex c = geometric.cellAt(i);
-    float body = -std::numeric_limits<float>::infinity();
-    float ground = std::numeric_limits<float>::infinity();
-    for (int dy = -2; dy <= 2; ++dy) {
-      for (int dx = -2; dx <= 2; ++dx) {
-        const CellIndex q{c.x + dx, c.y + dy};
-        const float z = elevation.valueOr(q, std::numeric_limits<float>::quiet_NaN());
-        if (!std::isfinite(z)) continue;
-        if (std::abs(dx) <= 1 && std::abs(dy) <= 1) body = std::max(body, z);
-        if (geometric.valueOr(q, kGeomUnknown) == kGeomTraversable) ground = std::min(ground, z);
-      }
-    }
-    // No free cell nearby (inside a thick wall, say): no reference, so not a depression.
-    if (std::isfinite(ground) && std::isfinite(body) && body - ground < min_rise_m) {
-      out.data()[i] = 1;
-    }
-  }
-  return out;
-}
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
@@ -89,7 +64,8 @@ TerrainModel::TerrainModel(TerrainModelParams params)
       haptics_(params_.haptic),
       predictor_(params_.predictor),
       information_gain_(params_.information_gain),
-      histogram_disc_(histogramDiscOffsets(params_.histogram)) {
+      training_(TrainingSetParams{params_.predictor.descriptor, params_.histogram,
+                                  params_.max_training_force_N}) {
   layers_.resolution_m = params_.map.cell_size_m;
 }
 
@@ -107,30 +83,8 @@ std::size_t TerrainModel::addBumperForce(const Eigen::Isometry3d& T_map_bumper, 
   return cells;
 }
 
-std::optional<Eigen::VectorXd> TerrainModel::descriptor(CellIndex cell) const {
-  if (params_.predictor.descriptor == DescriptorKind::kHistogram) {
-    const auto h =
-        histogramDescriptor(cell, histogram_disc_, [&](CellIndex q) -> std::optional<Rgb8> {
-          const ElevationCell* c = map_.find(q);
-          if (c == nullptr) return std::nullopt;
-          return c->color;
-        });
-    if (!h) return std::nullopt;
-    return Eigen::VectorXd(*h);
-  }
-  // A^AB of the apparent obstacle's body: eq. (5) marks both sides of a step (the floor cell
-  // next to a wall as well as the wall), so the colour is taken from the tallest observed cell
-  // of the 3x3 neighbourhood. Otherwise every floor cell bordering a wall would teach the GP
-  // that "floor colour" is rigid, and the floor in front of a curtain would inherit it.
-  const ElevationCell* tallest = nullptr;
-  for (int dy = -1; dy <= 1; ++dy) {
-    for (int dx = -1; dx <= 1; ++dx) {
-      const ElevationCell* c = map_.find(CellIndex{cell.x + dx, cell.y + dy});
-      if (c != nullptr && (tallest == nullptr || c->height_m > tallest->height_m)) tallest = c;
-    }
-  }
-  if (tallest == nullptr) return std::nullopt;
-  return Eigen::VectorXd(abDescriptor(tallest->color));
+TrainingMapView TerrainModel::trainingView() const {
+  return TrainingMapView{layers_.elevation, layers_.color, layers_.geometric, layers_.depression};
 }
 
 void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared_radius_m) {
@@ -143,8 +97,8 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
       layers_.elevation = map_.elevationLayer(min, max);
       layers_.color = map_.colorLayer(min, max);
       layers_.geometric = geometricTraversability(map_, min, max, params_.geometry);
-      layers_.depression = depressions(layers_.elevation, layers_.geometric,
-                                       0.5 * params_.geometry.max_step_height_m);
+      layers_.depression =
+          depressionLayer(layers_.elevation, layers_.geometric, params_.geometry.max_step_height_m);
     } else {
       layers_ = TerrainLayers{};
       layers_.resolution_m = map_.resolution();
@@ -167,37 +121,15 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
 }
 
 void TerrainModel::updatePredictor() {
-  const GridLayer<std::int8_t>& geometric = layers_.geometric;
-  const GridLayer<std::uint8_t>& depression = layers_.depression;
-  auto is_obstacle = [&](CellIndex c) {
-    return geometric.valueOr(c, kGeomUnknown) == kGeomObstacle && depression.valueOr(c, 0) == 0;
-  };
-  // Training (eq. 11): one sample per haptic cell that is an apparent obstacle. A haptic cell
-  // can become an apparent obstacle only later (its neighbour seen afterwards), so cells not yet
-  // trained are retried at every refresh; trained ones only when their fused force changed.
-  const std::vector<CellIndex> changed = haptics_.takeChangedCells();
-  std::vector<CellIndex> candidates = changed;
-  haptics_.forEachCell([&](CellIndex c, const HapticCell&) {
-    if (trained_cells_.count(c) == 0) candidates.push_back(c);
+  // eq. (11)-(13) as TrainingSet decides them (the force_learner node runs the same step on the
+  // tiles it receives). Every haptic cell is offered: one that became an apparent obstacle only
+  // now (its neighbour seen later) trains now, a learnt one only when its target changed.
+  std::vector<HapticSample> cells;
+  cells.reserve(haptics_.size());
+  haptics_.forEachCell([&](CellIndex c, const HapticCell& h) {
+    cells.push_back(HapticSample{c, h.force_N});
   });
-  std::sort(candidates.begin(), candidates.end());
-  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  for (const CellIndex c : candidates) {
-    if (!is_obstacle(c)) continue;
-    const std::optional<Eigen::VectorXd> d = descriptor(c);
-    const HapticCell* h = haptics_.find(c);
-    if (!d || h == nullptr) continue;
-    predictor_.addOrUpdateTraining(c, *d, std::min(h->force_N, params_.max_training_force_N));
-    trained_cells_.insert(c);
-  }
-  // Apparent obstacles whose prediction is kept (eq. 12-13).
-  std::vector<std::pair<CellIndex, Eigen::VectorXd>> obstacles;
-  for (std::size_t i = 0; i < geometric.size(); ++i) {
-    if (geometric.data()[i] != kGeomObstacle || depression.data()[i] != 0) continue;
-    const CellIndex c = geometric.cellAt(i);
-    if (auto d = descriptor(c)) obstacles.emplace_back(c, std::move(*d));
-  }
-  predictor_.setObstacleCells(obstacles);
+  training_.update(trainingView(), cells, predictor_);
 }
 
 void TerrainModel::fuseLayers(const Eigen::Vector2d& cleared_center, double cleared_radius_m) {
@@ -427,7 +359,7 @@ void TerrainModel::loadState(const std::string& path) {
   map_ = std::move(map);
   haptics_ = std::move(*haptics);
   predictor_ = std::move(predictor);
-  trained_cells_ = std::move(trained);
+  training_.restore(predictor_);
   layers_ = TerrainLayers{};
   layers_.resolution_m = map_.resolution();
   map_changed_ = true;
@@ -438,7 +370,7 @@ void TerrainModel::reset() {
   map_.clear();
   haptics_.clear();
   predictor_ = ForcePredictor(params_.predictor);
-  trained_cells_.clear();
+  training_.clear();
   layers_ = TerrainLayers{};
   layers_.resolution_m = map_.resolution();
   map_changed_ = true;

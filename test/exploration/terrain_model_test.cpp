@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <string>
 
 #include "haptic_exploration/exploration/explorer.hpp"
@@ -455,6 +456,136 @@ TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
   EXPECT_NO_THROW(target.loadState(path));
   for (const std::string& p : written) removeState(p);
 }
+
+// ---- one training path: TerrainModel and the force_learner node learn the same predictor ---
+
+// What the force_learner node does with the tiles it receives, without ROS: the layers the
+// elevation mapper cuts its tiles from (heights, colours, p_geom with the mapper's t_trav) over
+// the tiles' extent (whole 16-cell tiles, another window than the TerrainModel's), the depression
+// layer, every haptic cell's fused force, and one TrainingSet::update.
+struct ForceLearnerSeam {
+  explicit ForceLearnerSeam(const TerrainModelParams& p)
+      : params(p),
+        training(TrainingSetParams{p.predictor.descriptor, p.histogram, p.max_training_force_N}),
+        predictor(p.predictor) {}
+
+  void step(const ElevationMap& map, const HapticMap& haptics) {
+    CellIndex min, max;
+    ASSERT_TRUE(map.bounds(min, max));
+    auto down = [](int v) { return v >= 0 ? v / 16 * 16 : -((-v + 15) / 16) * 16; };
+    min = {down(min.x), down(min.y)};
+    max = {down(max.x) + 15, down(max.y) + 15};
+    const GridLayer<float> elevation = map.elevationLayer(min, max);
+    const GridLayer<Rgb8> color = map.colorLayer(min, max);
+    const GridLayer<std::int8_t> geometric =
+        geometricTraversability(map, min, max, params.geometry);
+    const GridLayer<std::uint8_t> depression =
+        depressionLayer(elevation, geometric, params.geometry.max_step_height_m);
+    std::vector<HapticSample> cells;
+    haptics.forEachCell([&](CellIndex c, const HapticCell& h) {
+      cells.push_back(HapticSample{c, h.force_N});
+    });
+    training.update(TrainingMapView{elevation, color, geometric, depression}, cells, predictor);
+  }
+
+  TerrainModelParams params;
+  TrainingSet training;
+  ForcePredictor predictor;
+};
+
+// Every apparent obstacle of the TerrainModel: the same prediction, bit for bit, from the
+// node's seam; and the same training set (cells, snapped descriptors, clamped targets, order).
+void expectSamePredictions(const TerrainModel& model, const ForcePredictor& node) {
+  const TerrainLayers& l = model.layers();
+  std::size_t compared = 0, predicted = 0;
+  for (std::size_t i = 0; i < l.geometric.size(); ++i) {
+    if (l.geometric.data()[i] != kGeomObstacle || l.depression.data()[i] != 0) continue;
+    const CellIndex c = l.geometric.cellAt(i);
+    const auto a = model.predictor().prediction(c);
+    const auto b = node.prediction(c);
+    ASSERT_EQ(a.has_value(), b.has_value()) << c.x << ", " << c.y;
+    ++compared;
+    if (!a) continue;
+    EXPECT_EQ(a->mean_N, b->mean_N) << c.x << ", " << c.y;
+    EXPECT_EQ(a->variance, b->variance) << c.x << ", " << c.y;
+    EXPECT_EQ(a->from_haptics, b->from_haptics) << c.x << ", " << c.y;
+    if (!a->from_haptics) ++predicted;
+  }
+  EXPECT_GT(compared, 50u);
+  EXPECT_GT(predicted, 50u);
+  EXPECT_EQ(model.predictor().obstacleCount(), node.obstacleCount());
+  const auto ta = model.predictor().trainingSet();
+  const auto tb = node.trainingSet();
+  ASSERT_EQ(ta.size(), tb.size());
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    EXPECT_EQ(ta[i].cell, tb[i].cell);
+    EXPECT_EQ(ta[i].descriptor, tb[i].descriptor);
+    EXPECT_EQ(ta[i].force_N, tb[i].force_N);
+  }
+}
+
+class OneTrainingPath : public ::testing::TestWithParam<DescriptorKind> {};
+
+// A wood wall with a purple section, a hole in the floor: pushes on the purple (1 N, then a
+// re-fused 1.2 N), on the wood (5000 N, clamped to 6.34 N), into the hole (a depression: not
+// learned) and on the floor (p_geom = 1: not learned), in two rounds.
+TEST_P(OneTrainingPath, TerrainModelAndTheForceLearnerSeamPredictIdentically) {
+  TerrainModelParams p = noCarving();
+  if (GetParam() == DescriptorKind::kHistogram) p.predictor = ForcePredictorParams::histogram();
+  ColoredPointCloud cloud = floorAndWall(kWood);
+  for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
+    const float x = cloud.points(0, i), y = cloud.points(1, i);
+    if (x >= 1.5f && x < 1.6f && y > 0.3f) cloud.colors[std::size_t(i)] = kPurple;
+    if (x >= 0.8f && x < 0.9f && y >= 0.0f && y < 0.1f) cloud.points(2, i) = -0.15f;
+  }
+  TerrainModel model(p);
+  ForceLearnerSeam node(p);
+  model.addCloud(sensorAbove(), cloud, 0.0);
+  model.refresh();
+  node.step(model.map(), model.haptics());
+  EXPECT_FALSE(node.predictor.learned());
+
+  for (int i = 0; i < 10; ++i) model.addBumperForce(bumperAt(1.52, 0.6), 1.0, 0.01 * i);
+  model.addBumperForce(bumperAt(1.52, -0.5), 5000.0, 0.2);
+  model.addBumperForce(bumperAt(0.82, 0.05), 3.0, 0.3);
+  model.addBumperForce(bumperAt(0.4, -0.5), 0.5, 0.4);
+  model.refresh();
+  node.step(model.map(), model.haptics());
+  ASSERT_TRUE(model.predictor().learned());
+  expectSamePredictions(model, node.predictor);
+  // The clamp reached the training set of both.
+  bool clamped = false;
+  for (const auto& s : node.predictor.trainingSet()) clamped = clamped || s.force_N == 6.34;
+  EXPECT_TRUE(clamped);
+  // Haptic cells in the hole (depressions) and on the floor (p_geom = 1) trained neither.
+  std::size_t depression_cells = 0, floor_cells = 0;
+  std::set<std::pair<int, int>> trained;
+  for (const auto& s : node.predictor.trainingSet()) trained.insert({s.cell.x, s.cell.y});
+  model.haptics().forEachCell([&](CellIndex c, const HapticCell&) {
+    const TerrainLayers& l = model.layers();
+    const bool depression = l.depression[c] != 0;
+    const bool on_floor = l.geometric[c] == kGeomTraversable;
+    depression_cells += depression ? 1 : 0;
+    floor_cells += on_floor ? 1 : 0;
+    if (depression || on_floor) {
+      EXPECT_EQ(trained.count({c.x, c.y}), 0u) << c.x << ", " << c.y;
+    }
+  });
+  EXPECT_GT(depression_cells, 0u);
+  EXPECT_GT(floor_cells, 0u);
+
+  for (int i = 0; i < 10; ++i) model.addBumperForce(bumperAt(1.52, 0.6), 1.4, 1.0 + 0.01 * i);
+  model.addBumperForce(bumperAt(1.52, 0.1), 2.5, 1.2);
+  model.refresh();
+  node.step(model.map(), model.haptics());
+  expectSamePredictions(model, node.predictor);
+}
+
+INSTANTIATE_TEST_SUITE_P(Descriptors, OneTrainingPath,
+                         ::testing::Values(DescriptorKind::kAb, DescriptorKind::kHistogram),
+                         [](const auto& info) {
+                           return info.param == DescriptorKind::kAb ? "ab" : "hist";
+                         });
 
 }  // namespace
 }  // namespace haptic_exploration

@@ -18,6 +18,7 @@
 #include "haptic_exploration/haptic/haptic_map.hpp"
 #include "haptic_exploration/learning/appearance_descriptor.hpp"
 #include "haptic_exploration/learning/force_predictor.hpp"
+#include "haptic_exploration/learning/training_set.hpp"
 #include "haptic_exploration/map/elevation_map.hpp"
 #include "haptic_exploration/map/geometric_traversability.hpp"
 #include "haptic_exploration/map/obstacle_distance.hpp"
@@ -35,13 +36,10 @@ struct TerrainModelParams {
   /// false = the paper's baseline: nothing is learned and every apparent obstacle without haptic
   /// ground truth stays untraversable.
   bool learning_enabled = true;
-  /// Fused forces above this are learned as this value [N]. Table 4's last measured row is
-  /// 0.79 N m -> 6.34 N; above it the calibration climbs towards its "limit value" of 1e5 N at
-  /// 10 N m, which says "more than the sensor was calibrated for", not how much. A rigid wall
-  /// read at the legs' traction limit would otherwise teach the GP thousands of newtons, and
-  /// with the prior mean at the training mean (Table 5) even a fabric's own samples would then
-  /// predict untraversable. The haptic map (eq. 2) keeps the real fused force.
-  double max_training_force_N = 6.34;
+  /// Fused forces above this are learned as this value [N]: the training-force clamp of
+  /// TrainingSet (see kDefaultMaxTrainingForceN for why 6.34 N). The haptic map (eq. 2) keeps
+  /// the real fused force.
+  double max_training_force_N = kDefaultMaxTrainingForceN;
   /// Unknown cells kept around the observed bounding box in the dense layers [m]. eq. (8) counts
   /// unknown cells within delta_sensor as targets, so this must be >= sensor_range_m to see the
   /// information behind the map border.
@@ -59,7 +57,8 @@ struct TerrainLayers {
   /// 1 = a p_geom = 0 cell that is a depression, not an obstacle: the body of its step (the
   /// tallest cell of its 3x3 neighbourhood) rises less than half of t_trav above the lowest
   /// geometrically free cell of its 5x5 neighbourhood, as at a hole or a drop-off. Nothing there
-  /// can be pushed, so it stays untraversable and is neither learned nor predicted nor probed.
+  /// can be pushed, so it stays untraversable and is neither learned nor predicted nor probed
+  /// (depressionLayer).
   GridLayer<std::uint8_t> depression;
   GridLayer<std::uint8_t> traversable;   ///< p_hat of eq. (4): 1 passable, 0 not
   GridLayer<float> haptic_force;         ///< fused force F_k [N] of haptic cells, NaN elsewhere
@@ -145,7 +144,7 @@ class TerrainModel {
   void reset();
 
  private:
-  std::optional<Eigen::VectorXd> descriptor(CellIndex cell) const;
+  TrainingMapView trainingView() const;
   void updatePredictor();
   void fuseLayers(const Eigen::Vector2d& cleared_center, double cleared_radius_m);
 
@@ -154,9 +153,8 @@ class TerrainModel {
   HapticMap haptics_;
   ForcePredictor predictor_;
   InformationGainField information_gain_;
-  std::vector<CellIndex> histogram_disc_;
+  TrainingSet training_;  // eq. (11): which haptic cells train, with which descriptor and target
   TerrainLayers layers_;
-  std::unordered_set<CellIndex, CellIndexHash> trained_cells_;
   bool map_changed_ = true;
   bool haptics_changed_ = true;
   bool thresholds_changed_ = false;  // eq. (4) must be re-fused with new F_trav / I_thr
