@@ -1,20 +1,26 @@
 // force_learner: the GP of Sec. 4.3 on the map as the mapper and the haptic fuser send it.
-// Training samples (eq. 11) are haptic cells that look like obstacles (p_geom = 0) with their
-// fused force; every apparent obstacle gets mu_F (eq. 12) and I_predict (eq. 13), published as
-// changed tiles (~prediction_updates). The training set is rebuilt from the two maps, so saving
-// and reloading the elevation and haptic maps restores the learner too.
+// The received tiles are turned back into the dense layers the mapper cut them from (heights,
+// colours, p_geom) plus the haptic cells, and handed to the core's TrainingSet: the same eq. (11)
+// training (which cells train, the body's descriptor, the training-force clamp, depressions
+// excluded) and the same eq. (12-13) obstacle set as the explorer's TerrainModel. Every apparent
+// obstacle gets mu_F (eq. 12) and I_predict (eq. 13), published as changed tiles
+// (~prediction_updates). The training set is rebuilt from the two maps, so saving and reloading
+// the elevation and haptic maps restores the learner too.
 
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <map>
 #include <memory>
 #include <optional>
 #include <pluginlib/class_list_macros.hpp>
 #include <set>
+#include <vector>
 
+#include "haptic_exploration/learning/training_set.hpp"
+#include "haptic_exploration/map/geometric_traversability.hpp"
 #include "learning_fields.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
@@ -22,6 +28,55 @@
 #include "time_jump.hpp"
 
 namespace haptic_exploration::nodes {
+namespace {
+
+/// The mapper's colour layer over [min, max] (black where no tile carries one).
+GridLayer<Rgb8> colorLayer(const TileMirror& mirror, CellIndex min, CellIndex max) {
+  GridLayer<Rgb8> out(min, max.x - min.x + 1, max.y - min.y + 1);
+  mirror.forEachTile([&](const ElevationTile& t) {
+    if (t.rgb.empty()) return;
+    for (int dy = 0, i = 0; dy < t.size; ++dy) {
+      for (int dx = 0; dx < t.size; ++dx, ++i) {
+        const CellIndex c{t.x0 + dx, t.y0 + dy};
+        const std::size_t k = 3 * std::size_t(i);
+        if (out.contains(c)) out[c] = Rgb8{t.rgb[k], t.rgb[k + 1], t.rgb[k + 2]};
+      }
+    }
+  });
+  return out;
+}
+
+/// The core's p_geom layer back from the tiles' float form (TileEncoder::geomLayer's inverse:
+/// NaN -> unknown, 0 -> obstacle, 1 -> traversable).
+GridLayer<std::int8_t> geometricLayer(const TileMirror& mirror, CellIndex min, CellIndex max) {
+  const GridLayer<float> p_geom = mirror.layer(&ElevationTile::p_geom, min, max);
+  GridLayer<std::int8_t> out(min, p_geom.width(), p_geom.height(), kGeomUnknown);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const float v = p_geom.data()[i];
+    if (!std::isnan(v)) out.data()[i] = v == 0.0f ? kGeomObstacle : kGeomTraversable;
+  }
+  return out;
+}
+
+/// Every cell with a fused force in the haptic fuser's tiles.
+std::vector<HapticSample> hapticCells(const TileMirror& mirror) {
+  std::vector<HapticSample> out;
+  mirror.forEachTile([&](const ElevationTile& t) {
+    if (t.haptic_force_n.empty()) return;
+    for (int dy = 0, i = 0; dy < t.size; ++dy) {
+      for (int dx = 0; dx < t.size; ++dx, ++i) {
+        // NaN = never touched; a fused force is >= 0 (anything else is not a measurement).
+        const float f = t.haptic_force_n[std::size_t(i)];
+        if (std::isfinite(f) && f >= 0.0f) {
+          out.push_back(HapticSample{CellIndex{t.x0 + dx, t.y0 + dy}, f});
+        }
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace
 
 class ForceLearnerNode {
  public:
@@ -30,7 +85,7 @@ class ForceLearnerNode {
         pnh_(pnh),
         config_(std::move(config)),
         predictor_(config_.predictor),
-        disc_(histogramDiscOffsets(config_.histogram)),
+        training_(trainingParams(config_)),
         tiles_(pnh_, "prediction_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s) {
     map_sub_ = nh_.subscribe("elevation_mapper/map_updates", 10, &ForceLearnerNode::onMap, this);
@@ -41,21 +96,19 @@ class ForceLearnerNode {
   }
 
  private:
+  static TrainingSetParams trainingParams(const ForceLearnerSettings& c) {
+    return TrainingSetParams{c.predictor.descriptor, c.histogram, c.max_training_force_N};
+  }
+
   void onMap(const ElevationMapUpdate::ConstPtr& msg) {
     if (!apply(geometry_, *msg)) return;
-    if (msg->full) {
-      // Cells that vanished from the map (reset, reload) are no longer obstacles.
-      for (const auto& [cell, tile] : obstacle_cells_) predictor_.removeObstacle(cell);
-      obstacle_cells_.clear();
-      tiles_.requestFull();
-    }
-    for (const ElevationTile& t : msg->tiles) updateObstacles(t);
-    trainFrom(msg->tiles, /*from_haptic=*/false);
+    if (msg->full) tiles_.requestFull();  // a reset or reload upstream: resend everything
+    inputs_changed_ = true;
   }
 
   void onHaptic(const ElevationMapUpdate::ConstPtr& msg) {
     if (!apply(haptic_, *msg)) return;
-    trainFrom(msg->tiles, /*from_haptic=*/true);
+    inputs_changed_ = true;
   }
 
   bool apply(TileMirror& mirror, const ElevationMapUpdate& msg) {
@@ -68,78 +121,43 @@ class ForceLearnerNode {
     }
   }
 
-  std::optional<Eigen::VectorXd> descriptorAt(CellIndex c) const {
-    if (config_.predictor.descriptor == DescriptorKind::kAb) {
-      Rgb8 rgb;
-      if (std::isnan(geometry_.value(c, &ElevationTile::elevation_m)) || !geometry_.color(c, rgb)) {
-        return std::nullopt;
-      }
-      return Eigen::VectorXd(abDescriptor(rgb));
+  // One learning step on everything received: the tiles back to dense layers, then the core.
+  void learn() {
+    inputs_changed_ = false;
+    // No tiles (the mapper was reset): empty layers, so every prediction goes.
+    GridLayer<float> elevation;
+    GridLayer<Rgb8> color;
+    GridLayer<std::int8_t> geometric;
+    CellIndex min, max;
+    if (geometry_.bounds(min, max)) {
+      elevation = geometry_.layer(&ElevationTile::elevation_m, min, max);
+      color = colorLayer(geometry_, min, max);
+      geometric = geometricLayer(geometry_, min, max);
     }
-    const auto h = histogramDescriptor(c, disc_, [&](CellIndex q) -> std::optional<Rgb8> {
-      Rgb8 rgb;
-      if (std::isnan(geometry_.value(q, &ElevationTile::elevation_m)) || !geometry_.color(q, rgb)) {
-        return std::nullopt;
-      }
-      return rgb;
+    const GridLayer<std::uint8_t> depression =
+        depressionLayer(elevation, geometric, config_.max_step_height_m);
+    const TrainingMapView view{elevation, color, geometric, depression};
+    std::size_t trained = 0;
+    try {
+      trained = training_.update(view, hapticCells(haptic_), predictor_);
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(5.0, "force_learner: training step failed: %s", e.what());
+    }
+    // Predictions live on the obstacle and training cells: the tiles holding them before or
+    // now may have changed (the publisher drops the ones that did not, within its tolerance).
+    std::set<CellIndex, Less> origins;
+    predictor_.forEachPrediction([&](CellIndex c, const ForcePrediction&) {
+      origins.insert(tileOrigin(c, tiles_.tileSize()));
     });
-    if (!h) return std::nullopt;
-    return Eigen::VectorXd(*h);
-  }
-
-  bool isObstacle(CellIndex c) const { return geometry_.value(c, &ElevationTile::p_geom) == 0.0f; }
-
-  void updateObstacles(const ElevationTile& t) {
-    for (int dy = 0; dy < t.size; ++dy) {
-      for (int dx = 0; dx < t.size; ++dx) {
-        const CellIndex c{t.x0 + dx, t.y0 + dy};
-        const auto d = isObstacle(c) ? descriptorAt(c) : std::nullopt;
-        if (d) {
-          predictor_.setObstacle(c, *d);
-          obstacle_cells_[c] = tileOrigin(c, tiles_.tileSize());
-          tiles_.markDirty(c);
-        } else if (obstacle_cells_.erase(c) > 0) {
-          predictor_.removeObstacle(c);
-          tiles_.markDirty(c);
-        }
-      }
-    }
-  }
-
-  // eq. (11): a haptic cell that looks like an obstacle is a training sample with its fused force.
-  void trainFrom(const std::vector<ElevationTile>& changed, bool from_haptic) {
-    bool trained = false;
-    for (const ElevationTile& t : changed) {
-      for (int dy = 0; dy < t.size; ++dy) {
-        for (int dx = 0; dx < t.size; ++dx) {
-          const CellIndex c{t.x0 + dx, t.y0 + dy};
-          const float force = from_haptic ? t.haptic_force_n.empty()
-                                                ? std::numeric_limits<float>::quiet_NaN()
-                                                : t.haptic_force_n[std::size_t(dy) * t.size + dx]
-                                          : haptic_.value(c, &ElevationTile::haptic_force_n);
-          if (std::isnan(force) || !isObstacle(c)) continue;
-          const auto previous = trained_force_.find(c);
-          if (previous != trained_force_.end() && previous->second == force) continue;
-          const auto d = descriptorAt(c);
-          if (!d) continue;
-          try {
-            predictor_.addOrUpdateTraining(c, *d, force);
-            trained_force_[c] = force;
-            trained = true;
-          } catch (const std::exception& e) {
-            ROS_WARN_THROTTLE(5.0, "force_learner: sample at (%d, %d) not learnt: %s", c.x, c.y,
-                              e.what());
-          }
-        }
-      }
-    }
-    if (trained) {
+    for (const CellIndex o : prediction_tiles_) tiles_.markDirty(o);
+    for (const CellIndex o : origins) tiles_.markDirty(o);
+    prediction_tiles_ = std::move(origins);
+    if (trained > 0) {
       ROS_INFO_THROTTLE(5.0,
                         "force_learner: %zu training samples, %zu apparent obstacles "
                         "(%zu distinct descriptors)",
                         predictor_.trainingSize(), predictor_.obstacleCount(),
                         predictor_.distinctDescriptorCount());
-      tiles_.requestFull();  // every prediction moved
     }
   }
 
@@ -148,12 +166,14 @@ class ForceLearnerNode {
     if (time_jump_.jumpedBack(ros::Time::now())) {
       ROS_WARN("force_learner: time jumped back, forgetting the training set");
       predictor_ = ForcePredictor(config_.predictor);
+      training_.clear();
       geometry_.clear();
       haptic_.clear();
-      obstacle_cells_.clear();
-      trained_force_.clear();
+      prediction_tiles_.clear();
+      inputs_changed_ = false;
       tiles_.reset();
     }
+    if (inputs_changed_) learn();
     const int n = tiles_.tileSize();
     const float nan = std::numeric_limits<float>::quiet_NaN();
     auto finite = [nan](double v) { return std::isfinite(v) ? static_cast<float>(v) : nan; };
@@ -176,10 +196,7 @@ class ForceLearnerNode {
       return tile;
     };
     auto all_tiles = [&] {
-      std::set<CellIndex, bool (*)(CellIndex, CellIndex)> origins(
-          [](CellIndex a, CellIndex b) { return a < b; });
-      for (const auto& entry : obstacle_cells_) origins.insert(entry.second);
-      return std::vector<CellIndex>(origins.begin(), origins.end());
+      return std::vector<CellIndex>(prediction_tiles_.begin(), prediction_tiles_.end());
     };
     tiles_.publish(ros::Time::now(), geometry_.resolution(), encode, all_tiles);
   }
@@ -191,11 +208,11 @@ class ForceLearnerNode {
   ros::NodeHandle nh_, pnh_;
   ForceLearnerSettings config_;
   ForcePredictor predictor_;
-  std::vector<CellIndex> disc_;
+  TrainingSet training_;  ///< eq. (11)-(13) exactly as the explorer's TerrainModel
   TileMirror geometry_;
   TileMirror haptic_;
-  std::map<CellIndex, CellIndex, Less> obstacle_cells_;  ///< obstacle cell -> its tile
-  std::map<CellIndex, float, Less> trained_force_;       ///< training cell -> force learnt
+  bool inputs_changed_ = false;                 ///< tiles arrived since the last learning step
+  std::set<CellIndex, Less> prediction_tiles_;  ///< tiles holding an obstacle or training cell
   TileUpdatePublisher tiles_;
   ros::Subscriber map_sub_, haptic_sub_;
   ros::Timer timer_;

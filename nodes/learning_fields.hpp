@@ -3,6 +3,7 @@
 
 #include "haptic_exploration/learning/appearance_descriptor.hpp"
 #include "haptic_exploration/learning/force_predictor.hpp"
+#include "haptic_exploration/learning/training_set.hpp"
 #include "parameters.hpp"
 
 namespace haptic_exploration {

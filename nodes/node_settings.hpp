@@ -3,6 +3,7 @@
 // with their field lists, i.e. every YAML key of config/<node>.yaml. Kept out of the nodelet
 // sources so the config test can load each config file onto them.
 
+#include <cmath>
 #include <initializer_list>
 #include <string>
 #include <utility>
@@ -166,6 +167,11 @@ void visitFields(V& v, HapticFuserSettings& c) {
 struct ForceLearnerSettings {
   ForcePredictorParams predictor;
   HistogramDescriptorParams histogram;  ///< A^hist disc (descriptor: hist)
+  /// Training-force clamp [N], as the explorer's terrain.max_training_force_N (TrainingSet).
+  double max_training_force_N = kDefaultMaxTrainingForceN;
+  /// t_trav [m] the mapper's p_geom was computed with (its traversability.max_step_height_m):
+  /// apparent obstacles rising less than half of it are depressions, never learned (eq. 11).
+  double max_step_height_m = GeometricTraversabilityParams{}.max_step_height_m;
   std::string map_frame = "map";
   int tile_size = 16;
   double update_rate_hz = 1.0;        ///< predictions out (paper: GP relearnt at 0.03 Hz)
@@ -174,6 +180,13 @@ struct ForceLearnerSettings {
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
     if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
+    if (!(max_training_force_N > predictor.traversable_force_N) ||
+        !std::isfinite(max_training_force_N)) {
+      return "max_training_force_N must be finite and above predictor/traversable_force_N";
+    }
+    if (!(max_step_height_m > 0.0) || !std::isfinite(max_step_height_m)) {
+      return "max_step_height_m must be finite and > 0";
+    }
     return firstError({{"predictor", predictor.validate()}, {"histogram", histogram.validate()}});
   }
 };
@@ -184,6 +197,8 @@ void visitFields(V& v, ForceLearnerSettings& c) {
   v("tile_size", c.tile_size);
   v("update_rate_hz", c.update_rate_hz);
   v("full_update_period_s", c.full_update_period_s);
+  v("max_training_force_N", c.max_training_force_N);
+  v("max_step_height_m", c.max_step_height_m);
   visitNamespace(v, "predictor", c.predictor);
   visitNamespace(v, "histogram", c.histogram);
 }
