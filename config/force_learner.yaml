@@ -7,7 +7,7 @@ tile_size: 16
 update_rate_hz: 1.0
 full_update_period_s: 0.0
 max_training_force_N: 6.34
-max_step_height_m: 0.12  # Table 3: t_trav (as the mapper's traversability/max_step_height_m)
+max_step_height_m: 0.12
 predictor:
   descriptor: ab  # ab | hist
   gp:
