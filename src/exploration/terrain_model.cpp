@@ -328,7 +328,7 @@ void TerrainModel::loadState(const std::string& path) {
   // map, so the two files do not belong together.
   auto trainedOnThisMap = [&](CellIndex c) {
     if (params_.predictor.descriptor == DescriptorKind::kHistogram) {
-      for (const CellIndex o : histogram_disc_) {
+      for (const CellIndex o : training_.histogramDisc()) {
         if (map.find(CellIndex{c.x + o.x, c.y + o.y}) != nullptr) return true;
       }
       return false;

@@ -134,6 +134,8 @@ class TrainingSet {
   /// Number of learnt cells.
   std::size_t size() const { return learnt_.size(); }
   const TrainingSetParams& params() const { return params_; }
+  /// The cell offsets of the r_hist disc an A^hist descriptor is computed from.
+  const std::vector<CellIndex>& histogramDisc() const { return disc_; }
 
  private:
   std::optional<Eigen::VectorXd> descriptorOf(const TrainingMapView& map, CellIndex cell) const;
