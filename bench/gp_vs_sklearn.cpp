@@ -1,16 +1,18 @@
 // GP benchmark, side by side with scikit-learn's GaussianProcessRegressor (driven by
 // bench/gp_vs_sklearn.py, which runs this program and sklearn on the same data).
 //
-//   build/bench/gp_vs_sklearn --export_dir=DIR   writes the seeded data of every configuration
-//       and this GP's predictions to DIR (raw little-endian float64, row-major) and exits.
+//   build/bench/gp_vs_sklearn --export_dir=DIR [--export_max_n=N]   writes the seeded data of
+//       every configuration (n <= N) and this GP's predictions to DIR (raw little-endian float64,
+//       row-major) and exits.
 //   build/bench/gp_vs_sklearn [benchmark flags]  runs the timings:
 //     BM_GpAdd            one GaussianProcess::add at n samples (O(n^2) Cholesky row)
 //     BM_RefreshPosterior one new sample + the refreshed posterior of all m queries
 //                         (IncrementalPosterior::addSample: O(n^2 + m n))
-//     BM_FullPredict      a fresh batch predict of all m queries (O(m n^2)), what a
-//                         non-incremental predictor (and sklearn) pays after every sample
+//     BM_FullPredict      a fresh batch predict of all m queries (O(m n^2)) on a fitted model:
+//                         the same work as sklearn's predict(return_std=True)
 //     BM_ForcePredictorNewHapticCell  the same through ForcePredictor with 100k obstacle cells
-//                         that share ~2k distinct A^AB descriptors (the realistic map case)
+//                         that share ~2k distinct A^AB descriptors (the realistic map case), at
+//                         n = 200 and n = 1000 training cells
 //     BM_ForcePredictorReadAllCells   reading all 100k cells' predictions afterwards
 //
 // Data: d = 2 mimics A^AB (uniform in [-5, 5]^2, l_exp = 1); d = 8 mimics A^hist (normalised
@@ -21,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -190,9 +193,10 @@ BENCHMARK(BM_GpAdd)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RefreshPosterior)->Apply(configs);
 BENCHMARK(BM_FullPredict)->Apply(configs);
-// Fixed iterations: every iteration adds a sample, so n runs from 200 to 300.
+// Fixed iterations: every iteration adds a sample, so n runs from 200 to 300 (1000 to 1100).
 BENCHMARK(BM_ForcePredictorNewHapticCell)
     ->Arg(200)
+    ->Arg(1000)
     ->ArgName("n")
     ->Iterations(100)
     ->Unit(benchmark::kMillisecond);
@@ -234,9 +238,10 @@ void writeMatrix(const std::string& path, const Eigen::MatrixXd& M) {
   writeArray(path, R.data(), static_cast<std::size_t>(R.size()));
 }
 
-int exportAll(const std::string& dir) {
+int exportAll(const std::string& dir, int max_n) {
   std::ofstream manifest(dir + "/manifest.txt");
   for (int n : {50, 200, 1000}) {
+    if (n > max_n) continue;
     for (int d : {2, 8}) {
       for (int m : {10000, 100000}) {
         const Data data = makeData(n, d, m);
@@ -274,8 +279,12 @@ int exportAll(const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  int max_n = 1000;
   for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--export_dir=", 13) == 0) return exportAll(argv[i] + 13);
+    if (std::strncmp(argv[i], "--export_max_n=", 15) == 0) max_n = std::atoi(argv[i] + 15);
+  }
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--export_dir=", 13) == 0) return exportAll(argv[i] + 13, max_n);
   }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -16,10 +16,10 @@ constexpr std::size_t kCacheLine = 64;
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
 }  // namespace
 
-void ColumnPanels::Free::operator()(double* p) const noexcept { std::free(p); }
+void ColumnPanels::Free::operator()(float* p) const noexcept { std::free(p); }
 
 ColumnPanels::Panel ColumnPanels::allocate(std::size_t rows) {
-  const std::size_t bytes = rows * kWidth * sizeof(double);
+  const std::size_t bytes = rows * kWidth * sizeof(float);
   const std::size_t align = bytes >= kHugePage ? kHugePage : kCacheLine;
   const std::size_t padded = (bytes + align - 1) / align * align;  // aligned_alloc's contract
   void* memory = std::aligned_alloc(align, std::max(padded, align));
@@ -28,7 +28,7 @@ ColumnPanels::Panel ColumnPanels::allocate(std::size_t rows) {
   if (align == kHugePage) madvise(memory, padded, MADV_HUGEPAGE);  // advice only: may be ignored
 #endif
   std::memset(memory, 0, padded);
-  return Panel(static_cast<double*>(memory));
+  return Panel(static_cast<float*>(memory));
 }
 
 void ColumnPanels::reserve(std::size_t rows, std::size_t cols) {
@@ -39,7 +39,7 @@ void ColumnPanels::reserve(std::size_t rows, std::size_t cols) {
     grown.reserve(std::max(wanted_panels, panels_.size()));
     for (const Panel& old : panels_) {
       grown.push_back(allocate(rows));
-      std::memcpy(grown.back().get(), old.get(), rows_ * kWidth * sizeof(double));
+      std::memcpy(grown.back().get(), old.get(), rows_ * kWidth * sizeof(float));
     }
     while (grown.size() < wanted_panels) grown.push_back(allocate(rows));
     panels_.swap(grown);
@@ -58,7 +58,7 @@ ColumnPanels::ColumnPanels(const ColumnPanels& other) : rows_(other.rows_) {
   panels_.reserve(other.panels_.size());
   for (const Panel& p : other.panels_) {
     panels_.push_back(allocate(rows_));
-    std::memcpy(panels_.back().get(), p.get(), rows_ * kWidth * sizeof(double));
+    std::memcpy(panels_.back().get(), p.get(), rows_ * kWidth * sizeof(float));
   }
 }
 

@@ -189,9 +189,11 @@ void ForcePredictor::refreshSlot(std::size_t slot) {
 }
 
 void ForcePredictor::refreshAllSlots() {
-  slot_cache_.resize(posterior_.slotCount());
-  for (const auto& kv : groups_) {
-    slot_cache_[kv.second.slot] = fromPosterior(posterior_.prediction(kv.second.slot));
+  // In slot order (a sequential sweep, not a walk over the hash map's nodes).
+  const std::size_t slots = posterior_.slotCount();
+  slot_cache_.resize(slots);
+  for (std::size_t slot = 0; slot < slots; ++slot) {
+    if (posterior_.inUse(slot)) slot_cache_[slot] = fromPosterior(posterior_.prediction(slot));
   }
 }
 

@@ -99,19 +99,25 @@ void GaussianProcess::reserve(std::size_t n) {
   Eigen::MatrixXd L = Eigen::MatrixXd::Zero(c, c);
   L.topLeftCorner(k, k) = L_.topLeftCorner(k, k);
   L_.swap(L);
-  for (Eigen::VectorXd* v : {&y_, &zy_, &z1_, &alpha_}) {
+  for (Eigen::VectorXd* v : {&y_, &zy_, &z1_}) {
     Eigen::VectorXd w(c);
     w.head(k) = v->head(k);
     v->swap(w);
   }
 }
 
-void GaussianProcess::resolveWeights() {
-  // alpha = L^-T (L^-1 y - m L^-1 1) = (K + sigma_n^2 I)^-1 (y - m 1): O(n^2), one solve.
+void GaussianProcess::updatePriorMean() {
   const auto k = static_cast<Eigen::Index>(n_);
   prior_mean_ = k > 0 ? y_.head(k).mean() : 0.0;
-  alpha_.head(k) = zy_.head(k) - prior_mean_ * z1_.head(k);
-  L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().transpose().solveInPlace(alpha_.head(k));
+}
+
+Eigen::VectorXd GaussianProcess::weights() const {
+  // alpha = L^-T (L^-1 y - m L^-1 1) = (K + sigma_n^2 I)^-1 (y - m 1). Nothing else needs it
+  // (predict uses v = L^-1 k_x), so add and setTarget skip this second O(n^2) solve.
+  const auto k = static_cast<Eigen::Index>(n_);
+  Eigen::VectorXd alpha = zy_.head(k) - prior_mean_ * z1_.head(k);
+  L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
+  return alpha;
 }
 
 void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
@@ -139,13 +145,13 @@ void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) 
   zy_[k] = (y - l.dot(zy_.head(k))) / pivot;
   z1_[k] = (1.0 - l.dot(z1_.head(k))) / pivot;
   ++n_;
-  resolveWeights();
+  updatePriorMean();
 }
 
 void GaussianProcess::removeLast() {
   if (n_ == 0) throw std::logic_error("GaussianProcess: removeLast on an empty model");
   --n_;
-  resolveWeights();
+  updatePriorMean();
 }
 
 void GaussianProcess::setTarget(std::size_t i, double y) {
@@ -160,7 +166,7 @@ void GaussianProcess::setTarget(std::size_t i, double y) {
   y_[static_cast<Eigen::Index>(i)] = y;
   zy_.head(k) = y_.head(k);
   L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(zy_.head(k));
-  resolveWeights();
+  updatePriorMean();
 }
 
 void GaussianProcess::fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
@@ -192,7 +198,7 @@ void GaussianProcess::fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
   L_.topLeftCorner(k, k).triangularView<Eigen::Lower>() = llt.matrixL();
   zy_.head(k) = llt.matrixL().solve(y);
   z1_.head(k) = llt.matrixL().solve(Eigen::VectorXd::Ones(k));
-  resolveWeights();
+  updatePriorMean();
 }
 
 std::size_t GaussianProcess::size() const { return n_; }
@@ -202,9 +208,11 @@ Prediction GaussianProcess::predict(const Eigen::Ref<const Eigen::VectorXd>& x) 
   const auto k = static_cast<Eigen::Index>(n_);
   Eigen::VectorXd kx(k);
   kernelMatrix(X_.topRows(k), x.transpose(), kx);
-  Prediction p;
-  p.mean = prior_mean_ + kx.dot(alpha_.head(k));
   if (k > 0) L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(kx);
+  Prediction p;
+  // eq. (12) with v = L^-1 k_x: m + k_x^T (K + sigma_n^2 I)^-1 (y - m 1) = m + v.(L^-1 y - m L^-1
+  // 1).
+  p.mean = prior_mean_ + kx.dot(zy_.head(k)) - prior_mean_ * kx.dot(z1_.head(k));
   // Rounding can push the latent variance of a query on top of dense data a hair below 0.
   p.variance = std::max(0.0, signal_var_ - kx.squaredNorm());
   return p;
@@ -228,14 +236,15 @@ void GaussianProcess::predict(const Eigen::Ref<const Eigen::MatrixXd>& Xq, Eigen
     variance.setConstant(signal_var_);
     return;
   }
+  const Eigen::VectorXd z = zy_.head(k) - prior_mean_ * z1_.head(k);  // L^-1 (y - m 1)
   Eigen::MatrixXd Kq(k, std::min(m, kPredictBlock));
   for (Eigen::Index start = 0; start < m; start += kPredictBlock) {
     const Eigen::Index b = std::min(kPredictBlock, m - start);
     auto block = Kq.leftCols(b);
     kernelMatrix(X_.topRows(k), Xq.middleRows(start, b), block);
-    mean.segment(start, b).noalias() = block.transpose() * alpha_.head(k);
-    mean.segment(start, b).array() += prior_mean_;
     L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(block);
+    mean.segment(start, b).noalias() = block.transpose() * z;
+    mean.segment(start, b).array() += prior_mean_;
     variance.segment(start, b) =
         (signal_var_ - block.colwise().squaredNorm().array()).max(0.0).transpose();
   }
@@ -256,9 +265,6 @@ Eigen::Ref<const Eigen::VectorXd> GaussianProcess::whitenedTargets() const {
 }
 Eigen::Ref<const Eigen::VectorXd> GaussianProcess::whitenedOnes() const {
   return z1_.head(static_cast<Eigen::Index>(n_));
-}
-Eigen::Ref<const Eigen::VectorXd> GaussianProcess::weights() const {
-  return alpha_.head(static_cast<Eigen::Index>(n_));
 }
 
 }  // namespace haptic_exploration

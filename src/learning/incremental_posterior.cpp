@@ -7,13 +7,75 @@
 #include <string>
 #include <vector>
 
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#define HAPTIC_EXPLORATION_X86_KERNELS 1
+#endif
+
 namespace haptic_exploration {
 namespace {
 constexpr Eigen::Index kBlock = 512;     // queries per blocked triangular solve
 constexpr std::size_t kRowBlock = 1024;  // rows per pass of the fused refresh (fits L1/L2)
 constexpr std::size_t kWidth = detail::ColumnPanels::kWidth;
+static_assert(kWidth == 16, "the panel kernels below are written for 16-float rows");
 
 std::size_t panelsFor(std::size_t columns) { return (columns + kWidth - 1) / kWidth; }
+
+// acc[q] += sum_j double(row_q[j]) * w[j] for `rows` consecutive 16-float rows of one panel.
+// Every product and sum is in double: the floats convert exactly, so the only rounding beyond
+// double's is the storage of V itself.
+using PanelKernel = void (*)(const float* row, std::size_t rows, const double* w, double* acc);
+
+void panelProductsPortable(const float* row, std::size_t rows, const double* w, double* acc) {
+  for (std::size_t q = 0; q < rows; ++q, row += kWidth) {
+    double s[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t j = 0; j < kWidth; j += 4) {
+      for (std::size_t i = 0; i < 4; ++i) s[i] += static_cast<double>(row[j + i]) * w[j + i];
+    }
+    acc[q] += (s[0] + s[1]) + (s[2] + s[3]);
+  }
+}
+
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+// The same with AVX2 + FMA (chosen at run time: the library is built for baseline x86-64, where
+// the float -> double conversions alone would make this pass compute-bound). Four rows at a
+// time, so one horizontal reduction serves four sums.
+__attribute__((target("avx2,fma"))) void panelProductsAvx2(const float* row, std::size_t rows,
+                                                           const double* w, double* acc) {
+  const __m256d w0 = _mm256_loadu_pd(w), w1 = _mm256_loadu_pd(w + 4);
+  const __m256d w2 = _mm256_loadu_pd(w + 8), w3 = _mm256_loadu_pd(w + 12);
+  std::size_t q = 0;
+  for (; q + 4 <= rows; q += 4, row += 4 * kWidth) {
+    __m256d sum[4];
+    for (std::size_t i = 0; i < 4; ++i) {
+      const float* r = row + i * kWidth;
+      const __m256 a = _mm256_loadu_ps(r), b = _mm256_loadu_ps(r + 8);
+      const __m256d t0 = _mm256_mul_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(a)), w0);
+      const __m256d t1 = _mm256_mul_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(b)), w2);
+      const __m256d u0 = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(a, 1)), w1, t0);
+      const __m256d u1 = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(b, 1)), w3, t1);
+      sum[i] = _mm256_add_pd(u0, u1);
+    }
+    const __m256d s0 = sum[0], s1 = sum[1], s2 = sum[2], s3 = sum[3];
+    const __m256d h01 = _mm256_hadd_pd(s0, s1);  // [a01 b01 a23 b23]
+    const __m256d h23 = _mm256_hadd_pd(s2, s3);  // [c01 d01 c23 d23]
+    const __m256d sums = _mm256_add_pd(_mm256_permute2f128_pd(h01, h23, 0x20),
+                                       _mm256_permute2f128_pd(h01, h23, 0x31));
+    _mm256_storeu_pd(acc + q, _mm256_add_pd(_mm256_loadu_pd(acc + q), sums));
+  }
+  if (q < rows) panelProductsPortable(row, rows - q, w, acc + q);
+}
+#endif
+
+PanelKernel choosePanelKernel() {
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return panelProductsAvx2;
+#endif
+  return panelProductsPortable;
+}
+
+const PanelKernel kPanelProducts = choosePanelKernel();
 }  // namespace
 
 IncrementalPosterior::IncrementalPosterior(int input_dim, GaussianProcessParams params)
@@ -36,6 +98,7 @@ void IncrementalPosterior::growRows(std::size_t rows) {
   var_.conservativeResize(ci);
   ay_.conservativeResize(ci);
   a1_.conservativeResize(ci);
+  last_column_.conservativeResize(ci);
 }
 
 void IncrementalPosterior::growCols(std::size_t cols) {
@@ -47,22 +110,14 @@ void IncrementalPosterior::accumulateProducts(const std::vector<double>& weights
                                               std::size_t rows, double* acc) const {
   assert(weights.size() % kWidth == 0 && weights.size() / kWidth <= V_.panelCount());
   for (std::size_t p = first_panel; p < weights.size() / kWidth; ++p) {
-    // Weights in locals: acc may alias nothing here, but the compiler cannot know that and
-    // would reload them after every store (~20 % slower).
-    const double* w = weights.data() + p * kWidth;
-    const double w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
-    const double w4 = w[4], w5 = w[5], w6 = w[6], w7 = w[7];
-    const double* row = V_.panel(p) + first_row * kWidth;
-    for (std::size_t q = 0; q < rows; ++q, row += kWidth) {
-      acc[q] += ((row[0] * w0 + row[1] * w1) + (row[2] * w2 + row[3] * w3)) +
-                ((row[4] * w4 + row[5] * w5) + (row[6] * w6 + row[7] * w7));
-    }
+    kPanelProducts(V_.panel(p) + first_row * kWidth, rows, weights.data() + p * kWidth, acc);
   }
 }
 
 void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
-  growCols(gp_.size() + 1);  // before the GP changes, so a bad_alloc leaves both consistent
-  gp_.add(x, y);             // throws (unchanged) on bad input or a failed pivot
+  growCols(gp_.size() + 1);   // before the GP changes, so a bad_alloc leaves both consistent
+  gp_.add(x, y);              // throws (unchanged) on bad input or a failed pivot
+  last_column_valid_ = true;  // every slot's exact new entry is kept below (or by computeSlot)
   const std::size_t n = gp_.size();
   const std::size_t S = used_.size();
   if (S == 0) return;
@@ -79,7 +134,7 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
   // and the variance and mean terms, while the block is in cache.
   Eigen::VectorXd k(static_cast<Eigen::Index>(std::min(kRowBlock, S)));
   double acc[kRowBlock];
-  double* const new_column = V_.panel((n - 1) / kWidth) + (n - 1) % kWidth;  // row q: [q * 8]
+  float* const new_column = V_.panel((n - 1) / kWidth) + (n - 1) % kWidth;  // row q: [q * 16]
   for (std::size_t start = 0; start < S; start += kRowBlock) {
     const std::size_t b = std::min(kRowBlock, S - start);
     auto kb = k.head(static_cast<Eigen::Index>(b));
@@ -91,7 +146,8 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
       const std::size_t slot = start + q;
       const auto s = static_cast<Eigen::Index>(slot);
       const double c = (kb[static_cast<Eigen::Index>(q)] - acc[q]) * inv_pivot;
-      new_column[slot * kWidth] = c;
+      new_column[slot * kWidth] = static_cast<float>(c);
+      last_column_[s] = c;
       var_[s] -= c * c;
       ay_[s] += zy * c;
       a1_[s] += z1 * c;
@@ -129,12 +185,14 @@ void IncrementalPosterior::removeLastSample() {
   const double z1 = gp_.whitenedOnes()[static_cast<Eigen::Index>(n - 1)];
   for (std::size_t slot = 0; slot < S; ++slot) {
     const auto s = static_cast<Eigen::Index>(slot);
-    const double c = V_(slot, n - 1);
+    // The double entry the refresh subtracted, if kept, so an add + remove round trip is exact.
+    const double c = last_column_valid_ ? last_column_[s] : static_cast<double>(V_(slot, n - 1));
     var_[s] += c * c;
     ay_[s] -= zy * c;
     a1_[s] -= z1 * c;
   }
   gp_.removeLast();
+  last_column_valid_ = false;
 }
 
 void IncrementalPosterior::computeSlot(std::size_t slot) {
@@ -144,7 +202,9 @@ void IncrementalPosterior::computeSlot(std::size_t slot) {
   Eigen::VectorXd v(n);
   gp_.kernelMatrix(gp_.inputs(), xq.transpose(), v);
   if (n > 0) gp_.choleskyLower().triangularView<Eigen::Lower>().solveInPlace(v);
-  for (Eigen::Index j = 0; j < n; ++j) V_(slot, static_cast<std::size_t>(j)) = v[j];
+  for (Eigen::Index j = 0; j < n; ++j)
+    V_(slot, static_cast<std::size_t>(j)) = static_cast<float>(v[j]);
+  if (n > 0) last_column_[s] = v[n - 1];
   const double signal_var = gp_.params().signal_stddev * gp_.params().signal_stddev;
   var_[s] = signal_var - v.squaredNorm();
   ay_[s] = v.dot(gp_.whitenedTargets());
@@ -219,8 +279,11 @@ void IncrementalPosterior::setQueries(const Eigen::Ref<const Eigen::MatrixXd>& X
     L.triangularView<Eigen::Lower>().solveInPlace(K);
     for (Eigen::Index q = 0; q < b; ++q) {
       const auto slot = static_cast<std::size_t>(start + q);
-      for (Eigen::Index j = 0; j < n; ++j) V_(slot, static_cast<std::size_t>(j)) = K(j, q);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        V_(slot, static_cast<std::size_t>(j)) = static_cast<float>(K(j, q));
+      }
     }
+    last_column_.segment(start, b) = K.row(n - 1).transpose();
     var_.segment(start, b) = (signal_var - K.colwise().squaredNorm().array()).transpose();
     ay_.segment(start, b).noalias() = K.transpose() * gp_.whitenedTargets();
     a1_.segment(start, b).noalias() = K.transpose() * gp_.whitenedOnes();

@@ -102,8 +102,9 @@ TEST(ForcePredictor, IncrementalPredictionsEqualAFreshGpAfterEveryChange) {
       worst_var = std::max(worst_var, std::abs(got->variance - want.variance));
       EXPECT_EQ(got->traversable, want.mean <= 2.0);
     }
-    ASSERT_LT(worst_mean, 1e-9) << "step " << step;
-    ASSERT_LT(worst_var, 1e-9) << "step " << step;
+    // The posterior keeps V in float (incremental_posterior.hpp): its stated bounds.
+    ASSERT_LT(worst_mean, 1e-5) << "step " << step;
+    ASSERT_LT(worst_var, 1e-6) << "step " << step;
   }
   EXPECT_EQ(p.obstacleCount(), obstacles.size());
 }

@@ -20,6 +20,12 @@ Eigen::MatrixXd randomMatrix(std::mt19937& rng, Eigen::Index rows, Eigen::Index 
   return M;
 }
 
+// IncrementalPosterior keeps V in float (incremental_posterior.hpp): its refreshed posterior is
+// held to these bounds against the all-double GaussianProcess::predict (sigma_exp = 1, targets
+// within [0, 14] N). Queries computed from scratch (addQuery, setQueries) are exact to 1e-9.
+constexpr double kFloatMeanBound = 1e-5;      // [N]
+constexpr double kFloatVarianceBound = 1e-6;  // [N^2]
+
 double kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const GaussianProcessParams& p) {
   return p.signal_stddev * p.signal_stddev *
          std::exp(-(a - b).norm() / (p.lengthscale * p.lengthscale));
@@ -213,8 +219,8 @@ TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {
       max_mean = std::max(max_mean, std::abs(post.mean(s) - mean[static_cast<Eigen::Index>(s)]));
       max_var = std::max(max_var, std::abs(post.variance(s) - var[static_cast<Eigen::Index>(s)]));
     }
-    EXPECT_LT(max_mean, 1e-9) << "dim " << dim;
-    EXPECT_LT(max_var, 1e-9) << "dim " << dim;
+    EXPECT_LT(max_mean, kFloatMeanBound) << "dim " << dim;
+    EXPECT_LT(max_var, kFloatVarianceBound) << "dim " << dim;
     EXPECT_EQ(post.queryCount(), 399u);
     // A re-used slot is computed afresh.
     const std::size_t slot = post.addQuery(Eigen::VectorXd::Zero(dim));
@@ -226,24 +232,24 @@ TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {
     const Prediction before = post.prediction(3);
     post.addSample(Eigen::VectorXd::Constant(dim, 0.2), 4.0);
     post.removeLastSample();
-    EXPECT_NEAR(post.mean(3), before.mean, 1e-9);
-    EXPECT_NEAR(post.variance(3), before.variance, 1e-9);
+    EXPECT_NEAR(post.mean(3), before.mean, 1e-12);  // the kept double column: exact undo
+    EXPECT_NEAR(post.variance(3), before.variance, 1e-12);
   }
 }
 
-// More queries than one refresh block (1024 rows) and samples across several 8-column panels,
+// More queries than one refresh block (1024 rows) and samples across several 16-column panels,
 // with the slot storage growing after samples exist (panels are reallocated and copied).
 TEST(IncrementalPosterior, RefreshSpansRowBlocksPanelsAndGrowth) {
   std::mt19937 rng(42);
   IncrementalPosterior post(2);
-  const Eigen::MatrixXd X = randomMatrix(rng, 21, 2);
-  const Eigen::VectorXd y = randomMatrix(rng, 21, 1, 0.0, 14.0);
+  const Eigen::MatrixXd X = randomMatrix(rng, 41, 2);
+  const Eigen::VectorXd y = randomMatrix(rng, 41, 1, 0.0, 14.0);
   const Eigen::MatrixXd Xq = randomMatrix(rng, 2500, 2, -1.5, 1.5);
   for (Eigen::Index j = 0; j < 70; ++j) post.addQuery(Xq.row(j).transpose());
-  for (Eigen::Index i = 0; i < 11; ++i) post.addSample(X.row(i).transpose(), y[i]);
+  for (Eigen::Index i = 0; i < 21; ++i) post.addSample(X.row(i).transpose(), y[i]);
   for (Eigen::Index j = 70; j < Xq.rows(); ++j) post.addQuery(Xq.row(j).transpose());
-  for (Eigen::Index i = 11; i < 21; ++i) post.addSample(X.row(i).transpose(), y[i]);
-  post.setTarget(9, 3.0);  // a change that starts inside the second panel
+  for (Eigen::Index i = 21; i < 41; ++i) post.addSample(X.row(i).transpose(), y[i]);
+  post.setTarget(19, 3.0);  // a change that starts inside the second panel
   const IncrementalPosterior copy = post;
   post.addSample(Eigen::Vector2d(0.3, -0.2), 7.0);  // the copy must not see this
   Eigen::VectorXd mean, var;
@@ -255,11 +261,38 @@ TEST(IncrementalPosterior, RefreshSpansRowBlocksPanelsAndGrowth) {
       max_mean = std::max(max_mean, std::abs(p->mean(s) - mean[e]));
       max_var = std::max(max_var, std::abs(p->variance(s) - var[e]));
     }
-    EXPECT_LT(max_mean, 1e-9) << "samples " << p->gp().size();
-    EXPECT_LT(max_var, 1e-9) << "samples " << p->gp().size();
+    EXPECT_LT(max_mean, kFloatMeanBound) << "samples " << p->gp().size();
+    EXPECT_LT(max_var, kFloatVarianceBound) << "samples " << p->gp().size();
   }
-  EXPECT_EQ(copy.gp().size(), 21u);
-  EXPECT_EQ(post.gp().size(), 22u);
+  EXPECT_EQ(copy.gp().size(), 41u);
+  EXPECT_EQ(post.gp().size(), 42u);
+}
+
+// The float bound at the scale of the benchmark and of a long mission: 600 samples of A^AB-like
+// data (l_exp = 1) and of A^hist-like data (l_exp = 0.4), every query refreshed 600 times.
+TEST(IncrementalPosterior, FloatStorageStaysWithinTheStatedBoundAtSixHundredSamples) {
+  std::mt19937 rng(7);
+  for (const int dim : {2, 8}) {
+    GaussianProcessParams params;
+    params.lengthscale = dim == 2 ? 1.0 : 0.4;
+    const double range = dim == 2 ? 5.0 : 0.5;
+    IncrementalPosterior post(dim, params);
+    const Eigen::MatrixXd Xq = randomMatrix(rng, 1500, dim, -range, range);
+    post.setQueries(Xq);
+    const Eigen::MatrixXd X = randomMatrix(rng, 600, dim, -range, range);
+    const Eigen::VectorXd y = randomMatrix(rng, 600, 1, 0.0, 14.0);
+    for (Eigen::Index i = 0; i < X.rows(); ++i) post.addSample(X.row(i).transpose(), y[i]);
+    Eigen::VectorXd mean, var;
+    post.gp().predict(Xq, mean, var);
+    double max_mean = 0.0, max_var = 0.0;
+    for (std::size_t s = 0; s < post.slotCount(); ++s) {
+      const auto e = static_cast<Eigen::Index>(s);
+      max_mean = std::max(max_mean, std::abs(post.mean(s) - mean[e]));
+      max_var = std::max(max_var, std::abs(post.variance(s) - var[e]));
+    }
+    EXPECT_LT(max_mean, kFloatMeanBound) << "dim " << dim;
+    EXPECT_LT(max_var, kFloatVarianceBound) << "dim " << dim;
+  }
 }
 
 TEST(IncrementalPosterior, FailedSampleLeavesThePosteriorUnchanged) {

@@ -4,7 +4,7 @@
 // latent predictive variance, differential entropy eq. (13).
 //
 // The Cholesky factor L of K + sigma_n^2 I is kept incrementally: `add` appends one row
-// (a triangular solve, O(n^2)); `setTarget` re-solves the weights with the existing factor
+// (a triangular solve, O(n^2)); `setTarget` re-solves L^-1 y with the existing factor
 // (O(n^2)); `fit` factorises from scratch with Eigen's LLT. All three give the same model to
 // rounding (tests check 1e-9).
 
@@ -44,7 +44,7 @@ class GaussianProcess {
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
 
   /// Replaces the target of sample i (its cell's fused force changed); the factor is kept, the
-  /// prior mean and weights are re-solved, O(n^2).
+  /// prior mean and L^-1 y are re-solved, O(n^2).
   /// @throw std::invalid_argument if i >= size() or y is not finite.
   void setTarget(std::size_t i, double y);
 
@@ -89,8 +89,8 @@ class GaussianProcess {
   /// with v_q = L^-1 k_q, so both are kept up to date.
   Eigen::Ref<const Eigen::VectorXd> whitenedTargets() const;
   Eigen::Ref<const Eigen::VectorXd> whitenedOnes() const;
-  /// Weights alpha = (K + sigma_n^2 I)^-1 (y - m 1) (n).
-  Eigen::Ref<const Eigen::VectorXd> weights() const;
+  /// Weights alpha = (K + sigma_n^2 I)^-1 (y - m 1) (n), solved on each call, O(n^2).
+  Eigen::VectorXd weights() const;
 
   /// Removes the most recently added sample in O(n) (the factor's last row is dropped; the
   /// others do not depend on it). Used to undo an `add`.
@@ -99,7 +99,7 @@ class GaussianProcess {
 
  private:
   void reserve(std::size_t n);
-  void resolveWeights();
+  void updatePriorMean();
   void checkInput(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const;
 
   int input_dim_;
@@ -111,7 +111,7 @@ class GaussianProcess {
   Eigen::MatrixXd X_;  // capacity x d
   Eigen::VectorXd y_;
   Eigen::MatrixXd L_;  // capacity x capacity, lower triangle
-  Eigen::VectorXd zy_, z1_, alpha_;
+  Eigen::VectorXd zy_, z1_;
   double prior_mean_ = 0.0;
 };
 

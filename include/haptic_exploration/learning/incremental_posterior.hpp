@@ -10,7 +10,16 @@
 // product V l, O(m n), instead of the O(m n^2) of a fresh predict. Changing a target changes only
 // L^-1 y, by delta * L^-1 e_i: again one V u product.
 //
-// Memory: V is m x n doubles (100k queries x 200 samples = 160 MB), kept in 8-column panels
+// Precision: V is stored in float, everything else (the factor, L^-1 y, L^-1 1, the variance
+// and mean terms, every product and sum of the refresh) in double. The refresh reads all of V
+// once per sample and is bound by memory bandwidth, so float halves its time. The price is the
+// rounding of V's entries (relative 2^-24, |v_q| <= sigma_exp), which the next columns inherit
+// through l.v_q: against a double-precision GaussianProcess::predict, means differ by
+// ~1e-7 N and variances by ~1e-9 N^2 on the benchmark data (n <= 1000, targets in [0, 14] N;
+// docs/performance.md), and the tests assert <= 1e-5 N and <= 1e-7 N^2 (sigma_exp = 1).
+// GaussianProcess::predict itself stays all-double (1e-9 against sklearn).
+//
+// Memory: V is m x n floats (100k queries x 200 samples = 80 MB), kept in 16-column panels
 // (detail/column_panels.hpp) so the one pass over it reads whole cache lines; queries are meant
 // to be distinct appearance descriptors (ForcePredictor de-duplicates cells), not cells.
 
@@ -67,7 +76,8 @@ class IncrementalPosterior {
   void growRows(std::size_t rows);
   void growCols(std::size_t cols);
   void computeSlot(std::size_t slot);
-  // acc[q] += sum_j V(first_row + q, j) * weights[j] over the panels [0, weights.size() / 8).
+  // acc[q] += sum_j V(first_row + q, j) * weights[j] over the panels
+  // [first_panel, weights.size() / 16), in double.
   void accumulateProducts(const std::vector<double>& weights, std::size_t first_panel,
                           std::size_t first_row, std::size_t rows, double* acc) const;
 
@@ -77,7 +87,11 @@ class IncrementalPosterior {
   Eigen::VectorXd var_;  // sigma_exp^2 - |v_q|^2
   Eigen::VectorXd ay_;   // v_q . (L^-1 y)
   Eigen::VectorXd a1_;   // v_q . (L^-1 1)
-  Eigen::MatrixXd Q_;    // query inputs, one a row (slot capacity x d)
+  // Column n - 1 of V in double, so removeLastSample undoes addSample exactly (valid until
+  // the next removeLastSample).
+  Eigen::VectorXd last_column_;
+  bool last_column_valid_ = false;
+  Eigen::MatrixXd Q_;  // query inputs, one a row (slot capacity x d)
   std::vector<char> used_;
   std::vector<std::size_t> free_slots_;
   std::size_t slots_in_use_ = 0;

@@ -1,10 +1,12 @@
 #pragma once
-// Storage of a rows x cols matrix of doubles as panels of kWidth = 8 columns (one 64-byte cache
+// Storage of a rows x cols matrix of floats as panels of kWidth = 16 columns (one 64-byte cache
 // line per row and panel), each panel row-major: element (r, c) lives at
-// panel(c / 8)[r * 8 + c % 8].
+// panel(c / 16)[r * 16 + c % 16].
 //
-// Why not a plain Eigen matrix: IncrementalPosterior's hot loop is one matrix-vector product
-// over all rows, which is memory-bound. Column-major streams the output vector once per column
+// Why float: IncrementalPosterior's hot loop is one matrix-vector product over all rows, which is
+// memory-bound, so the bytes per entry set its speed; the products and sums stay in double
+// (incremental_posterior.hpp states the resulting error bound).
+// Why not a plain Eigen matrix: column-major streams the output vector once per column
 // (the m-vector does not stay in L2 at m = 100k); row-major with a padded row stride reads
 // partial rows, which this machine's prefetchers serve at a third of the bandwidth whenever the
 // stride exceeds the used width by ~25 % (docs/performance.md). Panels read only full cache
@@ -23,7 +25,7 @@ namespace detail {
 
 class ColumnPanels {
  public:
-  static constexpr std::size_t kWidth = 8;
+  static constexpr std::size_t kWidth = 16;
 
   ColumnPanels() = default;
   ColumnPanels(const ColumnPanels& other);
@@ -41,22 +43,22 @@ class ColumnPanels {
   std::size_t columnCapacity() const { return panels_.size() * kWidth; }
   std::size_t panelCount() const { return panels_.size(); }
 
-  /// Panel p: rowCapacity() x kWidth doubles, row-major.
-  double* panel(std::size_t p) { return panels_[p].get(); }
-  const double* panel(std::size_t p) const { return panels_[p].get(); }
+  /// Panel p: rowCapacity() x kWidth floats, row-major, 64-byte aligned.
+  float* panel(std::size_t p) { return panels_[p].get(); }
+  const float* panel(std::size_t p) const { return panels_[p].get(); }
 
-  double& operator()(std::size_t r, std::size_t c) {
+  float& operator()(std::size_t r, std::size_t c) {
     return panels_[c / kWidth][r * kWidth + c % kWidth];
   }
-  double operator()(std::size_t r, std::size_t c) const {
+  float operator()(std::size_t r, std::size_t c) const {
     return panels_[c / kWidth][r * kWidth + c % kWidth];
   }
 
  private:
   struct Free {
-    void operator()(double* p) const noexcept;
+    void operator()(float* p) const noexcept;
   };
-  using Panel = std::unique_ptr<double[], Free>;
+  using Panel = std::unique_ptr<float[], Free>;
   static Panel allocate(std::size_t rows);
 
   std::vector<Panel> panels_;
