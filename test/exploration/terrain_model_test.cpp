@@ -386,7 +386,9 @@ TEST(TerrainModel, SavedStateReloadsMapHapticCellsAndTrainingSetExactly) {
     ASSERT_EQ(std::isnan(fa), std::isnan(fb)) << i;
     if (std::isnan(fa)) continue;
     ++predicted;
-    EXPECT_EQ(fb, fa);
+    // IncrementalPosterior keeps V in float: the reload adds samples and queries in another
+    // order, so its posterior agrees to that path's stated bound, not bit for bit.
+    EXPECT_NEAR(fb, fa, 1e-5f);
     EXPECT_NEAR(b.predicted_entropy.data()[i], a.predicted_entropy.data()[i], 1e-6f);
   }
   EXPECT_GT(predicted, 0u);
