@@ -14,9 +14,11 @@
 // and mean terms, every product and sum of the refresh) in double. The refresh reads all of V
 // once per sample and is bound by memory bandwidth, so float halves its time. The price is the
 // rounding of V's entries (relative 2^-24, |v_q| <= sigma_exp), which the next columns inherit
-// through l.v_q: against a double-precision GaussianProcess::predict, means differ by
-// ~1e-7 N and variances by ~1e-9 N^2 on the benchmark data (n <= 1000, targets in [0, 14] N;
-// docs/performance.md), and the tests assert <= 1e-5 N and <= 1e-7 N^2 (sigma_exp = 1).
+// through l.v_q. Stated bound, asserted by the tests against the all-double
+// GaussianProcess::predict (sigma_exp = 1, targets within [0, 14] N, up to 600 samples):
+// |mean error| <= 1e-5 N and |variance error| <= 1e-6 N^2; measured against sklearn on the
+// benchmark data (n <= 200): <= 2.6e-7 N and <= 2.5e-8 N^2 (docs/performance.md). Queries
+// computed from scratch (addQuery, setQueries) and the undo of the last sample are exact.
 // GaussianProcess::predict itself stays all-double (1e-9 against sklearn).
 //
 // Memory: V is m x n floats (100k queries x 200 samples = 80 MB), kept in 16-column panels
