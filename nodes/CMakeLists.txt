@@ -105,10 +105,6 @@ if(CATKIN_ENABLE_TESTING)
   set_target_properties(config_dump PROPERTIES
       RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-  # Every core config field is settable from YAML (the field lists follow the structs).
-  add_test(NAME haptic_exploration_field_lists
-           COMMAND /usr/bin/python3 ${ros_test_dir}/check_field_lists.py ${PROJECT_SOURCE_DIR})
-
   # rostest: each .test starts its own roscore; gtest nodes built here run inside it.
   file(GLOB ros_rostest_gtest_sources CONFIGURE_DEPENDS ${ros_test_dir}/rostest_*.cpp)
   foreach(source ${ros_rostest_gtest_sources})

@@ -23,7 +23,6 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "conversions.hpp"
-#include "map_fields.hpp"
 #include "map_view.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"

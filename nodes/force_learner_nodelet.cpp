@@ -15,7 +15,6 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <set>
 
-#include "learning_fields.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
 #include "tile_publisher.hpp"

@@ -26,7 +26,6 @@
 
 #include "conversions.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
-#include "haptic_fields.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
 #include "service_reply.hpp"

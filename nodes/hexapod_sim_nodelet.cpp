@@ -29,7 +29,6 @@
 #include "image_conversions.hpp"
 #include "node_settings.hpp"
 #include "parameters.hpp"
-#include "sim_fields.hpp"
 
 namespace haptic_exploration::nodes {
 

@@ -8,13 +8,10 @@
 #include <utility>
 #include <vector>
 
-#include "exploration_fields.hpp"
+#include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
-#include "haptic_fields.hpp"
-#include "learning_fields.hpp"
-#include "map_fields.hpp"
-#include "parameters.hpp"
-#include "sim_fields.hpp"
+#include "haptic_exploration/sim/rgbd_camera.hpp"
+#include "haptic_exploration/sim/simulator.hpp"
 
 namespace haptic_exploration::nodes {
 

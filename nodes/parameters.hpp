@@ -135,14 +135,6 @@ class ParamReader {
   std::set<std::string> read_;
 };
 
-/// visitFields(v, params) with v reading below `ns` ("camera" -> "camera/width").
-template <class Visitor, class Params>
-void visitNamespace(Visitor& v, const std::string& ns, Params& params) {
-  v.push(ns);
-  visitFields(v, params);
-  v.pop();
-}
-
 namespace detail {
 inline std::string errorText(const std::string& message) { return message; }
 inline std::string errorText(const std::optional<std::string>& message) {

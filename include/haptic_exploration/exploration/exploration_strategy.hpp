@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/exploration/information_gain.hpp"
 
@@ -62,6 +63,22 @@ struct ExplorationStrategyParams {
   /// Empty when valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of ExplorationStrategyParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, ExplorationStrategyParams& p) {
+  v("prediction_entropy_threshold_nat", p.prediction_entropy_threshold_nat);
+  v("cluster_radius_m", p.cluster_radius_m);
+  v("min_cluster_size", p.min_cluster_size);
+  v("prediction_goal_clearance_m", p.prediction_goal_clearance_m);
+  v("blacklist_duration_s", p.blacklist_duration_s);
+  v("blacklist_radius_m", p.blacklist_radius_m);
+  v("progress_timeout_s", p.progress_timeout_s);
+  v("min_progress_m", p.min_progress_m);
+  v("min_goal_distance_m", p.min_goal_distance_m);
+  v("max_reported_candidates", p.max_reported_candidates);
+  visitNamespace(v, "information_gain", p.information_gain);
+}
 
 /// Dense layers of one decision. All non-empty layers must share the geometry of `traversable`.
 struct StrategyInputs {

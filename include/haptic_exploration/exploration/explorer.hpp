@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/exploration/exploration_strategy.hpp"
 #include "haptic_exploration/exploration/reflexes.hpp"
 #include "haptic_exploration/exploration/terrain_model.hpp"
@@ -61,6 +62,25 @@ struct ExplorerParams {
   /// Empty if valid, else a message naming the first bad field.
   std::string validate() const;
 };
+
+/// The config keys of ExplorerParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, ExplorerParams& p) {
+  visitNamespace(v, "terrain", p.terrain);
+  visitNamespace(v, "strategy", p.strategy);
+  visitNamespace(v, "reflexes", p.reflexes);
+  visitNamespace(v, "follower", p.follower);
+  v("replan_period_s", p.replan_period_s);
+  v("contact_force_N", p.contact_force_N);
+  v("escape_radius_m", p.escape_radius_m);
+  v("obstacle_lookahead_m", p.obstacle_lookahead_m);
+  v("min_information_gain", p.min_information_gain);
+  v("max_explore_distance_m", p.max_explore_distance_m);
+  v("max_goal_commitment_s", p.max_goal_commitment_s);
+  v("finish_when_only_blacklisted_s", p.finish_when_only_blacklisted_s);
+  v("blocked_turn_rate_rps", p.blocked_turn_rate_rps);
+  v("look_around_rate_rps", p.look_around_rate_rps);
+}
 
 /// The thresholds of Table 3 that can change while a mission runs (dynamic_reconfigure).
 struct ExplorerThresholds {

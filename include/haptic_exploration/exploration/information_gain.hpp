@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 
 namespace haptic_exploration {
@@ -46,6 +47,14 @@ struct InformationGainParams {
   /// Empty when valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of InformationGainParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, InformationGainParams& p) {
+  v("sensor_range_m", p.sensor_range_m);
+  v("camera_height_m", p.camera_height_m);
+  v("resolution_m", p.resolution_m);
+}
 
 /// eq. (7): information gained by observing an unknown cell with `unknown_neighbours` (0..8)
 /// unknown 8-neighbours.

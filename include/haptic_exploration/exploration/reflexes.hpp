@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/planning/velocity_command.hpp"
 
@@ -39,6 +40,19 @@ struct ReflexParams {
   /// Empty when valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of ReflexParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, ReflexParams& p) {
+  v("obstacle_approach_distance_m", p.obstacle_approach_distance_m);
+  v("push_timeout_s", p.push_timeout_s);
+  v("traversable_force_n", p.traversable_force_n);
+  v("sampling_duration_s", p.sampling_duration_s);
+  v("backoff_duration_s", p.backoff_duration_s);
+  v("push_speed_mps", p.push_speed_mps);
+  v("sampling_speed_mps", p.sampling_speed_mps);
+  v("backoff_speed_mps", p.backoff_speed_mps);
+}
 
 enum class ReflexMode { kFollowPath, kPushThrough, kSampling, kBackingOff };
 

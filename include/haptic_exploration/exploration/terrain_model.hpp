@@ -13,6 +13,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/exploration/information_gain.hpp"
 #include "haptic_exploration/haptic/haptic_map.hpp"
@@ -49,6 +50,21 @@ struct TerrainModelParams {
   /// Empty if valid, else a message naming the first bad field (with its sub-struct prefix).
   std::string validate() const;
 };
+
+/// The config keys of TerrainModelParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, TerrainModelParams& p) {
+  visitNamespace(v, "map", p.map);
+  visitNamespace(v, "geometry", p.geometry);
+  visitNamespace(v, "distance", p.distance);
+  visitNamespace(v, "haptic", p.haptic);
+  visitNamespace(v, "predictor", p.predictor);
+  visitNamespace(v, "histogram", p.histogram);
+  visitNamespace(v, "information_gain", p.information_gain);
+  v("learning_enabled", p.learning_enabled);
+  v("max_training_force_N", p.max_training_force_N);
+  v("window_margin_m", p.window_margin_m);
+}
 
 /// Every layer the planner, the strategy and the figures use, all over one window.
 struct TerrainLayers {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/haptic/kalman_force_fuser.hpp"
 
 namespace haptic_exploration {
@@ -30,6 +31,15 @@ struct HapticMapParams {
   /// Empty if valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of HapticMapParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, HapticMapParams& p) {
+  v("cell_size_m", p.cell_size_m);
+  v("bumper_width_m", p.bumper_width_m);
+  v("traversable_force_N", p.traversable_force_N);
+  visitNamespace(v, "fuser", p.fuser);
+}
 
 /// The haptic state of one cell.
 struct HapticCell {

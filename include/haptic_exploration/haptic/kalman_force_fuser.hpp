@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "haptic_exploration/common/field_list.hpp"
+
 namespace haptic_exploration {
 
 struct KalmanForceFuserParams {
@@ -12,6 +14,13 @@ struct KalmanForceFuserParams {
   /// Empty if valid, else a message naming the bad field (both finite and > 0).
   std::string validate() const;
 };
+
+/// The config keys of KalmanForceFuserParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, KalmanForceFuserParams& p) {
+  v("sensor_variance", p.sensor_variance);
+  v("initial_variance", p.initial_variance);
+}
 
 /// The filter state of one cell.
 struct FusedForce {

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/common/rgb8.hpp"
 
@@ -83,6 +84,13 @@ struct HistogramDescriptorParams {
   /// Empty if valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of HistogramDescriptorParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, HistogramDescriptorParams& p) {
+  v("radius_m", p.radius_m);
+  v("cell_size_m", p.cell_size_m);
+}
 
 /// Offsets (dx, dy) of the cells whose centres lie within radius_m of the centre cell's centre
 /// (29 cells at the defaults). @throw std::invalid_argument if params.validate() fails.

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/learning/gaussian_process.hpp"
 #include "haptic_exploration/learning/incremental_posterior.hpp"
 
@@ -57,6 +58,17 @@ struct ForcePredictorParams {
   /// Empty if valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of ForcePredictorParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, ForcePredictorParams& p) {
+  v.enumeration("descriptor", p.descriptor,
+                {{"ab", DescriptorKind::kAb}, {"hist", DescriptorKind::kHistogram}});
+  visitNamespace(v, "gp", p.gp);
+  v("traversable_force_N", p.traversable_force_N);
+  v("entropy_threshold_nat", p.entropy_threshold_nat);
+  v("descriptor_quantum", p.descriptor_quantum);
+}
 
 /// What the learning module reports for one cell.
 struct ForcePrediction {

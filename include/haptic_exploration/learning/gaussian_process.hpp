@@ -12,6 +12,8 @@
 #include <cstddef>
 #include <string>
 
+#include "haptic_exploration/common/field_list.hpp"
+
 namespace haptic_exploration {
 
 /// Fixed hyper-parameters (Table 3); the paper does not optimise them online.
@@ -23,6 +25,14 @@ struct GaussianProcessParams {
   /// Empty if valid, else a message naming the bad field (all must be finite and > 0).
   std::string validate() const;
 };
+
+/// The config keys of GaussianProcessParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, GaussianProcessParams& p) {
+  v("noise_variance", p.noise_variance);
+  v("signal_stddev", p.signal_stddev);
+  v("lengthscale", p.lengthscale);
+}
 
 /// Predictive distribution of the latent force at one input.
 struct Prediction {

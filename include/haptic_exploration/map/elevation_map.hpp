@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/common/rgb8.hpp"
 #include "haptic_exploration/map/colored_point_cloud.hpp"
@@ -83,6 +84,26 @@ struct ElevationMapParams {
   /// Empty if valid, else a message naming the first bad field.
   std::string validate() const;
 };
+
+/// The config keys of ElevationMapParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, ElevationMapParams& p) {
+  v("cell_size_m", p.cell_size_m);
+  v("min_range_m", p.min_range_m);
+  v("max_range_m", p.max_range_m);
+  v("noise_sigma_base_m", p.noise_sigma_base_m);
+  v("noise_sigma_range2_per_m", p.noise_sigma_range2_per_m);
+  v("min_variance_m2", p.min_variance_m2);
+  v("outlier_gate_sigmas", p.outlier_gate_sigmas);
+  v("rejection_variance_growth", p.rejection_variance_growth);
+  v("top_band_sigmas", p.top_band_sigmas);
+  v("color_min_weight", p.color_min_weight);
+  v("carving_enabled", p.carving_enabled);
+  v("carving_every_n_clouds", p.carving_every_n_clouds);
+  v("carving_resolution_m", p.carving_resolution_m);
+  v("carving_ray_stride", p.carving_ray_stride);
+  v("carving_margin_m", p.carving_margin_m);
+}
 
 /// One observed cell: 16 bytes, so a full 8x8 tile costs ~16.3 bytes per cell.
 struct ElevationCell {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "haptic_exploration/common/cell_index.hpp"
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 
 namespace haptic_exploration {
@@ -36,6 +37,15 @@ struct GeometricTraversabilityParams {
   /// Empty if valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of GeometricTraversabilityParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, GeometricTraversabilityParams& p) {
+  v("max_step_height_m", p.max_step_height_m);
+  v.enumeration("unknown_neighbours", p.unknown_neighbours,
+                {{"ignore", UnknownNeighbourPolicy::kIgnore},
+                 {"obstacle", UnknownNeighbourPolicy::kObstacle}});
+}
 
 /// p_geom over the window of `elevation` (heights [m], NaN = unobserved): eq. (5) with the step
 /// height of eq. (6), Delta = |h_a - h_b|, strictly greater than t_trav is an obstacle. Neighbours

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 
 namespace haptic_exploration {
@@ -24,6 +25,15 @@ struct ObstacleDistanceParams {
   /// Empty if valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of ObstacleDistanceParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, ObstacleDistanceParams& p) {
+  v("robot_radius_m", p.robot_radius_m);
+  v("penalty_weight", p.penalty_weight);
+  v("penalty_range_m", p.penalty_range_m);
+  v("unknown_is_obstacle", p.unknown_is_obstacle);
+}
 
 /// Layers over the same window as the input traversability layer.
 struct ObstacleDistanceLayers {

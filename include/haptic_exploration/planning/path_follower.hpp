@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/planning/velocity_command.hpp"
 
 namespace haptic_exploration {
@@ -28,6 +29,18 @@ struct PathFollowerParams {
   /// Empty when valid, else a message naming the bad field.
   std::string validate() const;
 };
+
+/// The config keys of PathFollowerParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, PathFollowerParams& p) {
+  v("max_linear_mps", p.max_linear_mps);
+  v("max_angular_rps", p.max_angular_rps);
+  v("turn_in_place_threshold_rad", p.turn_in_place_threshold_rad);
+  v("lookahead_m", p.lookahead_m);
+  v("goal_tolerance_m", p.goal_tolerance_m);
+  v("heading_gain_per_s", p.heading_gain_per_s);
+  v("slowdown_distance_m", p.slowdown_distance_m);
+}
 
 class PathFollower {
  public:

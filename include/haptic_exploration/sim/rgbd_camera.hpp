@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/rgb8.hpp"
 #include "haptic_exploration/common/rgbd_frame.hpp"
 #include "haptic_exploration/sim/rasterizer.hpp"
@@ -61,6 +62,24 @@ struct RgbdCameraParams {
   /// Empty if valid, else a message naming the first bad field.
   std::string validate() const;
 };
+
+/// The config keys of RgbdCameraParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, RgbdCameraParams& p) {
+  v("width", p.width);
+  v("height", p.height);
+  v("horizontal_fov_deg", p.horizontal_fov_deg);
+  v("vertical_fov_deg", p.vertical_fov_deg);
+  v("min_range_m", p.min_range_m);
+  v("max_range_m", p.max_range_m);
+  v("rate_hz", p.rate_hz);
+  v("depth_noise_coeff_per_m", p.depth_noise_coeff_per_m);
+  v("near_clip_m", p.near_clip_m);
+  v("lighting_enabled", p.lighting_enabled);
+  v("ambient", p.ambient);
+  v("diffuse", p.diffuse);
+  v("seed", p.seed);
+}
 
 /// Renders RGB-D frames of a triangle scene. Not thread-safe (holds reused buffers); one camera per
 /// thread. Deterministic: two cameras with the same params rendering the same sequence of calls

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/sim/scene_mesh.hpp"
 #include "haptic_exploration/world/world_description.hpp"
 
@@ -85,6 +86,38 @@ struct SimulatorParams {
   /// Empty when valid, else a message naming the first bad field.
   std::string validate() const;
 };
+
+/// The config keys of SimulatorParams (common/field_list.hpp).
+template <class V>
+void visitFields(V& v, SimulatorParams& p) {
+  v("physics_step_s", p.physics_step_s);
+  v("bumper_rate_hz", p.bumper_rate_hz);
+  v("odometry_rate_hz", p.odometry_rate_hz);
+  v("real_time_factor", p.real_time_factor);
+  v("seed", p.seed);
+  v.enumeration("robot_model", p.robot_model,
+                {{"fast", RobotModel::kFast}, {"multibody", RobotModel::kMultibody}});
+  v("bumper_torque_noise_Nm", p.bumper_torque_noise_Nm);
+  v("odom_scale_drift", p.odom_scale_drift);
+  v("odom_yaw_drift_rad_per_m", p.odom_yaw_drift_rad_per_m);
+  v("odom_noise_m", p.odom_noise_m);
+  v("robot_mass_kg", p.robot_mass_kg);
+  v("trunk_height_m", p.trunk_height_m);
+  v("traction_coefficient", p.traction_coefficient);
+  v("velocity_time_constant_s", p.velocity_time_constant_s);
+  v("max_speed_mps", p.max_speed_mps);
+  v("max_yaw_rate_rps", p.max_yaw_rate_rps);
+  v("gait_cycle_s", p.gait_cycle_s);
+  v("bumper_arm_length_m", p.bumper_arm_length_m);
+  v("bumper_kp_Nm_per_rad", p.bumper_kp_Nm_per_rad);
+  v("bumper_kd_Nms_per_rad", p.bumper_kd_Nms_per_rad);
+  v("bumper_torque_limit_Nm", p.bumper_torque_limit_Nm);
+  v("bumper_max_deflection_deg", p.bumper_max_deflection_deg);
+  v("camera_height_m", p.camera_height_m);
+  v("camera_forward_m", p.camera_forward_m);
+  v("camera_pitch_down_deg", p.camera_pitch_down_deg);
+  v("include_robot_in_scene", p.include_robot_in_scene);
+}
 
 /// Commanded body velocity in base_link (what /cmd_vel carries).
 struct BaseVelocity {
