@@ -118,6 +118,7 @@ endif()
 # ---- core: common, map, haptic, learning, planning, exploration, world (no ROS, no Bullet) -------
 add_library(haptic_exploration_core
     src/version.cpp
+    src/common/yaml_config.cpp
     src/map/elevation_map.cpp
     src/map/geometric_traversability.cpp
     src/map/obstacle_distance.cpp
@@ -248,7 +249,7 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
   endmacro()
   haptic_exploration_unit_test(common
       SOURCES test/common/cell_index_test.cpp test/common/grid_layer_test.cpp
-              test/common/version_test.cpp
+              test/common/version_test.cpp test/common/yaml_config_test.cpp
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(map
       SOURCES test/map/elevation_map_test.cpp test/map/geometric_traversability_test.cpp

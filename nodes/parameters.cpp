@@ -205,7 +205,12 @@ ParamReader::Scope::Scope(ParamReader& reader, const std::string& sub_namespace)
 
 ParamReader::Scope::~Scope() { reader_.pop(); }
 
-void ParamReader::markRead(const std::string& key) { read_.insert(prefix_ + key); }
+void ParamReader::markRead(const std::string& key) { read_.insert(prefix() + key); }
+
+void ParamReader::enumerationError(const std::string& key, const std::string& name,
+                                   const std::string& accepted) const {
+  throw ParamError(fullName(key) + " = '" + name + "', expected one of: " + accepted);
+}
 
 bool ParamReader::isRead(const std::string& key) const {
   // A leaf counts as read when it, or a namespace above it, was asked for.

@@ -18,11 +18,16 @@
 #include <utility>
 #include <vector>
 
+#include "haptic_exploration/common/field_list.hpp"
+#include "haptic_exploration/common/field_reader.hpp"
+
 namespace ros {
 class NodeHandle;
 }
 
 namespace haptic_exploration::nodes {
+
+using haptic_exploration::visitNamespace;
 
 /// A parameter that is set with the wrong type, out of range, or rejected by validate(). The
 /// message names the full parameter name. Nodes refuse to start on it.
@@ -31,7 +36,7 @@ class ParamError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-class ParamReader {
+class ParamReader : public FieldReader<ParamReader> {
  public:
   /// Reads from `params`, the tree of one namespace (an XmlRpc struct as NodeHandle::getParam
   /// returns it; an invalid value means nothing is set). `ns` is that namespace's resolved name,
@@ -57,42 +62,6 @@ class ParamReader {
   bool read(const std::string& key, std::string& value);
   bool read(const std::string& key, std::vector<double>& value);
   bool read(const std::string& key, std::vector<std::string>& value);
-
-  /// An enum field set by name: `reader.enumeration("descriptor", p.descriptor,
-  /// {{"ab", DescriptorKind::kAb}, {"hist", DescriptorKind::kHistogram}})`.
-  /// @throw ParamError naming the parameter and the accepted names for an unknown name.
-  template <class E>
-  bool enumeration(const std::string& key, E& value,
-                   const std::vector<std::pair<std::string, E>>& names) {
-    std::string name;
-    if (!read(prefix_ + key, name)) return false;
-    std::string accepted;
-    for (const auto& entry : names) {
-      if (entry.first == name) {
-        value = entry.second;
-        return true;
-      }
-      accepted += (accepted.empty() ? "" : ", ") + entry.first;
-    }
-    throw ParamError(fullName(prefix_ + key) + " = '" + name + "', expected one of: " + accepted);
-  }
-
-  /// Reads a field through a struct's field list: `visitFields(reader, params)` with
-  /// `template <class V> void visitFields(V& v, Params& p) { v("cell_size_m", p.cell_size_m); }`.
-  template <class T>
-  void operator()(const std::string& key, T& value) {
-    read(prefix_ + key, value);
-  }
-
-  /// Field lists read below `sub_namespace` until the matching pop() (Scope does both).
-  void push(const std::string& sub_namespace) {
-    prefixes_.push_back(prefix_);
-    prefix_ += sub_namespace + "/";
-  }
-  void pop() {
-    prefix_ = prefixes_.back();
-    prefixes_.pop_back();
-  }
 
   /// Field lists called inside this scope read below `sub_namespace` ("map" -> "map/...").
   class Scope {
@@ -121,6 +90,10 @@ class ParamReader {
   /// Full parameter name of a key: ns + "/" + key.
   std::string fullName(const std::string& key) const;
 
+  /// ParamError("<full name> = '<name>', expected one of: <accepted>").
+  [[noreturn]] void enumerationError(const std::string& key, const std::string& name,
+                                     const std::string& accepted) const;
+
  private:
   // Null when the key is not set; throws when it is a struct or a path runs through a leaf.
   const XmlRpc::XmlRpcValue* find(const std::string& key);
@@ -130,8 +103,6 @@ class ParamReader {
 
   XmlRpc::XmlRpcValue params_;
   std::string ns_;
-  std::string prefix_;
-  std::vector<std::string> prefixes_;
   std::set<std::string> read_;
 };
 
