@@ -208,8 +208,12 @@ target_link_libraries(haptic_exploration_test_support INTERFACE haptic_explorati
 if(HAPTIC_EXPLORATION_BUILD_TOOLS)
   # What the tools share: the one-process mission driver and argument parsing.
   add_library(haptic_exploration_tools_common STATIC
+      tools/common/mission_config.cpp
       tools/common/mission_runner.cpp
       tools/common/tool_common.cpp)
+  # Where defaultConfigPath() finds the package's config/ (source tree, then installed share).
+  set_source_files_properties(tools/common/mission_config.cpp PROPERTIES COMPILE_DEFINITIONS
+      "HAPTIC_EXPLORATION_SOURCE_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}\";HAPTIC_EXPLORATION_SHARE_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/haptic_exploration\"")
   set_target_properties(haptic_exploration_tools_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(haptic_exploration_tools_common PUBLIC
       ${CMAKE_CURRENT_SOURCE_DIR}/tools)
@@ -288,7 +292,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
   endif()
   if(HAPTIC_EXPLORATION_BUILD_TOOLS)
     haptic_exploration_unit_test(tools
-        SOURCES test/tools/command_line_test.cpp test/tools/mission_runner_test.cpp
+        SOURCES test/tools/command_line_test.cpp test/tools/mission_config_test.cpp
+                test/tools/mission_runner_test.cpp
         LIBRARIES haptic_exploration_tools_common nlohmann_json::nlohmann_json)
   endif()
 endif()

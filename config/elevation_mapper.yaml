@@ -1,13 +1,13 @@
-# elevation_mapper parameters (private namespace). Generated from the core's config
-# structs by `rosrun haptic_exploration config_dump config`; every value is the
-# struct's own default (Table 3 of the paper where it gives one). Edit freely: unknown
-# keys are warned about and invalid values stop the node naming the field.
+# elevation_mapper parameters (private namespace). Generated from the core's config structs by
+# `rosrun haptic_exploration config_dump config`: the structs' defaults (Table 3 of the
+# paper where it gives one) and the simulated mission's values of test/ros/config_specs.hpp.
+# Edit freely: unknown keys are warned about and invalid values stop the node and the
+# mission tool naming the key.
 map_frame: "map"
 tile_size: 16
-update_rate_hz: 2.0
-view_rate_hz: 1.0
+update_rate_Hz: 2.0
+view_rate_Hz: 1.0
 full_update_period_s: 0.0
-f_trav_n: 2.0
 cloud_queue_size: 5
 map:
   cell_size_m: 0.05  # Table 3: d_nu
@@ -26,5 +26,4 @@ map:
   carving_ray_stride: 31
   carving_margin_m: 0.03
 traversability:
-  max_step_height_m: 0.12  # Table 3: t_trav
   unknown_neighbours: ignore  # ignore | obstacle

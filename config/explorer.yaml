@@ -1,16 +1,17 @@
-# explorer parameters (private namespace). Generated from the core's config
-# structs by `rosrun haptic_exploration config_dump config`; every value is the
-# struct's own default (Table 3 of the paper where it gives one). Edit freely: unknown
-# keys are warned about and invalid values stop the node naming the field.
+# explorer parameters (private namespace). Generated from the core's config structs by
+# `rosrun haptic_exploration config_dump config`: the structs' defaults (Table 3 of the
+# paper where it gives one) and the simulated mission's values of test/ros/config_specs.hpp.
+# Edit freely: unknown keys are warned about and invalid values stop the node and the
+# mission tool naming the key.
 map_frame: "map"
 base_frame: "base_link"
-control_rate_hz: 10.0
-map_rate_hz: 1.0
+control_rate_Hz: 10.0
+map_rate_Hz: 1.0
 full_update_period_s: 0.0
 tile_size: 16
 cloud_queue_size: 5
 max_linear_mps: 0.1
-max_angular_rps: 0.5
+max_angular_radps: 0.5
 camera_timeout_s: 5.0
 bumper_timeout_s: 5.0
 explorer:
@@ -32,7 +33,6 @@ explorer:
       carving_ray_stride: 31
       carving_margin_m: 0.03
     geometry:
-      max_step_height_m: 0.12  # Table 3: t_trav
       unknown_neighbours: ignore  # ignore | obstacle
     distance:
       robot_radius_m: 0.2
@@ -42,7 +42,6 @@ explorer:
     haptic:
       cell_size_m: 0.05  # Table 3: d_nu
       bumper_width_m: 0.3
-      traversable_force_N: 2.0  # Table 3: F_trav
       fuser:
         sensor_variance: 0.01  # Table 3: sigma_sensor^2
         initial_variance: 1.0
@@ -52,21 +51,17 @@ explorer:
         noise_variance: 0.1  # Table 3: sigma_n^2
         signal_stddev: 1.0  # Table 3: sigma_exp
         lengthscale: 1.0  # Table 3: l_exp (0.4 for hist)
-      traversable_force_N: 2.0  # Table 3: F_trav
-      entropy_threshold_nat: 0.26  # Table 3: I_thr
       descriptor_quantum: 0.01
     histogram:
       radius_m: 0.15  # Table 3: r_hist
       cell_size_m: 0.05
     information_gain:
       sensor_range_m: 2.0  # Table 3: delta_sensor
-      camera_height_m: 0.3
+      camera_height_m: 0.25
       resolution_m: 0.05
-    learning_enabled: true
     max_training_force_N: 6.34
     window_margin_m: 2.2
   strategy:
-    prediction_entropy_threshold_nat: 0.26  # Table 3: I_thr
     cluster_radius_m: 1.0  # Table 3: d_cl
     min_cluster_size: 10  # Table 3: n_cl^thr
     prediction_goal_clearance_m: 0.25
@@ -76,14 +71,9 @@ explorer:
     min_progress_m: 0.1
     min_goal_distance_m: 0.25
     max_reported_candidates: 100
-    information_gain:
-      sensor_range_m: 2.0  # Table 3: delta_sensor
-      camera_height_m: 0.3
-      resolution_m: 0.05
   reflexes:
     obstacle_approach_distance_m: 0.25
     push_timeout_s: 10.0
-    traversable_force_n: 2.0  # Table 3: F_trav
     sampling_duration_s: 2.0
     backoff_duration_s: 8.0
     push_speed_mps: 0.05
@@ -91,7 +81,7 @@ explorer:
     backoff_speed_mps: 0.05
   follower:
     max_linear_mps: 0.1
-    max_angular_rps: 0.5
+    max_angular_radps: 0.5
     turn_in_place_threshold_rad: 0.6
     lookahead_m: 0.3
     goal_tolerance_m: 0.1
@@ -105,5 +95,5 @@ explorer:
   max_explore_distance_m: 0.0
   max_goal_commitment_s: 60.0
   finish_when_only_blacklisted_s: 60.0
-  blocked_turn_rate_rps: 0.3
-  look_around_rate_rps: 0.5
+  blocked_turn_rate_radps: 0.3
+  look_around_rate_radps: 0.5

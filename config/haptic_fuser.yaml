@@ -1,7 +1,8 @@
-# haptic_fuser parameters (private namespace). Generated from the core's config
-# structs by `rosrun haptic_exploration config_dump config`; every value is the
-# struct's own default (Table 3 of the paper where it gives one). Edit freely: unknown
-# keys are warned about and invalid values stop the node naming the field.
+# haptic_fuser parameters (private namespace). Generated from the core's config structs by
+# `rosrun haptic_exploration config_dump config`: the structs' defaults (Table 3 of the
+# paper where it gives one) and the simulated mission's values of test/ros/config_specs.hpp.
+# Edit freely: unknown keys are warned about and invalid values stop the node and the
+# mission tool naming the key.
 calibration_kind: "spline"
 calibration_torques_Nm: [0.0, 0.17, 0.34, 0.51, 0.6, 0.79, 10.0]
 calibration_forces_N: [0.0, 1.05, 2.02, 3.1, 4.09, 6.34, 1.0e+05]
@@ -10,13 +11,12 @@ map_frame: "map"
 bumper_frame: "bumper_link"
 joint_name: "bumper_hinge"
 tile_size: 16
-update_rate_hz: 2.0
+update_rate_Hz: 2.0
 full_update_period_s: 0.0
 bumper_timeout_s: 1.0
 haptic:
   cell_size_m: 0.05  # Table 3: d_nu
   bumper_width_m: 0.3
-  traversable_force_N: 2.0  # Table 3: F_trav
   fuser:
     sensor_variance: 0.01  # Table 3: sigma_sensor^2
     initial_variance: 1.0

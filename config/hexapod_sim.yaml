@@ -1,7 +1,8 @@
-# hexapod_sim parameters (private namespace). Generated from the core's config
-# structs by `rosrun haptic_exploration config_dump config`; every value is the
-# struct's own default (Table 3 of the paper where it gives one). Edit freely: unknown
-# keys are warned about and invalid values stop the node naming the field.
+# hexapod_sim parameters (private namespace). Generated from the core's config structs by
+# `rosrun haptic_exploration config_dump config`: the structs' defaults (Table 3 of the
+# paper where it gives one) and the simulated mission's values of test/ros/config_specs.hpp.
+# Edit freely: unknown keys are warned about and invalid values stop the node and the
+# mission tool naming the key.
 cmd_vel_timeout_s: 0.5
 step_s: 0.005
 map_frame: "map"
@@ -16,8 +17,8 @@ max_lead_s: 0.1
 lockstep_timeout_s: 5.0
 sim:
   physics_step_s: 0.0033333333333333335
-  bumper_rate_hz: 300.0
-  odometry_rate_hz: 200.0
+  bumper_rate_Hz: 300.0
+  odometry_rate_Hz: 200.0
   robot_model: fast  # fast | multibody
   bumper_torque_noise_Nm: 0.005
   odom_scale_drift: 0.0
@@ -28,7 +29,7 @@ sim:
   traction_coefficient: 0.7
   velocity_time_constant_s: 0.08
   max_speed_mps: 0.3
-  max_yaw_rate_rps: 1.0
+  max_yaw_rate_radps: 1.0
   gait_cycle_s: 0.8
   bumper_arm_length_m: 0.165
   bumper_kp_Nm_per_rad: 25.0
@@ -46,9 +47,9 @@ camera:
   vertical_fov_deg: 58.0
   min_range_m: 0.2
   max_range_m: 4.0
-  rate_hz: 5.0
+  rate_Hz: 5.0
   depth_noise_coeff_per_m: 0.0036
   near_clip_m: 0.01
   lighting_enabled: true
-  ambient: 0.75
-  diffuse: 0.25
+  ambient: 0.85
+  diffuse: 0.15

@@ -39,6 +39,7 @@
     <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
       <arg name="name" value="hexapod_sim"/>
       <arg name="plugin" value="haptic_exploration/HexapodSim"/>
+      <arg name="thresholds" value=""/>
       <arg name="single_process" value="$(arg single_process)"/>
       <arg name="manager" value="$(arg manager)"/>
       <arg name="required" value="true"/>

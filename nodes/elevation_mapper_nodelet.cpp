@@ -4,12 +4,10 @@
 // haptic fuser's and force learner's tiles, the per-layer PointCloud2 (~map_cloud) and the
 // eq. (4) traversability grid (~traversability). Services ~save_map, ~load_map, ~reset_map.
 
-#include <dynamic_reconfigure/server.h>
 #include <haptic_exploration/ElevationMapperConfig.h>
 #include <haptic_exploration/LoadFile.h>
 #include <haptic_exploration/SaveFile.h>
 #include <message_filters/subscriber.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -25,7 +23,7 @@
 #include "conversions.hpp"
 #include "map_view.hpp"
 #include "node_settings.hpp"
-#include "parameters.hpp"
+#include "nodelet_base.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
@@ -39,11 +37,11 @@ class ElevationMapperNode {
         pnh_(pnh),
         config_(std::move(config)),
         map_(config_.map),
-        view_(config_.f_trav_n),
+        view_(config_.thresholds.f_trav_N),
         tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),
         tf_listener_(tf_buffer_),
-        reconfigure_(reconfigure_mutex_, pnh_) {
+        reconfigure_(pnh_) {
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
     grid_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("traversability", 1, true);
     haptic_sub_ =
@@ -68,25 +66,29 @@ class ElevationMapperNode {
     save_srv_ = pnh_.advertiseService("save_map", &ElevationMapperNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load_map", &ElevationMapperNode::onLoad, this);
     reset_srv_ = pnh_.advertiseService("reset_map", &ElevationMapperNode::onReset, this);
-    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_hz),
+    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
                                     [this](const ros::TimerEvent&) { publishUpdate(); });
-    view_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.view_rate_hz),
+    view_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.view_rate_Hz),
                                   [this](const ros::TimerEvent&) { publishView(); });
-    DynamicConfig start;
-    start.t_trav_m = config_.traversability.max_step_height_m;
-    start.f_trav_n = config_.f_trav_n;
-    reconfigure_.updateConfig(start);  // the core's values, not the .cfg defaults
-    reconfigure_.setCallback([this](DynamicConfig& c, std::uint32_t) {
-      config_.traversability.max_step_height_m = c.t_trav_m;
-      config_.f_trav_n = c.f_trav_n;
-      view_.setTraversableForce(c.f_trav_n);
+    reconfigure_.start(config_, tunables(), [this](DynamicConfig& c) {
+      config_.thresholds.t_trav_m = c.t_trav_m;
+      config_.thresholds.f_trav_N = c.f_trav_N;
+      config_.handOver();
+      view_.setTraversableForce(c.f_trav_N);
       tiles_.requestFull();  // p_geom of every cell depends on t_trav
     });
   }
 
- private:
   using DynamicConfig = haptic_exploration::ElevationMapperConfig;
+  /// The dynamic_reconfigure parameters (cfg/ElevationMapper.cfg) and the fields they set.
+  static std::vector<Tunable<ElevationMapperSettings, DynamicConfig>> tunables() {
+    return {{"t_trav_m", &DynamicConfig::t_trav_m,
+             [](ElevationMapperSettings& s) -> double& { return s.thresholds.t_trav_m; }},
+            {"f_trav_N", &DynamicConfig::f_trav_N,
+             [](ElevationMapperSettings& s) -> double& { return s.thresholds.f_trav_N; }}};
+  }
 
+ private:
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
     ColoredPointCloud cloud;
     Eigen::Isometry3d T_map_sensor;
@@ -207,8 +209,7 @@ class ElevationMapperNode {
   tf2_ros::TransformListener tf_listener_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
-  boost::recursive_mutex reconfigure_mutex_;
-  dynamic_reconfigure::Server<DynamicConfig> reconfigure_;
+  Reconfigure<DynamicConfig> reconfigure_;
   ros::Publisher cloud_pub_, grid_pub_;
   ros::Subscriber haptic_sub_, prediction_sub_;
   ros::ServiceServer save_srv_, load_srv_, reset_srv_;
@@ -217,25 +218,10 @@ class ElevationMapperNode {
   ros::Time last_stamp_;
 };
 
-class ElevationMapper : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    ElevationMapperSettings config;
-    try {
-      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
-      visitFields(reader, config);
-      reader.markRead("t_trav_m");  // dynamic_reconfigure's own copies of the thresholds
-      reader.markRead("f_trav_n");
-      reader.warnUnread();
-      requireValid(config, reader.ns());
-      node_ = std::make_unique<ElevationMapperNode>(getNodeHandle(), getPrivateNodeHandle(),
-                                                    std::move(config));
-    } catch (const std::exception& e) {
-      NODELET_FATAL("elevation_mapper refuses to start: %s", e.what());
-      throw;
-    }
+class ElevationMapper : public SettingsNodelet<ElevationMapperSettings, ElevationMapperNode> {
+  void readExtra(ParamReader& reader, ElevationMapperSettings& settings) override {
+    readTunables(reader, settings, ElevationMapperNode::tunables());
   }
-  std::unique_ptr<ElevationMapperNode> node_;
 };
 
 }  // namespace haptic_exploration::nodes

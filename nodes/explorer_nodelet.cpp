@@ -8,7 +8,6 @@
 // from dynamic_reconfigure. A camera that stops (no cloud for camera_timeout_s, wall clock)
 // stops the robot; a bumper that stops pauses learning; both show in ~status.
 
-#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <geometry_msgs/WrenchStamped.h>
@@ -18,7 +17,6 @@
 #include <haptic_exploration/SaveFile.h>
 #include <message_filters/subscriber.h>
 #include <nav_msgs/Path.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -38,7 +36,7 @@
 #include "map_view.hpp"
 #include "mission_reporter.hpp"
 #include "node_settings.hpp"
-#include "parameters.hpp"
+#include "nodelet_base.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
@@ -55,7 +53,7 @@ class ExplorerNode {
         tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),
         tf_listener_(tf_buffer_),
-        reconfigure_(reconfigure_mutex_, pnh_) {
+        reconfigure_(pnh_) {
     if (!config_.autostart) explorer_.pause();
     cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
     status_pub_ = pnh_.advertise<MissionStatus>("status", 10);
@@ -97,9 +95,9 @@ class ExplorerNode {
                  pnh_.advertiseService("load_map", &ExplorerNode::onLoad, this),
                  pnh_.advertiseService("save_state", &ExplorerNode::onSaveState, this),
                  pnh_.advertiseService("load_state", &ExplorerNode::onLoadState, this)};
-    control_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.control_rate_hz),
+    control_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.control_rate_Hz),
                                      [this](const ros::TimerEvent&) { control(); });
-    map_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.map_rate_hz),
+    map_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.map_rate_Hz),
                                  [this](const ros::TimerEvent&) { publishMap(); });
     startReconfigure();
   }
@@ -112,6 +110,21 @@ class ExplorerNode {
   /// With a reporter (~report/dir set) the node records the mission, writes the report when it
   /// ends and then shuts ROS down, which ends the launch (the explorer is required there).
   void setReporter(std::unique_ptr<MissionReporter> reporter) { reporter_ = std::move(reporter); }
+
+  using DynamicConfig = haptic_exploration::ExplorerConfig;
+  /// The dynamic_reconfigure parameters (cfg/Explorer.cfg) and the fields they set.
+  static std::vector<Tunable<ExplorerSettings, DynamicConfig>> tunables() {
+    return {{"t_trav_m", &DynamicConfig::t_trav_m,
+             [](ExplorerSettings& s) -> double& { return s.explorer.thresholds.t_trav_m; }},
+            {"f_trav_N", &DynamicConfig::f_trav_N,
+             [](ExplorerSettings& s) -> double& { return s.explorer.thresholds.f_trav_N; }},
+            {"i_thr_nat", &DynamicConfig::i_thr_nat,
+             [](ExplorerSettings& s) -> double& { return s.explorer.thresholds.i_thr_nat; }},
+            {"max_linear_mps", &DynamicConfig::max_linear_mps,
+             [](ExplorerSettings& s) -> double& { return s.max_linear_mps; }},
+            {"max_angular_radps", &DynamicConfig::max_angular_radps,
+             [](ExplorerSettings& s) -> double& { return s.max_angular_radps; }}};
+  }
 
  private:
   static ExplorerParams withLearning(const ExplorerSettings& c) {
@@ -137,37 +150,30 @@ class ExplorerNode {
   }
 
   void startReconfigure() {
-    haptic_exploration::ExplorerConfig start;
-    start.t_trav_m = config_.explorer.terrain.geometry.max_step_height_m;
-    start.f_trav_n = config_.explorer.reflexes.traversable_force_n;
-    start.i_thr_nat = config_.explorer.strategy.prediction_entropy_threshold_nat;
-    start.linear_speed_mps = config_.max_linear_mps;
-    start.angular_speed_radps = config_.max_angular_rps;
-    reconfigure_.updateConfig(start);
-    reconfigure_.setCallback([this](haptic_exploration::ExplorerConfig& c, std::uint32_t) {
-      config_.max_linear_mps = c.linear_speed_mps;  // live: the node clamps cmd_vel
-      config_.max_angular_rps = c.angular_speed_radps;
-      const ExplorerThresholds old = explorer_.thresholds();
-      if (old.step_height_m == c.t_trav_m && old.traversable_force_N == c.f_trav_n &&
-          old.entropy_threshold_nat == c.i_thr_nat) {
+    reconfigure_.start(config_, tunables(), [this](DynamicConfig& c) {
+      config_.max_linear_mps = c.max_linear_mps;  // live: the node clamps cmd_vel
+      config_.max_angular_radps = c.max_angular_radps;
+      const MissionThresholds old = explorer_.thresholds();
+      if (old.t_trav_m == c.t_trav_m && old.f_trav_N == c.f_trav_N &&
+          old.i_thr_nat == c.i_thr_nat) {
         return;
       }
       try {
         // Live: the map, the haptic cells and the training set stay; the layers and the goal
         // are recomputed with the new values.
-        const ExplorerThresholds applied{c.t_trav_m, c.f_trav_n, c.i_thr_nat};
+        const MissionThresholds applied{c.t_trav_m, c.f_trav_N, c.i_thr_nat};
         explorer_.setThresholds(applied);
         config_.explorer = withThresholds(config_.explorer, applied);  // a ~reset starts here
         ROS_INFO("explorer: t_trav %.3f m, F_trav %.2f N, I_thr %.3f nat applied", c.t_trav_m,
-                 c.f_trav_n, c.i_thr_nat);
+                 c.f_trav_N, c.i_thr_nat);
       } catch (const std::invalid_argument& e) {
         ROS_WARN(
             "explorer: thresholds refused (%s); keeping t_trav %.3f m, F_trav %.2f N, "
             "I_thr %.3f nat",
-            e.what(), old.step_height_m, old.traversable_force_N, old.entropy_threshold_nat);
-        c.t_trav_m = old.step_height_m;  // dynamic_reconfigure shows the values in force
-        c.f_trav_n = old.traversable_force_N;
-        c.i_thr_nat = old.entropy_threshold_nat;
+            e.what(), old.t_trav_m, old.f_trav_N, old.i_thr_nat);
+        c.t_trav_m = old.t_trav_m;  // dynamic_reconfigure shows the values in force
+        c.f_trav_N = old.f_trav_N;
+        c.i_thr_nat = old.i_thr_nat;
       }
     });
   }
@@ -228,7 +234,7 @@ class ExplorerNode {
       twist.linear.x = std::clamp(cmd.vx_mps, -config_.max_linear_mps, config_.max_linear_mps);
       twist.linear.y = std::clamp(cmd.vy_mps, -config_.max_linear_mps, config_.max_linear_mps);
       twist.angular.z =
-          std::clamp(cmd.yaw_rate_rps, -config_.max_angular_rps, config_.max_angular_rps);
+          std::clamp(cmd.yaw_rate_rps, -config_.max_angular_radps, config_.max_angular_radps);
     } catch (const tf2::TransformException& e) {
       ROS_WARN_THROTTLE(5.0, "explorer: no robot pose (%s): standing still", e.what());
     }
@@ -448,8 +454,7 @@ class ExplorerNode {
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
   message_filters::Subscriber<geometry_msgs::WrenchStamped> force_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>> force_filter_;
-  boost::recursive_mutex reconfigure_mutex_;
-  dynamic_reconfigure::Server<haptic_exploration::ExplorerConfig> reconfigure_;
+  Reconfigure<DynamicConfig> reconfigure_;
   ros::Publisher cmd_pub_, status_pub_, path_pub_, goal_pub_, candidates_pub_, cloud_pub_,
       grid_pub_;
   std::vector<ros::ServiceServer> services_;
@@ -464,30 +469,13 @@ class ExplorerNode {
   std::unique_ptr<MissionReporter> reporter_;
 };
 
-class Explorer : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    ExplorerSettings config;
-    try {
-      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
-      visitFields(reader, config);
-      for (const char* key :
-           {"t_trav_m", "f_trav_n", "i_thr_nat", "linear_speed_mps", "angular_speed_radps"}) {
-        reader.markRead(key);  // dynamic_reconfigure's copies
-      }
-      std::unique_ptr<MissionReporter> reporter =
-          MissionReporter::fromParams(reader, config.learning);
-      reader.warnUnread();
-      requireValid(config, reader.ns());
-      node_ = std::make_unique<ExplorerNode>(getNodeHandle(), getPrivateNodeHandle(),
-                                             std::move(config));
-      node_->setReporter(std::move(reporter));
-    } catch (const std::exception& e) {
-      NODELET_FATAL("explorer refuses to start: %s", e.what());
-      throw;
-    }
+class Explorer : public SettingsNodelet<ExplorerSettings, ExplorerNode> {
+  void readExtra(ParamReader& reader, ExplorerSettings& settings) override {
+    readTunables(reader, settings, ExplorerNode::tunables());
+    reporter_ = MissionReporter::fromParams(reader, settings.learning);
   }
-  std::unique_ptr<ExplorerNode> node_;
+  void started(ExplorerNode& node) override { node.setReporter(std::move(reporter_)); }
+  std::unique_ptr<MissionReporter> reporter_;
 };
 
 }  // namespace haptic_exploration::nodes

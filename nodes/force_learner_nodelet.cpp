@@ -4,7 +4,6 @@
 // changed tiles (~prediction_updates). The training set is rebuilt from the two maps, so saving
 // and reloading the elevation and haptic maps restores the learner too.
 
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 
 #include <cmath>
@@ -16,7 +15,7 @@
 #include <set>
 
 #include "node_settings.hpp"
-#include "parameters.hpp"
+#include "nodelet_base.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
@@ -35,7 +34,7 @@ class ForceLearnerNode {
     map_sub_ = nh_.subscribe("elevation_mapper/map_updates", 10, &ForceLearnerNode::onMap, this);
     haptic_sub_ =
         nh_.subscribe("haptic_fuser/haptic_updates", 10, &ForceLearnerNode::onHaptic, this);
-    timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_hz),
+    timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
                              [this](const ros::TimerEvent&) { publish(); });
   }
 
@@ -201,24 +200,7 @@ class ForceLearnerNode {
   TimeJumpDetector time_jump_;
 };
 
-class ForceLearner : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    ForceLearnerSettings config;
-    try {
-      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
-      visitFields(reader, config);
-      reader.warnUnread();
-      requireValid(config, reader.ns());
-      node_ = std::make_unique<ForceLearnerNode>(getNodeHandle(), getPrivateNodeHandle(),
-                                                 std::move(config));
-    } catch (const std::exception& e) {
-      NODELET_FATAL("force_learner refuses to start: %s", e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<ForceLearnerNode> node_;
-};
+class ForceLearner : public SettingsNodelet<ForceLearnerSettings, ForceLearnerNode> {};
 
 }  // namespace haptic_exploration::nodes
 

@@ -6,7 +6,6 @@
 #include <geometry_msgs/WrenchStamped.h>
 #include <haptic_exploration/LoadFile.h>
 #include <haptic_exploration/SaveFile.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Trigger.h>
@@ -27,7 +26,7 @@
 #include "conversions.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "node_settings.hpp"
-#include "parameters.hpp"
+#include "nodelet_base.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
@@ -55,7 +54,7 @@ class HapticFuserNode {
     save_srv_ = pnh_.advertiseService("save", &HapticFuserNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load", &HapticFuserNode::onLoad, this);
     reset_srv_ = pnh_.advertiseService("reset", &HapticFuserNode::onReset, this);
-    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_hz),
+    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
                                     [this](const ros::TimerEvent&) { publishUpdate(); });
     watchdog_ = nh_.createTimer(ros::Duration(config_.bumper_timeout_s),
                                 [this](const ros::TimerEvent&) { checkBumper(); });
@@ -208,24 +207,7 @@ class HapticFuserNode {
   TimeJumpDetector time_jump_;
 };
 
-class HapticFuser : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    HapticFuserSettings config;
-    try {
-      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
-      visitFields(reader, config);
-      reader.warnUnread();
-      requireValid(config, reader.ns());
-      node_ = std::make_unique<HapticFuserNode>(getNodeHandle(), getPrivateNodeHandle(),
-                                                std::move(config));
-    } catch (const std::exception& e) {
-      NODELET_FATAL("haptic_fuser refuses to start: %s", e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<HapticFuserNode> node_;
-};
+class HapticFuser : public SettingsNodelet<HapticFuserSettings, HapticFuserNode> {};
 
 }  // namespace haptic_exploration::nodes
 

@@ -7,7 +7,6 @@
 #include <geometry_msgs/Twist.h>
 #include <haptic_exploration/MissionStatus.h>
 #include <nav_msgs/Odometry.h>
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
@@ -28,7 +27,7 @@
 #include "haptic_exploration/world/world_loader.hpp"
 #include "image_conversions.hpp"
 #include "node_settings.hpp"
-#include "parameters.hpp"
+#include "nodelet_base.hpp"
 
 namespace haptic_exploration::nodes {
 
@@ -319,24 +318,7 @@ class HexapodSimNode {
   std::thread thread_;
 };
 
-class HexapodSim : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    HexapodSimSettings config;
-    try {
-      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
-      visitFields(reader, config);
-      reader.warnUnread();
-      requireValid(config, reader.ns());
-      node_ = std::make_unique<HexapodSimNode>(getNodeHandle(), getPrivateNodeHandle(),
-                                               std::move(config));
-    } catch (const std::exception& e) {
-      NODELET_FATAL("hexapod_sim refuses to start: %s", e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<HexapodSimNode> node_;
-};
+class HexapodSim : public SettingsNodelet<HexapodSimSettings, HexapodSimNode> {};
 
 }  // namespace haptic_exploration::nodes
 

@@ -2,13 +2,20 @@
 // The settings of each node: the core's config structs plus the node's own (frames, rates),
 // with their field lists, i.e. every YAML key of config/<node>.yaml. Kept out of the nodelet
 // sources so the config test can load each config file onto them.
+//
+// The mission thresholds (t_trav, F_trav, I_thr) are one file, config/mission_thresholds.yaml,
+// loaded into ~thresholds of every node that uses one; a node hands them to its components
+// (handOver()), whose own keys for them do not exist. handOver() copies such node-level
+// values into the components they configure; the loader calls it before validate().
 
 #include <initializer_list>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
+#include "haptic_exploration/exploration/mission_thresholds.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
@@ -83,39 +90,43 @@ struct ElevationMapperSettings {
   ElevationMapParams map;
   GeometricTraversabilityParams traversability;
   std::string map_frame = "map";
-  int tile_size = 16;                 ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
-  double update_rate_hz = 2.0;        ///< changed tiles out (Table 2: mapping at 2 Hz)
-  double view_rate_hz = 1.0;          ///< ~map_cloud and ~traversability out
+  MissionThresholds thresholds;  ///< t_trav for the map, F_trav for the displayed traversability
+  int tile_size = 16;            ///< cells per tile side (16 x 16 x 5 cm = 0.8 m)
+  double update_rate_Hz = 2.0;   ///< changed tiles out (Table 2: mapping at 2 Hz)
+  double view_rate_Hz = 1.0;     ///< ~map_cloud and ~traversability out
   double full_update_period_s = 0.0;  ///< > 0: a full update this often (else on connect only)
-  double f_trav_n = 2.0;              ///< F_trav (Table 3) for the displayed traversability
   int cloud_queue_size = 5;           ///< clouds waiting for their transform
   std::string validate() const {
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
-    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
-    if (!(view_rate_hz > 0.0)) return "view_rate_hz must be > 0";
+    if (!(update_rate_Hz > 0.0)) return "update_rate_Hz must be > 0";
+    if (!(view_rate_Hz > 0.0)) return "view_rate_Hz must be > 0";
     if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
-    if (!(f_trav_n > 0.0)) return "f_trav_n must be > 0";
     if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
-    return firstError({{"map", map.validate()}, {"traversability", traversability.validate()}});
+    return firstError({{"thresholds", thresholds.validate()},
+                       {"map", map.validate()},
+                       {"traversability", traversability.validate()}});
   }
+  void handOver() { traversability.max_step_height_m = thresholds.t_trav_m; }
 };
 
 template <class V>
 void visitFields(V& v, ElevationMapperSettings& c) {
   v("map_frame", c.map_frame);
   v("tile_size", c.tile_size);
-  v("update_rate_hz", c.update_rate_hz);
-  v("view_rate_hz", c.view_rate_hz);
+  v("update_rate_Hz", c.update_rate_Hz);
+  v("view_rate_Hz", c.view_rate_Hz);
   v("full_update_period_s", c.full_update_period_s);
-  v("f_trav_n", c.f_trav_n);
   v("cloud_queue_size", c.cloud_queue_size);
+  visitNamespace(v, "thresholds", c.thresholds);
   visitNamespace(v, "map", c.map);
-  visitNamespace(v, "traversability", c.traversability);
+  SkippingVisitor<V> without_thresholds(v, {"traversability/max_step_height_m"});
+  visitNamespace(without_thresholds, "traversability", c.traversability);
 }
 
 // ---- haptic_fuser ------------------------------------------------------------------------------
 
 struct HapticFuserSettings {
+  MissionThresholds thresholds;  ///< F_trav for the haptic cells
   HapticMapParams haptic;
   std::string calibration_kind = "spline";  ///< spline (Table 4, PCHIP) | polynomial (outdoor)
   std::vector<double> calibration_torques_Nm = BumperCalibration::table4TorquesNm();
@@ -126,7 +137,7 @@ struct HapticFuserSettings {
   std::string bumper_frame = "bumper_link";
   std::string joint_name = "bumper_hinge";  ///< empty: the first joint of the message
   int tile_size = 16;
-  double update_rate_hz = 2.0;
+  double update_rate_Hz = 2.0;
   double full_update_period_s = 0.0;  ///< > 0: a full update this often (else on connect only)
   double bumper_timeout_s = 1.0;      ///< warn when no reading came for this long
   std::string validate() const {
@@ -135,11 +146,12 @@ struct HapticFuserSettings {
     }
     if (!(min_contact_force_N >= 0.0)) return "min_contact_force_N must be >= 0";
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
-    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(update_rate_Hz > 0.0)) return "update_rate_Hz must be > 0";
     if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
     if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
-    return firstError({{"haptic", haptic.validate()}});
+    return firstError({{"thresholds", thresholds.validate()}, {"haptic", haptic.validate()}});
   }
+  void handOver() { haptic.traversable_force_N = thresholds.f_trav_N; }
 };
 
 template <class V>
@@ -152,26 +164,35 @@ void visitFields(V& v, HapticFuserSettings& c) {
   v("bumper_frame", c.bumper_frame);
   v("joint_name", c.joint_name);
   v("tile_size", c.tile_size);
-  v("update_rate_hz", c.update_rate_hz);
+  v("update_rate_Hz", c.update_rate_Hz);
   v("full_update_period_s", c.full_update_period_s);
   v("bumper_timeout_s", c.bumper_timeout_s);
-  visitNamespace(v, "haptic", c.haptic);
+  visitNamespace(v, "thresholds", c.thresholds);
+  SkippingVisitor<V> without_thresholds(v, {"haptic/traversable_force_N"});
+  visitNamespace(without_thresholds, "haptic", c.haptic);
 }
 
 // ---- force_learner -----------------------------------------------------------------------------
 
 struct ForceLearnerSettings {
+  MissionThresholds thresholds;  ///< F_trav and I_thr of the predictions
   ForcePredictorParams predictor;
   HistogramDescriptorParams histogram;  ///< A^hist disc (descriptor: hist)
   std::string map_frame = "map";
   int tile_size = 16;
-  double update_rate_hz = 1.0;        ///< predictions out (paper: GP relearnt at 0.03 Hz)
+  double update_rate_Hz = 1.0;        ///< predictions out (paper: GP relearnt at 0.03 Hz)
   double full_update_period_s = 0.0;  ///< > 0: a full update this often (else on connect only)
   std::string validate() const {
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
-    if (!(update_rate_hz > 0.0)) return "update_rate_hz must be > 0";
+    if (!(update_rate_Hz > 0.0)) return "update_rate_Hz must be > 0";
     if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
-    return firstError({{"predictor", predictor.validate()}, {"histogram", histogram.validate()}});
+    return firstError({{"thresholds", thresholds.validate()},
+                       {"predictor", predictor.validate()},
+                       {"histogram", histogram.validate()}});
+  }
+  void handOver() {
+    predictor.traversable_force_N = thresholds.f_trav_N;
+    predictor.entropy_threshold_nat = thresholds.i_thr_nat;
   }
 };
 
@@ -179,9 +200,12 @@ template <class V>
 void visitFields(V& v, ForceLearnerSettings& c) {
   v("map_frame", c.map_frame);
   v("tile_size", c.tile_size);
-  v("update_rate_hz", c.update_rate_hz);
+  v("update_rate_Hz", c.update_rate_Hz);
   v("full_update_period_s", c.full_update_period_s);
-  visitNamespace(v, "predictor", c.predictor);
+  visitNamespace(v, "thresholds", c.thresholds);
+  SkippingVisitor<V> without_thresholds(
+      v, {"predictor/traversable_force_N", "predictor/entropy_threshold_nat"});
+  visitNamespace(without_thresholds, "predictor", c.predictor);
   visitNamespace(v, "histogram", c.histogram);
 }
 
@@ -191,15 +215,15 @@ struct ExplorerSettings {
   ExplorerParams explorer;
   std::string map_frame = "map";
   std::string base_frame = "base_link";
-  double control_rate_hz = 10.0;      ///< update() and cmd_vel rate (ROS time)
-  double map_rate_hz = 1.0;           ///< changed tiles, ~map_cloud and ~traversability out
+  double control_rate_Hz = 10.0;      ///< update() and cmd_vel rate (ROS time)
+  double map_rate_Hz = 1.0;           ///< changed tiles, ~map_cloud and ~traversability out
   double full_update_period_s = 0.0;  ///< > 0: a full update this often (else on connect only)
   int tile_size = 16;
   int cloud_queue_size = 5;
   bool autostart = true;        ///< false: paused until ~start
-  bool learning = true;         ///< false: the paper's baseline (overrides terrain's)
+  bool learning = true;         ///< false: the paper's baseline (terrain.learning_enabled)
   double max_linear_mps = 0.1;  ///< cmd_vel clamp, dynamic_reconfigure-able
-  double max_angular_rps = 0.5;
+  double max_angular_radps = 0.5;
   /// No cloud for this long (wall clock) -> the camera counts as stopped: a throttled warning
   /// and the robot stands still until clouds come back [s].
   double camera_timeout_s = 5.0;
@@ -207,34 +231,39 @@ struct ExplorerSettings {
   /// warning, learning pauses, exploration goes on [s].
   double bumper_timeout_s = 5.0;
   std::string validate() const {
-    if (!(control_rate_hz > 0.0)) return "control_rate_hz must be > 0";
+    if (!(control_rate_Hz > 0.0)) return "control_rate_Hz must be > 0";
     if (!(camera_timeout_s > 0.0)) return "camera_timeout_s must be > 0";
     if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
-    if (!(map_rate_hz > 0.0)) return "map_rate_hz must be > 0";
+    if (!(map_rate_Hz > 0.0)) return "map_rate_Hz must be > 0";
     if (!(full_update_period_s >= 0.0)) return "full_update_period_s must be >= 0";
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (cloud_queue_size < 1) return "cloud_queue_size must be >= 1";
-    if (!(max_linear_mps >= 0.0) || !(max_angular_rps >= 0.0)) return "speed limits must be >= 0";
+    if (!(max_linear_mps >= 0.0) || !(max_angular_radps >= 0.0)) return "speed limits must be >= 0";
     return firstError({{"explorer", explorer.validate()}});
   }
+  void handOver() { explorer.terrain.learning_enabled = learning; }
 };
 
 template <class V>
 void visitFields(V& v, ExplorerSettings& c) {
   v("map_frame", c.map_frame);
   v("base_frame", c.base_frame);
-  v("control_rate_hz", c.control_rate_hz);
-  v("map_rate_hz", c.map_rate_hz);
+  v("control_rate_Hz", c.control_rate_Hz);
+  v("map_rate_Hz", c.map_rate_Hz);
   v("full_update_period_s", c.full_update_period_s);
   v("tile_size", c.tile_size);
   v("cloud_queue_size", c.cloud_queue_size);
   v("autostart", c.autostart);
   v("learning", c.learning);
   v("max_linear_mps", c.max_linear_mps);
-  v("max_angular_rps", c.max_angular_rps);
+  v("max_angular_radps", c.max_angular_radps);
   v("camera_timeout_s", c.camera_timeout_s);
   v("bumper_timeout_s", c.bumper_timeout_s);
-  visitNamespace(v, "explorer", c.explorer);
+  // ~thresholds (config/mission_thresholds.yaml) is explorer.thresholds; ~learning is the
+  // terrain's learning switch.
+  visitNamespace(v, "thresholds", c.explorer.thresholds);
+  SkippingVisitor<V> explorer(v, {"explorer/thresholds", "explorer/terrain/learning_enabled"});
+  visitNamespace(explorer, "explorer", c.explorer);
 }
 
 }  // namespace haptic_exploration::nodes

@@ -40,7 +40,7 @@ class ParamReader : public FieldReader<ParamReader> {
  public:
   /// Reads from `params`, the tree of one namespace (an XmlRpc struct as NodeHandle::getParam
   /// returns it; an invalid value means nothing is set). `ns` is that namespace's resolved name,
-  /// used to name parameters in messages ("/explorer" -> "/explorer/f_trav_n").
+  /// used to name parameters in messages ("/explorer" -> "/explorer/f_trav_N").
   /// @throw ParamError if params is neither a struct nor invalid.
   ParamReader(XmlRpc::XmlRpcValue params, std::string ns);
 

@@ -1,7 +1,9 @@
 // haptic_exploration_mission: the whole escape mission headless, in one process, no roscore.
 //   haptic_exploration_mission --world <name|file.yaml> --mode proposed|baseline --seed N
-//                              [--max-sim-time S] --out DIR
-// Writes DIR/report.json and PNG figures, prints progress while it runs.
+//                              [--config PATH] [--max-sim-time S] --out DIR
+// Simulator, camera, robot and explorer come from the nodes' config files (--config, default
+// the package's config/), as escape_mission.launch loads them. Writes DIR/report.json and PNG
+// figures, prints progress while it runs.
 
 #include <cstdio>
 #include <exception>
@@ -9,16 +11,20 @@
 
 #include "common/mission_runner.hpp"
 #include "common/tool_common.hpp"
+#include "haptic_exploration/common/yaml_config.hpp"
 #include "haptic_exploration/evaluation/output_files.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: haptic_exploration_mission --world <name|file.yaml> --mode proposed|baseline\n"
-    "                                  --seed N [--max-sim-time S] --out DIR\n"
+    "                                  --seed N [--config PATH] [--max-sim-time S] --out DIR\n"
     "  --world         world name in worlds/ (arena_indoor, outdoor_terrains) or a YAML file\n"
     "  --mode          proposed (learn by touch) or baseline (apparent obstacles untraversable)\n"
     "  --seed          seed of every random source (default 1)\n"
+    "  --config        the nodes' config: a directory with hexapod_sim.yaml, explorer.yaml and\n"
+    "                  mission_thresholds.yaml, or one YAML file with them under their names\n"
+    "                  (default: the package's config/)\n"
     "  --max-sim-time  stop after this much simulated time [s] (default 1800)\n"
     "  --out           output folder for report.json and the figures\n"
     "  --progress      progress line period in sim time [s] (default 30)\n";
@@ -32,10 +38,20 @@ int main(int argc, char** argv) {
   std::string out;
   double progress_period = 30.0;
   try {
-    const CommandLine cl(argc, argv, {"world", "mode", "seed", "max-sim-time", "out", "progress"});
+    const CommandLine cl(argc, argv,
+                         {"world", "mode", "seed", "config", "max-sim-time", "out", "progress"});
     if (cl.flag("help")) {
       std::cout << kUsage;
       return 0;
+    }
+    const std::string config_path = cl.value("config", defaultConfigPath());
+    try {
+      params = missionParams(loadMissionConfig(config_path, [](const std::string& warning) {
+        std::cerr << "haptic_exploration_mission: warning: " << warning << "\n";
+      }));
+    } catch (const ConfigError& e) {
+      std::cerr << "haptic_exploration_mission: " << e.what() << "\n";
+      return 2;
     }
     params.world = cl.value("world", "arena_indoor");
     const std::string mode = cl.value("mode", "proposed");

@@ -23,9 +23,13 @@ double yawOf(const Eigen::Isometry3d& T) {
 }  // namespace
 
 std::string ExplorerParams::validate() const {
-  for (const std::string& m :
-       {prefixed("terrain", terrain.validate()), prefixed("strategy", strategy.validate()),
-        prefixed("reflexes", reflexes.validate()), prefixed("follower", follower.validate())}) {
+  if (const std::string m = thresholds.validate(); !m.empty()) return "thresholds." + m;
+  // The components as the Explorer builds them: with the thresholds handed to them.
+  const ExplorerParams used = withThresholds(*this, thresholds);
+  for (const std::string& m : {prefixed("terrain", used.terrain.validate()),
+                               prefixed("strategy", used.strategy.validate()),
+                               prefixed("reflexes", used.reflexes.validate()),
+                               prefixed("follower", used.follower.validate())}) {
     if (!m.empty()) return m;
   }
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -34,8 +38,10 @@ std::string ExplorerParams::validate() const {
   if (!non_negative(contact_force_N)) return "contact_force_N must be finite and >= 0";
   if (!non_negative(escape_radius_m)) return "escape_radius_m must be finite and >= 0";
   if (!positive(obstacle_lookahead_m)) return "obstacle_lookahead_m must be finite and > 0";
-  if (!non_negative(blocked_turn_rate_rps)) return "blocked_turn_rate_rps must be finite and >= 0";
-  if (!non_negative(look_around_rate_rps)) return "look_around_rate_rps must be finite and >= 0";
+  if (!non_negative(blocked_turn_rate_radps))
+    return "blocked_turn_rate_radps must be finite and >= 0";
+  if (!non_negative(look_around_rate_radps))
+    return "look_around_rate_radps must be finite and >= 0";
   if (!non_negative(min_information_gain)) return "min_information_gain must be finite and >= 0";
   if (!non_negative(max_explore_distance_m)) {
     return "max_explore_distance_m must be finite and >= 0";
@@ -44,9 +50,6 @@ std::string ExplorerParams::validate() const {
     return "finish_when_only_blacklisted_s must be finite and >= 0";
   }
   if (!positive(max_goal_commitment_s)) return "max_goal_commitment_s must be finite and > 0";
-  if (std::abs(reflexes.traversable_force_n - terrain.haptic.traversable_force_N) > 1e-12) {
-    return "reflexes.traversable_force_n must equal terrain.haptic.traversable_force_N (F_trav)";
-  }
   return {};
 }
 
@@ -69,7 +72,7 @@ Explorer::Explorer(ExplorerParams params)
         if (const std::string m = params.validate(); !m.empty()) {
           throw std::invalid_argument("ExplorerParams: " + m);
         }
-        return params;
+        return withThresholds(params, params.thresholds);
       }()),
       terrain_(params_.terrain),
       strategy_(params_.strategy),
@@ -138,36 +141,30 @@ void Explorer::reset() {
   held_since_s_ = -1.0;
 }
 
-ExplorerParams withThresholds(ExplorerParams p, const ExplorerThresholds& t) {
-  p.terrain.geometry.max_step_height_m = t.step_height_m;
-  p.terrain.haptic.traversable_force_N = t.traversable_force_N;
-  p.terrain.predictor.traversable_force_N = t.traversable_force_N;
-  p.terrain.predictor.entropy_threshold_nat = t.entropy_threshold_nat;
-  p.strategy.prediction_entropy_threshold_nat = t.entropy_threshold_nat;
-  p.reflexes.traversable_force_n = t.traversable_force_N;
+ExplorerParams withThresholds(ExplorerParams p, const MissionThresholds& t) {
+  p.thresholds = t;
+  p.terrain.geometry.max_step_height_m = t.t_trav_m;
+  p.terrain.haptic.traversable_force_N = t.f_trav_N;
+  p.terrain.predictor.traversable_force_N = t.f_trav_N;
+  p.terrain.predictor.entropy_threshold_nat = t.i_thr_nat;
+  p.strategy.prediction_entropy_threshold_nat = t.i_thr_nat;
+  p.reflexes.traversable_force_N = t.f_trav_N;
+  p.strategy.information_gain = p.terrain.information_gain;
   return p;
 }
 
-void Explorer::setThresholds(const ExplorerThresholds& t) {
+void Explorer::setThresholds(const MissionThresholds& t) {
   const ExplorerParams next = withThresholds(params_, t);
   if (const std::string m = next.validate(); !m.empty()) {
     throw std::invalid_argument("Explorer::setThresholds: " + m);
   }
   // All of next is valid, so none of the component setters below can throw.
-  terrain_.setThresholds(t.step_height_m, t.traversable_force_N, t.entropy_threshold_nat);
-  strategy_.setPredictionEntropyThreshold(t.entropy_threshold_nat);
-  reflexes_.setTraversableForce(t.traversable_force_N);
+  terrain_.setThresholds(t.t_trav_m, t.f_trav_N, t.i_thr_nat);
+  strategy_.setPredictionEntropyThreshold(t.i_thr_nat);
+  reflexes_.setTraversableForce(t.f_trav_N);
   params_ = next;
   terrain_.refresh();
   redecide_ = true;  // the goal was chosen under the old thresholds: choose again
-}
-
-ExplorerThresholds Explorer::thresholds() const {
-  ExplorerThresholds t;
-  t.step_height_m = params_.terrain.geometry.max_step_height_m;
-  t.traversable_force_N = params_.terrain.haptic.traversable_force_N;
-  t.entropy_threshold_nat = params_.strategy.prediction_entropy_threshold_nat;
-  return t;
 }
 
 void Explorer::setSensorHealth(const SensorHealth& health) {
@@ -231,11 +228,11 @@ void Explorer::holdTimers(double held_s) {
 }
 
 void Explorer::startLookAround(double now_s, bool at_goal) {
-  if (params_.look_around_rate_rps <= 0.0) return;
+  if (params_.look_around_rate_radps <= 0.0) return;
   looking_around_ = true;
   look_around_at_goal_ = at_goal;
   look_around_goal_ = decision_.goal;
-  look_around_until_s_ = now_s + 2.0 * M_PI / params_.look_around_rate_rps;
+  look_around_until_s_ = now_s + 2.0 * M_PI / params_.look_around_rate_radps;
   follower_.setPath({});
 }
 
@@ -484,7 +481,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
 
   ReflexInputs reflex_in;
   reflex_in.now_s = now_s;
-  reflex_in.bumper_force_n = has_force_ && health_.bumper_alive
+  reflex_in.bumper_force_N = has_force_ && health_.bumper_alive
                                  ? latest_force_N_
                                  : std::numeric_limits<double>::quiet_NaN();
   // A dead bumper starts no push: there would be no force to stop it at a rigid obstacle.
@@ -506,7 +503,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     if (now_s < look_around_until_s_) {
       status_.looking_around = true;
       VelocityCommand turn;
-      turn.yaw_rate_rps = params_.look_around_rate_rps;
+      turn.yaw_rate_rps = params_.look_around_rate_radps;
       return turn;
     }
     looking_around_ = false;
@@ -548,7 +545,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
       if (decision_.reason == DecisionReason::kExplore) {
         startLookAround(now_s, true);
         VelocityCommand turn;
-        turn.yaw_rate_rps = params_.look_around_rate_rps;
+        turn.yaw_rate_rps = params_.look_around_rate_radps;
         return turn;
       }
     }
@@ -556,7 +553,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   }
   VelocityCommand look_around;
   if (decision_.reason == DecisionReason::kBlocked)
-    look_around.yaw_rate_rps = params_.blocked_turn_rate_rps;
+    look_around.yaw_rate_rps = params_.blocked_turn_rate_radps;
   return look_around;
 }
 

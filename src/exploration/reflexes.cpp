@@ -16,8 +16,8 @@ std::string ReflexParams::validate() const {
     return "ReflexParams.obstacle_approach_distance_m must be finite and >= 0";
   }
   if (!nonNegativeFinite(push_timeout_s)) return "ReflexParams.push_timeout_s must be >= 0";
-  if (!(std::isfinite(traversable_force_n) && traversable_force_n > 0.0)) {
-    return "ReflexParams.traversable_force_n must be finite and > 0";
+  if (!(std::isfinite(traversable_force_N) && traversable_force_N > 0.0)) {
+    return "ReflexParams.traversable_force_N must be finite and > 0";
   }
   if (!nonNegativeFinite(sampling_duration_s)) {
     return "ReflexParams.sampling_duration_s must be >= 0";
@@ -62,9 +62,9 @@ Reflexes::Reflexes(ReflexParams params) : params_(params) {
   }
 }
 
-void Reflexes::setTraversableForce(double traversable_force_n) {
+void Reflexes::setTraversableForce(double traversable_force_N) {
   ReflexParams next = params_;
-  next.traversable_force_n = traversable_force_n;
+  next.traversable_force_N = traversable_force_N;
   if (const std::string error = next.validate(); !error.empty()) {
     throw std::invalid_argument("Reflexes::setTraversableForce: " + error);
   }
@@ -122,7 +122,7 @@ ReflexOutput Reflexes::update(const ReflexInputs& in) {
   const double now = in.now_s;
   // NaN distance / force: no obstacle / no reading (comparisons with NaN are false).
   const bool near = in.obstacle_distance_m <= params_.obstacle_approach_distance_m;
-  const bool pushed_hard = in.bumper_force_n > params_.traversable_force_n;
+  const bool pushed_hard = in.bumper_force_N > params_.traversable_force_N;
   bool replan = clock_reset;
 
   switch (mode_) {

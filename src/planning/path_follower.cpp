@@ -19,7 +19,7 @@ bool positiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
 
 std::string PathFollowerParams::validate() const {
   if (!positiveFinite(max_linear_mps)) return "PathFollowerParams.max_linear_mps must be > 0";
-  if (!positiveFinite(max_angular_rps)) return "PathFollowerParams.max_angular_rps must be > 0";
+  if (!positiveFinite(max_angular_radps)) return "PathFollowerParams.max_angular_radps must be > 0";
   if (!(std::isfinite(turn_in_place_threshold_rad) && turn_in_place_threshold_rad >= 0.0 &&
         turn_in_place_threshold_rad <= M_PI)) {
     return "PathFollowerParams.turn_in_place_threshold_rad must be in [0, pi]";
@@ -136,8 +136,8 @@ VelocityCommand PathFollower::compute(const Eigen::Vector3d& pose_xy_yaw) {
   const Eigen::Vector2d to_carrot = carrot - p;
   const double error = wrapAngle(std::atan2(to_carrot.y(), to_carrot.x()) - yaw);
   VelocityCommand cmd;
-  cmd.yaw_rate_rps = std::clamp(params_.heading_gain_per_s * error, -params_.max_angular_rps,
-                                params_.max_angular_rps);
+  cmd.yaw_rate_rps = std::clamp(params_.heading_gain_per_s * error, -params_.max_angular_radps,
+                                params_.max_angular_radps);
   if (std::abs(error) > params_.turn_in_place_threshold_rad) {
     status_ = Status::kTurning;  // a legged robot turns on the spot before walking off
     return cmd;

@@ -84,8 +84,8 @@ std::string RgbdCameraParams::validate() const {
   } else if (!(max_range_m > min_range_m) || !finite(max_range_m)) {
     msg << "max_range_m = " << max_range_m
         << " must be finite and greater than min_range_m = " << min_range_m;
-  } else if (!(rate_hz > 0.0) || !finite(rate_hz)) {
-    msg << "rate_hz = " << rate_hz << " must be positive and finite";
+  } else if (!(rate_Hz > 0.0) || !finite(rate_Hz)) {
+    msg << "rate_Hz = " << rate_Hz << " must be positive and finite";
   } else if (!(depth_noise_coeff_per_m >= 0.0) || !finite(depth_noise_coeff_per_m)) {
     msg << "depth_noise_coeff_per_m = " << depth_noise_coeff_per_m
         << " must be non-negative and finite";

@@ -155,13 +155,13 @@ std::string SimulatorParams::validate() const {
   if (!positive(physics_step_s) || physics_step_s > 0.02) {
     return "physics_step_s must be in (0, 0.02]";
   }
-  if (!positive(bumper_rate_hz)) return "bumper_rate_hz must be > 0";
-  if (bumper_rate_hz * physics_step_s > 1.0 + 1e-9) {
-    return "bumper_rate_hz must not exceed 1 / physics_step_s";
+  if (!positive(bumper_rate_Hz)) return "bumper_rate_Hz must be > 0";
+  if (bumper_rate_Hz * physics_step_s > 1.0 + 1e-9) {
+    return "bumper_rate_Hz must not exceed 1 / physics_step_s";
   }
-  if (!positive(odometry_rate_hz)) return "odometry_rate_hz must be > 0";
-  if (odometry_rate_hz * physics_step_s > 1.0 + 1e-9) {
-    return "odometry_rate_hz must not exceed 1 / physics_step_s";
+  if (!positive(odometry_rate_Hz)) return "odometry_rate_Hz must be > 0";
+  if (odometry_rate_Hz * physics_step_s > 1.0 + 1e-9) {
+    return "odometry_rate_Hz must not exceed 1 / physics_step_s";
   }
   if (!non_negative(real_time_factor)) return "real_time_factor must be >= 0";
   if (!non_negative(bumper_torque_noise_Nm)) return "bumper_torque_noise_Nm must be >= 0";
@@ -177,7 +177,7 @@ std::string SimulatorParams::validate() const {
   if (!positive(traction_coefficient)) return "traction_coefficient must be > 0";
   if (!positive(velocity_time_constant_s)) return "velocity_time_constant_s must be > 0";
   if (!positive(max_speed_mps)) return "max_speed_mps must be > 0";
-  if (!positive(max_yaw_rate_rps)) return "max_yaw_rate_rps must be > 0";
+  if (!positive(max_yaw_rate_radps)) return "max_yaw_rate_radps must be > 0";
   if (!positive(gait_cycle_s)) return "gait_cycle_s must be > 0";
   if (!positive(bumper_arm_length_m) || bumper_arm_length_m > 0.5) {
     return "bumper_arm_length_m must be in (0, 0.5]";
@@ -876,8 +876,8 @@ Simulator::Simulator(const WorldDescription& world, SimulatorParams params) {
     }
   }
   impl_ = std::make_unique<Impl>(world, params);
-  impl_->bumper_period_steps = 1.0 / (params.bumper_rate_hz * params.physics_step_s);
-  impl_->odom_period_steps = 1.0 / (params.odometry_rate_hz * params.physics_step_s);
+  impl_->bumper_period_steps = 1.0 / (params.bumper_rate_Hz * params.physics_step_s);
+  impl_->odom_period_steps = 1.0 / (params.odometry_rate_Hz * params.physics_step_s);
   impl_->next_bumper_step = static_cast<long long>(std::ceil(impl_->bumper_period_steps - 1e-9));
   impl_->next_odom_step = static_cast<long long>(std::ceil(impl_->odom_period_steps - 1e-9));
   impl_->bumper_samples_taken = 1;
@@ -898,7 +898,7 @@ void Simulator::setCommand(const BaseVelocity& command) {
     c.vx_mps *= impl_->params.max_speed_mps / speed;
     c.vy_mps *= impl_->params.max_speed_mps / speed;
   }
-  c.yaw_rate_rps = clampAbs(c.yaw_rate_rps, impl_->params.max_yaw_rate_rps);
+  c.yaw_rate_rps = clampAbs(c.yaw_rate_rps, impl_->params.max_yaw_rate_radps);
   impl_->command = c;
 }
 

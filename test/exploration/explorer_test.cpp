@@ -26,7 +26,7 @@ ExplorerParams quietParams() {
   ExplorerParams p;
   p.terrain.map.carving_enabled = false;
   p.terrain.map.min_range_m = 0.0;
-  p.look_around_rate_rps = 0.0;  // decide at once
+  p.look_around_rate_radps = 0.0;  // decide at once
   return p;
 }
 
@@ -66,10 +66,10 @@ TEST(Explorer, SetThresholdsAppliesLiveKeepingMapHapticsAndTrainingSet) {
   const std::size_t observed = t.map().observedCells();
   ASSERT_GT(training, 0u);
 
-  ExplorerThresholds th = explorer.thresholds();
-  EXPECT_EQ(th.traversable_force_N, 2.0);
-  th.traversable_force_N = 4.0;
-  th.entropy_threshold_nat = 0.4;
+  MissionThresholds th = explorer.thresholds();
+  EXPECT_EQ(th.f_trav_N, 2.0);
+  th.f_trav_N = 4.0;
+  th.i_thr_nat = 0.4;
   explorer.setThresholds(th);
   // Applied at once, nothing forgotten.
   EXPECT_EQ(t.layers().traversable[touched], 1);
@@ -79,12 +79,13 @@ TEST(Explorer, SetThresholdsAppliesLiveKeepingMapHapticsAndTrainingSet) {
   EXPECT_EQ(t.map().observedCells(), observed);
   // Every copy of each threshold moved together.
   const ExplorerParams& p = explorer.params();
-  EXPECT_EQ(p.reflexes.traversable_force_n, 4.0);
+  EXPECT_EQ(p.reflexes.traversable_force_N, 4.0);
   EXPECT_EQ(p.terrain.haptic.traversable_force_N, 4.0);
   EXPECT_EQ(p.terrain.predictor.traversable_force_N, 4.0);
   EXPECT_EQ(p.strategy.prediction_entropy_threshold_nat, 0.4);
   EXPECT_EQ(p.terrain.predictor.entropy_threshold_nat, 0.4);
-  EXPECT_EQ(explorer.thresholds().entropy_threshold_nat, 0.4);
+  EXPECT_EQ(explorer.thresholds().i_thr_nat, 0.4);
+  EXPECT_EQ(p.thresholds.f_trav_N, 4.0);
   // The next step decides again on the new layers.
   const std::size_t decisions = explorer.status().decisions;
   explorer.update(at(0.5, 0.0), 1.1);
@@ -93,26 +94,26 @@ TEST(Explorer, SetThresholdsAppliesLiveKeepingMapHapticsAndTrainingSet) {
 
 TEST(Explorer, InvalidThresholdsNameTheFieldAndKeepTheOldOnes) {
   Explorer explorer = touchedExplorer(kWood, 3.0);
-  ExplorerThresholds bad = explorer.thresholds();
-  bad.traversable_force_N = 0.0;
+  MissionThresholds bad = explorer.thresholds();
+  bad.f_trav_N = 0.0;
   try {
     explorer.setThresholds(bad);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("traversable_force"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("f_trav_N"), std::string::npos) << e.what();
   }
   bad = explorer.thresholds();
-  bad.step_height_m = std::nan("");
+  bad.t_trav_m = std::nan("");
   EXPECT_THROW(explorer.setThresholds(bad), std::invalid_argument);
-  EXPECT_EQ(explorer.thresholds().traversable_force_N, 2.0);
-  EXPECT_EQ(explorer.thresholds().step_height_m, 0.12);
-  EXPECT_EQ(explorer.params().reflexes.traversable_force_n, 2.0);
+  EXPECT_EQ(explorer.thresholds().f_trav_N, 2.0);
+  EXPECT_EQ(explorer.thresholds().t_trav_m, 0.12);
+  EXPECT_EQ(explorer.params().reflexes.traversable_force_N, 2.0);
   EXPECT_EQ(explorer.terrain().params().geometry.max_step_height_m, 0.12);
 }
 
 TEST(Explorer, DeadCameraStandsStillUntilCloudsComeBack) {
   ExplorerParams p = quietParams();
-  p.look_around_rate_rps = 0.5;
+  p.look_around_rate_radps = 0.5;
   Explorer explorer(p);
   explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
   ASSERT_TRUE(moves(explorer.update(at(0.5, 0.0), 0.0)));  // looking around
@@ -158,7 +159,7 @@ TEST(Explorer, ACameraOutageDoesNotCountAgainstTheGoal) {
 // A pause in the middle of the look-around: after resume() the robot turns for the rest of it.
 TEST(Explorer, APausedLookAroundTurnsForTheRestOfItAfterResume) {
   ExplorerParams p = quietParams();
-  p.look_around_rate_rps = 0.5;  // one turn: 4 pi s = 12.6 s
+  p.look_around_rate_radps = 0.5;  // one turn: 4 pi s = 12.6 s
   Explorer explorer(p);
   explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
   ASSERT_TRUE(explorer.update(at(0.5, 0.0), 0.0).yaw_rate_rps > 0.0);

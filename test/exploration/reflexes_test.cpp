@@ -14,7 +14,7 @@ ReflexOutput step(Reflexes& r, double t, double distance = kNone, double force =
   ReflexInputs in;
   in.now_s = t;
   in.obstacle_distance_m = distance;
-  in.bumper_force_n = force;
+  in.bumper_force_N = force;
   return r.update(in);
 }
 
@@ -116,8 +116,8 @@ TEST(ApparentObstacleDistanceOnPath, NearestObstacleCellCentreOnThePath) {
 
 TEST(ReflexParams, ValidationNamesTheField) {
   ReflexParams p;
-  p.traversable_force_n = 0.0;
-  EXPECT_NE(p.validate().find("traversable_force_n"), std::string::npos);
+  p.traversable_force_N = 0.0;
+  EXPECT_NE(p.validate().find("traversable_force_N"), std::string::npos);
   EXPECT_THROW(Reflexes{p}, std::invalid_argument);
   p = ReflexParams{};
   p.backoff_duration_s = -1.0;
@@ -130,7 +130,7 @@ TEST(Reflexes, RaisingFtravAtRunTimeMovesTheSamplingTrigger) {
   EXPECT_EQ(step(r, 0.0, kNone, 2.5).mode, ReflexMode::kFollowPath);  // 2.5 N no longer > F_trav
   EXPECT_EQ(step(r, 0.1, kNone, 3.1).mode, ReflexMode::kSampling);
   EXPECT_THROW(r.setTraversableForce(0.0), std::invalid_argument);
-  EXPECT_EQ(r.params().traversable_force_n, 3.0);
+  EXPECT_EQ(r.params().traversable_force_N, 3.0);
 }
 
 }  // namespace

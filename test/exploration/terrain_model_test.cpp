@@ -219,9 +219,26 @@ TEST(ExplorerParams, InvalidValuesNameTheField) {
   p.replan_period_s = 0.0;
   EXPECT_NE(p.validate().find("replan_period_s"), std::string::npos);
   p = ExplorerParams{};
-  p.reflexes.traversable_force_n = 3.0;
-  EXPECT_NE(p.validate().find("traversable_force"), std::string::npos);
+  p.thresholds.f_trav_N = -1.0;
+  EXPECT_NE(p.validate().find("thresholds.f_trav_N"), std::string::npos);
   EXPECT_THROW(Explorer{p}, std::invalid_argument);
+}
+
+TEST(ExplorerParams, TheThresholdsAndTheInformationGainAreHandedToEveryComponent) {
+  ExplorerParams p;
+  p.thresholds = {0.2, 3.0, 0.5};
+  p.reflexes.traversable_force_N = 9.0;  // a component's copy: overwritten
+  p.terrain.information_gain.camera_height_m = 0.25;
+  const Explorer explorer(p);
+  const ExplorerParams& used = explorer.params();
+  EXPECT_EQ(used.terrain.geometry.max_step_height_m, 0.2);
+  EXPECT_EQ(used.terrain.haptic.traversable_force_N, 3.0);
+  EXPECT_EQ(used.terrain.predictor.traversable_force_N, 3.0);
+  EXPECT_EQ(used.reflexes.traversable_force_N, 3.0);
+  EXPECT_EQ(used.terrain.predictor.entropy_threshold_nat, 0.5);
+  EXPECT_EQ(used.strategy.prediction_entropy_threshold_nat, 0.5);
+  EXPECT_EQ(used.strategy.information_gain.camera_height_m, 0.25);
+  EXPECT_EQ(explorer.terrain().params().geometry.max_step_height_m, 0.2);
 }
 
 /// floorAndWall with the wall `height_m` tall and coloured `low` for y < 0, `high` for y >= 0.

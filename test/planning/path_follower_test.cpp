@@ -28,7 +28,7 @@ TEST(PathFollower, TurnsInPlaceWhenTheHeadingErrorIsLarge) {
   const VelocityCommand cmd = f.compute(Eigen::Vector3d(0.0, 0.0, M_PI / 2));  // facing +y
   EXPECT_EQ(f.status(), PathFollower::Status::kTurning);
   EXPECT_DOUBLE_EQ(cmd.vx_mps, 0.0);
-  EXPECT_DOUBLE_EQ(cmd.yaw_rate_rps, -f.params().max_angular_rps);  // clockwise, saturated
+  EXPECT_DOUBLE_EQ(cmd.yaw_rate_rps, -f.params().max_angular_radps);  // clockwise, saturated
 }
 
 TEST(PathFollower, SmallHeadingErrorSteersWhileWalking) {

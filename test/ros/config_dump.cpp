@@ -20,11 +20,19 @@ int main(int argc, char** argv) {
         visitFields(writer, settings);
         const std::string path = std::string(argv[1]) + "/" + name + ".yaml";
         std::ofstream out(path);
-        out << "# " << name << " parameters (private namespace). Generated from the core's config\n"
-            << "# structs by `rosrun haptic_exploration config_dump config`; every value is the\n"
-            << "# struct's own default (Table 3 of the paper where it gives one). Edit freely: "
-               "unknown\n"
-            << "# keys are warned about and invalid values stop the node naming the field.\n"
+        out << "# " << name
+            << (name == std::string("mission_thresholds")
+                    ? " (loaded into ~thresholds of every node that uses them, read by\n"
+                      "# haptic_exploration_mission)."
+                    : " parameters (private namespace).")
+            << " Generated from the core's config structs by\n"
+            << "# `rosrun haptic_exploration config_dump config`: the structs' defaults (Table 3 "
+               "of the\n"
+            << "# paper where it gives one) and the simulated mission's values of "
+               "test/ros/config_specs.hpp.\n"
+            << "# Edit freely: unknown keys are warned about and invalid values stop the node and "
+               "the\n"
+            << "# mission tool naming the key.\n"
             << writer.text();
         if (!out) {
           std::cerr << "cannot write " << path << "\n";

@@ -1,6 +1,8 @@
 #pragma once
 // The config files: one per node, its settings struct, and the keys launch arguments set
-// (kept out of the YAML, or the file would override the argument).
+// (kept out of the YAML, or the file would override the argument); and the mission thresholds,
+// one file every node that uses them loads into ~thresholds. A file holds the struct's defaults
+// except where a setting below says otherwise (the values of the simulated mission).
 
 #include <map>
 #include <set>
@@ -10,30 +12,47 @@
 
 namespace haptic_exploration::nodes {
 
+/// ~thresholds: config/mission_thresholds.yaml, not the node's own file.
+inline const std::set<std::string> kThresholdKeys{"thresholds/t_trav_m", "thresholds/f_trav_N",
+                                                  "thresholds/i_thr_nat"};
+
 /// f(name, settings, omitted_keys) for every node with a config/<name>.yaml.
 template <class F>
 void forEachNodeConfig(F&& f) {
   {
+    MissionThresholds s;
+    f("mission_thresholds", s, std::set<std::string>{});
+  }
+  {
     HexapodSimSettings s;
+    // The light of an office: ambient 0.85, directional 0.15, so one material's faces differ by
+    // at most ~15% in brightness (the mission tests are tuned with it).
+    s.camera.ambient = 0.85;
+    s.camera.diffuse = 0.15;
     f("hexapod_sim", s,
       std::set<std::string>{"world", "max_sim_time_s", "sim/seed", "sim/real_time_factor",
                             "camera/seed"});
   }
   {
     ElevationMapperSettings s;
-    f("elevation_mapper", s, std::set<std::string>{});
+    f("elevation_mapper", s, kThresholdKeys);
   }
   {
     HapticFuserSettings s;
-    f("haptic_fuser", s, std::set<std::string>{});
+    f("haptic_fuser", s, kThresholdKeys);
   }
   {
     ForceLearnerSettings s;
-    f("force_learner", s, std::set<std::string>{});
+    f("force_learner", s, kThresholdKeys);
   }
   {
     ExplorerSettings s;
-    f("explorer", s, std::set<std::string>{"learning", "autostart"});
+    // The information gain asks what the camera sees from a cell: the simulated hexapod's
+    // camera mount (hexapod_sim sim/camera_height_m).
+    s.explorer.terrain.information_gain.camera_height_m = sim::SimulatorParams{}.camera_height_m;
+    f("explorer", s,
+      std::set<std::string>{"learning", "autostart", "thresholds/t_trav_m", "thresholds/f_trav_N",
+                            "thresholds/i_thr_nat"});
   }
 }
 
@@ -43,12 +62,11 @@ inline std::map<std::string, std::string> table3Comments() {
   return {
       {"map/cell_size_m", t + "d_nu"},
       {"explorer/terrain/map/cell_size_m", t + "d_nu"},
-      {"traversability/max_step_height_m", t + "t_trav"},
-      {"explorer/terrain/geometry/max_step_height_m", t + "t_trav"},
+      {"t_trav_m", t + "t_trav"},
+      {"f_trav_N", t + "F_trav"},
+      {"i_thr_nat", t + "I_thr"},
       {"haptic/cell_size_m", t + "d_nu"},
       {"explorer/terrain/haptic/cell_size_m", t + "d_nu"},
-      {"haptic/traversable_force_N", t + "F_trav"},
-      {"explorer/terrain/haptic/traversable_force_N", t + "F_trav"},
       {"haptic/fuser/sensor_variance", t + "sigma_sensor^2"},
       {"explorer/terrain/haptic/fuser/sensor_variance", t + "sigma_sensor^2"},
       {"predictor/gp/noise_variance", t + "sigma_n^2"},
@@ -57,18 +75,11 @@ inline std::map<std::string, std::string> table3Comments() {
       {"explorer/terrain/predictor/gp/signal_stddev", t + "sigma_exp"},
       {"predictor/gp/lengthscale", t + "l_exp (0.4 for hist)"},
       {"explorer/terrain/predictor/gp/lengthscale", t + "l_exp (0.4 for hist)"},
-      {"predictor/traversable_force_N", t + "F_trav"},
-      {"explorer/terrain/predictor/traversable_force_N", t + "F_trav"},
-      {"predictor/entropy_threshold_nat", t + "I_thr"},
-      {"explorer/terrain/predictor/entropy_threshold_nat", t + "I_thr"},
       {"histogram/radius_m", t + "r_hist"},
       {"explorer/terrain/histogram/radius_m", t + "r_hist"},
       {"explorer/terrain/information_gain/sensor_range_m", t + "delta_sensor"},
-      {"explorer/strategy/information_gain/sensor_range_m", t + "delta_sensor"},
-      {"explorer/strategy/prediction_entropy_threshold_nat", t + "I_thr"},
       {"explorer/strategy/cluster_radius_m", t + "d_cl"},
       {"explorer/strategy/min_cluster_size", t + "n_cl^thr"},
-      {"explorer/reflexes/traversable_force_n", t + "F_trav"},
   };
 }
 

@@ -11,7 +11,7 @@ namespace {
 // Shaped like the core's config structs: in-class defaults, validate() naming the field.
 struct DemoParams {
   double t_trav_m = 0.12;
-  float f_trav_n = 2.0f;
+  float f_trav_N = 2.0f;
   int n_cl_thr = 10;
   std::size_t max_samples = 500;
   bool learning = true;
@@ -27,7 +27,7 @@ struct DemoParams {
 template <class V>
 void visitFields(V& v, DemoParams& p) {
   v("t_trav_m", p.t_trav_m);
-  v("f_trav_n", p.f_trav_n);
+  v("f_trav_N", p.f_trav_N);
   v("n_cl_thr", p.n_cl_thr);
   v("max_samples", p.max_samples);
   v("learning", p.learning);
@@ -46,7 +46,7 @@ struct OptionalParams {
 XmlRpc::XmlRpcValue tree() {
   XmlRpc::XmlRpcValue v;
   v["t_trav_m"] = 0.2;
-  v["f_trav_n"] = 3;  // an int where a float is expected: YAML's "3"
+  v["f_trav_N"] = 3;  // an int where a float is expected: YAML's "3"
   v["learning"] = false;
   v["descriptor"] = std::string("hist");
   v["torque_nm"][0] = 0.0;
@@ -64,7 +64,7 @@ TEST(ParamReader, UnsetKeysKeepTheCoreDefaults) {
   visitFields(reader, p);
   const DemoParams defaults;
   EXPECT_EQ(p.t_trav_m, defaults.t_trav_m);
-  EXPECT_EQ(p.f_trav_n, defaults.f_trav_n);
+  EXPECT_EQ(p.f_trav_N, defaults.f_trav_N);
   EXPECT_EQ(p.max_samples, defaults.max_samples);
   EXPECT_EQ(p.descriptor, defaults.descriptor);
   EXPECT_EQ(p.torque_nm, defaults.torque_nm);
@@ -76,7 +76,7 @@ TEST(ParamReader, SetKeysOverrideAndIntsWidenToFloatingPoint) {
   DemoParams p;
   visitFields(reader, p);
   EXPECT_DOUBLE_EQ(p.t_trav_m, 0.2);
-  EXPECT_FLOAT_EQ(p.f_trav_n, 3.0f);
+  EXPECT_FLOAT_EQ(p.f_trav_N, 3.0f);
   EXPECT_EQ(p.n_cl_thr, 10);  // not set
   EXPECT_FALSE(p.learning);
   EXPECT_EQ(p.descriptor, "hist");

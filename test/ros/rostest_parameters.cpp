@@ -11,12 +11,12 @@ TEST(ParamReaderOnServer, ReadsTheNodesPrivateNamespaceAndNamesUnreadKeys) {
   ros::NodeHandle pnh("~");
   ParamReader reader = ParamReader::fromNodeHandle(pnh);
   double t_trav_m = 0.12;
-  double f_trav_n = 0.0;
+  double f_trav_N = 0.0;
   bool learning = true;
   double untouched = 7.0;
   std::vector<double> torque_nm;
   EXPECT_TRUE(reader.read("t_trav_m", t_trav_m));
-  EXPECT_TRUE(reader.read("f_trav_n", f_trav_n));
+  EXPECT_TRUE(reader.read("f_trav_N", f_trav_N));
   EXPECT_TRUE(reader.read("learning", learning));
   EXPECT_FALSE(reader.read("not_set", untouched));
   {
@@ -24,7 +24,7 @@ TEST(ParamReaderOnServer, ReadsTheNodesPrivateNamespaceAndNamesUnreadKeys) {
     reader("torque_nm", torque_nm);
   }
   EXPECT_DOUBLE_EQ(t_trav_m, 0.15);
-  EXPECT_DOUBLE_EQ(f_trav_n, 2.0);
+  EXPECT_DOUBLE_EQ(f_trav_N, 2.0);
   EXPECT_FALSE(learning);
   EXPECT_DOUBLE_EQ(untouched, 7.0);
   EXPECT_EQ(torque_nm, (std::vector<double>{0.0, 0.17, 0.34}));

@@ -207,15 +207,15 @@ TEST_F(SensorDropout, ASilentCameraStopsTheRobotUntilCloudsComeBack) {
 }
 
 TEST_F(SensorDropout, ThresholdsChangeLiveAndBadOnesAreRefused) {
-  auto reconfigure = [](double f_trav_n) {
+  auto reconfigure = [](double f_trav_N) {
     dynamic_reconfigure::Reconfigure srv;
     dynamic_reconfigure::DoubleParameter p;
-    p.name = "f_trav_n";
-    p.value = f_trav_n;
+    p.name = "f_trav_N";
+    p.value = f_trav_N;
     srv.request.config.doubles.push_back(p);
     EXPECT_TRUE(ros::service::call("/explorer/set_parameters", srv));
     for (const auto& d : srv.response.config.doubles) {
-      if (d.name == "f_trav_n") return d.value;
+      if (d.name == "f_trav_N") return d.value;
     }
     return std::nan("");
   };

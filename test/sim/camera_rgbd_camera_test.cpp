@@ -472,7 +472,7 @@ TEST(RgbdCamera, InvalidParamsThrowNamingTheField) {
       {"vertical_fov_deg", [](RgbdCameraParams& p) { p.vertical_fov_deg = 0.0; }},
       {"min_range_m", [](RgbdCameraParams& p) { p.min_range_m = -0.1; }},
       {"max_range_m", [](RgbdCameraParams& p) { p.max_range_m = 0.1; }},
-      {"rate_hz", [](RgbdCameraParams& p) { p.rate_hz = 0.0; }},
+      {"rate_Hz", [](RgbdCameraParams& p) { p.rate_Hz = 0.0; }},
       {"depth_noise_coeff_per_m", [](RgbdCameraParams& p) { p.depth_noise_coeff_per_m = -1e-3; }},
       {"near_clip_m", [](RgbdCameraParams& p) { p.near_clip_m = 0.5; }},
       {"light_direction_world", [](RgbdCameraParams& p) { p.light_direction_world.setZero(); }},

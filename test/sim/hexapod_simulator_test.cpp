@@ -83,19 +83,19 @@ TEST(HexapodSimulator, CommandsBeyondTheLimitsAreClampedAndNanThrows) {
   hs::Simulator sim(worldWith("  []\n"));
   sim.setCommand({3.0, 0.0, 9.0});
   EXPECT_DOUBLE_EQ(sim.command().vx_mps, sim.params().max_speed_mps);
-  EXPECT_DOUBLE_EQ(sim.command().yaw_rate_rps, sim.params().max_yaw_rate_rps);
+  EXPECT_DOUBLE_EQ(sim.command().yaw_rate_rps, sim.params().max_yaw_rate_radps);
   EXPECT_THROW(sim.setCommand({std::nan(""), 0.0, 0.0}), std::invalid_argument);
   EXPECT_THROW(sim.advance(-1.0), std::invalid_argument);
 }
 
 TEST(HexapodSimulator, InvalidParamsThrowNamingTheField) {
   hs::SimulatorParams params;
-  params.bumper_rate_hz = 1000.0;  // above 1 / physics_step_s
+  params.bumper_rate_Hz = 1000.0;  // above 1 / physics_step_s
   try {
     hs::Simulator sim(worldWith("  []\n"), params);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bumper_rate_hz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bumper_rate_Hz"), std::string::npos) << e.what();
   }
   params = {};
   params.traction_coefficient = -1.0;

@@ -13,7 +13,7 @@ namespace haptic_exploration::tools {
 namespace {
 
 MissionParams shortMission(double seconds, std::uint32_t seed = 3) {
-  MissionParams p;
+  MissionParams p = missionParams(loadMissionConfig(defaultConfigPath()));
   p.world = "arena_indoor";
   p.seed = seed;
   p.max_sim_time_s = seconds;

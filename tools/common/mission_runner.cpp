@@ -17,6 +17,14 @@ std::string prefixed(const std::string& prefix, const std::string& message) {
 
 }  // namespace
 
+MissionParams missionParams(const MissionConfig& config) {
+  MissionParams p;
+  p.simulator = config.simulator;
+  p.camera = config.camera;
+  p.explorer = config.explorer;
+  return p;
+}
+
 std::string MissionParams::validate() const {
   if (world.empty()) return "world must name a world or a YAML file";
   if (!(max_sim_time_s > 0.0) || !std::isfinite(max_sim_time_s))
@@ -50,8 +58,6 @@ MissionRunner::MissionRunner(MissionParams params)
       calibration_(BumperCalibration::table4()) {
   params_.simulator.seed = params_.seed;
   params_.explorer.terrain.learning_enabled = params_.learning;
-  // The information gain asks what the camera sees from a cell: its real mounting height.
-  params_.explorer.terrain.information_gain.camera_height_m = params_.simulator.camera_height_m;
   // The report measures the world's sections; in an open world (the outdoor meadow on a 20 m
   // ground) exploring beyond them would never end, so goals stay within reach of them.
   if (params_.explorer.max_explore_distance_m == 0.0 && !world_.sections.empty()) {
@@ -84,7 +90,7 @@ evaluation::MissionResult MissionRunner::run(
   std::string reason = "max_sim_time";
   std::vector<sim::ColoredMesh> meshes;
   RgbdFrame frame;
-  const double frame_period = 1.0 / params_.camera.rate_hz;
+  const double frame_period = 1.0 / params_.camera.rate_Hz;
   double next_frame_s = simulator_->time();
   double next_progress_s = simulator_->time() + progress_period_s;
   while (simulator_->time() < params_.max_sim_time_s) {

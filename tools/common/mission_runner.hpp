@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/mission_config.hpp"
 #include "haptic_exploration/evaluation/mission_recorder.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
@@ -17,13 +18,6 @@
 #include "haptic_exploration/world/world_description.hpp"
 
 namespace haptic_exploration::tools {
-
-inline sim::RgbdCameraParams officeCamera() {
-  sim::RgbdCameraParams p;
-  p.ambient = 0.85;
-  p.diffuse = 0.15;
-  return p;
-}
 
 struct MissionParams {
   std::string world = "arena_indoor";  ///< world name or YAML path (world::loadWorld)
@@ -34,13 +28,16 @@ struct MissionParams {
   double record_period_s = 1.0;   ///< time series resolution of the report
   /// A section counts as explored when this fraction of its reachable floor was observed.
   double section_explored_fraction = 0.5;
+  /// Simulator (and robot), camera and explorer: the config's (missionParams()), so a mission
+  /// is the one escape_mission.launch runs from the same config/.
   sim::SimulatorParams simulator{};
-  /// The camera of the mission: the sim's D435 under the diffuse light of an office (ambient
-  /// 0.85, directional 0.15), so one material's faces differ by at most ~15% in brightness.
-  sim::RgbdCameraParams camera = officeCamera();
+  sim::RgbdCameraParams camera{};
   ExplorerParams explorer{};
   std::string validate() const;
 };
+
+/// A mission with the simulator, camera and explorer of `config` and the other fields' defaults.
+MissionParams missionParams(const MissionConfig& config);
 
 class MissionRunner {
  public:

@@ -12,6 +12,7 @@
 
 #include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/exploration/exploration_strategy.hpp"
+#include "haptic_exploration/exploration/mission_thresholds.hpp"
 #include "haptic_exploration/exploration/reflexes.hpp"
 #include "haptic_exploration/exploration/terrain_model.hpp"
 #include "haptic_exploration/planning/path_follower.hpp"
@@ -20,6 +21,11 @@
 namespace haptic_exploration {
 
 struct ExplorerParams {
+  /// t_trav, F_trav and I_thr: the one copy. The Explorer sets them in terrain.geometry,
+  /// terrain.haptic, terrain.predictor, strategy and reflexes (withThresholds), so the values
+  /// those components carry are overwritten, and the field list below skips them.
+  MissionThresholds thresholds{};
+  /// Its information_gain is the one the strategy uses too (the Explorer copies it there).
   TerrainModelParams terrain{};
   ExplorationStrategyParams strategy{};
   ReflexParams reflexes{};
@@ -54,22 +60,31 @@ struct ExplorerParams {
   /// [s]; 0 = wait for the blacklist to expire instead.
   double finish_when_only_blacklisted_s = 60.0;
   /// Turn rate while blocked (looking around for a way out) [rad/s]; 0 = stand still.
-  double blocked_turn_rate_rps = 0.3;
+  double blocked_turn_rate_radps = 0.3;
   /// The forward camera sees 87 deg, eq. (8) assumes the robot sees all around a goal: on
   /// arrival at an exploration goal (and at the start) the robot turns a full circle at this
   /// rate [rad/s] before it chooses the next goal; 0 disables the look-around.
-  double look_around_rate_rps = 0.5;
-  /// Empty if valid, else a message naming the first bad field.
+  double look_around_rate_radps = 0.5;
+  /// Empty if valid, else a message naming the first bad field (of the params as the Explorer
+  /// uses them: thresholds and information gain handed to the components).
   std::string validate() const;
 };
 
 /// The config keys of ExplorerParams (common/field_list.hpp).
 template <class V>
 void visitFields(V& v, ExplorerParams& p) {
-  visitNamespace(v, "terrain", p.terrain);
-  visitNamespace(v, "strategy", p.strategy);
-  visitNamespace(v, "reflexes", p.reflexes);
-  visitNamespace(v, "follower", p.follower);
+  visitNamespace(v, "thresholds", p.thresholds);
+  // The components' copies of the thresholds and of the information gain are set from the
+  // one above: they are no keys of their own.
+  SkippingVisitor<V> components(
+      v, {"terrain/geometry/max_step_height_m", "terrain/haptic/traversable_force_N",
+          "terrain/predictor/traversable_force_N", "terrain/predictor/entropy_threshold_nat",
+          "strategy/prediction_entropy_threshold_nat", "strategy/information_gain",
+          "reflexes/traversable_force_N"});
+  visitNamespace(components, "terrain", p.terrain);
+  visitNamespace(components, "strategy", p.strategy);
+  visitNamespace(components, "reflexes", p.reflexes);
+  visitNamespace(components, "follower", p.follower);
   v("replan_period_s", p.replan_period_s);
   v("contact_force_N", p.contact_force_N);
   v("escape_radius_m", p.escape_radius_m);
@@ -78,20 +93,14 @@ void visitFields(V& v, ExplorerParams& p) {
   v("max_explore_distance_m", p.max_explore_distance_m);
   v("max_goal_commitment_s", p.max_goal_commitment_s);
   v("finish_when_only_blacklisted_s", p.finish_when_only_blacklisted_s);
-  v("blocked_turn_rate_rps", p.blocked_turn_rate_rps);
-  v("look_around_rate_rps", p.look_around_rate_rps);
+  v("blocked_turn_rate_radps", p.blocked_turn_rate_radps);
+  v("look_around_rate_radps", p.look_around_rate_radps);
 }
 
-/// The thresholds of Table 3 that can change while a mission runs (dynamic_reconfigure).
-struct ExplorerThresholds {
-  double step_height_m = 0.12;          ///< t_trav of eq. (5-6) [m]
-  double traversable_force_N = 2.0;     ///< F_trav of eq. (2), (4) and reflex 2 [N]
-  double entropy_threshold_nat = 0.26;  ///< I_thr of Alg. 2 / eq. (25) [nat]
-};
-
-/// `params` with t_trav, F_trav and I_thr set in every component that uses them (terrain,
-/// predictor, reflexes, strategy); not validated.
-ExplorerParams withThresholds(ExplorerParams params, const ExplorerThresholds& thresholds);
+/// `params` with `thresholds` stored and set in every component that uses them (terrain
+/// geometry, haptic map and predictor, strategy, reflexes), and terrain.information_gain copied
+/// to the strategy; not validated.
+ExplorerParams withThresholds(ExplorerParams params, const MissionThresholds& thresholds);
 
 /// Whether the sensors still deliver, as the caller judges it (the ROS node watches the arrival
 /// of messages on the wall clock; a simulation that lags must not look like a dead sensor).
@@ -156,8 +165,8 @@ class Explorer {
   /// next update() decides afresh. @throw std::invalid_argument naming the field (nothing
   /// changed) if the values make ExplorerParams invalid, e.g. F_trav <= 0 or not below
   /// terrain.max_training_force_N.
-  void setThresholds(const ExplorerThresholds& thresholds);
-  ExplorerThresholds thresholds() const;
+  void setThresholds(const MissionThresholds& thresholds);
+  const MissionThresholds& thresholds() const { return params_.thresholds; }
 
   /// Tells the facade which sensors deliver (see SensorHealth); both alive at construction.
   /// A bumper dying while pushing or sampling ends that reflex.

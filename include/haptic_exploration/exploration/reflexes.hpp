@@ -24,7 +24,7 @@ struct ReflexParams {
   /// The push stops this long after leaving the obstacle's vicinity [s] (Sec. 5.1: 10 s).
   double push_timeout_s = 10.0;
   /// F_trav: bumper forces above it trigger reflex 2 [N] (Table 3: 2 N).
-  double traversable_force_n = 2.0;
+  double traversable_force_N = 2.0;
   /// Sampling time after the trigger [s] (Sec. 5.1: 2 s).
   double sampling_duration_s = 2.0;
   /// Backward walk after sampling [s] (Sec. 5.1: 8 s).
@@ -46,7 +46,7 @@ template <class V>
 void visitFields(V& v, ReflexParams& p) {
   v("obstacle_approach_distance_m", p.obstacle_approach_distance_m);
   v("push_timeout_s", p.push_timeout_s);
-  v("traversable_force_n", p.traversable_force_n);
+  v("traversable_force_N", p.traversable_force_N);
   v("sampling_duration_s", p.sampling_duration_s);
   v("backoff_duration_s", p.backoff_duration_s);
   v("push_speed_mps", p.push_speed_mps);
@@ -65,7 +65,7 @@ struct ReflexInputs {
   /// +inf (or NaN) when there is none.
   double obstacle_distance_m = std::numeric_limits<double>::infinity();
   /// Calibrated bumper force [N]; NaN when there is no reading this step.
-  double bumper_force_n = 0.0;
+  double bumper_force_N = 0.0;
 };
 
 struct ReflexOutput {
@@ -105,7 +105,7 @@ class Reflexes {
   void holdTimers(double held_s);
   /// Changes F_trav (the sampling trigger) at run time; the current mode and its timers stay.
   /// @throw std::invalid_argument naming the field (nothing changed) unless finite and > 0.
-  void setTraversableForce(double traversable_force_n);
+  void setTraversableForce(double traversable_force_N);
   const ReflexParams& params() const { return params_; }
 
  private:

@@ -13,8 +13,8 @@
 namespace haptic_exploration {
 
 struct PathFollowerParams {
-  double max_linear_mps = 0.1;   ///< forward speed limit [m/s] (a small hexapod walks ~0.1 m/s)
-  double max_angular_rps = 0.5;  ///< yaw-rate limit [rad/s]
+  double max_linear_mps = 0.1;     ///< forward speed limit [m/s] (a small hexapod walks ~0.1 m/s)
+  double max_angular_radps = 0.5;  ///< yaw-rate limit [rad/s]
   /// Heading errors above this turn in place (no forward motion) [rad].
   double turn_in_place_threshold_rad = 0.6;
   /// Distance of the carrot along the path ahead of the robot's projection [m].
@@ -34,7 +34,7 @@ struct PathFollowerParams {
 template <class V>
 void visitFields(V& v, PathFollowerParams& p) {
   v("max_linear_mps", p.max_linear_mps);
-  v("max_angular_rps", p.max_angular_rps);
+  v("max_angular_radps", p.max_angular_radps);
   v("turn_in_place_threshold_rad", p.turn_in_place_threshold_rad);
   v("lookahead_m", p.lookahead_m);
   v("goal_tolerance_m", p.goal_tolerance_m);

@@ -36,7 +36,7 @@ struct RgbdCameraParams {
   /// still drawn (it occludes and has colour), it just gives no depth.
   double min_range_m = 0.2;
   double max_range_m = 4.0;
-  double rate_hz = 5.0;  ///< [Hz] frame rate; the simulator decides when to render
+  double rate_Hz = 5.0;  ///< [Hz] frame rate; the simulator decides when to render
   /// Depth noise: z_noisy = z + N(0, sigma_z^2), sigma_z = depth_noise_coeff_per_m * z^2 [m],
   /// i.i.d. per pixel. Intel's white paper "Tuning depth cameras for best performance"
   /// (Grunnet-Jepsen et al., D400 series) gives the stereo RMS error as z^2 * subpixel / (f_px *
@@ -72,7 +72,7 @@ void visitFields(V& v, RgbdCameraParams& p) {
   v("vertical_fov_deg", p.vertical_fov_deg);
   v("min_range_m", p.min_range_m);
   v("max_range_m", p.max_range_m);
-  v("rate_hz", p.rate_hz);
+  v("rate_Hz", p.rate_Hz);
   v("depth_noise_coeff_per_m", p.depth_noise_coeff_per_m);
   v("near_clip_m", p.near_clip_m);
   v("lighting_enabled", p.lighting_enabled);
@@ -93,8 +93,8 @@ class RgbdCamera {
   /// fx = (width/2) / tan(hfov/2), fy = (height/2) / tan(vfov/2), cx = (width-1)/2,
   /// cy = (height-1)/2: pixel (u, v) is centred at image coordinate (u, v) (ROS/OpenCV).
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
-  /// Time between frames [s] = 1 / rate_hz.
-  double period_s() const { return 1.0 / params_.rate_hz; }
+  /// Time between frames [s] = 1 / rate_Hz.
+  double period_s() const { return 1.0 / params_.rate_Hz; }
 
   /// Renders the scene seen from the optical frame at T_world_optical (REP-103: z forward, x right,
   /// y down). Depth is z (not range along the ray), as RealSense's aligned depth.

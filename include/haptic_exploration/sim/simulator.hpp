@@ -40,8 +40,8 @@ struct SimulatorParams {
   // ---- time ----
   /// Physics step [s]. The cloth forces depend on it; the calibration (tests, docs) is at 1/300 s.
   double physics_step_s = 1.0 / 300.0;
-  double bumper_rate_hz = 300.0;    ///< bumper servo torque sampling rate (paper: 300 Hz)
-  double odometry_rate_hz = 200.0;  ///< T265 pose rate
+  double bumper_rate_Hz = 300.0;    ///< bumper servo torque sampling rate (paper: 300 Hz)
+  double odometry_rate_Hz = 200.0;  ///< T265 pose rate
   double real_time_factor = 0.0;    ///< 0 = as fast as possible; else sim s per wall s
   std::uint32_t seed = 1;           ///< seeds every random source (sensor noise, stalks)
   RobotModel robot_model = RobotModel::kFast;
@@ -63,9 +63,9 @@ struct SimulatorParams {
   /// frequency 2 / tau). It also sets the legs' compliance: a stalled robot stores at most
   /// traction / (m (2 / tau)^2) = 1.1 cm of tracking error, released at once when it backs off.
   double velocity_time_constant_s = 0.08;
-  double max_speed_mps = 0.3;     ///< commands are clamped to this speed
-  double max_yaw_rate_rps = 1.0;  ///< and this yaw rate
-  double gait_cycle_s = 0.8;      ///< tripod gait period (fast model: leg animation)
+  double max_speed_mps = 0.3;       ///< commands are clamped to this speed
+  double max_yaw_rate_radps = 1.0;  ///< and this yaw rate
+  double gait_cycle_s = 0.8;        ///< tripod gait period (fast model: leg animation)
 
   // ---- haptic bumper (parallelogram hinge approximated by one hinge, see simulator.cpp) ----
   /// Hinge-to-plate lever arm [m]: torque = F * arm, so 0.165 m reproduces Table 4's slope
@@ -91,8 +91,8 @@ struct SimulatorParams {
 template <class V>
 void visitFields(V& v, SimulatorParams& p) {
   v("physics_step_s", p.physics_step_s);
-  v("bumper_rate_hz", p.bumper_rate_hz);
-  v("odometry_rate_hz", p.odometry_rate_hz);
+  v("bumper_rate_Hz", p.bumper_rate_Hz);
+  v("odometry_rate_Hz", p.odometry_rate_Hz);
   v("real_time_factor", p.real_time_factor);
   v("seed", p.seed);
   v.enumeration("robot_model", p.robot_model,
@@ -106,7 +106,7 @@ void visitFields(V& v, SimulatorParams& p) {
   v("traction_coefficient", p.traction_coefficient);
   v("velocity_time_constant_s", p.velocity_time_constant_s);
   v("max_speed_mps", p.max_speed_mps);
-  v("max_yaw_rate_rps", p.max_yaw_rate_rps);
+  v("max_yaw_rate_radps", p.max_yaw_rate_radps);
   v("gait_cycle_s", p.gait_cycle_s);
   v("bumper_arm_length_m", p.bumper_arm_length_m);
   v("bumper_kp_Nm_per_rad", p.bumper_kp_Nm_per_rad);
@@ -151,12 +151,12 @@ class Simulator {
   Simulator& operator=(const Simulator&) = delete;
 
   /// Sets the body velocity command (held until the next call). Non-finite values throw
-  /// std::invalid_argument; magnitudes beyond max_speed_mps / max_yaw_rate_rps are clamped.
+  /// std::invalid_argument; magnitudes beyond max_speed_mps / max_yaw_rate_radps are clamped.
   void setCommand(const BaseVelocity& command);
   const BaseVelocity& command() const;
 
   /// Steps physics by duration_s (rounded to whole steps), queues bumper samples at
-  /// bumper_rate_hz and odometry at odometry_rate_hz. With real_time_factor > 0, sleeps to keep
+  /// bumper_rate_Hz and odometry at odometry_rate_Hz. With real_time_factor > 0, sleeps to keep
   /// sim time / wall time at that factor. Throws std::invalid_argument if duration_s < 0.
   void advance(double duration_s);
   double time() const;  ///< sim time [s]
@@ -167,7 +167,7 @@ class Simulator {
 
   Eigen::Isometry3d T_world_base() const;  ///< ground truth
   Eigen::Isometry3d T_world_odom() const;  ///< ground truth: the start pose of base_link
-  /// Latest odometry sample (updated at odometry_rate_hz), with the configured drift.
+  /// Latest odometry sample (updated at odometry_rate_Hz), with the configured drift.
   Eigen::Isometry3d T_odom_base() const;
   Eigen::Isometry3d T_base_camera_optical() const;  ///< fixed mount
   /// Current pose of the bumper plate front face (deflects with the hinge).

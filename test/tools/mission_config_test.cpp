@@ -1,0 +1,129 @@
+// loadMissionConfig: the mission tool reads the nodes' config files as the nodes do.
+#include "common/mission_config.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "haptic_exploration/common/yaml_config.hpp"
+
+namespace haptic_exploration::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh directory per test and process (several checkouts may run their tests at once).
+class ConfigDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("he_config_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+    return (dir_ / name).string();
+  }
+  std::string dir() const { return dir_.string(); }
+  std::string errorOf(const std::string& path) {
+    try {
+      loadMissionConfig(path);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return {};
+  }
+  fs::path dir_;
+};
+
+TEST_F(ConfigDir, ThePackageConfigIsTheSimulatedMission) {
+  std::vector<std::string> warnings;
+  const MissionConfig c =
+      loadMissionConfig(defaultConfigPath(), [&](const std::string& w) { warnings.push_back(w); });
+  EXPECT_EQ(warnings, std::vector<std::string>{});
+  // The office light of config/hexapod_sim.yaml, the one value of both drivers.
+  EXPECT_EQ(c.camera.ambient, 0.85);
+  EXPECT_EQ(c.camera.diffuse, 0.15);
+  // The information gain's camera is the simulated robot's.
+  EXPECT_EQ(c.explorer.terrain.information_gain.camera_height_m, c.simulator.camera_height_m);
+  EXPECT_EQ(c.explorer.thresholds.f_trav_N, 2.0);
+}
+
+TEST_F(ConfigDir, ValuesComeFromTheFilesAndTheThresholdsReachEveryComponent) {
+  write("hexapod_sim.yaml",
+        "map_frame: map\n"  // the node's own key: not the tool's business
+        "sim:\n  max_speed_mps: 0.2\ncamera:\n  ambient: 0.6\n  diffuse: 0.4\n");
+  write("mission_thresholds.yaml", "t_trav_m: 0.1\nf_trav_N: 3.0\ni_thr_nat: 0.3\n");
+  write("explorer.yaml", "tile_size: 8\nexplorer:\n  strategy:\n    cluster_radius_m: 0.8\n");
+  const MissionConfig c = loadMissionConfig(dir());
+  EXPECT_EQ(c.simulator.max_speed_mps, 0.2);
+  EXPECT_EQ(c.camera.ambient, 0.6);
+  EXPECT_EQ(c.explorer.strategy.cluster_radius_m, 0.8);
+  EXPECT_EQ(c.explorer.thresholds.t_trav_m, 0.1);
+  const ExplorerParams used = withThresholds(c.explorer, c.explorer.thresholds);
+  EXPECT_EQ(used.reflexes.traversable_force_N, 3.0);
+  EXPECT_EQ(used.terrain.haptic.traversable_force_N, 3.0);
+  EXPECT_EQ(used.strategy.prediction_entropy_threshold_nat, 0.3);
+}
+
+TEST_F(ConfigDir, TheExplorersReconfigureKeysAreHonoured) {
+  write("mission_thresholds.yaml", "f_trav_N: 3.0\n");
+  write("explorer.yaml", "f_trav_N: 2.5\n");
+  EXPECT_EQ(loadMissionConfig(dir()).explorer.thresholds.f_trav_N, 2.5);
+}
+
+TEST_F(ConfigDir, OneFileHoldsTheFilesUnderTheirNames) {
+  const std::string path = write("mission.yaml",
+                                 "hexapod_sim:\n  camera:\n    ambient: 0.5\n"
+                                 "mission_thresholds:\n  t_trav_m: 0.2\n"
+                                 "explorer:\n  explorer:\n    replan_period_s: 2.0\n");
+  const MissionConfig c = loadMissionConfig(path);
+  EXPECT_EQ(c.camera.ambient, 0.5);
+  EXPECT_EQ(c.explorer.thresholds.t_trav_m, 0.2);
+  EXPECT_EQ(c.explorer.replan_period_s, 2.0);
+}
+
+TEST_F(ConfigDir, AnInvalidValueNamesTheFileAndTheKeyPath) {
+  write("explorer.yaml", "explorer:\n  strategy:\n    cluster_radius_m: far\n");
+  EXPECT_EQ(errorOf(dir()), dir() +
+                                "/explorer.yaml: explorer/strategy/cluster_radius_m: "
+                                "expected a number, got 'far'");
+  write("explorer.yaml", "explorer:\n  replan_period_s: -1\n");
+  EXPECT_NE(errorOf(dir()).find("explorer.yaml: explorer: replan_period_s"), std::string::npos)
+      << errorOf(dir());
+  write("explorer.yaml", "");
+  write("hexapod_sim.yaml", "camera:\n  rate_Hz: .inf\n");
+  EXPECT_EQ(errorOf(dir()),
+            dir() + "/hexapod_sim.yaml: camera/rate_Hz: expected a finite number, got '.inf'");
+  write("hexapod_sim.yaml", "");
+  write("mission_thresholds.yaml", "f_trav_N: 0\n");
+  EXPECT_NE(errorOf(dir()).find("mission_thresholds.yaml: f_trav_N: f_trav_N must be"),
+            std::string::npos)
+      << errorOf(dir());
+  EXPECT_NE(errorOf(dir() + "/none").find("cannot open"), std::string::npos);
+  fs::remove_all(dir_);
+  fs::create_directories(dir_);
+  EXPECT_NE(errorOf(dir()).find("holds none of"), std::string::npos);
+}
+
+TEST_F(ConfigDir, UnknownKeysAreWarnedAboutByName) {
+  write("hexapod_sim.yaml", "sim:\n  max_speed: 0.2\n");
+  write("explorer.yaml", "explorer:\n  thresholds:\n    f_trav_N: 3.0\n");
+  std::vector<std::string> warnings;
+  loadMissionConfig(dir(), [&](const std::string& w) { warnings.push_back(w); });
+  // explorer/thresholds is no key of explorer.yaml: the thresholds have their own file.
+  EXPECT_EQ(warnings, (std::vector<std::string>{
+                          dir() + "/hexapod_sim.yaml: sim/max_speed: unknown key, ignored",
+                          dir() + "/explorer.yaml: explorer/thresholds/f_trav_N: unknown key, "
+                                  "ignored"}));
+}
+
+}  // namespace
+}  // namespace haptic_exploration::tools
