@@ -28,7 +28,7 @@ TEST(ConfigFiles, LoadOntoTheSettingsWithoutUnreadKeysAndEqualTheDefaults) {
     FlatCollector a, b;
     visitFields(a, defaults);
     visitFields(b, loaded);
-    EXPECT_GT(a.fields.size(), 5u);
+    EXPECT_GE(a.fields.size(), 3u);  // mission_thresholds has three
     for (const auto& [key, value] : a.fields) EXPECT_EQ(b.fields[key], value) << key;
     ++checked;
   });
