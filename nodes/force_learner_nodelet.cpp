@@ -7,7 +7,6 @@
 // (~prediction_updates). The training set is rebuilt from the two maps, so saving and reloading
 // the elevation and haptic maps restores the learner too.
 
-#include <nodelet/nodelet.h>
 #include <ros/ros.h>
 
 #include <cmath>
@@ -21,9 +20,8 @@
 
 #include "haptic_exploration/learning/training_set.hpp"
 #include "haptic_exploration/map/geometric_traversability.hpp"
-#include "learning_fields.hpp"
 #include "node_settings.hpp"
-#include "parameters.hpp"
+#include "nodelet_base.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
@@ -91,7 +89,7 @@ class ForceLearnerNode {
     map_sub_ = nh_.subscribe("elevation_mapper/map_updates", 10, &ForceLearnerNode::onMap, this);
     haptic_sub_ =
         nh_.subscribe("haptic_fuser/haptic_updates", 10, &ForceLearnerNode::onHaptic, this);
-    timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_hz),
+    timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
                              [this](const ros::TimerEvent&) { publish(); });
   }
 
@@ -135,7 +133,7 @@ class ForceLearnerNode {
       geometric = geometricLayer(geometry_, min, max);
     }
     const GridLayer<std::uint8_t> depression =
-        depressionLayer(elevation, geometric, config_.max_step_height_m);
+        depressionLayer(elevation, geometric, config_.thresholds.t_trav_m);
     const TrainingMapView view{elevation, color, geometric, depression};
     std::size_t trained = 0;
     try {
@@ -219,24 +217,7 @@ class ForceLearnerNode {
   TimeJumpDetector time_jump_;
 };
 
-class ForceLearner : public nodelet::Nodelet {
- private:
-  void onInit() override {
-    ForceLearnerSettings config;
-    try {
-      ParamReader reader = ParamReader::fromNodeHandle(getPrivateNodeHandle());
-      visitFields(reader, config);
-      reader.warnUnread();
-      requireValid(config, reader.ns());
-      node_ = std::make_unique<ForceLearnerNode>(getNodeHandle(), getPrivateNodeHandle(),
-                                                 std::move(config));
-    } catch (const std::exception& e) {
-      NODELET_FATAL("force_learner refuses to start: %s", e.what());
-      throw;
-    }
-  }
-  std::unique_ptr<ForceLearnerNode> node_;
-};
+class ForceLearner : public SettingsNodelet<ForceLearnerSettings, ForceLearnerNode> {};
 
 }  // namespace haptic_exploration::nodes
 

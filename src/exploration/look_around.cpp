@@ -6,18 +6,18 @@
 
 namespace haptic_exploration::detail {
 
-LookAround::LookAround(double rate_rps) : rate_rps_(rate_rps) {
-  if (!std::isfinite(rate_rps) || rate_rps < 0.0) {
-    throw std::invalid_argument("LookAround: rate_rps must be finite and >= 0, got " +
-                                std::to_string(rate_rps));
+LookAround::LookAround(double rate_radps) : rate_radps_(rate_radps) {
+  if (!std::isfinite(rate_radps) || rate_radps < 0.0) {
+    throw std::invalid_argument("LookAround: rate_radps must be finite and >= 0, got " +
+                                std::to_string(rate_radps));
   }
 }
 
 bool LookAround::start(double now_s, std::optional<CellIndex> visited_goal) {
-  if (rate_rps_ <= 0.0) return false;
+  if (rate_radps_ <= 0.0) return false;
   active_ = true;
   goal_ = visited_goal;
-  end_s_ = now_s + 2.0 * M_PI / rate_rps_;
+  end_s_ = now_s + 2.0 * M_PI / rate_radps_;
   return true;
 }
 

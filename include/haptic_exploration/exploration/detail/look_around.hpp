@@ -1,5 +1,5 @@
 #pragma once
-// The Explorer's look-around (ExplorerParams::look_around_rate_rps): the forward camera sees
+// The Explorer's look-around (ExplorerParams::look_around_rate_radps): the forward camera sees
 // 87 deg while eq. (8) assumes the robot sees all around a goal, so at the start and on reaching
 // an exploration goal the robot turns one full circle on the spot before it chooses again. A
 // part of the Explorer facade, not a stable API.
@@ -20,9 +20,9 @@ class LookAround {
     std::optional<CellIndex> visited_goal;
   };
 
-  /// `rate_rps` [rad/s]: a full circle takes 2 pi / rate_rps; 0 disables the look-around.
-  /// @throw std::invalid_argument if rate_rps is negative or not finite.
-  explicit LookAround(double rate_rps = 0.0);
+  /// `rate_radps` [rad/s]: a full circle takes 2 pi / rate_radps; 0 disables the look-around.
+  /// @throw std::invalid_argument if rate_radps is negative or not finite.
+  explicit LookAround(double rate_radps = 0.0);
 
   /// Starts a full turn at now_s (a turn under way starts over). `visited_goal`: the goal just
   /// reached, reported when the turn ends. Returns false and changes nothing when disabled.
@@ -37,12 +37,12 @@ class LookAround {
   void cancel();
 
   bool active() const { return active_; }
-  double rateRps() const { return rate_rps_; }
+  double rateRps() const { return rate_radps_; }
   /// When the turn under way ends [s].
   double endS() const { return end_s_; }
 
  private:
-  double rate_rps_ = 0.0;
+  double rate_radps_ = 0.0;
   bool active_ = false;
   std::optional<CellIndex> goal_;
   double end_s_ = 0.0;
