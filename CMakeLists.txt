@@ -119,6 +119,9 @@ endif()
 add_library(haptic_exploration_core
     src/version.cpp
     src/map/elevation_map.cpp
+    src/map/elevation_map_carving.cpp
+    src/map/elevation_map_fusion.cpp
+    src/map/elevation_map_io.cpp
     src/map/geometric_traversability.cpp
     src/map/obstacle_distance.cpp
     src/haptic/bumper_calibration.cpp
