@@ -254,7 +254,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
               test/common/version_test.cpp
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(map
-      SOURCES test/map/elevation_map_test.cpp test/map/geometric_traversability_test.cpp
+      SOURCES test/map/elevation_map_test.cpp test/map/elevation_map_fusion_test.cpp
+              test/map/geometric_traversability_test.cpp
               test/map/obstacle_distance_test.cpp test/map/quadtree_test.cpp
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   haptic_exploration_unit_test(haptic

@@ -219,7 +219,11 @@ class ElevationMap {
   bool has_epoch_ = false;
   std::size_t clouds_integrated_ = 0;
   std::unique_ptr<Carver> carver_;
-  std::vector<float> top_scratch_;  // per-cell highest z of the cloud being integrated
+  // integrate's per-cloud buffers, kept to avoid allocating per cloud: the per-cell highest z
+  // and the per-point window keys and values (height, sigma, 1 / sigma^2).
+  std::vector<float> top_scratch_;
+  std::vector<std::int32_t> key_scratch_;
+  std::vector<float> value_scratch_;
 };
 
 }  // namespace haptic_exploration
