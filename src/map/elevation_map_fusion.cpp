@@ -114,14 +114,15 @@ inline void classifyBlock(const float* __restrict p, Eigen::Index i0, int m,
     const std::int32_t lx = floorToInt(sx) - k.ox, ly = floorToInt(sy) - k.oy;
     const std::int32_t in_window = mask(static_cast<std::uint32_t>(lx) < k.side) &
                                    mask(static_cast<std::uint32_t>(ly) < k.side);
-    const std::int32_t key = (ly << k.stride_log2) + lx;
+    // Unsigned: a point outside the window may have a negative lx or ly (wraps, then masked).
+    const std::uint32_t key =
+        (static_cast<std::uint32_t>(ly) << k.stride_log2) + static_cast<std::uint32_t>(lx);
     // Not in range: kNoReturn or kOutOfRange; in range: kOutOfRange or kOutsideWindow.
-    const std::int32_t code_offset =
-        (in_range & (static_cast<std::int32_t>(kOutOfRange) + (in_index & 1))) |
-        (~in_range & (finite & static_cast<std::int32_t>(kOutOfRange)));
-    const std::int32_t code = static_cast<std::int32_t>(k.window) + code_offset;
-    const std::int32_t ok = in_range & in_index & in_window;
-    key_out[j] = static_cast<std::uint32_t>((key & ok) | (code & ~ok));
+    const auto u = [](std::int32_t m) { return static_cast<std::uint32_t>(m); };
+    const std::uint32_t code = k.window + ((u(in_range) & (kOutOfRange + (u(in_index) & 1u))) |
+                                           (~u(in_range) & (u(finite) & kOutOfRange)));
+    const std::uint32_t ok = u(in_range & in_index & in_window);
+    key_out[j] = (key & ok) | (code & ~ok);
   }
 }
 
