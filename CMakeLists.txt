@@ -122,6 +122,9 @@ add_library(haptic_exploration_core
     src/common/atomic_file.cpp
     src/common/yaml_config.cpp
     src/map/elevation_map.cpp
+    src/map/elevation_map_carving.cpp
+    src/map/elevation_map_fusion.cpp
+    src/map/elevation_map_io.cpp
     src/map/geometric_traversability.cpp
     src/map/obstacle_distance.cpp
     src/haptic/bumper_calibration.cpp
@@ -272,7 +275,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
               test/common/yaml_config_test.cpp
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(map
-      SOURCES test/map/elevation_map_test.cpp test/map/geometric_traversability_test.cpp
+      SOURCES test/map/elevation_map_test.cpp test/map/elevation_map_fusion_test.cpp
+              test/map/geometric_traversability_test.cpp
               test/map/obstacle_distance_test.cpp test/map/quadtree_test.cpp
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   haptic_exploration_unit_test(haptic
