@@ -297,6 +297,44 @@ TEST(PlanPath, DetourOutsideTheFirstWindowIsStillOptimal) {
   EXPECT_NEAR(r.cost, 2.0 * (196.0 + 4.0 * kSqrt2) + 2.0, 1e-9);
 }
 
+// The functors are asked lazily, a tile of cells at a time: a short query on a large window asks
+// about the cells near its path, not about the whole window, and so does a second query on the
+// same workspace (the generation stamps, not a clearing pass, forget the first one).
+TEST(PlanPath, AShortQueryOnALargeWindowAsksOnlyAboutCellsNearIt) {
+  long calls = 0;
+  const auto open = [&](CellIndex) {
+    ++calls;
+    return true;
+  };
+  const auto zero = [](CellIndex) { return 0.0; };
+  const SearchWindow window{{0, 0}, 2000, 2000};
+  GridAStar astar;
+  for (const CellIndex start : {CellIndex{1000, 1000}, CellIndex{10, 1990}}) {
+    calls = 0;
+    const CellIndex goal{start.x + 6, start.y - 3};
+    const PlanResult r = astar.plan(start, goal, 1.0, open, zero, window);
+    ASSERT_EQ(r.status, PlanStatus::kOk);
+    EXPECT_NEAR(r.cost, 3.0 + 3.0 * kSqrt2, 1e-12);
+    EXPECT_LT(calls, 2000) << "of " << window.cellCount() << " cells in the window";
+  }
+}
+
+// The unbounded overload grows its window around a wall; each window is searched lazily, so the
+// cells asked about stay near the cells the searches reach, far below the windows' area.
+TEST(PlanPath, WindowGrowthAsksOnlyAboutCellsTheSearchesReach) {
+  long calls = 0;
+  const auto passable = [&](CellIndex c) {
+    ++calls;
+    return !(c.x == 5 && std::abs(c.y) < 200) && std::abs(c.y) <= 210 && std::abs(c.x) <= 20;
+  };
+  const auto zero = [](CellIndex) { return 0.0; };
+  const PlanResult r = planPath({0, 0}, {10, 0}, 1.0, passable, zero);
+  ASSERT_EQ(r.status, PlanStatus::kOk);
+  EXPECT_NEAR(r.cost, 2.0 * (196.0 + 4.0 * kSqrt2) + 2.0, 1e-9);
+  // The corridor holds 41 x 421 cells; the last window is about 490 x 490.
+  EXPECT_LT(calls, 4 * 41 * 421);
+}
+
 TEST(PlanPath, InfinitePenaltyActsAsBlockedAndNegativePenaltyThrows) {
   const auto corridor = [](CellIndex c) { return c.y >= 0 && c.y <= 1 && c.x >= 0 && c.x <= 4; };
   const auto wall = [](CellIndex c) {

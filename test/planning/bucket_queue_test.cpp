@@ -161,6 +161,48 @@ TEST(BucketQueue, MaxWidthCapsTheBuckets) {
 
 // Keys of 1e19 bucket widths and more have no bucket index: they must still pop in key order
 // (Dijkstra closes a cell on its first pop), after every ordinary key.
+// Widening on overflow: a key beyond the window doubles the width (never past max_width), and
+// every pop still comes from the lowest occupied bucket at the width of the moment.
+TEST(BucketQueue, WideningOnOverflowKeepsTheBucketOrder) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  struct Pushed {
+    double key;
+    int id;
+  };
+  BucketQueue<Pushed> queue;
+  queue.reset(0.01, 0.05, true);
+  const double first_width = queue.bucketWidth();
+  std::vector<Pushed> reference;
+  queue.push(1.0, {1.0, 0});
+  reference.push_back({1.0, 0});
+  int next_id = 1;
+  while (!queue.empty()) {
+    const Pushed popped = queue.pop();
+    const double width = queue.bucketWidth();
+    ASSERT_LE(width, 0.05);
+    const auto bucket = [&](double key) { return static_cast<long long>(std::floor(key / width)); };
+    long long lowest = std::numeric_limits<long long>::max();
+    for (const Pushed& e : reference) lowest = std::min(lowest, bucket(e.key));
+    ASSERT_EQ(bucket(popped.key), lowest) << "popped out of bucket order at width " << width;
+    reference.erase(std::find_if(reference.begin(), reference.end(),
+                                 [&](const Pushed& e) { return e.id == popped.id; }));
+    if (next_id < 3000) {
+      for (int k = 0; k < 2; ++k) {
+        // Mostly short steps, now and then one far beyond the first window (or any window).
+        const double r = u(rng);
+        const double pushed = popped.key + (r < 0.9    ? 0.01 * u(rng)
+                                            : r < 0.99 ? 5.0 * u(rng)
+                                                       : 1e3);
+        queue.push(pushed, {pushed, next_id});
+        reference.push_back({pushed, next_id++});
+      }
+    }
+  }
+  EXPECT_GT(queue.bucketWidth(), first_width);
+  EXPECT_LE(queue.bucketWidth(), 0.05);
+}
+
 TEST(BucketQueue, KeysBeyondAnyBucketIndexPopInKeyOrder) {
   BucketQueue<int> queue;
   queue.reset(1.0, 1.0);  // 1/248 wide buckets

@@ -2,16 +2,20 @@
 // Optimal 8-connected grid A* for the path cost of eq. (20)-(21).
 //
 // The search runs on a bounded rectangular window of cells (SearchWindow). Inside the window all
-// per-cell state lives in flat arrays indexed by the cell offset (no hash maps, no per-node
-// allocation); a GridAStar object keeps those arrays between calls, so repeated planning only
-// allocates when the window grows. The functors are asked once per window cell, in one sequential
-// sweep before the search.
+// per-cell state lives in one flat array indexed by the cell offset (no hash maps, no per-node
+// allocation); a GridAStar object keeps that array between calls, so repeated planning only
+// allocates when the window grows. The functors are asked lazily: the cells are evaluated
+// (passable, then the penalty of the passable ones) in tiles of 32 x 4, the first time an expanded
+// cell's neighbourhood reaches into a tile, and a generation stamp per tile tells evaluated tiles
+// from those of an earlier search, so nothing is cleared between searches. A query therefore
+// costs what it touches (plus a rim of at most one tile), not the size of its window.
 //
 // The search pops cells in bucket order (BucketQueue: buckets in key order, each in push order)
 // and stays exact by re-expanding a cell that improves after its expansion and by emptying the
-// goal's bucket before it stops; see the loop for the details that make it fast (move bits from
-// the sweep, branch-free relaxation, prefetching the cell a few pops ahead, parents in spare bits
-// of the move byte).
+// goal's bucket before it stops; see the loop for the details that make it fast (branch-free
+// relaxation, prefetching the cell a few pops ahead, the parent move in the cell's record).
+// The heuristic is the plain octile distance: a tighter one (least penalty times the step count)
+// would need the least penalty of the whole window, i.e. a sweep of it.
 //
 // The overload without a window handles any CellIndex coordinates (but the int range's two
 // extreme values, which leave no room for a padding ring) on an unbounded grid by
@@ -21,7 +25,8 @@
 // outside was touched, it doubles the margin. The growth stops at AStarLimits::max_window_cells,
 // so the search never hangs on an unbounded passable grid: at the cap it answers kNoPath (no path
 // inside the largest window) or returns the cheapest path inside that window (optimal among
-// paths that stay inside it).
+// paths that stay inside it). Each window is searched lazily too, so a growth costs the cells
+// the larger search touches, not the larger window.
 
 #include <algorithm>
 #include <cmath>
@@ -110,7 +115,8 @@ class GridAStar {
   ///        blocked (also as a side cell of a diagonal step).
   /// @throw std::invalid_argument if resolution_m is not finite and > 0, the window is larger
   ///        than 65534 cells on a side or touches the ends of the int range (its padding ring
-  ///        needs one more cell), or penalty returns NaN or a negative value.
+  ///        needs one more cell), or penalty returns NaN or a negative value for a cell the
+  ///        search evaluates (the functors are asked only about cells next to expanded ones).
   template <class Passable, class Penalty>
   PlanResult plan(CellIndex start, CellIndex goal, double resolution_m, Passable&& passable,
                   Penalty&& penalty, const SearchWindow& window);
@@ -140,34 +146,35 @@ class GridAStar {
     int w, h, ox, oy;
     std::size_t wp, n;
   };
-  // The window's entry costs and flags, asked of the functors in one sweep (see sweep()).
-  struct PenaltyRange {
-    double least;  // over the window's passable cells: every step pays at least this
-    double most;   // ... and at most this, +inf aside (bounds the queue's key span)
-  };
-  template <class Passable, class Penalty>
-  PenaltyRange sweep(const SearchWindow& window, Passable& passable, Penalty& penalty);
 
-  // Cell flags written by the sweep and turned into move bits by computeMoves.
-  static constexpr std::uint8_t kPassable = 1;   // may be a side cell of a diagonal step
-  static constexpr std::uint8_t kEnterable = 2;  // passable, inside the window, finite penalty
-  static constexpr std::uint8_t kOutside = 4;    // passable, outside the window
-  // Move bits of a cell after computeMoves: bits 0-3 the diagonals NE, NW, SE, SW are legal
-  // (target enterable, both side cells passable: no corner cutting), and:
-  static constexpr std::uint8_t kTouchesOutside = 0x10;  // a legal move leaves the window
-  // During the search, bits 5-7 hold the move that last improved the cell (its parent). A walk
-  // back by costs alone fails once g + resolution_m == g in double (costs >= 2^53 cells).
+  // Cell flags, written when the cell is evaluated; bits 5-7 hold the move that last improved
+  // the cell (its parent; a walk back by costs alone fails once g + resolution_m == g in double).
+  static constexpr std::uint8_t kPassable = 1;  // may be a side cell of a diagonal step
+  static constexpr std::uint8_t kOutside = 2;   // passable, in the ring outside the window
+  static constexpr std::uint8_t kBorder = 4;    // inside the window, on its first or last row/col
   static constexpr int kParentShift = 5;
-  static constexpr std::uint8_t kParentBits = 0xE0;
-  void computeMoves(int w, int h);
+
+  // Cells are evaluated a tile at a time, the first time the search reaches next to the tile:
+  // the functors are then asked in a short sequential sweep, and an expansion checks the stamps
+  // of the (at most four) tiles its neighbourhood spans instead of one stamp per neighbour.
+  // 32 x 4: the sweep of a tile reads 32 cells in a row (which streams better than 8 x 8, measured
+  // 5-10 % faster on the 1000 x 1000 benchmark grid) and a rim of 4 rows beyond what is searched.
+  static constexpr int kTileShiftX = 5;
+  static constexpr int kTileShiftY = 2;
+  static constexpr int kTileW = 1 << kTileShiftX;
+  static constexpr int kTileH = 1 << kTileShiftY;
+  template <class Passable, class Penalty>
+  void evaluateTile(std::size_t tile, const Padded& pad, Passable& passable, Penalty& penalty);
 
   struct Cell {
     double g;      // best path cost found so far
     double enter;  // penalty of entering; +inf if the cell cannot be entered
   };
-  std::vector<Cell> cells_;            // one record per padded cell (4 to a cache line)
-  std::vector<std::uint8_t> moves_;    // flags, then move bits, per padded cell
-  std::vector<std::uint8_t> scratch_;  // two rows of flags for computeMoves
+  std::vector<Cell> cells_;                // one record per padded cell (4 to a cache line)
+  std::vector<std::uint8_t> flags_;        // flags and parent move per padded cell
+  std::vector<std::uint32_t> tile_stamp_;  // generation_ of the search that evaluated the tile
+  std::uint32_t generation_ = 0;           // stamp of the current search
+  std::size_t tiles_per_row_ = 0;
   struct Queued {
     double g;          // the cell's cost when pushed: the entry is stale once the cell's is lower
     std::uint32_t xy;  // local x | local y << 16 (window sides <= 65534)
@@ -319,67 +326,54 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
 }
 
 template <class Passable, class Penalty>
-GridAStar::PenaltyRange GridAStar::sweep(const SearchWindow& window, Passable& passable,
-                                         Penalty& penalty) {
-  // Padded layout: one ring of cells just outside the window removes all bounds checks. The
-  // entry cost of every cell is asked of the functors once, up front, in one sequential sweep
-  // (the search touches nearly all of them anyway when penalties weaken the heuristic, and the
-  // hot loop then reads one array instead of calling two functors). The sweep also leaves one
-  // byte of flags per cell, which computeMoves turns into its legal moves, so no expansion
-  // tests side cells.
-  const Padded pad(window);
-  const int w = pad.w, h = pad.h, ox = pad.ox, oy = pad.oy;
-  const std::size_t wp = pad.wp, n = pad.n;
+void GridAStar::evaluateTile(std::size_t tile, const Padded& pad, Passable& passable,
+                             Penalty& penalty) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  cells_.resize(n);
-  moves_.resize(n);
-  PenaltyRange range{kInf, 0.0};
-  const auto ringCell = [&](int lx, int ly) {
-    const bool outside_passable = passable(CellIndex{ox + lx, oy + ly});
-    return std::pair<Cell, std::uint8_t>{
-        Cell{kInf, kInf}, outside_passable ? std::uint8_t(kPassable | kOutside) : std::uint8_t(0)};
-  };
-  for (int ly = -1; ly <= h; ++ly) {
-    const std::size_t row = (static_cast<std::size_t>(ly) + 1) * wp;
+  tile_stamp_[tile] = generation_;
+  const int px0 = static_cast<int>(tile % tiles_per_row_) * kTileW;
+  const int py0 = static_cast<int>(tile / tiles_per_row_) * kTileH;
+  const int wp = static_cast<int>(pad.wp);
+  const int hp = pad.h + 2;
+  const int px1 = std::min(px0 + kTileW, wp);
+  const int py1 = std::min(py0 + kTileH, hp);
+  for (int py = py0; py < py1; ++py) {
+    const int ly = py - 1;
+    const std::size_t row = static_cast<std::size_t>(py) * pad.wp;
     Cell* const cell_row = cells_.data() + row;
-    std::uint8_t* const flag_row = moves_.data() + row;
-    if (ly < 0 || ly >= h) {
-      for (int lx = -1; lx <= w; ++lx) {
-        std::tie(cell_row[lx + 1], flag_row[lx + 1]) = ringCell(lx, ly);
-      }
-      continue;
+    std::uint8_t* const flag_row = flags_.data() + row;
+    const bool ring_row = ly < 0 || ly >= pad.h;
+    // Two passes: which cells are passable (one bit each, no branch), then the penalty of each
+    // passable cell found from the bits. On clutter a branch per cell would mispredict at every
+    // fifth cell.
+    std::uint64_t open = 0;
+    for (int px = px0; px < px1; ++px) {
+      open |= static_cast<std::uint64_t>(passable(CellIndex{pad.ox + px - 1, pad.oy + ly}) ? 1 : 0)
+              << (px - px0);
+      cell_row[px] = Cell{kInf, kInf};
+      flag_row[px] = 0;
     }
-    std::tie(cell_row[0], flag_row[0]) = ringCell(-1, ly);
-    std::tie(cell_row[wp - 1], flag_row[wp - 1]) = ringCell(w, ly);
-    // Two passes per row: which cells are passable (one bit each, no branch), then the penalty
-    // of each passable cell found from the bits. On clutter a branch per cell would mispredict
-    // at every fifth cell.
-    for (int x0 = 0; x0 < w; x0 += 64) {
-      const int chunk = std::min(64, w - x0);
-      std::uint64_t open = 0;
-      for (int i = 0; i < chunk; ++i) {
-        open |= static_cast<std::uint64_t>(passable(CellIndex{ox + x0 + i, oy + ly}) ? 1 : 0) << i;
-        cell_row[x0 + i + 1] = Cell{kInf, kInf};
-        flag_row[x0 + i + 1] = 0;
+    for (; open != 0; open &= open - 1) {
+      const int px = px0 + __builtin_ctzll(open);
+      const int lx = px - 1;
+      if (ring_row || lx < 0 || lx >= pad.w) {
+        // The ring: never entered, but a passable ring cell is a side cell of a diagonal step
+        // and tells the unbounded overload that a path may leave the window.
+        flag_row[px] = kPassable | kOutside;
+        continue;
       }
-      for (; open != 0; open &= open - 1) {
-        const int lx = x0 + __builtin_ctzll(open);
-        const CellIndex c{ox + lx, oy + ly};
-        const double e = penalty(c);
-        if (!(e >= 0.0)) {
-          throw std::invalid_argument("planPath: penalty must be >= 0 and not NaN, got " +
-                                      std::to_string(e) + " at cell (" + std::to_string(c.x) +
-                                      ", " + std::to_string(c.y) + ")");
-        }
-        range.least = std::min(range.least, e);
-        if (e == kInf) continue;  // blocked, also as a side cell
-        range.most = std::max(range.most, e);
-        cell_row[lx + 1].enter = e;
-        flag_row[lx + 1] = kPassable | kEnterable;
+      const CellIndex c{pad.ox + lx, pad.oy + ly};
+      const double e = penalty(c);
+      if (!(e >= 0.0)) {
+        throw std::invalid_argument("planPath: penalty must be >= 0 and not NaN, got " +
+                                    std::to_string(e) + " at cell (" + std::to_string(c.x) + ", " +
+                                    std::to_string(c.y) + ")");
       }
+      if (e == kInf) continue;  // blocked, also as a side cell
+      cell_row[px].enter = e;
+      const bool border = lx == 0 || ly == 0 || lx == pad.w - 1 || ly == pad.h - 1;
+      flag_row[px] = border ? kPassable | kBorder : kPassable;
     }
   }
-  return range;
 }
 
 template <class Passable, class Penalty>
@@ -402,13 +396,31 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     return result;
   }
 
+  // Padded layout: one ring of cells just outside the window removes all bounds checks. The
+  // array only grows; cells of earlier searches carry older stamps and count as unevaluated.
   const Padded pad(window);
-  const int w = pad.w, h = pad.h, ox = pad.ox, oy = pad.oy;
+  const int ox = pad.ox, oy = pad.oy;
   const std::size_t wp = pad.wp, n = pad.n;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const PenaltyRange penalties = sweep(window, passable, penalty);
-  const double least_penalty = penalties.least;
-  const double most_penalty = penalties.most;
+  if (cells_.size() < n) {
+    cells_.resize(n);
+    flags_.resize(n);
+  }
+  tiles_per_row_ = (wp + kTileW - 1) / kTileW;
+  const std::size_t tile_rows = (static_cast<std::size_t>(pad.h) + 2 + kTileH - 1) / kTileH;
+  if (tile_stamp_.size() < tiles_per_row_ * tile_rows) {
+    tile_stamp_.resize(tiles_per_row_ * tile_rows, 0);
+  }
+  if (++generation_ == 0) {  // the stamps wrapped: forget them all once
+    std::fill(tile_stamp_.begin(), tile_stamp_.end(), 0u);
+    generation_ = 1;
+  }
+  const std::uint32_t gen = generation_;
+  const std::size_t tpr = tiles_per_row_;
+  std::uint32_t* const tile_stamp = tile_stamp_.data();
+  // The tile of padded cell (px, py).
+  const auto tileOf = [tpr](unsigned px, unsigned py) {
+    return (py >> kTileShiftY) * tpr + (px >> kTileShiftX);
+  };
 
   const auto index = [wp](int lx, int ly) {
     return (static_cast<std::size_t>(ly) + 1) * wp + static_cast<std::size_t>(lx) + 1;
@@ -417,22 +429,15 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const double diag_extra = (std::sqrt(2.0) - 1.0) * resolution_m;
   const int gx = goal.x - ox;
   const int gy = goal.y - oy;
-  // Octile distance plus the least entry penalty times the fewest steps (the Chebyshev
-  // distance): still admissible and consistent (one step changes the step count by at most one
-  // and pays at least least_penalty), and tighter when, as in clutter, no cell is free of the
-  // obstacle-distance penalty.
-  const double step_penalty = std::isfinite(least_penalty) ? least_penalty : 0.0;
-  const double straight = resolution_m + step_penalty;
-  // A push after popping f(a) has f(b) <= f(a) + c(a, b) + (h(a) - h(b)): at most the dearest
-  // edge plus the largest heuristic step.
   // Buckets are at most one straight step wide: within a bucket cells pop in push order, and a
   // wide bucket (one dear cell inflates the span) would turn the search into a label-correcting
-  // one that re-expands many cells.
-  queue_.reset(std::min(diag + most_penalty + straight + diag_extra, 1e300), resolution_m);
+  // one that re-expands many cells. The span starts at what free cells need (the dearest edge
+  // plus the largest heuristic step, no penalty) and widens when a penalty pushes a key beyond.
+  queue_.reset(diag + resolution_m + diag_extra, resolution_m, true);
   const auto heuristic = [&](std::uint32_t xy) {
     const int dx = std::abs(static_cast<int>(xy & 0xFFFFu) - gx);
     const int dy = std::abs(static_cast<int>(xy >> 16) - gy);
-    return straight * std::max(dx, dy) + diag_extra * std::min(dx, dy);
+    return resolution_m * std::max(dx, dy) + diag_extra * std::min(dx, dy);
   };
   const auto pack = [](int lx, int ly) {
     return static_cast<std::uint32_t>(lx) | (static_cast<std::uint32_t>(ly) << 16);
@@ -442,28 +447,35 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   };
 
   // Moves: 0 E, 1 W, 2 N(+y), 3 S(-y), 4 NE, 5 NW, 6 SE, 7 SW.
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
   const std::ptrdiff_t sw = static_cast<std::ptrdiff_t>(wp);
   const std::ptrdiff_t step[8] = {1, -1, sw, -sw, sw + 1, sw - 1, -sw + 1, -sw - 1};
   // The packed coordinates change by this much per move (x in the low 16 bits, wrapping).
   static constexpr std::uint32_t kPackedStep[8] = {1u,       0xFFFFFFFFu, 0x10000u,    0xFFFF0000u,
                                                    0x10001u, 0x0FFFFu,    0xFFFF0001u, 0xFFFEFFFFu};
-  static constexpr double kIllegal[2] = {kInf, 0.0};  // added to the cost of an illegal diagonal
+  static constexpr double kIllegal[2] = {std::numeric_limits<double>::infinity(),
+                                         0.0};  // added to an illegal diagonal's cost
 
   const std::size_t sp = index(start.x - ox, start.y - oy);
   const std::size_t gp = index(gx, gy);
-  moves_[sp] |= kEnterable;  // even with an infinite penalty: its own moves are needed
-  computeMoves(w, h);
-  cells_[sp].g = 0.0;
+  Cell* const cell = cells_.data();
+  std::uint8_t* const flags = flags_.data();
+  // The start is evaluated like any cell (with an infinite penalty it is no side cell), but it
+  // is expanded whatever its penalty: its own moves are needed.
+  evaluateTile(
+      tileOf(static_cast<unsigned>(start.x - ox + 1), static_cast<unsigned>(start.y - oy + 1)), pad,
+      passable, penalty);
+  cell[sp].g = 0.0;
   const std::uint32_t start_xy = pack(start.x - ox, start.y - oy);
   queue_.push(heuristic(start_xy), Queued{0.0, start_xy});
-  Cell* const cell = cells_.data();
-  std::uint8_t* const moves = moves_.data();
   bool found = false;
   while (!queue_.empty() && !(found && !queue_.currentBucketHasMore())) {
     const Queued popped = queue_.pop();
     const std::uint32_t xy = popped.xy;
     const std::size_t p = unpack(xy);
-    const double g = cell[p].g;
+    Cell* const here = cell + p;
+    const double g = here->g;
     if (popped.g > g) continue;  // stale: the cell was reached more cheaply after this push
     if (p == gp) {
       // The goal's bucket pops in push order, so its other entries may still lower the goal's
@@ -484,25 +496,48 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
       __builtin_prefetch(c + sw - 1);
       __builtin_prefetch(c + sw + 1);
     }
-    const unsigned bits = moves[p];
-    touched_outside = touched_outside || (bits & kTouchesOutside) != 0;
+    // Tiles met for the first time are evaluated now. The neighbourhood (padded x +- 1, y +- 1)
+    // spans at most four tiles, those of its corners; inside the searched region all of them are
+    // evaluated, and this is one well-predicted branch.
+    {
+      const unsigned px = (xy & 0xFFFFu) + 1u, py = (xy >> 16) + 1u;
+      const std::size_t t[4] = {tileOf(px - 1, py - 1), tileOf(px + 1, py - 1),
+                                tileOf(px - 1, py + 1), tileOf(px + 1, py + 1)};
+      if ((tile_stamp[t[0]] != gen) | (tile_stamp[t[1]] != gen) | (tile_stamp[t[2]] != gen) |
+          (tile_stamp[t[3]] != gen)) {
+        for (const std::size_t tile : t) {
+          if (tile_stamp[tile] != gen) evaluateTile(tile, pad, passable, penalty);
+        }
+      }
+    }
+    Cell* const up = here + sw;
+    Cell* const down = here - sw;
+    const std::uint8_t* const f = flags + p;
+    // No corner cutting: a diagonal needs both side cells passable.
+    const unsigned side_e = f[1] & kPassable, side_w = f[-1] & kPassable;
+    const unsigned side_n = f[sw] & kPassable, side_s = f[-sw] & kPassable;
+    if ((f[0] & kBorder) != 0 && !touched_outside) {
+      // A legal move into a passable ring cell: a path may leave the window here.
+      const auto out = [](std::uint8_t c) { return (c & kOutside) != 0; };
+      touched_outside =
+          out(f[1]) || out(f[-1]) || out(f[sw]) || out(f[-sw]) ||
+          (out(f[sw + 1]) && side_e && side_n) || (out(f[sw - 1]) && side_w && side_n) ||
+          (out(f[-sw + 1]) && side_e && side_s) || (out(f[-sw - 1]) && side_w && side_s);
+    }
     // All eight neighbours are relaxed without branches (the padding makes reading them safe):
     // whether a neighbour improves is a coin toss on a cluttered grid, which a branch predictor
     // loses. A cell that cannot be entered has enter = +inf and never improves; an illegal
     // diagonal adds +inf.
     const double g_straight = g + resolution_m;
     const double g_diagonal = g + diag;
-    Cell* const here = cell + p;
-    Cell* const up = here + sw;
-    Cell* const down = here - sw;
     const double candidate[8] = {g_straight + here[1].enter,
                                  g_straight + here[-1].enter,
                                  g_straight + up[0].enter,
                                  g_straight + down[0].enter,
-                                 g_diagonal + up[1].enter + kIllegal[bits & 1u],
-                                 g_diagonal + up[-1].enter + kIllegal[(bits >> 1) & 1u],
-                                 g_diagonal + down[1].enter + kIllegal[(bits >> 2) & 1u],
-                                 g_diagonal + down[-1].enter + kIllegal[(bits >> 3) & 1u]};
+                                 g_diagonal + up[1].enter + kIllegal[side_e & side_n],
+                                 g_diagonal + up[-1].enter + kIllegal[side_w & side_n],
+                                 g_diagonal + down[1].enter + kIllegal[side_e & side_s],
+                                 g_diagonal + down[-1].enter + kIllegal[side_w & side_s]};
     unsigned improved = 0;
     for (int d = 0; d < 8; ++d) {
       Cell& q = here[step[d]];
@@ -514,8 +549,9 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
       const std::uint32_t nxy = xy + kPackedStep[d];
       const double ng = here[step[d]].g;
       queue_.push(ng + heuristic(nxy), Queued{ng, nxy});
-      std::uint8_t& bits_q = moves[p + static_cast<std::size_t>(step[d])];
-      bits_q = static_cast<std::uint8_t>((bits_q & ~kParentBits) | (d << kParentShift));
+      std::uint8_t& bits_q = flags[p + static_cast<std::size_t>(step[d])];
+      bits_q =
+          static_cast<std::uint8_t>((bits_q & ((1u << kParentShift) - 1u)) | (d << kParentShift));
     }
   }
   if (!found) {
@@ -523,10 +559,9 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     return result;
   }
   result.status = PlanStatus::kOk;
-  result.cost = cells_[gp].g;
-  // Walk back along the moves that last improved each cell.
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+  result.cost = cell[gp].g;
+  // Walk back along the moves that last improved each cell. A walk back by costs alone fails
+  // once g + resolution_m == g in double (costs >= 2^53 cells).
   int cx = gx;
   int cy = gy;
   std::size_t cp = gp;
@@ -538,7 +573,7 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
       // walking forever if that ever breaks.
       throw std::logic_error("GridAStar: the path back from the goal does not reach the start");
     }
-    const int d = moves[cp] >> kParentShift;
+    const int d = flags[cp] >> kParentShift;
     cp -= static_cast<std::size_t>(step[d]);
     cx -= kDx[d];
     cy -= kDy[d];

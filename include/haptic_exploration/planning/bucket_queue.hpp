@@ -18,6 +18,12 @@
 // bound that was too small, or buckets capped narrower) are not lost: they wait in an overflow
 // heap and join their bucket when the window reaches it, so the order holds.
 //
+// A caller that cannot bound the span up front (A* that evaluates its cells lazily does not know
+// the dearest penalty before it meets it) asks reset() to widen on overflow: a key beyond the
+// window then doubles the width (pairs of buckets merge, which keeps every entry in the bucket of
+// its key) until the key fits or the width would pass max_width; only what is still beyond waits
+// in the heap. The queue is then ordered by the width of the moment, which only grows.
+//
 // Storage: each bucket has kSlots inline slots in one flat array and a count in a small array
 // that stays in L1; a bucket with more entries spills into its own vector. Storage is kept
 // between searches.
@@ -41,9 +47,11 @@ class BucketQueue {
   static constexpr std::int64_t kBuckets = 256;
 
   /// Empties the queue for keys >= 0 that stay within `span` (> 0, finite) of the last pop, with
-  /// buckets no wider than `max_width` (> 0).
+  /// buckets no wider than `max_width` (> 0). With `widen_on_overflow`, `span` is only the first
+  /// guess: a key beyond the window doubles the width while it stays <= max_width.
   /// @throw std::invalid_argument otherwise.
-  void reset(double span, double max_width = std::numeric_limits<double>::infinity()) {
+  void reset(double span, double max_width = std::numeric_limits<double>::infinity(),
+             bool widen_on_overflow = false) {
     if (!(span > 0.0 && std::isfinite(span))) {
       throw std::invalid_argument("BucketQueue: span must be finite and > 0");
     }
@@ -62,6 +70,8 @@ class BucketQueue {
     far_mode_ = false;
     width_ = std::min(span / static_cast<double>(kBuckets - kSlack), max_width);
     inv_width_ = 1.0 / width_;
+    max_width_ = max_width;
+    widen_on_overflow_ = widen_on_overflow;
     current_ = 0;
     cursor_ = 0;
     size_ = 0;
@@ -84,6 +94,8 @@ class BucketQueue {
       append(value, slot(current_));
     } else if (index - current_ < kBuckets) {
       append(value, slot(index));
+    } else if (widen_on_overflow_ && 2.0 * width_ <= max_width_) {
+      pushWidening(key, value);
     } else {
       pushOverflow(key, value);
     }
@@ -132,6 +144,38 @@ class BucketQueue {
   static constexpr std::int64_t kFarIndex = 4'000'000'000'000'000'000;
   std::int64_t bucketIndex(double key) const {
     return static_cast<std::int64_t>(std::min(key * inv_width_, static_cast<double>(kFarIndex)));
+  }
+  // Doubles the width until `key` falls inside the window (or the next doubling would pass
+  // max_width), then pushes it. Out of line: it runs a few times per search at most.
+  [[gnu::noinline]] void pushWidening(double key, const Value& value) {
+    while (2.0 * width_ <= max_width_ && bucketIndex(key) - current_ >= kBuckets) doubleWidth();
+    const std::int64_t index = bucketIndex(key);
+    if (index <= current_) {
+      append(value, slot(current_));
+    } else if (index - current_ < kBuckets) {
+      append(value, slot(index));
+    } else {
+      pushOverflow(key, value);
+    }
+  }
+  // Bucket i of width w holds keys in [i w, (i + 1) w), so it lies inside bucket i / 2 of width
+  // 2 w: the entries move there, the not yet popped part of the current bucket first.
+  void doubleWidth() {
+    regroup_.clear();
+    for (std::int64_t b = current_; b < current_ + kBuckets; ++b) {
+      const std::size_t s = slot(b);
+      for (std::uint32_t i = b == current_ ? cursor_ : 0; i < count_[s]; ++i) {
+        regroup_.push_back(Regrouped{b / 2, entry(s, i)});
+      }
+      if (count_[s] > kSlots) spill_[s].clear();
+      count_[s] = 0;
+    }
+    width_ *= 2.0;
+    inv_width_ = 1.0 / width_;
+    current_ /= 2;
+    cursor_ = 0;
+    for (const Regrouped& e : regroup_) append(e.value, slot(e.index));
+    admitOverflow();
   }
   void pushOverflow(double key, const Value& value) {
     overflow_.push_back(Keyed{key, value});
@@ -209,9 +253,16 @@ class BucketQueue {
   std::vector<std::uint32_t> count_;       // entries per bucket (inline and spilled)
   std::vector<std::vector<Value>> spill_;  // entries of a bucket beyond its kSlots
   std::vector<Keyed> overflow_;            // keys beyond the window, a min-heap
-  bool far_mode_ = false;                  // only keys without a bucket index are left
+  struct Regrouped {
+    std::int64_t index;  // bucket index at the doubled width
+    Value value;
+  };
+  std::vector<Regrouped> regroup_;  // doubleWidth's scratch
+  bool far_mode_ = false;           // only keys without a bucket index are left
   double width_ = 1.0;
   double inv_width_ = 1.0;
+  double max_width_ = std::numeric_limits<double>::infinity();
+  bool widen_on_overflow_ = false;
   std::int64_t current_ = 0;  // index of the bucket being popped
   std::uint32_t cursor_ = 0;  // next entry of the current bucket
   std::size_t size_ = 0;
