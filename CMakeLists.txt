@@ -265,7 +265,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS)
       LIBRARIES haptic_exploration_core ${OpenCV_LIBS})
   haptic_exploration_unit_test(planning
       SOURCES test/planning/astar_test.cpp test/planning/bucket_queue_test.cpp
-              test/planning/dijkstra_test.cpp test/planning/path_follower_test.cpp
+              test/planning/dijkstra_test.cpp test/planning/movingai_test.cpp
+              test/planning/path_follower_test.cpp
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(exploration
       SOURCES test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
@@ -303,6 +304,9 @@ if(HAPTIC_EXPLORATION_BUILD_BENCH)
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   endmacro()
   haptic_exploration_bench(astar_bench haptic_exploration_core Boost::headers ${OpenCV_LIBS})
+  haptic_exploration_bench(movingai_bench haptic_exploration_core Boost::headers)
+  target_compile_definitions(movingai_bench PRIVATE
+      HAPTIC_EXPLORATION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   haptic_exploration_bench(gp_vs_sklearn haptic_exploration_core)
   haptic_exploration_bench(haptic_fusion haptic_exploration_core)
   haptic_exploration_bench(information_gain_bench haptic_exploration_core)

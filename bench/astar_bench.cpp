@@ -1,9 +1,10 @@
 // A* on a 1000 x 1000 grid (~20 % random obstacles, penalty c_d from the obstacle distance),
 // corner to corner; anchor: Boost Graph Library's astar_search on the same graph, costs and
-// octile heuristic, measured in the same run. Both report the path cost; the program fails the
-// benchmark if they differ. Two penalty fields on the same obstacles: a mild linear one
-// (0.05 at an obstacle, 0 beyond 0.25 m: the session-1 benchmark) and the c_d the robot plans
-// with (computeObstacleDistance, default ObstacleDistanceParams: (1 - d / 0.6 m)^2).
+// heuristic (planPath's: the plain octile distance), its property maps allocated once outside
+// the timing as planPath's workspace is, measured in the same run. Both report the path cost; the
+// program fails the benchmark if they differ. Two penalty fields on the same obstacles: a mild
+// linear one (0.05 at an obstacle, 0 beyond 0.25 m: the session-1 benchmark) and the c_d the robot
+// plans with (computeObstacleDistance, default ObstacleDistanceParams: (1 - d / 0.6 m)^2).
 //
 //   ./build/bench/astar_bench --benchmark_min_time=2
 
@@ -142,16 +143,29 @@ class GoalVisitor : public boost::default_astar_visitor {
   Vertex goal_;
 };
 
+// BGL's property maps, allocated once outside the timing (as planPath's workspace is kept).
+struct BoostArrays {
+  explicit BoostArrays(std::size_t n) : pred(n), dist(n), rank(n), color(n) {}
+  std::vector<Vertex> pred;
+  std::vector<double> dist;
+  std::vector<double> rank;
+  std::vector<boost::default_color_type> color;
+};
+BoostArrays& boostArrays() {
+  static BoostArrays arrays(static_cast<std::size_t>(kSide) * kSide);
+  return arrays;
+}
+
 double boostAStarCost(Penalty kind) {
   const Graph& g = boostGraph(kind);
   const World& w = world(kind);
   const Vertex s = static_cast<Vertex>(w.start.y * kSide + w.start.x);
   const Vertex t = static_cast<Vertex>(w.goal.y * kSide + w.goal.x);
-  const std::size_t n = boost::num_vertices(g);
-  std::vector<Vertex> pred(n);
-  std::vector<double> dist(n);
-  std::vector<double> rank(n);
-  std::vector<boost::default_color_type> color(n);
+  BoostArrays& a = boostArrays();
+  std::vector<Vertex>& pred = a.pred;
+  std::vector<double>& dist = a.dist;
+  std::vector<double>& rank = a.rank;
+  std::vector<boost::default_color_type>& color = a.color;
   try {
     boost::astar_search(
         g, s, OctileHeuristic(w.goal),
@@ -209,7 +223,8 @@ BENCHMARK_CAPTURE(BM_AStar_Ours, mild_penalty, Penalty::kMild)->Unit(benchmark::
 BENCHMARK_CAPTURE(BM_AStar_Ours, robot_penalty, Penalty::kRobot)->Unit(benchmark::kMillisecond);
 
 void BM_AStar_Boost(benchmark::State& state, Penalty kind) {
-  boostGraph(kind);  // built once, outside the timing
+  boostGraph(kind);  // built once, outside the timing, as are its property maps
+  boostArrays();
   double cost = 0.0;
   for (auto _ : state) {
     cost = boostAStarCost(kind);

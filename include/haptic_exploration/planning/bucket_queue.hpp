@@ -82,7 +82,7 @@ class BucketQueue {
   double bucketWidth() const { return width_; }
 
   /// Pushes `value` with `key` >= 0. Precondition: reset() was called.
-  void push(double key, const Value& value) {
+  [[gnu::always_inline]] inline void push(double key, const Value& value) {
     assert(key >= 0.0 && !slots_.empty());
     // The window starts at bucket 0; a first key far above it waits in the overflow list, and
     // the first pop jumps there.
@@ -177,7 +177,7 @@ class BucketQueue {
     for (const Regrouped& e : regroup_) append(e.value, slot(e.index));
     admitOverflow();
   }
-  void pushOverflow(double key, const Value& value) {
+  [[gnu::noinline]] void pushOverflow(double key, const Value& value) {
     overflow_.push_back(Keyed{key, value});
     std::push_heap(overflow_.begin(), overflow_.end(), Later{});
   }
