@@ -292,7 +292,7 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
       SOURCES test/planning/astar_test.cpp test/planning/bucket_queue_test.cpp
               test/planning/dijkstra_test.cpp test/planning/movingai_test.cpp
               test/planning/path_follower_test.cpp
-      LIBRARIES haptic_exploration_core)
+      LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   haptic_exploration_unit_test(exploration
       SOURCES test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
               test/exploration/goal_clustering_test.cpp test/exploration/goal_commitment_test.cpp
@@ -336,7 +336,8 @@ if(HAPTIC_EXPLORATION_BUILD_BENCH AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   endmacro()
   haptic_exploration_bench(astar_bench haptic_exploration_core Boost::headers ${OpenCV_LIBS})
-  haptic_exploration_bench(movingai_bench haptic_exploration_core Boost::headers)
+  haptic_exploration_bench(movingai_bench haptic_exploration_core haptic_exploration_test_support
+                           Boost::headers)
   target_compile_definitions(movingai_bench PRIVATE
       HAPTIC_EXPLORATION_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   haptic_exploration_bench(gp_vs_sklearn haptic_exploration_core)

@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "../test/planning/movingai.hpp"
 #include "haptic_exploration/planning/astar.hpp"
+#include "test_support/movingai.hpp"
 
 namespace {
 

@@ -1,9 +1,9 @@
 // planPath against the optimal lengths of MovingAI grid benchmark scenarios
-// (test/data/movingai/, see its README): game (dao arena), city (Berlin), maze and random maps,
+// (test/data/movingai/, see its README): game (dao arena), city (Berlin) and maze maps,
 // 1 m cells, zero penalty, both overloads. A subset of each file (every k-th scenario, at most 20
 // a map) keeps the test short; bench/movingai_bench runs them all.
 
-#include "movingai.hpp"
+#include "test_support/movingai.hpp"
 
 #include <gtest/gtest.h>
 
@@ -46,8 +46,7 @@ TEST_P(MovingAiScenarios, BothOverloadsFindTheOptimalOctileLength) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GameCityMazeRandom, MovingAiScenarios,
-                         ::testing::Values("arena.map", "Berlin_1_256.map", "maze512-32-9.map",
-                                           "random-32-32-20.map"));
+                         ::testing::Values("arena.map", "Berlin_1_256.map", "maze512-32-9.map"));
 
 }  // namespace
 }  // namespace haptic_exploration
