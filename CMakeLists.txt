@@ -68,6 +68,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(octomap REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of the map files
 if(HAPTIC_EXPLORATION_BUILD_SIM)
   find_package(Bullet REQUIRED)
 endif()
@@ -165,7 +166,7 @@ target_include_directories(haptic_exploration_core PUBLIC
 target_include_directories(haptic_exploration_core SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(haptic_exploration_core
     PUBLIC Eigen3::Eigen
-    PRIVATE ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp Threads::Threads)
+    PRIVATE ${OCTOMAP_LIBRARIES} ${OpenCV_LIBS} yaml-cpp ZLIB::ZLIB Threads::Threads)
 set_source_files_properties(src/version.cpp PROPERTIES COMPILE_DEFINITIONS
     HAPTIC_EXPLORATION_VERSION="${PROJECT_VERSION}")
 # Where loadWorld("<name>") finds worlds/<name>.yaml without an environment variable (only this

@@ -38,6 +38,7 @@
   <depend>octomap</depend>
   <depend>bullet</depend>
   <depend>yaml-cpp</depend>
+  <depend>zlib</depend>
   <depend>boost</depend>
   <build_depend>nlohmann-json-dev</build_depend>
 

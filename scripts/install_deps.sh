@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build ccache pkg-config git clang-format catkin-lint
-  libeigen3-dev libopencv-dev liboctomap-dev libbullet-dev libbullet-extras-dev libyaml-cpp-dev
+  libeigen3-dev libopencv-dev liboctomap-dev libbullet-dev libbullet-extras-dev libyaml-cpp-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev libboost-graph-dev
   ros-core-dev ros-message-generation rosbash python3-rostest python3-roslaunch
   libtf2-ros-dev libtf2-eigen-dev libtf2-sensor-msgs-dev libtf2-geometry-msgs-dev

@@ -2,6 +2,7 @@
 // binary file written atomically.
 #include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <array>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "elevation_map_carver.hpp"
+#include "haptic_exploration/common/atomic_file.hpp"
 #include "haptic_exploration/map/elevation_map.hpp"
 
 namespace haptic_exploration {
@@ -34,20 +36,16 @@ constexpr std::size_t kHeaderBytes = 8 + 4 + 4 + 4 + 8 + 8 + 8;
 constexpr std::size_t kRecordBytes = 4 + 4 + 4 + 4 + 4 + 4;
 constexpr std::size_t kCrcBytes = 4;
 
-// CRC-32 (IEEE 802.3, reflected 0xEDB88320), the checksum of zip/PNG.
+// CRC-32 (IEEE 802.3, the checksum of zip and PNG), zlib's.
 std::uint32_t crc32(const unsigned char* data, std::size_t n) {
-  static const std::array<std::uint32_t, 256> table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  uLong crc = ::crc32(0L, Z_NULL, 0);
+  while (n > 0) {  // zlib takes uInt lengths
+    const uInt chunk = static_cast<uInt>(std::min<std::size_t>(n, 1u << 30));
+    crc = ::crc32(crc, data, chunk);
+    data += chunk;
+    n -= chunk;
+  }
+  return static_cast<std::uint32_t>(crc);
 }
 
 bool hostIsLittleEndian() {
@@ -102,30 +100,11 @@ void ElevationMap::save(const std::string& path) const {
   put<std::uint32_t>(buf, crc32(buf.data(), buf.size()));
 
   // Atomic replace: a reader sees the old file or the complete new one, never a torn write.
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail(std::string("cannot create temporary file: ") + std::strerror(errno), tmp);
-  std::size_t written = 0;
-  while (written < buf.size()) {
-    const ssize_t w = ::write(fd, buf.data() + written, buf.size() - written);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      fail("write failed: " + why, tmp);
-    }
-    written += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    fail("fsync/close failed: " + why, tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    fail("rename of the temporary file failed: " + why, path);
+  try {
+    writeFileAtomically(path,
+                        std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+  } catch (const std::runtime_error& e) {
+    fail(e.what(), path);
   }
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "haptic_exploration/common/atomic_file.hpp"
 #include "test_support/synthetic_scene.hpp"
 
 namespace haptic_exploration {
@@ -546,7 +547,7 @@ TEST_F(ElevationMapFile, SaveReplacesAtomicallyAndLeavesNoTemporary) {
   loaded.load(path_);
   EXPECT_EQ(loaded.observedCells(), 0u);
   const std::string dir = ::testing::TempDir();
-  EXPECT_FALSE(std::ifstream(path_ + ".tmp." + std::to_string(::getpid())).good());
+  EXPECT_FALSE(std::ifstream(partialFilePath(path_)).good());
   EXPECT_THROW(map_.save("/nonexistent_dir_for_test/map.bin"), std::runtime_error);
 }
 
