@@ -45,7 +45,7 @@ TEST_P(MovingAiScenarios, BothOverloadsFindTheOptimalOctileLength) {
   EXPECT_GE(checked, std::min<int>(4, static_cast<int>(all.size())));
 }
 
-INSTANTIATE_TEST_SUITE_P(GameCityMazeRandom, MovingAiScenarios,
+INSTANTIATE_TEST_SUITE_P(GameCityMaze, MovingAiScenarios,
                          ::testing::Values("arena.map", "Berlin_1_256.map", "maze512-32-9.map"));
 
 }  // namespace
