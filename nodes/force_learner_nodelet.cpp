@@ -172,26 +172,19 @@ class ForceLearnerNode {
       tiles_.reset();
     }
     if (inputs_changed_) learn();
-    const int n = tiles_.tileSize();
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    auto finite = [nan](double v) { return std::isfinite(v) ? static_cast<float>(v) : nan; };
+    // Nothing learnt yet: every cell NaN (each obstacle untraversable).
+    auto predicted = [this, nan](double ForcePrediction::*field) {
+      return [this, nan, field](CellIndex c) {
+        const auto p = predictor_.learned() ? predictor_.prediction(c) : std::nullopt;
+        return p && std::isfinite((*p).*field) ? static_cast<float>((*p).*field) : nan;
+      };
+    };
+    TileEncoder encoder(tiles_.tileSize());
+    encoder.cellLayer(&ElevationTile::predicted_force_n, predicted(&ForcePrediction::mean_N))
+        .cellLayer(&ElevationTile::entropy_nat, predicted(&ForcePrediction::entropy_nat));
     auto encode = [&](CellIndex origin) -> std::optional<ElevationTile> {
-      ElevationTile tile;
-      tile.x0 = origin.x;
-      tile.y0 = origin.y;
-      tile.size = static_cast<std::uint16_t>(n);
-      tile.predicted_force_n.assign(std::size_t(n) * n, nan);
-      tile.entropy_nat = tile.predicted_force_n;
-      if (!predictor_.learned()) return tile;  // nothing learnt: every obstacle untraversable
-      for (int dy = 0, i = 0; dy < n; ++dy) {
-        for (int dx = 0; dx < n; ++dx, ++i) {
-          if (const auto p = predictor_.prediction(CellIndex{origin.x + dx, origin.y + dy})) {
-            tile.predicted_force_n[std::size_t(i)] = finite(p->mean_N);
-            tile.entropy_nat[std::size_t(i)] = finite(p->entropy_nat);
-          }
-        }
-      }
-      return tile;
+      return encoder.encode(origin);
     };
     auto all_tiles = [&] {
       return std::vector<CellIndex>(prediction_tiles_.begin(), prediction_tiles_.end());
