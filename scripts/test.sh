@@ -45,9 +45,11 @@ cmake --build "$build/consumer" -j "$jobs"
 # Installed tools run from <prefix>/bin as they are (RPATH, no LD_LIBRARY_PATH or ldconfig).
 env -u LD_LIBRARY_PATH "$build/install/bin/haptic_exploration_mission" --help > /dev/null
 
+# Without -Werror: GCC's -Wmaybe-uninitialized reports false positives in instrumented code
+# (e.g. inside libstdc++'s std::regex); the Release builds above and below keep -Werror.
 stage "sanitizers: ASan + UBSan build of the unit tests"
 cmake -S . -B "$build/asan" -G Ninja -DCMAKE_DISABLE_FIND_PACKAGE_catkin=ON \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTIC_EXPLORATION_SANITIZE=ON -DHAPTIC_EXPLORATION_WERROR=ON \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTIC_EXPLORATION_SANITIZE=ON \
   -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF
 cmake --build "$build/asan" -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 run_ctest "$build/asan" -j "$jobs"

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -16,10 +15,13 @@ TEST(Version, IsPackageXmlsVersion) {
   ASSERT_TRUE(in) << "package.xml not found";
   std::stringstream text;
   text << in.rdbuf();
-  std::smatch match;
   const std::string xml = text.str();
-  ASSERT_TRUE(std::regex_search(xml, match, std::regex("<version>([0-9.]+)</version>")));
-  EXPECT_EQ(versionString(), match[1].str());
+  const std::string open = "<version>", close = "</version>";
+  const std::size_t begin = xml.find(open);
+  ASSERT_NE(begin, std::string::npos) << "package.xml has no <version>";
+  const std::size_t end = xml.find(close, begin);
+  ASSERT_NE(end, std::string::npos);
+  EXPECT_EQ(versionString(), xml.substr(begin + open.size(), end - begin - open.size()));
 }
 
 }  // namespace
