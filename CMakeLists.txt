@@ -77,7 +77,7 @@ find_package(catkin QUIET)
 set(HAPTIC_EXPLORATION_ROS_COMPONENTS
     roscpp nodelet pluginlib tf2 tf2_ros tf2_eigen tf2_msgs sensor_msgs nav_msgs geometry_msgs
     visualization_msgs std_msgs std_srvs rosgraph_msgs message_filters message_generation
-    dynamic_reconfigure)
+    dynamic_reconfigure diagnostic_updater diagnostic_msgs map_msgs)
 
 # The evaluation layer (reports) is needed by the tools, the tests and the ROS explorer; a
 # core-only build leaves it out when nlohmann-json is missing.
@@ -112,15 +112,16 @@ if(catkin_FOUND)
     LIBRARIES ${HAPTIC_EXPLORATION_EXPORTED_LIBRARIES}
     CATKIN_DEPENDS roscpp nodelet tf2_ros tf2_msgs sensor_msgs nav_msgs geometry_msgs
                    visualization_msgs std_msgs std_srvs rosgraph_msgs message_runtime
-                   dynamic_reconfigure
+                   dynamic_reconfigure diagnostic_updater diagnostic_msgs map_msgs
     DEPENDS EIGEN3
     CFG_EXTRAS haptic_exploration-extras.cmake)
 endif()
 
-# ---- core: common, map, haptic, learning, planning, exploration, world (no ROS, no Bullet) -------
+# ---- core: common, map, haptic, learning, planning, exploration, robot, world (no ROS or Bullet) -
 add_library(haptic_exploration_core
     src/version.cpp
     src/common/atomic_file.cpp
+    src/common/depth_projection.cpp
     src/common/yaml_config.cpp
     src/map/elevation_map.cpp
     src/map/elevation_map_carving.cpp
@@ -142,6 +143,7 @@ add_library(haptic_exploration_core
     src/planning/astar.cpp
     src/planning/dijkstra.cpp
     src/planning/path_follower.cpp
+    src/robot/robot_description.cpp
     src/exploration/exploration_strategy.cpp
     src/exploration/explorer.cpp
     src/exploration/goal_clustering.cpp
@@ -273,7 +275,7 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
   haptic_exploration_unit_test(common
       SOURCES test/common/cell_index_test.cpp test/common/grid_layer_test.cpp
               test/common/version_test.cpp test/common/atomic_file_test.cpp
-              test/common/yaml_config_test.cpp
+              test/common/yaml_config_test.cpp test/common/depth_projection_test.cpp
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(map
       SOURCES test/map/elevation_map_test.cpp test/map/elevation_map_fusion_test.cpp
@@ -301,6 +303,9 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
               test/exploration/reflex_handoff_test.cpp test/exploration/reflexes_test.cpp
               test/exploration/strategy_view_test.cpp test/exploration/terrain_model_test.cpp
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
+  haptic_exploration_unit_test(robot
+      SOURCES test/robot/robot_description_test.cpp
+      LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(world
       SOURCES test/world/world_loader_test.cpp
       LIBRARIES haptic_exploration_core)

@@ -17,6 +17,10 @@
          base_class_type="nodelet::Nodelet">
     <description>Exploration strategy (Alg. 2), A*, reflexes and path following to /cmd_vel.</description>
   </class>
+  <class name="haptic_exploration/RobotFrames" type="haptic_exploration::nodes::RobotFrames"
+         base_class_type="nodelet::Nodelet">
+    <description>The robot description's mounts (base_link to camera_link and bumper_link) and map to odom on /tf_static.</description>
+  </class>
 </library>
 <library path="lib/libhaptic_exploration_sim_nodelets">
   <class name="haptic_exploration/HexapodSim" type="haptic_exploration::nodes::HexapodSim"

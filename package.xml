@@ -32,6 +32,9 @@
   <depend>message_filters</depend>
   <depend>rosgraph_msgs</depend>
   <depend>dynamic_reconfigure</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>map_msgs</depend>
 
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>

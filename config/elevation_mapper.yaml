@@ -9,6 +9,10 @@ update_rate_Hz: 2.0
 view_rate_Hz: 1.0
 full_update_period_s: 0.0
 cloud_queue_size: 5
+diagnostics:
+  min_camera_rate_Hz: 2.0
+  min_bumper_rate_Hz: 20.0
+  max_stamp_age_s: 2.0
 map:
   cell_size_m: 0.05  # Table 3: d_nu
   min_range_m: 0.15

@@ -4,7 +4,6 @@
 # Edit freely: unknown keys are warned about and invalid values stop the node and the
 # mission tool naming the key.
 map_frame: "map"
-base_frame: "base_link"
 control_rate_Hz: 10.0
 map_rate_Hz: 1.0
 full_update_period_s: 0.0
@@ -14,6 +13,10 @@ max_linear_mps: 0.1
 max_angular_radps: 0.5
 camera_timeout_s: 5.0
 bumper_timeout_s: 5.0
+diagnostics:
+  min_camera_rate_Hz: 2.0
+  min_bumper_rate_Hz: 20.0
+  max_stamp_age_s: 2.0
 explorer:
   terrain:
     map:
@@ -57,7 +60,6 @@ explorer:
       cell_size_m: 0.05
     information_gain:
       sensor_range_m: 2.0  # Table 3: delta_sensor
-      camera_height_m: 0.25
       resolution_m: 0.05
     max_training_force_N: 6.34
     window_margin_m: 2.2

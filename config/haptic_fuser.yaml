@@ -8,12 +8,14 @@ calibration_torques_Nm: [0.0, 0.17, 0.34, 0.51, 0.6, 0.79, 10.0]
 calibration_forces_N: [0.0, 1.05, 2.02, 3.1, 4.09, 6.34, 1.0e+05]
 min_contact_force_N: 0.3
 map_frame: "map"
-bumper_frame: "bumper_link"
-joint_name: "bumper_hinge"
 tile_size: 16
 update_rate_Hz: 2.0
 full_update_period_s: 0.0
 bumper_timeout_s: 1.0
+diagnostics:
+  min_camera_rate_Hz: 2.0
+  min_bumper_rate_Hz: 20.0
+  max_stamp_age_s: 2.0
 haptic:
   cell_size_m: 0.05  # Table 3: d_nu
   bumper_width_m: 0.3

@@ -5,13 +5,8 @@
 # mission tool naming the key.
 cmd_vel_timeout_s: 0.5
 step_s: 0.005
-map_frame: "map"
 odom_frame: "odom"
-base_frame: "base_link"
-camera_frame: "camera_link"
 optical_frame: "camera_color_optical_frame"
-bumper_frame: "bumper_link"
-bumper_joint: "bumper_hinge"
 lockstep_topic: "explorer/status"
 max_lead_s: 0.1
 lockstep_timeout_s: 5.0
@@ -25,20 +20,15 @@ sim:
   odom_yaw_drift_rad_per_m: 0.0
   odom_noise_m: 0.0
   robot_mass_kg: 2.0
-  trunk_height_m: 0.12
   traction_coefficient: 0.7
   velocity_time_constant_s: 0.08
   max_speed_mps: 0.3
   max_yaw_rate_radps: 1.0
   gait_cycle_s: 0.8
-  bumper_arm_length_m: 0.165
   bumper_kp_Nm_per_rad: 25.0
   bumper_kd_Nms_per_rad: 0.15
   bumper_torque_limit_Nm: 3.0
   bumper_max_deflection_deg: 25.0
-  camera_height_m: 0.25
-  camera_forward_m: 0.12
-  camera_pitch_down_deg: 15.0
   include_robot_in_scene: false
 camera:
   width: 320

@@ -6,6 +6,17 @@
   <arg name="learning" default="true"/>        <!-- false: the paper's baseline -->
   <arg name="single_process" default="false"/> <!-- true: one nodelet manager, zero-copy -->
   <arg name="manager" default="haptic_exploration_manager"/>
+  <!-- true: load into a manager started elsewhere (realsense2_camera's rs_camera.launch
+       external_manager:=true manager:=<name>), for zero-copy clouds from the driver -->
+  <arg name="external_manager" default="false"/>
+  <!-- The robot description (config/robot.yaml format): the mounts robot_frames publishes -->
+  <arg name="robot" default="$(find haptic_exploration)/config/robot.yaml"/>
+  <!-- true: map -> odom = identity (no localisation); false: a localisation publishes it -->
+  <arg name="static_map_to_odom" default="true"/>
+  <!-- cloud: realsense's PointCloud2; depth: its aligned depth + colour + camera_info -->
+  <arg name="camera_input" default="cloud"/>
+  <param name="explorer/camera_input" value="$(arg camera_input)"/>
+  <param name="elevation_mapper/camera_input" value="$(arg camera_input)"/>
   <arg name="extra_config" default=""/>        <!-- YAML merged into every node, e.g. robot -->
   <arg name="autostart" default="true"/>       <!-- start the mission without a service call -->
   <!-- The explorer runs the whole terrain model (map, haptics, GP) itself and publishes its
@@ -15,10 +26,24 @@
   <!-- true: the launch ends when the explorer exits (it does after writing a mission report) -->
   <arg name="explorer_required" default="false"/>
 
-  <node if="$(arg single_process)" pkg="nodelet" type="nodelet" name="$(arg manager)"
+  <node if="$(eval single_process and not external_manager)" pkg="nodelet" type="nodelet"
+        name="$(arg manager)"
         args="manager" output="screen" required="true">
     <param name="num_worker_threads" value="4"/>
   </node>
+
+  <!-- base_link -> camera_link / bumper_link (and map -> odom) on /tf_static -->
+  <group>
+    <param name="robot_frames/static_map_to_odom" value="$(arg static_map_to_odom)"/>
+    <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
+      <arg name="name" value="robot_frames"/>
+      <arg name="plugin" value="haptic_exploration/RobotFrames"/>
+      <arg name="thresholds" value=""/>
+      <arg name="robot" value="$(arg robot)"/>
+      <arg name="single_process" value="$(arg single_process)"/>
+      <arg name="manager" value="$(arg manager)"/>
+    </include>
+  </group>
 
   <include if="$(arg standalone_views)" file="$(find haptic_exploration)/launch/include/node.launch.xml">
     <arg name="name" value="elevation_mapper"/>
@@ -26,6 +51,7 @@
     <arg name="single_process" value="$(arg single_process)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="extra_config" value="$(arg extra_config)"/>
+    <arg name="robot" value="$(arg robot)"/>
   </include>
   <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
     <arg name="name" value="haptic_fuser"/>
@@ -33,6 +59,7 @@
     <arg name="single_process" value="$(arg single_process)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="extra_config" value="$(arg extra_config)"/>
+    <arg name="robot" value="$(arg robot)"/>
   </include>
   <include if="$(arg standalone_views)" file="$(find haptic_exploration)/launch/include/node.launch.xml">
     <arg name="name" value="force_learner"/>
@@ -40,6 +67,7 @@
     <arg name="single_process" value="$(arg single_process)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="extra_config" value="$(arg extra_config)"/>
+    <arg name="robot" value="$(arg robot)"/>
   </include>
   <group>
     <param name="explorer/learning" value="$(arg learning)"/>
@@ -50,6 +78,7 @@
       <arg name="single_process" value="$(arg single_process)"/>
       <arg name="manager" value="$(arg manager)"/>
       <arg name="extra_config" value="$(arg extra_config)"/>
+      <arg name="robot" value="$(arg robot)"/>
       <arg name="required" value="$(arg explorer_required)"/>
     </include>
   </group>

@@ -4,7 +4,8 @@
 
 set(HAPTIC_EXPLORATION_ROS_DEPS ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-set(ros_sources conversions.cpp image_conversions.cpp parameters.cpp map_tiles.cpp
+set(ros_sources camera_input.cpp conversions.cpp image_conversions.cpp occupancy_grid_publisher.cpp
+                parameters.cpp map_tiles.cpp
                 tile_publisher.cpp map_view.cpp)
 add_library(haptic_exploration_ros ${ros_sources})
 target_include_directories(haptic_exploration_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -36,12 +37,14 @@ haptic_exploration_node(elevation_mapper ElevationMapper)
 haptic_exploration_node(haptic_fuser HapticFuser)
 haptic_exploration_node(force_learner ForceLearner)
 haptic_exploration_node(explorer Explorer)
+haptic_exploration_node(robot_frames RobotFrames)
 add_library(haptic_exploration_robot_nodelets
     elevation_mapper_nodelet.cpp
     haptic_fuser_nodelet.cpp
     force_learner_nodelet.cpp
     explorer_nodelet.cpp
-    mission_reporter.cpp)
+    mission_reporter.cpp
+    robot_frames_nodelet.cpp)
 # The explorer's mission report (report_dir:=) is the evaluation layer's recorder and report
 # writer, so a ROS-launched mission leaves what haptic_exploration_mission leaves.
 target_link_libraries(haptic_exploration_robot_nodelets PRIVATE haptic_exploration_ros
@@ -91,7 +94,8 @@ if(CATKIN_ENABLE_TESTING)
   # Unit tests without a ROS master: one program, gtest_main.
   catkin_add_gtest(test_ros_units ${ros_test_dir}/conversions_test.cpp
                    ${ros_test_dir}/image_conversions_test.cpp ${ros_test_dir}/parameters_test.cpp
-                   ${ros_test_dir}/map_tiles_test.cpp)
+                   ${ros_test_dir}/map_tiles_test.cpp
+                   ${ros_test_dir}/occupancy_grid_publisher_test.cpp)
   target_link_libraries(test_ros_units GTest::gtest_main)
   haptic_exploration_ros_test(test_ros_units)
 

@@ -1,6 +1,7 @@
-// elevation_mapper: PointCloud2 + tf -> ElevationMap (Sec. 4.1) and p_geom (eq. 5-6).
-// Clouds wait in a tf2_ros::MessageFilter until map <- cloud frame is known (dropped with a
-// throttled warning otherwise). Publishes the changed tiles (~map_updates), and, merged with the
+// elevation_mapper: the camera (camera_input.hpp: realsense's cloud, or its aligned depth +
+// colour + camera_info) + tf -> ElevationMap (Sec. 4.1) and p_geom (eq. 5-6). Frames wait in a
+// tf2_ros::MessageFilter until map <- sensor frame is known (dropped with a throttled warning
+// otherwise). Publishes the changed tiles (~map_updates), and, merged with the
 // haptic fuser's and force learner's tiles, the per-layer PointCloud2 (~map_cloud) and the
 // eq. (4) traversability grid (~traversability). Services ~save_map, ~load_map, ~reset_map.
 
@@ -20,10 +21,13 @@
 #include <optional>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "camera_input.hpp"
 #include "conversions.hpp"
 #include "map_view.hpp"
 #include "node_settings.hpp"
 #include "nodelet_base.hpp"
+#include "occupancy_grid_publisher.hpp"
+#include "sensor_diagnostics.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
@@ -41,28 +45,26 @@ class ElevationMapperNode {
         tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),
         tf_listener_(tf_buffer_),
+        traversability_(pnh_, "traversability"),
+        diagnostics_(nh_, pnh_, pnh_.getNamespace()),  // names "<node>: <task>"
+        camera_diagnostic_("camera", config_.diagnostics.min_camera_rate_Hz,
+                           config_.diagnostics.max_stamp_age_s),
         reconfigure_(pnh_) {
+    diagnostics_.setHardwareID("haptic_exploration");
+    camera_diagnostic_.addTo(diagnostics_);
+    diagnostics_.add("map", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
+      s.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%zu cells observed", map_.observedCells());
+      s.add("camera frames", camera_->frames());
+      s.add("camera frames dropped", camera_->droppedFrames());
+    });
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
-    grid_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("traversability", 1, true);
     haptic_sub_ =
         nh_.subscribe("haptic_fuser/haptic_updates", 10, &ElevationMapperNode::onHaptic, this);
     prediction_sub_ = nh_.subscribe("force_learner/prediction_updates", 10,
                                     &ElevationMapperNode::onPrediction, this);
-    cloud_sub_.subscribe(nh_, "camera/depth/color/points", 2);
-    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
-        cloud_sub_, tf_buffer_, config_.map_frame, config_.cloud_queue_size, nh_);
-    cloud_filter_->registerCallback(&ElevationMapperNode::onCloud, this);
-    cloud_filter_->registerFailureCallback(
-        [this](const sensor_msgs::PointCloud2ConstPtr& msg,
-               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
-          ROS_WARN_THROTTLE(5.0,
-                            "elevation_mapper: dropped a cloud in frame '%s': no transform "
-                            "to '%s' (%s)",
-                            msg->header.frame_id.c_str(), config_.map_frame.c_str(),
-                            reason == tf2_ros::filter_failure_reasons::OutTheBack
-                                ? "older than the tf buffer"
-                                : "unknown frame or queue full");
-        });
+    camera_ = std::make_unique<CameraInput>(
+        nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size,
+        nodeName(pnh_), [this](const CameraFrame& f) { onCameraFrame(f); });
     save_srv_ = pnh_.advertiseService("save_map", &ElevationMapperNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load_map", &ElevationMapperNode::onLoad, this);
     reset_srv_ = pnh_.advertiseService("reset_map", &ElevationMapperNode::onReset, this);
@@ -89,24 +91,16 @@ class ElevationMapperNode {
   }
 
  private:
-  void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
-    ColoredPointCloud cloud;
-    Eigen::Isometry3d T_map_sensor;
+  void onCameraFrame(const CameraFrame& frame) {
+    camera_diagnostic_.tick(frame.stamp);
+    IntegrationStats stats;
     try {
-      cloud = fromPointCloud2(*msg);
-      T_map_sensor = toIsometry(
-          tf_buffer_.lookupTransform(config_.map_frame, msg->header.frame_id, msg->header.stamp)
-              .transform);
+      stats = map_.integrate(frame.T_map_sensor, frame.cloud_sensor, frame.stamp.toSec());
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(5.0, "elevation_mapper: cloud dropped: %s", e.what());
       return;
     }
-    if (cloud.size() == 0) {
-      ROS_WARN_THROTTLE(10.0, "elevation_mapper: empty cloud (camera sees nothing in range?)");
-      return;
-    }
-    const IntegrationStats stats = map_.integrate(T_map_sensor, cloud, msg->header.stamp.toSec());
-    last_stamp_ = msg->header.stamp;
+    last_stamp_ = frame.stamp;
     if (stats.changed()) {
       // A changed height changes its neighbours' p_geom (eq. 5): one ring more.
       tiles_.markDirtyBox(CellIndex{stats.changed_min.x - 1, stats.changed_min.y - 1},
@@ -115,6 +109,7 @@ class ElevationMapperNode {
   }
 
   void publishUpdate() {
+    diagnostics_.update();  // at its ~diagnostic_period (1 s)
     // A simulator restart sends the ROS clock back: start over with an empty map.
     if (time_jump_.jumpedBack(ros::Time::now())) {
       ROS_WARN("elevation_mapper: time jumped back to %.3f s, clearing the map",
@@ -156,7 +151,7 @@ class ElevationMapperNode {
     if (cloud_pub_.getNumSubscribers() > 0) {
       cloud_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(view_.toCloud(header)));
     }
-    grid_pub_.publish(boost::make_shared<nav_msgs::OccupancyGrid>(view_.toOccupancyGrid(header)));
+    traversability_.publish(view_.toOccupancyGrid(header));
   }
 
   void onHaptic(const ElevationMapUpdate::ConstPtr& msg) { applyOrWarn(view_.haptic, *msg); }
@@ -207,10 +202,12 @@ class ElevationMapperNode {
   TileUpdatePublisher tiles_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
-  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  OccupancyGridPublisher traversability_;
+  diagnostic_updater::Updater diagnostics_;
+  SensorDiagnostic camera_diagnostic_;
+  std::unique_ptr<CameraInput> camera_;
   Reconfigure<DynamicConfig> reconfigure_;
-  ros::Publisher cloud_pub_, grid_pub_;
+  ros::Publisher cloud_pub_;
   ros::Subscriber haptic_sub_, prediction_sub_;
   ros::ServiceServer save_srv_, load_srv_, reset_srv_;
   ros::Timer update_timer_, view_timer_;

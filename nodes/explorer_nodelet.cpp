@@ -1,6 +1,7 @@
 // explorer: the escape-mission facade (haptic_exploration::Explorer: terrain model, Alg. 2,
-// reflexes, path following) between the sensors and cmd_vel. Clouds wait for tf in a
-// tf2_ros::MessageFilter; calibrated bumper forces come from the haptic_fuser (bumper/force).
+// reflexes, path following) between the sensors and cmd_vel. Camera frames (camera_input.hpp:
+// cloud or aligned depth) wait for tf in a tf2_ros::MessageFilter; calibrated bumper forces come
+// from the haptic_fuser (bumper/force).
 // Publishes cmd_vel, ~status, ~path, ~goal, ~candidates, and the facade's layers as changed tiles
 // (~map_updates) plus ~map_cloud / ~traversability for rviz. Services ~start ~pause ~resume
 // ~stop ~reset, ~save_map ~load_map (the elevation map), ~save_state ~load_state (map, haptic
@@ -32,12 +33,15 @@
 #include <optional>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "camera_input.hpp"
 #include "command_gate.hpp"
 #include "conversions.hpp"
 #include "map_view.hpp"
 #include "mission_reporter.hpp"
 #include "node_settings.hpp"
 #include "nodelet_base.hpp"
+#include "occupancy_grid_publisher.hpp"
+#include "sensor_diagnostics.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
@@ -54,25 +58,24 @@ class ExplorerNode {
         tiles_(pnh_, "map_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),
         tf_listener_(tf_buffer_),
+        traversability_(pnh_, "traversability"),
+        diagnostics_(nh_, pnh_, pnh_.getNamespace()),  // names "<node>: <task>"
+        camera_diagnostic_("camera", config_.diagnostics.min_camera_rate_Hz,
+                           config_.diagnostics.max_stamp_age_s),
+        force_diagnostic_("bumper force", config_.diagnostics.min_bumper_rate_Hz,
+                          config_.diagnostics.max_stamp_age_s),
         reconfigure_(pnh_) {
     if (!config_.autostart) explorer_.pause();
+    startDiagnostics();
     cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
     status_pub_ = pnh_.advertise<MissionStatus>("status", 10);
     path_pub_ = pnh_.advertise<nav_msgs::Path>("path", 1, true);
     goal_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("goal", 1, true);
     candidates_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("candidates", 1, true);
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
-    grid_pub_ = pnh_.advertise<nav_msgs::OccupancyGrid>("traversability", 1, true);
-    cloud_sub_.subscribe(nh_, "camera/depth/color/points", 2);
-    cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
-        cloud_sub_, tf_buffer_, config_.map_frame, config_.cloud_queue_size, nh_);
-    cloud_filter_->registerCallback(&ExplorerNode::onCloud, this);
-    cloud_filter_->registerFailureCallback(
-        [this](const sensor_msgs::PointCloud2ConstPtr& msg,
-               tf2_ros::filter_failure_reasons::FilterFailureReason) {
-          ROS_WARN_THROTTLE(5.0, "explorer: dropped a cloud in frame '%s': no transform to '%s'",
-                            msg->header.frame_id.c_str(), config_.map_frame.c_str());
-        });
+    camera_ = std::make_unique<CameraInput>(
+        nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size,
+        nodeName(pnh_), [this](const CameraFrame& f) { onCameraFrame(f); });
     force_sub_.subscribe(nh_, "bumper/force", 100);
     force_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>>(
         force_sub_, tf_buffer_, config_.map_frame, 300, nh_);
@@ -134,6 +137,39 @@ class ExplorerNode {
     return p;
   }
 
+  void startDiagnostics() {
+    diagnostics_.setHardwareID("haptic_exploration");
+    camera_diagnostic_.addTo(diagnostics_);
+    force_diagnostic_.addTo(diagnostics_);
+    diagnostics_.add("robot pose", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
+      std::string error;
+      if (tf_buffer_.canTransform(config_.map_frame, config_.robot.base_frame, ros::Time(0),
+                                  &error)) {
+        s.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%s <- %s known",
+                   config_.map_frame.c_str(), config_.robot.base_frame.c_str());
+      } else {
+        s.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "no transform %s <- %s: %s",
+                   config_.map_frame.c_str(), config_.robot.base_frame.c_str(), error.c_str());
+      }
+    });
+    diagnostics_.add("mission", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
+      const ExplorerStatus& st = explorer_.status();
+      const bool sensors_ok = st.camera_alive && st.bumper_alive;
+      s.summaryf(sensors_ok ? diagnostic_msgs::DiagnosticStatus::OK
+                            : diagnostic_msgs::DiagnosticStatus::WARN,
+                 "%s%s", toString(st.state),
+                 !st.camera_alive   ? ", camera stopped: standing still"
+                 : !st.bumper_alive ? ", bumper stopped: learning paused"
+                                    : "");
+      s.add("observed area [m^2]", st.observed_area_m2);
+      s.add("haptic readings", st.haptic_readings);
+      s.add("haptic cells", st.haptic_cells);
+      s.add("training samples", st.training_samples);
+      s.add("decisions", st.decisions);
+      s.add("camera frames dropped", camera_->droppedFrames());
+    });
+  }
+
   void start() { explorer_.resume(); }
   void pause() { explorer_.pause(); }
   void stop() {
@@ -184,16 +220,12 @@ class ExplorerNode {
     });
   }
 
-  void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
-    last_cloud_wall_ = ros::WallTime::now();  // the camera delivers, even an empty or bad cloud
+  // A frame with at least one valid point: the camera is alive (an all-invalid cloud is not).
+  void onCameraFrame(const CameraFrame& frame) {
+    last_cloud_wall_ = ros::WallTime::now();
+    camera_diagnostic_.tick(frame.stamp);
     try {
-      const ColoredPointCloud cloud = fromPointCloud2(*msg);
-      if (cloud.size() == 0) {
-        ROS_WARN_THROTTLE(10.0, "explorer: empty cloud (camera sees nothing in range?)");
-        return;
-      }
-      explorer_.addCloud(transformAt(msg->header.frame_id, msg->header.stamp), cloud,
-                         msg->header.stamp.toSec());
+      explorer_.addCloud(frame.T_map_sensor, frame.cloud_sensor, frame.stamp.toSec());
       if (reporter_) reporter_->countCloud();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(5.0, "explorer: cloud dropped: %s", e.what());
@@ -205,6 +237,7 @@ class ExplorerNode {
       explorer_.addBumperForce(transformAt(msg->header.frame_id, msg->header.stamp),
                                msg->wrench.force.x, msg->header.stamp.toSec());
       last_force_wall_ = ros::WallTime::now();
+      force_diagnostic_.tick(msg->header.stamp);
       if (reporter_) reporter_->countForce();
     } catch (const std::exception& e) {
       ROS_WARN_THROTTLE(5.0, "explorer: bumper force dropped: %s", e.what());
@@ -234,7 +267,7 @@ class ExplorerNode {
     geometry_msgs::Twist twist;
     std::optional<Eigen::Vector2d> robot_map;
     try {
-      const Eigen::Isometry3d T_map_base = transformAt(config_.base_frame, ros::Time(0));
+      const Eigen::Isometry3d T_map_base = transformAt(config_.robot.base_frame, ros::Time(0));
       robot_map = T_map_base.translation().head<2>();
       const VelocityCommand cmd = explorer_.update(T_map_base, now.toSec());
       twist.linear.x = std::clamp(cmd.vx_mps, -config_.max_linear_mps, config_.max_linear_mps);
@@ -246,6 +279,7 @@ class ExplorerNode {
     }
     publishCommand(twist);
     publishStatus(now);
+    diagnostics_.update();  // at its ~diagnostic_period (1 s)
     if (explorer_.status().decisions != published_decisions_) {
       published_decisions_ = explorer_.status().decisions;
       publishDecision(now);
@@ -358,7 +392,7 @@ class ExplorerNode {
     if (cloud_pub_.getNumSubscribers() > 0) {
       cloud_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(view_.toCloud(header)));
     }
-    grid_pub_.publish(boost::make_shared<nav_msgs::OccupancyGrid>(view_.toOccupancyGrid(header)));
+    traversability_.publish(view_.toOccupancyGrid(header));
   }
 
   // ~save_map / ~load_map are ~save_state / ~load_state: the explorer's map never changes
@@ -397,14 +431,15 @@ class ExplorerNode {
   MapView view_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
-  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
+  OccupancyGridPublisher traversability_;
+  diagnostic_updater::Updater diagnostics_;
+  SensorDiagnostic camera_diagnostic_, force_diagnostic_;
+  std::unique_ptr<CameraInput> camera_;
   message_filters::Subscriber<geometry_msgs::WrenchStamped> force_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>> force_filter_;
   Reconfigure<DynamicConfig> reconfigure_;
   CommandGate command_gate_;
-  ros::Publisher cmd_pub_, status_pub_, path_pub_, goal_pub_, candidates_pub_, cloud_pub_,
-      grid_pub_;
+  ros::Publisher cmd_pub_, status_pub_, path_pub_, goal_pub_, candidates_pub_, cloud_pub_;
   std::vector<ros::ServiceServer> services_;
   ros::Timer control_timer_, map_timer_;
   TimeJumpDetector time_jump_;

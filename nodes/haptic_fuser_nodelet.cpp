@@ -29,6 +29,7 @@
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "node_settings.hpp"
 #include "nodelet_base.hpp"
+#include "sensor_diagnostics.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
@@ -50,7 +51,25 @@ class HapticFuserNode {
         haptic_(config_.haptic),
         tiles_(pnh_, "haptic_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),
-        tf_listener_(tf_buffer_) {
+        tf_listener_(tf_buffer_),
+        diagnostics_(nh_, pnh_, pnh_.getNamespace()),  // names "<node>: <task>"
+        joint_diagnostic_("bumper joint states", config_.diagnostics.min_bumper_rate_Hz,
+                          config_.diagnostics.max_stamp_age_s) {
+    diagnostics_.setHardwareID("haptic_exploration");
+    joint_diagnostic_.addTo(diagnostics_);
+    diagnostics_.add("bumper pose", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
+      std::string error;
+      if (tf_buffer_.canTransform(config_.map_frame, config_.robot.bumper_frame, ros::Time(0),
+                                  &error)) {
+        s.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%s <- %s known",
+                   config_.map_frame.c_str(), config_.robot.bumper_frame.c_str());
+      } else {
+        s.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "no transform %s <- %s: %s",
+                   config_.map_frame.c_str(), config_.robot.bumper_frame.c_str(), error.c_str());
+      }
+      s.add("haptic cells", haptic_.size());
+      s.add("readings dropped (no transform)", dropped_without_tf_);
+    });
     force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("bumper/force", 300);  // 1 s at 300 Hz
     joint_sub_ = nh_.subscribe("bumper/joint_states", 300, &HapticFuserNode::onJointState, this);
     save_srv_ = pnh_.advertiseService("save", &HapticFuserNode::onSave, this);
@@ -67,15 +86,16 @@ class HapticFuserNode {
   // stamp (JointState carries no frame, so tf2_ros::MessageFilter cannot do the waiting).
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
     last_reading_wall_ = ros::WallTime::now();
+    joint_diagnostic_.tick(msg->header.stamp);
     const std::optional<double> force = forceOf(*msg);
     if (!force) {
       ROS_WARN_THROTTLE(10.0, "haptic_fuser: joint_states without a finite effort for '%s'",
-                        config_.joint_name.c_str());
+                        config_.robot.bumper_joint.c_str());
       return;
     }
     geometry_msgs::WrenchStamped wrench;
     wrench.header.stamp = msg->header.stamp;
-    wrench.header.frame_id = config_.bumper_frame;
+    wrench.header.frame_id = config_.robot.bumper_frame;
     wrench.wrench.force.x = *force;  // the force needed to push on, along the bumper's x
     force_pub_.publish(wrench);
     if (*force >= config_.min_contact_force_N) pending_.push_back({msg->header.stamp, *force});
@@ -85,14 +105,17 @@ class HapticFuserNode {
   void fusePending() {
     while (!pending_.empty()) {
       const auto [stamp, force] = pending_.front();
-      if (!tf_buffer_.canTransform(config_.map_frame, config_.bumper_frame, stamp)) {
+      if (!tf_buffer_.canTransform(config_.map_frame, config_.robot.bumper_frame, stamp)) {
         const ros::Time newest = pending_.back().first;
         if ((newest - stamp).toSec() < kMaxWait_s) return;  // wait for tf to catch up
+        ++dropped_without_tf_;
         ROS_WARN_THROTTLE(5.0, "haptic_fuser: reading dropped, no transform %s <- %s at %.3f s",
-                          config_.map_frame.c_str(), config_.bumper_frame.c_str(), stamp.toSec());
+                          config_.map_frame.c_str(), config_.robot.bumper_frame.c_str(),
+                          stamp.toSec());
       } else {
         const Eigen::Isometry3d T_map_bumper = toIsometry(
-            tf_buffer_.lookupTransform(config_.map_frame, config_.bumper_frame, stamp).transform);
+            tf_buffer_.lookupTransform(config_.map_frame, config_.robot.bumper_frame, stamp)
+                .transform);
         haptic_.addReading(T_map_bumper, force, stamp.toSec());
       }
       pending_.pop_front();
@@ -100,18 +123,16 @@ class HapticFuserNode {
   }
 
   std::optional<double> forceOf(const sensor_msgs::JointState& msg) {
-    std::size_t i = 0;
-    if (!config_.joint_name.empty()) {
-      const auto it = std::find(msg.name.begin(), msg.name.end(), config_.joint_name);
-      if (it == msg.name.end()) return std::nullopt;
-      i = static_cast<std::size_t>(it - msg.name.begin());
-    }
+    const auto it = std::find(msg.name.begin(), msg.name.end(), config_.robot.bumper_joint);
+    if (it == msg.name.end()) return std::nullopt;
+    const auto i = static_cast<std::size_t>(it - msg.name.begin());
     if (i >= msg.effort.size() || !std::isfinite(msg.effort[i])) return std::nullopt;
     // A torque pulling the plate forward is no push: the force is then 0.
     return calibration_.force(std::max(0.0, msg.effort[i]));
   }
 
   void publishUpdate() {
+    diagnostics_.update();  // at its ~diagnostic_period (1 s)
     // A simulator restart sends the ROS clock back: start over with an empty haptic map.
     if (time_jump_.jumpedBack(ros::Time::now())) {
       ROS_WARN("haptic_fuser: time jumped back to %.3f s, clearing the haptic map",
@@ -195,6 +216,9 @@ class HapticFuserNode {
   TileUpdatePublisher tiles_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
+  diagnostic_updater::Updater diagnostics_;
+  SensorDiagnostic joint_diagnostic_;
+  std::size_t dropped_without_tf_ = 0;
   ros::Subscriber joint_sub_;
   static constexpr double kMaxWait_s = 1.0;  ///< how long a reading may wait for its transform
   std::deque<std::pair<ros::Time, double>> pending_;

@@ -1,7 +1,9 @@
 // hexapod_sim: the Bullet hexapod world as a ROS driver would present the real robot.
-// Publishes /clock, the realsense2_camera topics, /odom, tf (map -> odom -> base_link ->
-// camera_link / bumper_link) and /bumper/joint_states; follows cmd_vel, stopping when commands
-// stop for cmd_vel_timeout_s. Sim time runs in its own thread, as fast as the CPU allows
+// Publishes what the real robot's drivers publish: /clock, the realsense2_camera topics and its
+// camera_link -> optical frame, /odom and odom -> base_link, and /bumper/joint_states; follows
+// cmd_vel, stopping when commands stop for cmd_vel_timeout_s. The mounts (base_link ->
+// camera_link, bumper_link) are the stack's robot_frames, from the same robot description the
+// simulated body is built from. Sim time runs in its own thread, as fast as the CPU allows
 // (real_time_factor 0) or at a fixed factor; stamps are the simulator's time, never the wall.
 
 #include <geometry_msgs/Twist.h>
@@ -42,15 +44,6 @@ geometry_msgs::TransformStamped stampedTransform(const Eigen::Isometry3d& T,
   t.child_frame_id = child;
   t.transform = toTransformMsg(T);
   return t;
-}
-
-// camera_link (x forward, z up) -> optical frame (z forward, x right, y down), as realsense.
-Eigen::Isometry3d T_link_optical() {
-  Eigen::Matrix3d R;
-  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  return T;
 }
 
 }  // namespace
@@ -132,22 +125,15 @@ class HexapodSimNode {
   }
 
   void publishStaticFrames() {
-    std::vector<geometry_msgs::TransformStamped> frames;
-    frames.push_back(stampedTransform(sim_->T_base_camera_optical() * T_link_optical().inverse(),
-                                      config_.base_frame, config_.camera_frame, ros::Time(0)));
-    frames.push_back(stampedTransform(T_link_optical(), config_.camera_frame, config_.optical_frame,
-                                      ros::Time(0)));
-    if (!config_.map_frame.empty()) {
-      frames.push_back(stampedTransform(Eigen::Isometry3d::Identity(), config_.map_frame,
-                                        config_.odom_frame, ros::Time(0)));
-    }
-    static_broadcaster_.sendTransform(frames);
+    // As realsense2_camera (publish_tf): its body frame to its optical frame.
+    static_broadcaster_.sendTransform(stampedTransform(
+        T_camera_link_optical(), config_.robot.camera_frame, config_.optical_frame, ros::Time(0)));
   }
 
   void publishRobotMarkers() {
     visualization_msgs::MarkerArray markers;
     visualization_msgs::Marker trunk;
-    trunk.header.frame_id = config_.base_frame;
+    trunk.header.frame_id = config_.robot.base_frame;
     trunk.ns = "robot";
     trunk.id = 0;
     trunk.type = visualization_msgs::Marker::CUBE;
@@ -162,7 +148,7 @@ class HexapodSimNode {
     trunk.color.a = 0.8f;
     markers.markers.push_back(trunk);
     visualization_msgs::Marker plate = trunk;
-    plate.header.frame_id = config_.bumper_frame;
+    plate.header.frame_id = config_.robot.bumper_frame;
     plate.id = 1;
     plate.pose.position.x = -0.005;
     plate.scale.x = 0.01;
@@ -198,7 +184,7 @@ class HexapodSimNode {
       rosgraph_msgs::Clock clock;
       clock.clock = stamp;
       clock_pub_.publish(clock);
-      publishOdometryAndFrames(stamp);
+      publishOdometry();
       publishBumper();
       if (t + 1e-9 >= next_camera_s) {
         publishCamera(t);
@@ -229,13 +215,13 @@ class HexapodSimNode {
     }
   }
 
-  void publishOdometryAndFrames(ros::Time stamp) {
+  void publishOdometry() {
     tf2_msgs::TFMessage tf;
     for (const sim::OdometrySample& s : sim_->takeOdometrySamples()) {
       nav_msgs::Odometry odom;
       odom.header.stamp = ros::Time(s.stamp_s);
       odom.header.frame_id = config_.odom_frame;
-      odom.child_frame_id = config_.base_frame;
+      odom.child_frame_id = config_.robot.base_frame;
       odom.pose.pose = toPoseMsg(s.T_odom_base);
       odom.twist.twist.linear.x = s.linear_velocity_base_mps.x();
       odom.twist.twist.linear.y = s.linear_velocity_base_mps.y();
@@ -243,19 +229,16 @@ class HexapodSimNode {
       odom.twist.twist.angular.z = s.yaw_rate_rps;
       odom_pub_.publish(odom);
       tf.transforms.push_back(stampedTransform(s.T_odom_base, config_.odom_frame,
-                                               config_.base_frame, odom.header.stamp));
+                                               config_.robot.base_frame, odom.header.stamp));
     }
-    // The plate deflects on its hinge: a moving frame, stamped with the odometry.
-    tf.transforms.push_back(
-        stampedTransform(sim_->T_base_bumper(), config_.base_frame, config_.bumper_frame, stamp));
-    tf_pub_.publish(tf);
+    if (!tf.transforms.empty()) tf_pub_.publish(tf);
   }
 
   void publishBumper() {
     for (const sim::BumperSample& s : sim_->takeBumperSamples()) {
       sensor_msgs::JointState js;
       js.header.stamp = ros::Time(s.stamp_s);
-      js.name = {config_.bumper_joint};
+      js.name = {config_.robot.bumper_joint};
       js.position = {sim_->bumperDeflectionRad()};
       js.velocity = {0.0};
       js.effort = {s.torque_Nm};

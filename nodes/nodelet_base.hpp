@@ -11,12 +11,20 @@
 #include <exception>
 #include <functional>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "settings_loader.hpp"
 
 namespace haptic_exploration::nodes {
+
+/// The node's name as log lines and /diagnostics show it ("explorer", "robot1/explorer"): its
+/// private namespace, which a nodelet in a shared manager has of its own.
+inline std::string nodeName(const ros::NodeHandle& private_nh) {
+  const std::string& ns = private_nh.getNamespace();
+  return !ns.empty() && ns.front() == '/' ? ns.substr(1) : ns;
+}
 
 /// A nodelet whose node is `Node(nh, private_nh, Settings)`.
 template <class Settings, class Node>

@@ -11,10 +11,11 @@ packages=(
   libtf2-ros-dev libtf2-eigen-dev libtf2-sensor-msgs-dev libtf2-geometry-msgs-dev
   libnodelet-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev
   libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
-  libimage-transport-dev libcv-bridge-dev libmessage-filters-dev
+  libimage-transport-dev libcv-bridge-dev libmessage-filters-dev libdiagnostic-updater-dev libdiagnostic-msgs-dev libmap-msgs-dev
   libstd-srvs-dev libnav-msgs-dev libvisualization-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev
   python3-rostopic python3-rosnode python3-rosbag librosbag-dev
   python3-std-srvs python3-nav-msgs python3-sensor-msgs python3-visualization-msgs python3-geometry-msgs
+  python3-diagnostic-msgs python3-map-msgs
   librviz-dev rviz xvfb
   nlohmann-json3-dev python3-numpy python3-sklearn python3-matplotlib
 )

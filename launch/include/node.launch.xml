@@ -10,6 +10,8 @@
   <arg name="extra_config" default=""/>  <!-- a second YAML loaded on top, e.g. robot overrides -->
   <!-- t_trav, F_trav, I_thr: one file for every node that uses them, loaded into ~thresholds -->
   <arg name="thresholds" default="$(find haptic_exploration)/config/mission_thresholds.yaml"/>
+  <!-- The robot description (frames, mounts): one file for every node, loaded into ~robot -->
+  <arg name="robot" default="$(find haptic_exploration)/config/robot.yaml"/>
   <arg name="required" default="false"/>
   <arg name="launch_prefix" default=""/>
 
@@ -17,6 +19,7 @@
         args="load $(arg plugin) $(arg manager)" required="$(arg required)" output="screen">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam if="$(eval thresholds != '')" ns="thresholds" command="load" file="$(arg thresholds)"/>
+    <rosparam if="$(eval robot != '')" ns="robot" command="load" file="$(arg robot)"/>
     <rosparam if="$(eval extra_config != '')" command="load" file="$(arg extra_config)"/>
   </node>
   <node unless="$(arg single_process)" pkg="haptic_exploration" type="$(arg name)"
@@ -24,6 +27,7 @@
         launch-prefix="$(arg launch_prefix)">
     <rosparam command="load" file="$(arg config)"/>
     <rosparam if="$(eval thresholds != '')" ns="thresholds" command="load" file="$(arg thresholds)"/>
+    <rosparam if="$(eval robot != '')" ns="robot" command="load" file="$(arg robot)"/>
     <rosparam if="$(eval extra_config != '')" command="load" file="$(arg extra_config)"/>
   </node>
 </launch>

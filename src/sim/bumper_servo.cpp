@@ -23,7 +23,7 @@ void Simulator::Impl::hingeState(double& angle, double& rate) const {
   const btVector3 v_nominal =
       baseLinearVelocity() + baseAngularVelocity().cross(nominal - Tt.getOrigin());
   const double xdot = (plate->getLinearVelocity() - v_nominal).dot(axis_x);
-  const double L = params.bumper_arm_length_m;
+  const double L = params.robot.bumper_arm_length_m;
   const double s = std::max(-1.0, std::min(1.0, -x / L));
   angle = std::asin(s);
   rate = -xdot / (L * std::max(0.2, std::cos(angle)));
@@ -38,17 +38,18 @@ void Simulator::Impl::applyServo(const btMatrix3x3& R) {
                params.bumper_torque_limit_Nm);
   // The servo torque reaches the plate through the arm as a force along x:
   // F = tau / (L cos theta) (virtual work, dx = L cos theta dtheta).
-  const double force_x = -servo / (params.bumper_arm_length_m * std::max(0.2, std::cos(angle)));
+  const double force_x =
+      -servo / (params.robot.bumper_arm_length_m * std::max(0.2, std::cos(angle)));
   const btVector3 axis_x = R.getColumn(0);
   double stop_force = 0.0;
   if (hexapod) {
     // The slider of the multibody model has no limits: the hinge's mechanical stop as a stiff
     // one-sided spring-damper (the fast model's 6-DoF joint has real limits).
     const double stop = params.bumper_max_deflection_deg * kDegToRad;
-    const double x = -params.bumper_arm_length_m * std::sin(angle);
-    const double x_stop = params.bumper_arm_length_m * std::sin(stop);
+    const double x = -params.robot.bumper_arm_length_m * std::sin(angle);
+    const double x_stop = params.robot.bumper_arm_length_m * std::sin(stop);
     if (std::abs(x) > x_stop) {
-      const double xdot = -rate * params.bumper_arm_length_m * std::cos(angle);
+      const double xdot = -rate * params.robot.bumper_arm_length_m * std::cos(angle);
       stop_force = -(x - std::copysign(x_stop, x)) * 5000.0 - 20.0 * xdot;
     }
   }

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptic_exploration/common/depth_projection.hpp"
+
 namespace haptic_exploration::sim {
 namespace {
 
@@ -154,7 +156,6 @@ void RgbdCamera::render(const std::vector<ColoredMesh>& scene_world,
   splitMix64(rng);
   std::uint64_t bits = 0;
   int bits_left = 0;
-  std::size_t num_valid = 0;
   for (std::size_t i = 0; i < n; ++i) {
     float depth = 0.0f;
     const float iz = inverse_depth[i];
@@ -175,37 +176,11 @@ void RgbdCamera::render(const std::vector<ColoredMesh>& scene_world,
       }
     }
     out.depth_m[i] = depth;
-    num_valid += depth > 0.0f ? 1 : 0;
   }
   ++frame_count_;
 
-  // Back-projection of the valid pixels with the same intrinsics the consumer receives.
-  ColoredPointCloud& cloud = out.cloud_optical;
-  if (cloud.points.cols() != static_cast<Eigen::Index>(num_valid)) {
-    cloud.points.resize(3, static_cast<Eigen::Index>(num_valid));
-  }
-  cloud.colors.resize(num_valid);
-  const float inv_fx = static_cast<float>(1.0 / intrinsics_.fx);
-  const float inv_fy = static_cast<float>(1.0 / intrinsics_.fy);
-  const float cx = static_cast<float>(intrinsics_.cx);
-  const float cy = static_cast<float>(intrinsics_.cy);
-  const int width = intrinsics_.width;
-  const int height = intrinsics_.height;
-  float* point = cloud.points.data();
-  std::size_t k = 0;
-  for (int v = 0; v < height; ++v) {
-    const float y_over_z = (static_cast<float>(v) - cy) * inv_fy;
-    const std::size_t row = static_cast<std::size_t>(v) * static_cast<std::size_t>(width);
-    for (int u = 0; u < width; ++u) {
-      const float z = out.depth_m[row + static_cast<std::size_t>(u)];
-      if (z <= 0.0f) continue;
-      point[0] = (static_cast<float>(u) - cx) * inv_fx * z;
-      point[1] = y_over_z * z;
-      point[2] = z;
-      point += 3;
-      cloud.colors[k++] = out.color[row + static_cast<std::size_t>(u)];
-    }
-  }
+  // Back-projection with the same intrinsics the consumer receives, as a depth-input node does.
+  projectDepthImage(intrinsics_, out.depth_m, out.color, out.cloud_optical);
 }
 
 }  // namespace haptic_exploration::sim

@@ -14,10 +14,8 @@ constexpr double kDegToRad = M_PI / 180.0;
 inline const Eigen::Vector3d kTrunkSize(0.30, 0.34, 0.10);
 // Thickness, width (r_hist = 0.15), height.
 inline const Eigen::Vector3d kPlateSize(0.01, 0.30, 0.08);
-constexpr double kPlateMass_kg = 0.05;         // 3D-printed plate and arms
-constexpr double kPlateCentreHeight_m = 0.09;  // plate spans 5-13 cm above the floor
-constexpr double kPlateGap_m = 0.035;          // trunk front face to plate centre
-constexpr double kYawLever_m = 0.15;           // traction torque arm for turning
+constexpr double kPlateMass_kg = 0.05;  // 3D-printed plate and arms
+constexpr double kYawLever_m = 0.15;    // traction torque arm for turning
 
 constexpr double kGroundFriction = 0.8;  // Bullet multiplies the two friction coefficients
 

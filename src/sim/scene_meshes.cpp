@@ -47,7 +47,7 @@ void Simulator::Impl::appendRobot(std::vector<ColoredMesh>& out) const {
     const Eigen::Vector3d hip(x, side * lateral, 0.0);
     const Eigen::Vector3d knee(x + 0.3 * stride, side * (lateral + 0.08), 0.04 + 0.03 * swing);
     const Eigen::Vector3d foot(x + stride, side * (lateral + 0.11),
-                               -params.trunk_height_m + 0.01 + 0.04 * swing);
+                               -params.robot.base_height_m + 0.01 + 0.04 * swing);
     detail::appendSegmentBox(mesh, T * hip, T * knee, 0.02, body_color);
     detail::appendSegmentBox(mesh, T * knee, T * foot, 0.015, body_color);
   }

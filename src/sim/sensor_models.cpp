@@ -49,7 +49,9 @@ void Simulator::Impl::sampleBumper() {
   BumperSample s;
   s.stamp_s = time();
   s.torque_Nm = measuredBumperTorque(servo_torque_Nm, params, rng, unit_normal);
-  s.T_odom_bumper = T_odom_base_est * baseBumperNow();
+  // Where the stack fuses a reading: bumper_link at its preset angle, as robot_frames publishes
+  // it (a push of 2 N deflects the plate by 2 mm).
+  s.T_odom_bumper = T_odom_base_est * params.robot.T_base_bumper(0.0);
   bumper_queue.push_back(s);
 }
 

@@ -14,6 +14,7 @@ namespace haptic_exploration::sim {
 
 using detail::clampAbs;
 using detail::kDegToRad;
+using detail::kPlateSize;
 using detail::kTrunkSize;
 using detail::toEigen;
 using world::ObjectKind;
@@ -24,6 +25,30 @@ RobotModel robotModelFromString(const std::string& name) {
   if (name == "multibody") return RobotModel::kMultibody;
   throw std::invalid_argument("robot_model must be 'fast' or 'multibody', got '" + name + "'");
 }
+
+namespace {
+
+// What the simulated body needs of a robot description beyond its own validity: a plate that
+// faces forward, ahead of the trunk and above the floor, on a trunk that stands on its legs.
+std::string validateSimulatedRobot(const RobotDescription& robot) {
+  if (std::string m = robot.validate(); !m.empty()) return "robot/" + m;
+  const MountPose& b = robot.bumper_mount;
+  if (b.roll_rad != 0.0 || b.pitch_rad != 0.0 || b.yaw_rad != 0.0) {
+    return "robot/bumper_mount: the simulated plate faces forward: its angles must be 0";
+  }
+  if (!(robot.base_height_m > kTrunkSize.z() / 2 && robot.base_height_m < 0.5)) {
+    return "robot/base_height_m must be in (0.05, 0.5) for the simulated trunk";
+  }
+  if (!(b.x_m - kPlateSize.x() > 0.5 * kTrunkSize.x())) {
+    return "robot/bumper_mount/x_m must put the plate ahead of the trunk's front face (> 0.16 m)";
+  }
+  if (!(robot.base_height_m + b.z_m - 0.5 * kPlateSize.z() > 0.0)) {
+    return "robot/bumper_mount/z_m puts the plate into the floor";
+  }
+  return {};
+}
+
+}  // namespace
 
 std::string SimulatorParams::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -47,28 +72,18 @@ std::string SimulatorParams::validate() const {
   if (!std::isfinite(odom_yaw_drift_rad_per_m)) return "odom_yaw_drift_rad_per_m must be finite";
   if (!non_negative(odom_noise_m)) return "odom_noise_m must be >= 0";
   if (!positive(robot_mass_kg)) return "robot_mass_kg must be > 0";
-  if (!(trunk_height_m > kTrunkSize.z() / 2 && trunk_height_m < 0.5)) {
-    return "trunk_height_m must be in (0.05, 0.5)";
-  }
   if (!positive(traction_coefficient)) return "traction_coefficient must be > 0";
   if (!positive(velocity_time_constant_s)) return "velocity_time_constant_s must be > 0";
   if (!positive(max_speed_mps)) return "max_speed_mps must be > 0";
   if (!positive(max_yaw_rate_radps)) return "max_yaw_rate_radps must be > 0";
   if (!positive(gait_cycle_s)) return "gait_cycle_s must be > 0";
-  if (!positive(bumper_arm_length_m) || bumper_arm_length_m > 0.5) {
-    return "bumper_arm_length_m must be in (0, 0.5]";
-  }
   if (!positive(bumper_kp_Nm_per_rad)) return "bumper_kp_Nm_per_rad must be > 0";
   if (!non_negative(bumper_kd_Nms_per_rad)) return "bumper_kd_Nms_per_rad must be >= 0";
   if (!positive(bumper_torque_limit_Nm)) return "bumper_torque_limit_Nm must be > 0";
   if (!(bumper_max_deflection_deg > 0.0 && bumper_max_deflection_deg < 60.0)) {
     return "bumper_max_deflection_deg must be in (0, 60)";
   }
-  if (!positive(camera_height_m)) return "camera_height_m must be > 0";
-  if (!std::isfinite(camera_forward_m)) return "camera_forward_m must be finite";
-  if (!(std::abs(camera_pitch_down_deg) < 89.0))
-    return "camera_pitch_down_deg must be in (-89, 89)";
-  return {};
+  return validateSimulatedRobot(robot);
 }
 
 Simulator::Impl::Impl(const WorldDescription& w, const SimulatorParams& p)
@@ -241,16 +256,7 @@ Eigen::Isometry3d Simulator::T_world_odom() const { return impl_->T_world_odom; 
 Eigen::Isometry3d Simulator::T_odom_base() const { return impl_->T_odom_base_est; }
 
 Eigen::Isometry3d Simulator::T_base_camera_optical() const {
-  const SimulatorParams& p = impl_->params;
-  Eigen::Matrix3d R_body_optical;
-  // Columns: optical x (right), y (down), z (forward) expressed in the camera body frame.
-  R_body_optical << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(p.camera_pitch_down_deg * kDegToRad, Eigen::Vector3d::UnitY())
-                   .toRotationMatrix() *
-               R_body_optical;
-  T.translation() = Eigen::Vector3d(p.camera_forward_m, 0.0, p.camera_height_m - p.trunk_height_m);
-  return T;
+  return impl_->params.robot.T_base_camera_link() * T_camera_link_optical();
 }
 
 Eigen::Isometry3d Simulator::T_base_bumper() const { return impl_->baseBumperNow(); }

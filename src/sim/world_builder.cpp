@@ -18,8 +18,6 @@ using detail::kGroupCloth;
 using detail::kGroupRobot;
 using detail::kGroupStalk;
 using detail::kGroupStatic;
-using detail::kPlateCentreHeight_m;
-using detail::kPlateGap_m;
 using detail::kPlateMass_kg;
 using detail::kPlateSize;
 using detail::kTrunkSize;
@@ -121,13 +119,13 @@ void Simulator::Impl::buildRobot() {
   const double yaw = world.robot_start_yaw_deg * kDegToRad;
   const Eigen::Isometry3d T_world_base =
       planarPose(world.robot_start_position_m.x(), world.robot_start_position_m.y(),
-                 params.trunk_height_m, yaw);
+                 params.robot.base_height_m, yaw);
   const int robot_mask = kGroupStatic | kGroupStalk | kGroupCloth;
   if (params.robot_model == RobotModel::kMultibody) {
     detail::MultibodyHexapodConfig config;
     config.base_mass_kg = 0.5 * params.robot_mass_kg;
     config.leg_mass_kg = 0.5 * params.robot_mass_kg / detail::MultibodyHexapod::kLegs;
-    config.body_height_m = params.trunk_height_m;
+    config.body_height_m = params.robot.base_height_m;
     config.foot_friction = params.traction_coefficient / kGroundFriction;
     config.gait_cycle_s = params.gait_cycle_s;
     config.collision_group = kGroupRobot;
@@ -169,7 +167,7 @@ void Simulator::Impl::buildPlate(const Eigen::Isometry3d& T_world_base, int robo
   frame_in_trunk.setOrigin(toBt(T_base_plate.translation()));
   frame_in_plate.setIdentity();
   const double stop = params.bumper_max_deflection_deg * kDegToRad;
-  const double L = params.bumper_arm_length_m;
+  const double L = params.robot.bumper_arm_length_m;
   if (hexapod) {
     // Same kinematics on the multibody base: a slider along base_link x. It has no limits;
     // the mechanical stop is a stiff spring applied in applyControl().
@@ -192,9 +190,9 @@ void Simulator::Impl::buildPlate(const Eigen::Isometry3d& T_world_base, int robo
 }
 
 Eigen::Isometry3d Simulator::Impl::nominalBasePlate() const {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(0.5 * kTrunkSize.x() + kPlateGap_m, 0.0,
-                                    kPlateCentreHeight_m - params.trunk_height_m);
+  // The description's bumper_link is the plate's front face; the body is its centre.
+  Eigen::Isometry3d T = params.robot.T_base_bumper(0.0);
+  T.translate(Eigen::Vector3d(-0.5 * kPlateSize.x(), 0.0, 0.0));
   return T;
 }
 

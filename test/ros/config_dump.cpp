@@ -20,12 +20,16 @@ int main(int argc, char** argv) {
         visitFields(writer, settings);
         const std::string path = std::string(argv[1]) + "/" + name + ".yaml";
         std::ofstream out(path);
-        out << "# " << name
-            << (name == std::string("mission_thresholds")
-                    ? " (loaded into ~thresholds of every node that uses them, read by\n"
-                      "# haptic_exploration_mission)."
-                    : " parameters (private namespace).")
-            << " Generated from the core's config structs by\n"
+        const std::string what =
+            name == "mission_thresholds"
+                ? " (loaded into ~thresholds of every node that uses them, read by\n"
+                  "# haptic_exploration_mission)."
+            : name == "robot"
+                ? ": the robot description (frames, camera and bumper mounts), loaded into\n"
+                  "# ~robot of every node that needs a robot frame and read by the simulator and\n"
+                  "# haptic_exploration_mission; robot.launch's mount arguments override it.\n#"
+                : " parameters (private namespace).";
+        out << "# " << name << what << " Generated from the core's config structs by\n"
             << "# `rosrun haptic_exploration config_dump config`: the structs' defaults (Table 3 "
                "of the\n"
             << "# paper where it gives one) and the simulated mission's values of "

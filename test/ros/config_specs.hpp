@@ -16,12 +16,28 @@ namespace haptic_exploration::nodes {
 inline const std::set<std::string> kThresholdKeys{"thresholds/t_trav_m", "thresholds/f_trav_N",
                                                   "thresholds/i_thr_nat"};
 
+/// ~robot: config/robot.yaml, the robot description (a namespace omits everything below it).
+inline const std::set<std::string> kRobotKeys{"robot"};
+
+inline std::set<std::string> keysOf(std::set<std::string> a, const std::set<std::string>& b) {
+  a.insert(b.begin(), b.end());
+  return a;
+}
+
 /// f(name, settings, omitted_keys) for every node with a config/<name>.yaml.
 template <class F>
 void forEachNodeConfig(F&& f) {
   {
     MissionThresholds s;
     f("mission_thresholds", s, std::set<std::string>{});
+  }
+  {
+    RobotDescription s;
+    f("robot", s, std::set<std::string>{});
+  }
+  {
+    RobotFramesSettings s;
+    f("robot_frames", s, keysOf(kRobotKeys, {"static_map_to_odom"}));
   }
   {
     HexapodSimSettings s;
@@ -31,15 +47,15 @@ void forEachNodeConfig(F&& f) {
     s.camera.diffuse = 0.15;
     f("hexapod_sim", s,
       std::set<std::string>{"world", "max_sim_time_s", "sim/seed", "sim/real_time_factor",
-                            "camera/seed"});
+                            "camera/seed", "robot"});
   }
   {
     ElevationMapperSettings s;
-    f("elevation_mapper", s, kThresholdKeys);
+    f("elevation_mapper", s, keysOf(kThresholdKeys, {"camera_input"}));
   }
   {
     HapticFuserSettings s;
-    f("haptic_fuser", s, kThresholdKeys);
+    f("haptic_fuser", s, keysOf(kThresholdKeys, kRobotKeys));
   }
   {
     ForceLearnerSettings s;
@@ -47,12 +63,9 @@ void forEachNodeConfig(F&& f) {
   }
   {
     ExplorerSettings s;
-    // The information gain asks what the camera sees from a cell: the simulated hexapod's
-    // camera mount (hexapod_sim sim/camera_height_m).
-    s.explorer.terrain.information_gain.camera_height_m = sim::SimulatorParams{}.camera_height_m;
     f("explorer", s,
       std::set<std::string>{"learning", "autostart", "thresholds/t_trav_m", "thresholds/f_trav_N",
-                            "thresholds/i_thr_nat"});
+                            "thresholds/i_thr_nat", "robot", "camera_input"});
   }
 }
 

@@ -109,7 +109,7 @@ class YamlWriter {
 
  private:
   void line(const std::string& key, const std::string& value, const std::string& note = "") {
-    if (omit_.count(prefix_ + key) > 0) return;
+    if (omitted(prefix_ + key)) return;
     // Print the namespace headers not printed yet.
     const std::size_t depth = stack_.size();
     for (std::size_t i = 0; i < pending_.size(); ++i) {
@@ -121,6 +121,14 @@ class YamlWriter {
     if (c != comments_.end()) out_ << "  # " << c->second;
     if (!note.empty()) out_ << (c != comments_.end() ? "; " : "  # ") << note;
     out_ << "\n";
+  }
+  // The key itself or a namespace above it is omitted.
+  bool omitted(const std::string& key) const {
+    for (std::size_t slash = key.find('/'); slash != std::string::npos;
+         slash = key.find('/', slash + 1)) {
+      if (omit_.count(key.substr(0, slash)) > 0) return true;
+    }
+    return omit_.count(key) > 0;
   }
   std::set<std::string> omit_;
   std::map<std::string, std::string> comments_;

@@ -32,7 +32,7 @@ TEST(ConfigFiles, LoadOntoTheSettingsWithoutUnreadKeysAndEqualTheDefaults) {
     for (const auto& [key, value] : a.fields) EXPECT_EQ(b.fields[key], value) << key;
     ++checked;
   });
-  EXPECT_EQ(checked, 6);
+  EXPECT_EQ(checked, 8);
 }
 
 /// Every field of the params as the Explorer runs them, the components' handed copies included
@@ -79,6 +79,9 @@ TEST(ConfigFiles, TheMissionToolRunsTheSimulatorCameraRobotAndExplorerTheNodesLo
   EXPECT_EQ(warnings, std::vector<std::string>{});
   SCOPED_TRACE("simulator and robot");
   expectSameFields(flat(sim.sim), flat(tool.simulator));
+  expectSameFields(flat(sim.sim.robot), flat(tool.simulator.robot));
+  EXPECT_EQ(explorer.robot.cameraHeightAboveFloor(),
+            tool.explorer.terrain.information_gain.camera_height_m);
   SCOPED_TRACE("camera");
   expectSameFields(flat(sim.camera), flat(tool.camera));
   SCOPED_TRACE("explorer");

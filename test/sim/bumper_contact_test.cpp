@@ -103,7 +103,7 @@ TEST(Bumper, BumperFrameIsAtThePlateFrontAheadOfTheTrunk) {
   const Eigen::Isometry3d T = sim.T_base_bumper();
   EXPECT_NEAR(T.translation().x(), 0.15 + 0.035 + 0.005, 1e-6);
   EXPECT_NEAR(T.translation().y(), 0.0, 1e-6);
-  EXPECT_NEAR(T.translation().z() + sim.params().trunk_height_m, 0.09, 1e-6);  // above floor
+  EXPECT_NEAR(T.translation().z() + sim.params().robot.base_height_m, 0.09, 1e-6);  // above floor
   EXPECT_TRUE(T.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-6));
 }
 

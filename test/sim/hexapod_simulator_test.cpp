@@ -63,7 +63,7 @@ TEST_P(HexapodModels, StandsStillAtItsWalkingHeightWithoutCommand) {
   sim.advance(1.5);
   const Eigen::Isometry3d T = sim.T_world_base();
   EXPECT_NEAR(T.translation().head<2>().norm(), 0.0, 0.01);
-  EXPECT_NEAR(T.translation().z(), params.trunk_height_m, 0.015);
+  EXPECT_NEAR(T.translation().z(), params.robot.base_height_m, 0.015);
   EXPECT_GT(T.linear()(2, 2), std::cos(3.0 * M_PI / 180.0));  // level within 3 deg
 }
 
@@ -108,7 +108,7 @@ TEST(HexapodSimulator, StartsAtTheWorldStartPose) {
   const Eigen::Isometry3d T = sim.T_world_base();
   EXPECT_NEAR(T.translation().x(), world.robot_start_position_m.x(), 1e-6);
   EXPECT_NEAR(T.translation().y(), world.robot_start_position_m.y(), 1e-6);
-  EXPECT_NEAR(T.translation().z(), sim.params().trunk_height_m, 1e-6);
+  EXPECT_NEAR(T.translation().z(), sim.params().robot.base_height_m, 1e-6);
   EXPECT_EQ(world.sectionAt(T.translation().head<2>()), 0);
   EXPECT_TRUE(sim.T_odom_base().isApprox(Eigen::Isometry3d::Identity()));
 }

@@ -51,9 +51,31 @@ TEST_F(ConfigDir, ThePackageConfigIsTheSimulatedMission) {
   // The office light of config/hexapod_sim.yaml, the one value of both drivers.
   EXPECT_EQ(c.camera.ambient, 0.85);
   EXPECT_EQ(c.camera.diffuse, 0.15);
-  // The information gain's camera is the simulated robot's.
-  EXPECT_EQ(c.explorer.terrain.information_gain.camera_height_m, c.simulator.camera_height_m);
+  // The information gain's camera is the robot description's (config/robot.yaml): 0.25 m.
+  EXPECT_DOUBLE_EQ(c.explorer.terrain.information_gain.camera_height_m, 0.25);
+  EXPECT_EQ(c.explorer.terrain.information_gain.camera_height_m,
+            c.simulator.robot.cameraHeightAboveFloor());
   EXPECT_EQ(c.explorer.thresholds.f_trav_N, 2.0);
+}
+
+TEST_F(ConfigDir, TheRobotDescriptionMovesTheSimulatedCameraAndTheLineOfSight) {
+  write("robot.yaml", "base_height_m: 0.2\ncamera_mount:\n  z_m: 0.3\n");
+  const MissionConfig c = loadMissionConfig(dir());
+  EXPECT_DOUBLE_EQ(c.simulator.robot.base_height_m, 0.2);
+  EXPECT_DOUBLE_EQ(c.simulator.robot.camera_mount.z_m, 0.3);
+  EXPECT_DOUBLE_EQ(c.explorer.terrain.information_gain.camera_height_m, 0.5);
+}
+
+TEST_F(ConfigDir, ABadMountNamesFileAndKey) {
+  write("robot.yaml", "camera_mount:\n  pitch_rad: 4.0\n");
+  try {
+    loadMissionConfig(dir());
+    FAIL() << "a pitch beyond pi was accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("robot.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("camera_mount/pitch_rad"), std::string::npos) << m;
+  }
 }
 
 TEST_F(ConfigDir, ValuesComeFromTheFilesAndTheThresholdsReachEveryComponent) {

@@ -48,6 +48,21 @@ void requireValid(const YamlConfig& config, const std::string& key, const Params
   }
 }
 
+// robot.yaml, as every node reads it into ~robot: the simulator's mounts, and the camera height
+// of the explorer's information gain (the node takes it from the same description).
+void readRobot(YamlConfig& config, const std::string& scope, MissionConfig& out, const Warn& warn) {
+  {
+    Scope s(config, scope);
+    visitFields(config, out.simulator.robot);
+  }
+  warnUnknown(config, scope, warn);
+  if (const std::string m = out.simulator.robot.validate(); !m.empty()) {
+    throw ConfigError(config.message(below(scope, m.substr(0, m.find(' '))), m));
+  }
+  out.explorer.terrain.information_gain.camera_height_m =
+      out.simulator.robot.cameraHeightAboveFloor();
+}
+
 // hexapod_sim.yaml: sim: and camera:, as the hexapod_sim node reads them.
 void readSimulator(YamlConfig& config, const std::string& scope, MissionConfig& out,
                    const Warn& warn) {
@@ -82,7 +97,8 @@ void readExplorer(YamlConfig& config, const std::string& scope, MissionConfig& o
   {
     Scope s(config, scope);
     SkippingVisitor<YamlConfig> explorer(
-        config, {"explorer/thresholds", "explorer/terrain/learning_enabled"});
+        config, {"explorer/thresholds", "explorer/terrain/learning_enabled",
+                 "explorer/terrain/information_gain/camera_height_m"});
     visitNamespace(explorer, "explorer", out.explorer);
     // dynamic_reconfigure's parameters of the explorer node, honoured over the thresholds file.
     config("t_trav_m", out.explorer.thresholds.t_trav_m);
@@ -101,6 +117,7 @@ MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
   std::error_code ec;
   if (!fs::is_directory(path, ec)) {
     YamlConfig config = YamlConfig::fromFile(path);
+    readRobot(config, "robot", out, warn);
     readSimulator(config, "hexapod_sim", out, warn);
     readThresholds(config, "mission_thresholds", out, warn);
     readExplorer(config, "explorer", out, warn);
@@ -113,6 +130,7 @@ MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
     any = true;
     return YamlConfig::fromFile(p.string());
   };
+  if (auto robot = file("robot.yaml")) readRobot(*robot, "", out, warn);
   if (auto sim = file("hexapod_sim.yaml")) readSimulator(*sim, "", out, warn);
   if (auto thresholds = file("mission_thresholds.yaml")) readThresholds(*thresholds, "", out, warn);
   if (auto explorer = file("explorer.yaml")) {
@@ -121,8 +139,9 @@ MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
     throw ConfigError(path + ": explorer: " + m);
   }
   if (!any) {
-    throw ConfigError(path +
-                      ": holds none of hexapod_sim.yaml, explorer.yaml, mission_thresholds.yaml");
+    throw ConfigError(
+        path +
+        ": holds none of robot.yaml, hexapod_sim.yaml, explorer.yaml, mission_thresholds.yaml");
   }
   return out;
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/field_list.hpp"
+#include "haptic_exploration/robot/robot_description.hpp"
 #include "haptic_exploration/sim/scene_mesh.hpp"
 #include "haptic_exploration/world/world_description.hpp"
 
@@ -53,8 +54,7 @@ struct SimulatorParams {
   double odom_noise_m = 0.0;              ///< std dev of per-sample translation random walk [m]
 
   // ---- robot (paper: fits a 40 cm square, ~2 kg) ----
-  double robot_mass_kg = 2.0;    ///< trunk + legs (multibody: half in the legs)
-  double trunk_height_m = 0.12;  ///< height of base_link (trunk centre) above the floor
+  double robot_mass_kg = 2.0;  ///< trunk + legs (multibody: half in the legs)
   /// Traction coefficient mu. Fast model: the legs push at most mu * m * g horizontally (14.4 N
   /// with the plate, what the bumper reads against the rigid outdoor obstacles of Table 5).
   /// Multibody model: the Coulomb coefficient between feet and ground.
@@ -68,18 +68,16 @@ struct SimulatorParams {
   double gait_cycle_s = 0.8;        ///< tripod gait period (fast model: leg animation)
 
   // ---- haptic bumper (parallelogram hinge approximated by one slider, see simulator_impl.hpp) --
-  /// Hinge-to-plate lever arm [m]: torque = F * arm, so 0.165 m reproduces Table 4's slope
-  /// (0.17 N m -> 1.05 N, 0.34 -> 2.02, 0.51 -> 3.10).
-  double bumper_arm_length_m = 0.165;
   double bumper_kp_Nm_per_rad = 25.0;       ///< servo position gain (explicit PD torque)
   double bumper_kd_Nms_per_rad = 0.15;      ///< servo damping
   double bumper_torque_limit_Nm = 3.0;      ///< servo torque limit (XM430 current limit)
   double bumper_max_deflection_deg = 25.0;  ///< mechanical stop of the hinge
 
-  // ---- camera mount (forward D435) ----
-  double camera_height_m = 0.25;        ///< above the floor
-  double camera_forward_m = 0.12;       ///< ahead of base_link
-  double camera_pitch_down_deg = 15.0;  ///< tilt below the horizon
+  /// The mounts (camera, bumper plate, arm length, trunk height) as the real robot's stack
+  /// publishes them: config/robot.yaml, read by this struct's owner (the hexapod_sim node's
+  /// ~robot, haptic_exploration_mission's --config), so it is not in the field list below.
+  /// The simulated plate faces forward: bumper_mount's angles must be 0.
+  RobotDescription robot;
 
   bool include_robot_in_scene = false;  ///< collectSceneMeshes also emits trunk/legs/bumper
 
@@ -102,20 +100,15 @@ void visitFields(V& v, SimulatorParams& p) {
   v("odom_yaw_drift_rad_per_m", p.odom_yaw_drift_rad_per_m);
   v("odom_noise_m", p.odom_noise_m);
   v("robot_mass_kg", p.robot_mass_kg);
-  v("trunk_height_m", p.trunk_height_m);
   v("traction_coefficient", p.traction_coefficient);
   v("velocity_time_constant_s", p.velocity_time_constant_s);
   v("max_speed_mps", p.max_speed_mps);
   v("max_yaw_rate_radps", p.max_yaw_rate_radps);
   v("gait_cycle_s", p.gait_cycle_s);
-  v("bumper_arm_length_m", p.bumper_arm_length_m);
   v("bumper_kp_Nm_per_rad", p.bumper_kp_Nm_per_rad);
   v("bumper_kd_Nms_per_rad", p.bumper_kd_Nms_per_rad);
   v("bumper_torque_limit_Nm", p.bumper_torque_limit_Nm);
   v("bumper_max_deflection_deg", p.bumper_max_deflection_deg);
-  v("camera_height_m", p.camera_height_m);
-  v("camera_forward_m", p.camera_forward_m);
-  v("camera_pitch_down_deg", p.camera_pitch_down_deg);
   v("include_robot_in_scene", p.include_robot_in_scene);
 }
 
@@ -130,7 +123,8 @@ struct BaseVelocity {
 struct BumperSample {
   double stamp_s = 0.0;    ///< sim time
   double torque_Nm = 0.0;  ///< servo torque holding the plate, + noise; > 0 when pushed back
-  Eigen::Isometry3d T_odom_bumper = Eigen::Isometry3d::Identity();  ///< plate pose at the sample
+  /// bumper_link at the sample as the stack sees it: odometry * the plate's preset mount.
+  Eigen::Isometry3d T_odom_bumper = Eigen::Isometry3d::Identity();
 };
 
 /// One odometry reading (T265 style).

@@ -1,0 +1,71 @@
+// robot_frames: the robot description's mounts on /tf_static, through
+// tf2_ros::StaticTransformBroadcaster (latched, so late subscribers and bag replays get them):
+// base_link -> camera_link (realsense2_camera publishes camera_link -> its optical frames),
+// base_link -> bumper_link, and map -> odom = identity unless ~static_map_to_odom is false.
+//
+// bumper_link is the plate at its preset angle: under the servo's stiffness (25 N m/rad) a push
+// of F_trav = 2 N through the 0.165 m arm deflects the plate by L sin(F L / k) = 2 mm, a
+// twenty-fifth of a map cell, so the haptic reading is fused there without a joint-state
+// driven frame.
+
+#include <geometry_msgs/TransformStamped.h>
+#include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+
+#include <pluginlib/class_list_macros.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "conversions.hpp"
+#include "node_settings.hpp"
+#include "nodelet_base.hpp"
+
+namespace haptic_exploration::nodes {
+namespace {
+
+geometry_msgs::TransformStamped staticTransform(const Eigen::Isometry3d& T,
+                                                const std::string& parent,
+                                                const std::string& child) {
+  geometry_msgs::TransformStamped t;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.transform = toTransformMsg(T);
+  return t;
+}
+
+}  // namespace
+
+class RobotFramesNode {
+ public:
+  RobotFramesNode(ros::NodeHandle /*nh*/, ros::NodeHandle /*pnh*/, RobotFramesSettings config)
+      : config_(std::move(config)) {
+    const RobotDescription& robot = config_.robot;
+    std::vector<geometry_msgs::TransformStamped> frames{
+        staticTransform(robot.T_base_camera_link(), robot.base_frame, robot.camera_frame),
+        staticTransform(robot.T_base_bumper(0.0), robot.base_frame, robot.bumper_frame)};
+    if (config_.static_map_to_odom) {
+      frames.push_back(
+          staticTransform(Eigen::Isometry3d::Identity(), config_.map_frame, config_.odom_frame));
+    }
+    broadcaster_.sendTransform(frames);
+    const std::string map_to_odom =
+        config_.static_map_to_odom
+            ? "; " + config_.map_frame + " -> " + config_.odom_frame + " = identity"
+            : std::string();
+    ROS_INFO("robot_frames: %s -> %s at (%.3f, %.3f, %.3f) m, pitch %.3f rad; %s -> %s%s",
+             robot.base_frame.c_str(), robot.camera_frame.c_str(), robot.camera_mount.x_m,
+             robot.camera_mount.y_m, robot.camera_mount.z_m, robot.camera_mount.pitch_rad,
+             robot.base_frame.c_str(), robot.bumper_frame.c_str(), map_to_odom.c_str());
+  }
+
+ private:
+  RobotFramesSettings config_;
+  tf2_ros::StaticTransformBroadcaster broadcaster_;
+};
+
+class RobotFrames : public SettingsNodelet<RobotFramesSettings, RobotFramesNode> {};
+
+}  // namespace haptic_exploration::nodes
+
+PLUGINLIB_EXPORT_CLASS(haptic_exploration::nodes::RobotFrames, nodelet::Nodelet)
