@@ -144,6 +144,7 @@ add_library(haptic_exploration_core
     src/planning/path_follower.cpp
     src/exploration/exploration_strategy.cpp
     src/exploration/explorer.cpp
+    src/exploration/frontier_strategy.cpp
     src/exploration/goal_clustering.cpp
     src/exploration/goal_commitment.cpp
     src/exploration/information_gain.cpp
@@ -296,6 +297,7 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   haptic_exploration_unit_test(exploration
       SOURCES test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
+              test/exploration/frontier_strategy_test.cpp
               test/exploration/goal_clustering_test.cpp test/exploration/goal_commitment_test.cpp
               test/exploration/information_gain_test.cpp test/exploration/look_around_test.cpp
               test/exploration/reflex_handoff_test.cpp test/exploration/reflexes_test.cpp

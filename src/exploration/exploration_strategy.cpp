@@ -331,6 +331,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
 
   // ---- predictor goals: eq. (24)-(26) on apparent obstacles (p_geom = 0) ----
   std::vector<GoalCandidate> candidates;
+  std::size_t unresolved = 0;  // apparent obstacles eq. (25)/(26) still asks about
   if (!in.geometric.empty()) {
     const bool learned = in.predictor_learned;
     // Cheapest reachable cell of the clearance disc around c (+inf if none): once the disc is
@@ -355,11 +356,13 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
         // (Cells predicted traversable stay candidates: eq. (25) ranks every p_geom = 0 cell.)
         const float h = in.predicted_entropy.data()[i];
         if (!(h > params_.prediction_entropy_threshold_nat)) continue;  // eq. (25) + I_thr
+        ++unresolved;
         g.value = h;
         g.cost = approachCost(c);
       } else {
         // eq. (26) asks for potentially untraversable cells: skip those already known passable.
         if (trav.data()[i] == 1) continue;
+        ++unresolved;
         // Priced like eq. (25)'s goals: through the cleared disc of Sec. 4.5, so an obstacle
         // behind a margin the planner keeps free around obstacles is still approachable.
         g.cost = approachCost(c);
@@ -426,6 +429,11 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   }
   decision.blacklisted_goals = skipped_blacklisted;
   if (!decision.hasGoal()) {
+    decision.unresolved_obstacles = unresolved;
+    const std::string left = unresolved == 0
+                                 ? std::string()
+                                 : "; " + std::to_string(unresolved) +
+                                       " apparent obstacle cells above I_thr could not be probed";
     if (skipped_blacklisted > 0 && skipped_explore == 0 && in.predictor_learned) {
       // eq. (25) over the cells that can still be probed: every apparent obstacle above I_thr
       // was tried (unreachable, or probed without its entropy falling) and every explore goal
@@ -435,7 +443,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       decision.detail = "I_predict <= I_thr at every apparent obstacle left to probe (" +
                         std::to_string(skipped_blacklisted - visited_explore) +
                         " above it were tried: unreachable or unchanged by probing; " +
-                        std::to_string(visited_explore) + " explore goals visited)";
+                        std::to_string(visited_explore) + " explore goals visited)" + left;
     } else if (skipped_blacklisted > 0) {
       decision.reason = DecisionReason::kBlocked;
       decision.detail = "all " + std::to_string(skipped_blacklisted) + " goals blacklisted";
@@ -443,7 +451,8 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       // Algorithm 2 finishes: cells that cannot be reached are no goals (the paper's escape
       // mission ends when nothing reachable is left to explore or probe).
       decision.reason = DecisionReason::kFinished;
-      decision.detail = "nothing reachable left to explore or probe (some work is unreachable)";
+      decision.detail =
+          "nothing reachable left to explore or probe (some work is unreachable)" + left;
     } else {
       decision.reason = DecisionReason::kFinished;
       decision.detail = "nothing left to explore or probe";

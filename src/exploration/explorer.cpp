@@ -30,6 +30,7 @@ std::string ExplorerParams::validate() const {
   const ExplorerParams used = withThresholds(*this, thresholds);
   for (const std::string& m : {prefixed("terrain", used.terrain.validate()),
                                prefixed("strategy", used.strategy.validate()),
+                               prefixed("frontier", used.frontier.validate()),
                                prefixed("reflexes", used.reflexes.validate()),
                                prefixed("follower", used.follower.validate())}) {
     if (!m.empty()) return m;
@@ -55,6 +56,25 @@ std::string ExplorerParams::validate() const {
   return {};
 }
 
+const char* toString(ExplorationMode mode) {
+  switch (mode) {
+    case ExplorationMode::kProposed:
+      return "proposed";
+    case ExplorationMode::kBaseline:
+      return "baseline";
+    case ExplorationMode::kFrontier:
+      return "frontier";
+  }
+  return "unknown";
+}
+
+ExplorationMode effectiveMode(const ExplorerParams& params) {
+  if (params.mode == ExplorationMode::kProposed && !params.terrain.learning_enabled) {
+    return ExplorationMode::kBaseline;
+  }
+  return params.mode;
+}
+
 const char* toString(ExplorerState state) {
   switch (state) {
     case ExplorerState::kRunning:
@@ -74,10 +94,16 @@ Explorer::Explorer(ExplorerParams params)
         if (const std::string m = params.validate(); !m.empty()) {
           throw std::invalid_argument("ExplorerParams: " + m);
         }
-        return withThresholds(params, params.thresholds);
+        ExplorerParams used = withThresholds(params, params.thresholds);
+        // Only the proposed mode learns; the others never train or query the predictor.
+        if (effectiveMode(used) != ExplorationMode::kProposed)
+          used.terrain.learning_enabled = false;
+        return used;
       }()),
       terrain_(params_.terrain),
       strategy_(params_.strategy),
+      frontier_(params_.frontier),
+      mode_(effectiveMode(params_)),
       reflexes_(params_.reflexes),
       follower_(params_.follower),
       look_around_(params_.look_around_rate_radps),
@@ -101,7 +127,9 @@ void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double forc
   has_force_ = true;
   // Only contact while pushing into an apparent obstacle, or the 2 s sampling after the force
   // exceeded F_trav (Sec. 5.1), is haptic ground truth for the cells under the bumper edge.
-  if (detail::isHapticGroundTruth(reflexes_.mode(), force_N, params_.contact_force_N)) {
+  // The frontier peer treats apparent obstacles as walls: a reading teaches it nothing.
+  if (mode_ != ExplorationMode::kFrontier &&
+      detail::isHapticGroundTruth(reflexes_.mode(), force_N, params_.contact_force_N)) {
     if (terrain_.addBumperForce(T_map_bumper, force_N, stamp_s) > 0) ++status_.haptic_readings;
   }
 }
@@ -125,6 +153,7 @@ void Explorer::stop() {
 void Explorer::reset() {
   terrain_.reset();
   strategy_.clearBlacklist();
+  frontier_.clearBlacklist();
   reflexes_.reset();
   follower_.setPath({});
   decision_ = ExplorationDecision{};
@@ -207,6 +236,7 @@ void Explorer::loadState(const std::string& path) {
 void Explorer::restartMission() {
   reflexes_.reset();
   strategy_.clearBlacklist();
+  frontier_.clearBlacklist();
   follower_.setPath({});
   last_decision_s_ = -1e18;
   look_around_.cancel();
@@ -223,6 +253,7 @@ void Explorer::holdTimers(double held_s) {
   look_around_.hold(held_s);
   commitment_.hold(held_s);
   strategy_.holdTimers(held_s);
+  frontier_.holdTimers(held_s);
   reflexes_.holdTimers(held_s);
 }
 
@@ -240,7 +271,10 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
   options.max_explore_distance_m = params_.max_explore_distance_m;
   if (started_) options.explore_center = start_xy_;
   options.bumper_alive = health_.bumper_alive;
-  return detail::strategyInputsFor(terrain_, robot_xy, now_s, options);
+  StrategyInputs in = detail::strategyInputsFor(terrain_, robot_xy, now_s, options);
+  // The frontier search tells observed from unobserved cells by the elevation.
+  if (mode_ == ExplorationMode::kFrontier) in.elevation = terrain_.layers().elevation;
+  return in;
 }
 
 void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
@@ -252,7 +286,9 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     decision_.reason = DecisionReason::kBlocked;
     decision_.detail = "no map yet";
   } else {
-    decision_ = strategy_.decide(strategyInputs(robot_xy, now_s));
+    decision_ = mode_ == ExplorationMode::kFrontier
+                    ? frontier_.decide(strategyInputs(robot_xy, now_s))
+                    : strategy_.decide(strategyInputs(robot_xy, now_s));
     if (decision_.reason == DecisionReason::kFinished && !health_.bumper_alive &&
         terrain_.params().learning_enabled) {
       // Only probing is left, and that needs the bumper: wait for it instead of ending the
@@ -328,7 +364,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
                                  : std::numeric_limits<double>::quiet_NaN();
   // A dead bumper starts no push: there would be no force to stop it at a rigid obstacle.
   reflex_in.obstacle_distance_m =
-      health_.bumper_alive
+      health_.bumper_alive && mode_ != ExplorationMode::kFrontier
           ? detail::apparentObstacleAhead(follower_.path(), robot_xy, params_.obstacle_lookahead_m,
                                           terrain_.layers().geometric, terrain_.map())
           : std::numeric_limits<double>::infinity();
@@ -359,11 +395,17 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     last_decision_s_ = -1e18;
   }
   const bool due = redecide_ || now_s - last_decision_s_ >= params_.replan_period_s;
-  if (!reflex_active && (due || reflex.request_replan || follower_.done())) {
+  // explore_lite plans at its planner frequency (replan_period_s here); a reached or missing
+  // path waits for it rather than deciding at every control step.
+  const bool path_done = follower_.done() && mode_ != ExplorationMode::kFrontier;
+  if (!reflex_active && (due || reflex.request_replan || path_done)) {
     terrain_.refresh();
     last_decision_s_ = now_s;
+    // explore_lite chooses afresh at every planning period (its progress timer lives in
+    // FrontierStrategy::decide); Algorithm 2's goals are kept while worth it.
     const bool keep =
-        !redecide_ && !reflex.request_replan && !follower_.done() &&
+        mode_ != ExplorationMode::kFrontier && !redecide_ && !reflex.request_replan &&
+        !follower_.done() &&
         detail::goalStillWorthIt(decision_, terrain_.layers(), terrain_.predictor().learned(),
                                  health_.bumper_alive, params_.min_information_gain,
                                  params_.strategy.prediction_entropy_threshold_nat) &&
@@ -373,7 +415,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
       if (keep) strategy_.reportFailure(decision_.goal, now_s);  // no longer reachable
       decide(robot_xy, now_s);
     }
-  } else if (!reflex_active && status_.has_goal) {
+  } else if (!reflex_active && status_.has_goal && mode_ != ExplorationMode::kFrontier) {
     const double distance = (status_.goal_map - robot_xy).norm();
     if (strategy_.reportProgress(distance, now_s)) {
       terrain_.refresh();
@@ -391,7 +433,8 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     const VelocityCommand cmd = follower_.compute(pose);
     if (follower_.status() == PathFollower::Status::kReached) {
       strategy_.reportReached();
-      if (decision_.reason == DecisionReason::kExplore) {
+      // explore_lite does not look around at a reached frontier (it faces it on arrival).
+      if (decision_.reason == DecisionReason::kExplore && mode_ != ExplorationMode::kFrontier) {
         startLookAround(now_s, true);
         VelocityCommand turn;
         turn.yaw_rate_rps = params_.look_around_rate_radps;

@@ -106,6 +106,7 @@ TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
   const ExplorationDecision done = strategy.decide(in);
   EXPECT_EQ(done.reason, DecisionReason::kFinished);
   EXPECT_FALSE(done.hasGoal());
+  EXPECT_EQ(done.unresolved_obstacles, 0u);  // Algorithm 2's condition holds everywhere
 }
 
 // Probe goals that were tried (blacklisted) are left out of eq. (25): once only such cells are
@@ -127,6 +128,11 @@ TEST(ExplorationStrategy, FinishesByIthrWhenOnlyTriedProbeGoalsRemain) {
   EXPECT_EQ(done.reason, DecisionReason::kFinished) << done.detail;
   EXPECT_EQ(done.blacklisted_goals, 1u);
   EXPECT_NE(done.detail.find("I_thr"), std::string::npos);
+  // It ended on the one cell above I_thr that probing did not resolve.
+  EXPECT_EQ(done.unresolved_obstacles, 1u);
+  EXPECT_NE(done.detail.find("1 apparent obstacle cells above I_thr could not be probed"),
+            std::string::npos)
+      << done.detail;
   // An explore goal that was visited (reached, looked around from) is done: still finished.
   fillBox(in.information_gain, 20, 18, 24, 22, 1.f);
   const ExplorationDecision visit = strategy.decide(in);
@@ -143,6 +149,25 @@ TEST(ExplorationStrategy, FinishesByIthrWhenOnlyTriedProbeGoalsRemain) {
   const ExplorationDecision blocked = strategy.decide(in);
   EXPECT_EQ(blocked.reason, DecisionReason::kBlocked)
       << blocked.detail << " goal " << blocked.goal.x << "," << blocked.goal.y;
+}
+
+// Apparent obstacles above I_thr that no path reaches end the mission too, counted as unresolved;
+// before the predictor is learned, so do unreachable obstacles eq. (26) would touch.
+TEST(ExplorationStrategy, UnreachableObstaclesAboveIthrAreCountedWhenFinished) {
+  StrategyInputs in = room();
+  in.predictor_learned = true;
+  for (int y = 0; y < 40; ++y) in.traversable[CellIndex{15, y}] = 0;  // rigid wall, not probed
+  obstacle(in, 45, 15, 50, 25);                                       // 6 x 11 = 66 cells
+  fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.10f);
+  fillBox(in.predicted_entropy, 45, 15, 46, 16, 0.90f);  // 4 cells above I_thr, out of reach
+  ExplorationStrategy strategy;
+  const ExplorationDecision learned = strategy.decide(in);
+  EXPECT_EQ(learned.reason, DecisionReason::kFinished) << learned.detail;
+  EXPECT_EQ(learned.unresolved_obstacles, 4u);
+  in.predictor_learned = false;
+  const ExplorationDecision unlearned = strategy.decide(in);
+  EXPECT_EQ(unlearned.reason, DecisionReason::kFinished) << unlearned.detail;
+  EXPECT_EQ(unlearned.unresolved_obstacles, 66u);
 }
 
 // A probe that failed at an obstacle blacklists probe goals around it, not the exploration of

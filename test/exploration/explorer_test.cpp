@@ -398,5 +398,52 @@ TEST(Explorer, NoExplorationGoalOnAnApparentObstacleLearnedPassable) {
   }
 }
 
+TEST(Explorer, ModesNameTheStrategyAndLearningOffMeansTheBaseline) {
+  ExplorerParams p;
+  EXPECT_EQ(effectiveMode(p), ExplorationMode::kProposed);
+  p.terrain.learning_enabled = false;  // the nodes' `learning` switch
+  EXPECT_EQ(effectiveMode(p), ExplorationMode::kBaseline);
+  p.mode = ExplorationMode::kFrontier;
+  EXPECT_EQ(effectiveMode(p), ExplorationMode::kFrontier);
+  EXPECT_STREQ(toString(ExplorationMode::kProposed), "proposed");
+  EXPECT_STREQ(toString(ExplorationMode::kBaseline), "baseline");
+  EXPECT_STREQ(toString(ExplorationMode::kFrontier), "frontier");
+  // Only the proposed mode learns.
+  p = {};
+  p.mode = ExplorationMode::kBaseline;
+  EXPECT_FALSE(Explorer(p).params().terrain.learning_enabled);
+  p.frontier.gain_scale = -1.0;
+  EXPECT_NE(p.validate().find("frontier.FrontierStrategyParams.gain_scale"), std::string::npos)
+      << p.validate();
+}
+
+// The explore_lite peer chooses frontiers, and a bumper reading, even one that sets off the
+// sampling reflex, teaches it nothing: apparent obstacles are walls.
+TEST(Explorer, FrontierModeGoesToFrontiersAndTouchesNothing) {
+  for (const ExplorationMode mode : {ExplorationMode::kFrontier, ExplorationMode::kProposed}) {
+    SCOPED_TRACE(toString(mode));
+    ExplorerParams p = quietParams();
+    p.mode = mode;
+    Explorer explorer(p);
+    explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+    explorer.update(at(0.5, 0.0), 0.0);
+    const ExplorationDecision& d = explorer.lastDecision();
+    ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
+    EXPECT_EQ(d.detail.find("frontier") != std::string::npos, mode == ExplorationMode::kFrontier)
+        << d.detail;
+    for (int i = 0; i < 30; ++i) {
+      explorer.addBumperForce(bumperAt(1.52, 0.0), 3.0, 0.1 + 0.1 * i);
+      explorer.update(at(0.5, 0.0), 0.1 + 0.1 * i);
+    }
+    EXPECT_EQ(explorer.status().samplings, 1u);  // the reflex still stops the robot
+    if (mode == ExplorationMode::kFrontier) {
+      EXPECT_EQ(explorer.status().haptic_readings, 0u);
+      EXPECT_EQ(explorer.terrain().haptics().size(), 0u);
+    } else {
+      EXPECT_GT(explorer.status().haptic_readings, 0u);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace haptic_exploration

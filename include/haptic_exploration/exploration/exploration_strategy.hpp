@@ -131,6 +131,12 @@ struct ExplorationDecision {
   std::string detail;
   /// Goals skipped because they are blacklisted (with kBlocked: every goal left was tried).
   std::size_t blacklisted_goals = 0;
+  /// Without a goal: the apparent-obstacle cells eq. (25) still ranks (I_predict > I_thr) or,
+  /// before the predictor is learned, eq. (26) still asks to touch, none of which could be made
+  /// a goal (tried and blacklisted, or unreachable). With kFinished, 0 means Algorithm 2's
+  /// condition holds on every apparent obstacle; more means it ended on obstacles it could not
+  /// probe.
+  std::size_t unresolved_obstacles = 0;
 
   bool hasGoal() const {
     return reason == DecisionReason::kExplore || reason == DecisionReason::kProbeInit ||
@@ -159,7 +165,9 @@ class ExplorationStrategy {
   /// Next goal (Algorithm 2 lines 9-20 with eq. 22-26).
   /// Defined outcomes: an empty map, no traversable cell or a robot outside the map -> kBlocked;
   /// candidate goals that are all blacklisted -> kBlocked (retry later); nothing reachable left to
-  /// explore or probe -> kFinished (unreachable informative cells or obstacles are no goals).
+  /// explore or probe -> kFinished (unreachable informative cells or obstacles are no goals);
+  /// only tried probe goals and visited explore goals left once learned -> kFinished. A kFinished
+  /// decision counts the obstacles it ended on in unresolved_obstacles.
   /// The clock going backwards clears the blacklist and the progress tracking.
   /// @throw std::invalid_argument on a non-finite now_s, a bad resolution_m, layers whose
   ///        geometry differs from `traversable`, or a NaN/negative penalty.

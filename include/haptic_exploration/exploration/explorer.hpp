@@ -18,6 +18,7 @@
 #include "haptic_exploration/exploration/detail/goal_commitment.hpp"
 #include "haptic_exploration/exploration/detail/look_around.hpp"
 #include "haptic_exploration/exploration/exploration_strategy.hpp"
+#include "haptic_exploration/exploration/frontier_strategy.hpp"
 #include "haptic_exploration/exploration/mission_thresholds.hpp"
 #include "haptic_exploration/exploration/reflexes.hpp"
 #include "haptic_exploration/exploration/terrain_model.hpp"
@@ -26,7 +27,21 @@
 
 namespace haptic_exploration {
 
+/// What drives the mission (haptic_exploration_mission --mode):
+///   kProposed: Algorithm 2 with touch and learning (the paper's system);
+///   kBaseline: the paper's baseline, Algorithm 2 without learning (apparent obstacles without
+///              haptic truth are untraversable; terrain.learning_enabled is forced off);
+///   kFrontier: explore_lite's frontier strategy (FrontierStrategy): apparent obstacles are
+///              walls, nothing is learned, no bumper reading becomes haptic truth and the push
+///              reflex never starts (the bumper still stops the robot at contact, reflex 2).
+/// kProposed with terrain.learning_enabled = false runs as kBaseline (effectiveMode).
+enum class ExplorationMode { kProposed, kBaseline, kFrontier };
+/// "proposed", "baseline", "frontier".
+const char* toString(ExplorationMode mode);
+
 struct ExplorerParams {
+  /// Which strategy runs (see ExplorationMode).
+  ExplorationMode mode = ExplorationMode::kProposed;
   /// t_trav, F_trav and I_thr: the one copy. The Explorer sets them in terrain.geometry,
   /// terrain.haptic, terrain.predictor, strategy and reflexes (withThresholds), so the values
   /// those components carry are overwritten, and the field list below skips them.
@@ -34,6 +49,8 @@ struct ExplorerParams {
   /// Its information_gain is the one the strategy uses too (the Explorer copies it there).
   TerrainModelParams terrain{};
   ExplorationStrategyParams strategy{};
+  /// explore_lite's parameters, used in mode kFrontier.
+  FrontierStrategyParams frontier{};
   ReflexParams reflexes{};
   PathFollowerParams follower{};
   /// A new goal is chosen at least this often while following a path [s] (Table 2: planning at
@@ -79,6 +96,10 @@ struct ExplorerParams {
 /// The config keys of ExplorerParams (common/field_list.hpp).
 template <class V>
 void visitFields(V& v, ExplorerParams& p) {
+  v.enumeration("mode", p.mode,
+                {{"proposed", ExplorationMode::kProposed},
+                 {"baseline", ExplorationMode::kBaseline},
+                 {"frontier", ExplorationMode::kFrontier}});
   visitNamespace(v, "thresholds", p.thresholds);
   // The components' copies of the thresholds and of the information gain are set from the
   // one above: they are no keys of their own.
@@ -89,6 +110,7 @@ void visitFields(V& v, ExplorerParams& p) {
           "reflexes/traversable_force_N"});
   visitNamespace(components, "terrain", p.terrain);
   visitNamespace(components, "strategy", p.strategy);
+  visitNamespace(components, "frontier", p.frontier);
   visitNamespace(components, "reflexes", p.reflexes);
   visitNamespace(components, "follower", p.follower);
   v("replan_period_s", p.replan_period_s);
@@ -107,6 +129,10 @@ void visitFields(V& v, ExplorerParams& p) {
 /// geometry, haptic map and predictor, strategy, reflexes), and terrain.information_gain copied
 /// to the strategy; not validated.
 ExplorerParams withThresholds(ExplorerParams params, const MissionThresholds& thresholds);
+
+/// The mode the Explorer runs: params.mode, except kProposed with terrain.learning_enabled off,
+/// which is the baseline (the nodes' `learning` switch).
+ExplorationMode effectiveMode(const ExplorerParams& params);
 
 /// Whether the sensors still deliver, as the caller judges it (the ROS node watches the arrival
 /// of messages on the wall clock; a simulation that lags must not look like a dead sensor).
@@ -209,6 +235,8 @@ class Explorer {
   ExplorerParams params_;
   TerrainModel terrain_;
   ExplorationStrategy strategy_;
+  FrontierStrategy frontier_;
+  ExplorationMode mode_;
   Reflexes reflexes_;
   PathFollower follower_;
   detail::LookAround look_around_;
