@@ -308,7 +308,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(evaluation
       SOURCES test/evaluation/mission_recorder_test.cpp
-      LIBRARIES haptic_exploration_evaluation nlohmann_json::nlohmann_json)
+      LIBRARIES haptic_exploration_evaluation haptic_exploration_test_support
+                nlohmann_json::nlohmann_json)
   if(HAPTIC_EXPLORATION_BUILD_SIM)
     haptic_exploration_unit_test(sim
         SOURCES test/sim/bumper_contact_test.cpp test/sim/camera_rasterizer_test.cpp

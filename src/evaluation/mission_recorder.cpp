@@ -16,13 +16,44 @@ std::string MissionRecorderParams::validate() const {
   return {};
 }
 
+UnresolvedObstacles unresolvedObstacles(const Explorer& explorer) {
+  UnresolvedObstacles out;
+  out.mean_entropy_nat = std::numeric_limits<double>::quiet_NaN();
+  const TerrainModel& terrain = explorer.terrain();
+  if (!terrain.params().learning_enabled) return out;
+  const TerrainLayers& layers = terrain.layers();
+  const bool learned = terrain.predictor().learned();
+  const double threshold = terrain.params().predictor.entropy_threshold_nat;
+  double sum = 0.0;
+  std::size_t with_entropy = 0;
+  for (std::size_t i = 0; i < layers.geometric.size(); ++i) {
+    if (layers.geometric.data()[i] != kGeomObstacle) continue;
+    if (i < layers.depression.size() && layers.depression.data()[i] != 0) continue;
+    if (i < layers.haptic_force.size() && std::isfinite(layers.haptic_force.data()[i])) continue;
+    const float h = i < layers.predicted_entropy.size() ? layers.predicted_entropy.data()[i]
+                                                        : std::numeric_limits<float>::quiet_NaN();
+    // Learned: eq. (25)'s question, I_predict > I_thr (NaN: no prediction, no question).
+    // Not yet learned: eq. (26) asks to touch every apparent obstacle.
+    if (learned && !(h > threshold)) continue;
+    ++out.cells;
+    if (std::isfinite(h)) {
+      sum += h;
+      ++with_entropy;
+    }
+  }
+  if (with_entropy > 0) out.mean_entropy_nat = sum / static_cast<double>(with_entropy);
+  return out;
+}
+
 std::string endReason(const Explorer& explorer) {
   switch (explorer.status().state) {
     case ExplorerState::kFinished:
-      // "finished": Algorithm 2 found nothing to explore and no obstacle above I_thr;
-      // "all_goals_tried": only blacklisted goals remained (explore_lite's stop).
-      return explorer.lastDecision().reason == DecisionReason::kFinished ? "finished"
-                                                                         : "all_goals_tried";
+      if (explorer.lastDecision().reason != DecisionReason::kFinished) {
+        return "all_goals_tried";  // only blacklisted goals remained (explore_lite's stop)
+      }
+      // Algorithm 2 found no goal: it holds everywhere, or it ended on obstacles above I_thr
+      // that were tried without effect or cannot be reached.
+      return unresolvedObstacles(explorer).cells == 0 ? "finished" : "finished_unprobeable";
     case ExplorerState::kStopped:
       return "stopped";
     default:
@@ -134,6 +165,9 @@ MissionResult MissionRecorder::finish(const Explorer& explorer, double sim_time_
   result.samplings = status.samplings;
   result.decisions = status.decisions;
   result.finished_detail = explorer.lastDecision().detail;
+  const UnresolvedObstacles unresolved = unresolvedObstacles(explorer);
+  result.unresolved_obstacle_cells = unresolved.cells;
+  result.unresolved_mean_entropy_nat = unresolved.mean_entropy_nat;
   objectPredictions(explorer, result);
   return result;
 }

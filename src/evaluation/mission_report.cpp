@@ -70,7 +70,14 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   // ---- report.json ----
   nlohmann::json report;
   report["world"] = context.world;
-  report["mode"] = context.learning ? "proposed" : "baseline";
+  // The mode the explorer ran; a driver that switched learning off in the context (the nodes'
+  // `learning` parameter) ran the baseline.
+  ExplorationMode mode = effectiveMode(explorer.params());
+  if (!context.learning && mode == ExplorationMode::kProposed) mode = ExplorationMode::kBaseline;
+  report["mode"] = toString(mode);
+  const ForcePredictorParams& predictor = explorer.params().terrain.predictor;
+  report["descriptor"] = predictor.descriptor == DescriptorKind::kAb ? "ab" : "hist";
+  report["lengthscale"] = predictor.gp.lengthscale;
   report["seed"] = context.seed;
   report["driver"] = context.driver;
   report["explored_fraction"] = result.explored_fraction;
@@ -101,10 +108,14 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
       result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0;
   report["finished_reason"] = result.finished_reason;
   report["finished_detail"] = result.finished_detail;
-  // NaN is not JSON: objects without such cells report null.
+  // NaN is not JSON: a mean over no cells reports null.
   const auto number = [](double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
   };
+  report["unresolved_obstacle_cells"] = result.unresolved_obstacle_cells;
+  report["unresolved_mean_entropy_nat"] = result.unresolved_obstacle_cells > 0
+                                              ? number(result.unresolved_mean_entropy_nat)
+                                              : nlohmann::json();
   nlohmann::json objects = nlohmann::json::array();
   for (const ObjectResult& o : result.objects) {
     objects.push_back({{"name", o.name},

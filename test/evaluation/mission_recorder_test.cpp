@@ -9,9 +9,61 @@
 
 #include "haptic_exploration/evaluation/mission_report.hpp"
 #include "haptic_exploration/world/world_loader.hpp"
+#include "test_support/floor_and_wall_scene.hpp"
 
 namespace haptic_exploration::evaluation {
 namespace {
+
+using test_scene::bumperAt;
+using test_scene::floorAndWall;
+using test_scene::kWood;
+
+Eigen::Isometry3d at(double x, double y) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(x, y, 0.0);
+  return T;
+}
+
+// The scene of test_support/floor_and_wall_scene.hpp seen at once, with nothing left to explore
+// (no exploration goal: min_information_gain out of reach), a robot that never moves from
+// (0.5, 0), and short timeouts, so every mission ends within seconds of its clock.
+ExplorerParams sceneParams(ExplorationMode mode) {
+  ExplorerParams p;
+  p.mode = mode;
+  p.terrain.map.carving_enabled = false;
+  p.terrain.map.min_range_m = 0.0;
+  p.look_around_rate_radps = 0.0;
+  p.min_information_gain = 1e12;
+  p.strategy.progress_timeout_s = 3.0;
+  p.frontier.progress_timeout_s = 3.0;
+  p.finish_when_only_blacklisted_s = 5.0;
+  return p;
+}
+
+// Runs the explorer on the scene until it leaves the running state or 600 s pass.
+void runScene(Explorer& explorer) {
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  for (double t = 0.0; t < 600.0 && explorer.status().state == ExplorerState::kRunning; t += 0.5) {
+    explorer.update(at(0.5, 0.0), t);
+  }
+}
+
+// An explorer that resumes from a model that has seen the scene and was pushed 10 times with
+// 3 N at (1.52, 0): the predictor is learned on the wall's colour.
+Explorer touchedExplorer(ExplorerParams p, const std::string& name) {
+  TerrainModel model(withThresholds(p, p.thresholds).terrain);
+  model.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  model.refresh();
+  for (int i = 0; i < 10; ++i) model.addBumperForce(bumperAt(1.52, 0.0), 3.0, 0.01 * i);
+  model.refresh();
+  const std::string path = testing::TempDir() + "/he_recorder_" + name + ".map";
+  model.saveState(path);
+  Explorer explorer(p);
+  explorer.loadState(path);
+  std::filesystem::remove(path);
+  std::filesystem::remove(TerrainModel::hapticStatePath(path));
+  return explorer;
+}
 
 MissionRecorder arenaRecorder(MissionRecorderParams params = {}) {
   const world::WorldDescription world = world::loadWorld("arena_indoor");
@@ -69,6 +121,79 @@ TEST(MissionRecorder, StartPoseIsTheWorldsRobotStart) {
   EXPECT_NEAR(std::atan2(x_axis.y(), x_axis.x()) * 180.0 / M_PI, world.robot_start_yaw_deg, 1e-9);
 }
 
+// "finished": Algorithm 2's condition holds on every apparent obstacle. The baseline predicts
+// nothing, so with nothing to explore it is done; a proposed mission that learned the wall
+// with every prediction below I_thr is too.
+TEST(MissionRecorder, FinishedWhenAlgorithm2sConditionHoldsEverywhere) {
+  Explorer baseline(sceneParams(ExplorationMode::kBaseline));
+  runScene(baseline);
+  EXPECT_EQ(baseline.status().state, ExplorerState::kFinished) << baseline.status().detail;
+  EXPECT_EQ(endReason(baseline), "finished") << baseline.status().detail;
+  EXPECT_EQ(unresolvedObstacles(baseline).cells, 0u);
+
+  Explorer learned = touchedExplorer(sceneParams(ExplorationMode::kProposed), "finished");
+  ASSERT_TRUE(learned.terrain().predictor().learned());
+  runScene(learned);
+  EXPECT_EQ(learned.status().state, ExplorerState::kFinished) << learned.status().detail;
+  EXPECT_EQ(endReason(learned), "finished") << learned.status().detail;
+  const UnresolvedObstacles none = unresolvedObstacles(learned);
+  EXPECT_EQ(none.cells, 0u);
+  EXPECT_TRUE(std::isnan(none.mean_entropy_nat));
+}
+
+// "finished_unprobeable": I_thr below every prediction, so every wall cell asks to be probed;
+// the robot never gets there (its legs are stuck), each probe goal is blacklisted after the
+// progress timeout and, once only tried ones remain, the strategy finishes with them unresolved.
+TEST(MissionRecorder, FinishedUnprobeableWhenObstaclesAboveIthrCouldNotBeProbed) {
+  ExplorerParams p = sceneParams(ExplorationMode::kProposed);
+  p.thresholds.i_thr_nat = -20.0;
+  Explorer explorer = touchedExplorer(p, "unprobeable");
+  runScene(explorer);
+  ASSERT_EQ(explorer.status().state, ExplorerState::kFinished) << explorer.status().detail;
+  EXPECT_EQ(explorer.lastDecision().reason, DecisionReason::kFinished);
+  EXPECT_EQ(endReason(explorer), "finished_unprobeable") << explorer.status().detail;
+  const UnresolvedObstacles left = unresolvedObstacles(explorer);
+  EXPECT_GT(left.cells, 0u);
+  EXPECT_EQ(left.cells, explorer.lastDecision().unresolved_obstacles);
+  EXPECT_GT(left.mean_entropy_nat, -20.0);
+  // The recorder's result and report.json carry both.
+  MissionRecorder recorder = arenaRecorder();
+  const MissionResult r = recorder.finish(explorer, 10.0, endReason(explorer), 1.0);
+  EXPECT_EQ(r.unresolved_obstacle_cells, left.cells);
+  EXPECT_DOUBLE_EQ(r.unresolved_mean_entropy_nat, left.mean_entropy_nat);
+  MissionReportContext context;
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "he_report_unprobeable_test").string();
+  std::filesystem::remove_all(out);
+  writeMissionReport(context, explorer, r, out);
+  std::ifstream in(out + "/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["finished_reason"], "finished_unprobeable");
+  EXPECT_EQ(report["unresolved_obstacle_cells"], left.cells);
+  EXPECT_NEAR(report["unresolved_mean_entropy_nat"].get<double>(), left.mean_entropy_nat, 1e-9);
+  EXPECT_EQ(report["mode"], "proposed");
+  EXPECT_EQ(report["descriptor"], "ab");
+  std::filesystem::remove_all(out);
+}
+
+// "all_goals_tried": goals the robot gave up on (explore goals without progress) were all that
+// was left for finish_when_only_blacklisted_s; in frontier mode, frontiers without progress.
+TEST(MissionRecorder, AllGoalsTriedWhenOnlyBlacklistedGoalsRemain) {
+  ExplorerParams p = sceneParams(ExplorationMode::kBaseline);
+  p.min_information_gain = 10.0;  // the floor's border has unknown cells to see
+  Explorer explorer(p);
+  runScene(explorer);
+  ASSERT_EQ(explorer.status().state, ExplorerState::kFinished) << explorer.status().detail;
+  EXPECT_EQ(explorer.lastDecision().reason, DecisionReason::kBlocked);
+  EXPECT_EQ(endReason(explorer), "all_goals_tried");
+
+  Explorer frontier(sceneParams(ExplorationMode::kFrontier));
+  runScene(frontier);
+  ASSERT_EQ(frontier.status().state, ExplorerState::kFinished) << frontier.status().detail;
+  EXPECT_EQ(endReason(frontier), "all_goals_tried") << frontier.status().detail;
+  EXPECT_EQ(unresolvedObstacles(frontier).cells, 0u);  // nothing predicted: walls
+}
+
 TEST(MissionRecorder, EndReasonFollowsTheExplorersState) {
   Explorer explorer;
   EXPECT_EQ(endReason(explorer), "");
@@ -107,6 +232,10 @@ TEST(MissionReport, ContextNamesTheDriverAndTheMode) {
   std::ifstream in(out + "/report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
   EXPECT_EQ(report["mode"], "baseline");
+  EXPECT_EQ(report["descriptor"], "ab");
+  EXPECT_EQ(report["lengthscale"], 1.0);
+  EXPECT_EQ(report["unresolved_obstacle_cells"], 0);
+  EXPECT_TRUE(report["unresolved_mean_entropy_nat"].is_null());
   EXPECT_EQ(report["driver"], "ros");
   EXPECT_EQ(report["seed"], 9);
   EXPECT_EQ(report["finished_reason"], "shutdown");

@@ -53,10 +53,27 @@ struct ObjectResult {
 struct MissionResult {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
-  /// "finished" (Alg. 2: nothing to explore, no obstacle above I_thr), "all_goals_tried"
-  /// (only blacklisted goals left), "max_sim_time", "stopped", "shutdown" (the ROS node was
-  /// shut down before the mission ended)
+  /// Why the mission ended (endReason() and the drivers):
+  ///   "finished"             Algorithm 2's condition holds on every apparent obstacle: no
+  ///                          explore goal left and I_predict <= I_thr everywhere
+  ///                          (unresolved_obstacle_cells = 0); in the baseline, where nothing is
+  ///                          predicted, nothing left to explore; in frontier mode, no frontier
+  ///                          left (explore_lite's stop);
+  ///   "finished_unprobeable" the strategy found no goal, but apparent-obstacle cells above
+  ///                          I_thr (or, before the predictor learned, never touched) remain:
+  ///                          every one was tried without its entropy falling, or is
+  ///                          unreachable (unresolved_obstacle_cells > 0);
+  ///   "all_goals_tried"      only blacklisted goals (explore goals given up on, frontiers
+  ///                          without progress) were left for
+  ///                          ExplorerParams::finish_when_only_blacklisted_s;
+  ///   "max_sim_time"         the driver's time limit (the tool's --max-sim-time) came first;
+  ///   "stopped"              the explorer was stopped (~stop service);
+  ///   "shutdown"             the ROS node was shut down before the mission ended.
   std::string finished_reason;
+  /// Apparent-obstacle cells with I_predict above I_thr at the end (see UnresolvedObstacles).
+  std::size_t unresolved_obstacle_cells = 0;
+  /// Their mean I_predict [nat]; NaN when there are none or none has a prediction.
+  double unresolved_mean_entropy_nat = 0.0;
   double explored_area_m2 = 0.0;
   double reachable_area_m2 = 0.0;
   double explored_fraction = 0.0;
@@ -83,8 +100,21 @@ struct MissionRecorderParams {
   std::string validate() const;
 };
 
-/// The Explorer's end state as a report's finished_reason: "finished", "all_goals_tried",
-/// "stopped", or "" while it still runs (or is paused).
+/// The apparent obstacles Algorithm 2 still has a question about at the explorer's state.
+struct UnresolvedObstacles {
+  /// p_geom = 0 cells, no depression, without haptic ground truth, whose I_predict (eq. 13)
+  /// exceeds I_thr; before the predictor is learned, every such cell (eq. 26 would touch it).
+  /// 0 when the mode does not learn (baseline, frontier): nothing is predicted there.
+  std::size_t cells = 0;
+  /// Mean I_predict of those cells with a prediction [nat]; NaN if none has one.
+  double mean_entropy_nat = 0.0;
+};
+UnresolvedObstacles unresolvedObstacles(const Explorer& explorer);
+
+/// The Explorer's end state as a report's finished_reason (see MissionResult): "finished" or
+/// "finished_unprobeable" when the last decision was kFinished (by unresolvedObstacles().cells
+/// being 0 or not), "all_goals_tried" when the explorer finished with only blacklisted goals
+/// left, "stopped", or "" while it still runs (or is paused).
 std::string endReason(const Explorer& explorer);
 
 class MissionRecorder {
