@@ -227,6 +227,7 @@ target_link_libraries(haptic_exploration_test_support INTERFACE haptic_explorati
 if(HAPTIC_EXPLORATION_BUILD_TOOLS)
   # What the tools share: the one-process mission driver and argument parsing.
   add_library(haptic_exploration_tools_common STATIC
+      tools/common/mission_cli.cpp
       tools/common/mission_config.cpp
       tools/common/mission_runner.cpp
       tools/common/tool_common.cpp)
@@ -325,6 +326,10 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
         SOURCES test/tools/command_line_test.cpp test/tools/mission_config_test.cpp
                 test/tools/mission_runner_test.cpp
         LIBRARIES haptic_exploration_tools_common nlohmann_json::nlohmann_json)
+    # The tool itself, for the exit-code tests (built before the tests that run it).
+    add_dependencies(test_tools haptic_exploration_mission)
+    target_compile_definitions(test_tools PRIVATE
+        HAPTIC_EXPLORATION_MISSION_TOOL="$<TARGET_FILE:haptic_exploration_mission>")
   endif()
 endif()
 

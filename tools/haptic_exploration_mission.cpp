@@ -1,83 +1,51 @@
 // haptic_exploration_mission: the whole escape mission headless, in one process, no roscore.
-//   haptic_exploration_mission --world <name|file.yaml> --mode proposed|baseline --seed N
-//                              [--config PATH] [--max-sim-time S] --out DIR
+//   haptic_exploration_mission --world <name|file.yaml> --mode proposed|baseline|frontier
+//       --seed N [--descriptor ab|hist] [--config PATH] [--max-sim-time S] --out DIR
 // Simulator, camera, robot and explorer come from the nodes' config files (--config, default
 // the package's config/), as escape_mission.launch loads them. Writes DIR/report.json and PNG
-// figures, prints progress while it runs.
+// figures, prints progress while it runs. The flags: common/mission_cli.hpp.
 
 #include <cstdio>
 #include <exception>
 #include <iostream>
 
-#include "common/mission_runner.hpp"
+#include "common/mission_cli.hpp"
 #include "common/tool_common.hpp"
 #include "haptic_exploration/common/yaml_config.hpp"
 #include "haptic_exploration/evaluation/output_files.hpp"
 
-namespace {
-
-constexpr const char* kUsage =
-    "usage: haptic_exploration_mission --world <name|file.yaml> --mode proposed|baseline\n"
-    "                                  --seed N [--config PATH] [--max-sim-time S] --out DIR\n"
-    "  --world         world name in worlds/ (arena_indoor, outdoor_terrains) or a YAML file\n"
-    "  --mode          proposed (learn by touch) or baseline (apparent obstacles untraversable)\n"
-    "  --seed          seed of every random source (default 1)\n"
-    "  --config        the nodes' config: a directory with hexapod_sim.yaml, explorer.yaml and\n"
-    "                  mission_thresholds.yaml, or one YAML file with them under their names\n"
-    "                  (default: the package's config/)\n"
-    "  --max-sim-time  stop after this much simulated time [s] (default 1800)\n"
-    "  --out           output folder for report.json and the figures\n"
-    "  --progress      progress line period in sim time [s] (default 30)\n";
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace haptic_exploration;
   using namespace haptic_exploration::tools;
-  tools::MissionParams params;
-  std::string out;
-  double progress_period = 30.0;
+  MissionCommand command;
   try {
-    const CommandLine cl(argc, argv,
-                         {"world", "mode", "seed", "config", "max-sim-time", "out", "progress"});
-    if (cl.flag("help")) {
-      std::cout << kUsage;
-      return 0;
-    }
-    const std::string config_path = cl.value("config", defaultConfigPath());
-    try {
-      params = missionParams(loadMissionConfig(config_path, [](const std::string& warning) {
-        std::cerr << "haptic_exploration_mission: warning: " << warning << "\n";
-      }));
-    } catch (const ConfigError& e) {
-      std::cerr << "haptic_exploration_mission: " << e.what() << "\n";
-      return 2;
-    }
-    params.world = cl.value("world", "arena_indoor");
-    const std::string mode = cl.value("mode", "proposed");
-    if (mode != "proposed" && mode != "baseline") {
-      throw UsageError("--mode must be 'proposed' or 'baseline', got '" + mode + "'");
-    }
-    params.learning = mode == "proposed";
-    const long seed = cl.integer("seed", 1);
-    if (seed < 0 || seed > 0xffffffffL) throw UsageError("--seed must be in [0, 2^32)");
-    params.seed = static_cast<std::uint32_t>(seed);
-    params.max_sim_time_s = cl.number("max-sim-time", params.max_sim_time_s);
-    if (!(params.max_sim_time_s > 0.0)) throw UsageError("--max-sim-time must be > 0");
-    progress_period = cl.number("progress", progress_period);
-    if (!(progress_period > 0.0)) throw UsageError("--progress must be > 0");
-    out = cl.required("out");
+    command = parseMissionCommand(argc, argv, [](const std::string& warning) {
+      std::cerr << "haptic_exploration_mission: warning: " << warning << "\n";
+    });
   } catch (const UsageError& e) {
-    std::cerr << "haptic_exploration_mission: " << e.what() << "\n" << kUsage;
+    std::cerr << "haptic_exploration_mission: " << e.what() << "\n" << kMissionUsage;
+    return 2;
+  } catch (const ConfigError& e) {
+    std::cerr << "haptic_exploration_mission: " << e.what() << "\n";
     return 2;
   }
+  if (command.help) {
+    std::cout << kMissionUsage;
+    return 0;
+  }
+  const MissionParams& params = command.params;
+  const std::string& out = command.out;
+  const double progress_period = command.progress_period_s;
   try {
     evaluation::makeOutputDirectory(out);
     MissionRunner runner(params);
+    const ForcePredictorParams& predictor = params.explorer.terrain.predictor;
     std::printf(
-        "mission: world %s, mode %s, seed %u, max sim time %.0f s, reachable floor %.1f m^2\n",
-        runner.world().name.c_str(), params.learning ? "proposed" : "baseline", params.seed,
-        params.max_sim_time_s, runner.world().reachableFloorArea_m2(0.02));
+        "mission: world %s, mode %s, descriptor %s (l_exp %.2f), seed %u, max sim time %.0f s, "
+        "reachable floor %.1f m^2\n",
+        runner.world().name.c_str(), toString(params.mode), descriptorName(predictor.descriptor),
+        predictor.gp.lengthscale, params.seed, params.max_sim_time_s,
+        runner.world().reachableFloorArea_m2(0.02));
     std::fflush(stdout);
     const evaluation::MissionResult result = runner.run(
         [](const evaluation::MissionSample& s) {
@@ -95,6 +63,12 @@ int main(int argc, char** argv) {
                 result.finished_reason.c_str(), runner.explorer().status().detail.c_str(),
                 result.sim_time_s, result.wall_time_s,
                 result.wall_time_s > 0 ? result.sim_time_s / result.wall_time_s : 0.0);
+    std::printf("unresolved apparent-obstacle cells above I_thr: %zu",
+                result.unresolved_obstacle_cells);
+    if (result.unresolved_obstacle_cells > 0) {
+      std::printf(" (mean %.2f nat)", result.unresolved_mean_entropy_nat);
+    }
+    std::printf("\n");
     std::printf("explored %.1f of %.1f m^2 reachable (%.0f %%); sections:", result.explored_area_m2,
                 result.reachable_area_m2, 100.0 * result.explored_fraction);
     for (const evaluation::SectionResult& s : result.sections) {

@@ -56,14 +56,34 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
   for (const std::string& f : files) EXPECT_GT(std::filesystem::file_size(f), 100u) << f;
   std::ifstream in(out + "/report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
-  for (const char* key : {"explored_fraction", "explored_area_m2", "reachable_area_m2",
-                          "sections_explored", "haptic_samples", "sim_time_s", "wall_time_s",
-                          "finished_reason", "finished_detail", "objects"}) {
+  for (const char* key :
+       {"explored_fraction", "explored_area_m2", "reachable_area_m2", "sections_explored",
+        "haptic_samples", "sim_time_s", "wall_time_s", "finished_reason", "finished_detail",
+        "objects", "unresolved_obstacle_cells", "unresolved_mean_entropy_nat", "descriptor"}) {
     EXPECT_TRUE(report.contains(key)) << key;
   }
   EXPECT_EQ(report["mode"], "proposed");
   EXPECT_EQ(report["driver"], "mission_tool");
   std::filesystem::remove_all(out);
+}
+
+// The explore_lite peer: frontier goals, apparent obstacles as walls (nothing touched, nothing
+// learned).
+TEST(MissionRunner, AFrontierMissionExploresWithoutTouchingOrLearning) {
+  MissionParams p = shortMission(30.0);
+  p.mode = ExplorationMode::kFrontier;
+  MissionRunner runner(p);
+  const evaluation::MissionResult result = runner.run();
+  EXPECT_EQ(result.finished_reason, "max_sim_time");
+  EXPECT_GT(result.explored_area_m2, 3.0);
+  EXPECT_EQ(result.haptic_samples, 0u);
+  EXPECT_EQ(result.haptic_cells, 0u);
+  EXPECT_EQ(result.unresolved_obstacle_cells, 0u);
+  EXPECT_EQ(runner.explorer().terrain().predictor().trainingSize(), 0u);
+  EXPECT_FALSE(runner.explorer().params().terrain.learning_enabled);
+  EXPECT_EQ(effectiveMode(runner.explorer().params()), ExplorationMode::kFrontier);
+  EXPECT_NE(runner.explorer().lastDecision().detail.find("frontier"), std::string::npos)
+      << runner.explorer().lastDecision().detail;
 }
 
 TEST(MissionRunner, SameSeedSameMission) {

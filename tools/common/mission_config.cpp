@@ -76,13 +76,13 @@ void readThresholds(YamlConfig& config, const std::string& scope, MissionConfig&
 }
 
 // explorer.yaml, as the explorer node reads it (nodes/node_settings.hpp, ExplorerSettings): its
-// thresholds come from mission_thresholds.yaml and its learning switch from the mode.
+// thresholds come from mission_thresholds.yaml, its learning switch and its mode from --mode.
 void readExplorer(YamlConfig& config, const std::string& scope, MissionConfig& out,
                   const Warn& warn) {
   {
     Scope s(config, scope);
     SkippingVisitor<YamlConfig> explorer(
-        config, {"explorer/thresholds", "explorer/terrain/learning_enabled"});
+        config, {"explorer/thresholds", "explorer/terrain/learning_enabled", "explorer/mode"});
     visitNamespace(explorer, "explorer", out.explorer);
     // dynamic_reconfigure's parameters of the explorer node, honoured over the thresholds file.
     config("t_trav_m", out.explorer.thresholds.t_trav_m);

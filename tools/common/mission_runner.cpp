@@ -57,7 +57,8 @@ MissionRunner::MissionRunner(MissionParams params)
       }()),
       calibration_(BumperCalibration::table4()) {
   params_.simulator.seed = params_.seed;
-  params_.explorer.terrain.learning_enabled = params_.learning;
+  params_.explorer.mode = params_.mode;
+  params_.explorer.terrain.learning_enabled = params_.mode == ExplorationMode::kProposed;
   // The report measures the world's sections; in an open world (the outdoor meadow on a 20 m
   // ground) exploring beyond them would never end, so goals stay within reach of them.
   if (params_.explorer.max_explore_distance_m == 0.0 && !world_.sections.empty()) {
@@ -139,7 +140,7 @@ std::vector<std::string> writeMissionReport(const MissionRunner& runner,
                                             const std::string& out_dir) {
   evaluation::MissionReportContext context;
   context.world = runner.world().name;
-  context.learning = runner.params().learning;
+  context.learning = runner.params().mode == ExplorationMode::kProposed;
   context.seed = runner.params().seed;
   context.driver = "mission_tool";
   context.robot_map = runner.simulator().T_odom_base().translation().head<2>();

@@ -21,7 +21,9 @@ namespace haptic_exploration::tools {
 
 struct MissionParams {
   std::string world = "arena_indoor";  ///< world name or YAML path (world::loadWorld)
-  bool learning = true;                ///< false = the paper's baseline
+  /// proposed (Algorithm 2 with learning), baseline (the paper's) or frontier (explore_lite's);
+  /// overrides explorer.mode and explorer.terrain.learning_enabled.
+  ExplorationMode mode = ExplorationMode::kProposed;
   std::uint32_t seed = 1;
   double max_sim_time_s = 1800.0;
   double control_period_s = 0.1;  ///< locomotion at 10 Hz (Table 2)
