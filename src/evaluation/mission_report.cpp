@@ -252,18 +252,21 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
                                      },
                                      {{"unknown", kUnknown}}),
                           "entropy [nat]", kEntropyMin, kEntropyMax));
-    // Fig. 3c: information gain of the geometric model.
-    float imax = 1e-3f;
-    for (float v : layers.information_gain.data()) imax = std::max(imax, v);
-    written.push_back(path("information_gain.png"));
-    writePng(written.back(),
-             withColorBar(fig.render("Information gain I_model (eq. 8) (Fig. 3c)",
-                                     [&](std::size_t i) {
-                                       if (geo[i] == kGeomUnknown) return kUnknown;
-                                       return colorScale(layers.information_gain.data()[i] / imax);
-                                     },
-                                     {{"unknown", kUnknown}}),
-                          "I_model", 0.0, imax));
+    // Fig. 3c: information gain of the geometric model (not computed in frontier mode).
+    if (layers.information_gain.size() == layers.geometric.size()) {
+      float imax = 1e-3f;
+      for (float v : layers.information_gain.data()) imax = std::max(imax, v);
+      written.push_back(path("information_gain.png"));
+      writePng(
+          written.back(),
+          withColorBar(fig.render("Information gain I_model (eq. 8) (Fig. 3c)",
+                                  [&](std::size_t i) {
+                                    if (geo[i] == kGeomUnknown) return kUnknown;
+                                    return colorScale(layers.information_gain.data()[i] / imax);
+                                  },
+                                  {{"unknown", kUnknown}}),
+                       "I_model", 0.0, imax));
+    }
   }
 
   // ---- time series ----

@@ -107,7 +107,10 @@ Explorer::Explorer(ExplorerParams params)
       reflexes_(params_.reflexes),
       follower_(params_.follower),
       look_around_(params_.look_around_rate_radps),
-      commitment_(params_.max_goal_commitment_s, params_.finish_when_only_blacklisted_s) {}
+      commitment_(params_.max_goal_commitment_s, params_.finish_when_only_blacklisted_s) {
+  // explore_lite ranks frontiers by size and distance: I_model (eq. 8) would be wasted work.
+  terrain_.setInformationGainEnabled(mode_ != ExplorationMode::kFrontier);
+}
 
 void Explorer::addCloud(const Eigen::Isometry3d& T_map_sensor,
                         const ColoredPointCloud& cloud_sensor, double stamp_s) {

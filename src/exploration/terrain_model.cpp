@@ -186,7 +186,9 @@ void TerrainModel::fuseLayers(const Eigen::Vector2d& cleared_center, double clea
   layers_.obstacle_distance_m = std::move(distance.distance_m);
   layers_.too_close = std::move(distance.too_close);
   layers_.penalty = std::move(distance.penalty);
-  layers_.information_gain = information_gain_.compute(layers_.elevation, layers_.traversable);
+  layers_.information_gain = information_gain_enabled_
+                                 ? information_gain_.compute(layers_.elevation, layers_.traversable)
+                                 : GridLayer<float>{};
 }
 
 PredictionSummary TerrainModel::predictionSummary() const {
@@ -221,6 +223,11 @@ std::vector<float> TerrainModel::predictionEntropies() const {
     if (std::isfinite(e)) out.push_back(e);
   }
   return out;
+}
+
+void TerrainModel::setInformationGainEnabled(bool enabled) {
+  if (enabled != information_gain_enabled_) map_changed_ = true;  // the next refresh() redoes it
+  information_gain_enabled_ = enabled;
 }
 
 double TerrainModel::observedAreaM2() const {

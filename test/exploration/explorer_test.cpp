@@ -431,6 +431,9 @@ TEST(Explorer, FrontierModeGoesToFrontiersAndTouchesNothing) {
     ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
     EXPECT_EQ(d.detail.find("frontier") != std::string::npos, mode == ExplorationMode::kFrontier)
         << d.detail;
+    // explore_lite has no use for I_model (eq. 8): not computed.
+    EXPECT_EQ(explorer.terrain().layers().information_gain.empty(),
+              mode == ExplorationMode::kFrontier);
     for (int i = 0; i < 30; ++i) {
       explorer.addBumperForce(bumperAt(1.52, 0.0), 3.0, 0.1 + 0.1 * i);
       explorer.update(at(0.5, 0.0), 0.1 + 0.1 * i);

@@ -160,6 +160,9 @@ class TerrainModel {
   double observedAreaM2() const;
   /// Forgets everything (map, haptics, predictor, layers).
   void reset();
+  /// Whether refresh() computes I_model (eq. 8, the dearest layer); on by default. Off (the
+  /// frontier mode, which has no use for it) leaves layers().information_gain empty.
+  void setInformationGainEnabled(bool enabled);
 
  private:
   TrainingMapView trainingView() const;
@@ -176,6 +179,7 @@ class TerrainModel {
   bool map_changed_ = true;
   bool haptics_changed_ = true;
   bool thresholds_changed_ = false;  // eq. (4) must be re-fused with new F_trav / I_thr
+  bool information_gain_enabled_ = true;
   Eigen::Vector2d last_cleared_center_ = Eigen::Vector2d::Zero();
   double last_cleared_radius_m_ = 0.0;
 };
