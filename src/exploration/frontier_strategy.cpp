@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <stdexcept>
 
@@ -288,9 +289,10 @@ ExplorationDecision FrontierStrategy::decide(const StrategyInputs& in) {
     decision.cost = candidates[chosen].cost;
     decision.value = f.cost;
     decision.blacklisted_goals = skipped;
-    decision.detail = "cheapest of " + std::to_string(frontiers.size()) + " frontiers (" +
-                      std::to_string(f.cells.size()) + " cells, " +
-                      std::to_string(f.min_distance_m).substr(0, 4) + " m away)";
+    char detail[96];
+    std::snprintf(detail, sizeof detail, "cheapest of %zu frontiers (%zu cells, %.2f m away)",
+                  frontiers.size(), f.cells.size(), f.min_distance_m);
+    decision.detail = detail;
     break;
   }
   if (candidates.size() > static_cast<std::size_t>(params_.max_reported_candidates)) {

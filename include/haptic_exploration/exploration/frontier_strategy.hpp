@@ -90,7 +90,8 @@ class FrontierStrategy {
   /// @throw std::invalid_argument as search(), or on a non-finite now_s or bad resolution_m.
   ExplorationDecision decide(const StrategyInputs& inputs);
 
-  /// The goal could not be reached: blacklisted (explore_lite blacklists aborted goals).
+  /// The goal could not be reached (explore_lite blacklists aborted goals): the tracked
+  /// frontier's centroid is blacklisted, or `goal` itself when no frontier is tracked.
   void reportFailure(CellIndex goal);
   /// Time the robot was held still on command does not count as lack of progress.
   void holdTimers(double held_s);
