@@ -212,6 +212,15 @@ ExplorationDecision FrontierStrategy::decide(const StrategyInputs& in) {
     return decision;
   }
   const std::vector<Frontier> frontiers = search(in);
+  bool any_free = false;
+  for (std::size_t i = 0; i < in.traversable.size() && !any_free; ++i) {
+    any_free = in.traversable.data()[i] == 1 && !std::isnan(in.elevation.data()[i]);
+  }
+  if (!any_free) {  // nothing observed to stand on yet: no search can say the map is done
+    decision.detail = "no known free cell";
+    has_goal_ = false;
+    return decision;
+  }
   if (frontiers.empty()) {
     decision.reason = DecisionReason::kFinished;
     decision.detail = "no frontier left";

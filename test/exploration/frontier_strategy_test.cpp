@@ -198,6 +198,9 @@ TEST(FrontierStrategy, BadInputsAreNamed) {
   in = room();
   in.robot = {100, 100};
   EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kBlocked);
+  in = room();
+  unknown(in, 0, 0, 59, 39);  // nothing observed yet: no stop
+  EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kBlocked);
 }
 
 }  // namespace

@@ -86,7 +86,8 @@ class FrontierStrategy {
   /// its progress timer, which restarts whenever its distance shrinks; after progress_timeout_s
   /// without progress the goal is blacklisted and the next one taken. No frontier: kFinished;
   /// only blacklisted or unreachable ones: kBlocked (blacklisted_goals counts them); an empty
-  /// map or a robot outside it: kBlocked. A clock going backwards restarts the progress timer.
+  /// map, a map without a known free cell or a robot outside it: kBlocked. A clock going backwards
+  /// restarts the progress timer.
   /// @throw std::invalid_argument as search(), or on a non-finite now_s or bad resolution_m.
   ExplorationDecision decide(const StrategyInputs& inputs);
 
