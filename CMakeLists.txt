@@ -146,6 +146,7 @@ add_library(haptic_exploration_core
     src/robot/robot_description.cpp
     src/exploration/exploration_strategy.cpp
     src/exploration/explorer.cpp
+    src/exploration/frontier_strategy.cpp
     src/exploration/goal_clustering.cpp
     src/exploration/goal_commitment.cpp
     src/exploration/information_gain.cpp
@@ -228,6 +229,7 @@ target_link_libraries(haptic_exploration_test_support INTERFACE haptic_explorati
 if(HAPTIC_EXPLORATION_BUILD_TOOLS)
   # What the tools share: the one-process mission driver and argument parsing.
   add_library(haptic_exploration_tools_common STATIC
+      tools/common/mission_cli.cpp
       tools/common/mission_config.cpp
       tools/common/mission_runner.cpp
       tools/common/tool_common.cpp)
@@ -298,6 +300,7 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   haptic_exploration_unit_test(exploration
       SOURCES test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
+              test/exploration/frontier_strategy_test.cpp
               test/exploration/goal_clustering_test.cpp test/exploration/goal_commitment_test.cpp
               test/exploration/information_gain_test.cpp test/exploration/look_around_test.cpp
               test/exploration/reflex_handoff_test.cpp test/exploration/reflexes_test.cpp
@@ -311,7 +314,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(evaluation
       SOURCES test/evaluation/mission_recorder_test.cpp
-      LIBRARIES haptic_exploration_evaluation nlohmann_json::nlohmann_json)
+      LIBRARIES haptic_exploration_evaluation haptic_exploration_test_support
+                nlohmann_json::nlohmann_json)
   if(HAPTIC_EXPLORATION_BUILD_SIM)
     haptic_exploration_unit_test(sim
         SOURCES test/sim/bumper_contact_test.cpp test/sim/camera_rasterizer_test.cpp
@@ -327,6 +331,10 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
         SOURCES test/tools/command_line_test.cpp test/tools/mission_config_test.cpp
                 test/tools/mission_runner_test.cpp
         LIBRARIES haptic_exploration_tools_common nlohmann_json::nlohmann_json)
+    # The tool itself, for the exit-code tests (built before the tests that run it).
+    add_dependencies(test_tools haptic_exploration_mission)
+    target_compile_definitions(test_tools PRIVATE
+        HAPTIC_EXPLORATION_MISSION_TOOL="$<TARGET_FILE:haptic_exploration_mission>")
   endif()
 endif()
 
