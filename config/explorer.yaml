@@ -73,6 +73,13 @@ explorer:
     min_progress_m: 0.1
     min_goal_distance_m: 0.25
     max_reported_candidates: 100
+  frontier:
+    potential_scale: 3.0
+    gain_scale: 1.0
+    min_frontier_size_m: 0.75
+    progress_timeout_s: 30.0
+    blacklist_tolerance_m: 0.25
+    max_reported_candidates: 100
   reflexes:
     obstacle_approach_distance_m: 0.25
     push_timeout_s: 10.0

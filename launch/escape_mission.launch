@@ -3,6 +3,7 @@
      as fast as the CPU allows, on simulated time.
        roslaunch haptic_exploration escape_mission.launch                       (proposed, seed 1)
        roslaunch haptic_exploration escape_mission.launch learning:=false        (baseline)
+       roslaunch haptic_exploration escape_mission.launch mode:=frontier         (explore_lite's)
        roslaunch haptic_exploration escape_mission.launch rviz:=true real_time_factor:=1
        roslaunch haptic_exploration escape_mission.launch record:=/tmp/mission.bag
        roslaunch haptic_exploration escape_mission.launch report_dir:=out/run1   (report, then end)
@@ -12,6 +13,7 @@
 <launch>
   <arg name="world" default="arena_indoor"/>     <!-- worlds/<name>.yaml, or a path -->
   <arg name="learning" default="true"/>          <!-- false: apparent obstacles stay untraversable -->
+  <arg name="mode" default="proposed"/>          <!-- proposed | baseline | frontier -->
   <arg name="seed" default="1"/>
   <arg name="rviz" default="false"/>
   <arg name="single_process" default="false"/>   <!-- true: sim + stack in one nodelet manager -->
@@ -55,6 +57,7 @@
 
   <include file="$(find haptic_exploration)/launch/stack.launch">
     <arg name="learning" value="$(arg learning)"/>
+    <arg name="mode" value="$(arg mode)"/>
     <arg name="explorer_required" value="$(arg report)"/>
     <arg name="single_process" value="$(arg single_process)"/>
     <arg name="manager" value="$(arg manager)"/>

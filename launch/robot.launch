@@ -17,6 +17,7 @@
        rviz -d $(rospack find haptic_exploration)/rviz/escape_mission.rviz -->
 <launch>
   <arg name="learning" default="true"/>
+  <arg name="mode" default="proposed"/>        <!-- proposed | baseline | frontier -->
   <arg name="single_process" default="true"/>  <!-- zero-copy on the Jetson -->
   <!-- A nodelet manager to load into; empty: the stack starts its own -->
   <arg name="manager" default=""/>
@@ -47,6 +48,7 @@
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <include file="$(find haptic_exploration)/launch/stack.launch">
       <arg name="learning" value="$(arg learning)"/>
+      <arg name="mode" value="$(arg mode)"/>
       <arg name="single_process" value="$(arg single_process)"/>
       <arg name="manager" value="$(eval manager if manager else 'haptic_exploration_manager')"/>
       <arg name="external_manager" value="$(eval manager != '')"/>

@@ -4,6 +4,8 @@
      Topics are the DESIGN.md names, relative, so a <group ns> or <remap> moves them. -->
 <launch>
   <arg name="learning" default="true"/>        <!-- false: the paper's baseline -->
+  <!-- proposed | baseline (the paper's) | frontier (explore_lite's: obstacles are walls) -->
+  <arg name="mode" default="proposed"/>
   <arg name="single_process" default="false"/> <!-- true: one nodelet manager, zero-copy -->
   <arg name="manager" default="haptic_exploration_manager"/>
   <!-- true: load into a manager started elsewhere (realsense2_camera's rs_camera.launch
@@ -71,6 +73,7 @@
   </include>
   <group>
     <param name="explorer/learning" value="$(arg learning)"/>
+    <param name="explorer/explorer/mode" value="$(arg mode)"/>
     <param name="explorer/autostart" value="$(arg autostart)"/>
     <include file="$(find haptic_exploration)/launch/include/node.launch.xml">
       <arg name="name" value="explorer"/>

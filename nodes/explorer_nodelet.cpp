@@ -4,7 +4,8 @@
 // from the haptic_fuser (bumper/force).
 // Publishes cmd_vel, ~status, ~path, ~goal, ~candidates, and the facade's layers as changed tiles
 // (~map_updates) plus ~map_cloud / ~traversability for rviz. Services ~start ~pause ~resume
-// ~stop ~reset, ~save_map ~load_map (the elevation map), ~save_state ~load_state (map, haptic
+// ~stop ~reset ~return_home (and move_base_simple/goal: drive to an operator's goal, then
+// pause), ~save_map ~load_map (the elevation map), ~save_state ~load_state (map, haptic
 // cells and training set: a restarted stack resumes). t_trav, F_trav and I_thr are applied live
 // from dynamic_reconfigure. A camera that stops (no cloud for camera_timeout_s, wall clock)
 // stops the robot; a bumper that stops pauses learning; both show in ~status.
@@ -32,6 +33,9 @@
 #include <memory>
 #include <optional>
 #include <pluginlib/class_list_macros.hpp>
+#include <string>
+#include <tuple>
+#include <utility>
 
 #include "camera_input.hpp"
 #include "command_gate.hpp"
@@ -80,6 +84,8 @@ class ExplorerNode {
     force_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>>(
         force_sub_, tf_buffer_, config_.map_frame, 300, nh_);
     force_filter_->registerCallback(&ExplorerNode::onForce, this);
+    // rviz's "2D Nav Goal" (and move_base's simple goal topic): drive there, then pause.
+    goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &ExplorerNode::onOperatorGoal, this);
     auto trigger = [this](const char* name, void (ExplorerNode::*action)()) {
       return pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
           name,
@@ -95,6 +101,7 @@ class ExplorerNode {
                  trigger("resume", &ExplorerNode::start),
                  trigger("stop", &ExplorerNode::stop),
                  trigger("reset", &ExplorerNode::reset),
+                 pnh_.advertiseService("return_home", &ExplorerNode::onReturnHome, this),
                  pnh_.advertiseService("save_map", &ExplorerNode::onSave, this),
                  pnh_.advertiseService("load_map", &ExplorerNode::onLoad, this),
                  pnh_.advertiseService("save_state", &ExplorerNode::onSaveState, this),
@@ -170,6 +177,62 @@ class ExplorerNode {
     });
   }
 
+  bool onReturnHome(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::optional<Eigen::Vector2d> home = explorer_.startPosition();
+    if (config_.home_xy_m.size() == 2) {
+      home = Eigen::Vector2d(config_.home_xy_m[0], config_.home_xy_m[1]);
+    }
+    res.success = false;
+    res.message = "return_home: the mission has not started, so there is no start pose";
+    if (home) std::tie(res.success, res.message) = goTo(*home, "return_home");
+    return true;
+  }
+
+  void onOperatorGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    try {
+      const Eigen::Isometry3d T_map_goal =
+          transformAt(msg->header.frame_id, ros::Time(0)) * toIsometry(msg->pose);
+      const auto [ok, message] = goTo(T_map_goal.translation().head<2>(), "move_base_simple/goal");
+      if (!ok) ROS_WARN("explorer: %s", message.c_str());
+    } catch (const std::exception& e) {
+      ROS_WARN("explorer: move_base_simple/goal ignored: %s", e.what());
+    }
+  }
+
+  // The information gain's line of sight starts at the camera: its height above the floor is
+  // base_height_m plus the camera's height in base_link as tf has it (the mount robot_frames
+  // publishes, or a URDF's), once per node.
+  void takeCameraHeightFromTf(const CameraFrame& frame) {
+    try {
+      const Eigen::Isometry3d T_base_sensor = toIsometry(
+          tf_buffer_.lookupTransform(config_.robot.base_frame, frame.frame_id, frame.stamp)
+              .transform);
+      const double height = config_.robot.base_height_m + T_base_sensor.translation().z();
+      const double configured = config_.explorer.terrain.information_gain.camera_height_m;
+      camera_height_from_tf_ = true;
+      if (std::abs(height - configured) > 0.005) {
+        explorer_.setCameraHeight(height);
+        config_.explorer.terrain.information_gain.camera_height_m = height;  // kept by ~reset
+        ROS_INFO("explorer: camera %.3f m above the floor from tf (robot description: %.3f m)",
+                 height, configured);
+      }
+    } catch (const std::exception& e) {
+      ROS_WARN_THROTTLE(10.0, "explorer: camera height not from tf yet: %s", e.what());
+    }
+  }
+
+  // The facade drives there with the mission's planner; ~status says how it goes.
+  std::pair<bool, std::string> goTo(const Eigen::Vector2d& goal, const char* what) {
+    try {
+      explorer_.goTo(goal);
+      const std::string message = std::string(what) + ": " + explorer_.status().detail;
+      ROS_INFO("explorer: %s", message.c_str());
+      return {true, message};
+    } catch (const std::exception& e) {
+      return {false, std::string(what) + " refused: " + e.what()};
+    }
+  }
+
   void start() { explorer_.resume(); }
   void pause() { explorer_.pause(); }
   void stop() {
@@ -224,6 +287,7 @@ class ExplorerNode {
   void onCameraFrame(const CameraFrame& frame) {
     last_cloud_wall_ = ros::WallTime::now();
     camera_diagnostic_.tick(frame.stamp);
+    if (!camera_height_from_tf_) takeCameraHeightFromTf(frame);
     try {
       explorer_.addCloud(frame.T_map_sensor, frame.cloud_sensor, frame.stamp.toSec());
       if (reporter_) reporter_->countCloud();
@@ -436,6 +500,8 @@ class ExplorerNode {
   SensorDiagnostic camera_diagnostic_, force_diagnostic_;
   std::unique_ptr<CameraInput> camera_;
   message_filters::Subscriber<geometry_msgs::WrenchStamped> force_sub_;
+  ros::Subscriber goal_sub_;
+  bool camera_height_from_tf_ = false;
   std::unique_ptr<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>> force_filter_;
   Reconfigure<DynamicConfig> reconfigure_;
   CommandGate command_gate_;

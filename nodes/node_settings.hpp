@@ -259,7 +259,13 @@ struct ExplorerSettings {
   /// warning, learning pauses, exploration goes on [s].
   double bumper_timeout_s = 5.0;
   DiagnosticsSettings diagnostics;  ///< camera and bumper-force rates and stamp ages
+  /// ~return_home drives here [m, map frame]: empty = where the mission started, else [x, y].
+  std::vector<double> home_xy_m;
   std::string validate() const {
+    if (!home_xy_m.empty() &&
+        (home_xy_m.size() != 2 || !std::isfinite(home_xy_m[0]) || !std::isfinite(home_xy_m[1]))) {
+      return "home_xy_m must be empty (the start) or two finite numbers [x, y]";
+    }
     if (!(control_rate_Hz > 0.0)) return "control_rate_Hz must be > 0";
     if (!(camera_timeout_s > 0.0)) return "camera_timeout_s must be > 0";
     if (!(bumper_timeout_s > 0.0)) return "bumper_timeout_s must be > 0";
@@ -294,6 +300,7 @@ void visitFields(V& v, ExplorerSettings& c) {
   v("max_angular_radps", c.max_angular_radps);
   v("camera_timeout_s", c.camera_timeout_s);
   v("bumper_timeout_s", c.bumper_timeout_s);
+  v("home_xy_m", c.home_xy_m);
   // ~thresholds (config/mission_thresholds.yaml) is explorer.thresholds; ~learning is the
   // terrain's learning switch; the camera height comes from ~robot.
   visitNamespace(v, "thresholds", c.explorer.thresholds);

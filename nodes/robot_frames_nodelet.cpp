@@ -3,6 +3,13 @@
 // base_link -> camera_link (realsense2_camera publishes camera_link -> its optical frames),
 // base_link -> bumper_link, and map -> odom = identity unless ~static_map_to_odom is false.
 //
+// In one process (a nodelet manager: the simulator's, or realsense2_camera's with
+// external_manager) every StaticTransformBroadcaster shares the process's one latched /tf_static
+// publication, and a subscriber that connects later gets only the last message sent on it: the
+// frames of the other broadcasters are lost to it. robot_frames therefore listens to /tf_static
+// and, whenever a message from its own process lacks a frame it knows, sends the union of the
+// process's static frames, which becomes the latched message.
+//
 // bumper_link is the plate at its preset angle: under the servo's stiffness (25 N m/rad) a push
 // of F_trav = 2 N through the 0.165 m arm deflects the plate by L sin(F L / k) = 2 mm, a
 // twenty-fifth of a map cell, so the haptic reading is fused there without a joint-state
@@ -10,9 +17,12 @@
 
 #include <geometry_msgs/TransformStamped.h>
 #include <ros/ros.h>
+#include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
+#include <map>
 #include <pluginlib/class_list_macros.hpp>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -38,8 +48,10 @@ geometry_msgs::TransformStamped staticTransform(const Eigen::Isometry3d& T,
 
 class RobotFramesNode {
  public:
-  RobotFramesNode(ros::NodeHandle /*nh*/, ros::NodeHandle /*pnh*/, RobotFramesSettings config)
+  RobotFramesNode(ros::NodeHandle nh, ros::NodeHandle /*pnh*/, RobotFramesSettings config)
       : config_(std::move(config)) {
+    // Before sending: the latched message of a broadcaster that sent first arrives here too.
+    tf_static_sub_ = nh.subscribe("/tf_static", 20, &RobotFramesNode::onTfStatic, this);
     const RobotDescription& robot = config_.robot;
     std::vector<geometry_msgs::TransformStamped> frames{
         staticTransform(robot.T_base_camera_link(), robot.base_frame, robot.camera_frame),
@@ -48,6 +60,7 @@ class RobotFramesNode {
       frames.push_back(
           staticTransform(Eigen::Isometry3d::Identity(), config_.map_frame, config_.odom_frame));
     }
+    for (const auto& t : frames) known_[t.child_frame_id] = t;
     broadcaster_.sendTransform(frames);
     const std::string map_to_odom =
         config_.static_map_to_odom
@@ -60,8 +73,25 @@ class RobotFramesNode {
   }
 
  private:
+  void onTfStatic(const ros::MessageEvent<tf2_msgs::TFMessage const>& event) {
+    // Another process latches its own message: only this process's publication can lose frames.
+    if (event.getPublisherName() != ros::this_node::getName()) return;
+    std::set<std::string> in_message;
+    for (const auto& t : event.getMessage()->transforms) {
+      in_message.insert(t.child_frame_id);
+      known_[t.child_frame_id] = t;
+    }
+    if (in_message.size() == known_.size()) return;  // it holds every frame: the latched one
+    std::vector<geometry_msgs::TransformStamped> all;
+    all.reserve(known_.size());
+    for (const auto& [child, t] : known_) all.push_back(t);
+    broadcaster_.sendTransform(all);
+  }
+
   RobotFramesSettings config_;
+  std::map<std::string, geometry_msgs::TransformStamped> known_;  // by child frame
   tf2_ros::StaticTransformBroadcaster broadcaster_;
+  ros::Subscriber tf_static_sub_;
 };
 
 class RobotFrames : public SettingsNodelet<RobotFramesSettings, RobotFramesNode> {};

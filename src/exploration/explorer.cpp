@@ -1,6 +1,7 @@
 #include "haptic_exploration/exploration/explorer.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -150,7 +151,77 @@ void Explorer::resume() {
 
 void Explorer::stop() {
   status_.state = ExplorerState::kStopped;
+  status_.operator_goal = false;
   follower_.setPath({});
+}
+
+void Explorer::goTo(const Eigen::Vector2d& goal_map) {
+  if (!goal_map.allFinite()) throw std::invalid_argument("Explorer::goTo: goal_map is not finite");
+  if (status_.state == ExplorerState::kStopped) {
+    throw std::logic_error("Explorer::goTo: the mission is stopped (reset() first)");
+  }
+  status_.state = ExplorerState::kRunning;
+  status_.operator_goal = true;
+  status_.has_goal = true;
+  status_.goal_map = goal_map;
+  char detail[96];
+  std::snprintf(detail, sizeof(detail), "driving to the operator goal (%.2f, %.2f)", goal_map.x(),
+                goal_map.y());
+  status_.detail = detail;
+  operator_goal_planned_ = false;
+  look_around_.cancel();
+  status_.looking_around = false;
+}
+
+void Explorer::setCameraHeight(double camera_height_m) {
+  terrain_.setCameraHeight(camera_height_m);
+  params_.terrain.information_gain.camera_height_m = camera_height_m;
+}
+
+std::optional<Eigen::Vector2d> Explorer::startPosition() const {
+  return started_ ? std::optional<Eigen::Vector2d>(start_xy_) : std::nullopt;
+}
+
+VelocityCommand Explorer::driveToOperatorGoal(const Eigen::Vector3d& pose, bool replan,
+                                              double now_s) {
+  const Eigen::Vector2d robot_xy = pose.head<2>();
+  if (!operator_goal_planned_ || replan) {
+    terrain_.refresh();
+    last_decision_s_ = now_s;
+    CellIndex robot, goal;
+    if (terrain_.layers().traversable.empty() || !terrain_.map().tryToIndex(robot_xy, robot) ||
+        !terrain_.map().tryToIndex(status_.goal_map, goal)) {
+      endOperatorGoal("operator goal not reached: outside the map");
+      return {};
+    }
+    const PlanResult plan = detail::planToGoal(strategyInputs(robot_xy, now_s), robot, goal,
+                                               /*probe=*/false, /*clearance_m=*/0.0);
+    if (plan.status != PlanStatus::kOk) {
+      endOperatorGoal(std::string("operator goal not reached: ") + toString(plan.status));
+      return {};
+    }
+    std::vector<Eigen::Vector2d> path;
+    path.reserve(plan.cells.size());
+    for (const CellIndex c : plan.cells) path.push_back(terrain_.map().cellCenter(c));
+    follower_.setPath(std::move(path));
+    operator_goal_planned_ = true;
+  }
+  const VelocityCommand cmd = follower_.compute(pose);
+  if (follower_.status() == PathFollower::Status::kReached) {
+    endOperatorGoal("reached the operator goal");
+    return {};
+  }
+  return cmd;
+}
+
+void Explorer::endOperatorGoal(const std::string& why) {
+  status_.operator_goal = false;
+  status_.has_goal = false;
+  status_.detail = why;
+  status_.state = ExplorerState::kPaused;
+  operator_goal_planned_ = false;
+  follower_.setPath({});
+  last_decision_s_ = -1e18;  // resume() decides at once
 }
 
 void Explorer::reset() {
@@ -161,6 +232,7 @@ void Explorer::reset() {
   follower_.setPath({});
   decision_ = ExplorationDecision{};
   status_ = ExplorerStatus{};
+  operator_goal_planned_ = false;
   status_.camera_alive = health_.camera_alive;
   status_.bumper_alive = health_.bumper_alive;
   latest_force_N_ = 0.0;
@@ -247,6 +319,8 @@ void Explorer::restartMission() {
   commitment_.restart();
   redecide_ = false;
   held_since_s_ = -1.0;
+  status_.operator_goal = false;
+  operator_goal_planned_ = false;
 }
 
 void Explorer::holdTimers(double held_s) {
@@ -381,7 +455,14 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   if (!started_) {
     started_ = true;
     start_xy_ = robot_xy;
-    startLookAround(now_s, false);
+    if (!status_.operator_goal) startLookAround(now_s, false);
+  }
+  if (status_.operator_goal) {
+    if (reflex_active) return reflex.command;
+    const bool replan =
+        reflex.request_replan || now_s - last_decision_s_ >= params_.replan_period_s;
+    return driveToOperatorGoal(Eigen::Vector3d(robot_xy.x(), robot_xy.y(), yawOf(T_map_base)),
+                               replan, now_s);
   }
   if (look_around_.active() && !reflex_active) {
     const detail::LookAround::Step turn_step = look_around_.step(now_s);

@@ -230,6 +230,15 @@ void TerrainModel::setInformationGainEnabled(bool enabled) {
   information_gain_enabled_ = enabled;
 }
 
+void TerrainModel::setCameraHeight(double camera_height_m) {
+  InformationGainParams p = params_.information_gain;
+  p.camera_height_m = camera_height_m;
+  if (const std::string m = p.validate(); !m.empty()) throw std::invalid_argument(m);
+  params_.information_gain = p;
+  information_gain_ = InformationGainField(p);
+  map_changed_ = true;  // the next refresh() redoes the field
+}
+
 double TerrainModel::observedAreaM2() const {
   return static_cast<double>(map_.observedCells()) * map_.resolution() * map_.resolution();
 }

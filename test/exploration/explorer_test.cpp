@@ -450,3 +450,66 @@ TEST(Explorer, FrontierModeGoesToFrontiersAndTouchesNothing) {
 
 }  // namespace
 }  // namespace haptic_exploration
+
+namespace haptic_exploration {
+namespace {
+
+// Walks the commands (base-frame velocities) at 10 Hz from (x, y, yaw) for at most max_s;
+// returns the final pose.
+Eigen::Vector3d walk(Explorer& explorer, Eigen::Vector3d pose, double t0, double max_s) {
+  const double dt = 0.1;
+  for (double t = t0; t < t0 + max_s; t += dt) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(pose.x(), pose.y(), 0.0);
+    T.linear() = Eigen::AngleAxisd(pose.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const VelocityCommand c = explorer.update(T, t);
+    if (explorer.status().state != ExplorerState::kRunning) break;
+    const double cy = std::cos(pose.z()), sy = std::sin(pose.z());
+    pose.x() += (c.vx_mps * cy - c.vy_mps * sy) * dt;
+    pose.y() += (c.vx_mps * sy + c.vy_mps * cy) * dt;
+    pose.z() += c.yaw_rate_rps * dt;
+  }
+  return pose;
+}
+
+TEST(ExplorerOperatorGoal, DrivesThereWithTheMissionsPlannerAndPauses) {
+  Explorer explorer(quietParams());
+  EXPECT_FALSE(explorer.startPosition().has_value());
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  explorer.update(at(0.5, 0.0), 0.0);
+  ASSERT_TRUE(explorer.startPosition().has_value());
+  EXPECT_TRUE(explorer.startPosition()->isApprox(Eigen::Vector2d(0.5, 0.0)));
+  explorer.pause();
+  explorer.goTo(Eigen::Vector2d(1.0, 0.6));  // starts the paused mission
+  EXPECT_EQ(explorer.status().state, ExplorerState::kRunning);
+  EXPECT_TRUE(explorer.status().operator_goal);
+  const Eigen::Vector3d end = walk(explorer, Eigen::Vector3d(0.5, 0.0, 0.0), 0.1, 120.0);
+  EXPECT_EQ(explorer.status().state, ExplorerState::kPaused);
+  EXPECT_FALSE(explorer.status().operator_goal);
+  EXPECT_EQ(explorer.status().detail, "reached the operator goal");
+  EXPECT_LT((end.head<2>() - Eigen::Vector2d(1.0, 0.6)).norm(), 0.2) << end.transpose();
+  // resume() explores again.
+  explorer.resume();
+  EXPECT_EQ(explorer.status().state, ExplorerState::kRunning);
+}
+
+TEST(ExplorerOperatorGoal, AGoalOutsideTheMapPausesSayingWhy) {
+  Explorer explorer(quietParams());
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  explorer.update(at(0.5, 0.0), 0.0);
+  explorer.goTo(Eigen::Vector2d(40.0, 40.0));
+  EXPECT_FALSE(moves(explorer.update(at(0.5, 0.0), 0.1)));
+  EXPECT_EQ(explorer.status().state, ExplorerState::kPaused);
+  EXPECT_NE(explorer.status().detail.find("operator goal not reached"), std::string::npos)
+      << explorer.status().detail;
+}
+
+TEST(ExplorerOperatorGoal, BadGoalsAndAStoppedMissionAreRefused) {
+  Explorer explorer(quietParams());
+  EXPECT_THROW(explorer.goTo(Eigen::Vector2d(std::nan(""), 0.0)), std::invalid_argument);
+  explorer.stop();
+  EXPECT_THROW(explorer.goTo(Eigen::Vector2d(1.0, 0.0)), std::logic_error);
+}
+
+}  // namespace
+}  // namespace haptic_exploration

@@ -615,3 +615,27 @@ INSTANTIATE_TEST_SUITE_P(Descriptors, OneTrainingPath,
 
 }  // namespace
 }  // namespace haptic_exploration
+
+namespace haptic_exploration {
+namespace {
+
+// A higher camera sees further over the 0.5 m wall: the unobserved margin behind it promises
+// more information (eq. 8's line of sight); a bad height changes nothing.
+TEST(TerrainModelCameraHeight, AHigherCameraSeesMoreBehindTheWall) {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
+  model.refresh();
+  const CellIndex before_wall = model.map().toIndex({1.3, 0.0});
+  const float low = model.layers().information_gain[before_wall];
+  model.setCameraHeight(2.0);
+  EXPECT_EQ(model.params().information_gain.camera_height_m, 2.0);
+  model.refresh();
+  const float high = model.layers().information_gain[before_wall];
+  EXPECT_GT(high, low);
+  EXPECT_THROW(model.setCameraHeight(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(model.setCameraHeight(0.0), std::invalid_argument);
+  EXPECT_EQ(model.params().information_gain.camera_height_m, 2.0);
+}
+
+}  // namespace
+}  // namespace haptic_exploration

@@ -65,7 +65,7 @@ void forEachNodeConfig(F&& f) {
     ExplorerSettings s;
     f("explorer", s,
       std::set<std::string>{"learning", "autostart", "thresholds/t_trav_m", "thresholds/f_trav_N",
-                            "thresholds/i_thr_nat", "robot", "camera_input"});
+                            "thresholds/i_thr_nat", "robot", "camera_input", "explorer/mode"});
   }
 }
 

@@ -6,6 +6,8 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include <cmath>
 
@@ -54,6 +56,20 @@ TEST(EscapeMission, RobotWalksTheMapGrowsAndTheStackPublishesItsViews) {
 
   ASSERT_TRUE(spinUntil([&] { return has_status && has_odom; }, 90.0)) << "stack did not come up";
   EXPECT_EQ(status.state, "running");
+  {
+    // A subscriber that connects late gets every static frame: the simulator's camera_link ->
+    // optical frame and robot_frames' mounts, also when one process (single_process) sends both.
+    tf2_ros::Buffer buffer;
+    tf2_ros::TransformListener listener(buffer);
+    EXPECT_TRUE(spinUntil(
+        [&] {
+          return buffer.canTransform("base_link", "camera_color_optical_frame", ros::Time(0)) &&
+                 buffer.canTransform("base_link", "bumper_link", ros::Time(0)) &&
+                 buffer.canTransform("map", "odom", ros::Time(0));
+        },
+        20.0))
+        << "a late tf listener misses static frames";
+  }
   const double x0 = odom.pose.pose.position.x, y0 = odom.pose.pose.position.y;
   const bool walked = spinUntil(
       [&] {

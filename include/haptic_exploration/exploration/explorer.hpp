@@ -11,6 +11,7 @@
 // Frames: everything is in the `map` frame (z up); the robot pose is T_map_base.
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -162,6 +163,7 @@ struct ExplorerStatus {
   std::size_t decisions = 0;         ///< goal decisions taken
   std::size_t samplings = 0;         ///< times the sampling reflex triggered
   bool looking_around = false;       ///< turning on the spot at a reached goal
+  bool operator_goal = false;        ///< driving to goTo()'s goal, not exploring
   bool camera_alive = true;          ///< see SensorHealth
   bool bumper_alive = true;          ///< see SensorHealth
   double last_update_s = 0.0;
@@ -189,6 +191,16 @@ class Explorer {
   void resume();
   /// Ends the mission (the robot stands still until reset()).
   void stop();
+  /// Drives to `goal_map` (an operator's goal: rviz's 2D Nav Goal, ~return_home) instead of
+  /// exploring, planned from the next update()'s pose with the mission's A* and cost (eq. 4:
+  /// obstacles predicted traversable are pushed through, with the reflexes). Starts a paused
+  /// or finished mission. At the goal the explorer pauses with status().detail saying so; a goal
+  /// without a path (unknown, blocked, unreachable) pauses it likewise. resume() returns to
+  /// exploring. @throw std::invalid_argument for a non-finite goal, std::logic_error when
+  /// stopped.
+  void goTo(const Eigen::Vector2d& goal_map);
+  /// Where the mission started (the first update()'s position), if it has.
+  std::optional<Eigen::Vector2d> startPosition() const;
   /// Forgets the map, the haptic model, the predictor and the mission state.
   void reset();
 
@@ -199,6 +211,10 @@ class Explorer {
   /// terrain.max_training_force_N.
   void setThresholds(const MissionThresholds& thresholds);
   const MissionThresholds& thresholds() const { return params_.thresholds; }
+
+  /// The camera's height above the floor for the information gain (TerrainModel::
+  /// setCameraHeight), kept by reset(). @throw std::invalid_argument unless finite and > 0.
+  void setCameraHeight(double camera_height_m);
 
   /// Tells the facade which sensors deliver (see SensorHealth); both alive at construction.
   /// A bumper dying while pushing or sampling ends that reflex.
@@ -231,6 +247,8 @@ class Explorer {
   bool replanToGoal(const Eigen::Vector2d& robot_xy, double now_s);
   void restartMission();
   void holdTimers(double held_s);
+  VelocityCommand driveToOperatorGoal(const Eigen::Vector3d& pose, bool replan, double now_s);
+  void endOperatorGoal(const std::string& why);
 
   ExplorerParams params_;
   TerrainModel terrain_;
@@ -252,7 +270,8 @@ class Explorer {
   bool redecide_ = false;  // thresholds or sensor health changed: choose the goal afresh
   bool has_clock_ = false;
   double last_now_s_ = 0.0;
-  double held_since_s_ = -1.0;  // first update of the current hold (< 0: not held)
+  double held_since_s_ = -1.0;          // first update of the current hold (< 0: not held)
+  bool operator_goal_planned_ = false;  // goTo()'s path exists (false: plan at next update)
 };
 
 }  // namespace haptic_exploration

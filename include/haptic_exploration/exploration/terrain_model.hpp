@@ -163,6 +163,10 @@ class TerrainModel {
   /// Whether refresh() computes I_model (eq. 8, the dearest layer); on by default. Off (the
   /// frontier mode, which has no use for it) leaves layers().information_gain empty.
   void setInformationGainEnabled(bool enabled);
+  /// The camera's height above the floor for the information gain's line of sight (eq. 8), e.g.
+  /// from the robot's tf once it is known; the next refresh() recomputes the field.
+  /// @throw std::invalid_argument unless finite and > 0 (nothing changed).
+  void setCameraHeight(double camera_height_m);
 
  private:
   TrainingMapView trainingView() const;
