@@ -13,6 +13,7 @@ max_linear_mps: 0.1
 max_angular_radps: 0.5
 camera_timeout_s: 5.0
 bumper_timeout_s: 5.0
+home_xy_m: []
 diagnostics:
   min_camera_rate_Hz: 2.0
   min_bumper_rate_Hz: 20.0

@@ -14,6 +14,7 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <unistd.h>
 
@@ -253,6 +254,40 @@ TEST_F(SensorDropout, StateSavesAndReloadsAndABadFileIsAnAnswer) {
   EXPECT_GE(status_.explored_area_m2, area - 1e-9);  // the failed load lost nothing
   std::remove(path.c_str());
   std::remove((path + ".haptic").c_str());
+}
+
+// The robot stands where the mission started: ~return_home plans from there to there, is at
+// the goal at once and pauses; ~resume explores again. A goal outside the map pauses too.
+TEST_F(SensorDropout, ReturnHomeAndAnOperatorGoalPauseAtTheirEnd) {
+  ros::ServiceClient home = nh_.serviceClient<std_srvs::Trigger>("/explorer/return_home");
+  std_srvs::Trigger call;
+  ASSERT_TRUE(home.call(call));
+  EXPECT_TRUE(call.response.success) << call.response.message;
+  EXPECT_TRUE(spinUntilFast(
+      [&] {
+        return status_.state == "paused" &&
+               status_.detail.find("reached the operator goal") != std::string::npos;
+      },
+      20.0))
+      << status_.state << " / " << status_.detail;
+  ros::ServiceClient resume = nh_.serviceClient<std_srvs::Trigger>("/explorer/resume");
+  ASSERT_TRUE(resume.call(call));
+  EXPECT_TRUE(spinUntilFast([&] { return status_.state == "running"; }, 20.0));
+  ros::Publisher goal_pub = nh_.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1);
+  ASSERT_TRUE(spinUntilFast([&] { return goal_pub.getNumSubscribers() > 0; }, 10.0));
+  geometry_msgs::PoseStamped far;
+  far.header.frame_id = "map";
+  far.pose.position.x = 50.0;
+  far.pose.orientation.w = 1.0;
+  goal_pub.publish(far);
+  EXPECT_TRUE(spinUntilFast(
+      [&] {
+        return status_.state == "paused" &&
+               status_.detail.find("operator goal not reached") != std::string::npos;
+      },
+      20.0))
+      << status_.state << " / " << status_.detail;
+  ASSERT_TRUE(resume.call(call));
 }
 
 TEST_F(SensorDropout, GoalsThatCannotBeReachedAreReplacedWithoutAHang) {
