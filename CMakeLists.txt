@@ -275,6 +275,12 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
               test/common/version_test.cpp test/common/atomic_file_test.cpp
               test/common/yaml_config_test.cpp
       LIBRARIES haptic_exploration_core)
+  # The program scripts/kill_loop_test.py kills while it saves (a test tool, not installed).
+  add_executable(save_kill_driver test/common/save_kill_driver.cpp)
+  target_link_libraries(save_kill_driver PRIVATE haptic_exploration_core)
+  haptic_exploration_set_warnings(save_kill_driver)
+  set_target_properties(save_kill_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                        ${CMAKE_BINARY_DIR}/test)
   haptic_exploration_unit_test(map
       SOURCES test/map/elevation_map_test.cpp test/map/elevation_map_fusion_test.cpp
               test/map/geometric_traversability_test.cpp

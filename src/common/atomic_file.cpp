@@ -100,4 +100,37 @@ void writeFileAtomically(const std::string& path, std::string_view bytes) {
   fsyncFolderOf(path);
 }
 
+void renameDurably(const std::string& from, const std::string& to) {
+  if (::rename(from.c_str(), to.c_str()) != 0)
+    failWith("cannot rename to '" + to + "'", from, errno);
+  fsyncFolderOf(to);
+}
+
+bool reclaimPartialFile(const std::string& path) {
+  const std::string tmp = partialFilePath(path);
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) {
+    if (errno == ENOENT) return false;
+    failWith("cannot open leftover temporary file", tmp, errno);
+  }
+  bool removed = false;
+  // A save in progress holds the lock (writeFileAtomically): its file is not a leftover. The
+  // inode check skips a file that was renamed into place while we waited for nothing.
+  if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+    struct stat opened {};
+    struct stat named {};
+    if (::fstat(fd, &opened) == 0 && ::stat(tmp.c_str(), &named) == 0 &&
+        opened.st_ino == named.st_ino && opened.st_dev == named.st_dev) {
+      if (::unlink(tmp.c_str()) != 0 && errno != ENOENT) {
+        const int error = errno;
+        ::close(fd);
+        failWith("cannot remove leftover temporary file", tmp, error);
+      }
+      removed = true;
+    }
+  }
+  ::close(fd);
+  return removed;
+}
+
 }  // namespace haptic_exploration

@@ -1,15 +1,21 @@
 #include "haptic_exploration/exploration/terrain_model.hpp"
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_set>
+#include <vector>
 
+#include "haptic_exploration/common/atomic_file.hpp"
 #include "haptic_exploration/learning/traversability.hpp"
 
 namespace haptic_exploration {
@@ -254,57 +260,192 @@ namespace {
   throw std::runtime_error("terrain state " + file + ": " + what);
 }
 
+// The state's two parts and why saving them is atomic as a whole:
+// - hapticStatePath(path) (the "manifest") holds the haptic cells and the training set and
+//   names the one map file they belong to by its size and CRC-32 (zlib's; see identify()). It is
+//   written by one writeFileAtomically, i.e. one rename: that rename is the instant a save takes
+//   effect.
+// - The map goes first to mapPartPath(path) ("<path>.new", written atomically too); only after
+//   the manifest naming it is in place is it renamed over `path`, the file the elevation
+//   mapper's ~load_map reads. A kill between the two renames leaves the new manifest, the new
+//   map in "<path>.new" and the old one in `path`: loadState takes the file whose size and CRC
+//   the manifest names, so it reads the complete new state; before the manifest's rename it
+//   reads the complete old one. A mixed pair never loads.
+// - A save starts by finishing a save killed after its manifest (renaming its "<path>.new" into
+//   place), so it never overwrites the map the committed manifest still needs.
+constexpr const char* kStateMagicV1 = "haptic_exploration_terrain_state 1";
+constexpr const char* kStateMagicV2 = "haptic_exploration_terrain_state 2";
+
+std::string mapPartPath(const std::string& path) { return path + ".new"; }
+
+struct FileIdentity {
+  bool exists = false;
+  std::uint64_t size = 0;
+  std::uint32_t crc = 0;
+  bool operator==(const FileIdentity& o) const {
+    return exists && o.exists && size == o.size && crc == o.crc;
+  }
+};
+
+// The CRC-32 of a whole map file would say nothing: a file that ends in the CRC-32 of the bytes
+// before it (as ElevationMap's does) always has the CRC-32 0x2144df1c, the CRC's residue. The
+// checksum of all bytes but the last four is the one the map file stores (and load verifies).
+FileIdentity identify(const std::string& file) {
+  FileIdentity id;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return id;
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return id;
+  const std::size_t covered = bytes.size() >= 4 ? bytes.size() - 4 : bytes.size();
+  uLong crc = ::crc32(0L, Z_NULL, 0);
+  for (std::size_t at = 0; at < covered;) {  // zlib takes uInt lengths
+    const std::size_t chunk = std::min<std::size_t>(covered - at, 1u << 30);
+    crc = ::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data() + at), static_cast<uInt>(chunk));
+    at += chunk;
+  }
+  id.exists = true;
+  id.size = bytes.size();
+  id.crc = static_cast<std::uint32_t>(crc);
+  return id;
+}
+
+std::string describe(const FileIdentity& id) {
+  if (!id.exists) return "missing";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%llu bytes, CRC-32 %08x",
+                static_cast<unsigned long long>(id.size), static_cast<unsigned>(id.crc));
+  return buf;
+}
+
+// The map identity a version-2 manifest names on its second line, or nullopt for any other
+// first line (version 1 has no such line).
+std::optional<FileIdentity> manifestMap(const std::string& manifest_path) {
+  std::ifstream in(manifest_path);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != kStateMagicV2 || !std::getline(in, line)) {
+    return std::nullopt;
+  }
+  std::istringstream s(line);
+  std::string word;
+  unsigned long long size = 0;
+  std::string crc_hex;
+  std::string extra;
+  if (!(s >> word >> size >> crc_hex) || word != "map" || (s >> extra) || crc_hex.size() != 8 ||
+      crc_hex.find_first_not_of("0123456789abcdef") != std::string::npos) {
+    return std::nullopt;
+  }
+  FileIdentity id;
+  id.exists = true;
+  id.size = size;
+  id.crc = static_cast<std::uint32_t>(std::stoul(crc_hex, nullptr, 16));
+  return id;
+}
+
+// Finishes or clears what a killed save left: "<path>.new" is renamed into place when the
+// committed manifest names it (the kill came between the two renames), else it belongs to a
+// save that never committed and is removed. Temporary files of killed saves go too.
+void recoverState(const std::string& path) {
+  const std::string part = mapPartPath(path);
+  reclaimPartialFile(part);
+  reclaimPartialFile(path);  // left by the map saves of earlier versions
+  std::remove((TerrainModel::hapticStatePath(path) + ".tmp").c_str());  // likewise
+  const FileIdentity part_id = identify(part);
+  if (!part_id.exists) return;
+  const std::optional<FileIdentity> named = manifestMap(TerrainModel::hapticStatePath(path));
+  if (named && part_id == *named && !(identify(path) == *named)) {
+    try {
+      renameDurably(part, path);
+    } catch (const std::runtime_error& e) {
+      stateFail(path, std::string("cannot finish the interrupted save: ") + e.what());
+    }
+    return;
+  }
+  std::remove(part.c_str());
+}
+
 }  // namespace
 
 void TerrainModel::saveState(const std::string& path) const {
+  if (path.empty()) throw std::invalid_argument("TerrainModel::saveState: empty path");
   const std::string haptic_path = hapticStatePath(path);
-  const std::string tmp = haptic_path + ".tmp";
+  const std::string part = mapPartPath(path);
+  recoverState(path);
+  // 1. The map beside the current one: the committed state still reads `path`.
+  map_.save(part);  // std::runtime_error naming the file
+  const FileIdentity map_id = identify(part);
+  if (!map_id.exists) stateFail(part, "cannot read back the map just written");
+  // 2. The manifest with the haptic cells and the training set: the commit.
+  std::ostringstream out;
+  out << kStateMagicV2 << '\n' << "map " << map_id.size << ' ';
   {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) stateFail(tmp, "cannot open for writing");
-    out << "haptic_exploration_terrain_state 1\n";
-    haptics_.save(out);
-    const std::vector<ForcePredictor::TrainingSample> training = predictor_.trainingSet();
-    out << "training 1 " << params_.predictor.descriptorDim() << ' ' << training.size() << '\n';
-    out << std::setprecision(17);
-    for (const ForcePredictor::TrainingSample& s : training) {
-      out << s.cell.x << ' ' << s.cell.y << ' ' << s.force_N;
-      for (Eigen::Index i = 0; i < s.descriptor.size(); ++i) out << ' ' << s.descriptor[i];
-      out << '\n';
-    }
-    out.flush();
-    if (!out) stateFail(tmp, "write error");
+    char crc_hex[16];
+    std::snprintf(crc_hex, sizeof crc_hex, "%08x", static_cast<unsigned>(map_id.crc));
+    out << crc_hex << '\n';
   }
-  // The map is written atomically by ElevationMap::save; the haptic file is renamed into place
-  // only after it, so a failure leaves the previous pair of files as they were.
+  haptics_.save(out);
+  const std::vector<ForcePredictor::TrainingSample> training = predictor_.trainingSet();
+  out << "training 1 " << params_.predictor.descriptorDim() << ' ' << training.size() << '\n';
+  out << std::setprecision(17);
+  for (const ForcePredictor::TrainingSample& s : training) {
+    out << s.cell.x << ' ' << s.cell.y << ' ' << s.force_N;
+    for (Eigen::Index i = 0; i < s.descriptor.size(); ++i) out << ' ' << s.descriptor[i];
+    out << '\n';
+  }
+  if (!out) stateFail(haptic_path, "cannot format the haptic cells");
   try {
-    map_.save(path);
-  } catch (...) {
-    std::remove(tmp.c_str());
-    throw;
+    writeFileAtomically(haptic_path, out.str());
+  } catch (const std::runtime_error& e) {
+    std::remove(part.c_str());  // the old state is intact and does not need it
+    stateFail(haptic_path, e.what());
   }
-  if (std::rename(tmp.c_str(), haptic_path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    stateFail(haptic_path, "cannot rename the temporary file into place");
+  // 3. The new map where the elevation mapper reads it. A kill before this still loads the new
+  // state (from the part); the next save or this rename finishes it.
+  try {
+    renameDurably(part, path);
+  } catch (const std::runtime_error& e) {
+    stateFail(path, std::string("saved, but the map stays in ") + part + ": " + e.what());
   }
 }
 
 void TerrainModel::loadState(const std::string& path) {
-  // Everything is built aside and swapped in only when both files parsed.
-  ElevationMap map(params_.map);
-  map.load(path);  // std::runtime_error naming the path and the problem
+  // Everything is built aside and swapped in only when both parts parsed.
   const std::string haptic_path = hapticStatePath(path);
   std::ifstream in(haptic_path);
-  if (!in) stateFail(haptic_path, "cannot open (saved with the map by saveState)");
   std::string line;
-  if (!std::getline(in, line) || line != "haptic_exploration_terrain_state 1") {
-    stateFail(haptic_path, "line 1: expected 'haptic_exploration_terrain_state 1'");
+  if (!in) {
+    // The map's own error first when it is missing too (the usual mistake: a wrong path).
+    if (!identify(path).exists) stateFail(path, "cannot open (no map there)");
+    stateFail(haptic_path, "cannot open (saved with the map by saveState)");
   }
+  if (!std::getline(in, line) || (line != kStateMagicV1 && line != kStateMagicV2)) {
+    stateFail(haptic_path, std::string("line 1: expected '") + kStateMagicV2 + "' (or version 1)");
+  }
+  const bool versioned_pair = line == kStateMagicV2;
+  std::string map_file = path;
+  if (versioned_pair) {
+    const std::optional<FileIdentity> named = manifestMap(haptic_path);
+    if (!named) stateFail(haptic_path, "line 2: expected 'map <bytes> <crc32 as 8 hex digits>'");
+    std::getline(in, line);
+    const FileIdentity at_path = identify(path);
+    if (!(at_path == *named)) {
+      const FileIdentity at_part = identify(mapPartPath(path));
+      if (!(at_part == *named)) {
+        stateFail(haptic_path, "names a map of " + describe(*named) + ", but the map " + path +
+                                   " is " + describe(at_path) + " (and " + mapPartPath(path) +
+                                   " is " + describe(at_part) +
+                                   "): the map and the haptic file do not belong together");
+      }
+      map_file = mapPartPath(path);  // a save killed after its commit: the new map is here
+    }
+  }
+  ElevationMap map(params_.map);
+  map.load(map_file);  // std::runtime_error naming the path and the problem
   std::optional<HapticMap> haptics;
   try {
     haptics.emplace(HapticMap::load(in, params_.haptic));
   } catch (const std::invalid_argument& e) {
-    stateFail(haptic_path, std::string("haptic cells (line numbers from line 2): ") + e.what());
+    stateFail(haptic_path, std::string("haptic cells (line numbers from line ") +
+                               (versioned_pair ? "3" : "2") + "): " + e.what());
   }
   const int dim = params_.predictor.descriptorDim();
   std::size_t count = 0;
@@ -363,7 +504,7 @@ void TerrainModel::loadState(const std::string& path) {
     }
     if (!trainedOnThisMap(c)) {
       stateFail(haptic_path, where + "cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
-                                 ") has no observed cell around it in the map " + path +
+                                 ") has no observed cell around it in the map " + map_file +
                                  ": the map and the haptic file do not belong together");
     }
     if (!trained.insert(c).second) {

@@ -1,6 +1,8 @@
 #include "haptic_exploration/common/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -50,6 +52,42 @@ TEST_F(AtomicFile, AKilledSavesLeftoverIsReclaimedByTheNextSave) {
   writeFileAtomically(path, "new");
   EXPECT_EQ(readAll(path), "new");
   EXPECT_FALSE(fs::exists(partialFilePath(path)));
+}
+
+TEST_F(AtomicFile, ALeftoverOfAPathNotSavedAgainIsReclaimedUnlessASaveHoldsIt) {
+  const std::string path = (dir_ / "part.bin").string();
+  EXPECT_FALSE(reclaimPartialFile(path));  // nothing there
+  std::ofstream(partialFilePath(path)) << "killed half";
+  EXPECT_TRUE(reclaimPartialFile(path));
+  EXPECT_FALSE(fs::exists(partialFilePath(path)));
+  // A save in progress holds the lock on its temporary file: that one is not a leftover.
+  std::ofstream(partialFilePath(path)) << "being written";
+  const int fd = ::open(partialFilePath(path).c_str(), O_RDONLY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  EXPECT_FALSE(reclaimPartialFile(path));
+  EXPECT_TRUE(fs::exists(partialFilePath(path)));
+  ::close(fd);
+  EXPECT_TRUE(reclaimPartialFile(path));
+}
+
+TEST_F(AtomicFile, RenameDurablyReplacesTheTargetAndNamesBothFilesOnFailure) {
+  const std::string from = (dir_ / "next.bin").string();
+  const std::string to = (dir_ / "current.bin").string();
+  writeFileAtomically(to, "old");
+  writeFileAtomically(from, "new");
+  renameDurably(from, to);
+  EXPECT_EQ(readAll(to), "new");
+  EXPECT_FALSE(fs::exists(from));
+  try {
+    renameDurably(from, to);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("next.bin"), std::string::npos) << what;
+    EXPECT_NE(what.find("current.bin"), std::string::npos) << what;
+  }
+  EXPECT_EQ(readAll(to), "new");
 }
 
 TEST_F(AtomicFile, AFailedReplaceKeepsTheOldContentAndNamesTheFile) {

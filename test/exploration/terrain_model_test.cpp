@@ -483,6 +483,158 @@ TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
   for (const std::string& p : written) removeState(p);
 }
 
+// ---- saveState is atomic as a whole -----------------------------------------------------------
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void writeFile(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+bool exists(const std::string& path) { return std::ifstream(path).good(); }
+
+/// A second state, different from learnedModel()'s in every part: more floor seen 3 m behind
+/// and one more touched cell.
+TerrainModel otherModel() {
+  TerrainModel model = learnedModel();
+  Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
+  behind.translation().x() = -3.0;
+  model.addCloud(behind, floorAndWall(kWood), 1.0);
+  model.addBumperForce(bumperAt(0.3, 0.0), 0.5, 3.0);
+  model.refresh();
+  return model;
+}
+
+void removeStateFiles(const std::string& path) {
+  removeState(path);
+  for (const char* suffix : {".new", ".partial", ".new.partial", ".haptic.partial"}) {
+    std::remove((path + suffix).c_str());
+  }
+}
+
+TEST(TerrainModel, AKillBetweenTheTwoRenamesLoadsTheCompleteNewState) {
+  const TerrainModel old_state = learnedModel();
+  const TerrainModel new_state = otherModel();
+  const std::string path = tempPath("state_kill_between.map");
+  const std::string scratch = tempPath("state_kill_between_new.map");
+  old_state.saveState(path);
+  new_state.saveState(scratch);
+  // What a kill right after the haptic file's rename leaves: the new haptic file, the new map
+  // in "<path>.new", the old map still at `path`.
+  writeFile(path + ".new", readFile(scratch));
+  writeFile(TerrainModel::hapticStatePath(path), readFile(TerrainModel::hapticStatePath(scratch)));
+  TerrainModel loaded(noCarving());
+  loaded.loadState(path);
+  ASSERT_NE(new_state.map().observedCells(), old_state.map().observedCells());
+  EXPECT_EQ(loaded.map().observedCells(), new_state.map().observedCells());
+  EXPECT_EQ(loaded.haptics().size(), new_state.haptics().size());
+  EXPECT_EQ(loaded.predictor().trainingSize(), new_state.predictor().trainingSize());
+  // The next save finishes the interrupted one first and leaves no part behind.
+  old_state.saveState(path);
+  EXPECT_FALSE(exists(path + ".new"));
+  TerrainModel again(noCarving());
+  again.loadState(path);
+  EXPECT_EQ(again.haptics().size(), old_state.haptics().size());
+  EXPECT_EQ(again.map().observedCells(), old_state.map().observedCells());
+  removeStateFiles(path);
+  removeStateFiles(scratch);
+}
+
+TEST(TerrainModel, AKillBeforeTheCommitLoadsTheCompleteOldState) {
+  const TerrainModel old_state = learnedModel();
+  const TerrainModel new_state = otherModel();
+  const std::string path = tempPath("state_kill_before.map");
+  old_state.saveState(path);
+  // A kill after the new map part was written, before the haptic file's rename, with a torn
+  // temporary haptic file beside it.
+  new_state.map().save(path + ".new");
+  writeFile(TerrainModel::hapticStatePath(path) + ".partial", "haptic_exploration_terrain_st");
+  TerrainModel loaded(noCarving());
+  loaded.loadState(path);
+  EXPECT_EQ(loaded.map().observedCells(), old_state.map().observedCells());
+  EXPECT_EQ(loaded.haptics().size(), old_state.haptics().size());
+  // The next save removes the uncommitted part rather than taking it for the state's map.
+  new_state.saveState(path);
+  EXPECT_FALSE(exists(path + ".new"));
+  TerrainModel again(noCarving());
+  again.loadState(path);
+  EXPECT_EQ(again.map().observedCells(), new_state.map().observedCells());
+  EXPECT_EQ(again.haptics().size(), new_state.haptics().size());
+  removeStateFiles(path);
+}
+
+TEST(TerrainModel, AMapOfAnotherSaveIsRefusedNamingBothFiles) {
+  const TerrainModel old_state = learnedModel();
+  const TerrainModel new_state = otherModel();
+  const std::string path = tempPath("state_mixed.map");
+  old_state.saveState(path);
+  TerrainModel target = otherModel();
+  const std::size_t haptic = target.haptics().size();
+  auto expectRefused = [&] {
+    try {
+      target.loadState(path);
+      FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("state_mixed.map.haptic"), std::string::npos) << what;
+      EXPECT_NE(what.find("the map " + path + " is "), std::string::npos) << what;
+      EXPECT_NE(what.find("do not belong together"), std::string::npos) << what;
+    }
+    EXPECT_EQ(target.haptics().size(), haptic);
+  };
+  // The other save's map next to this save's haptic file; no "<path>.new" to fall back on.
+  new_state.map().save(path);
+  expectRefused();
+  // A map of the same cells (the same file size) seen once more: other colours and stamps.
+  TerrainModel recoloured = learnedModel();
+  recoloured.addCloud(sensorAbove(), floorAndWall(kWood), 1.0);
+  ASSERT_EQ(recoloured.map().observedCells(), old_state.map().observedCells());
+  recoloured.map().save(path);
+  expectRefused();
+  // Same for a haptic file whose map line was edited, and one without the map line.
+  std::string text = readFile(TerrainModel::hapticStatePath(path));
+  const std::size_t second = text.find('\n') + 1;
+  writeFile(TerrainModel::hapticStatePath(path),
+            text.substr(0, second) + "map 12 0000abcd" + text.substr(text.find('\n', second)));
+  EXPECT_THROW(target.loadState(path), std::runtime_error);
+  writeFile(TerrainModel::hapticStatePath(path),
+            text.substr(0, second) + text.substr(text.find('\n', second) + 1));
+  try {
+    target.loadState(path);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(target.haptics().size(), haptic);
+  removeStateFiles(path);
+}
+
+TEST(TerrainModel, StateFilesOfTheFirstFormatStillLoad) {
+  const TerrainModel model = learnedModel();
+  const std::string path = tempPath("state_version1.map");
+  model.saveState(path);
+  // Version 1: the same text without the map line, the map read from `path` as it is.
+  const std::string text = readFile(TerrainModel::hapticStatePath(path));
+  const std::size_t second = text.find('\n') + 1;
+  writeFile(TerrainModel::hapticStatePath(path),
+            "haptic_exploration_terrain_state 1\n" + text.substr(text.find('\n', second) + 1));
+  TerrainModel loaded(noCarving());
+  loaded.loadState(path);
+  EXPECT_EQ(loaded.map().observedCells(), model.map().observedCells());
+  EXPECT_EQ(loaded.haptics().size(), model.haptics().size());
+  EXPECT_EQ(loaded.predictor().trainingSize(), model.predictor().trainingSize());
+  // Its leftovers (the temporary files of the earlier saveState) go with the next save.
+  writeFile(TerrainModel::hapticStatePath(path) + ".tmp", "half");
+  writeFile(path + ".partial", "half");
+  model.saveState(path);
+  EXPECT_FALSE(exists(TerrainModel::hapticStatePath(path) + ".tmp"));
+  EXPECT_FALSE(exists(path + ".partial"));
+  removeStateFiles(path);
+}
+
 // ---- one training path: TerrainModel and the force_learner node learn the same predictor ---
 
 // What the force_learner node does with the tiles it receives, without ROS: the layers the

@@ -19,4 +19,15 @@ std::string partialFilePath(const std::string& path);
 /// std::runtime_error names the file and the system's reason (e.g. "No space left on device").
 void writeFileAtomically(const std::string& path, std::string_view bytes);
 
+/// Renames `from` over `to` (one atomic rename(2), so a reader sees the old `to` or the new
+/// one), then fsyncs the folder so the rename is durable. Both must be in the same folder.
+/// @throw std::runtime_error naming both files and the system's reason.
+void renameDurably(const std::string& from, const std::string& to);
+
+/// Removes `path`'s temporary file (partialFilePath) if one is left over from a killed save and
+/// no save is writing it now (its lock is free); returns whether one was removed. Needed where a
+/// temporary file's target is not saved again (the next writeFileAtomically(path) reuses it).
+/// @throw std::runtime_error naming the file if it exists and cannot be removed.
+bool reclaimPartialFile(const std::string& path);
+
 }  // namespace haptic_exploration

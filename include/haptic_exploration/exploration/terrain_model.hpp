@@ -143,15 +143,23 @@ class TerrainModel {
   /// Saves what a restarted stack needs to resume: the elevation map to `path` (ElevationMap's
   /// binary format, so the elevation_mapper's load_map reads it too) and the haptic cells (eq. 9
   /// state) with the GP training set (cell, snapped descriptor, target, in GP order) to
-  /// hapticStatePath(path) as full-precision text. Each file is written atomically.
+  /// hapticStatePath(path) as full-precision text, which also names the map it belongs to by
+  /// size and CRC-32. Atomic as a whole: the map is written to `path` + ".new" first, the haptic
+  /// file's atomic rename commits the save, then the map is renamed over `path`; after a kill -9
+  /// at any instant loadState() reads the complete old state or the complete new one. The next
+  /// save finishes or removes what a killed one left (".new", ".partial" files).
+  /// Saves of the same path must not run concurrently.
   /// @throw std::runtime_error naming the file and the failing step.
   void saveState(const std::string& path) const;
   /// Replaces the map, the haptic cells and the training set by those saveState() wrote; the
   /// GP is rebuilt from the saved samples in their order (the same predictions), the obstacle
-  /// set and the layers at the next refresh(). On any problem (missing or truncated file, wrong
-  /// format, other cell size or descriptor, a training sample without a haptic cell, or one
-  /// without an observed map cell around it, i.e. files of two different saves) throws
-  /// std::runtime_error naming the file and what is wrong, leaving this model untouched.
+  /// set and the layers at the next refresh(). Reads the map file the haptic file names
+  /// (`path`, or `path` + ".new" after a save killed between its renames); files of the earlier
+  /// format (no map identity) still load. On any problem (missing or truncated file, wrong
+  /// format, other cell size or descriptor, a training sample without a haptic cell, a map
+  /// other than the one the haptic file names or, in the earlier format, one without an
+  /// observed map cell around a training sample, i.e. files of two different saves) throws
+  /// std::runtime_error naming the files and what is wrong, leaving this model untouched.
   void loadState(const std::string& path);
   /// The file next to `path` that holds the haptic cells and the training set.
   static std::string hapticStatePath(const std::string& path) { return path + ".haptic"; }
