@@ -153,6 +153,7 @@ add_library(haptic_exploration_core
     src/exploration/strategy_view.cpp
     src/exploration/terrain_model.cpp
     src/world/world_description.cpp
+    src/world/world_limits.cpp
     src/world/world_loader.cpp)
 add_library(haptic_exploration::core ALIAS haptic_exploration_core)
 set_target_properties(haptic_exploration_core PROPERTIES EXPORT_NAME core

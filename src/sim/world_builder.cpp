@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "haptic_exploration/world/world_limits.hpp"
 #include "mesh_primitives.hpp"
 #include "simulator_impl.hpp"
 
@@ -44,6 +45,8 @@ btRigidBody* Simulator::Impl::addBody(std::unique_ptr<btCollisionShape> shape, d
 }
 
 void Simulator::Impl::build() {
+  // A description given through the API meets the loader's budgets too (world_limits.hpp).
+  world::checkWorldLimits(world);
   collision_config = std::make_unique<btSoftBodyRigidBodyCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
   broadphase = std::make_unique<btDbvtBroadphase>();

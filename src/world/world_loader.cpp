@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptic_exploration/world/world_limits.hpp"
+
 namespace haptic_exploration::world {
 namespace {
 
@@ -302,6 +304,12 @@ WorldDescription parse(const YAML::Node& root, const std::string& source) {
   const double half = 0.5 * w.ground_size_m;
   if (std::abs(p[0]) > half || std::abs(p[1]) > half) {
     r.fail(start["position_m"], "robot_start.position_m", "outside the ground");
+  }
+  // The budgets, before anything is built from the description (world_limits.hpp).
+  try {
+    checkWorldLimits(w);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("world file " + source + ": " + e.what());
   }
   return w;
 }

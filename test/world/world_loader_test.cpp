@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "haptic_exploration/world/world_limits.hpp"
 
 namespace hw = haptic_exploration::world;
 
@@ -178,4 +181,105 @@ TEST(WorldSection, AreaAndContainmentOfAnLShapedPolygon) {
   EXPECT_DOUBLE_EQ(s.area_m2(), 3.0);
   EXPECT_TRUE(s.contains({0.5, 1.5}));
   EXPECT_FALSE(s.contains({1.5, 1.5}));
+}
+
+// ---- budgets before anything is built (world_limits.hpp) -----------------------------------
+
+namespace {
+
+// The message of the std::invalid_argument a world beyond a budget throws ("" if none).
+std::string budgetError(const std::string& yaml) {
+  try {
+    hw::loadWorldFromString(yaml, "budget.yaml");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string withObject(const std::string& object) {
+  return std::string("robot_start: {position_m: [0, 0]}\nobjects:\n  - ") + object + "\n";
+}
+
+const char* kCurtain =
+    "{name: curtain, kind: cloth, position_m: [1, 0, 0.3], size_m: [1.0, 0, 0.6], "
+    "color_rgb: [110, 40, 140], mass_kg: 1.0";
+const char* kGrass =
+    "{name: grass, kind: stalks, position_m: [1, 0, 0], size_m: [1.2, 1.4, 0.3], "
+    "color_rgb: [95, 160, 60], push_force_N: 1.1";
+
+}  // namespace
+
+TEST(WorldLimits, AGroundPastTheFloorMeshBudgetIsRefusedNamingKeyAndLimit) {
+  const std::string e = budgetError(std::string("ground: {size_m: 131070}\n") + kMinimal);
+  EXPECT_NE(e.find("budget.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("ground.size_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("kMaxGroundSize_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("200"), std::string::npos) << e;
+  EXPECT_EQ(budgetError(std::string("ground: {size_m: 200}\n") + kMinimal), "");
+}
+
+TEST(WorldLimits, ACurtainOf2mmNodeSpacingIsRefused) {
+  const std::string e = budgetError(withObject(std::string(kCurtain) + ", node_spacing_m: 0.002}"));
+  EXPECT_NE(e.find("objects[0].node_spacing_m (curtain)"), std::string::npos) << e;
+  EXPECT_NE(e.find("kMinClothNodeSpacing_m"), std::string::npos) << e;
+  // Fine enough spacing but a sheet too large: 10 m x 3 m at 2 cm is 501 x 151 nodes.
+  const std::string big = budgetError(
+      withObject("{name: sail, kind: cloth, position_m: [1, 0, 1.5], size_m: [10, 0, 3], "
+                 "color_rgb: [1, 2, 3], mass_kg: 5, node_spacing_m: 0.02}"));
+  EXPECT_NE(big.find("75651 nodes"), std::string::npos) << big;
+  EXPECT_NE(big.find("kMaxClothNodes"), std::string::npos) << big;
+  EXPECT_EQ(budgetError(withObject(std::string(kCurtain) + ", node_spacing_m: 0.05}")), "");
+}
+
+TEST(WorldLimits, GrassOf2mmStalksIsRefused) {
+  const std::string e = budgetError(withObject(std::string(kGrass) + ", stalk_spacing_m: 0.002}"));
+  EXPECT_NE(e.find("objects[0].stalk_spacing_m (grass)"), std::string::npos) << e;
+  EXPECT_NE(e.find("kMinStalkSpacing_m"), std::string::npos) << e;
+  const std::string thin =
+      budgetError(withObject(std::string(kGrass) + ", stalk_diameter_m: 0.001}"));
+  EXPECT_NE(thin.find("stalk_diameter_m"), std::string::npos) << thin;
+  EXPECT_NE(thin.find("kMinStalkDiameter_m"), std::string::npos) << thin;
+  // 1 cm spacing on a 20 x 20 m patch: 4e6 stalks.
+  const std::string field = budgetError(
+      withObject("{name: field, kind: stalks, position_m: [1, 0, 0], size_m: [20, 20, 0.3], "
+                 "color_rgb: [95, 160, 60], push_force_N: 1.1, stalk_spacing_m: 0.01}"));
+  EXPECT_NE(field.find("kMaxStalkBodies"), std::string::npos) << field;
+  EXPECT_NE(field.find("4e+06 stalks"), std::string::npos) << field;
+  EXPECT_EQ(budgetError(withObject(std::string(kGrass) + ", stalk_spacing_m: 0.06}")), "");
+}
+
+TEST(WorldLimits, HugeObjectsAndSectionsAreRefused) {
+  const std::string box = budgetError(withObject(
+      "{name: slab, kind: rigid, position_m: [1, 0, 0], size_m: [1e9, 1, 1], color_rgb: [1, 2, "
+      "3]}"));
+  EXPECT_NE(box.find("objects[0].size_m[0] (slab)"), std::string::npos) << box;
+  EXPECT_NE(box.find("kMaxObjectExtent_m"), std::string::npos) << box;
+  const std::string section =
+      budgetError(std::string(kMinimal) +
+                  "sections:\n  - {name: all, boxes: [{min_m: [-99, -99], max_m: [99, 99]}]}\n");
+  EXPECT_NE(section.find("sections[0] (all)"), std::string::npos) << section;
+  EXPECT_NE(section.find("kMaxSectionsBoundingArea_m2"), std::string::npos) << section;
+}
+
+TEST(WorldLimits, TheShippedWorldsAreWithinTheBudgets) {
+  for (const char* name : {"arena_indoor", "outdoor_terrains"}) {
+    EXPECT_NO_THROW(hw::checkWorldLimits(hw::loadWorld(name))) << name;
+  }
+}
+
+TEST(WorldLimits, ADescriptionBuiltInCodeIsCheckedTheSameWay) {
+  hw::WorldDescription w = hw::loadWorldFromString(kMinimal);
+  w.ground_size_m = 131070.0;
+  EXPECT_THROW(hw::checkWorldLimits(w), std::invalid_argument);
+  w.ground_size_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(hw::checkWorldLimits(w), std::invalid_argument);
+  w.ground_size_m = 20.0;
+  w.objects.resize(hw::kMaxObjects + 1, w.objects.front());
+  try {
+    hw::checkWorldLimits(w);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("kMaxObjects"), std::string::npos) << e.what();
+  }
 }

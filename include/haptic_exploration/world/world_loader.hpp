@@ -21,7 +21,9 @@ std::string resolveWorldPath(const std::string& path_or_name);
 /// Reads and validates a world file.
 /// Throws std::runtime_error for a missing file, a YAML syntax error, a missing, unknown or
 /// malformed key, or a bad value; the message names the file, the key (as a path such as
-/// `objects[3].size_m`) and the 1-based line number.
+/// `objects[3].size_m`) and the 1-based line number. Throws std::invalid_argument naming the
+/// file, the key and the limit for a world beyond the budgets of world_limits.hpp (a ground,
+/// cloth or stalk patch too large or too fine to build).
 WorldDescription loadWorld(const std::string& path_or_name);
 
 /// Same as loadWorld but from YAML text; `source_name` is used in error messages.
