@@ -1,6 +1,8 @@
 // haptic_exploration_replay --dataset F.csv --sequence "A,B,C" [--test-fraction 0.3] [--seed N]
 //   [--descriptor ab|hist] [--lengthscale L] [--json OUT.json]
 // The sequential-learning protocol of Sec. 5.3 / Table 5 (see learning/sequential_replay.hpp).
+// Exits 2 on bad usage or a dataset it refuses (the message names the line and the column), 1
+// when a file cannot be read or written.
 
 #include <cstdlib>
 #include <fstream>
@@ -125,6 +127,10 @@ int main(int argc, char** argv) {
       if (!out) throw std::runtime_error(json_path + ": cannot write");
       std::cout << "wrote " << json_path << "\n";
     }
+  } catch (const std::invalid_argument& e) {
+    // A dataset or option the protocol cannot take (line and column named): bad input.
+    std::cerr << "haptic_exploration_replay: " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "haptic_exploration_replay: " << e.what() << "\n";
     return 1;

@@ -5,6 +5,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -16,6 +17,21 @@ constexpr double kTwoPiE = 2.0 * 3.14159265358979323846 * 2.71828182845904523536
 constexpr Eigen::Index kPredictBlock = 512;
 
 bool positiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
+
+// Largest |target|: a finite target near the double range (1e308) overflows L^-1 y (y / pivot),
+// the sum behind the prior mean and the sums of eq. (12) to Inf, and the predictions to NaN. At
+// 1e150 every such sum, and the square of any of its terms, stays finite for any sample count
+// that fits in memory; forces are tens of newtons.
+constexpr double kMaxAbsTarget = 1e150;
+
+void checkTarget(double y, const char* what) {
+  if (!(std::abs(y) <= kMaxAbsTarget)) {
+    std::ostringstream msg;
+    msg << "GaussianProcess: " << what << " = " << y << " is beyond +-" << kMaxAbsTarget
+        << " (the posterior would overflow)";
+    throw std::invalid_argument(msg.str());
+  }
+}
 
 }  // namespace
 
@@ -123,6 +139,7 @@ Eigen::VectorXd GaussianProcess::weights() const {
 void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
   checkInput(x, "add: x");
   if (!std::isfinite(y)) throw std::invalid_argument("GaussianProcess: add: y is not finite");
+  checkTarget(y, "add: y");
   const auto k = static_cast<Eigen::Index>(n_);
   reserve(n_ + 1);
   // New factor row l = L^-1 k_x, pivot^2 = k(x,x) + sigma_n^2 - |l|^2 (>= sigma_n^2 in exact
@@ -162,6 +179,7 @@ void GaussianProcess::setTarget(std::size_t i, double y) {
   if (!std::isfinite(y)) {
     throw std::invalid_argument("GaussianProcess: setTarget: y is not finite");
   }
+  checkTarget(y, "setTarget: y");
   const auto k = static_cast<Eigen::Index>(n_);
   y_[static_cast<Eigen::Index>(i)] = y;
   zy_.head(k) = y_.head(k);
@@ -181,6 +199,7 @@ void GaussianProcess::fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
   }
   if (!X.allFinite()) throw std::invalid_argument("GaussianProcess: fit: X has a non-finite entry");
   if (!y.allFinite()) throw std::invalid_argument("GaussianProcess: fit: y has a non-finite entry");
+  for (Eigen::Index i = 0; i < y.size(); ++i) checkTarget(y[i], "fit: y");
   const Eigen::Index k = X.rows();
   Eigen::MatrixXd K(k, k);
   kernelMatrix(X, X, K);

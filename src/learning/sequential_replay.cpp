@@ -39,6 +39,30 @@ bool parseDouble(const std::string& text, double& value) {
   return end == text.c_str() + text.size() && errno == 0;
 }
 
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// The bounds parseTerrainCsv applies, for a dataset built in code.
+void checkSample(const TerrainSample& s, std::size_t index) {
+  const std::string where = "runSequentialReplay: sample " + std::to_string(index) +
+                            (s.line > 0 ? " (line " + std::to_string(s.line) + ")" : "");
+  if (!(std::abs(s.force_N) <= kMaxDatasetForce_N)) {
+    throw std::invalid_argument(where + ": force " + number(s.force_N) +
+                                " N is not finite or beyond +-" + number(kMaxDatasetForce_N) +
+                                " N (kMaxDatasetForce_N)");
+  }
+  for (Eigen::Index k = 0; k < s.features.size(); ++k) {
+    if (!(std::abs(s.features[k]) <= kMaxDatasetFeature)) {
+      throw std::invalid_argument(where + ": feature " + std::to_string(k + 1) + " = " +
+                                  number(s.features[k]) + " is not finite or beyond +-" +
+                                  number(kMaxDatasetFeature) + " (kMaxDatasetFeature)");
+    }
+  }
+}
+
 std::string jsonString(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -101,8 +125,14 @@ TerrainDataset parseTerrainCsv(std::istream& in, const std::string& source) {
     s.features.resize(data.feature_dim);
     for (std::size_t c = 1; c < columns; ++c) {
       double v = 0.0;
+      const std::string column = "column '" + header[c] + "' (" + std::to_string(c + 1) + ")";
       if (!parseDouble(cells[c], v) || !std::isfinite(v)) {
-        fail(line_no, "column '" + header[c] + "' is not a finite number: '" + cells[c] + "'");
+        fail(line_no, column + " is not a finite number: '" + cells[c] + "'");
+      }
+      const double bound = c == 1 ? kMaxDatasetForce_N : kMaxDatasetFeature;
+      if (!(std::abs(v) <= bound)) {
+        fail(line_no, column + ": " + cells[c] + " is beyond the bound of +-" + number(bound) +
+                          (c == 1 ? " N (kMaxDatasetForce_N)" : " (kMaxDatasetFeature)"));
       }
       if (c == 1) {
         s.force_N = v;
@@ -128,6 +158,14 @@ ReplayResult runSequentialReplay(const TerrainDataset& dataset, const ReplayOpti
   }
   if (options.sequence.empty()) {
     throw std::invalid_argument("runSequentialReplay: the sequence is empty");
+  }
+  for (std::size_t i = 0; i < dataset.samples.size(); ++i) {
+    if (dataset.samples[i].features.size() != dataset.feature_dim) {
+      throw std::invalid_argument("runSequentialReplay: sample " + std::to_string(i) + " has " +
+                                  std::to_string(dataset.samples[i].features.size()) +
+                                  " features, the dataset " + std::to_string(dataset.feature_dim));
+    }
+    checkSample(dataset.samples[i], i);
   }
   const std::size_t T = dataset.terrains.size();
   std::unordered_map<std::string, std::size_t> index;
@@ -209,7 +247,9 @@ ReplayResult runSequentialReplay(const TerrainDataset& dataset, const ReplayOpti
       for (Eigen::Index j = 0; j < m; ++j) entropy += Prediction{mu[j], var[j]}.entropy();
       score.entropy_nat = entropy / static_cast<double>(m);
       score.rmse_N = std::sqrt((mu - f).squaredNorm() / static_cast<double>(m));
-      score.known = score.entropy_nat < options.entropy_threshold_nat;
+      // Within the bounds above nothing overflows; a non-finite score is still never "known".
+      score.known = std::isfinite(score.prediction_N) && std::isfinite(score.rmse_N) &&
+                    score.entropy_nat < options.entropy_threshold_nat;
       step.terrains.push_back(score);
     }
     result.steps.push_back(std::move(step));

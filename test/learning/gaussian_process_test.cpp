@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -193,6 +194,56 @@ TEST(GaussianProcess, BadArgumentsThrowInvalidArgumentNamingThem) {
   EXPECT_THROW(gp.predict(Eigen::MatrixXd::Zero(4, 3), m, v), std::invalid_argument);
   EXPECT_THROW(gp.fit(Eigen::MatrixXd::Zero(4, 2), Eigen::VectorXd::Zero(3)),
                std::invalid_argument);
+}
+
+TEST(GaussianProcess, InfiniteInputsAndTargetsAreRefusedEverywhere) {
+  const double inf = std::numeric_limits<double>::infinity();
+  GaussianProcess gp(2);
+  EXPECT_THROW(gp.add(Eigen::Vector2d(inf, 0), 1.0), std::invalid_argument);
+  EXPECT_THROW(gp.add(Eigen::Vector2d(0, -inf), 1.0), std::invalid_argument);
+  EXPECT_THROW(gp.add(Eigen::Vector2d(0, 0), inf), std::invalid_argument);
+  EXPECT_THROW(gp.add(Eigen::Vector2d(0, 0), -inf), std::invalid_argument);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(2, 2);
+  X(1, 0) = 1.0;
+  Eigen::VectorXd y = Eigen::VectorXd::Ones(2);
+  y[1] = inf;
+  EXPECT_THROW(gp.fit(X, y), std::invalid_argument);
+  y[1] = 1.0;
+  X(0, 1) = -inf;
+  EXPECT_THROW(gp.fit(X, y), std::invalid_argument);
+  X(0, 1) = 0.0;
+  gp.fit(X, y);
+  EXPECT_THROW(gp.setTarget(0, inf), std::invalid_argument);
+  EXPECT_THROW(gp.predict(Eigen::Vector2d(inf, 0)), std::invalid_argument);
+  EXPECT_EQ(gp.size(), 2u);
+}
+
+TEST(GaussianProcess, FiniteTargetsThatOverflowToInfAreRefusedAndLeaveTheModel) {
+  // 1.79e308 is finite, but L^-1 y (y / pivot, pivot 0.99 here) overflows, and so does the sum of
+  // two 1e308 targets behind the prior mean: refused as bad arguments, not turned into NaN
+  // predictions.
+  GaussianProcess gp(1);
+  gp.add(Eigen::VectorXd::Constant(1, 0.0), 1.0);
+  const Prediction before = gp.predict(Eigen::VectorXd::Constant(1, 0.5));
+  try {
+    gp.add(Eigen::VectorXd::Constant(1, 1.0), 1.79e308);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("add: y = "), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(gp.size(), 1u);
+  EXPECT_THROW(gp.setTarget(0, 1.79e308), std::invalid_argument);
+  const Prediction after = gp.predict(Eigen::VectorXd::Constant(1, 0.5));
+  EXPECT_EQ(after.mean, before.mean);
+  EXPECT_EQ(after.variance, before.variance);
+  Eigen::MatrixXd X(2, 1);
+  X << 0.0, 1.0;
+  EXPECT_THROW(gp.fit(X, Eigen::Vector2d(1e308, 1e308)), std::invalid_argument);
+  EXPECT_EQ(gp.size(), 1u);
+  EXPECT_EQ(gp.predict(Eigen::VectorXd::Constant(1, 0.5)).mean, before.mean);
+  // At the bound, targets still fit and predict finitely (their squares stay finite).
+  gp.fit(X, Eigen::Vector2d(1e150, -1e150));
+  EXPECT_TRUE(std::isfinite(gp.predict(Eigen::VectorXd::Constant(1, 0.5)).mean));
 }
 
 TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -107,6 +109,46 @@ TEST(SequentialReplay, BadSequencesAreRejectedByName) {
   options.sequence = {"rock"};
   options.test_fraction = 1.0;
   EXPECT_THROW(runSequentialReplay(d, options), std::invalid_argument);
+}
+
+TEST(SequentialReplay, AbsurdForcesAndFeaturesAreRefusedNamingLineAndColumn) {
+  // 1e308 is a finite double: two of them overflow the GP's prior mean to Inf.
+  const std::string force = parseError("terrain,force,f1\na,1,0.5\na,1e308,0.5\n");
+  EXPECT_NE(force.find("t.csv:3: column 'force' (2)"), std::string::npos) << force;
+  EXPECT_NE(force.find("kMaxDatasetForce_N"), std::string::npos) << force;
+  const std::string feature = parseError("terrain,force,a,b\na,1,0.5,-2e300\n");
+  EXPECT_NE(feature.find("t.csv:2: column 'b' (4)"), std::string::npos) << feature;
+  EXPECT_NE(feature.find("kMaxDatasetFeature"), std::string::npos) << feature;
+  EXPECT_NE(parseError("terrain,force,f1\na,inf,0.5\n").find("t.csv:2: column 'force'"),
+            std::string::npos);
+  EXPECT_NE(parseError("terrain,force,f1\na,1e309,0.5\n").find("not a finite number"),
+            std::string::npos);
+  // At the bounds: accepted.
+  EXPECT_EQ(parseError("terrain,force,f1\na,1e4,-1e6\n"), "no error");
+}
+
+TEST(SequentialReplay, ADatasetBuiltInCodeMeetsTheSameBoundsAndNoNaNIsKnown) {
+  std::istringstream in(
+      "terrain,force,f1\na,1,0.1\na,1.1,0.12\na,0.9,0.11\nb,5,0.9\nb,5.2,0.92\n"
+      "b,4.9,0.91\n");
+  TerrainDataset data = parseTerrainCsv(in, "t.csv");
+  ReplayOptions options;
+  options.sequence = {"a", "b"};
+  options.test_fraction = 0.34;
+  const ReplayResult fine = runSequentialReplay(data, options);
+  for (const ReplayStep& step : fine.steps) {
+    for (const TerrainScore& t : step.terrains) EXPECT_TRUE(std::isfinite(t.prediction_N));
+  }
+  data.samples[1].force_N = 1e308;
+  try {
+    runSequentialReplay(data, options);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+  }
+  data.samples[1].force_N = 1.1;
+  data.samples[4].features[0] = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(runSequentialReplay(data, options), std::invalid_argument);
 }
 
 TEST(SequentialReplay, BadCsvErrorsNameTheLine) {

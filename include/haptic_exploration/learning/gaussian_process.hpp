@@ -48,18 +48,22 @@ class GaussianProcess {
   explicit GaussianProcess(int input_dim, GaussianProcessParams params = {});
 
   /// Appends the sample (x, y): one new row of the Cholesky factor, O(n^2).
-  /// @throw std::invalid_argument if x has the wrong dimension or x / y is not finite.
+  /// @throw std::invalid_argument if x has the wrong dimension or x / y is not finite, , or if
+  ///        |y| > 1e150 (a finite target near the double range, e.g. 1e308, would overflow the
+  ///        posterior to Inf and the predictions to NaN); the model is left unchanged.
   /// @throw std::runtime_error if the extended factor has a non-positive pivot (the model is
   ///        left unchanged).
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
 
   /// Replaces the target of sample i (its cell's fused force changed); the factor is kept, the
   /// prior mean and L^-1 y are re-solved, O(n^2).
-  /// @throw std::invalid_argument if i >= size() or y is not finite.
+  /// @throw std::invalid_argument if i >= size(), y is not finite or |y| > 1e150 (the
+  ///        model is left unchanged).
   void setTarget(std::size_t i, double y);
 
   /// Replaces the training set with X (n x d, one sample a row) and y; factorises with LLT.
-  /// @throw std::invalid_argument on a dimension mismatch or non-finite values.
+  /// @throw std::invalid_argument on a dimension mismatch, non-finite values or a target
+  ///        with |y| > 1e150 (the model is left unchanged).
   /// @throw std::runtime_error if LLT fails (the model is left unchanged).
   void fit(const Eigen::Ref<const Eigen::MatrixXd>& X, const Eigen::Ref<const Eigen::VectorXd>& y);
 

@@ -28,11 +28,22 @@ struct TerrainDataset {
   int feature_dim = 0;
 };
 
+/// Largest |force| a dataset row may state [N]. The bumper's servo reads tens of newtons at most
+/// (Table 5's rigid obstacles: 14 N); a force far beyond is a corrupt value, and one near the
+/// double range (1e308) would overflow the GP's mean of the targets to Inf and its predictions
+/// to NaN.
+constexpr double kMaxDatasetForce_N = 1e4;
+/// Largest |feature| a dataset row may state. The descriptors are Lab a, b (within +-128) or
+/// histogram fractions (within [0, 1]); the bound keeps squared distances between descriptors
+/// (d * (2 bound)^2) far from overflow.
+constexpr double kMaxDatasetFeature = 1e6;
+
 /// Parses `terrain,force,f1,...,fd` with a header row whose first two columns are `terrain` and
 /// `force` (d >= 1 feature columns, any names). Blank lines are skipped, CRLF accepted.
 /// @throw std::invalid_argument "<source>:<line>: <what>" on an empty file, a bad header, a row
 ///        with the wrong number of columns, an empty terrain name, a non-number or non-finite
-///        value, or no data rows.
+///        value, a force beyond kMaxDatasetForce_N or a feature beyond kMaxDatasetFeature (the
+///        message names the column by number and header name), or no data rows.
 TerrainDataset parseTerrainCsv(std::istream& in, const std::string& source = "dataset");
 
 struct ReplayOptions {
@@ -48,7 +59,7 @@ struct TerrainScore {
   double prediction_N = 0.0;  ///< test-set mean of mu_F
   double entropy_nat = 0.0;   ///< test-set mean of eq. (13)
   double rmse_N = 0.0;        ///< RMSE of mu_F against the measured forces
-  bool known = false;         ///< entropy_nat < I_thr
+  bool known = false;         ///< entropy_nat < I_thr (never for a non-finite prediction)
 };
 
 struct ReplayStep {
