@@ -92,9 +92,11 @@ std::vector<CellIndex> HapticMap::bumperCells(const Eigen::Isometry3d& T_map_bum
 }
 
 void HapticMap::checkReading(double force_N, double stamp_s) {
-  if (std::isnan(force_N) || force_N < 0.0 || std::isinf(force_N)) {
-    throw std::invalid_argument("HapticMap: force_N = " + std::to_string(force_N) +
-                                " must be finite and >= 0");
+  if (!(force_N >= 0.0 && force_N <= kMaxHapticForce_N)) {
+    std::ostringstream msg;
+    msg << "HapticMap: force_N = " << force_N << " must be in [0, " << kMaxHapticForce_N
+        << "] N (kMaxHapticForce_N)";
+    throw std::invalid_argument(msg.str());
   }
   if (!std::isfinite(stamp_s)) throw std::invalid_argument("HapticMap: stamp_s is not finite");
 }
@@ -183,10 +185,16 @@ HapticMap HapticMap::load(std::istream& in, HapticMapParams params) {
   int version = 0;
   double cell_size = 0.0;
   std::size_t count = 0;
-  if (!(header >> magic >> version >> cell_size >> count) || magic != "haptic_map" ||
-      version != 1) {
+  std::string count_text, extra;
+  if (!(header >> magic >> version >> cell_size >> count_text) || magic != "haptic_map" ||
+      version != 1 || (header >> extra)) {
     fail("expected 'haptic_map 1 <cell_size_m> <count>'");
   }
+  // istream would read "-1" into a size_t as 2^64 - 1: the count is parsed as digits only.
+  if (count_text.find_first_not_of("0123456789") != std::string::npos || count_text.size() > 18) {
+    fail("the cell count '" + count_text + "' is not a non-negative integer");
+  }
+  count = static_cast<std::size_t>(std::stoull(count_text));
   if (std::abs(cell_size - params.cell_size_m) > 1e-12) {
     fail("cell size " + std::to_string(cell_size) + " differs from params.cell_size_m " +
          std::to_string(params.cell_size_m));
@@ -198,14 +206,28 @@ HapticMap HapticMap::load(std::istream& in, HapticMapParams params) {
     std::istringstream s(line);
     CellIndex c;
     HapticCell cell;
-    if (!(s >> c.x >> c.y >> cell.force_N >> cell.variance >> cell.measurements >>
-          cell.last_stamp_s) ||
-        !std::isfinite(cell.force_N) || !(cell.variance > 0.0) || cell.measurements == 0) {
+    std::string measurements, junk;
+    if (!(s >> c.x >> c.y >> cell.force_N >> cell.variance >> measurements >> cell.last_stamp_s) ||
+        (s >> junk)) {
       fail("expected 'x y force_N variance measurements last_stamp_s'");
     }
-    Entry& e = map.cells_[c];
-    e.cell = cell;
-    e.changed = true;
+    if (measurements.find_first_not_of("0123456789") != std::string::npos ||
+        measurements.size() > 10 || std::stoull(measurements) == 0 ||
+        std::stoull(measurements) > std::numeric_limits<std::uint32_t>::max()) {
+      fail("measurements '" + measurements + "' must be an integer in [1, 2^32)");
+    }
+    cell.measurements = static_cast<std::uint32_t>(std::stoull(measurements));
+    if (!(cell.force_N >= 0.0 && cell.force_N <= kMaxHapticForce_N) ||
+        !(std::isfinite(cell.variance) && cell.variance > 0.0) ||
+        !std::isfinite(cell.last_stamp_s)) {
+      fail(
+          "force_N must be in [0, kMaxHapticForce_N], variance finite and > 0, last_stamp_s "
+          "finite");
+    }
+    const auto inserted = map.cells_.emplace(c, Entry{cell, true});
+    if (!inserted.second) {
+      fail("cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) + ") appears twice");
+    }
     map.changed_.push_back(c);
   }
   return map;

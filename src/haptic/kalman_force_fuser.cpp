@@ -1,6 +1,8 @@
 #include "haptic_exploration/haptic/kalman_force_fuser.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 namespace haptic_exploration {
@@ -34,7 +36,8 @@ void KalmanForceFuser::fuse(FusedForce& state, double z_N) const {
   const double p = state.variance;
   state.force_N = (s * state.force_N + p * z_N) / (s + p);  // eq. (9)
   state.variance = s * p / (s + p);
-  ++state.measurements;
+  // k saturates rather than wrap to 0, which would read as "no measurement" (and not load).
+  if (state.measurements < std::numeric_limits<std::uint32_t>::max()) ++state.measurements;
 }
 
 }  // namespace haptic_exploration

@@ -165,6 +165,10 @@ __attribute__((noinline)) void flushRun(ElevationCell& c, float h0, float v0, fl
   c.color = blend(c.color, mean, static_cast<int>(w * 65536.0f + 0.5f));
 }
 
+// Largest |z| of the sensor [m]: far inside float range (3.4e38) for its points' heights, which
+// are metres coarse long before (float's spacing at 1e9 is 64 m).
+constexpr double kMaxSensorHeight_m = 1e9;
+
 }  // namespace
 
 IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
@@ -179,6 +183,20 @@ IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
     throw std::invalid_argument("ElevationMap::integrate: cloud_sensor has " +
                                 std::to_string(cloud_sensor.points.cols()) + " points but " +
                                 std::to_string(cloud_sensor.colors.size()) + " colors");
+  }
+  // The cells keep heights and update times (relative to the epoch) as float, and the map file
+  // stores them so: what float cannot hold is refused here rather than saved as Inf, a file that
+  // would not load. Every in-range point lies within max_range_m of the sensor.
+  if (!(std::abs(T_map_sensor.translation().z()) <= kMaxSensorHeight_m)) {
+    throw std::invalid_argument("ElevationMap::integrate: T_map_sensor's z = " +
+                                std::to_string(T_map_sensor.translation().z()) +
+                                " m is beyond +-1e9 m (the cells' float heights)");
+  }
+  if (has_epoch_ &&
+      !(std::abs(stamp_s - epoch_s_) <= static_cast<double>(std::numeric_limits<float>::max()))) {
+    throw std::invalid_argument("ElevationMap::integrate: stamp_s = " + std::to_string(stamp_s) +
+                                " s is too far from the map's epoch " + std::to_string(epoch_s_) +
+                                " s for the cells' float update times");
   }
   IntegrationStats stats;
   stats.changed_min = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};

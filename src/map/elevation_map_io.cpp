@@ -69,6 +69,12 @@ T get(const unsigned char* p) {
   return v;
 }
 
+// The one test of a record, for load() and, before writing, for save().
+bool recordLoads(CellIndex c, const ElevationCell& e) {
+  return ElevationMap::CellTree::representable(c) && std::isfinite(e.height_m) &&
+         (std::isfinite(e.variance_m2) && e.variance_m2 > 0.0f) && std::isfinite(e.last_update_s);
+}
+
 [[noreturn]] void fail(const std::string& what, const std::string& path) {
   throw std::runtime_error("ElevationMap: '" + path + "': " + what);
 }
@@ -86,6 +92,22 @@ void ElevationMap::save(const std::string& path) const {
   put<double>(buf, params_.cell_size_m);
   put<double>(buf, epoch_s_);
   put<std::uint64_t>(buf, static_cast<std::uint64_t>(cells_.size()));
+  // What load() would refuse is not written: the old file stays and the error names the cell
+  // (integrate() refuses the inputs that could produce one).
+  bool all_loadable = true;
+  CellIndex bad_cell{};
+  cells_.forEach([&](CellIndex c, const ElevationCell& e) {
+    if (all_loadable && !recordLoads(c, e)) {
+      all_loadable = false;
+      bad_cell = c;
+    }
+  });
+  if (!all_loadable) {
+    fail("cell (" + std::to_string(bad_cell.x) + ", " + std::to_string(bad_cell.y) +
+             ") has a non-finite height, variance or update time; not saved (the file would "
+             "not load)",
+         path);
+  }
   cells_.forEach([&](CellIndex c, const ElevationCell& e) {
     put<std::int32_t>(buf, c.x);
     put<std::int32_t>(buf, c.y);
@@ -176,11 +198,7 @@ void ElevationMap::load(const std::string& path) {
     e.last_update_s = get<float>(r + 16);
     e.color = {r[20], r[21], r[22]};
     e.observations = r[23];
-    if (!CellTree::representable(c) || !std::isfinite(e.height_m) ||
-        !(std::isfinite(e.variance_m2) && e.variance_m2 > 0.0f) ||
-        !std::isfinite(e.last_update_s)) {
-      fail("bad cell record " + std::to_string(i), path);
-    }
+    if (!recordLoads(c, e)) fail("bad cell record " + std::to_string(i), path);
     bool inserted = false;
     cells.insert(c, inserted) = e;
     if (!inserted) fail("duplicate cell record " + std::to_string(i), path);

@@ -98,6 +98,58 @@ TEST(HapticMap, BadReadingsThrowAndLeaveTheMapUnchanged) {
   EXPECT_THROW(HapticMap{bad}, std::invalid_argument);
 }
 
+TEST(HapticMap, AForceBeyondTheFormatsRangeIsRefusedAtInput) {
+  // 1e308 is finite, but eq. (9)'s weighted sum of two such forces overflows to Inf: a cell the
+  // haptic file could not hold. Refused when it arrives, naming the bound.
+  HapticMap map;
+  try {
+    map.addCellReading({0, 0}, 1e308, 0.0);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("kMaxHapticForce_N"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(map.addReading(pose(0, 0, 0), kMaxHapticForce_N * 2, 0.0), std::invalid_argument);
+  EXPECT_EQ(map.size(), 0u);
+  // At the bound: fused, saved and loaded.
+  for (int i = 0; i < 3; ++i) map.addCellReading({0, 0}, kMaxHapticForce_N, 1e300 * i);
+  std::stringstream s;
+  map.save(s);
+  const HapticMap loaded = HapticMap::load(s);
+  ASSERT_NE(loaded.find({0, 0}), nullptr);
+  EXPECT_EQ(loaded.find({0, 0})->measurements, 3u);
+}
+
+TEST(HapticMap, LoadRefusesNegativeCountsDuplicatesJunkAndOutOfRangeValues) {
+  auto error = [](const std::string& text) {
+    std::stringstream s(text);
+    try {
+      HapticMap::load(s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string cell = "1 2 3.0 0.01 1 0.0\n";
+  EXPECT_EQ(error("haptic_map 1 0.05 1\n" + cell), "no error");
+  EXPECT_NE(error("haptic_map 1 0.05 -1\n" + cell).find("line 1: the cell count '-1'"),
+            std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 1 extra\n" + cell).find("line 1"), std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 2\n" + cell + cell).find("line 3: cell (1, 2) appears twice"),
+            std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 1\n1 2 3.0 0.01 1 0.0 junk\n").find("line 2: expected"),
+            std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 1\n1 2 3.0 0.01 -1 0.0\n").find("measurements '-1'"),
+            std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 1\n1 2 3.0 0.01 4294967296 0.0\n").find("measurements"),
+            std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 1\n1 2 -3.0 0.01 1 0.0\n").find("line 2: force_N"),
+            std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 1\n1 2 1e308 0.01 1 0.0\n").find("line 2: force_N"),
+            std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 1\n1 2 3.0 1e309 1 0.0\n").find("line 2"), std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 3\n" + cell).find("line 3: missing"), std::string::npos);
+}
+
 TEST(HapticMap, SaveLoadRoundTripsExactly) {
   HapticMap map;
   std::mt19937 rng(42);

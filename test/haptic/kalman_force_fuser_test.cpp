@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -15,6 +17,15 @@ TEST(KalmanForceFuser, FirstMeasurementIsF0WithUnitPriorVariance) {
   EXPECT_EQ(s.measurements, 1u);
   EXPECT_DOUBLE_EQ(s.force_N, 3.0);
   EXPECT_DOUBLE_EQ(s.variance, 0.01 * 1.0 / (0.01 + 1.0));  // eq. (9) with sigma_0^2 = 1
+}
+
+TEST(KalmanForceFuser, TheMeasurementCountSaturatesInsteadOfWrappingToZero) {
+  // k = 0 means "no measurement" (and a haptic file with it does not load).
+  KalmanForceFuser fuser;
+  FusedForce state{2.0, 0.01, std::numeric_limits<std::uint32_t>::max()};
+  fuser.fuse(state, 2.0);
+  EXPECT_EQ(state.measurements, std::numeric_limits<std::uint32_t>::max());
+  EXPECT_DOUBLE_EQ(state.force_N, 2.0);
 }
 
 TEST(KalmanForceFuser, EqualMeasurementsShrinkVarianceAsEq9) {

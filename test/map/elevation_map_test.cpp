@@ -595,3 +595,58 @@ TEST_F(ElevationMapFile, MissingFileOrOtherCellSizeIsRejected) {
 
 }  // namespace
 }  // namespace haptic_exploration
+
+namespace haptic_exploration {
+namespace {
+
+// ---- what is saved always loads: values beyond the file's float fields are refused at input --
+
+TEST(ElevationMapFileRange, WhatIntegrateAcceptsSavesAndLoads) {
+  struct Case {
+    const char* name;
+    Eigen::Vector3d origin;
+    double first_stamp_s, second_stamp_s;
+  };
+  const Case cases[] = {
+      {"stamp 1e39 s after the epoch", {0, 0, 1}, 0.0, 1e39},
+      {"stamp 1e39 s before the epoch", {0, 0, 1}, 0.0, -1e39},
+      {"ROS-like stamps", {0, 0, 1}, 1.7e9, 1.7e9 + 5.0},
+      {"epoch at 1e300 s", {0, 0, 1}, 1e300, 1e300},
+      {"sensor 3e38 m up", {0, 0, 3e38}, 0.0, 1.0},
+      {"sensor 1e39 m up", {0, 0, 1e39}, 0.0, 1.0},
+      {"sensor 1e39 m away", {1e39, 0, 1}, 0.0, 1.0},
+  };
+  for (const Case& c : cases) {
+    ElevationMap map(withoutCarving());
+    const std::string path = tempPath(std::string("range_") + std::to_string(&c - cases));
+    try {
+      map.integrate(at({0, 0, 1}), cloudFrom({{0.5, 0.5, 0.0}}, {0, 0, 1}), c.first_stamp_s);
+      map.integrate(at(c.origin), cloudFrom({{0.6, 0.5, 0.0}}, {0, 0, 1}), c.second_stamp_s);
+    } catch (const std::invalid_argument& e) {
+      // Refused at input, naming what is out of range.
+      EXPECT_NE(std::string(e.what()).find("ElevationMap::integrate"), std::string::npos)
+          << c.name << ": " << e.what();
+      continue;
+    }
+    ASSERT_NO_THROW(map.save(path)) << c.name;
+    ElevationMap loaded(withoutCarving());
+    EXPECT_NO_THROW(loaded.load(path)) << c.name;
+    EXPECT_EQ(loaded.observedCells(), map.observedCells()) << c.name;
+    std::remove(path.c_str());
+  }
+}
+
+TEST(ElevationMapFileRange, AStampBeyondFloatRangeOfTheEpochIsRefusedNamingIt) {
+  ElevationMap map(withoutCarving());
+  map.integrate(at({0, 0, 1}), cloudFrom({{0.5, 0.5, 0.0}}, {0, 0, 1}), 0.0);
+  try {
+    map.integrate(at({0, 0, 1}), cloudFrom({{0.5, 0.5, 0.0}}, {0, 0, 1}), 1e39);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stamp_s"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(map.observedCells(), 1u);
+}
+
+}  // namespace
+}  // namespace haptic_exploration

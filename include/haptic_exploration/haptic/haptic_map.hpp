@@ -23,6 +23,11 @@
 
 namespace haptic_exploration {
 
+/// Largest force a reading may state [N]. The bumper's calibration tops out at tens of newtons
+/// (Table 4); a force near the double range (1e308) would overflow eq. (9)'s weighted sum to
+/// Inf, a cell the haptic file could not hold.
+constexpr double kMaxHapticForce_N = 1e4;
+
 struct HapticMapParams {
   double cell_size_m = 0.05;         ///< d_nu (Table 3); must equal the elevation map's
   double bumper_width_m = 0.30;      ///< front-edge width (r_hist = half of it, Table 3)
@@ -57,7 +62,8 @@ class HapticMap {
   /// Fuses one calibrated bumper reading (force_N, e.g. BumperCalibration::force) into every
   /// cell under the bumper's front edge; returns the number of cells updated. A reading without
   /// a pose cannot be placed: the caller must drop it. Costs ~1 us (7 cells at defaults).
-  /// @throw std::invalid_argument if the pose or stamp is not finite or force_N is NaN/negative.
+  /// @throw std::invalid_argument if the pose or stamp is not finite or force_N is NaN, negative
+  ///        or above kMaxHapticForce_N.
   std::size_t addReading(const Eigen::Isometry3d& T_map_bumper, double force_N, double stamp_s);
 
   /// Fuses a reading into one cell (for replay/tests); same throws as addReading.
@@ -99,8 +105,13 @@ class HapticMap {
   std::vector<CellIndex> takeChangedCells();
   bool hasChangedCells() const { return !changed_.empty(); }
 
-  /// Plain-text round trip (full double precision). load throws std::invalid_argument naming
-  /// the line on malformed input.
+  /// Plain-text round trip (full double precision): a header line `haptic_map 1 <cell_size_m>
+  /// <count>`, then one line per cell `x y force_N variance measurements last_stamp_s`. load
+  /// reads exactly those lines (the stream may go on: the terrain state appends its training
+  /// set) and throws std::invalid_argument naming the line on malformed input: a bad header, a
+  /// negative count, a missing, short or over-long cell line, a duplicate cell, or a value
+  /// outside what addReading() can produce (force not in [0, kMaxHapticForce_N], variance not
+  /// finite and > 0, no measurement, stamp not finite).
   void save(std::ostream& out) const;
   static HapticMap load(std::istream& in, HapticMapParams params = {});
 

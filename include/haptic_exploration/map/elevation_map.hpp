@@ -159,8 +159,10 @@ class ElevationMap {
   /// lowered to that voxel's bottom with variance >= carving_resolution_m^2, so the points of
   /// this cloud then settle it on the surface actually seen. cells_updated counts cells whose
   /// last update time was not yet stamp_s (a second call with the same stamp counts 0 for them).
-  /// @throw std::invalid_argument if the pose or stamp_s is not finite, or colors.size() differs
-  ///        from the number of points.
+  /// @throw std::invalid_argument if the pose or stamp_s is not finite, the sensor is more than
+  ///        1e9 m above or below the map origin, stamp_s is farther from epochStamp() than
+  ///        float's range (the cells' update times are float, so such a map would not load), or
+  ///        colors.size() differs from the number of points.
   IntegrationStats integrate(const Eigen::Isometry3d& T_map_sensor,
                              const ColoredPointCloud& cloud_sensor, double stamp_s);
 
