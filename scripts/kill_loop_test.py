@@ -63,15 +63,15 @@ def run_kind(driver, kind, kills, rng, max_delay_s, work):
         shutil.copytree(folder, snap)
         leftovers = sorted(set(os.listdir(folder)) - OWN_FILES[kind])
         max_leftovers = max(max_leftovers, len(leftovers))
-        snapshots.append((snap, old, (old + 1) % STATES, len(done)))
+        snapshots.append((snap, old, (old + 1) % STATES, len(done), leftovers))
         last_done = old
-    counts = {"old": 0, "new": 0, "mixed": 0, "broken": 0}
+    counts = {"old": 0, "new": 0, "mixed": 0, "broken": 0, "between": 0}
     details = []
     checked = subprocess.run([driver, "check", kind] + [s[0] for s in snapshots],
                              stdout=subprocess.PIPE, text=True, check=True).stdout.splitlines()
     if len(checked) != len(snapshots):
         raise SystemExit("check printed %d lines for %d copies" % (len(checked), len(snapshots)))
-    for (snap, old, new, _), line in zip(snapshots, checked):
+    for (snap, old, new, _, left), line in zip(snapshots, checked):
         words = line.split()
         if words[0] == "broken":
             counts["broken"] += 1
@@ -85,6 +85,9 @@ def run_kind(driver, kind, kills, rng, max_delay_s, work):
             counts["old"] += 1
         elif m == new:
             counts["new"] += 1
+            # Killed between the state's two renames: the new map still waits in "<path>.new".
+            if "state.map.new" in left:
+                counts["between"] += 1
         else:
             counts["broken"] += 1
             details.append("%s: state %d, expected old %d or new %d" % (snap, m, old, new))
@@ -114,9 +117,11 @@ def main():
         for kind in args.kinds.split(","):
             counts, leftovers, saves, details = run_kind(driver, kind, args.kills, rng,
                                                          args.max_delay_s, work)
-            print("%-6s kills %4d  old %4d  new %4d  mixed %d  broken %d  "
+            between = (" (%d of them killed between the two renames)" % counts["between"]
+                       if kind == "state" else "")
+            print("%-6s kills %4d  old %4d  new %4d%s  mixed %d  broken %d  "
                   "(completed saves between kills: %d; most leftover files after a kill: %d)" %
-                  (kind, args.kills, counts["old"], counts["new"], counts["mixed"],
+                  (kind, args.kills, counts["old"], counts["new"], between, counts["mixed"],
                    counts["broken"], saves, leftovers))
             for d in details[:10]:
                 print("  " + d)

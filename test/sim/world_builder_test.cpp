@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
+
 #include "sim_test_util.hpp"
 
 namespace hs = haptic_exploration::sim;
@@ -58,4 +61,22 @@ TEST(WorldBuilder, RigidBoxMeshIsPosedAsDescribed) {
   EXPECT_NEAR(b.min.z(), 0.0f, 1e-5f);
   EXPECT_NEAR(b.max.z(), 0.5f, 1e-5f);
   EXPECT_EQ(meshes[1].triangle_colors.size(), 12u);
+}
+
+TEST(WorldBuilder, ADescriptionBeyondTheWorldBudgetsIsRefusedBeforeBuilding) {
+  // Given in code, not through the loader: the builder applies the same limits
+  // (world_limits.hpp). 131070 m would need 4.3e9 floor tiles.
+  hw::WorldDescription world = worldWith("  []\n");
+  world.ground_size_m = 131070.0;
+  try {
+    hs::Simulator sim(world);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ground.size_m"), std::string::npos) << e.what();
+  }
+  world = worldWith(
+      "  - {name: curtain, kind: cloth, position_m: [1, 0, 0.3], size_m: [1.0, 0, 0.6], "
+      "color_rgb: [110, 40, 140], mass_kg: 1.0}\n");
+  world.objects.front().node_spacing_m = 0.002;
+  EXPECT_THROW(hs::Simulator{world}, std::invalid_argument);
 }
