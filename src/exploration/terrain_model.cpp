@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iterator>
@@ -410,8 +411,13 @@ void TerrainModel::saveState(const std::string& path) const {
 void TerrainModel::loadState(const std::string& path) {
   // Everything is built aside and swapped in only when both parts parsed.
   const std::string haptic_path = hapticStatePath(path);
+  for (const std::string& file : {path, haptic_path}) {
+    std::error_code error;
+    if (std::filesystem::is_directory(file, error)) stateFail(file, "is a directory");
+  }
   std::ifstream in(haptic_path);
   std::string line;
+  if (in && in.peek() == std::ifstream::traits_type::eof()) stateFail(haptic_path, "is empty");
   if (!in) {
     // The map's own error first when it is missing too (the usual mistake: a wrong path).
     if (!identify(path).exists) stateFail(path, "cannot open (no map there)");

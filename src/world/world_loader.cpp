@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -360,10 +361,17 @@ WorldDescription loadWorldFromString(const std::string& yaml_text, const std::st
 
 WorldDescription loadWorld(const std::string& path_or_name) {
   const std::string path = resolveWorldPath(path_or_name);
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw std::runtime_error("world file " + path + ": is a directory, not a YAML file");
+  }
   std::ifstream in(path);
   if (!in) throw std::runtime_error("world file " + path + ": cannot open");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  if (buffer.str().find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw std::runtime_error("world file " + path + ": is empty");
+  }
   WorldDescription w = loadWorldFromString(buffer.str(), path);
   w.source_path = path;
   if (w.name.empty()) {

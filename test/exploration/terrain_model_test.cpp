@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -609,6 +610,27 @@ TEST(TerrainModel, AMapOfAnotherSaveIsRefusedNamingBothFiles) {
     EXPECT_NE(std::string(e.what()).find("line 2"), std::string::npos) << e.what();
   }
   EXPECT_EQ(target.haptics().size(), haptic);
+  removeStateFiles(path);
+}
+
+TEST(TerrainModel, ADirectoryOrAnEmptyHapticFileIsNamedAsSuch) {
+  TerrainModel target(noCarving());
+  auto loadError = [&](const std::string& p) {
+    try {
+      target.loadState(p);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string dir = tempPath("state_dir");
+  std::filesystem::create_directories(dir);
+  EXPECT_NE(loadError(dir).find(dir + ": is a directory"), std::string::npos) << loadError(dir);
+  const std::string path = tempPath("state_empty.map");
+  learnedModel().saveState(path);
+  writeFile(TerrainModel::hapticStatePath(path), "");
+  EXPECT_NE(loadError(path).find(".haptic: is empty"), std::string::npos) << loadError(path);
+  std::filesystem::remove(dir);
   removeStateFiles(path);
 }
 

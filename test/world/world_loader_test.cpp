@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -282,4 +284,25 @@ TEST(WorldLimits, ADescriptionBuiltInCodeIsCheckedTheSameWay) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("kMaxObjects"), std::string::npos) << e.what();
   }
+}
+
+TEST(WorldLoader, ADirectoryOrAnEmptyFileIsNamedAsSuch) {
+  const std::string dir = ::testing::TempDir() + "world_loader_test_dir";
+  std::filesystem::create_directories(dir);
+  try {
+    hw::loadWorld(dir);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir + ": is a directory"), std::string::npos) << e.what();
+  }
+  const std::string empty = ::testing::TempDir() + "world_loader_test_empty.yaml";
+  std::ofstream(empty) << "\n";
+  try {
+    hw::loadWorld(empty);
+    FAIL() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(empty + ": is empty"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(dir);
+  std::filesystem::remove(empty);
 }
