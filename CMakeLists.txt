@@ -156,6 +156,7 @@ add_library(haptic_exploration_core
     src/exploration/strategy_view.cpp
     src/exploration/terrain_model.cpp
     src/world/world_description.cpp
+    src/world/world_limits.cpp
     src/world/world_loader.cpp)
 add_library(haptic_exploration::core ALIAS haptic_exploration_core)
 set_target_properties(haptic_exploration_core PROPERTIES EXPORT_NAME core
@@ -279,6 +280,12 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
               test/common/version_test.cpp test/common/atomic_file_test.cpp
               test/common/yaml_config_test.cpp test/common/depth_projection_test.cpp
       LIBRARIES haptic_exploration_core)
+  # The program scripts/kill_loop_test.py kills while it saves (a test tool, not installed).
+  add_executable(save_kill_driver test/common/save_kill_driver.cpp)
+  target_link_libraries(save_kill_driver PRIVATE haptic_exploration_core)
+  haptic_exploration_set_warnings(save_kill_driver)
+  set_target_properties(save_kill_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                        ${CMAKE_BINARY_DIR}/test)
   haptic_exploration_unit_test(map
       SOURCES test/map/elevation_map_test.cpp test/map/elevation_map_fusion_test.cpp
               test/map/geometric_traversability_test.cpp

@@ -7,10 +7,13 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "haptic_exploration/world/world_limits.hpp"
 
 namespace haptic_exploration::world {
 namespace {
@@ -303,6 +306,12 @@ WorldDescription parse(const YAML::Node& root, const std::string& source) {
   if (std::abs(p[0]) > half || std::abs(p[1]) > half) {
     r.fail(start["position_m"], "robot_start.position_m", "outside the ground");
   }
+  // The budgets, before anything is built from the description (world_limits.hpp).
+  try {
+    checkWorldLimits(w);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("world file " + source + ": " + e.what());
+  }
   return w;
 }
 
@@ -352,10 +361,17 @@ WorldDescription loadWorldFromString(const std::string& yaml_text, const std::st
 
 WorldDescription loadWorld(const std::string& path_or_name) {
   const std::string path = resolveWorldPath(path_or_name);
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw std::runtime_error("world file " + path + ": is a directory, not a YAML file");
+  }
   std::ifstream in(path);
   if (!in) throw std::runtime_error("world file " + path + ": cannot open");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  if (buffer.str().find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw std::runtime_error("world file " + path + ": is empty");
+  }
   WorldDescription w = loadWorldFromString(buffer.str(), path);
   w.source_path = path;
   if (w.name.empty()) {
