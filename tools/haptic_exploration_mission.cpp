@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <memory>
 
 #include "common/mission_cli.hpp"
 #include "common/tool_common.hpp"
@@ -36,9 +37,21 @@ int main(int argc, char** argv) {
   const MissionParams& params = command.params;
   const std::string& out = command.out;
   const double progress_period = command.progress_period_s;
+  std::unique_ptr<MissionRunner> runner_ptr;
+  try {
+    // The world file (its budgets included) and the parameters are input: refusing them is a
+    // usage error, exit 2, naming the key.
+    runner_ptr = std::make_unique<MissionRunner>(params);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "haptic_exploration_mission: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "haptic_exploration_mission: " << e.what() << "\n";
+    return 1;
+  }
+  MissionRunner& runner = *runner_ptr;
   try {
     evaluation::makeOutputDirectory(out);
-    MissionRunner runner(params);
     const ForcePredictorParams& predictor = params.explorer.terrain.predictor;
     std::printf(
         "mission: world %s, mode %s, descriptor %s (l_exp %.2f), seed %u, max sim time %.0f s, "

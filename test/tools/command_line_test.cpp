@@ -197,6 +197,21 @@ TEST(MissionTool, ExitCodesAndMessagesNameWhatIsWrong) {
   EXPECT_EQ(config.status, 2);
   EXPECT_NE(config.output.find(path), std::string::npos) << config.output;
   EXPECT_NE(config.output.find("gain_scale"), std::string::npos) << config.output;
+
+  // A world beyond a budget is input the tool refuses before building anything: exit 2, the key
+  // and the limit named.
+  const std::string world = (std::filesystem::temp_directory_path() /
+                             ("he_tool_world_" + std::to_string(::getpid()) + ".yaml"))
+                                .string();
+  std::ofstream(world) << "name: huge\n"
+                          "ground: {size_m: 131070.0, color_rgb: [150, 150, 145]}\n"
+                          "robot_start: {position_m: [0.0, 0.0], yaw_deg: 0.0}\n"
+                          "objects: []\n";
+  const ToolRun huge = runTool("--world '" + world + "' --out /tmp/he_unused");
+  std::filesystem::remove(world);
+  EXPECT_EQ(huge.status, 2) << huge.output;
+  EXPECT_NE(huge.output.find("ground.size_m"), std::string::npos) << huge.output;
+  EXPECT_NE(huge.output.find("kMaxGroundSize_m"), std::string::npos) << huge.output;
 }
 #endif
 
