@@ -35,11 +35,11 @@ CameraInput::CameraInput(ros::NodeHandle nh, tf2_ros::Buffer& tf, const std::str
   const auto failure = [this](const std::string& frame,
                               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
     ++dropped_;
-    ROS_WARN_THROTTLE(5.0, "%s: dropped a camera frame in '%s': no transform to '%s' (%s)",
-                      node_.c_str(), frame.c_str(), map_frame_.c_str(),
-                      reason == tf2_ros::filter_failure_reasons::OutTheBack
-                          ? "older than the tf buffer"
-                          : "unknown frame or queue full");
+    NODE_WARN_THROTTLE(5.0, node_, "dropped a camera frame in '%s': no transform to '%s' (%s)",
+                       frame.c_str(), map_frame_.c_str(),
+                       reason == tf2_ros::filter_failure_reasons::OutTheBack
+                           ? "older than the tf buffer"
+                           : "unknown frame or queue full");
   };
   if (mode == "cloud") {
     cloud_sub_.subscribe(nh, "camera/depth/color/points", 2);
@@ -82,10 +82,10 @@ void CameraInput::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   }
   if (!warned_colourless_ && !hasColorField(*msg)) {
     warned_colourless_ = true;
-    ROS_WARN(
-        "%s: the cloud on %s has no rgb field: geometry is mapped, but the force learning needs "
-        "colour (realsense2_camera: filters:=pointcloud with the colour stream on)",
-        node_.c_str(), cloud_sub_.getTopic().c_str());
+    NODE_WARN(node_,
+              "the cloud on %s has no rgb field: geometry is mapped, but the force learning needs "
+              "colour (realsense2_camera: filters:=pointcloud with the colour stream on)",
+              cloud_sub_.getTopic().c_str());
   }
   deliver(msg->header.frame_id, msg->header.stamp);
 }
@@ -130,7 +130,7 @@ void CameraInput::deliver(const std::string& frame_id, ros::Time stamp) {
 
 void CameraInput::drop(const std::string& why) {
   ++dropped_;
-  ROS_WARN_THROTTLE(5.0, "%s: %s", node_.c_str(), why.c_str());
+  NODE_WARN_THROTTLE(5.0, node_, "%s", why.c_str());
 }
 
 }  // namespace haptic_exploration::nodes

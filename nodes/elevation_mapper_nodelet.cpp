@@ -97,7 +97,7 @@ class ElevationMapperNode {
     try {
       stats = map_.integrate(frame.T_map_sensor, frame.cloud_sensor, frame.stamp.toSec());
     } catch (const std::exception& e) {
-      ROS_WARN_THROTTLE(5.0, "elevation_mapper: cloud dropped: %s", e.what());
+      NODE_WARN_THROTTLE(5.0, name_, "cloud dropped: %s", e.what());
       return;
     }
     last_stamp_ = frame.stamp;
@@ -112,8 +112,7 @@ class ElevationMapperNode {
     diagnostics_.update();  // at its ~diagnostic_period (1 s)
     // A simulator restart sends the ROS clock back: start over with an empty map.
     if (time_jump_.jumpedBack(ros::Time::now())) {
-      ROS_WARN("elevation_mapper: time jumped back to %.3f s, clearing the map",
-               ros::Time::now().toSec());
+      NODE_WARN(name_, "time jumped back to %.3f s, clearing the map", ros::Time::now().toSec());
       clearMap();
     }
     const int n = tiles_.tileSize();
@@ -162,7 +161,7 @@ class ElevationMapperNode {
     try {
       mirror.apply(msg);
     } catch (const std::invalid_argument& e) {
-      ROS_WARN_THROTTLE(5.0, "elevation_mapper: malformed tile update: %s", e.what());
+      NODE_WARN_THROTTLE(5.0, name_, "malformed tile update: %s", e.what());
     }
   }
 

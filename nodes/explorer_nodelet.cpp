@@ -193,9 +193,9 @@ class ExplorerNode {
       const Eigen::Isometry3d T_map_goal =
           transformAt(msg->header.frame_id, ros::Time(0)) * toIsometry(msg->pose);
       const auto [ok, message] = goTo(T_map_goal.translation().head<2>(), "move_base_simple/goal");
-      if (!ok) ROS_WARN("explorer: %s", message.c_str());
+      if (!ok) NODE_WARN(name_, "%s", message.c_str());
     } catch (const std::exception& e) {
-      ROS_WARN("explorer: move_base_simple/goal ignored: %s", e.what());
+      NODE_WARN(name_, "move_base_simple/goal ignored: %s", e.what());
     }
   }
 
@@ -213,11 +213,11 @@ class ExplorerNode {
       if (std::abs(height - configured) > 0.005) {
         explorer_.setCameraHeight(height);
         config_.explorer.terrain.information_gain.camera_height_m = height;  // kept by ~reset
-        ROS_INFO("explorer: camera %.3f m above the floor from tf (robot description: %.3f m)",
-                 height, configured);
+        NODE_INFO(name_, "camera %.3f m above the floor from tf (robot description: %.3f m)",
+                  height, configured);
       }
     } catch (const std::exception& e) {
-      ROS_WARN_THROTTLE(10.0, "explorer: camera height not from tf yet: %s", e.what());
+      NODE_WARN_THROTTLE(10.0, name_, "camera height not from tf yet: %s", e.what());
     }
   }
 
@@ -226,7 +226,7 @@ class ExplorerNode {
     try {
       explorer_.goTo(goal);
       const std::string message = std::string(what) + ": " + explorer_.status().detail;
-      ROS_INFO("explorer: %s", message.c_str());
+      NODE_INFO(name_, "%s", message.c_str());
       return {true, message};
     } catch (const std::exception& e) {
       return {false, std::string(what) + " refused: " + e.what()};
@@ -269,13 +269,13 @@ class ExplorerNode {
         const MissionThresholds applied{c.t_trav_m, c.f_trav_N, c.i_thr_nat};
         explorer_.setThresholds(applied);
         config_.explorer = withThresholds(config_.explorer, applied);  // a ~reset starts here
-        ROS_INFO("explorer: t_trav %.3f m, F_trav %.2f N, I_thr %.3f nat applied", c.t_trav_m,
-                 c.f_trav_N, c.i_thr_nat);
+        NODE_INFO(name_, "t_trav %.3f m, F_trav %.2f N, I_thr %.3f nat applied", c.t_trav_m,
+                  c.f_trav_N, c.i_thr_nat);
       } catch (const std::invalid_argument& e) {
-        ROS_WARN(
-            "explorer: thresholds refused (%s); keeping t_trav %.3f m, F_trav %.2f N, "
-            "I_thr %.3f nat",
-            e.what(), old.t_trav_m, old.f_trav_N, old.i_thr_nat);
+        NODE_WARN(name_,
+                  "thresholds refused (%s); keeping t_trav %.3f m, F_trav %.2f N, "
+                  "I_thr %.3f nat",
+                  e.what(), old.t_trav_m, old.f_trav_N, old.i_thr_nat);
         c.t_trav_m = old.t_trav_m;  // dynamic_reconfigure shows the values in force
         c.f_trav_N = old.f_trav_N;
         c.i_thr_nat = old.i_thr_nat;
@@ -292,7 +292,7 @@ class ExplorerNode {
       explorer_.addCloud(frame.T_map_sensor, frame.cloud_sensor, frame.stamp.toSec());
       if (reporter_) reporter_->countCloud();
     } catch (const std::exception& e) {
-      ROS_WARN_THROTTLE(5.0, "explorer: cloud dropped: %s", e.what());
+      NODE_WARN_THROTTLE(5.0, name_, "cloud dropped: %s", e.what());
     }
   }
 
@@ -304,7 +304,7 @@ class ExplorerNode {
       force_diagnostic_.tick(msg->header.stamp);
       if (reporter_) reporter_->countForce();
     } catch (const std::exception& e) {
-      ROS_WARN_THROTTLE(5.0, "explorer: bumper force dropped: %s", e.what());
+      NODE_WARN_THROTTLE(5.0, name_, "bumper force dropped: %s", e.what());
     }
   }
 
@@ -316,7 +316,7 @@ class ExplorerNode {
   // (Message stamps are not watched: when the stack lags a fast simulation they arrive late.)
   void checkTime(ros::Time stamp) {
     if (time_jump_.jumpedBack(stamp)) {
-      ROS_WARN("explorer: time jumped back to %.3f s, resetting the mission", stamp.toSec());
+      NODE_WARN(name_, "time jumped back to %.3f s, resetting the mission", stamp.toSec());
       reset();
       tf_buffer_.clear();
     }
@@ -339,7 +339,7 @@ class ExplorerNode {
       twist.angular.z =
           std::clamp(cmd.yaw_rate_rps, -config_.max_angular_radps, config_.max_angular_radps);
     } catch (const tf2::TransformException& e) {
-      ROS_WARN_THROTTLE(5.0, "explorer: no robot pose (%s): standing still", e.what());
+      NODE_WARN_THROTTLE(5.0, name_, "no robot pose (%s): standing still", e.what());
     }
     publishCommand(twist);
     publishStatus(now);
@@ -366,20 +366,20 @@ class ExplorerNode {
     health.bumper_alive = bumper_silent_s_ <= config_.bumper_timeout_s;
     const SensorHealth before = explorer_.sensorHealth();
     if (!health.camera_alive) {
-      ROS_WARN_THROTTLE(10.0,
-                        "explorer: no cloud for %.0f s (wall): standing still until clouds "
-                        "come back",
-                        camera_silent_s_);
+      NODE_WARN_THROTTLE(10.0, name_,
+                         "no cloud for %.0f s (wall): standing still until clouds "
+                         "come back",
+                         camera_silent_s_);
     } else if (!before.camera_alive) {
-      ROS_INFO("explorer: clouds are back, moving on");
+      NODE_INFO(name_, "clouds are back, moving on");
     }
     if (!health.bumper_alive) {
-      ROS_WARN_THROTTLE(10.0,
-                        "explorer: no bumper force for %.0f s (wall): learning pauses, "
-                        "exploration goes on",
-                        bumper_silent_s_);
+      NODE_WARN_THROTTLE(10.0, name_,
+                         "no bumper force for %.0f s (wall): learning pauses, "
+                         "exploration goes on",
+                         bumper_silent_s_);
     } else if (!before.bumper_alive) {
-      ROS_INFO("explorer: bumper forces are back, learning resumes");
+      NODE_INFO(name_, "bumper forces are back, learning resumes");
     }
     explorer_.setSensorHealth(health);
   }

@@ -114,7 +114,7 @@ class ForceLearnerNode {
       mirror.apply(msg);
       return true;
     } catch (const std::invalid_argument& e) {
-      ROS_WARN_THROTTLE(5.0, "force_learner: malformed tile update: %s", e.what());
+      NODE_WARN_THROTTLE(5.0, name_, "malformed tile update: %s", e.what());
       return false;
     }
   }
@@ -139,7 +139,7 @@ class ForceLearnerNode {
     try {
       trained = training_.update(view, hapticCells(haptic_), predictor_);
     } catch (const std::exception& e) {
-      ROS_WARN_THROTTLE(5.0, "force_learner: training step failed: %s", e.what());
+      NODE_WARN_THROTTLE(5.0, name_, "training step failed: %s", e.what());
     }
     // Predictions live on the obstacle and training cells: the tiles holding them before or
     // now may have changed (the publisher drops the ones that did not, within its tolerance).
@@ -151,18 +151,18 @@ class ForceLearnerNode {
     for (const CellIndex o : origins) tiles_.markDirty(o);
     prediction_tiles_ = std::move(origins);
     if (trained > 0) {
-      ROS_INFO_THROTTLE(5.0,
-                        "force_learner: %zu training samples, %zu apparent obstacles "
-                        "(%zu distinct descriptors)",
-                        predictor_.trainingSize(), predictor_.obstacleCount(),
-                        predictor_.distinctDescriptorCount());
+      NODE_INFO_THROTTLE(5.0, name_,
+                         "%zu training samples, %zu apparent obstacles "
+                         "(%zu distinct descriptors)",
+                         predictor_.trainingSize(), predictor_.obstacleCount(),
+                         predictor_.distinctDescriptorCount());
     }
   }
 
   void publish() {
     // A simulator restart sends the ROS clock back: forget the training set.
     if (time_jump_.jumpedBack(ros::Time::now())) {
-      ROS_WARN("force_learner: time jumped back, forgetting the training set");
+      NODE_WARN(name_, "time jumped back, forgetting the training set");
       predictor_ = ForcePredictor(config_.predictor);
       training_.clear();
       geometry_.clear();

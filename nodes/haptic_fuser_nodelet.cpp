@@ -89,8 +89,8 @@ class HapticFuserNode {
     joint_diagnostic_.tick(msg->header.stamp);
     const std::optional<double> force = forceOf(*msg);
     if (!force) {
-      ROS_WARN_THROTTLE(10.0, "haptic_fuser: joint_states without a finite effort for '%s'",
-                        config_.robot.bumper_joint.c_str());
+      NODE_WARN_THROTTLE(10.0, name_, "joint_states without a finite effort for '%s'",
+                         config_.robot.bumper_joint.c_str());
       return;
     }
     geometry_msgs::WrenchStamped wrench;
@@ -109,9 +109,9 @@ class HapticFuserNode {
         const ros::Time newest = pending_.back().first;
         if ((newest - stamp).toSec() < kMaxWait_s) return;  // wait for tf to catch up
         ++dropped_without_tf_;
-        ROS_WARN_THROTTLE(5.0, "haptic_fuser: reading dropped, no transform %s <- %s at %.3f s",
-                          config_.map_frame.c_str(), config_.robot.bumper_frame.c_str(),
-                          stamp.toSec());
+        NODE_WARN_THROTTLE(5.0, name_, "reading dropped, no transform %s <- %s at %.3f s",
+                           config_.map_frame.c_str(), config_.robot.bumper_frame.c_str(),
+                           stamp.toSec());
       } else {
         const Eigen::Isometry3d T_map_bumper = toIsometry(
             tf_buffer_.lookupTransform(config_.map_frame, config_.robot.bumper_frame, stamp)
@@ -135,8 +135,8 @@ class HapticFuserNode {
     diagnostics_.update();  // at its ~diagnostic_period (1 s)
     // A simulator restart sends the ROS clock back: start over with an empty haptic map.
     if (time_jump_.jumpedBack(ros::Time::now())) {
-      ROS_WARN("haptic_fuser: time jumped back to %.3f s, clearing the haptic map",
-               ros::Time::now().toSec());
+      NODE_WARN(name_, "time jumped back to %.3f s, clearing the haptic map",
+                ros::Time::now().toSec());
       haptic_.clear();
       tiles_.reset();
       pending_.clear();
@@ -175,10 +175,10 @@ class HapticFuserNode {
   void checkBumper() {
     const double silent_s = (ros::WallTime::now() - last_reading_wall_).toSec();
     if (silent_s > config_.bumper_timeout_s) {
-      ROS_WARN_THROTTLE(10.0,
-                        "haptic_fuser: no bumper reading for %.1f s (wall): haptic "
-                        "learning is paused until the bumper is back",
-                        silent_s);
+      NODE_WARN_THROTTLE(10.0, name_,
+                         "no bumper reading for %.1f s (wall): haptic "
+                         "learning is paused until the bumper is back",
+                         silent_s);
     }
   }
 

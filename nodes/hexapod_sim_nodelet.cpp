@@ -109,8 +109,8 @@ class HexapodSimNode {
         ack_cv_.wait_for(lock, std::chrono::duration<double>(config_.lockstep_timeout_s),
                          [&] { return stop_ || sim_s - ack_s_ <= config_.max_lead_s; });
     if (!caught_up) {
-      ROS_WARN("hexapod_sim: no %s within %.0f s (wall): running free until it comes",
-               config_.lockstep_topic.c_str(), config_.lockstep_timeout_s);
+      NODE_WARN(name_, "no %s within %.0f s (wall): running free until it comes",
+                config_.lockstep_topic.c_str(), config_.lockstep_timeout_s);
       free_running_ = true;
       acks_when_freed_ = acks_;
     }
@@ -174,7 +174,7 @@ class HexapodSimNode {
           std::lock_guard<std::mutex> lock(ack_mutex_);
           ack_s_ = 0.0;  // the consumer's clock restarts with ours
         }
-        ROS_WARN("hexapod_sim: world reset, sim time jumps back to 0");
+        NODE_WARN(name_, "world reset, sim time jumps back to 0");
       }
       applyCommand(last_command_s);
       waitForConsumer(sim_->time());
@@ -191,8 +191,7 @@ class HexapodSimNode {
         next_camera_s = t + camera_.period_s();
       }
       if (config_.max_sim_time_s > 0.0 && t >= config_.max_sim_time_s) {
-        ROS_INFO("hexapod_sim: max_sim_time_s = %.1f s reached, shutting down",
-                 config_.max_sim_time_s);
+        NODE_INFO(name_, "max_sim_time_s = %.1f s reached, shutting down", config_.max_sim_time_s);
         ros::requestShutdown();
         break;
       }
@@ -208,7 +207,7 @@ class HexapodSimNode {
       try {
         sim_->setCommand(command_);
       } catch (const std::invalid_argument& e) {
-        ROS_WARN_THROTTLE(5.0, "hexapod_sim: cmd_vel ignored: %s", e.what());
+        NODE_WARN_THROTTLE(5.0, name_, "cmd_vel ignored: %s", e.what());
       }
     } else if (t - last_command_s > config_.cmd_vel_timeout_s) {
       sim_->setCommand(sim::BaseVelocity{});

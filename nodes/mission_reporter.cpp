@@ -53,11 +53,11 @@ MissionReporter::MissionReporter(MissionReportSettings settings, bool learning)
   params.record_period_s = settings_.record_period_s;
   params.section_explored_fraction = settings_.section_explored_fraction;
   recorder_ = std::make_unique<evaluation::MissionRecorder>(std::move(world), T_world_map, params);
-  ROS_INFO("explorer: the mission report goes to %s/ (world %s%s)", settings_.dir.c_str(),
-           recorder_->world().name.c_str(),
-           settings_.max_sim_time_s > 0.0
-               ? (", ends at " + std::to_string(settings_.max_sim_time_s) + " s sim time").c_str()
-               : "");
+  NODE_INFO(node_, "the mission report goes to %s/ (world %s%s)", settings_.dir.c_str(),
+            recorder_->world().name.c_str(),
+            settings_.max_sim_time_s > 0.0
+                ? (", ends at " + std::to_string(settings_.max_sim_time_s) + " s sim time").c_str()
+                : "");
 }
 
 MissionReporter::~MissionReporter() = default;
@@ -72,12 +72,12 @@ bool MissionReporter::update(const Explorer& explorer,
   if (s && settings_.progress_period_s > 0.0 && sim_time_s + 1e-9 >= next_progress_s_) {
     // The mission tool's progress line.
     next_progress_s_ = sim_time_s + settings_.progress_period_s;
-    ROS_INFO(
-        "mission: t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
-        "obstacles %5zu (sure %5zu, passable %5zu)",
-        s->sim_time_s, s->explored_area_m2, s->reason.c_str(), s->reflex.c_str(),
-        s->haptic_readings, s->predictions.obstacle_cells, s->predictions.sure,
-        s->predictions.traversable);
+    NODE_INFO(node_,
+              "mission: t=%6.0f s  explored %5.1f m^2  mode %-13s reflex %-12s haptic %5zu  "
+              "obstacles %5zu (sure %5zu, passable %5zu)",
+              s->sim_time_s, s->explored_area_m2, s->reason.c_str(), s->reflex.c_str(),
+              s->haptic_readings, s->predictions.obstacle_cells, s->predictions.sure,
+              s->predictions.traversable);
   }
   std::string reason = evaluation::endReason(explorer);
   if (reason.empty() && settings_.max_sim_time_s > 0.0 && sim_time_s >= settings_.max_sim_time_s) {
@@ -93,7 +93,7 @@ void MissionReporter::finishOnShutdown(const Explorer& explorer) noexcept {
   try {
     write(explorer, "shutdown");
   } catch (const std::exception& e) {
-    ROS_ERROR("explorer: mission report not written: %s", e.what());
+    NODE_ERROR(node_, "mission report not written: %s", e.what());
   }
 }
 
@@ -119,12 +119,12 @@ void MissionReporter::write(const Explorer& explorer, const std::string& reason)
   context.driver = "ros";
   context.robot_map = robot_map_;
   const auto files = evaluation::writeMissionReport(context, explorer, result, settings_.dir);
-  ROS_INFO(
-      "explorer: mission over (%s) at %.1f s sim time, %.1f s wall: explored %.1f of %.1f m^2 "
-      "(%.0f %%), %zu haptic samples; wrote %zu files to %s/",
-      reason.c_str(), result.sim_time_s, result.wall_time_s, result.explored_area_m2,
-      result.reachable_area_m2, 100.0 * result.explored_fraction, result.haptic_samples,
-      files.size(), settings_.dir.c_str());
+  NODE_INFO(node_,
+            "mission over (%s) at %.1f s sim time, %.1f s wall: explored %.1f of %.1f m^2 "
+            "(%.0f %%), %zu haptic samples; wrote %zu files to %s/",
+            reason.c_str(), result.sim_time_s, result.wall_time_s, result.explored_area_m2,
+            result.reachable_area_m2, 100.0 * result.explored_fraction, result.haptic_samples,
+            files.size(), settings_.dir.c_str());
 }
 
 }  // namespace haptic_exploration::nodes

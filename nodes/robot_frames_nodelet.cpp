@@ -66,10 +66,10 @@ class RobotFramesNode {
         config_.static_map_to_odom
             ? "; " + config_.map_frame + " -> " + config_.odom_frame + " = identity"
             : std::string();
-    ROS_INFO("robot_frames: %s -> %s at (%.3f, %.3f, %.3f) m, pitch %.3f rad; %s -> %s%s",
-             robot.base_frame.c_str(), robot.camera_frame.c_str(), robot.camera_mount.x_m,
-             robot.camera_mount.y_m, robot.camera_mount.z_m, robot.camera_mount.pitch_rad,
-             robot.base_frame.c_str(), robot.bumper_frame.c_str(), map_to_odom.c_str());
+    NODE_INFO(name_, "%s -> %s at (%.3f, %.3f, %.3f) m, pitch %.3f rad; %s -> %s%s",
+              robot.base_frame.c_str(), robot.camera_frame.c_str(), robot.camera_mount.x_m,
+              robot.camera_mount.y_m, robot.camera_mount.z_m, robot.camera_mount.pitch_rad,
+              robot.base_frame.c_str(), robot.bumper_frame.c_str(), map_to_odom.c_str());
   }
 
  private:

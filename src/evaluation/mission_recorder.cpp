@@ -74,6 +74,14 @@ MissionRecorder::MissionRecorder(world::WorldDescription world,
   }
 }
 
+MissionRecorder MissionRecorder::withoutGroundTruth(MissionRecorderParams params) {
+  world::WorldDescription none;
+  none.name = "";
+  MissionRecorder recorder(std::move(none), Eigen::Isometry3d::Identity(), params);
+  recorder.ground_truth_ = false;
+  return recorder;
+}
+
 Eigen::Isometry3d MissionRecorder::startPose(const world::WorldDescription& world) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(world.robot_start_yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ())
@@ -89,6 +97,14 @@ void MissionRecorder::reset() {
 
 void MissionRecorder::exploredAreas(const Explorer& explorer, MissionResult& result) const {
   const ElevationMap& map = explorer.terrain().map();
+  result.sections.clear();
+  result.ground_truth = ground_truth_;
+  if (!ground_truth_) {
+    result.explored_area_m2 = explorer.terrain().observedAreaM2();
+    result.reachable_area_m2 = 0.0;
+    result.explored_fraction = 0.0;
+    return;
+  }
   const double cell_area = map.resolution() * map.resolution();
   std::vector<double> explored(world_.sections.size(), 0.0);
   map.forEachCell([&](CellIndex c, const ElevationCell&) {
@@ -99,7 +115,6 @@ void MissionRecorder::exploredAreas(const Explorer& explorer, MissionResult& res
     if (s < 0 || world_.insideRigidFootprint(p_world)) return;
     explored[static_cast<std::size_t>(s)] += cell_area;
   });
-  result.sections.clear();
   result.explored_area_m2 = 0.0;
   result.reachable_area_m2 = 0.0;
   for (std::size_t i = 0; i < world_.sections.size(); ++i) {

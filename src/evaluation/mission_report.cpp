@@ -80,9 +80,13 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   report["lengthscale"] = predictor.gp.lengthscale;
   report["seed"] = context.seed;
   report["driver"] = context.driver;
-  report["explored_fraction"] = result.explored_fraction;
+  // Without ground truth (a replay) the reachable floor is unknown: null, not 0.
+  report["ground_truth"] = result.ground_truth;
+  report["explored_fraction"] =
+      result.ground_truth ? nlohmann::json(result.explored_fraction) : nlohmann::json();
   report["explored_area_m2"] = result.explored_area_m2;
-  report["reachable_area_m2"] = result.reachable_area_m2;
+  report["reachable_area_m2"] =
+      result.ground_truth ? nlohmann::json(result.reachable_area_m2) : nlohmann::json();
   nlohmann::json explored_names = nlohmann::json::array();
   nlohmann::json sections = nlohmann::json::array();
   for (const SectionResult& s : result.sections) {
@@ -297,8 +301,10 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
                        {result.reachable_area_m2, result.reachable_area_m2},
                        cv::Scalar(120, 120, 120)};
   written.push_back(path("explored_area.png"));
-  writePng(written.back(), renderLinePlot({"Explored area vs time", "sim time [s]", "area [m^2]"},
-                                          {explored, observed, reachable}));
+  std::vector<PlotSeries> areas{explored, observed};
+  if (result.ground_truth) areas.push_back(reachable);
+  writePng(written.back(),
+           renderLinePlot({"Explored area vs time", "sim time [s]", "area [m^2]"}, areas));
   written.push_back(path("prediction_certainty.png"));
   writePng(written.back(),
            renderStackedPlot({"Predictions of apparent obstacles: sure vs unsure (Fig. 11)",

@@ -132,10 +132,18 @@ void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double forc
   // Only contact while pushing into an apparent obstacle, or the 2 s sampling after the force
   // exceeded F_trav (Sec. 5.1), is haptic ground truth for the cells under the bumper edge.
   // The frontier peer treats apparent obstacles as walls: a reading teaches it nothing.
-  if (mode_ != ExplorationMode::kFrontier &&
-      detail::isHapticGroundTruth(reflexes_.mode(), force_N, params_.contact_force_N)) {
+  const bool ground_truth =
+      passive_ ? force_N >= params_.contact_force_N
+               : detail::isHapticGroundTruth(reflexes_.mode(), force_N, params_.contact_force_N);
+  if (mode_ != ExplorationMode::kFrontier && ground_truth) {
     if (terrain_.addBumperForce(T_map_bumper, force_N, stamp_s) > 0) ++status_.haptic_readings;
   }
+}
+
+void Explorer::setPassive(bool passive) {
+  passive_ = passive;
+  last_passive_refresh_s_ = -1e18;
+  if (passive_) pause();
 }
 
 void Explorer::pause() {
@@ -143,7 +151,7 @@ void Explorer::pause() {
 }
 
 void Explorer::resume() {
-  if (status_.state == ExplorerState::kPaused) {
+  if (status_.state == ExplorerState::kPaused && !passive_) {
     status_.state = ExplorerState::kRunning;
     last_decision_s_ = -1e18;  // re-decide at once: the world may have changed while paused
   }
@@ -160,6 +168,8 @@ void Explorer::goTo(const Eigen::Vector2d& goal_map) {
   if (status_.state == ExplorerState::kStopped) {
     throw std::logic_error("Explorer::goTo: the mission is stopped (reset() first)");
   }
+  if (passive_)
+    throw std::logic_error("Explorer::goTo: a passive explorer (replay) does not drive");
   status_.state = ExplorerState::kRunning;
   status_.operator_goal = true;
   status_.has_goal = true;
@@ -237,6 +247,8 @@ void Explorer::reset() {
   status_.bumper_alive = health_.bumper_alive;
   latest_force_N_ = 0.0;
   has_force_ = false;
+  last_passive_refresh_s_ = -1e18;
+  if (passive_) status_.state = ExplorerState::kPaused;
   last_decision_s_ = -1e18;
   look_around_.cancel();
   commitment_.restart();
@@ -421,6 +433,17 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   has_clock_ = true;
   last_now_s_ = now_s;
   status_.last_update_s = now_s;
+  if (passive_) {
+    if (now_s - last_passive_refresh_s_ >= params_.replan_period_s) {
+      last_passive_refresh_s_ = now_s;
+      terrain_.refresh();
+      status_.observed_area_m2 = terrain_.observedAreaM2();
+      status_.haptic_cells = terrain_.haptics().size();
+      status_.training_samples = terrain_.predictor().trainingSize();
+    }
+    has_force_ = false;
+    return {};
+  }
   if (status_.state != ExplorerState::kRunning || !finitePose(T_map_base) ||
       !health_.camera_alive) {
     // A dead camera freezes the map: walking on it would be walking blind, so stand still.

@@ -243,5 +243,42 @@ TEST(MissionReport, ContextNamesTheDriverAndTheMode) {
   std::filesystem::remove_all(out);
 }
 
+TEST(MissionReport, WithoutGroundTruthTheExploredAreaIsTheObservedFloorAndTheRestIsNull) {
+  MissionRecorder recorder = MissionRecorder::withoutGroundTruth();
+  EXPECT_FALSE(recorder.hasGroundTruth());
+  Explorer explorer(sceneParams(ExplorationMode::kProposed));
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  explorer.update(at(0.5, 0.0), 0.0);
+  recorder.record(explorer, 0.0);
+  const MissionResult result = recorder.finish(explorer, 2.0, "shutdown", 1.0);
+  EXPECT_FALSE(result.ground_truth);
+  ASSERT_GT(explorer.terrain().observedAreaM2(), 1.0);
+  EXPECT_DOUBLE_EQ(result.explored_area_m2, explorer.terrain().observedAreaM2());
+  EXPECT_TRUE(result.sections.empty());
+  EXPECT_TRUE(result.objects.empty());
+  MissionReportContext context;
+  context.world = "replay of run.bag";
+  context.driver = "ros";
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "he_report_no_ground_truth_test").string();
+  std::filesystem::remove_all(out);
+  writeMissionReport(context, explorer, result, out);
+  std::ifstream in(out + "/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["ground_truth"], false);
+  EXPECT_EQ(report["world"], "replay of run.bag");
+  EXPECT_TRUE(report["explored_fraction"].is_null());
+  EXPECT_TRUE(report["reachable_area_m2"].is_null());
+  EXPECT_DOUBLE_EQ(report["explored_area_m2"].get<double>(), result.explored_area_m2);
+  EXPECT_TRUE(report["sections"].empty());
+  EXPECT_TRUE(report["objects"].empty());
+  std::filesystem::remove_all(out);
+
+  // With a world the same flag says so.
+  MissionRecorder arena = arenaRecorder();
+  EXPECT_TRUE(arena.hasGroundTruth());
+  EXPECT_TRUE(arena.finish(explorer, 2.0, "shutdown", 1.0).ground_truth);
+}
+
 }  // namespace
 }  // namespace haptic_exploration::evaluation

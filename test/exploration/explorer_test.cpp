@@ -472,6 +472,38 @@ Eigen::Vector3d walk(Explorer& explorer, Eigen::Vector3d pose, double t0, double
   return pose;
 }
 
+TEST(Explorer, PassiveMapsAndLearnsFromEveryContactButNeverDrives) {
+  // A running explorer that has not started probing: a contact is not haptic ground truth.
+  Explorer live(quietParams());
+  live.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kPurple), 0.0);
+  live.addBumperForce(bumperAt(1.52, 0.0), 0.8, 0.0);
+  EXPECT_EQ(live.terrain().haptics().size(), 0u);
+
+  Explorer replay(quietParams());
+  replay.setPassive(true);
+  EXPECT_EQ(replay.status().state, ExplorerState::kPaused);
+  replay.resume();  // a replay does not drive
+  EXPECT_EQ(replay.status().state, ExplorerState::kPaused);
+  EXPECT_THROW(replay.goTo(Eigen::Vector2d(1.0, 0.0)), std::logic_error);
+  replay.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kPurple), 0.0);
+  // Below the contact force: no contact; at or above it: ground truth, whatever the reflexes.
+  replay.addBumperForce(bumperAt(1.52, 0.0), 0.5 * quietParams().contact_force_N, 0.0);
+  EXPECT_EQ(replay.terrain().haptics().size(), 0u);
+  for (int i = 0; i < 10; ++i) replay.addBumperForce(bumperAt(1.52, 0.0), 0.8, 0.01 * i);
+  EXPECT_GT(replay.terrain().haptics().size(), 0u);
+  EXPECT_EQ(replay.status().haptic_readings, 10u);
+  const VelocityCommand cmd = replay.update(at(0.5, 0.0), 1.0);
+  EXPECT_FALSE(moves(cmd));
+  // The layers and the predictions follow the recording.
+  EXPECT_GT(replay.status().observed_area_m2, 1.0);
+  EXPECT_EQ(replay.status().haptic_cells, replay.terrain().haptics().size());
+  EXPECT_GT(replay.status().training_samples, 0u);
+  EXPECT_FALSE(replay.terrain().layers().traversable.empty());
+  replay.reset();
+  EXPECT_TRUE(replay.passive());
+  EXPECT_EQ(replay.status().state, ExplorerState::kPaused);
+}
+
 TEST(ExplorerOperatorGoal, DrivesThereWithTheMissionsPlannerAndPauses) {
   Explorer explorer(quietParams());
   EXPECT_FALSE(explorer.startPosition().has_value());

@@ -74,6 +74,9 @@ struct MissionResult {
   std::size_t unresolved_obstacle_cells = 0;
   /// Their mean I_predict [nat]; NaN when there are none or none has a prediction.
   double unresolved_mean_entropy_nat = 0.0;
+  /// false: no world file was the ground truth (a replay of recorded sensors): explored_area_m2
+  /// is the whole observed floor, and reachable floor, sections and objects are not known.
+  bool ground_truth = true;
   double explored_area_m2 = 0.0;
   double reachable_area_m2 = 0.0;
   double explored_fraction = 0.0;
@@ -126,6 +129,11 @@ class MissionRecorder {
   MissionRecorder(world::WorldDescription world, const Eigen::Isometry3d& T_world_map,
                   MissionRecorderParams params = {});
 
+  /// Without ground truth (a replay of recorded sensors, no world file): the explored area is
+  /// every observed cell; no sections, reachable floor or objects (MissionResult::ground_truth).
+  /// @throw std::invalid_argument naming a bad parameter.
+  static MissionRecorder withoutGroundTruth(MissionRecorderParams params = {});
+
   /// The robot's start pose in the world, where the simulator puts its odom (= map) frame.
   static Eigen::Isometry3d startPose(const world::WorldDescription& world);
 
@@ -144,9 +152,11 @@ class MissionRecorder {
   const world::WorldDescription& world() const { return world_; }
   const std::vector<MissionSample>& series() const { return series_; }
 
+  bool hasGroundTruth() const { return ground_truth_; }
+
   /// Fills sections, explored_area_m2, reachable_area_m2 and explored_fraction of `result`
   /// from the explorer's map: a cell counts when its centre lies in a section and outside every
-  /// rigid obstacle's footprint.
+  /// rigid obstacle's footprint (without ground truth: every observed cell counts).
   void exploredAreas(const Explorer& explorer, MissionResult& result) const;
   /// Fills objects of `result` from the explorer's layers (see ObjectResult).
   void objectPredictions(const Explorer& explorer, MissionResult& result) const;
@@ -155,6 +165,7 @@ class MissionRecorder {
   MissionSample sample(const Explorer& explorer, double sim_time_s) const;
 
   world::WorldDescription world_;
+  bool ground_truth_ = true;
   Eigen::Isometry3d T_world_map_;
   MissionRecorderParams params_;
   std::vector<double> section_reachable_m2_;

@@ -204,6 +204,14 @@ class Explorer {
   /// Forgets the map, the haptic model, the predictor and the mission state.
   void reset();
 
+  /// Passive (a replay of recorded sensors): the explorer maps and learns from what the
+  /// sensors saw but never drives. update() refreshes the layers and predictions every
+  /// replan_period_s and returns a zero command; since the recorded run's reflex state is not
+  /// in a recording, every bumper force at or above contact_force_N is haptic ground truth (live,
+  /// only contact while pushing or sampling is). Kept by reset().
+  void setPassive(bool passive);
+  bool passive() const { return passive_; }
+
   /// Applies new t_trav, F_trav and I_thr at once, keeping the map, the haptic cells and the
   /// training set: the layers (p_geom, p_haptic, p_predict, eq. 4) are refreshed here and the
   /// next update() decides afresh. @throw std::invalid_argument naming the field (nothing
@@ -266,6 +274,8 @@ class Explorer {
   bool has_force_ = false;
   double last_decision_s_ = -1e18;
   bool started_ = false;
+  bool passive_ = false;
+  double last_passive_refresh_s_ = -1e18;
   Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();  // robot position when started_ was set
   bool redecide_ = false;  // thresholds or sensor health changed: choose the goal afresh
   bool has_clock_ = false;
