@@ -6,6 +6,7 @@
        roslaunch haptic_exploration escape_mission.launch mode:=frontier         (explore_lite's)
        roslaunch haptic_exploration escape_mission.launch rviz:=true real_time_factor:=1
        roslaunch haptic_exploration escape_mission.launch record:=/tmp/mission.bag
+         (then replay.launch bag:=/tmp/mission.bag camera_input:=depth: the stack on the bag)
        roslaunch haptic_exploration escape_mission.launch report_dir:=out/run1   (report, then end)
      With report_dir the explorer records the mission and, when it ends (Alg. 2 finished, all
      goals tried, stopped, or max_sim_time_s), writes report.json and the PNG figures of
@@ -17,7 +18,9 @@
   <arg name="seed" default="1"/>
   <arg name="rviz" default="false"/>
   <arg name="single_process" default="false"/>   <!-- true: sim + stack in one nodelet manager -->
-  <arg name="record" default=""/>                <!-- a bag path: record the mission's topics -->
+  <!-- a bag path: record the mission's inputs and outputs (replay.launch plays the inputs) -->
+  <arg name="record" default=""/>
+  <arg name="camera_input" default="cloud"/>     <!-- cloud | depth: what the stack maps -->
   <arg name="real_time_factor" default="0"/>     <!-- 0 = as fast as possible -->
   <arg name="max_sim_time_s" default="0"/>       <!-- > 0: the run ends then (with report_dir,
                                                       the explorer ends it after the report) -->
@@ -62,6 +65,7 @@
     <arg name="single_process" value="$(arg single_process)"/>
     <arg name="manager" value="$(arg manager)"/>
     <arg name="standalone_views" value="$(arg standalone_views)"/>
+    <arg name="camera_input" value="$(arg camera_input)"/>
   </include>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
@@ -70,6 +74,7 @@
   <node if="$(eval record != '')" pkg="rosbag" type="record" name="record"
         args="-O $(arg record) /clock /tf /tf_static /odom /cmd_vel /bumper/joint_states
               /bumper/force /camera/color/image_raw /camera/color/camera_info
+              /camera/aligned_depth_to_color/image_raw /camera/aligned_depth_to_color/camera_info
               /explorer/map_updates /explorer/traversability
               /explorer/status /explorer/path /explorer/goal /explorer/candidates"/>
 </launch>

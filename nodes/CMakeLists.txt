@@ -128,4 +128,9 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_file ${ros_rostest_files})
     add_rostest(${test_file})
   endforeach()
+  # A short simulated mission recorded, its bag replayed through replay.launch: the replayed
+  # map must cover the live one's observed floor within 5 % (two launches, two masters).
+  add_test(NAME haptic_exploration_record_replay
+           COMMAND ${CATKIN_ENV} ${PYTHON_EXECUTABLE} ${ros_test_dir}/record_replay.py)
+  set_tests_properties(haptic_exploration_record_replay PROPERTIES TIMEOUT 900)
 endif()

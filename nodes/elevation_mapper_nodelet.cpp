@@ -35,9 +35,13 @@
 namespace haptic_exploration::nodes {
 
 class ElevationMapperNode {
+  const std::string name_;      // nodeName(): first in each log line
+  CallbackGuard guard_{name_};  // no exception leaves a callback
+
  public:
   ElevationMapperNode(ros::NodeHandle nh, ros::NodeHandle pnh, ElevationMapperSettings config)
-      : nh_(nh),
+      : name_(nodeName(pnh)),
+        nh_(nh),
         pnh_(pnh),
         config_(std::move(config)),
         map_(config_.map),
@@ -48,30 +52,35 @@ class ElevationMapperNode {
         traversability_(pnh_, "traversability"),
         diagnostics_(nh_, pnh_, pnh_.getNamespace()),  // names "<node>: <task>"
         camera_diagnostic_("camera", config_.diagnostics.min_camera_rate_Hz,
-                           config_.diagnostics.max_stamp_age_s),
+                           config_.diagnostics.max_stamp_age_s, config_.diagnostics.max_future_s),
         reconfigure_(pnh_) {
     diagnostics_.setHardwareID("haptic_exploration");
     camera_diagnostic_.addTo(diagnostics_);
+    guard_.addTo(diagnostics_);
     diagnostics_.add("map", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
       s.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%zu cells observed", map_.observedCells());
       s.add("camera frames", camera_->frames());
       s.add("camera frames dropped", camera_->droppedFrames());
     });
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
-    haptic_sub_ =
-        nh_.subscribe("haptic_fuser/haptic_updates", 10, &ElevationMapperNode::onHaptic, this);
-    prediction_sub_ = nh_.subscribe("force_learner/prediction_updates", 10,
-                                    &ElevationMapperNode::onPrediction, this);
+    haptic_sub_ = subscribeGuarded(nh_, "haptic_fuser/haptic_updates", 10, guard_,
+                                   &ElevationMapperNode::onHaptic, this);
+    prediction_sub_ = subscribeGuarded(nh_, "force_learner/prediction_updates", 10, guard_,
+                                       &ElevationMapperNode::onPrediction, this);
     camera_ = std::make_unique<CameraInput>(
         nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size,
-        nodeName(pnh_), [this](const CameraFrame& f) { onCameraFrame(f); });
+        nodeName(pnh_),
+        [this](const CameraFrame& f) { guard_.run("camera frame", [&] { onCameraFrame(f); }); });
     save_srv_ = pnh_.advertiseService("save_map", &ElevationMapperNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load_map", &ElevationMapperNode::onLoad, this);
     reset_srv_ = pnh_.advertiseService("reset_map", &ElevationMapperNode::onReset, this);
     update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
-                                    [this](const ros::TimerEvent&) { publishUpdate(); });
-    view_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.view_rate_Hz),
-                                  [this](const ros::TimerEvent&) { publishView(); });
+                                    [this](const ros::TimerEvent&) {
+                                      guard_.run("publishUpdate", [this] { publishUpdate(); });
+                                    });
+    view_timer_ = nh_.createTimer(
+        ros::Duration(1.0 / config_.view_rate_Hz),
+        [this](const ros::TimerEvent&) { guard_.run("publishView", [this] { publishView(); }); });
     reconfigure_.start(config_, tunables(), [this](DynamicConfig& c) {
       config_.thresholds.t_trav_m = c.t_trav_m;
       config_.thresholds.f_trav_N = c.f_trav_N;

@@ -53,9 +53,13 @@
 namespace haptic_exploration::nodes {
 
 class ExplorerNode {
+  const std::string name_;      // nodeName(): first in each log line
+  CallbackGuard guard_{name_};  // no exception leaves a callback
+
  public:
   ExplorerNode(ros::NodeHandle nh, ros::NodeHandle pnh, ExplorerSettings config)
-      : nh_(nh),
+      : name_(nodeName(pnh)),
+        nh_(nh),
         pnh_(pnh),
         config_(std::move(config)),
         explorer_(withLearning(config_)),
@@ -65,11 +69,12 @@ class ExplorerNode {
         traversability_(pnh_, "traversability"),
         diagnostics_(nh_, pnh_, pnh_.getNamespace()),  // names "<node>: <task>"
         camera_diagnostic_("camera", config_.diagnostics.min_camera_rate_Hz,
-                           config_.diagnostics.max_stamp_age_s),
+                           config_.diagnostics.max_stamp_age_s, config_.diagnostics.max_future_s),
         force_diagnostic_("bumper force", config_.diagnostics.min_bumper_rate_Hz,
-                          config_.diagnostics.max_stamp_age_s),
+                          config_.diagnostics.max_stamp_age_s, config_.diagnostics.max_future_s),
         reconfigure_(pnh_) {
     if (!config_.autostart) explorer_.pause();
+    if (config_.replay) explorer_.setPassive(true);
     startDiagnostics();
     cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
     status_pub_ = pnh_.advertise<MissionStatus>("status", 10);
@@ -79,13 +84,17 @@ class ExplorerNode {
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
     camera_ = std::make_unique<CameraInput>(
         nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size,
-        nodeName(pnh_), [this](const CameraFrame& f) { onCameraFrame(f); });
+        nodeName(pnh_),
+        [this](const CameraFrame& f) { guard_.run("camera frame", [&] { onCameraFrame(f); }); });
     force_sub_.subscribe(nh_, "bumper/force", 100);
     force_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>>(
         force_sub_, tf_buffer_, config_.map_frame, 300, nh_);
-    force_filter_->registerCallback(&ExplorerNode::onForce, this);
+    force_filter_->registerCallback([this](const geometry_msgs::WrenchStamped::ConstPtr& msg) {
+      guard_.run("bumper/force", [&] { onForce(msg); });
+    });
     // rviz's "2D Nav Goal" (and move_base's simple goal topic): drive there, then pause.
-    goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &ExplorerNode::onOperatorGoal, this);
+    goal_sub_ = subscribeGuarded(nh_, "move_base_simple/goal", 1, guard_,
+                                 &ExplorerNode::onOperatorGoal, this);
     auto trigger = [this](const char* name, void (ExplorerNode::*action)()) {
       return pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
           name,
@@ -106,10 +115,12 @@ class ExplorerNode {
                  pnh_.advertiseService("load_map", &ExplorerNode::onLoad, this),
                  pnh_.advertiseService("save_state", &ExplorerNode::onSaveState, this),
                  pnh_.advertiseService("load_state", &ExplorerNode::onLoadState, this)};
-    control_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.control_rate_Hz),
-                                     [this](const ros::TimerEvent&) { control(); });
-    map_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.map_rate_Hz),
-                                 [this](const ros::TimerEvent&) { publishMap(); });
+    control_timer_ = nh_.createTimer(
+        ros::Duration(1.0 / config_.control_rate_Hz),
+        [this](const ros::TimerEvent&) { guard_.run("control", [this] { control(); }); });
+    map_timer_ = nh_.createTimer(
+        ros::Duration(1.0 / config_.map_rate_Hz),
+        [this](const ros::TimerEvent&) { guard_.run("publishMap", [this] { publishMap(); }); });
     startReconfigure();
   }
 
@@ -147,6 +158,7 @@ class ExplorerNode {
   void startDiagnostics() {
     diagnostics_.setHardwareID("haptic_exploration");
     camera_diagnostic_.addTo(diagnostics_);
+    guard_.addTo(diagnostics_);
     force_diagnostic_.addTo(diagnostics_);
     diagnostics_.add("robot pose", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
       std::string error;
@@ -248,6 +260,7 @@ class ExplorerNode {
     explorer_ = haptic_exploration::Explorer(
         withLearning(config_));  // thresholds changed at run time apply here
     if (!config_.autostart) explorer_.pause();
+    if (config_.replay) explorer_.setPassive(true);
     tiles_.reset();
     view_.clear();
     start_stamp_ = ros::Time();
@@ -297,6 +310,12 @@ class ExplorerNode {
   }
 
   void onForce(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
+    if (!force_diagnostic_.acceptStamp(msg->header.stamp, ros::Time::now())) {
+      NODE_WARN_THROTTLE(5.0, name_,
+                         "bumper/force stamped %.3f s dropped: %.1f s ahead of ROS time",
+                         msg->header.stamp.toSec(), (msg->header.stamp - ros::Time::now()).toSec());
+      return;
+    }
     try {
       explorer_.addBumperForce(transformAt(msg->header.frame_id, msg->header.stamp),
                                msg->wrench.force.x, msg->header.stamp.toSec());
@@ -521,7 +540,8 @@ class ExplorerNode {
 class Explorer : public SettingsNodelet<ExplorerSettings, ExplorerNode> {
   void readExtra(ParamReader& reader, ExplorerSettings& settings) override {
     readTunables(reader, settings, ExplorerNode::tunables());
-    reporter_ = MissionReporter::fromParams(reader, settings.learning);
+    reporter_ =
+        MissionReporter::fromParams(reader, settings.learning, nodeName(getPrivateNodeHandle()));
   }
   void started(ExplorerNode& node) override { node.setReporter(std::move(reporter_)); }
   std::unique_ptr<MissionReporter> reporter_;

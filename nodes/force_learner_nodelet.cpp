@@ -77,20 +77,26 @@ std::vector<HapticSample> hapticCells(const TileMirror& mirror) {
 }  // namespace
 
 class ForceLearnerNode {
+  const std::string name_;      // nodeName(): first in each log line
+  CallbackGuard guard_{name_};  // no exception leaves a callback
+
  public:
   ForceLearnerNode(ros::NodeHandle nh, ros::NodeHandle pnh, ForceLearnerSettings config)
-      : nh_(nh),
+      : name_(nodeName(pnh)),
+        nh_(nh),
         pnh_(pnh),
         config_(std::move(config)),
         predictor_(config_.predictor),
         training_(trainingParams(config_)),
         tiles_(pnh_, "prediction_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s) {
-    map_sub_ = nh_.subscribe("elevation_mapper/map_updates", 10, &ForceLearnerNode::onMap, this);
-    haptic_sub_ =
-        nh_.subscribe("haptic_fuser/haptic_updates", 10, &ForceLearnerNode::onHaptic, this);
-    timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
-                             [this](const ros::TimerEvent&) { publish(); });
+    map_sub_ = subscribeGuarded(nh_, "elevation_mapper/map_updates", 10, guard_,
+                                &ForceLearnerNode::onMap, this);
+    haptic_sub_ = subscribeGuarded(nh_, "haptic_fuser/haptic_updates", 10, guard_,
+                                   &ForceLearnerNode::onHaptic, this);
+    timer_ = nh_.createTimer(
+        ros::Duration(1.0 / config_.update_rate_Hz),
+        [this](const ros::TimerEvent&) { guard_.run("publish", [this] { publish(); }); });
   }
 
  private:

@@ -37,10 +37,14 @@
 namespace haptic_exploration::nodes {
 
 class HapticFuserNode {
+  const std::string name_;      // nodeName(): first in each log line
+  CallbackGuard guard_{name_};  // no exception leaves a callback
+
  public:
   /// @throw std::invalid_argument for a bad calibration table.
   HapticFuserNode(ros::NodeHandle nh, ros::NodeHandle pnh, HapticFuserSettings config)
-      : nh_(nh),
+      : name_(nodeName(pnh)),
+        nh_(nh),
         pnh_(pnh),
         config_(std::move(config)),
         calibration_(config_.calibration_kind == "spline"
@@ -54,9 +58,10 @@ class HapticFuserNode {
         tf_listener_(tf_buffer_),
         diagnostics_(nh_, pnh_, pnh_.getNamespace()),  // names "<node>: <task>"
         joint_diagnostic_("bumper joint states", config_.diagnostics.min_bumper_rate_Hz,
-                          config_.diagnostics.max_stamp_age_s) {
+                          config_.diagnostics.max_stamp_age_s, config_.diagnostics.max_future_s) {
     diagnostics_.setHardwareID("haptic_exploration");
     joint_diagnostic_.addTo(diagnostics_);
+    guard_.addTo(diagnostics_);
     diagnostics_.add("bumper pose", [this](diagnostic_updater::DiagnosticStatusWrapper& s) {
       std::string error;
       if (tf_buffer_.canTransform(config_.map_frame, config_.robot.bumper_frame, ros::Time(0),
@@ -71,28 +76,62 @@ class HapticFuserNode {
       s.add("readings dropped (no transform)", dropped_without_tf_);
     });
     force_pub_ = nh_.advertise<geometry_msgs::WrenchStamped>("bumper/force", 300);  // 1 s at 300 Hz
-    joint_sub_ = nh_.subscribe("bumper/joint_states", 300, &HapticFuserNode::onJointState, this);
+    joint_sub_ = subscribeGuarded(nh_, "bumper/joint_states", 300, guard_,
+                                  &HapticFuserNode::onJointState, this);
     save_srv_ = pnh_.advertiseService("save", &HapticFuserNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load", &HapticFuserNode::onLoad, this);
     reset_srv_ = pnh_.advertiseService("reset", &HapticFuserNode::onReset, this);
     update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
-                                    [this](const ros::TimerEvent&) { publishUpdate(); });
-    watchdog_ = nh_.createTimer(ros::Duration(config_.bumper_timeout_s),
-                                [this](const ros::TimerEvent&) { checkBumper(); });
+                                    [this](const ros::TimerEvent&) {
+                                      guard_.run("publishUpdate", [this] { publishUpdate(); });
+                                    });
+    watchdog_ = nh_.createTimer(
+        ros::Duration(config_.bumper_timeout_s),
+        [this](const ros::TimerEvent&) { guard_.run("checkBumper", [this] { checkBumper(); }); });
   }
 
  private:
   // Every reading gives a force at once; its fusion waits until tf knows map <- bumper at its
   // stamp (JointState carries no frame, so tf2_ros::MessageFilter cannot do the waiting).
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
-    last_reading_wall_ = ros::WallTime::now();
     joint_diagnostic_.tick(msg->header.stamp);
-    const std::optional<double> force = forceOf(*msg);
-    if (!force) {
-      NODE_WARN_THROTTLE(10.0, name_, "joint_states without a finite effort for '%s'",
-                         config_.robot.bumper_joint.c_str());
+    const ros::Time now = ros::Time::now();
+    if (!joint_diagnostic_.acceptStamp(msg->header.stamp, now)) {
+      // Queued, it would wait for a transform that never comes and hold up every reading
+      // behind it.
+      NODE_WARN_THROTTLE(5.0, name_, "%s: reading stamped %.3f s dropped, %.1f s ahead of ROS time",
+                         joint_sub_.getTopic().c_str(), msg->header.stamp.toSec(),
+                         (msg->header.stamp - now).toSec());
       return;
     }
+    const auto it = std::find(msg->name.begin(), msg->name.end(), config_.robot.bumper_joint);
+    const auto i = static_cast<std::size_t>(it - msg->name.begin());
+    if (it == msg->name.end()) {
+      NODE_WARN_THROTTLE(30.0, name_, "%s: a message without the joint '%s' (robot/bumper_joint)",
+                         joint_sub_.getTopic().c_str(), config_.robot.bumper_joint.c_str());
+      return;
+    }
+    last_reading_wall_ = ros::WallTime::now();
+    if (i >= msg->effort.size() || !std::isfinite(msg->effort[i])) {
+      joint_diagnostic_.countBad();
+      NODE_WARN_THROTTLE(10.0, name_, "%s: no finite effort for '%s' (reading dropped)",
+                         joint_sub_.getTopic().c_str(), config_.robot.bumper_joint.c_str());
+      return;
+    }
+    // Far beyond the calibration's last torque (Table 4: 10 N m, the "rigid" limit) no servo
+    // reads: a driver fault, not a push.
+    const double effort = msg->effort[i];
+    if (effort > kMaxEffortOverCalibration * calibration_.maxTorqueNm()) {
+      joint_diagnostic_.countBad();
+      NODE_WARN_THROTTLE(10.0, name_,
+                         "%s: effort %g N m for '%s' is beyond %g x the calibration's last torque "
+                         "(%g N m): reading dropped",
+                         joint_sub_.getTopic().c_str(), effort, config_.robot.bumper_joint.c_str(),
+                         kMaxEffortOverCalibration, calibration_.maxTorqueNm());
+      return;
+    }
+    const std::optional<double> force = forceOf(*msg);
+    if (!force) return;
     geometry_msgs::WrenchStamped wrench;
     wrench.header.stamp = msg->header.stamp;
     wrench.header.frame_id = config_.robot.bumper_frame;
@@ -221,6 +260,7 @@ class HapticFuserNode {
   std::size_t dropped_without_tf_ = 0;
   ros::Subscriber joint_sub_;
   static constexpr double kMaxWait_s = 1.0;  ///< how long a reading may wait for its transform
+  static constexpr double kMaxEffortOverCalibration = 10.0;  ///< efforts beyond are faults
   std::deque<std::pair<ros::Time, double>> pending_;
   ros::Publisher force_pub_;
   ros::ServiceServer save_srv_, load_srv_, reset_srv_;

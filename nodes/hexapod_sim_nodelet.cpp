@@ -49,10 +49,17 @@ geometry_msgs::TransformStamped stampedTransform(const Eigen::Isometry3d& T,
 }  // namespace
 
 class HexapodSimNode {
+  const std::string name_;      // nodeName(): first in each log line
+  CallbackGuard guard_{name_};  // no exception leaves a callback
+
  public:
   /// @throw std::invalid_argument / std::runtime_error for a bad config or world file.
   HexapodSimNode(ros::NodeHandle nh, ros::NodeHandle pnh, HexapodSimSettings config)
-      : nh_(nh), pnh_(pnh), config_(std::move(config)), camera_(config_.camera) {
+      : name_(nodeName(pnh)),
+        nh_(nh),
+        pnh_(pnh),
+        config_(std::move(config)),
+        camera_(config_.camera) {
     world_ = world::loadWorld(config_.world);
     sim_ = std::make_unique<sim::Simulator>(world_, config_.sim);
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);

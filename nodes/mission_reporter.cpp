@@ -20,7 +20,6 @@ double steadySeconds() {
 }  // namespace
 
 std::string MissionReportSettings::validate() const {
-  if (!dir.empty() && world.empty()) return "world must name the simulated world";
   if (!(max_sim_time_s >= 0.0) || !std::isfinite(max_sim_time_s))
     return "max_sim_time_s must be >= 0";
   if (!(progress_period_s >= 0.0)) return "progress_period_s must be >= 0";
@@ -30,7 +29,8 @@ std::string MissionReportSettings::validate() const {
   return p.validate();
 }
 
-std::unique_ptr<MissionReporter> MissionReporter::fromParams(ParamReader& reader, bool learning) {
+std::unique_ptr<MissionReporter> MissionReporter::fromParams(ParamReader& reader, bool learning,
+                                                             std::string node) {
   MissionReportSettings settings;
   {
     ParamReader::Scope scope(reader, "report");
@@ -38,23 +38,31 @@ std::unique_ptr<MissionReporter> MissionReporter::fromParams(ParamReader& reader
   }
   requireValid(settings, reader.fullName("report"));
   if (settings.dir.empty()) return nullptr;
-  return std::make_unique<MissionReporter>(std::move(settings), learning);
+  return std::make_unique<MissionReporter>(std::move(settings), learning, std::move(node));
 }
 
-MissionReporter::MissionReporter(MissionReportSettings settings, bool learning)
-    : settings_(std::move(settings)),
+MissionReporter::MissionReporter(MissionReportSettings settings, bool learning, std::string node)
+    : node_(std::move(node)),
+      settings_(std::move(settings)),
       learning_(learning),
       next_progress_s_(settings_.progress_period_s) {
-  world::WorldDescription world = world::loadWorld(settings_.world);
-  // The simulator's odom frame (= the explorer's map frame, hexapod_sim publishes map -> odom
-  // as the identity) is the robot's start pose in the world.
-  const Eigen::Isometry3d T_world_map = evaluation::MissionRecorder::startPose(world);
   evaluation::MissionRecorderParams params;
   params.record_period_s = settings_.record_period_s;
   params.section_explored_fraction = settings_.section_explored_fraction;
-  recorder_ = std::make_unique<evaluation::MissionRecorder>(std::move(world), T_world_map, params);
-  NODE_INFO(node_, "the mission report goes to %s/ (world %s%s)", settings_.dir.c_str(),
-            recorder_->world().name.c_str(),
+  if (settings_.world.empty()) {
+    recorder_ = std::make_unique<evaluation::MissionRecorder>(
+        evaluation::MissionRecorder::withoutGroundTruth(params));
+  } else {
+    world::WorldDescription world = world::loadWorld(settings_.world);
+    // The simulator's odom frame (= the explorer's map frame, hexapod_sim publishes map -> odom
+    // as the identity) is the robot's start pose in the world.
+    const Eigen::Isometry3d T_world_map = evaluation::MissionRecorder::startPose(world);
+    recorder_ =
+        std::make_unique<evaluation::MissionRecorder>(std::move(world), T_world_map, params);
+  }
+  NODE_INFO(node_, "the mission report goes to %s/ (%s%s)", settings_.dir.c_str(),
+            recorder_->hasGroundTruth() ? ("world " + recorder_->world().name).c_str()
+                                        : "no ground truth: observed floor and predictions",
             settings_.max_sim_time_s > 0.0
                 ? (", ends at " + std::to_string(settings_.max_sim_time_s) + " s sim time").c_str()
                 : "");

@@ -3,7 +3,7 @@
 // report_dir:=): the same MissionRecorder and report writer as haptic_exploration_mission, fed by
 // the nodelet's Explorer on its control ticks, so a ROS-launched mission leaves the same
 // report.json and PNG figures as the headless tool. The world file is the ground truth of the
-// reachable floor, as in the tool; only the simulator has one.
+// reachable floor, as in the tool; only the simulator has one (a replay's report has none).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -24,9 +24,11 @@ namespace haptic_exploration::nodes {
 
 /// The explorer's `~report/*` parameters (launch arguments, not in config/explorer.yaml).
 struct MissionReportSettings {
-  std::string dir;                     ///< output folder; empty: no report, no end of mission
-  std::string world = "arena_indoor";  ///< the simulated world: worlds/<name>.yaml or a path
-  std::uint32_t seed = 1;              ///< recorded in the report (the simulator's seed)
+  std::string dir;  ///< output folder; empty: no report, no end of mission
+  /// The simulated world (worlds/<name>.yaml or a path), the ground truth of the sections;
+  /// empty: none (replay.launch): the report gives the observed floor and the predictions.
+  std::string world = "arena_indoor";
+  std::uint32_t seed = 1;  ///< recorded in the report (the simulator's seed)
   /// > 0: the mission ends at this sim time ("max_sim_time"): report, then ROS shuts down.
   double max_sim_time_s = 0.0;
   double record_period_s = 1.0;     ///< time series resolution [s of sim time]
@@ -51,9 +53,11 @@ class MissionReporter {
  public:
   /// Reads `report/*` through the node's reader. Returns nullptr when report/dir is empty.
   /// @throw ParamError naming a bad parameter; std::runtime_error for a world that cannot load.
-  static std::unique_ptr<MissionReporter> fromParams(ParamReader& reader, bool learning);
+  /// `node`: the node's name, first in the reporter's log lines.
+  static std::unique_ptr<MissionReporter> fromParams(ParamReader& reader, bool learning,
+                                                     std::string node);
 
-  MissionReporter(MissionReportSettings settings, bool learning);
+  MissionReporter(MissionReportSettings settings, bool learning, std::string node);
   ~MissionReporter();
 
   void countCloud() { ++camera_frames_; }
@@ -78,6 +82,7 @@ class MissionReporter {
  private:
   void write(const Explorer& explorer, const std::string& reason);
 
+  std::string node_;
   MissionReportSettings settings_;
   bool learning_;
   std::unique_ptr<evaluation::MissionRecorder> recorder_;

@@ -249,8 +249,11 @@ struct ExplorerSettings {
   int cloud_queue_size = 5;
   std::string camera_input = "cloud";  ///< cloud | depth, as the elevation_mapper's
   bool autostart = true;               ///< false: paused until ~start
-  bool learning = true;                ///< false: the paper's baseline (terrain.learning_enabled)
-  double max_linear_mps = 0.1;         ///< cmd_vel clamp, dynamic_reconfigure-able
+  /// true (replay.launch): the explorer replays recorded sensors, maps and learns but never
+  /// drives (Explorer::setPassive); ~start and goals are refused.
+  bool replay = false;
+  bool learning = true;         ///< false: the paper's baseline (terrain.learning_enabled)
+  double max_linear_mps = 0.1;  ///< cmd_vel clamp, dynamic_reconfigure-able
   double max_angular_radps = 0.5;
   /// No cloud for this long (wall clock) -> the camera counts as stopped: a throttled warning
   /// and the robot stands still until clouds come back [s].
@@ -295,6 +298,7 @@ void visitFields(V& v, ExplorerSettings& c) {
   v("cloud_queue_size", c.cloud_queue_size);
   v("camera_input", c.camera_input);
   v("autostart", c.autostart);
+  v("replay", c.replay);
   v("learning", c.learning);
   v("max_linear_mps", c.max_linear_mps);
   v("max_angular_radps", c.max_angular_radps);

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "callback_guard.hpp"
+#include "node_log.hpp"
 #include "settings_loader.hpp"
 
 namespace haptic_exploration::nodes {
@@ -57,21 +59,36 @@ class SettingsNodelet : public nodelet::Nodelet {
 template <class Config>
 class Reconfigure {
  public:
-  explicit Reconfigure(const ros::NodeHandle& private_nh) : server_(mutex_, private_nh) {}
+  explicit Reconfigure(const ros::NodeHandle& private_nh)
+      : node_(nodeName(private_nh)), server_(mutex_, private_nh) {}
 
   /// Publishes the values of `settings` as the start values (the loaded config, not the .cfg
   /// defaults), then calls `on_change` for every change a client makes (and once now, as
-  /// dynamic_reconfigure does); `on_change` may put values back to refuse them.
+  /// dynamic_reconfigure does); `on_change` may put values back to refuse them. A change is
+  /// first checked by the same validation as the node's YAML (`Settings::validate()` on the
+  /// settings with the new values): a NaN or out-of-range value is refused with a warning that
+  /// names it, and the client is sent back the values in force. `settings` must outlive this.
   template <class Settings>
   void start(Settings& settings, const std::vector<Tunable<Settings, Config>>& tunables,
              std::function<void(Config&)> on_change) {
     Config start = Config::__getDefault__();
     for (const auto& t : tunables) start.*(t.param) = t.field(settings);
     server_.updateConfig(start);
-    server_.setCallback([on_change](Config& c, std::uint32_t) { on_change(c); });
+    server_.setCallback([this, &settings, tunables, on_change](Config& c, std::uint32_t) {
+      Settings candidate = settings;
+      for (const auto& t : tunables) t.field(candidate) = c.*(t.param);
+      if (const std::string error = candidate.validate(); !error.empty()) {
+        NODE_WARN(node_, "dynamic_reconfigure change refused (%s): the values in force stay",
+                  error.c_str());
+        for (const auto& t : tunables) c.*(t.param) = t.field(settings);
+        return;
+      }
+      on_change(c);
+    });
   }
 
  private:
+  std::string node_;
   boost::recursive_mutex mutex_;
   dynamic_reconfigure::Server<Config> server_;
 };

@@ -47,9 +47,12 @@ geometry_msgs::TransformStamped staticTransform(const Eigen::Isometry3d& T,
 }  // namespace
 
 class RobotFramesNode {
+  const std::string name_;      // nodeName(): first in each log line
+  CallbackGuard guard_{name_};  // no exception leaves a callback
+
  public:
-  RobotFramesNode(ros::NodeHandle nh, ros::NodeHandle /*pnh*/, RobotFramesSettings config)
-      : config_(std::move(config)) {
+  RobotFramesNode(ros::NodeHandle nh, ros::NodeHandle pnh, RobotFramesSettings config)
+      : name_(nodeName(pnh)), config_(std::move(config)) {
     // Before sending: the latched message of a broadcaster that sent first arrives here too.
     tf_static_sub_ = nh.subscribe("/tf_static", 20, &RobotFramesNode::onTfStatic, this);
     const RobotDescription& robot = config_.robot;

@@ -32,6 +32,9 @@ std::string ElevationMapParams::validate() const {
     return bad("min_range_m", min_range_m, "finite and >= 0");
   if (!(std::isfinite(max_range_m) && max_range_m > min_range_m))
     return bad("max_range_m", max_range_m, "finite and > min_range_m");
+  if (!(std::isfinite(max_extent_m) && max_extent_m >= 2.0 * max_range_m + 2.0 * cell_size_m))
+    return bad("max_extent_m", max_extent_m,
+               "finite and >= 2 max_range_m + 2 cell_size_m (one cloud's reach)");
   if (!(std::isfinite(noise_sigma_base_m) && noise_sigma_base_m >= 0.0))
     return bad("noise_sigma_base_m", noise_sigma_base_m, "finite and >= 0");
   if (!(std::isfinite(noise_sigma_range2_per_m) && noise_sigma_range2_per_m >= 0.0))

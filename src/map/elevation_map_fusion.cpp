@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -171,6 +172,27 @@ constexpr double kMaxSensorHeight_m = 1e9;
 
 }  // namespace
 
+void ElevationMap::requireWithinExtent(const Eigen::Vector3d& sensor_map) const {
+  const double reach = params_.max_range_m + params_.cell_size_m;
+  Eigen::Vector2d lo = sensor_map.head<2>().array() - reach;
+  Eigen::Vector2d hi = sensor_map.head<2>().array() + reach;
+  if (has_bounds_ && !cells_.empty()) {
+    const double half = 0.5 * params_.cell_size_m;
+    const Eigen::Vector2d corner = Eigen::Vector2d::Constant(half);
+    lo = lo.cwiseMin(cellCenter(bounds_min_) - corner);
+    hi = hi.cwiseMax(cellCenter(bounds_max_) + corner);
+  }
+  const Eigen::Vector2d span = hi - lo;
+  if (!(span.maxCoeff() <= params_.max_extent_m)) {
+    std::ostringstream s;
+    s << "ElevationMap::integrate: a cloud from the sensor at (" << sensor_map.x() << ", "
+      << sensor_map.y() << ") m would make the map span " << span.x() << " x " << span.y()
+      << " m, beyond max_extent_m = " << params_.max_extent_m
+      << " m (an odometry jump?): cloud refused";
+    throw std::invalid_argument(s.str());
+  }
+}
+
 IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
                                          const ColoredPointCloud& cloud_sensor, double stamp_s) {
   if (!T_map_sensor.matrix().allFinite()) {
@@ -198,6 +220,7 @@ IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
                                 " s is too far from the map's epoch " + std::to_string(epoch_s_) +
                                 " s for the cells' float update times");
   }
+  if (cloud_sensor.size() > 0) requireWithinExtent(T_map_sensor.translation());
   IntegrationStats stats;
   stats.changed_min = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max()};
   stats.changed_max = {std::numeric_limits<int>::min(), std::numeric_limits<int>::min()};

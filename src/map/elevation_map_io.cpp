@@ -205,6 +205,18 @@ void ElevationMap::load(const std::string& path) {
     bmin = {std::min(bmin.x, c.x), std::min(bmin.y, c.y)};
     bmax = {std::max(bmax.x, c.x), std::max(bmax.y, c.y)};
   }
+  if (count > 0) {
+    const double span_m =
+        static_cast<double>(std::max(std::int64_t{bmax.x} - bmin.x, std::int64_t{bmax.y} - bmin.y) +
+                            1) *
+        params_.cell_size_m;
+    if (!(span_m <= params_.max_extent_m)) {
+      std::ostringstream s;
+      s << "its cells span " << span_m
+        << " m, beyond this map's max_extent_m = " << params_.max_extent_m << " m";
+      fail(s.str(), path);
+    }
+  }
   cells_.swap(cells);
   has_bounds_ = count > 0;
   bounds_min_ = has_bounds_ ? bmin : CellIndex{};

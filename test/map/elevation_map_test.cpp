@@ -404,6 +404,55 @@ TEST(ElevationMap, CoordinatesBeyondTheIndexRangeAreRejected) {
                std::invalid_argument);
 }
 
+TEST(ElevationMap, TheMapStaysWithinMaxExtent) {
+  const ElevationMapParams p = withoutCarving();
+  ASSERT_DOUBLE_EQ(p.max_extent_m, 100.0);
+  ElevationMap map(p);
+  map.integrate(at({0, 0, 1}), cloudFrom({{0.5, 0.5, 0.2}}, {0, 0, 1}), 0.0);
+  // Within the bound: a cloud 40 m away is fused.
+  map.integrate(at({40, 0, 1}), cloudFrom({{40.5, 0.0, 0.2}}, {40, 0, 1}), 1.0);
+  CellIndex lo, hi;
+  ASSERT_TRUE(map.bounds(lo, hi));
+  const CellIndex lo_before = lo, hi_before = hi;
+  // An odometry jump of 300 m: refused, naming the bound, and the map keeps what it had.
+  try {
+    map.integrate(at({300, 0, 1}), cloudFrom({{300.5, 0.0, 0.2}}, {300, 0, 1}), 2.0);
+    ADD_FAILURE() << "a cloud 300 m away was fused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_extent_m = 100"), std::string::npos) << e.what();
+  }
+  // The box then runs from the first cell (x = 0.475 m) to the sensor's reach (x + 4 m range
+  // + a cell): a sensor at x = 97 m would make it 100.6 m wide.
+  EXPECT_THROW(map.integrate(at({97.0, 0, 1}), cloudFrom({{97.5, 0.0, 0.2}}, {97, 0, 1}), 3.0),
+               std::invalid_argument);
+  ASSERT_TRUE(map.bounds(lo, hi));
+  EXPECT_EQ(lo, lo_before);
+  EXPECT_EQ(hi, hi_before);
+
+  // A valid file whose two cells lie 500 m apart is refused by a map with the default bound.
+  ElevationMapParams wide = p;
+  wide.max_extent_m = 1000.0;
+  ElevationMap distant(wide);
+  distant.integrate(at({0, 0, 1}), cloudFrom({{0.5, 0.5, 0.2}}, {0, 0, 1}), 0.0);
+  distant.integrate(at({500, 0, 1}), cloudFrom({{500.5, 0.5, 0.2}}, {500, 0, 1}), 1.0);
+  const std::string path = tempPath("distant_cells");
+  distant.save(path);
+  try {
+    map.load(path);
+    ADD_FAILURE() << "a map spanning 500 m loaded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_extent_m"), std::string::npos) << e.what();
+  }
+  ASSERT_TRUE(map.bounds(lo, hi));
+  EXPECT_EQ(hi, hi_before);
+  ElevationMap loads(wide);
+  EXPECT_NO_THROW(loads.load(path));
+  std::remove(path.c_str());
+  ElevationMapParams tight = p;
+  tight.max_extent_m = 5.0;  // below one cloud's reach
+  EXPECT_THROW(ElevationMap{tight}, std::invalid_argument);
+}
+
 TEST(ElevationMap, IndexAndCellCentreAreConsistent) {
   ElevationMap map;
   EXPECT_EQ(map.toIndex({0.0, 0.0}), (CellIndex{0, 0}));

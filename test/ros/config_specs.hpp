@@ -64,8 +64,9 @@ void forEachNodeConfig(F&& f) {
   {
     ExplorerSettings s;
     f("explorer", s,
-      std::set<std::string>{"learning", "autostart", "thresholds/t_trav_m", "thresholds/f_trav_N",
-                            "thresholds/i_thr_nat", "robot", "camera_input", "explorer/mode"});
+      std::set<std::string>{"learning", "autostart", "replay", "thresholds/t_trav_m",
+                            "thresholds/f_trav_N", "thresholds/i_thr_nat", "robot", "camera_input",
+                            "explorer/mode"});
   }
 }
 

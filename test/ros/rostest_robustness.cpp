@@ -1,15 +1,21 @@
 // Runs under rostest (robustness.test) against the simulated stack with the standalone views.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
+#include <geometry_msgs/WrenchStamped.h>
 #include <gtest/gtest.h>
 #include <haptic_exploration/ElevationMapUpdate.h>
 #include <haptic_exploration/LoadFile.h>
 #include <haptic_exploration/MissionStatus.h>
 #include <haptic_exploration/SaveFile.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <string>
 
 #include "conversions.hpp"
 #include "spin_until.hpp"
@@ -28,16 +34,52 @@ class Robustness : public testing::Test {
     map_sub_ = nh_.subscribe<ElevationMapUpdate>(
         "/elevation_mapper/map_updates", 10,
         [this](const ElevationMapUpdate::ConstPtr&) { ++map_updates_; });
+    force_sub_ = nh_.subscribe<geometry_msgs::WrenchStamped>(
+        "/bumper/force", 10, [this](const geometry_msgs::WrenchStamped::ConstPtr&) { ++forces_; });
+    diagnostics_sub_ = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+        "/diagnostics", 50, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+          for (const auto& status : m->status) {
+            for (const auto& kv : status.values) diagnostics_[status.name][kv.key] = kv.value;
+          }
+        });
     cloud_pub_ = nh_.advertise<sensor_msgs::PointCloud2>("/camera/depth/color/points", 10);
+    joint_pub_ = nh_.advertise<sensor_msgs::JointState>("/bumper/joint_states", 10);
     ASSERT_TRUE(spinUntil([this] { return statuses_ > 0 && map_updates_ > 0; }, 120.0))
         << "stack did not come up";
   }
 
-  // The nodes still answer: status and map updates keep coming.
+  // The nodes still answer: status, map updates and bumper forces keep coming.
   void expectAlive(const char* after) {
-    const std::size_t s = statuses_, m = map_updates_;
-    EXPECT_TRUE(spinUntil([&] { return statuses_ > s + 5 && map_updates_ > m; }, 60.0))
+    const std::size_t s = statuses_, m = map_updates_, f = forces_;
+    EXPECT_TRUE(
+        spinUntil([&] { return statuses_ > s + 5 && map_updates_ > m && forces_ > f + 5; }, 60.0))
         << "stack silent after " << after;
+  }
+
+  // A diagnostics value of a status ("haptic_fuser: bumper joint states"), as a number; -1 if
+  // not (yet) published.
+  double diagnostic(const std::string& status, const std::string& key) {
+    const auto s = diagnostics_.find(status);
+    if (s == diagnostics_.end()) return -1.0;
+    const auto v = s->second.find(key);
+    return v == s->second.end() ? -1.0 : std::stod(v->second);
+  }
+
+  // Sets one double through dynamic_reconfigure; returns the value the node reports in force.
+  double reconfigure(const std::string& node, const std::string& name, double value) {
+    dynamic_reconfigure::Reconfigure srv;
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+    const std::string service = node + "/set_parameters";
+    EXPECT_TRUE(ros::service::waitForService(service, ros::Duration(10.0))) << service;
+    EXPECT_TRUE(ros::service::call(service, srv)) << service;
+    for (const auto& d : srv.response.config.doubles) {
+      if (d.name == name) return d.value;
+    }
+    ADD_FAILURE() << service << " did not report " << name;
+    return std::numeric_limits<double>::quiet_NaN();
   }
 
   bool trigger(const std::string& service) {
@@ -47,10 +89,11 @@ class Robustness : public testing::Test {
   }
 
   ros::NodeHandle nh_;
-  ros::Subscriber status_sub_, map_sub_;
-  ros::Publisher cloud_pub_;
+  ros::Subscriber status_sub_, map_sub_, force_sub_, diagnostics_sub_;
+  ros::Publisher cloud_pub_, joint_pub_;
   MissionStatus status_;
-  std::size_t statuses_ = 0, map_updates_ = 0;
+  std::size_t statuses_ = 0, map_updates_ = 0, forces_ = 0;
+  std::map<std::string, std::map<std::string, std::string>> diagnostics_;
 };
 
 TEST_F(Robustness, BadCloudsAreDroppedWithoutHarm) {
@@ -71,6 +114,50 @@ TEST_F(Robustness, BadCloudsAreDroppedWithoutHarm) {
   lying.width = 1000;  // claims more points than it holds
   cloud_pub_.publish(lying);
   expectAlive("bad clouds");
+}
+
+// A servo reading stamped far ahead, NaN and absurd efforts: dropped, counted in /diagnostics,
+// and the haptic fuser goes on with the simulator's good readings behind them.
+TEST_F(Robustness, BadJointStatesAreDroppedCountedAndFusionGoesOn) {
+  const std::string status = "haptic_fuser: bumper joint states";
+  ASSERT_TRUE(spinUntil([&] { return diagnostic(status, "dropped: bad content") >= 0.0; }, 60.0))
+      << "no diagnostics from the haptic fuser";
+  const double future0 = diagnostic(status, "dropped: stamped in the future");
+  const double bad0 = diagnostic(status, "dropped: bad content");
+  sensor_msgs::JointState js;
+  js.name = {"bumper_hinge"};  // config/robot.yaml
+  js.effort = {0.5};
+  js.header.stamp = ros::Time::now() + ros::Duration(1e6);
+  joint_pub_.publish(js);
+  js.header.stamp = ros::Time::now();
+  js.effort = {std::numeric_limits<double>::quiet_NaN()};
+  joint_pub_.publish(js);
+  js.effort = {1e308};
+  joint_pub_.publish(js);
+  EXPECT_TRUE(spinUntil(
+      [&] {
+        return diagnostic(status, "dropped: stamped in the future") >= future0 + 1 &&
+               diagnostic(status, "dropped: bad content") >= bad0 + 2;
+      },
+      30.0))
+      << "future " << diagnostic(status, "dropped: stamped in the future") << ", bad "
+      << diagnostic(status, "dropped: bad content");
+  expectAlive("bad joint states");
+}
+
+// NaN through dynamic_reconfigure (which clamps to the .cfg range but lets NaN through) is
+// refused by the nodes' own validation: the values in force stay and every node keeps running.
+TEST_F(Robustness, NanThroughDynamicReconfigureIsRefused) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_DOUBLE_EQ(reconfigure("/elevation_mapper", "t_trav_m", 0.08), 0.08);
+  EXPECT_DOUBLE_EQ(reconfigure("/elevation_mapper", "t_trav_m", nan), 0.08);
+  EXPECT_DOUBLE_EQ(reconfigure("/explorer", "t_trav_m", 0.08), 0.08);
+  EXPECT_DOUBLE_EQ(reconfigure("/explorer", "t_trav_m", nan), 0.08);
+  EXPECT_DOUBLE_EQ(reconfigure("/explorer", "max_linear_mps", 0.1), 0.1);
+  EXPECT_DOUBLE_EQ(reconfigure("/explorer", "max_linear_mps", nan), 0.1);
+  const double f_trav = reconfigure("/explorer", "f_trav_N", nan);
+  EXPECT_TRUE(std::isfinite(f_trav)) << f_trav;
+  expectAlive("NaN through dynamic_reconfigure");
 }
 
 TEST_F(Robustness, MissionServicesPauseResumeAndStop) {

@@ -34,6 +34,12 @@ struct ElevationMapParams {
   /// Points farther than this from the sensor are dropped [m] (useful D435 range; the paper's
   /// delta_sensor = 2 m of Table 3 is the information-gain horizon, a separate parameter).
   double max_range_m = 4.0;
+  /// The map's extent bound [m]: the bounding box of its cells never spans more than this on
+  /// either axis, so that the dense layers built over it (TerrainModel) stay bounded (100 m at
+  /// 0.05 m: 2000 x 2000 cells). integrate() refuses a cloud whose reach (the sensor's position
+  /// +- max_range_m) would widen the box beyond it, e.g. after an odometry jump of hundreds of
+  /// metres; load() refuses a map file whose cells span more.
+  double max_extent_m = 100.0;
 
   /// Height noise sigma(r) = noise_sigma_base_m + noise_sigma_range2_per_m * r^2, r the Euclidean
   /// range of the point [m]. Stereo depth error grows with r^2: Intel's RMS model
@@ -91,6 +97,7 @@ void visitFields(V& v, ElevationMapParams& p) {
   v("cell_size_m", p.cell_size_m);
   v("min_range_m", p.min_range_m);
   v("max_range_m", p.max_range_m);
+  v("max_extent_m", p.max_extent_m);
   v("noise_sigma_base_m", p.noise_sigma_base_m);
   v("noise_sigma_range2_per_m", p.noise_sigma_range2_per_m);
   v("min_variance_m2", p.min_variance_m2);
@@ -161,8 +168,9 @@ class ElevationMap {
   /// last update time was not yet stamp_s (a second call with the same stamp counts 0 for them).
   /// @throw std::invalid_argument if the pose or stamp_s is not finite, the sensor is more than
   ///        1e9 m above or below the map origin, stamp_s is farther from epochStamp() than
-  ///        float's range (the cells' update times are float, so such a map would not load), or
-  ///        colors.size() differs from the number of points.
+  ///        float's range (the cells' update times are float, so such a map would not load),
+  ///        colors.size() differs from the number of points, or the cloud's reach would make
+  ///        the map span more than max_extent_m.
   IntegrationStats integrate(const Eigen::Isometry3d& T_map_sensor,
                              const ColoredPointCloud& cloud_sensor, double stamp_s);
 
@@ -221,7 +229,8 @@ class ElevationMap {
   void save(const std::string& path) const;
   /// Replaces the cells by those in path (written by save()); the carving OctoMap is reset.
   /// On any problem (missing, truncated, bad magic, wrong version, checksum mismatch, other
-  /// cell size, bad record) throws std::runtime_error naming it, leaving this map untouched.
+  /// cell size, bad record, cells spanning more than max_extent_m) throws std::runtime_error
+  /// naming it, leaving this map untouched.
   void load(const std::string& path);
 
   /// Forgets every cell, the epoch and the carving OctoMap.
@@ -232,6 +241,9 @@ class ElevationMap {
   void carve(const Eigen::Matrix3f& R, const Eigen::Vector3f& t, const ColoredPointCloud& cloud,
              float t_rel, IntegrationStats& stats);
   void checkBox(CellIndex min, CellIndex max, const char* what) const;
+  /// Throws std::invalid_argument unless a cloud from `sensor_map` keeps the map within
+  /// max_extent_m.
+  void requireWithinExtent(const Eigen::Vector3d& sensor_map) const;
 
   ElevationMapParams params_;
   CellTree cells_;
