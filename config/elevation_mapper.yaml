@@ -13,10 +13,12 @@ diagnostics:
   min_camera_rate_Hz: 2.0
   min_bumper_rate_Hz: 20.0
   max_stamp_age_s: 2.0
+  max_future_s: 5.0
 map:
   cell_size_m: 0.05  # Table 3: d_nu
   min_range_m: 0.15
   max_range_m: 4.0
+  max_extent_m: 100.0
   noise_sigma_base_m: 0.001
   noise_sigma_range2_per_m: 0.005
   min_variance_m2: 1.0e-06

@@ -16,6 +16,7 @@ diagnostics:
   min_camera_rate_Hz: 2.0
   min_bumper_rate_Hz: 20.0
   max_stamp_age_s: 2.0
+  max_future_s: 5.0
 haptic:
   cell_size_m: 0.05  # Table 3: d_nu
   bumper_width_m: 0.3

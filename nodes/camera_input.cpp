@@ -8,6 +8,7 @@
 #include "conversions.hpp"
 #include "haptic_exploration/common/depth_projection.hpp"
 #include "image_conversions.hpp"
+#include "node_log.hpp"
 
 namespace haptic_exploration::nodes {
 namespace {

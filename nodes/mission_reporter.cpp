@@ -9,6 +9,7 @@
 #include "haptic_exploration/evaluation/mission_report.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/world/world_loader.hpp"
+#include "node_log.hpp"
 
 namespace haptic_exploration::nodes {
 namespace {
