@@ -36,6 +36,8 @@
 
   <param name="/use_sim_time" value="true"/>
   <param name="explorer/replay" value="true"/>
+  <!-- A replay maps every recorded frame: a queue deep enough for a busy machine to catch up. -->
+  <param name="explorer/cloud_queue_size" value="60"/>
   <group if="$(arg report)">
     <param name="explorer/report/dir" value="$(arg report_path)"/>
     <param name="explorer/report/world" value=""/>  <!-- no ground truth -->
@@ -67,7 +69,7 @@
                  camera_ns + '/aligned_depth_to_color/camera_info',
                  camera_ns + '/color/image_raw', camera_ns + '/color/camera_info']))"/>
   <node pkg="rosbag" type="play" name="play" required="true" output="screen"
-        args="--clock -d 3 -r $(arg rate) -s $(arg start_s) $(arg bag_path)
+        args="--clock -q -d 3 -r $(arg rate) -s $(arg start_s) $(arg bag_path)
               --topics /tf /tf_static $(arg bumper_topic) $(arg camera_topics)"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -1,5 +1,6 @@
 #include "camera_input.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -42,8 +43,11 @@ CameraInput::CameraInput(ros::NodeHandle nh, tf2_ros::Buffer& tf, const std::str
                            ? "older than the tf buffer"
                            : "unknown frame or queue full");
   };
+  // The subscribers queue as many frames as the tf filter: a node that falls behind (a bag
+  // replayed through a busy machine) drops only what it could not have used anyway.
+  const auto subscriber_queue = static_cast<std::uint32_t>(std::max(2, queue_size));
   if (mode == "cloud") {
-    cloud_sub_.subscribe(nh, "camera/depth/color/points", 2);
+    cloud_sub_.subscribe(nh, "camera/depth/color/points", subscriber_queue);
     cloud_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>>(
         cloud_sub_, tf_, map_frame_, static_cast<std::uint32_t>(queue_size), nh);
     cloud_filter_->registerCallback(&CameraInput::onCloud, this);
@@ -53,9 +57,9 @@ CameraInput::CameraInput(ros::NodeHandle nh, tf2_ros::Buffer& tf, const std::str
           failure(msg->header.frame_id, reason);
         });
   } else if (mode == "depth") {
-    depth_sub_.subscribe(nh, "camera/aligned_depth_to_color/image_raw", 2);
-    color_sub_.subscribe(nh, "camera/color/image_raw", 2);
-    info_sub_.subscribe(nh, "camera/aligned_depth_to_color/camera_info", 2);
+    depth_sub_.subscribe(nh, "camera/aligned_depth_to_color/image_raw", subscriber_queue);
+    color_sub_.subscribe(nh, "camera/color/image_raw", subscriber_queue);
+    info_sub_.subscribe(nh, "camera/aligned_depth_to_color/camera_info", subscriber_queue);
     depth_filter_ = std::make_unique<tf2_ros::MessageFilter<Image>>(
         depth_sub_, tf_, map_frame_, static_cast<std::uint32_t>(queue_size), nh);
     depth_filter_->registerFailureCallback(

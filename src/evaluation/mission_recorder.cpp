@@ -137,7 +137,8 @@ MissionSample MissionRecorder::sample(const Explorer& explorer, double sim_time_
   MissionSample s;
   const ExplorerStatus& status = explorer.status();
   s.sim_time_s = sim_time_s;
-  s.observed_area_m2 = status.observed_area_m2;
+  s.observed_area_m2 =
+      explorer.terrain().observedAreaM2();  // the map now, not at the last decision
   s.reason = toString(status.reason);
   s.reflex = status.looking_around ? "look_around" : toString(status.reflex);
   s.detail = status.detail;

@@ -85,6 +85,7 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   report["explored_fraction"] =
       result.ground_truth ? nlohmann::json(result.explored_fraction) : nlohmann::json();
   report["explored_area_m2"] = result.explored_area_m2;
+  report["observed_area_m2"] = explorer.terrain().observedAreaM2();  // every observed cell
   report["reachable_area_m2"] =
       result.ground_truth ? nlohmann::json(result.reachable_area_m2) : nlohmann::json();
   nlohmann::json explored_names = nlohmann::json::array();

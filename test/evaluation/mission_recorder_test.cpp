@@ -270,6 +270,9 @@ TEST(MissionReport, WithoutGroundTruthTheExploredAreaIsTheObservedFloorAndTheRes
   EXPECT_TRUE(report["explored_fraction"].is_null());
   EXPECT_TRUE(report["reachable_area_m2"].is_null());
   EXPECT_DOUBLE_EQ(report["explored_area_m2"].get<double>(), result.explored_area_m2);
+  EXPECT_DOUBLE_EQ(report["observed_area_m2"].get<double>(), explorer.terrain().observedAreaM2());
+  EXPECT_DOUBLE_EQ(report["series"].back()["observed_area_m2"].get<double>(),
+                   explorer.terrain().observedAreaM2());
   EXPECT_TRUE(report["sections"].empty());
   EXPECT_TRUE(report["objects"].empty());
   std::filesystem::remove_all(out);

@@ -42,10 +42,9 @@ def roslaunch(args, log_path, timeout_s):
 
 
 def last_observed_m2(report):
-    series = report.get("series") or []
-    if not series:
-        raise AssertionError("report.json has no time series")
-    return series[-1]["observed_area_m2"]
+    if "observed_area_m2" not in report:
+        raise AssertionError("report.json has no observed_area_m2")
+    return report["observed_area_m2"]
 
 
 def main():
