@@ -82,7 +82,7 @@ void CameraInput::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   try {
     cloud_ = fromPointCloud2(*msg);
   } catch (const std::exception& e) {
-    drop(std::string("cloud dropped: ") + e.what());
+    drop("cloud on " + cloud_sub_.getTopic() + " dropped: " + e.what());
     return;
   }
   if (!warned_colourless_ && !hasColorField(*msg)) {
@@ -111,7 +111,7 @@ void CameraInput::onDepth(const sensor_msgs::ImageConstPtr& depth,
     }
     projectDepthImage(intrinsics, fromDepthImage(*depth), fromColorImage(*color), cloud_);
   } catch (const std::exception& e) {
-    drop(std::string("depth frame dropped: ") + e.what());
+    drop("depth frame on " + depth_sub_.getTopic() + " dropped: " + e.what());
     return;
   }
   deliver(depth->header.frame_id, depth->header.stamp);
