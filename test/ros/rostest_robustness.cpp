@@ -13,11 +13,13 @@
 #include <std_srvs/Trigger.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <string>
 
 #include "conversions.hpp"
+#include "haptic_exploration/map/elevation_map.hpp"
 #include "spin_until.hpp"
 
 namespace haptic_exploration {
@@ -182,6 +184,33 @@ TEST_F(Robustness, MapSavesAndLoadsAndABadPathIsAnAnswerNotACrash) {
   EXPECT_FALSE(load.response.success);
   EXPECT_FALSE(load.response.message.empty());
   expectAlive("save/load");
+}
+
+// A valid map file whose two cells lie 500 m apart would make every dense layer over it
+// gigabytes: the mapper refuses it naming the bound, keeps its map and keeps publishing.
+TEST_F(Robustness, AMapSpanningBeyondTheExtentBoundIsRefused) {
+  ElevationMapParams wide;
+  wide.carving_enabled = false;
+  wide.max_extent_m = 1000.0;
+  ElevationMap distant(wide);
+  ColoredPointCloud one;
+  one.resize(1);
+  one.points.col(0) = Eigen::Vector3f(1.0f, 0.0f, -0.8f);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation().z() = 1.0;
+  distant.integrate(T, one, 0.0);
+  T.translation().x() = 500.0;
+  distant.integrate(T, one, 1.0);
+  const std::string path = "/tmp/haptic_exploration_rostest_distant.map";
+  distant.save(path);
+  LoadFile load;
+  load.request.path = path;
+  ASSERT_TRUE(ros::service::waitForService("/elevation_mapper/load_map", ros::Duration(10.0)));
+  ASSERT_TRUE(ros::service::call("/elevation_mapper/load_map", load));
+  EXPECT_FALSE(load.response.success);
+  EXPECT_NE(load.response.message.find("max_extent_m"), std::string::npos) << load.response.message;
+  std::remove(path.c_str());
+  expectAlive("a map beyond the extent bound");
 }
 
 TEST_F(Robustness, SimTimeJumpingBackResetsTheNodes) {
