@@ -151,13 +151,18 @@ void BM_FullPredict(benchmark::State& state) {
   }
 }
 
+constexpr int kNewCellIterations = 100;
+
 void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   // 100k obstacle cells whose colours come from ~3000 distinct A^AB values.
   std::mt19937 rng(42);
   std::uniform_int_distribution<int> ab(-30, 30);
   he::ForcePredictor predictor;
-  predictor.reserve(4000, static_cast<std::size_t>(n + 1));
+  // Room for the timed samples too, so no iteration pays for the factor's doubling (which
+  // copies it once per doubling of n, i.e. once in 1000 samples at n = 1000, but would fall
+  // into these 100 iterations at n = 1000 -> 1100 if the capacity were 1024).
+  predictor.reserve(4000, static_cast<std::size_t>(n + kNewCellIterations + 1));
   std::vector<Eigen::VectorXd> palette;
   for (int i = 0; i < 3000; ++i) {
     palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
@@ -198,7 +203,7 @@ BENCHMARK(BM_ForcePredictorNewHapticCell)
     ->Arg(200)
     ->Arg(1000)
     ->ArgName("n")
-    ->Iterations(100)
+    ->Iterations(kNewCellIterations)
     ->Unit(benchmark::kMillisecond);
 
 // Reading every obstacle cell's prediction (what a planner or a publisher does after a change).

@@ -9,6 +9,11 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#define HAPTIC_EXPLORATION_X86_KERNELS 1
+#endif
+
 namespace haptic_exploration {
 namespace {
 
@@ -33,7 +38,84 @@ void checkTarget(double y, const char* what) {
   }
 }
 
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+// Forward substitution L x = b in place (L: the k x k lower triangle of a column-major matrix
+// with leading dimension ld), AVX2 + FMA, chosen at run time (the library is built for baseline
+// x86-64, where Eigen's solve runs on SSE2 without FMA). Column blocks of 8: the block's small
+// triangle is solved by scalar substitution, then the rows below subtract the block's 8
+// columns, 16 rows at a time (8 independent FMA chains). All in double: only the order of the
+// additions differs from Eigen's blocked solve. Each new training sample needs one such solve
+// (the new Cholesky row), which streams the whole triangle (4 MB at n = 1000).
+__attribute__((target("avx2,fma"))) void forwardSubstituteAvx2(const double* L, Eigen::Index ld,
+                                                               Eigen::Index k, double* b) {
+  constexpr Eigen::Index kCols = 8;
+  for (Eigen::Index j0 = 0; j0 < k; j0 += kCols) {
+    const Eigen::Index jb = std::min(kCols, k - j0);
+    for (Eigen::Index j = j0; j < j0 + jb; ++j) {
+      const double* col = L + j * ld;
+      b[j] /= col[j];
+      for (Eigen::Index i = j + 1; i < j0 + jb; ++i) b[i] -= col[i] * b[j];
+    }
+    Eigen::Index i = j0 + jb;
+    if (jb == kCols) {
+      const double* c[kCols];
+      __m256d x[kCols];
+      for (Eigen::Index t = 0; t < kCols; ++t) {
+        c[t] = L + (j0 + t) * ld;
+        x[t] = _mm256_set1_pd(b[j0 + t]);
+      }
+      for (; i + 16 <= k; i += 16) {
+        __m256d a[4], e[4];
+        for (int r = 0; r < 4; ++r) {
+          a[r] = _mm256_mul_pd(_mm256_loadu_pd(c[0] + i + 4 * r), x[0]);
+          e[r] = _mm256_mul_pd(_mm256_loadu_pd(c[4] + i + 4 * r), x[4]);
+        }
+        for (int t = 1; t < 4; ++t) {
+          for (int r = 0; r < 4; ++r) {
+            a[r] = _mm256_fmadd_pd(_mm256_loadu_pd(c[t] + i + 4 * r), x[t], a[r]);
+            e[r] = _mm256_fmadd_pd(_mm256_loadu_pd(c[t + 4] + i + 4 * r), x[t + 4], e[r]);
+          }
+        }
+        for (int r = 0; r < 4; ++r) {
+          double* out = b + i + 4 * r;
+          _mm256_storeu_pd(out, _mm256_sub_pd(_mm256_loadu_pd(out), _mm256_add_pd(a[r], e[r])));
+        }
+      }
+    }
+    for (; i < k; ++i) {
+      double sum = 0.0;
+      for (Eigen::Index t = 0; t < jb; ++t) sum += L[i + (j0 + t) * ld] * b[j0 + t];
+      b[i] -= sum;
+    }
+  }
+}
+#endif
+
+bool useAvx2Solve() {
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
+
+const bool kAvx2Solve = useAvx2Solve();
+
 }  // namespace
+
+void GaussianProcess::solveLower(Eigen::Ref<Eigen::VectorXd> b) const {
+  const auto k = static_cast<Eigen::Index>(n_);
+  assert(b.size() == k);
+  if (k == 0) return;
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+  if (kAvx2Solve) {
+    forwardSubstituteAvx2(L_.data(), L_.outerStride(), k, b.data());
+    return;
+  }
+#endif
+  L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(b);
+}
 
 std::string GaussianProcessParams::validate() const {
   if (!positiveFinite(noise_variance)) {
@@ -146,7 +228,7 @@ void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) 
   // arithmetic, so a near-duplicate input is fine; a failure means numerical trouble).
   Eigen::VectorXd l(k);
   kernelMatrix(X_.topRows(k), x.transpose(), l);
-  if (k > 0) L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(l);
+  solveLower(l);
   const double pivot2 = signal_var_ + params_.noise_variance - l.squaredNorm();
   if (!(pivot2 > 0.0) || !std::isfinite(pivot2)) {
     throw std::runtime_error("GaussianProcess: add: Cholesky extension failed (pivot^2 = " +
@@ -227,7 +309,7 @@ Prediction GaussianProcess::predict(const Eigen::Ref<const Eigen::VectorXd>& x) 
   const auto k = static_cast<Eigen::Index>(n_);
   Eigen::VectorXd kx(k);
   kernelMatrix(X_.topRows(k), x.transpose(), kx);
-  if (k > 0) L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(kx);
+  solveLower(kx);
   Prediction p;
   // eq. (12) with v = L^-1 k_x: m + k_x^T (K + sigma_n^2 I)^-1 (y - m 1) = m + v.(L^-1 y - m L^-1
   // 1).

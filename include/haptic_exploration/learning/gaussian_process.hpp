@@ -103,6 +103,9 @@ class GaussianProcess {
   /// with v_q = L^-1 k_q, so both are kept up to date.
   Eigen::Ref<const Eigen::VectorXd> whitenedTargets() const;
   Eigen::Ref<const Eigen::VectorXd> whitenedOnes() const;
+  /// Solves L z = b in place (b: n entries), O(n^2): z = L^-1 b, e.g. v = L^-1 k_x. Uses an
+  /// AVX2 + FMA forward substitution when the CPU has it (chosen at run time), else Eigen's.
+  void solveLower(Eigen::Ref<Eigen::VectorXd> b) const;
   /// Weights alpha = (K + sigma_n^2 I)^-1 (y - m 1) (n), solved on each call, O(n^2).
   Eigen::VectorXd weights() const;
 
@@ -111,8 +114,11 @@ class GaussianProcess {
   /// @throw std::logic_error if size() == 0.
   void removeLast();
 
- private:
+  /// Pre-allocates room for n samples (never shrinks); `add` otherwise grows the storage by
+  /// doubling, which copies the n x n factor. @throw std::bad_alloc.
   void reserve(std::size_t n);
+
+ private:
   void updatePriorMean();
   void checkInput(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const;
 

@@ -58,7 +58,8 @@ class IncrementalPosterior {
   void removeQuery(std::size_t slot);
   /// Replaces all queries by the rows of Xq (slots 0..m-1), O(m n^2) (blocked triangular solve).
   void setQueries(const Eigen::Ref<const Eigen::MatrixXd>& Xq);
-  /// Pre-allocates room for this many queries and samples (avoids copies while growing).
+  /// Pre-allocates room for this many queries and samples, the GP's factor included (avoids
+  /// copies while growing).
   void reserve(std::size_t queries, std::size_t samples);
 
   /// Number of slots in use, and the slot range (in use or free) [0, slotCount()).
