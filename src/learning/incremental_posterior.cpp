@@ -21,9 +21,9 @@ static_assert(kWidth == 16, "the panel kernels below are written for 16-float ro
 
 std::size_t panelsFor(std::size_t columns) { return (columns + kWidth - 1) / kWidth; }
 
-// acc[q] += sum_j row_q[j] * w[j] for `rows` consecutive 16-float rows of one panel, acc in
-// double. The portable version forms every product and sum in double (the floats convert
-// exactly); the AVX2 version below forms each panel row's 16 products in float.
+// acc[q] += sum_j double(row_q[j]) * w[j] for `rows` consecutive 16-float rows of one panel.
+// Every product and sum is in double: the floats convert exactly, so the only rounding beyond
+// double's is the storage of V itself.
 using PanelKernel = void (*)(const float* row, std::size_t rows, const double* w, double* acc);
 
 void panelProductsPortable(const float* row, std::size_t rows, const double* w, double* acc) {
@@ -37,40 +37,29 @@ void panelProductsPortable(const float* row, std::size_t rows, const double* w, 
 }
 
 #if defined(HAPTIC_EXPLORATION_X86_KERNELS)
-// The same with AVX2 + FMA (chosen at run time: the library is built for baseline x86-64).
-// Here the 16 products of one panel row and their sum are formed in float (the weights rounded
-// to float), and only that partial sum is converted and added to the double accumulator:
-// converting every float of V to double made the pass compute-bound whenever V sits in the
-// cache (n = 1000, a few thousand queries). Eight rows share one horizontal reduction.
-// Rounding added per panel row (u = 2^-24): <= 17 u sum_j |w_j| |V_qj| (16 float additions and
-// the weights' rounding), the same order as the rounding of V's entries themselves
-// (incremental_posterior.hpp states and the tests assert the resulting bound).
+// The same with AVX2 + FMA (chosen at run time: the library is built for baseline x86-64, where
+// the float -> double conversions alone would make this pass compute-bound). Each group of four
+// floats is converted straight from memory (no shuffles) and multiplied in double; one FMA chain
+// per row, four rows at a time, so one horizontal reduction serves four sums.
 __attribute__((target("avx2,fma"))) void panelProductsAvx2(const float* row, std::size_t rows,
                                                            const double* w, double* acc) {
-  const __m256 w0 =
-      _mm256_set_m128(_mm256_cvtpd_ps(_mm256_loadu_pd(w + 4)), _mm256_cvtpd_ps(_mm256_loadu_pd(w)));
-  const __m256 w1 = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_loadu_pd(w + 12)),
-                                    _mm256_cvtpd_ps(_mm256_loadu_pd(w + 8)));
+  const __m256d w0 = _mm256_loadu_pd(w), w1 = _mm256_loadu_pd(w + 4);
+  const __m256d w2 = _mm256_loadu_pd(w + 8), w3 = _mm256_loadu_pd(w + 12);
   std::size_t q = 0;
-  for (; q + 8 <= rows; q += 8, row += 8 * kWidth) {
-    __m256 s[8];
-    for (std::size_t i = 0; i < 8; ++i) {
+  for (; q + 4 <= rows; q += 4, row += 4 * kWidth) {
+    __m256d sum[4];
+    for (std::size_t i = 0; i < 4; ++i) {
       const float* r = row + i * kWidth;
-      s[i] = _mm256_fmadd_ps(_mm256_loadu_ps(r + 8), w1, _mm256_mul_ps(_mm256_loadu_ps(r), w0));
+      __m256d u = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(r)), w0);
+      u = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm_loadu_ps(r + 4)), w1, u);
+      u = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm_loadu_ps(r + 8)), w2, u);
+      sum[i] = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm_loadu_ps(r + 12)), w3, u);
     }
-    // Eight 8-float row sums -> one vector of eight row totals.
-    const __m256 h01 = _mm256_hadd_ps(s[0], s[1]);
-    const __m256 h23 = _mm256_hadd_ps(s[2], s[3]);
-    const __m256 h45 = _mm256_hadd_ps(s[4], s[5]);
-    const __m256 h67 = _mm256_hadd_ps(s[6], s[7]);
-    const __m256 g0 = _mm256_hadd_ps(h01, h23);  // rows 0-3, lanes 0-3 | lanes 4-7
-    const __m256 g1 = _mm256_hadd_ps(h45, h67);  // rows 4-7
-    const __m256 t = _mm256_add_ps(_mm256_permute2f128_ps(g0, g1, 0x20),
-                                   _mm256_permute2f128_ps(g0, g1, 0x31));  // rows 0-7
-    _mm256_storeu_pd(acc + q, _mm256_add_pd(_mm256_loadu_pd(acc + q),
-                                            _mm256_cvtps_pd(_mm256_castps256_ps128(t))));
-    _mm256_storeu_pd(acc + q + 4, _mm256_add_pd(_mm256_loadu_pd(acc + q + 4),
-                                                _mm256_cvtps_pd(_mm256_extractf128_ps(t, 1))));
+    const __m256d h01 = _mm256_hadd_pd(sum[0], sum[1]);  // [a01 b01 a23 b23]
+    const __m256d h23 = _mm256_hadd_pd(sum[2], sum[3]);  // [c01 d01 c23 d23]
+    const __m256d sums = _mm256_add_pd(_mm256_permute2f128_pd(h01, h23, 0x20),
+                                       _mm256_permute2f128_pd(h01, h23, 0x31));
+    _mm256_storeu_pd(acc + q, _mm256_add_pd(_mm256_loadu_pd(acc + q), sums));
   }
   if (q < rows) panelProductsPortable(row, rows - q, w, acc + q);
 }
