@@ -91,7 +91,46 @@ __attribute__((target("avx2,fma"))) void forwardSubstituteAvx2(const double* L, 
 }
 #endif
 
-bool useAvx2Solve() {
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS) && defined(__GLIBC__)
+#define HAPTIC_EXPLORATION_LIBMVEC 1
+#pragma GCC push_options
+#pragma GCC target("avx2,fma")
+// glibc's vector math library (libmvec, linked through libm's AS_NEEDED): exp of four doubles,
+// AVX2 variant of the x86-64 vector function ABI, accurate to 4 ulp.
+extern "C" __m256d _ZGVdN4v_exp(__m256d x);
+#pragma GCC pop_options
+
+// Kernel eq. (19) for p x d inputs A (column-major, leading dimension lda) against one input b
+// (d entries): out[i] = signal_var * exp(-||A_i - b|| * inv_length2), four rows at a time. The
+// same arithmetic as the Eigen path (sum of squares, sqrt, exp) with AVX2 and libmvec's exp.
+__attribute__((target("avx2,fma"))) void kernelColumnAvx2(const double* A, Eigen::Index lda,
+                                                          Eigen::Index p, const double* b,
+                                                          Eigen::Index d, double signal_var,
+                                                          double inv_length2, double* out) {
+  const __m256d scale = _mm256_set1_pd(-inv_length2);
+  const __m256d sv = _mm256_set1_pd(signal_var);
+  Eigen::Index i = 0;
+  for (; i + 4 <= p; i += 4) {
+    __m256d s = _mm256_setzero_pd();
+    for (Eigen::Index k = 0; k < d; ++k) {
+      const __m256d t = _mm256_sub_pd(_mm256_loadu_pd(A + i + k * lda), _mm256_set1_pd(b[k]));
+      s = _mm256_fmadd_pd(t, t, s);
+    }
+    const __m256d e = _ZGVdN4v_exp(_mm256_mul_pd(_mm256_sqrt_pd(s), scale));
+    _mm256_storeu_pd(out + i, _mm256_mul_pd(e, sv));
+  }
+  for (; i < p; ++i) {
+    double s = 0.0;
+    for (Eigen::Index k = 0; k < d; ++k) {
+      const double t = A[i + k * lda] - b[k];
+      s += t * t;
+    }
+    out[i] = signal_var * std::exp(-inv_length2 * std::sqrt(s));
+  }
+}
+#endif
+
+bool useAvx2() {
 #if defined(HAPTIC_EXPLORATION_X86_KERNELS)
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
@@ -100,7 +139,7 @@ bool useAvx2Solve() {
 #endif
 }
 
-const bool kAvx2Solve = useAvx2Solve();
+const bool kAvx2 = useAvx2();
 
 }  // namespace
 
@@ -109,7 +148,7 @@ void GaussianProcess::solveLower(Eigen::Ref<Eigen::VectorXd> b) const {
   assert(b.size() == k);
   if (k == 0) return;
 #if defined(HAPTIC_EXPLORATION_X86_KERNELS)
-  if (kAvx2Solve) {
+  if (kAvx2) {
     forwardSubstituteAvx2(L_.data(), L_.outerStride(), k, b.data());
     return;
   }
@@ -175,6 +214,19 @@ void GaussianProcess::kernelMatrix(const Eigen::Ref<const Eigen::MatrixXd>& A,
                                    Eigen::Ref<Eigen::MatrixXd> out) const {
   assert(A.cols() == input_dim_ && B.cols() == input_dim_);
   assert(out.rows() == A.rows() && out.cols() == B.rows());
+#if defined(HAPTIC_EXPLORATION_LIBMVEC)
+  if (kAvx2) {
+    // One column of out at a time (the refresh's case is a single column: m queries against
+    // the new sample), four rows per step.
+    Eigen::VectorXd b(input_dim_);
+    for (Eigen::Index j = 0; j < B.rows(); ++j) {
+      b = B.row(j).transpose();
+      kernelColumnAvx2(A.data(), A.outerStride(), A.rows(), b.data(), input_dim_, signal_var_,
+                       inv_length2_, out.col(j).data());
+    }
+    return;
+  }
+#endif
   // Squared distances accumulated one input dimension at a time: every inner loop runs over a
   // contiguous column, so the subtraction, sqrt and exp vectorise (Eigen's packet exp).
   out.setZero();
