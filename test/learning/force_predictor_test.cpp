@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "haptic_exploration/haptic/haptic_map.hpp"
 
@@ -107,6 +108,35 @@ TEST(ForcePredictor, IncrementalPredictionsEqualAFreshGpAfterEveryChange) {
     ASSERT_LT(worst_var, 1e-6) << "step " << step;
   }
   EXPECT_EQ(p.obstacleCount(), obstacles.size());
+}
+
+// The regime of the ForcePredictor benchmark: ~2,000 distinct A^AB descriptors (a 61 x 61 grid
+// of step 2/11) and 1,100 training cells drawn from them, every shared prediction refreshed
+// 1,100 times; all of them stay within the float path's stated bound of a fresh GP predict.
+TEST(ForcePredictor, PredictionsStayWithinTheFloatBoundAtElevenHundredTrainingCells) {
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> grid(-30, 30);
+  std::uniform_real_distribution<double> force(0.0, 14.0);
+  std::vector<Eigen::VectorXd> palette;
+  for (int i = 0; i < 3000; ++i) palette.push_back(ab(grid(rng) / 5.5, grid(rng) / 5.5));
+  std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
+  ForcePredictor p;
+  p.reserve(2100, 1100);
+  for (std::size_t i = 0; i < palette.size(); ++i) {
+    p.setObstacle({static_cast<int>(i % 100), static_cast<int>(i / 100)}, palette[i]);
+  }
+  EXPECT_GT(p.distinctDescriptorCount(), 1900u);
+  for (int i = 0; i < 1100; ++i) p.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], force(rng));
+  double worst_mean = 0.0, worst_var = 0.0;
+  for (std::size_t i = 0; i < palette.size(); i += 3) {  // each fresh predict costs O(n^2)
+    const auto got = p.prediction({static_cast<int>(i % 100), static_cast<int>(i / 100)});
+    ASSERT_TRUE(got);
+    const ForcePrediction want = p.predict(palette[i]);
+    worst_mean = std::max(worst_mean, std::abs(got->mean_N - want.mean_N));
+    worst_var = std::max(worst_var, std::abs(got->variance - want.variance));
+  }
+  EXPECT_LT(worst_mean, 1e-5);  // incremental_posterior.hpp: the float path's stated bounds
+  EXPECT_LT(worst_var, 1e-6);
 }
 
 TEST(ForcePredictor, CellsSharingADescriptorShareOneQuery) {

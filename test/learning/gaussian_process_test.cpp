@@ -246,6 +246,59 @@ TEST(GaussianProcess, FiniteTargetsThatOverflowToInfAreRefusedAndLeaveTheModel) 
   EXPECT_TRUE(std::isfinite(gp.predict(Eigen::VectorXd::Constant(1, 0.5)).mean));
 }
 
+// solveLower (an AVX2 forward substitution in 8-column blocks where the CPU has it) against
+// Eigen's triangular solve: sizes around the block and 16-row steps, a factor grown by `add`
+// (leading dimension = capacity > n) and one from `fit` (leading dimension = n).
+TEST(GaussianProcess, SolveLowerEqualsEigensTriangularSolve) {
+  std::mt19937 rng(42);
+  for (const int n : {1, 5, 8, 9, 16, 17, 24, 25, 41, 137}) {
+    const Eigen::MatrixXd X = randomMatrix(rng, n, 2, -3.0, 3.0);
+    const Eigen::VectorXd y = randomMatrix(rng, n, 1, 0.0, 14.0);
+    GaussianProcess grown(2), fitted(2);
+    for (int i = 0; i < n; ++i) grown.add(X.row(i).transpose(), y[i]);
+    fitted.fit(X, y);
+    for (const GaussianProcess* gp : {&grown, &fitted}) {
+      const Eigen::VectorXd b = randomMatrix(rng, n, 1);
+      const Eigen::VectorXd want = gp->choleskyLower().triangularView<Eigen::Lower>().solve(b);
+      Eigen::VectorXd got = b;
+      gp->solveLower(got);
+      EXPECT_LE((got - want).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + want.cwiseAbs().maxCoeff()))
+          << "n " << n;
+    }
+  }
+}
+
+// kernelMatrix (AVX2 + libmvec's exp, four rows at a time, where available) against eq. (19)
+// evaluated term by term (to a few ulp of exp's argument): row counts that are not multiples of 4,
+// several columns, an input block inside a larger matrix (outer stride > rows), 1, 2 and 8
+// dimensions.
+TEST(GaussianProcess, KernelMatrixEqualsEquation19) {
+  std::mt19937 rng(42);
+  for (const int dim : {1, 2, 8}) {
+    GaussianProcessParams params;
+    params.signal_stddev = 1.7;
+    params.lengthscale = dim == 8 ? 0.4 : 1.0;
+    const GaussianProcess gp(dim, params);
+    const Eigen::MatrixXd big = randomMatrix(rng, 1100, dim, -5.0, 5.0);
+    const Eigen::MatrixXd B = randomMatrix(rng, 3, dim, -5.0, 5.0);
+    for (const Eigen::Index rows : {1, 3, 4, 7, 1029}) {
+      const auto A = big.middleRows(11, rows);
+      Eigen::MatrixXd out(rows, B.rows());
+      gp.kernelMatrix(A, B, out);
+      for (Eigen::Index i = 0; i < rows; ++i) {
+        for (Eigen::Index j = 0; j < B.rows(); ++j) {
+          const double want = kernel(A.row(i).transpose(), B.row(j).transpose(), params);
+          // exp amplifies the rounding of its argument: relative error ~ eps * |argument|.
+          const double argument =
+              (A.row(i) - B.row(j)).norm() / (params.lengthscale * params.lengthscale);
+          ASSERT_NEAR(out(i, j), want, 1e-15 * (1.0 + argument) * want)
+              << "dim " << dim << " row " << i;
+        }
+      }
+    }
+  }
+}
+
 TEST(IncrementalPosterior, RankOneRefreshEqualsFreshPredict) {
   std::mt19937 rng(42);
   for (const int dim : {2, 8}) {
