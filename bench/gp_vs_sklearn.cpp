@@ -7,7 +7,8 @@
 //   build/bench/gp_vs_sklearn [benchmark flags]  runs the timings:
 //     BM_GpAdd            one GaussianProcess::add at n samples (O(n^2) Cholesky row)
 //     BM_RefreshPosterior one new sample + the refreshed posterior of all m queries
-//                         (IncrementalPosterior::addSample: O(n^2 + m n))
+//                         (IncrementalPosterior::addSample: O(n^2 + m n)); also at n = 1000,
+//                         m = 2059 (the ForcePredictor case without ForcePredictor)
 //     BM_FullPredict      a fresh batch predict of all m queries (O(m n^2)) on a fitted model:
 //                         the same work as sklearn's predict(return_std=True)
 //     BM_ForcePredictorNewHapticCell  the same through ForcePredictor with 100k obstacle cells
@@ -196,7 +197,9 @@ BENCHMARK(BM_GpAdd)
     ->ArgsProduct({{50, 200, 1000}, {2, 8}})
     ->ArgNames({"n", "d"})
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RefreshPosterior)->Apply(configs);
+// The last configuration is IncrementalPosterior alone at the ForcePredictor benchmark's scale
+// (2,059 distinct descriptors, n = 1000): V (8.2 MB) and the factor (4 MB) fit in a 32 MB L3.
+BENCHMARK(BM_RefreshPosterior)->Apply(configs)->Args({1000, 2, 2059});
 BENCHMARK(BM_FullPredict)->Apply(configs);
 // Fixed iterations: every iteration adds a sample, so n runs from 200 to 300 (1000 to 1100).
 BENCHMARK(BM_ForcePredictorNewHapticCell)
