@@ -7,7 +7,8 @@
 //   build/bench/gp_vs_sklearn [benchmark flags]  runs the timings:
 //     BM_GpAdd            one GaussianProcess::add at n samples (O(n^2) Cholesky row)
 //     BM_RefreshPosterior one new sample + the refreshed posterior of all m queries
-//                         (IncrementalPosterior::addSample: O(n^2 + m n))
+//                         (IncrementalPosterior::addSample: O(n^2 + m n)); also at n = 1000,
+//                         m = 2059 (the ForcePredictor case without ForcePredictor)
 //     BM_FullPredict      a fresh batch predict of all m queries (O(m n^2)) on a fitted model:
 //                         the same work as sklearn's predict(return_std=True)
 //     BM_ForcePredictorNewHapticCell  the same through ForcePredictor with 100k obstacle cells
@@ -151,13 +152,18 @@ void BM_FullPredict(benchmark::State& state) {
   }
 }
 
+constexpr int kNewCellIterations = 100;
+
 void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   // 100k obstacle cells whose colours come from ~3000 distinct A^AB values.
   std::mt19937 rng(42);
   std::uniform_int_distribution<int> ab(-30, 30);
   he::ForcePredictor predictor;
-  predictor.reserve(4000, static_cast<std::size_t>(n + 1));
+  // Room for the timed samples too, so no iteration pays for the factor's doubling (which
+  // copies it once per doubling of n, i.e. once in 1000 samples at n = 1000, but would fall
+  // into these 100 iterations at n = 1000 -> 1100 if the capacity were 1024).
+  predictor.reserve(4000, static_cast<std::size_t>(n + kNewCellIterations + 1));
   std::vector<Eigen::VectorXd> palette;
   for (int i = 0; i < 3000; ++i) {
     palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
@@ -191,14 +197,16 @@ BENCHMARK(BM_GpAdd)
     ->ArgsProduct({{50, 200, 1000}, {2, 8}})
     ->ArgNames({"n", "d"})
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RefreshPosterior)->Apply(configs);
+// The last configuration is IncrementalPosterior alone at the ForcePredictor benchmark's scale
+// (2,059 distinct descriptors, n = 1000): V (8.2 MB) and the factor (4 MB) fit in a 32 MB L3.
+BENCHMARK(BM_RefreshPosterior)->Apply(configs)->Args({1000, 2, 2059});
 BENCHMARK(BM_FullPredict)->Apply(configs);
 // Fixed iterations: every iteration adds a sample, so n runs from 200 to 300 (1000 to 1100).
 BENCHMARK(BM_ForcePredictorNewHapticCell)
     ->Arg(200)
     ->Arg(1000)
     ->ArgName("n")
-    ->Iterations(100)
+    ->Iterations(kNewCellIterations)
     ->Unit(benchmark::kMillisecond);
 
 // Reading every obstacle cell's prediction (what a planner or a publisher does after a change).

@@ -38,8 +38,9 @@ void panelProductsPortable(const float* row, std::size_t rows, const double* w, 
 
 #if defined(HAPTIC_EXPLORATION_X86_KERNELS)
 // The same with AVX2 + FMA (chosen at run time: the library is built for baseline x86-64, where
-// the float -> double conversions alone would make this pass compute-bound). Four rows at a
-// time, so one horizontal reduction serves four sums.
+// the float -> double conversions alone would make this pass compute-bound). Each group of four
+// floats is converted straight from memory (no shuffles) and multiplied in double; one FMA chain
+// per row, four rows at a time, so one horizontal reduction serves four sums.
 __attribute__((target("avx2,fma"))) void panelProductsAvx2(const float* row, std::size_t rows,
                                                            const double* w, double* acc) {
   const __m256d w0 = _mm256_loadu_pd(w), w1 = _mm256_loadu_pd(w + 4);
@@ -49,16 +50,13 @@ __attribute__((target("avx2,fma"))) void panelProductsAvx2(const float* row, std
     __m256d sum[4];
     for (std::size_t i = 0; i < 4; ++i) {
       const float* r = row + i * kWidth;
-      const __m256 a = _mm256_loadu_ps(r), b = _mm256_loadu_ps(r + 8);
-      const __m256d t0 = _mm256_mul_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(a)), w0);
-      const __m256d t1 = _mm256_mul_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(b)), w2);
-      const __m256d u0 = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(a, 1)), w1, t0);
-      const __m256d u1 = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(b, 1)), w3, t1);
-      sum[i] = _mm256_add_pd(u0, u1);
+      __m256d u = _mm256_mul_pd(_mm256_cvtps_pd(_mm_loadu_ps(r)), w0);
+      u = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm_loadu_ps(r + 4)), w1, u);
+      u = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm_loadu_ps(r + 8)), w2, u);
+      sum[i] = _mm256_fmadd_pd(_mm256_cvtps_pd(_mm_loadu_ps(r + 12)), w3, u);
     }
-    const __m256d s0 = sum[0], s1 = sum[1], s2 = sum[2], s3 = sum[3];
-    const __m256d h01 = _mm256_hadd_pd(s0, s1);  // [a01 b01 a23 b23]
-    const __m256d h23 = _mm256_hadd_pd(s2, s3);  // [c01 d01 c23 d23]
+    const __m256d h01 = _mm256_hadd_pd(sum[0], sum[1]);  // [a01 b01 a23 b23]
+    const __m256d h23 = _mm256_hadd_pd(sum[2], sum[3]);  // [c01 d01 c23 d23]
     const __m256d sums = _mm256_add_pd(_mm256_permute2f128_pd(h01, h23, 0x20),
                                        _mm256_permute2f128_pd(h01, h23, 0x31));
     _mm256_storeu_pd(acc + q, _mm256_add_pd(_mm256_loadu_pd(acc + q), sums));
@@ -84,6 +82,7 @@ IncrementalPosterior::IncrementalPosterior(int input_dim, GaussianProcessParams 
 }
 
 void IncrementalPosterior::reserve(std::size_t queries, std::size_t samples) {
+  gp_.reserve(samples);
   growRows(queries);
   growCols(samples);
 }
@@ -201,7 +200,7 @@ void IncrementalPosterior::computeSlot(std::size_t slot) {
   const Eigen::VectorXd xq = Q_.row(s).transpose();
   Eigen::VectorXd v(n);
   gp_.kernelMatrix(gp_.inputs(), xq.transpose(), v);
-  if (n > 0) gp_.choleskyLower().triangularView<Eigen::Lower>().solveInPlace(v);
+  gp_.solveLower(v);
   for (Eigen::Index j = 0; j < n; ++j)
     V_(slot, static_cast<std::size_t>(j)) = static_cast<float>(v[j]);
   if (n > 0) last_column_[s] = v[n - 1];
