@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -10,6 +11,13 @@ namespace {
 
 bool sameGeometry(const GridLayer<float>& a, const GridLayer<std::uint8_t>& b) {
   return a.origin() == b.origin() && a.width() == b.width() && a.height() == b.height();
+}
+
+bool sameBits(float a, float b) {
+  std::uint32_t ua, ub;
+  std::memcpy(&ua, &a, sizeof ua);
+  std::memcpy(&ub, &b, sizeof ub);
+  return ua == ub;
 }
 
 // Cells of the 8-connected digital line from (0,0) to (tx,ty), excluding (0,0).
@@ -308,38 +316,43 @@ float InformationGainField::sourceGain(int px, int py, float ground_m) const {
   return static_cast<float>(sum9) / 9.f;
 }
 
+float InformationGainField::gainAt(const GridLayer<float>& elevation,
+                                   const GridLayer<std::uint8_t>& traversable, int x, int y) {
+  const int w = elevation.width();
+  const std::size_t i = std::size_t(y) * w + x;
+  const float ground = elevation.data()[i];
+  if (traversable.data()[i] == 0 || std::isnan(ground)) return 0.f;
+  // Any unknown cell in the sensor square? (integral image, padded coordinates)
+  const std::size_t iw = std::size_t(pw_) + 1;
+  const int r = radius_cells_;
+  const std::size_t px0 = std::size_t(x + pad_ - r), px1 = std::size_t(x + pad_ + r + 1);
+  const std::size_t py0 = std::size_t(y + pad_ - r), py1 = std::size_t(y + pad_ + r + 1);
+  const std::int32_t any = integral_[py1 * iw + px1] - integral_[py0 * iw + px1] -
+                           integral_[py1 * iw + px0] + integral_[py0 * iw + px0];
+  if (any == 0) return 0.f;
+  ++last_traversals_;
+  // Mostly unknown around: subtree tests would rarely skip anything.
+  const bool sparse = any < 9 * (2 * r + 1) * (2 * r + 1) / 2;
+  return sparse ? sourceGain<true>(x + pad_, y + pad_, ground)
+                : sourceGain<false>(x + pad_, y + pad_, ground);
+}
+
 void InformationGainField::computeSources(const GridLayer<float>& elevation,
                                           const GridLayer<std::uint8_t>& traversable, CellBox box) {
   const int w = elevation.width(), h = elevation.height();
   const CellIndex o = elevation.origin();
   const int x0 = std::max(box.min.x - o.x, 0), x1 = std::min(box.max.x - o.x, w - 1);
   const int y0 = std::max(box.min.y - o.y, 0), y1 = std::min(box.max.y - o.y, h - 1);
-  const std::size_t iw = std::size_t(pw_) + 1;
-  const int r = radius_cells_;
-  const std::vector<float>& e = elevation.data();
-  const std::vector<std::uint8_t>& t = traversable.data();
   std::vector<float>& f = field_.data();
   for (int y = y0; y <= y1; ++y) {
-    for (int x = x0; x <= x1; ++x) {
-      const std::size_t i = std::size_t(y) * w + x;
-      float gain = 0.f;
-      if (t[i] != 0 && !std::isnan(e[i])) {
-        // Any unknown cell in the sensor square? (integral image, padded coordinates)
-        const std::size_t px0 = std::size_t(x + pad_ - r), px1 = std::size_t(x + pad_ + r + 1);
-        const std::size_t py0 = std::size_t(y + pad_ - r), py1 = std::size_t(y + pad_ + r + 1);
-        const std::int32_t any = integral_[py1 * iw + px1] - integral_[py0 * iw + px1] -
-                                 integral_[py1 * iw + px0] + integral_[py0 * iw + px0];
-        if (any > 0) {
-          // Mostly unknown around: subtree tests would rarely skip anything.
-          const bool sparse = any < 9 * (2 * r + 1) * (2 * r + 1) / 2;
-          gain = sparse ? sourceGain<true>(x + pad_, y + pad_, e[i])
-                        : sourceGain<false>(x + pad_, y + pad_, e[i]);
-          ++last_traversals_;
-        }
-      }
-      f[i] = gain;
-    }
+    for (int x = x0; x <= x1; ++x) f[std::size_t(y) * w + x] = gainAt(elevation, traversable, x, y);
   }
+}
+
+void InformationGainField::keepInputs(const GridLayer<float>& elevation,
+                                      const GridLayer<std::uint8_t>& traversable) {
+  last_elevation_ = elevation;
+  last_traversable_ = traversable;
 }
 
 const GridLayer<float>& InformationGainField::compute(const GridLayer<float>& elevation,
@@ -359,6 +372,7 @@ const GridLayer<float>& InformationGainField::compute(const GridLayer<float>& el
     prepare(elevation, all);
     computeSources(elevation, traversable, all);
   }
+  keepInputs(elevation, traversable);
   has_field_ = true;
   return field_;
 }
@@ -383,6 +397,83 @@ const GridLayer<float>& InformationGainField::update(const GridLayer<float>& ele
   computeSources(elevation, traversable,
                  CellBox{{changed.min.x - reach, changed.min.y - reach},
                          {changed.max.x + reach, changed.max.y + reach}});
+  keepInputs(elevation, traversable);
+  return field_;
+}
+
+const GridLayer<float>& InformationGainField::refresh(const GridLayer<float>& elevation,
+                                                      const GridLayer<std::uint8_t>& traversable) {
+  if (!sameGeometry(elevation, traversable)) {
+    throw std::invalid_argument(
+        "InformationGainField: traversable must have the elevation layer's origin and size");
+  }
+  const int w = elevation.width(), h = elevation.height();
+  const CellIndex o = elevation.origin();
+  const CellIndex lo = last_elevation_.origin();
+  const int lw = last_elevation_.width(), lh = last_elevation_.height();
+  // A window that lost cells turns them into "outside" (blocking, no target) for the sources
+  // near its new border; only a window that keeps all of the previous one is compared.
+  const bool keeps_last =
+      o.x <= lo.x && o.y <= lo.y && o.x + w >= lo.x + lw && o.y + h >= lo.y + lh;
+  if (!has_field_ || elevation.empty() || last_elevation_.empty() || !keeps_last) {
+    return compute(elevation, traversable);
+  }
+  const std::vector<float>& e = elevation.data();
+  const std::vector<float>& le = last_elevation_.data();
+  const std::vector<std::uint8_t>& t = traversable.data();
+  const std::vector<std::uint8_t>& lt = last_traversable_.data();
+  // Integral image of "elevation changed" (cells new to the window included) over the new window.
+  const std::size_t iw = std::size_t(w) + 1;
+  changed_integral_.assign(iw * (std::size_t(h) + 1), 0);
+  bool any_changed = false;
+  for (int y = 0; y < h; ++y) {
+    std::int32_t row = 0;
+    const int ly = y + o.y - lo.y;
+    for (int x = 0; x < w; ++x) {
+      const int lx = x + o.x - lo.x;
+      const bool inside = lx >= 0 && ly >= 0 && lx < lw && ly < lh;
+      const bool changed =
+          !inside || !sameBits(e[std::size_t(y) * w + x], le[std::size_t(ly) * lw + lx]);
+      row += changed ? 1 : 0;
+      changed_integral_[(std::size_t(y) + 1) * iw + x + 1] =
+          changed_integral_[std::size_t(y) * iw + x + 1] + row;
+    }
+    any_changed = any_changed || row > 0;
+  }
+  GridLayer<float> old_field = std::move(field_);
+  field_ = GridLayer<float>(o, w, h, 0.f);
+  last_traversals_ = 0;
+  // Without any changed elevation the window is the previous one (it keeps the previous window and
+  // has no new cell) and the padded copies still hold these elevations.
+  if (any_changed) {
+    // A fresh padded copy, as compute() makes (the border must be +inf / 0).
+    pw_ = ph_ = 0;
+    elevation_pad_.clear();
+    prepare(elevation, CellBox{o, {o.x + w - 1, o.y + h - 1}});
+  }
+  const int reach = radius_cells_ + 1;
+  std::vector<float>& f = field_.data();
+  for (int y = 0; y < h; ++y) {
+    const int ly = y + o.y - lo.y;
+    const std::size_t ry0 = std::size_t(std::max(y - reach, 0));
+    const std::size_t ry1 = std::size_t(std::min(y + reach + 1, h));
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * w + x;
+      const int lx = x + o.x - lo.x;
+      const std::size_t rx0 = std::size_t(std::max(x - reach, 0));
+      const std::size_t rx1 = std::size_t(std::min(x + reach + 1, w));
+      const std::int32_t near =
+          changed_integral_[ry1 * iw + rx1] - changed_integral_[ry0 * iw + rx1] -
+          changed_integral_[ry1 * iw + rx0] + changed_integral_[ry0 * iw + rx0];
+      if (near == 0 && t[i] == lt[std::size_t(ly) * lw + lx]) {
+        // Nothing this source reads changed (its own cell is unchanged, so it was in the window).
+        f[i] = old_field.data()[std::size_t(ly) * lw + lx];
+      } else {
+        f[i] = gainAt(elevation, traversable, x, y);
+      }
+    }
+  }
+  keepInputs(elevation, traversable);
   return field_;
 }
 

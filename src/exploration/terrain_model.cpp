@@ -194,7 +194,7 @@ void TerrainModel::fuseLayers(const Eigen::Vector2d& cleared_center, double clea
   layers_.too_close = std::move(distance.too_close);
   layers_.penalty = std::move(distance.penalty);
   layers_.information_gain = information_gain_enabled_
-                                 ? information_gain_.compute(layers_.elevation, layers_.traversable)
+                                 ? information_gain_.refresh(layers_.elevation, layers_.traversable)
                                  : GridLayer<float>{};
 }
 

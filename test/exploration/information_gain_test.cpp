@@ -158,6 +158,76 @@ TEST(InformationGainField, IncrementalUpdateEqualsFullRecompute) {
   }
 }
 
+TEST(InformationGainField, RefreshEqualsFullRecomputeAsTheWindowGrows) {
+  // A growing, partly re-observed window: each step reveals a box (floor with a few 0.5 m
+  // boxes), nudges the floor heights of another box by a millimetre, flips a few traversable
+  // flags, and sometimes grows the window; refresh() must equal compute() bit for bit.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  CellIndex origin{5, -3};
+  int w = 100, h = 80;
+  GridLayer<float> e(origin, w, h, kUnknown);
+  GridLayer<std::uint8_t> trav(origin, w, h, 0);
+  InformationGainField incremental(params());
+  InformationGainField full(params());
+  std::size_t skipped = 0;
+  for (int step = 0; step < 14; ++step) {
+    if (step % 4 == 3) {  // grow by 10 cells left and 7 cells up, keeping every value
+      const CellIndex grown{origin.x - 10, origin.y};
+      GridLayer<float> e2(grown, w + 10, h + 7, kUnknown);
+      GridLayer<std::uint8_t> t2(grown, w + 10, h + 7, 0);
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+          const CellIndex c{origin.x + x, origin.y + y};
+          e2[c] = e[c];
+          t2[c] = trav[c];
+        }
+      }
+      e = std::move(e2);
+      trav = std::move(t2);
+      origin = grown;
+      w += 10;
+      h += 7;
+    }
+    const int bx = static_cast<int>(u(rng) * (w - 20)), by = static_cast<int>(u(rng) * (h - 15));
+    for (int y = by; y < by + 15; ++y) {
+      for (int x = bx; x < bx + 20; ++x) {
+        const CellIndex c{origin.x + x, origin.y + y};
+        const bool obstacle = u(rng) < 0.1;
+        e[c] = obstacle ? 0.5f : static_cast<float>(0.01 * u(rng));
+        trav[c] = obstacle ? 0 : 1;
+      }
+    }
+    const int nx = static_cast<int>(u(rng) * (w - 10)), ny = static_cast<int>(u(rng) * (h - 10));
+    for (int y = ny; y < ny + 10; ++y) {
+      for (int x = nx; x < nx + 10; ++x) {
+        float& v = e[CellIndex{origin.x + x, origin.y + y}];
+        if (!std::isnan(v)) v += 0.001f;
+      }
+    }
+    for (int k = 0; k < 5; ++k) {
+      const CellIndex c{origin.x + static_cast<int>(u(rng) * w),
+                        origin.y + static_cast<int>(u(rng) * h)};
+      trav[c] = trav[c] ? 0 : 1;
+    }
+    const GridLayer<float>& a = incremental.refresh(e, trav);
+    const GridLayer<float>& b = full.compute(e, trav);
+    if (step > 0) skipped += full.lastTraversals() - incremental.lastTraversals();
+    ASSERT_EQ(a.origin(), b.origin());
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ASSERT_EQ(a.data()[i], b.data()[i]) << step << " " << i;
+  }
+  EXPECT_GT(skipped, 0u);  // some sources were kept, not recomputed
+  // A window that lost cells is recomputed in full, and still agrees.
+  const GridLayer<float> small(origin, w - 5, h, 0.f);
+  const GridLayer<std::uint8_t> small_trav(origin, w - 5, h, 1);
+  const GridLayer<float>& a = incremental.refresh(small, small_trav);
+  const GridLayer<float>& b = full.compute(small, small_trav);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a.data()[i], b.data()[i]) << i;
+}
+
 TEST(InformationGainField, EmptyAndMismatchedLayers) {
   InformationGainField field(params());
   EXPECT_TRUE(field.compute(GridLayer<float>(), GridLayer<std::uint8_t>()).empty());

@@ -23,7 +23,10 @@
 // cell in their sensor square are answered in O(1) from an integral image.
 //
 // Incremental. update() recomputes only the sources within sensor range + 1 cell of the changed
-// box (the +1 because eq. (7) depends on the 8-neighbours of a target).
+// box (the +1 because eq. (7) depends on the 8-neighbours of a target). refresh() finds the
+// changed cells itself by comparing the layers with those of the previous call (bit for bit, the
+// window may have moved or grown) and recomputes only the sources whose inputs changed: a source
+// reads the elevations within sensor range + 1 cell (Chebyshev) and its own traversable flag.
 
 #include <cstdint>
 #include <string>
@@ -93,6 +96,15 @@ class InformationGainField {
   const GridLayer<float>& update(const GridLayer<float>& elevation,
                                  const GridLayer<std::uint8_t>& traversable, CellBox changed);
 
+  /// Same result as compute(), bit for bit. Compares `elevation` and `traversable` with the
+  /// layers of the previous compute()/update()/refresh() (the window may differ: cells new to it
+  /// count as changed) and recomputes only the sources with a changed elevation within sensor
+  /// range + 1 cell or a changed traversable flag of their own. Falls back to compute() when
+  /// nothing was computed yet.
+  /// @throw std::invalid_argument as compute().
+  const GridLayer<float>& refresh(const GridLayer<float>& elevation,
+                                  const GridLayer<std::uint8_t>& traversable);
+
   /// The last computed field.
   const GridLayer<float>& field() const { return field_; }
   const InformationGainParams& params() const { return params_; }
@@ -108,6 +120,10 @@ class InformationGainField {
                       CellBox box);
   template <bool kSkipEmpty>
   float sourceGain(int padded_x, int padded_y, float ground_m) const;
+  /// eq. (8) at cell (x, y) of the layer (local coordinates), from the padded copies.
+  float gainAt(const GridLayer<float>& elevation, const GridLayer<std::uint8_t>& traversable, int x,
+               int y);
+  void keepInputs(const GridLayer<float>& elevation, const GridLayer<std::uint8_t>& traversable);
 
   InformationGainParams params_;
   int radius_cells_ = 0;
@@ -136,6 +152,11 @@ class InformationGainField {
   std::vector<std::int32_t> integral_;  // (pw_+1) x (ph_+1) integral image of info9_pad_
 
   GridLayer<float> field_;
+  // The layers field_ was computed from (refresh() compares the next ones with them), and
+  // refresh()'s scratch: an integral image of changed elevations over the new window.
+  GridLayer<float> last_elevation_;
+  GridLayer<std::uint8_t> last_traversable_;
+  std::vector<std::int32_t> changed_integral_;
   bool has_field_ = false;
   std::size_t last_traversals_ = 0;
 };
