@@ -189,12 +189,13 @@ VelocityCommand Explorer::driveToOperatorGoal(const Eigen::Vector3d& pose, bool 
     terrain_.refresh();
     last_decision_s_ = now_s;
     CellIndex robot, goal;
-    if (terrain_.layers().traversable.empty() || !terrain_.map().tryToIndex(robot_xy, robot) ||
+    if (terrain_.layersWithoutInformationGain().traversable.empty() ||
+        !terrain_.map().tryToIndex(robot_xy, robot) ||
         !terrain_.map().tryToIndex(status_.goal_map, goal)) {
       endOperatorGoal("operator goal not reached: outside the map");
       return {};
     }
-    const PlanResult plan = detail::planToGoal(strategyInputs(robot_xy, now_s), robot, goal,
+    const PlanResult plan = detail::planToGoal(strategyInputs(robot_xy, now_s, false), robot, goal,
                                                /*probe=*/false, /*clearance_m=*/0.0);
     if (plan.status != PlanStatus::kOk) {
       endOperatorGoal(std::string("operator goal not reached: ") + toString(plan.status));
@@ -341,8 +342,10 @@ void Explorer::startLookAround(double now_s, bool at_goal) {
   }
 }
 
-StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const {
+StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double now_s,
+                                        bool information_gain) const {
   detail::StrategyViewOptions options;
+  options.information_gain = information_gain;
   options.escape_radius_m = params_.escape_radius_m;
   options.min_information_gain = params_.min_information_gain;
   options.max_explore_distance_m = params_.max_explore_distance_m;
@@ -350,7 +353,9 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
   options.bumper_alive = health_.bumper_alive;
   StrategyInputs in = detail::strategyInputsFor(terrain_, robot_xy, now_s, options);
   // The frontier search tells observed from unobserved cells by the elevation.
-  if (mode_ == ExplorationMode::kFrontier) in.elevation = terrain_.layers().elevation;
+  if (mode_ == ExplorationMode::kFrontier) {
+    in.elevation = terrain_.layersWithoutInformationGain().elevation;
+  }
   return in;
 }
 
@@ -396,12 +401,13 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
 
 bool Explorer::replanToGoal(const Eigen::Vector2d& robot_xy, double now_s) {
   CellIndex robot;
-  if (terrain_.layers().traversable.empty() || !terrain_.map().tryToIndex(robot_xy, robot)) {
+  if (terrain_.layersWithoutInformationGain().traversable.empty() ||
+      !terrain_.map().tryToIndex(robot_xy, robot)) {
     return false;
   }
-  const PlanResult plan = detail::planToGoal(strategyInputs(robot_xy, now_s), robot, decision_.goal,
-                                             decision_.reason != DecisionReason::kExplore,
-                                             params_.strategy.prediction_goal_clearance_m);
+  const PlanResult plan = detail::planToGoal(
+      strategyInputs(robot_xy, now_s, false), robot, decision_.goal,
+      decision_.reason != DecisionReason::kExplore, params_.strategy.prediction_goal_clearance_m);
   if (plan.status != PlanStatus::kOk) return false;
   std::vector<Eigen::Vector2d> path;
   path.reserve(plan.cells.size());
@@ -443,7 +449,8 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   reflex_in.obstacle_distance_m =
       health_.bumper_alive && mode_ != ExplorationMode::kFrontier
           ? detail::apparentObstacleAhead(follower_.path(), robot_xy, params_.obstacle_lookahead_m,
-                                          terrain_.layers().geometric, terrain_.map())
+                                          terrain_.layersWithoutInformationGain().geometric,
+                                          terrain_.map())
           : std::numeric_limits<double>::infinity();
   has_force_ = false;
   const ReflexMode before = reflexes_.mode();
@@ -487,13 +494,19 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     last_decision_s_ = now_s;
     // explore_lite chooses afresh at every planning period (its progress timer lives in
     // FrontierStrategy::decide); Algorithm 2's goals are kept while worth it.
-    const bool keep =
-        mode_ != ExplorationMode::kFrontier && !redecide_ && !reflex.request_replan &&
-        !follower_.done() &&
-        detail::goalStillWorthIt(decision_, terrain_.layers(), terrain_.predictor().learned(),
-                                 health_.bumper_alive, params_.min_information_gain,
-                                 params_.strategy.prediction_entropy_threshold_nat) &&
-        commitment_.withinCommitment(now_s);
+    // Keeping a goal reads I_model at the goal alone: the field waits for the next decision.
+    bool keep = mode_ != ExplorationMode::kFrontier && !redecide_ && !reflex.request_replan &&
+                !follower_.done();
+    if (keep) {
+      const float goal_gain = decision_.hasGoal() && decision_.reason == DecisionReason::kExplore
+                                  ? terrain_.informationGainAt(decision_.goal)
+                                  : 0.f;
+      keep = detail::goalStillWorthIt(decision_, terrain_.layersWithoutInformationGain(), goal_gain,
+                                      terrain_.predictor().learned(), health_.bumper_alive,
+                                      params_.min_information_gain,
+                                      params_.strategy.prediction_entropy_threshold_nat) &&
+             commitment_.withinCommitment(now_s);
+    }
     redecide_ = false;
     if (!keep || !replanToGoal(robot_xy, now_s)) {
       if (keep) strategy_.reportFailure(decision_.goal, now_s);  // no longer reachable

@@ -40,13 +40,21 @@ void GoalCommitment::hold(double held_s) {
 bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& layers,
                       bool predictor_learned, bool bumper_alive, double min_information_gain,
                       double entropy_threshold_nat) {
+  return goalStillWorthIt(decision, layers, layers.information_gain.valueOr(decision.goal, 0.f),
+                          predictor_learned, bumper_alive, min_information_gain,
+                          entropy_threshold_nat);
+}
+
+bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& layers,
+                      float goal_information_gain, bool predictor_learned, bool bumper_alive,
+                      double min_information_gain, double entropy_threshold_nat) {
   if (!decision.hasGoal()) return false;
   if (!bumper_alive && decision.reason != DecisionReason::kExplore) return false;
   const CellIndex g = decision.goal;
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   switch (decision.reason) {
     case DecisionReason::kExplore:
-      return layers.information_gain.valueOr(g, 0.f) > std::max(0.0, min_information_gain) &&
+      return goal_information_gain > std::max(0.0, min_information_gain) &&
              layers.traversable.valueOr(g, 0) == 1;
     case DecisionReason::kProbeInit:
       return !predictor_learned && layers.geometric.valueOr(g, kGeomUnknown) == kGeomObstacle &&

@@ -316,8 +316,8 @@ float InformationGainField::sourceGain(int px, int py, float ground_m) const {
   return static_cast<float>(sum9) / 9.f;
 }
 
-float InformationGainField::gainAt(const GridLayer<float>& elevation,
-                                   const GridLayer<std::uint8_t>& traversable, int x, int y) {
+float InformationGainField::sourceAt(const GridLayer<float>& elevation,
+                                     const GridLayer<std::uint8_t>& traversable, int x, int y) {
   const int w = elevation.width();
   const std::size_t i = std::size_t(y) * w + x;
   const float ground = elevation.data()[i];
@@ -345,7 +345,8 @@ void InformationGainField::computeSources(const GridLayer<float>& elevation,
   const int y0 = std::max(box.min.y - o.y, 0), y1 = std::min(box.max.y - o.y, h - 1);
   std::vector<float>& f = field_.data();
   for (int y = y0; y <= y1; ++y) {
-    for (int x = x0; x <= x1; ++x) f[std::size_t(y) * w + x] = gainAt(elevation, traversable, x, y);
+    for (int x = x0; x <= x1; ++x)
+      f[std::size_t(y) * w + x] = sourceAt(elevation, traversable, x, y);
   }
 }
 
@@ -372,6 +373,7 @@ const GridLayer<float>& InformationGainField::compute(const GridLayer<float>& el
     prepare(elevation, all);
     computeSources(elevation, traversable, all);
   }
+  pad_holds_last_ = true;
   keepInputs(elevation, traversable);
   has_field_ = true;
   return field_;
@@ -392,7 +394,15 @@ const GridLayer<float>& InformationGainField::update(const GridLayer<float>& ele
     return field_;
   }
   last_traversals_ = 0;
-  prepare(elevation, changed);
+  if (pad_holds_last_) {
+    prepare(elevation, changed);
+  } else {  // gainAt() left other layers in the padded copies
+    pw_ = ph_ = 0;
+    elevation_pad_.clear();
+    const CellIndex o = elevation.origin();
+    prepare(elevation, CellBox{o, {o.x + elevation.width() - 1, o.y + elevation.height() - 1}});
+  }
+  pad_holds_last_ = true;
   const int reach = radius_cells_ + 1;
   computeSources(elevation, traversable,
                  CellBox{{changed.min.x - reach, changed.min.y - reach},
@@ -444,8 +454,8 @@ const GridLayer<float>& InformationGainField::refresh(const GridLayer<float>& el
   field_ = GridLayer<float>(o, w, h, 0.f);
   last_traversals_ = 0;
   // Without any changed elevation the window is the previous one (it keeps the previous window and
-  // has no new cell) and the padded copies still hold these elevations.
-  if (any_changed) {
+  // has no new cell) and the padded copies still hold these elevations, unless gainAt() used them.
+  if (any_changed || !pad_holds_last_) {
     // A fresh padded copy, as compute() makes (the border must be +inf / 0).
     pw_ = ph_ = 0;
     elevation_pad_.clear();
@@ -469,12 +479,31 @@ const GridLayer<float>& InformationGainField::refresh(const GridLayer<float>& el
         // Nothing this source reads changed (its own cell is unchanged, so it was in the window).
         f[i] = old_field.data()[std::size_t(ly) * lw + lx];
       } else {
-        f[i] = gainAt(elevation, traversable, x, y);
+        f[i] = sourceAt(elevation, traversable, x, y);
       }
     }
   }
+  pad_holds_last_ = true;
   keepInputs(elevation, traversable);
   return field_;
+}
+
+float InformationGainField::gainAt(const GridLayer<float>& elevation,
+                                   const GridLayer<std::uint8_t>& traversable, CellIndex c) {
+  if (!sameGeometry(elevation, traversable)) {
+    throw std::invalid_argument(
+        "InformationGainField: traversable must have the elevation layer's origin and size");
+  }
+  if (!elevation.contains(c)) return 0.f;
+  const CellIndex o = elevation.origin();
+  pw_ = ph_ = 0;
+  elevation_pad_.clear();
+  prepare(elevation, CellBox{o, {o.x + elevation.width() - 1, o.y + elevation.height() - 1}});
+  pad_holds_last_ = false;
+  const std::size_t traversals = last_traversals_;
+  const float gain = sourceAt(elevation, traversable, c.x - o.x, c.y - o.y);
+  last_traversals_ = traversals;
+  return gain;
 }
 
 }  // namespace haptic_exploration

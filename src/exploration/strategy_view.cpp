@@ -8,7 +8,8 @@ namespace haptic_exploration::detail {
 
 StrategyInputs strategyInputsFor(const TerrainModel& terrain, const Eigen::Vector2d& robot_xy,
                                  double now_s, const StrategyViewOptions& options) {
-  const TerrainLayers& layers = terrain.layers();
+  const TerrainLayers& layers =
+      options.information_gain ? terrain.layers() : terrain.layersWithoutInformationGain();
   const ElevationMap& map = terrain.map();
   StrategyInputs in;
   in.resolution_m = layers.resolution_m;
@@ -33,7 +34,7 @@ StrategyInputs strategyInputsFor(const TerrainModel& terrain, const Eigen::Vecto
     if (layers.depression.data()[i] != 0) in.geometric.data()[i] = kGeomUnknown;
   }
   in.penalty = layers.penalty;
-  in.information_gain = layers.information_gain;
+  if (options.information_gain) in.information_gain = layers.information_gain;
   if (options.min_information_gain > 0.0) {
     for (float& v : in.information_gain.data()) {
       if (v < options.min_information_gain) v = 0.f;
@@ -73,7 +74,7 @@ StrategyInputs strategyInputsFor(const TerrainModel& terrain, const Eigen::Vecto
 
 void maskUnprobedObstacles(const TerrainModel& terrain, const Eigen::Vector2d& robot_xy,
                            double escape_radius_m, StrategyInputs& in) {
-  const TerrainLayers& layers = terrain.layers();
+  const TerrainLayers& layers = terrain.layersWithoutInformationGain();
   const GridLayer<std::int8_t>& geometric = layers.geometric;
   if (geometric.empty() || in.traversable.empty()) return;
   const double res = layers.resolution_m;

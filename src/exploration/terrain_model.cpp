@@ -109,6 +109,7 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
     } else {
       layers_ = TerrainLayers{};
       layers_.resolution_m = map_.resolution();
+      gain_pending_ = false;
     }
   }
   if (params_.learning_enabled && (map_changed_ || haptics_changed_)) updatePredictor();
@@ -154,6 +155,7 @@ void TerrainModel::fuseLayers(const Eigen::Vector2d& cleared_center, double clea
     layers_.too_close = {};
     layers_.penalty = {};
     layers_.information_gain = {};
+    gain_pending_ = false;
     return;
   }
   const bool learned = params_.learning_enabled && predictor_.learned();
@@ -193,9 +195,22 @@ void TerrainModel::fuseLayers(const Eigen::Vector2d& cleared_center, double clea
   layers_.obstacle_distance_m = std::move(distance.distance_m);
   layers_.too_close = std::move(distance.too_close);
   layers_.penalty = std::move(distance.penalty);
-  layers_.information_gain = information_gain_enabled_
-                                 ? information_gain_.refresh(layers_.elevation, layers_.traversable)
-                                 : GridLayer<float>{};
+  // eq. (8) on first read (layers(), informationGainAt()).
+  layers_.information_gain = {};
+  gain_pending_ = information_gain_enabled_;
+}
+
+const TerrainLayers& TerrainModel::layers() const {
+  if (gain_pending_) {
+    layers_.information_gain = information_gain_.refresh(layers_.elevation, layers_.traversable);
+    gain_pending_ = false;
+  }
+  return layers_;
+}
+
+float TerrainModel::informationGainAt(CellIndex c) const {
+  if (!gain_pending_) return layers_.information_gain.valueOr(c, 0.f);
+  return information_gain_.gainAt(layers_.elevation, layers_.traversable, c);
 }
 
 PredictionSummary TerrainModel::predictionSummary() const {
@@ -548,6 +563,7 @@ void TerrainModel::loadState(const std::string& path) {
   training_.restore(predictor_);
   layers_ = TerrainLayers{};
   layers_.resolution_m = map_.resolution();
+  gain_pending_ = false;
   map_changed_ = true;
   haptics_changed_ = true;
 }
@@ -559,6 +575,7 @@ void TerrainModel::reset() {
   training_.clear();
   layers_ = TerrainLayers{};
   layers_.resolution_m = map_.resolution();
+  gain_pending_ = false;
   map_changed_ = true;
   haptics_changed_ = true;
 }

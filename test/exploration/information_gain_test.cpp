@@ -228,6 +228,35 @@ TEST(InformationGainField, RefreshEqualsFullRecomputeAsTheWindowGrows) {
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a.data()[i], b.data()[i]) << i;
 }
 
+TEST(InformationGainField, GainAtOneCellEqualsTheFieldAndKeepsRefreshExact) {
+  const synthetic::InformationGainScene s = synthetic::informationGainArena();
+  InformationGainField field(params());
+  InformationGainField single(params());
+  const GridLayer<float> full = field.compute(s.elevation, s.traversable);
+  single.compute(s.elevation, s.traversable);
+  std::mt19937 rng(3);
+  std::size_t nonzero = 0;
+  for (int k = 0; k < 200; ++k) {
+    const CellIndex c = full.cellAt(rng() % full.size());
+    const float g = single.gainAt(s.elevation, s.traversable, c);
+    ASSERT_EQ(g, full[c]) << c.x << " " << c.y;
+    nonzero += g > 0.f ? 1 : 0;
+  }
+  EXPECT_GT(nonzero, 0u);
+  EXPECT_EQ(single.gainAt(s.elevation, s.traversable, CellIndex{-100000, 0}), 0.f);
+  // gainAt() on other layers, then refresh() on the first ones with a few flags flipped: the
+  // padded copies gainAt() replaced must not leak into the field.
+  GridLayer<float> other = s.elevation;
+  for (float& v : other.data()) v = std::isnan(v) ? 0.f : v + 1.f;
+  single.gainAt(other, s.traversable, full.cellAt(full.size() / 2));
+  GridLayer<std::uint8_t> trav = s.traversable;
+  for (std::size_t i = 0; i < trav.size(); i += 97) trav.data()[i] = trav.data()[i] ? 0 : 1;
+  const GridLayer<float>& a = single.refresh(s.elevation, trav);
+  const GridLayer<float>& b = field.compute(s.elevation, trav);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a.data()[i], b.data()[i]) << i;
+}
+
 TEST(InformationGainField, EmptyAndMismatchedLayers) {
   InformationGainField field(params());
   EXPECT_TRUE(field.compute(GridLayer<float>(), GridLayer<std::uint8_t>()).empty());

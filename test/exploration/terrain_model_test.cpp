@@ -811,5 +811,36 @@ TEST(TerrainModelCameraHeight, AHigherCameraSeesMoreBehindTheWall) {
   EXPECT_EQ(model.params().information_gain.camera_height_m, 2.0);
 }
 
+// refresh() leaves eq. (8) pending until it is read; one cell read meanwhile agrees with the
+// field that layers() then computes, and the field equals a fresh InformationGainField's.
+TEST(TerrainModel, TheInformationGainIsComputedOnFirstReadAndAgreesCellByCell) {
+  TerrainModel model(noCarving());
+  model.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
+  model.refresh();
+  EXPECT_TRUE(model.layersWithoutInformationGain().information_gain.empty());  // pending
+  const CellIndex before_wall = model.map().toIndex({1.3, 0.0});
+  const CellIndex floor = model.map().toIndex({0.5, 0.1});
+  const float at_wall = model.informationGainAt(before_wall);
+  const float at_floor = model.informationGainAt(floor);
+  const TerrainLayers& l = model.layers();
+  ASSERT_FALSE(l.information_gain.empty());
+  EXPECT_GT(at_wall, 0.f);
+  EXPECT_EQ(at_wall, l.information_gain[before_wall]);
+  EXPECT_EQ(at_floor, l.information_gain[floor]);
+  EXPECT_EQ(model.informationGainAt(floor), l.information_gain[floor]);  // from the field now
+  EXPECT_EQ(model.informationGainAt(CellIndex{100000, 0}), 0.f);         // outside the window
+  InformationGainField fresh(model.params().information_gain);
+  const GridLayer<float>& expected = fresh.compute(l.elevation, l.traversable);
+  ASSERT_EQ(expected.size(), l.information_gain.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    ASSERT_EQ(expected.data()[i], l.information_gain.data()[i]) << i;
+  }
+  // Disabled: nothing pending, the layer stays empty and every cell reads 0.
+  model.setInformationGainEnabled(false);
+  model.refresh();
+  EXPECT_TRUE(model.layers().information_gain.empty());
+  EXPECT_EQ(model.informationGainAt(before_wall), 0.f);
+}
+
 }  // namespace
 }  // namespace haptic_exploration

@@ -242,7 +242,9 @@ class Explorer {
 
  private:
   void decide(const Eigen::Vector2d& robot_xy, double now_s);
-  StrategyInputs strategyInputs(const Eigen::Vector2d& robot_xy, double now_s) const;
+  // information_gain false: StrategyInputs::information_gain left empty (planning to a kept goal).
+  StrategyInputs strategyInputs(const Eigen::Vector2d& robot_xy, double now_s,
+                                bool information_gain = true) const;
   void startLookAround(double now_s, bool at_goal);
   bool replanToGoal(const Eigen::Vector2d& robot_xy, double now_s);
   void restartMission();

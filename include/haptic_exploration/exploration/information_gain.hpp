@@ -105,6 +105,13 @@ class InformationGainField {
   const GridLayer<float>& refresh(const GridLayer<float>& elevation,
                                   const GridLayer<std::uint8_t>& traversable);
 
+  /// eq. (8) at the single cell `c`: the value compute() would give there (0 outside the
+  /// layers). Copies the layers into the padded buffers (O(cells)) and walks the ray tree of `c`
+  /// alone; the field, lastTraversals() and what refresh() compares with stay as they were.
+  /// @throw std::invalid_argument as compute().
+  float gainAt(const GridLayer<float>& elevation, const GridLayer<std::uint8_t>& traversable,
+               CellIndex c);
+
   /// The last computed field.
   const GridLayer<float>& field() const { return field_; }
   const InformationGainParams& params() const { return params_; }
@@ -121,8 +128,8 @@ class InformationGainField {
   template <bool kSkipEmpty>
   float sourceGain(int padded_x, int padded_y, float ground_m) const;
   /// eq. (8) at cell (x, y) of the layer (local coordinates), from the padded copies.
-  float gainAt(const GridLayer<float>& elevation, const GridLayer<std::uint8_t>& traversable, int x,
-               int y);
+  float sourceAt(const GridLayer<float>& elevation, const GridLayer<std::uint8_t>& traversable,
+                 int x, int y);
   void keepInputs(const GridLayer<float>& elevation, const GridLayer<std::uint8_t>& traversable);
 
   InformationGainParams params_;
@@ -157,6 +164,7 @@ class InformationGainField {
   GridLayer<float> last_elevation_;
   GridLayer<std::uint8_t> last_traversable_;
   std::vector<std::int32_t> changed_integral_;
+  bool pad_holds_last_ = false;  // the padded copies hold last_elevation_ (gainAt() replaces them)
   bool has_field_ = false;
   std::size_t last_traversals_ = 0;
 };

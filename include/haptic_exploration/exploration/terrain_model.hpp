@@ -85,7 +85,8 @@ struct TerrainLayers {
   GridLayer<float> obstacle_distance_m;  ///< to the closest p_hat = 0 cell
   GridLayer<std::uint8_t> too_close;     ///< within the robot radius of a p_hat = 0 cell
   GridLayer<float> penalty;              ///< c_d of eq. (20)
-  GridLayer<float> information_gain;     ///< I_model of eq. (8) for p_hat = 1 cells
+  GridLayer<float> information_gain;     ///< I_model of eq. (8) for p_hat = 1 cells (see
+                                         ///< TerrainModel::layersWithoutInformationGain)
 };
 
 /// Counts of the predictions over the apparent obstacles, as in Fig. 11.
@@ -114,14 +115,25 @@ class TerrainModel {
   std::size_t addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N, double stamp_s);
 
   /// Recomputes the dense layers: p_geom, the predictor's obstacle set and training set, eq. (4),
-  /// obstacle distance and penalty, and the information gain. Cheap when nothing changed.
+  /// obstacle distance and penalty, and the information gain. Cheap when nothing changed. The
+  /// information gain, the dearest layer, is computed when first read: by layers() (or
+  /// informationGainAt() for one cell), incrementally from the last field it computed.
   /// Cells within `cleared_radius_m` of `cleared_center` are reported traversable (Sec. 4.5:
   /// the area around a prediction goal is temporarily cleared so the robot can approach it);
   /// pass a radius of 0 for none.
   void refresh(const Eigen::Vector2d& cleared_center = Eigen::Vector2d::Zero(),
                double cleared_radius_m = 0.0);
 
-  const TerrainLayers& layers() const { return layers_; }
+  /// Every layer of the last refresh(), I_model included: the first call after a refresh() that
+  /// changed the layers computes the information gain (InformationGainField::refresh). Like the
+  /// rest of the class, not to be called from two threads at once.
+  const TerrainLayers& layers() const;
+  /// The layers of the last refresh() without computing what is pending: `information_gain` is
+  /// either the complete field or empty (pending, or disabled). For callers that do not read it.
+  const TerrainLayers& layersWithoutInformationGain() const { return layers_; }
+  /// I_model (eq. 8) at cell `c`, as layers().information_gain holds it (0 outside the window
+  /// or with the information gain disabled); while the field is pending, one cell's ray tree.
+  float informationGainAt(CellIndex c) const;
   PredictionSummary predictionSummary() const;
   /// Entropies of every apparent-obstacle prediction (for Fig. 12).
   std::vector<float> predictionEntropies() const;
@@ -185,9 +197,12 @@ class TerrainModel {
   ElevationMap map_;
   HapticMap haptics_;
   ForcePredictor predictor_;
-  InformationGainField information_gain_;
+  // The information gain is filled in on first read (layers(), informationGainAt()): these
+  // three change in const methods.
+  mutable InformationGainField information_gain_;
   TrainingSet training_;  // eq. (11): which haptic cells train, with which descriptor and target
-  TerrainLayers layers_;
+  mutable TerrainLayers layers_;
+  mutable bool gain_pending_ = false;  // layers_.information_gain is empty, to be computed
   bool map_changed_ = true;
   bool haptics_changed_ = true;
   bool thresholds_changed_ = false;  // eq. (4) must be re-fused with new F_trav / I_thr

@@ -51,6 +51,11 @@ class GoalCommitment {
 bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& layers,
                       bool predictor_learned, bool bumper_alive, double min_information_gain,
                       double entropy_threshold_nat);
+/// The same with the goal's I_model given (TerrainModel::informationGainAt): `layers` need not
+/// hold the information gain.
+bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& layers,
+                      float goal_information_gain, bool predictor_learned, bool bumper_alive,
+                      double min_information_gain, double entropy_threshold_nat);
 
 /// A fresh path from `robot` to the kept `goal` on the strategy's layers (eq. 20-21): through
 /// traversable cells and the robot's own cell; for a probe goal also through the cells within

@@ -21,6 +21,9 @@ struct StrategyViewOptions {
   std::optional<Eigen::Vector2d> explore_center;
   /// false: no probing, and apparent obstacles without haptic truth are untraversable.
   bool bumper_alive = true;
+  /// false: information_gain is left empty and the terrain's pending field is not computed
+  /// (a path to a kept goal needs none of it).
+  bool information_gain = true;
 };
 
 /// The strategy's inputs at robot_xy and now_s:
