@@ -92,11 +92,8 @@ void MissionRecorder::exploredAreas(const Explorer& explorer, MissionResult& res
   const double cell_area = map.resolution() * map.resolution();
   std::vector<double> explored(world_.sections.size(), 0.0);
   map.forEachCell([&](CellIndex c, const ElevationCell&) {
-    const Eigen::Vector2d center = map.cellCenter(c);
-    const Eigen::Vector2d p_world =
-        (T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0)).head<2>();
-    const int s = world_.sectionAt(p_world);
-    if (s < 0 || world_.insideRigidFootprint(p_world)) return;
+    const int s = cellSection(map, c);
+    if (s < 0) return;
     explored[static_cast<std::size_t>(s)] += cell_area;
   });
   result.sections.clear();
@@ -116,6 +113,42 @@ void MissionRecorder::exploredAreas(const Explorer& explorer, MissionResult& res
   }
   result.explored_fraction =
       result.reachable_area_m2 > 0.0 ? result.explored_area_m2 / result.reachable_area_m2 : 0.0;
+}
+
+int MissionRecorder::cellSection(const ElevationMap& map, CellIndex c) const {
+  const Eigen::Vector2d cell0 = map.cellCenter(CellIndex{0, 0});
+  if (map.resolution() != cache_resolution_m_ || cell0 != cache_cell0_m_) {
+    section_cache_ = GridLayer<std::int16_t>();
+    cache_resolution_m_ = map.resolution();
+    cache_cell0_m_ = cell0;
+  }
+  if (!section_cache_.contains(c)) {
+    // Grow the window to hold c, with room for the map to grow further.
+    constexpr int kMargin = 64;
+    CellIndex lo{c.x - kMargin, c.y - kMargin};
+    CellIndex hi{c.x + kMargin, c.y + kMargin};
+    if (!section_cache_.empty()) {
+      const CellIndex o = section_cache_.origin();
+      lo = {std::min(lo.x, o.x), std::min(lo.y, o.y)};
+      hi = {std::max(hi.x, o.x + section_cache_.width() - 1),
+            std::max(hi.y, o.y + section_cache_.height() - 1)};
+    }
+    GridLayer<std::int16_t> grown(lo, hi.x - lo.x + 1, hi.y - lo.y + 1, 0);
+    for (std::size_t i = 0; i < section_cache_.size(); ++i) {
+      grown[section_cache_.cellAt(i)] = section_cache_.data()[i];
+    }
+    section_cache_ = std::move(grown);
+  }
+  std::int16_t& cached = section_cache_[c];
+  if (cached == 0) {
+    const Eigen::Vector2d center = map.cellCenter(c);
+    const Eigen::Vector2d p_world =
+        (T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0)).head<2>();
+    const int s = world_.sectionAt(p_world);
+    const int section = s < 0 || world_.insideRigidFootprint(p_world) ? -1 : s;
+    cached = static_cast<std::int16_t>(section + 2);
+  }
+  return cached - 2;
 }
 
 MissionSample MissionRecorder::sample(const Explorer& explorer, double sim_time_s) const {

@@ -7,9 +7,11 @@
 
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/world/world_description.hpp"
 
@@ -153,6 +155,9 @@ class MissionRecorder {
 
  private:
   MissionSample sample(const Explorer& explorer, double sim_time_s) const;
+  /// The section of map cell `c` whose floor counts as explored (-1: none, or under a rigid
+  /// footprint), from a cache: the world is static, so each cell is classified once.
+  int cellSection(const ElevationMap& map, CellIndex c) const;
 
   world::WorldDescription world_;
   Eigen::Isometry3d T_world_map_;
@@ -160,6 +165,11 @@ class MissionRecorder {
   std::vector<double> section_reachable_m2_;
   std::vector<MissionSample> series_;
   double next_record_s_ = 0.0;
+  // cellSection()'s cache: section + 2 per cell (0 = not classified yet), over a window that
+  // grows with the map; valid for the map geometry (cell size, centre of cell 0) it was made for.
+  mutable GridLayer<std::int16_t> section_cache_;
+  mutable double cache_resolution_m_ = 0.0;
+  mutable Eigen::Vector2d cache_cell0_m_ = Eigen::Vector2d::Zero();
 };
 
 }  // namespace haptic_exploration::evaluation
