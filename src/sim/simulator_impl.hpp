@@ -57,6 +57,8 @@ constexpr int kGroupStatic = 1 << 0;
 constexpr int kGroupRobot = 1 << 1;
 constexpr int kGroupStalk = 1 << 2;
 constexpr int kGroupCloth = 1 << 3;
+// Hash buckets of the cloth's sparse SDF (a prime; see Simulator::Impl::build).
+constexpr int kSdfHashBuckets = 65537;
 
 inline btVector3 toBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 inline Eigen::Vector3d toEigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }

@@ -70,6 +70,12 @@ void Simulator::Impl::build() {
   info.water_offset = 0;
   info.water_normal = btVector3(0, 0, 0);
   // The sparse SDF's 0.25 m default voxel lets cloth nodes pass through the 1 cm bumper plate.
+  // At 1 cm a pushed curtain touches ~25k SDF cells in a mission; Bullet's default 2383 hash
+  // buckets then chain ~10 cells deep and every node query walks them. A cell's distances are
+  // a pure function of its shape and position, so the table size changes the cost of a query,
+  // never its result. Cells are kept (no garbage collection: rebuilding one costs 64 GJK
+  // queries) up to Bullet's clamp of 256k cells, where the SDF starts afresh.
+  info.m_sparsesdf.Initialize(detail::kSdfHashBuckets);
   info.m_sparsesdf.setDefaultVoxelsz(0.01);
   info.m_sparsesdf.Reset();
 
