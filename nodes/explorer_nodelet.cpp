@@ -423,14 +423,16 @@ class ExplorerNode {
     const ExplorerStatus& s = explorer_.status();
     if (s.has_goal) goal_pub_.publish(toPoseStampedMsg(s.goal_map, header));
     const ExplorationDecision& decision = explorer_.lastDecision();
-    candidates_pub_.publish(toCandidateMarkers(decision.candidates,
-                                               explorer_.terrain().layers().resolution_m,
-                                               toString(decision.reason), header));
+    candidates_pub_.publish(toCandidateMarkers(
+        decision.candidates, explorer_.terrain().layersWithoutInformationGain().resolution_m,
+        toString(decision.reason), header));
   }
 
   // Tiles are cut from the facade's dense layers; the publisher sends those that changed.
   void publishMap() {
-    const TerrainLayers& L = explorer_.terrain().layers();
+    // The tiles carry no information-gain layer: reading the layers without it spares the
+    // field's computation after every map change (the explorer computes it when it decides).
+    const TerrainLayers& L = explorer_.terrain().layersWithoutInformationGain();
     if (L.elevation.empty()) return;
     const int n = config_.tile_size;
     const CellIndex lo = L.elevation.origin();

@@ -8,6 +8,7 @@
 #                                  =build  build them, do not run them
 #                                  =off    neither (CATKIN_ENABLE_TESTING=OFF): the nodes only,
 #                                          what scripts/demo.sh needs
+#   HAPTIC_EXPLORATION_CATKIN_CMAKE_ARGS   more CMake arguments (scripts/catkin_sanitize.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/env.sh
@@ -28,7 +29,7 @@ cmake -S "$ws/src" -B "$ws/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_DEVEL_PREFIX="$ws/devel" \
   -DCATKIN_ENABLE_TESTING=$enable_testing -DHAPTIC_EXPLORATION_BUILD_BENCH=OFF \
   -DHAPTIC_EXPLORATION_BUILD_TESTS=OFF -DHAPTIC_EXPLORATION_BUILD_TOOLS=OFF \
-  -DHAPTIC_EXPLORATION_WERROR=${HAPTIC_EXPLORATION_WERROR:-ON}
+  -DHAPTIC_EXPLORATION_WERROR=${HAPTIC_EXPLORATION_WERROR:-ON} ${HAPTIC_EXPLORATION_CATKIN_CMAKE_ARGS:-}
 cmake --build "$ws/build" -j "$HAPTIC_EXPLORATION_JOBS"
 if [ "$tests" = run ]; then
   (cd "$ws/build" && ctest --output-on-failure --no-tests=ignore)
