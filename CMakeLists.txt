@@ -36,6 +36,7 @@ option(HAPTIC_EXPLORATION_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 option(HAPTIC_EXPLORATION_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HAPTIC_EXPLORATION_SANITIZE "Build everything with AddressSanitizer and UBSan" OFF)
 option(HAPTIC_EXPLORATION_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(HAPTIC_EXPLORATION_BUILD_FUZZERS "Build the libFuzzer harnesses of test/fuzz (clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HapticExplorationWarnings)
@@ -339,10 +340,19 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
                 test/tools/mission_runner_test.cpp
         LIBRARIES haptic_exploration_tools_common nlohmann_json::nlohmann_json)
     # The tool itself, for the exit-code tests (built before the tests that run it).
-    add_dependencies(test_tools haptic_exploration_mission)
+    add_dependencies(test_tools haptic_exploration_mission haptic_exploration_replay
+                     haptic_exploration_map_demo)
     target_compile_definitions(test_tools PRIVATE
-        HAPTIC_EXPLORATION_MISSION_TOOL="$<TARGET_FILE:haptic_exploration_mission>")
+        HAPTIC_EXPLORATION_MISSION_TOOL="$<TARGET_FILE:haptic_exploration_mission>"
+        HAPTIC_EXPLORATION_REPLAY_TOOL="$<TARGET_FILE:haptic_exploration_replay>"
+        HAPTIC_EXPLORATION_MAP_DEMO_TOOL="$<TARGET_FILE:haptic_exploration_map_demo>")
   endif()
+endif()
+
+# ---- fuzz harnesses: corpus replays with the unit tests, libFuzzer programs (test/fuzz) -------
+if((HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND))
+   OR HAPTIC_EXPLORATION_BUILD_FUZZERS)
+  add_subdirectory(test/fuzz)
 endif()
 
 # ---- benchmarks, each beside its anchor ----------------------------------------------------------
