@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,7 @@ int parseInt(const std::string& flag, const std::string& value, int min, int max
 
 Options parse(int argc, char** argv) {
   Options o;
+  std::set<std::string> given;  // an option given twice: which value did the caller mean?
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -70,6 +72,7 @@ Options parse(int argc, char** argv) {
     }
     if (a != "--out" && a != "--frames" && a != "--width" && a != "--height")
       usageError("unknown argument '" + a + "'");
+    if (!given.insert(a).second) usageError("option " + a + " given twice");
     if (i + 1 >= argc) usageError(a + " needs a value");
     const std::string v = argv[++i];
     if (a == "--out") o.out = v;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -60,12 +61,14 @@ int main(int argc, char** argv) {
   ReplayOptions options;
   double lengthscale = 0.0;
   try {
+    std::set<std::string> given;  // an option given twice: which value did the caller mean?
     for (int i = 1; i < argc; ++i) {
       const std::string flag = argv[i];
       if (flag == "--help" || flag == "-h") {
         std::cout << kUsage;
         return 0;
       }
+      if (!given.insert(flag).second) throw UsageError("option " + flag + " given twice");
       if (i + 1 >= argc) throw UsageError(flag + " needs a value (or is unknown)");
       const std::string value = argv[++i];
       if (flag == "--dataset") {

@@ -33,6 +33,13 @@ void checkTarget(double y, const char* what) {
   }
 }
 
+// %g keeps tiny and huge values readable (std::to_string prints 1e-200 as 0.000000).
+std::string formatValue(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 }  // namespace
 
 std::string GaussianProcessParams::validate() const {
@@ -47,6 +54,16 @@ std::string GaussianProcessParams::validate() const {
   if (!positiveFinite(lengthscale)) {
     return "GaussianProcessParams.lengthscale must be finite and > 0, got " +
            std::to_string(lengthscale);
+  }
+  // The kernel uses sigma_exp^2 and 1 / l_exp^2: an overflow there makes K NaN (0 * Inf on the
+  // diagonal) and the factorisation fail without saying why.
+  if (!std::isfinite(signal_stddev * signal_stddev)) {
+    return "GaussianProcessParams.signal_stddev = " + formatValue(signal_stddev) +
+           " is too large: signal_stddev^2 overflows";
+  }
+  if (!std::isfinite(1.0 / (lengthscale * lengthscale))) {
+    return "GaussianProcessParams.lengthscale = " + formatValue(lengthscale) +
+           " is too small: 1 / lengthscale^2 overflows";
   }
   return {};
 }
@@ -103,6 +120,15 @@ void GaussianProcess::kernelMatrix(const Eigen::Ref<const Eigen::MatrixXd>& A,
   out = (signal_var_ * (-inv_length2_ * out.array().sqrt()).exp()).matrix();
 }
 
+std::string GaussianProcess::conditioningHint() const {
+  // K + sigma_n^2 I has eigenvalues >= sigma_n^2 in exact arithmetic; it fails to factor when
+  // sigma_n^2 is below the rounding of the kernel's entries (~1e-16 sigma_exp^2 per sample).
+  return "GaussianProcessParams.noise_variance = " + formatValue(params_.noise_variance) +
+         " is too small against signal_stddev^2 = " + formatValue(signal_var_) +
+         " (lengthscale = " + formatValue(params_.lengthscale) +
+         "); a noise_variance far above 1e-16 signal_stddev^2 keeps it factorable";
+}
+
 void GaussianProcess::reserve(std::size_t n) {
   const auto cap = static_cast<std::size_t>(L_.rows());
   if (n <= cap) return;
@@ -149,9 +175,10 @@ void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) 
   if (k > 0) L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(l);
   const double pivot2 = signal_var_ + params_.noise_variance - l.squaredNorm();
   if (!(pivot2 > 0.0) || !std::isfinite(pivot2)) {
-    throw std::runtime_error("GaussianProcess: add: Cholesky extension failed (pivot^2 = " +
-                             std::to_string(pivot2) + " at sample " + std::to_string(n_) +
-                             "); K + sigma_n^2 I is not numerically positive definite");
+    throw std::runtime_error(
+        "GaussianProcess: add: Cholesky extension failed (pivot^2 = " + formatValue(pivot2) +
+        " at sample " + std::to_string(n_) +
+        "); K + sigma_n^2 I is not numerically positive definite: " + conditioningHint());
   }
   const double pivot = std::sqrt(pivot2);
   X_.row(k) = x.transpose();
@@ -207,7 +234,8 @@ void GaussianProcess::fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
   Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(K);
   if (llt.info() != Eigen::Success) {
     throw std::runtime_error("GaussianProcess: fit: LLT of K + sigma_n^2 I failed (" +
-                             std::to_string(k) + " samples); not numerically positive definite");
+                             std::to_string(k) +
+                             " samples); not numerically positive definite: " + conditioningHint());
   }
   n_ = 0;
   reserve(static_cast<std::size_t>(k));

@@ -47,6 +47,25 @@ class Reader {
     }
   }
 
+  /// Throws for a key given twice in one mapping, anywhere below `node`: yaml-cpp keeps one of
+  /// the two and drops the other without a word (which one did the author mean?).
+  void checkDuplicateKeys(const YAML::Node& node, const std::string& path) const {
+    if (node.IsMap()) {
+      std::set<std::string> seen;
+      for (const auto& kv : node) {
+        const std::string name = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+        if (!kv.first.IsScalar()) fail(kv.first, join(path, name), "a key must be a plain name");
+        if (!seen.insert(name).second) fail(kv.first, join(path, name), "duplicate key");
+        checkDuplicateKeys(kv.second, join(path, name));
+      }
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        checkDuplicateKeys(node[i],
+                           (path.empty() ? "<root>" : path) + "[" + std::to_string(i) + "]");
+      }
+    }
+  }
+
   YAML::Node required(const YAML::Node& map, const std::string& path,
                       const std::string& key) const {
     const YAML::Node child = map[key];
@@ -230,6 +249,20 @@ FloorPolygon readPolygon(const Reader& r, const YAML::Node& node, const std::str
     const Eigen::VectorXd v = r.vector(node[i], path + "[" + std::to_string(i) + "]", 2);
     poly.emplace_back(v[0], v[1]);
   }
+  // Shoelace area: a polygon whose points are collinear or repeated encloses no floor, so the
+  // section's explored fraction would divide by zero.
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[(i + 1) % poly.size()];
+    twice_area += a.x() * b.y() - b.x() * a.y();
+  }
+  if (!(std::abs(0.5 * twice_area) >= kMinSectionArea_m2)) {
+    r.fail(node, path,
+           "the polygon encloses no area (" + std::to_string(std::abs(0.5 * twice_area)) +
+               " m^2, at least " + std::to_string(kMinSectionArea_m2) +
+               " m^2, kMinSectionArea_m2)");
+  }
   return poly;
 }
 
@@ -252,6 +285,12 @@ Section readSection(const Reader& r, const YAML::Node& node, const std::string& 
       if (!(hi[0] > lo[0] && hi[1] > lo[1])) {
         r.fail(boxes[i]["max_m"], Reader::join(bpath, "max_m"), "must exceed min_m in x and y");
       }
+      const double area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+      if (!(area >= kMinSectionArea_m2)) {
+        r.fail(boxes[i]["max_m"], Reader::join(bpath, "max_m"),
+               "the box encloses no area (" + std::to_string(area) + " m^2, at least " +
+                   std::to_string(kMinSectionArea_m2) + " m^2, kMinSectionArea_m2)");
+      }
       s.polygons_m.push_back({{lo[0], lo[1]}, {hi[0], lo[1]}, {hi[0], hi[1]}, {lo[0], hi[1]}});
     }
   }
@@ -269,6 +308,7 @@ Section readSection(const Reader& r, const YAML::Node& node, const std::string& 
 WorldDescription parse(const YAML::Node& root, const std::string& source) {
   const Reader r(source);
   r.requireMap(root, "<root>");
+  r.checkDuplicateKeys(root, "");
   r.checkKeys(root, "", {"name", "ground", "robot_start", "objects", "sections"});
   WorldDescription w;
   if (root["name"]) w.name = r.text(root["name"], "name");

@@ -174,6 +174,50 @@ TEST(GaussianProcess, FailedFactorisationThrowsRuntimeError) {
   EXPECT_EQ(gp.size(), 1u);
 }
 
+TEST(GaussianProcess, NumericalFailuresNameTheParameterThatCausedThem) {
+  // The failed factorisation names noise_variance against signal_stddev^2.
+  GaussianProcessParams params;
+  params.noise_variance = 1e-300;
+  GaussianProcess gp(1, params);
+  gp.add(Eigen::VectorXd::Constant(1, 0.0), 1.0);
+  try {
+    gp.add(Eigen::VectorXd::Constant(1, 0.0), 1.0);
+    FAIL() << "a singular extension passed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("GaussianProcessParams.noise_variance = 1e-300 is too "
+                                         "small against signal_stddev^2 = 1"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    gp.fit(Eigen::MatrixXd::Zero(3, 1), Eigen::VectorXd::Ones(3));
+    FAIL() << "a singular fit passed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("noise_variance = 1e-300"), std::string::npos) << e.what();
+  }
+  // A length scale whose 1 / l^2 overflows would make the kernel's diagonal 0 * Inf = NaN: it is
+  // refused up front, naming it (1e-170 is positive and finite).
+  GaussianProcessParams tiny;
+  tiny.lengthscale = 1e-170;
+  EXPECT_EQ(tiny.validate(),
+            "GaussianProcessParams.lengthscale = 1e-170 is too small: 1 / lengthscale^2 "
+            "overflows");
+  EXPECT_THROW(GaussianProcess(1, tiny), std::invalid_argument);
+  GaussianProcessParams loud;
+  loud.signal_stddev = 1e200;
+  EXPECT_EQ(loud.validate(),
+            "GaussianProcessParams.signal_stddev = 1e+200 is too large: signal_stddev^2 "
+            "overflows");
+  // The smallest length scales that do not overflow still factor: K is then the identity.
+  GaussianProcessParams small;
+  small.lengthscale = 1e-150;
+  GaussianProcess sharp(1, small);
+  sharp.add(Eigen::VectorXd::Constant(1, 0.0), 1.0);
+  sharp.add(Eigen::VectorXd::Constant(1, 0.0), 3.0);
+  sharp.add(Eigen::VectorXd::Constant(1, 1e-3), 2.0);
+  EXPECT_EQ(sharp.size(), 3u);
+}
+
 TEST(GaussianProcess, BadArgumentsThrowInvalidArgumentNamingThem) {
   GaussianProcessParams bad;
   bad.lengthscale = 0.0;

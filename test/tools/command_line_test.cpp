@@ -152,9 +152,8 @@ struct ToolRun {
   std::string output;  // stdout and stderr
 };
 
-ToolRun runTool(const std::string& args) {
-  const std::string command =
-      std::string("'") + HAPTIC_EXPLORATION_MISSION_TOOL + "' " + args + " 2>&1";
+ToolRun runProgram(const std::string& program, const std::string& args) {
+  const std::string command = "'" + program + "' " + args + " 2>&1";
   ToolRun run;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return run;
@@ -165,6 +164,10 @@ ToolRun runTool(const std::string& args) {
   const int status = ::pclose(pipe);
   run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
+}
+
+ToolRun runTool(const std::string& args) {
+  return runProgram(HAPTIC_EXPLORATION_MISSION_TOOL, args);
 }
 
 // The installed tool as outside scripts call it: bad usage and a bad config exit 2, naming the
@@ -212,6 +215,30 @@ TEST(MissionTool, ExitCodesAndMessagesNameWhatIsWrong) {
   EXPECT_EQ(huge.status, 2) << huge.output;
   EXPECT_NE(huge.output.find("ground.size_m"), std::string::npos) << huge.output;
   EXPECT_NE(huge.output.find("kMaxGroundSize_m"), std::string::npos) << huge.output;
+}
+
+// An option given twice is refused by every tool (which of the two did the caller mean?),
+// before anything is read or run: exit 2 naming the option.
+TEST(Tools, RefuseAnOptionGivenTwice) {
+  const ToolRun mission = runTool("--seed 1 --out /tmp/he_unused --seed 2");
+  EXPECT_EQ(mission.status, 2) << mission.output;
+  EXPECT_NE(mission.output.find("option --seed given twice"), std::string::npos) << mission.output;
+  const ToolRun inline_value = runTool("--out=/tmp/he_unused --out /tmp/he_other");
+  EXPECT_EQ(inline_value.status, 2) << inline_value.output;
+  EXPECT_NE(inline_value.output.find("option --out given twice"), std::string::npos)
+      << inline_value.output;
+#ifdef HAPTIC_EXPLORATION_REPLAY_TOOL
+  const ToolRun replay = runProgram(HAPTIC_EXPLORATION_REPLAY_TOOL,
+                                    "--dataset /nonexistent.csv --sequence a,b --seed 1 --seed 2");
+  EXPECT_EQ(replay.status, 2) << replay.output;
+  EXPECT_NE(replay.output.find("option --seed given twice"), std::string::npos) << replay.output;
+#endif
+#ifdef HAPTIC_EXPLORATION_MAP_DEMO_TOOL
+  const ToolRun demo =
+      runProgram(HAPTIC_EXPLORATION_MAP_DEMO_TOOL, "--out /tmp/he_unused --frames 2 --frames 3");
+  EXPECT_EQ(demo.status, 2) << demo.output;
+  EXPECT_NE(demo.output.find("option --frames given twice"), std::string::npos) << demo.output;
+#endif
 }
 #endif
 

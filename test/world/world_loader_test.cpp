@@ -166,6 +166,49 @@ TEST(WorldLoader, ClothWithoutMassAndDuplicateNamesAreErrors) {
   EXPECT_NE(dup.find("line 4"), std::string::npos) << dup;
 }
 
+TEST(WorldLoader, DuplicateKeysAreRefusedNamingTheKeyAndTheFile) {
+  // yaml-cpp would keep one of the two silently; the loader names the second.
+  const std::string top = loadError(std::string(kMinimal) + "robot_start: {position_m: [1, 1]}\n");
+  EXPECT_EQ(top, "world file test.yaml: line 5: key 'robot_start': duplicate key");
+  const std::string nested = loadError(
+      "robot_start: {position_m: [0, 0]}\n"
+      "objects:\n"
+      "  - name: wall\n"
+      "    kind: rigid\n"
+      "    position_m: [1, 0, 0.5]\n"
+      "    size_m: [0.1, 2, 1]\n"
+      "    size_m: [0.2, 2, 1]\n"
+      "    color_rgb: [255, 255, 255]\n");
+  EXPECT_EQ(nested, "world file test.yaml: line 7: key 'objects[0].size_m': duplicate key");
+}
+
+TEST(WorldLoader, SectionPiecesWithoutAreaAreRefused) {
+  const std::string collinear =
+      loadError(std::string(kMinimal) +
+                "sections:\n  - {name: line, polygons: [[[0, 0], [1, 1], [2, 2]]]}\n");
+  EXPECT_NE(collinear.find("key 'sections[0].polygons[0]': the polygon encloses no area (0.000000 "
+                           "m^2, at least 0.000100 m^2, kMinSectionArea_m2)"),
+            std::string::npos)
+      << collinear;
+  const std::string repeated =
+      loadError(std::string(kMinimal) +
+                "sections:\n  - {name: dot, polygons: [[[1, 1], [1, 1], [1, 1], [1, 1]]]}\n");
+  EXPECT_NE(repeated.find("encloses no area"), std::string::npos) << repeated;
+  const std::string sliver =
+      loadError(std::string(kMinimal) +
+                "sections:\n  - {name: sliver, boxes: [{min_m: [0, 0], max_m: [2, 1.0e-9]}]}\n");
+  EXPECT_NE(sliver.find("key 'sections[0].boxes[0].max_m': the box encloses no area"),
+            std::string::npos)
+      << sliver;
+  // A clockwise 1 m^2 polygon and a 2 cm square box load.
+  EXPECT_EQ(loadError(std::string(kMinimal) +
+                      "sections:\n  - {name: cw, polygons: [[[0, 0], [0, 1], [1, 1], [1, 0]]]}\n"),
+            "");
+  EXPECT_EQ(loadError(std::string(kMinimal) +
+                      "sections:\n  - {name: cm, boxes: [{min_m: [0, 0], max_m: [0.02, 0.02]}]}\n"),
+            "");
+}
+
 TEST(WorldLoader, BareNameResolvesThroughEnvironmentAndMissingNameListsDirectories) {
   EXPECT_THROW(hw::resolveWorldPath("no_such_world"), std::runtime_error);
   try {

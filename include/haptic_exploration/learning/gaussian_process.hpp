@@ -113,6 +113,8 @@ class GaussianProcess {
 
  private:
   void reserve(std::size_t n);
+  /// The parameters a failed factorisation points to, for its message.
+  std::string conditioningHint() const;
   void updatePriorMean();
   void checkInput(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const;
 

@@ -46,6 +46,10 @@ constexpr std::size_t kMaxStalkBodies = 20000;
 constexpr double kMaxSectionsBoundingArea_m2 = 2500.0;
 /// Vertices of one section polygon (each cell test walks them all).
 constexpr std::size_t kMaxPolygonVertices = 1000;
+/// Smallest area of one section piece (box or polygon) [m^2], a 1 cm square: a piece of
+/// collinear or repeated points encloses no floor, and a section of such pieces has no
+/// reachable area to divide its explored area by. The world loader refuses smaller pieces.
+constexpr double kMinSectionArea_m2 = 1e-4;
 
 /// Checks `world` against the limits above, which the world loader applies to every file and
 /// the simulator to every WorldDescription it builds. Does not repeat the loader's own checks
