@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -190,8 +191,15 @@ BumperCalibration BumperCalibration::fromYaml(const std::string& yaml_text_or_pa
     throw std::invalid_argument(who + ": expected a map with key 'kind' (is '" +
                                 yaml_text_or_path.substr(0, 80) + "' an existing file?)");
   }
+  std::set<std::string> keys;
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) throw std::invalid_argument(who + ": a key must be a plain name");
+    const std::string key = kv.first.Scalar();
+    // yaml-cpp keeps one of two equal keys without a word: which table did the author mean?
+    if (!keys.insert(key).second) {
+      throw std::invalid_argument(who + ": duplicate key '" + key + "' (line " +
+                                  std::to_string(kv.first.Mark().line + 1) + ")");
+    }
     if (key != "kind" && key != "torques_Nm" && key != "forces_N") {
       throw std::invalid_argument(who + ": unknown key '" + key +
                                   "' (expected kind, torques_Nm, forces_N)");

@@ -52,7 +52,7 @@ void Simulator::Impl::sampleBumper() {
   // Where the stack fuses a reading: bumper_link at its preset angle, as robot_frames publishes
   // it (a push of 2 N deflects the plate by 2 mm).
   s.T_odom_bumper = T_odom_base_est * params.robot.T_base_bumper(0.0);
-  bumper_queue.push_back(s);
+  queueSample(bumper_queue, s);
 }
 
 void Simulator::Impl::sampleOdometry() {
@@ -69,7 +69,7 @@ void Simulator::Impl::sampleOdometry() {
   const Eigen::Vector3d v_world = toEigen(baseLinearVelocity());
   o.linear_velocity_base_mps = T_now.linear().transpose() * v_world;
   o.yaw_rate_rps = baseAngularVelocity().z();
-  odom_queue.push_back(o);
+  queueSample(odom_queue, o);
 }
 
 }  // namespace haptic_exploration::sim

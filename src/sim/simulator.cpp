@@ -240,16 +240,18 @@ void Simulator::advance(double duration_s) {
 double Simulator::time() const { return impl_->time(); }
 
 std::vector<BumperSample> Simulator::takeBumperSamples() {
-  std::vector<BumperSample> out;
-  out.swap(impl_->bumper_queue);
+  std::vector<BumperSample> out(impl_->bumper_queue.begin(), impl_->bumper_queue.end());
+  impl_->bumper_queue.clear();
   return out;
 }
 
 std::vector<OdometrySample> Simulator::takeOdometrySamples() {
-  std::vector<OdometrySample> out;
-  out.swap(impl_->odom_queue);
+  std::vector<OdometrySample> out(impl_->odom_queue.begin(), impl_->odom_queue.end());
+  impl_->odom_queue.clear();
   return out;
 }
+
+std::size_t Simulator::droppedSamples() const { return impl_->dropped_samples; }
 
 Eigen::Isometry3d Simulator::T_world_base() const { return impl_->worldBase(); }
 Eigen::Isometry3d Simulator::T_world_odom() const { return impl_->T_world_odom; }

@@ -40,6 +40,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <chrono>
+#include <deque>
 #include <memory>
 #include <random>
 #include <string>
@@ -143,8 +144,18 @@ struct Simulator::Impl {
   double servo_torque_Nm = 0.0;      // last reading (noise-free), > 0 pushed back
   double gait_phase = 0.0;
 
-  std::vector<BumperSample> bumper_queue;
-  std::vector<OdometrySample> odom_queue;
+  // Bounded to Simulator::kMaxQueuedSamples each (queueSample drops the oldest).
+  std::deque<BumperSample> bumper_queue;
+  std::deque<OdometrySample> odom_queue;
+  std::size_t dropped_samples = 0;
+  template <class T>
+  void queueSample(std::deque<T>& queue, const T& sample) {
+    if (queue.size() >= Simulator::kMaxQueuedSamples) {
+      queue.pop_front();
+      ++dropped_samples;
+    }
+    queue.push_back(sample);
+  }
   Eigen::Isometry3d T_world_odom = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_odom_base_est = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_world_base_at_last_odom = Eigen::Isometry3d::Identity();

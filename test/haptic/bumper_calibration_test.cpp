@@ -146,6 +146,17 @@ TEST(BumperCalibration, YamlSelectsKindAndRejectsUnknownKeys) {
   EXPECT_THROW(BumperCalibration::fromYaml("/no/such/calibration.yaml"), std::invalid_argument);
 }
 
+TEST(BumperCalibration, YamlRefusesADuplicateKeyNamingIt) {
+  try {
+    BumperCalibration::fromYaml(
+        "kind: spline\ntorques_Nm: [0, 1]\nforces_N: [0, 2]\nforces_N: [0, 3]\n");
+    FAIL() << "a duplicate key passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "BumperCalibration::fromYaml (YAML text): duplicate key 'forces_N' (line 4)");
+  }
+}
+
 TEST(BumperCalibration, YamlLoadsFromAFilePath) {
   const std::string path = ::testing::TempDir() + "bumper_calibration_test.yaml";
   {

@@ -157,6 +157,31 @@ TEST(HexapodSimulator, OdometryAt200HzMatchesGroundTruthWithoutDrift) {
   EXPECT_NEAR(odom.back().yaw_rate_rps, 0.3, 0.02);
 }
 
+// A caller that never takes a kind of sample (the headless mission reads the odometry pose from
+// T_odom_base()) must not make its queue grow without limit: each keeps the newest
+// kMaxQueuedSamples and counts what it drops.
+TEST(HexapodSimulator, SampleQueuesAreBoundedAndKeepTheNewest) {
+  hs::SimulatorParams params;
+  params.odometry_rate_Hz = 300.0;  // one sample a physics step, as the bumper
+  hs::Simulator sim(worldWith("  []\n"), params);
+  sim.advance(8.0);  // 2400 samples of each kind
+  constexpr std::size_t kMax = hs::Simulator::kMaxQueuedSamples;
+  EXPECT_EQ(sim.droppedSamples(), 2 * (2400 - kMax));
+  const auto odom = sim.takeOdometrySamples();
+  const auto bumper = sim.takeBumperSamples();
+  ASSERT_EQ(odom.size(), kMax);
+  ASSERT_EQ(bumper.size(), kMax);
+  EXPECT_NEAR(odom.back().stamp_s, sim.time(), 1e-9);
+  EXPECT_NEAR(odom.front().stamp_s, sim.time() - (kMax - 1) / 300.0, 1e-9);
+  EXPECT_NEAR(bumper.back().stamp_s, sim.time(), 1e-9);
+  EXPECT_TRUE(odom.back().T_odom_base.isApprox(sim.T_odom_base(), 1e-12));
+  // Taken queues start again from empty; nothing more is dropped below the bound.
+  sim.advance(1.0);
+  EXPECT_EQ(sim.takeOdometrySamples().size(), 300u);
+  EXPECT_EQ(sim.takeBumperSamples().size(), 300u);
+  EXPECT_EQ(sim.droppedSamples(), 2 * (2400 - kMax));
+}
+
 TEST(HexapodSimulator, OdometryScaleDriftStretchesTheTravelledDistance) {
   hs::SimulatorParams params;
   params.odom_scale_drift = 0.05;

@@ -104,6 +104,9 @@ evaluation::MissionResult MissionRunner::run(
       explorer_->addBumperForce(b.T_odom_bumper, force, b.stamp_s);
       ++bumper_readings;
     }
+    // The pose comes from T_odom_base(); the queued odometry samples (what the ROS sim node
+    // publishes) are not needed here.
+    simulator_->takeOdometrySamples();
     const Eigen::Isometry3d T_odom_base = simulator_->T_odom_base();
     if (now + 1e-9 >= next_frame_s) {
       next_frame_s += frame_period;

@@ -155,9 +155,16 @@ class Simulator {
   void advance(double duration_s);
   double time() const;  ///< sim time [s]
 
-  /// Samples queued since the last call, oldest first.
+  /// Samples queued since the last call, oldest first. Each queue keeps the newest
+  /// kMaxQueuedSamples: a caller that never takes one kind (the headless mission reads the
+  /// odometry pose from T_odom_base()) or falls far behind loses the oldest, counted by
+  /// droppedSamples(), instead of the queue growing by 34 kB a second of sim time.
   std::vector<BumperSample> takeBumperSamples();
   std::vector<OdometrySample> takeOdometrySamples();
+  /// 6.8 s of bumper samples at 300 Hz, 10 s of odometry at 200 Hz.
+  static constexpr std::size_t kMaxQueuedSamples = 2048;
+  /// Samples of both kinds dropped from full queues since construction.
+  std::size_t droppedSamples() const;
 
   Eigen::Isometry3d T_world_base() const;  ///< ground truth
   Eigen::Isometry3d T_world_odom() const;  ///< ground truth: the start pose of base_link
