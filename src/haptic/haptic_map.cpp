@@ -42,8 +42,17 @@ HapticMapParams checked(HapticMapParams p) {
 HapticMap::HapticMap(HapticMapParams params) : params_(checked(params)), fuser_(params.fuser) {}
 
 CellIndex HapticMap::cellAt(double x_m, double y_m) const {
-  return {static_cast<int>(std::floor(x_m / params_.cell_size_m)),
-          static_cast<int>(std::floor(y_m / params_.cell_size_m))};
+  const double fx = std::floor(x_m / params_.cell_size_m);
+  const double fy = std::floor(y_m / params_.cell_size_m);
+  // Checked before the cast: a double beyond int's range cast to int is undefined.
+  if (!(std::abs(fx) < kIndexLimit && std::abs(fy) < kIndexLimit)) {
+    std::ostringstream msg;
+    msg << "HapticMap: point (" << x_m << ", " << y_m << ") m is outside the representable cells"
+        << " (|index| < kIndexLimit = " << kIndexLimit << ", +-"
+        << kIndexLimit * params_.cell_size_m << " m)";
+    throw std::invalid_argument(msg.str());
+  }
+  return {static_cast<int>(fx), static_cast<int>(fy)};
 }
 
 std::vector<CellIndex> HapticMap::bumperCells(const Eigen::Isometry3d& T_map_bumper) const {
@@ -125,6 +134,12 @@ std::size_t HapticMap::addReading(const Eigen::Isometry3d& T_map_bumper, double 
 
 void HapticMap::addCellReading(CellIndex cell, double force_N, double stamp_s) {
   checkReading(force_N, stamp_s);
+  if (!(cell.x > -kIndexLimit && cell.x < kIndexLimit && cell.y > -kIndexLimit &&
+        cell.y < kIndexLimit)) {
+    throw std::invalid_argument("HapticMap: cell (" + std::to_string(cell.x) + ", " +
+                                std::to_string(cell.y) +
+                                ") is outside the representable cells (kIndexLimit)");
+  }
   fuseInto(cell, force_N, stamp_s);
 }
 
@@ -217,6 +232,10 @@ HapticMap HapticMap::load(std::istream& in, HapticMapParams params) {
       fail("measurements '" + measurements + "' must be an integer in [1, 2^32)");
     }
     cell.measurements = static_cast<std::uint32_t>(std::stoull(measurements));
+    if (!(c.x > -kIndexLimit && c.x < kIndexLimit && c.y > -kIndexLimit && c.y < kIndexLimit)) {
+      fail("cell (" + std::to_string(c.x) + ", " + std::to_string(c.y) +
+           ") is outside the representable cells (|index| < kIndexLimit = 2^20)");
+    }
     if (!(cell.force_N >= 0.0 && cell.force_N <= kMaxHapticForce_N) ||
         !(std::isfinite(cell.variance) && cell.variance > 0.0) ||
         !std::isfinite(cell.last_stamp_s)) {

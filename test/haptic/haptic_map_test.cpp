@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <sstream>
@@ -119,6 +120,31 @@ TEST(HapticMap, AForceBeyondTheFormatsRangeIsRefusedAtInput) {
   EXPECT_EQ(loaded.find({0, 0})->measurements, 3u);
 }
 
+// Found by test/fuzz/bumper_reading.cpp (corpus crash_far_pose.bin): a bumper pose 1e30 m away
+// (an odometry glitch) was cast to an int cell index, undefined behaviour.
+TEST(HapticMap, ReadingsBeyondTheRepresentableCellsAreRefused) {
+  HapticMap map;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(1e30, 0.0, 0.0);
+  try {
+    map.addReading(T, 1.0, 0.0);
+    FAIL() << "a reading 1e30 m away passed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("outside the representable cells"), std::string::npos)
+        << e.what();
+  }
+  // The last representable cells, 2^20 - 1 cells (52428.75 m at 5 cm) from the origin, are fine.
+  T.translation() = Eigen::Vector3d(-52428.7, 52428.0, 0.0);
+  const std::size_t accepted = map.addReading(T, 1.0, 0.0);
+  EXPECT_GT(accepted, 0u);
+  T.translation().x() = -52428.85;  // cell -2^20 - 1
+  EXPECT_THROW(map.addReading(T, 1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(map.addCellReading({HapticMap::kIndexLimit, 0}, 1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(map.addCellReading({0, std::numeric_limits<int>::min()}, 1.0, 0.0),
+               std::invalid_argument);
+  EXPECT_EQ(map.size(), accepted);  // only the accepted reading's cells
+}
+
 TEST(HapticMap, LoadRefusesNegativeCountsDuplicatesJunkAndOutOfRangeValues) {
   auto error = [](const std::string& text) {
     std::stringstream s(text);
@@ -148,6 +174,9 @@ TEST(HapticMap, LoadRefusesNegativeCountsDuplicatesJunkAndOutOfRangeValues) {
             std::string::npos);
   EXPECT_NE(error("haptic_map 1 0.05 1\n1 2 3.0 1e309 1 0.0\n").find("line 2"), std::string::npos);
   EXPECT_NE(error("haptic_map 1 0.05 3\n" + cell).find("line 3: missing"), std::string::npos);
+  EXPECT_NE(error("haptic_map 1 0.05 1\n1048576 2 3.0 0.01 1 0.0\n")
+                .find("line 2: cell (1048576, 2) is outside the representable cells"),
+            std::string::npos);
 }
 
 TEST(HapticMap, SaveLoadRoundTripsExactly) {

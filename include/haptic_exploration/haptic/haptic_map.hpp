@@ -56,24 +56,31 @@ struct HapticCell {
 
 class HapticMap {
  public:
+  /// Representable cells: |x|, |y| < kIndexLimit, as ElevationMap::kIndexLimit (at 0.05 m
+  /// cells, +-52 km). A reading beyond (an odometry glitch) is refused, not cast to int.
+  static constexpr int kIndexLimit = 1 << 20;
+
   /// @throw std::invalid_argument if params.validate() fails.
   explicit HapticMap(HapticMapParams params = {});
 
   /// Fuses one calibrated bumper reading (force_N, e.g. BumperCalibration::force) into every
   /// cell under the bumper's front edge; returns the number of cells updated. A reading without
   /// a pose cannot be placed: the caller must drop it. Costs ~1 us (7 cells at defaults).
-  /// @throw std::invalid_argument if the pose or stamp is not finite or force_N is NaN, negative
-  ///        or above kMaxHapticForce_N.
+  /// @throw std::invalid_argument if the pose or stamp is not finite, force_N is NaN, negative
+  ///        or above kMaxHapticForce_N, or the bumper's edge lies outside the representable
+  ///        cells (kIndexLimit).
   std::size_t addReading(const Eigen::Isometry3d& T_map_bumper, double force_N, double stamp_s);
 
   /// Fuses a reading into one cell (for replay/tests); same throws as addReading.
   void addCellReading(CellIndex cell, double force_N, double stamp_s);
 
   /// The cells under the front edge of a bumper at T_map_bumper, in order along +y.
-  /// @throw std::invalid_argument if the pose is not finite.
+  /// @throw std::invalid_argument if the pose is not finite or the edge lies outside the
+  ///        representable cells.
   std::vector<CellIndex> bumperCells(const Eigen::Isometry3d& T_map_bumper) const;
 
   /// The cell containing map point (x, y) [m].
+  /// @throw std::invalid_argument if the point is not finite or its cell not representable.
   CellIndex cellAt(double x_m, double y_m) const;
 
   /// The cell's haptic state, or nullptr if it was never touched.
