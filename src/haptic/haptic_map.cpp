@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <istream>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -186,6 +189,34 @@ void HapticMap::save(std::ostream& out) const {
     out << kv.first.x << ' ' << kv.first.y << ' ' << c.force_N << ' ' << c.variance << ' '
         << c.measurements << ' ' << c.last_stamp_s << '\n';
   }
+}
+
+HapticMap HapticMap::loadFile(const std::string& path, HapticMapParams params) {
+  auto fail = [&](const std::string& what) { throw std::invalid_argument(path + ": " + what); };
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) fail("is a directory, not a haptic file");
+  std::ifstream in(path);
+  if (!in) fail("cannot open");
+  if (in.peek() == std::ifstream::traits_type::eof()) fail("is empty");
+  std::optional<HapticMap> loaded;
+  try {
+    loaded.emplace(load(in, params));
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+  HapticMap& map = *loaded;
+  // load() stops after its cells (a terrain state goes on with its training set); a haptic file
+  // ends there, so anything else is a damaged or foreign file.
+  std::size_t line_no = map.size() + 1;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") != std::string::npos) {
+      fail("line " + std::to_string(line_no) + ": unexpected content after the " +
+           std::to_string(map.size()) + " cells: '" + line.substr(0, 80) + "'");
+    }
+  }
+  if (in.bad()) fail("read error");
+  return std::move(*loaded);
 }
 
 HapticMap HapticMap::load(std::istream& in, HapticMapParams params) {

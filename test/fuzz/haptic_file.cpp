@@ -1,6 +1,6 @@
-// Fuzzes HapticMap::load (the haptic fuser's ~load and the haptic half of a terrain state) with
-// arbitrary text. Malformed input must be refused with std::invalid_argument; a map that loads
-// must save and load again with the same cells.
+// Fuzzes HapticMap::load (the haptic half of a terrain state) and HapticMap::loadFile (a haptic
+// fuser's file) with arbitrary text. Malformed input must be refused with std::invalid_argument;
+// a map that loads must save and load again with the same cells.
 
 #include <cstdio>
 #include <cstdlib>
@@ -13,7 +13,14 @@
 using haptic_exploration::HapticMap;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  static const std::string path = haptic_exploration::fuzz::scratchPath("fuzz_haptic_file");
+  haptic_exploration::fuzz::writeFile(path, text);
+  try {
+    HapticMap::loadFile(path);
+  } catch (const std::invalid_argument&) {
+  }
+  std::istringstream in(text);
   HapticMap loaded;
   try {
     loaded = HapticMap::load(in);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <random>
 #include <set>
@@ -143,6 +145,39 @@ TEST(HapticMap, ReadingsBeyondTheRepresentableCellsAreRefused) {
   EXPECT_THROW(map.addCellReading({0, std::numeric_limits<int>::min()}, 1.0, 0.0),
                std::invalid_argument);
   EXPECT_EQ(map.size(), accepted);  // only the accepted reading's cells
+}
+
+TEST(HapticMap, LoadFileRefusesTrailingContentAndNamesThePath) {
+  const std::string path = ::testing::TempDir() + "haptic_map_test_load_file.txt";
+  auto write = [&](const std::string& text) { std::ofstream(path, std::ios::trunc) << text; };
+  auto error = [&]() {
+    try {
+      HapticMap::loadFile(path);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string two = "haptic_map 1 0.05 2\n1 2 3.0 0.01 1 0.0\n1 3 3.0 0.01 1 0.0\n";
+  write(two + "\n  \n");
+  EXPECT_EQ(error(), "no error");
+  EXPECT_EQ(HapticMap::loadFile(path).size(), 2u);
+  write(two + "1 4 3.0 0.01 1 0.0\n");  // a count one short: the third cell is junk
+  EXPECT_EQ(error(), path + ": line 4: unexpected content after the 2 cells: '1 4 3.0 0.01 1 0.0'");
+  write("haptic_map 1 0.05 -2\n");
+  EXPECT_EQ(error(), path +
+                         ": HapticMap::load: line 1: the cell count '-2' is not a non-negative "
+                         "integer");
+  write("");
+  EXPECT_EQ(error(), path + ": is empty");
+  std::remove(path.c_str());
+  EXPECT_EQ(error(), path + ": cannot open");
+  try {
+    HapticMap::loadFile(::testing::TempDir());
+    FAIL() << "a directory loaded";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
 }
 
 TEST(HapticMap, LoadRefusesNegativeCountsDuplicatesJunkAndOutOfRangeValues) {

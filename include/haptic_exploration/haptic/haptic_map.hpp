@@ -121,6 +121,11 @@ class HapticMap {
   /// finite and > 0, no measurement, stamp not finite).
   void save(std::ostream& out) const;
   static HapticMap load(std::istream& in, HapticMapParams params = {});
+  /// A haptic file as the haptic fuser's ~save writes it: load() of the whole file, which must
+  /// end after its cells (blank lines aside). @throw std::invalid_argument "<path>: <problem>"
+  /// for a missing or unreadable file, a directory, an empty file, anything load() refuses, or
+  /// content after the last cell.
+  static HapticMap loadFile(const std::string& path, HapticMapParams params = {});
 
   /// Changes F_trav of eq. (2) at run time; the fused cells stay. @throw std::invalid_argument
   /// naming the field (nothing changed) if it is negative or not finite.
