@@ -474,11 +474,18 @@ void TerrainModel::loadState(const std::string& path) {
   {
     if (!std::getline(in, line)) stateFail(haptic_path, "missing the training set header");
     std::istringstream header(line);
-    std::string magic;
+    std::string magic, count_text, junk;
     int version = 0, file_dim = 0;
-    if (!(header >> magic >> version >> file_dim >> count) || magic != "training" || version != 1) {
+    if (!(header >> magic >> version >> file_dim >> count_text) || (header >> junk) ||
+        magic != "training" || version != 1) {
       stateFail(haptic_path, "expected 'training 1 <descriptor_dim> <count>', got '" + line + "'");
     }
+    // Digits only: istream would read "-1" into a size_t as 2^64 - 1.
+    if (count_text.find_first_not_of("0123456789") != std::string::npos || count_text.size() > 18) {
+      stateFail(haptic_path,
+                "the training sample count '" + count_text + "' is not a non-negative integer");
+    }
+    count = std::stoull(count_text);
     if (file_dim != dim) {
       stateFail(haptic_path, "training descriptors have " + std::to_string(file_dim) +
                                  " entries, this predictor's descriptor has " +

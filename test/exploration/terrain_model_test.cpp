@@ -463,6 +463,15 @@ TEST(TerrainModel, BadStateFilesNameTheProblemAndKeepTheModel) {
   const std::string stray = text.substr(0, training_line) + "training 1 2 1\n999 999 1.0 0.5 0.5\n";
   EXPECT_NE(loadError(variant("state_stray.map", stray)).find("(999, 999) has no haptic cell"),
             std::string::npos);
+  const std::string negative = text.substr(0, training_line) + "training 1 2 -1\n";
+  EXPECT_NE(loadError(variant("state_negative.map", negative))
+                .find("the training sample count '-1' is not a non-negative integer"),
+            std::string::npos)
+      << loadError(variant("state_negative.map", negative));
+  const std::string header_junk = text.substr(0, training_line) + "training 1 2 0 extra\n";
+  EXPECT_NE(loadError(variant("state_header_junk.map", header_junk))
+                .find("expected 'training 1 <descriptor_dim> <count>'"),
+            std::string::npos);
   const std::string wrong_dim = text.substr(0, training_line) + "training 1 8 0\n";
   EXPECT_NE(loadError(variant("state_dim.map", wrong_dim)).find("descriptors have 8 entries"),
             std::string::npos);
