@@ -169,7 +169,7 @@ TEST(WorldLoader, ClothWithoutMassAndDuplicateNamesAreErrors) {
 TEST(WorldLoader, DuplicateKeysAreRefusedNamingTheKeyAndTheFile) {
   // yaml-cpp would keep one of the two silently; the loader names the second.
   const std::string top = loadError(std::string(kMinimal) + "robot_start: {position_m: [1, 1]}\n");
-  EXPECT_EQ(top, "world file test.yaml: line 5: key 'robot_start': duplicate key");
+  EXPECT_EQ(top, "world file test.yaml: line 4: key 'robot_start': duplicate key");
   const std::string nested = loadError(
       "robot_start: {position_m: [0, 0]}\n"
       "objects:\n"
