@@ -22,11 +22,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::FuzzInput input(data, size);
   HapticMap haptic;
   for (int reading = 0; reading < 64 && input.remaining() > 0; ++reading) {
+    // One take a statement: the evaluation order of function arguments is unspecified.
+    double pose[4];
+    for (double& v : pose) v = input.take<float>();
     Eigen::Isometry3d T_map_bumper = Eigen::Isometry3d::Identity();
-    T_map_bumper.translation() =
-        Eigen::Vector3d(input.take<float>(), input.take<float>(), input.take<float>());
-    T_map_bumper.linear() =
-        Eigen::AngleAxisd(input.take<float>(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T_map_bumper.translation() = Eigen::Vector3d(pose[0], pose[1], pose[2]);
+    T_map_bumper.linear() = Eigen::AngleAxisd(pose[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
     const double effort = input.take<float>();
     const double stamp_s = input.take<double>();
     try {

@@ -47,11 +47,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       return 0;
     }
   }
+  // One take a statement: the evaluation order of function arguments is unspecified.
+  double pose[7];
+  for (double& v : pose) v = input.take<float>();
   Eigen::Isometry3d T_map_sensor = Eigen::Isometry3d::Identity();
-  T_map_sensor.translation() =
-      Eigen::Vector3d(input.take<float>(), input.take<float>(), input.take<float>());
-  Eigen::Quaterniond q(input.take<float>(), input.take<float>(), input.take<float>(),
-                       input.take<float>());
+  T_map_sensor.translation() = Eigen::Vector3d(pose[0], pose[1], pose[2]);
+  Eigen::Quaterniond q(pose[3], pose[4], pose[5], pose[6]);
   if (q.norm() > 1e-6) T_map_sensor.linear() = q.normalized().toRotationMatrix();
   const double stamp_s = input.take<double>();
 

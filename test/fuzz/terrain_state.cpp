@@ -27,7 +27,10 @@ TerrainModelParams modelParams() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   haptic_exploration::fuzz::FuzzInput input(data, size);
-  const auto map_bytes = std::min<std::size_t>(input.take<std::uint32_t>(), input.remaining());
+  // One take a statement: the evaluation order of function arguments is unspecified (GCC and
+  // clang differ), and the corpus must mean the same input to both.
+  const std::size_t declared = input.take<std::uint32_t>();
+  const std::size_t map_bytes = std::min(declared, input.remaining());
   const std::string rest = input.rest();
   static const std::string path = haptic_exploration::fuzz::scratchPath("fuzz_state", ".map");
   static const std::string again = haptic_exploration::fuzz::scratchPath("fuzz_state", ".again");
