@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -232,9 +231,8 @@ class HapticFuserNode {
 
   bool onLoad(LoadFile::Request& req, LoadFile::Response& res) {
     return replyWith(res, [&] {
-      std::ifstream in(req.path);
-      if (!in) throw std::runtime_error("cannot read " + req.path);
-      haptic_ = HapticMap::load(in, config_.haptic);  // haptic_ is untouched if this throws
+      // Names the path; refuses a directory, an empty file or content after the last cell.
+      haptic_ = HapticMap::loadFile(req.path, config_.haptic);  // untouched if this throws
       tiles_.requestFull();
       return std::to_string(haptic_.size()) + " cells read from " + req.path;
     });

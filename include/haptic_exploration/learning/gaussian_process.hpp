@@ -119,6 +119,8 @@ class GaussianProcess {
   void reserve(std::size_t n);
 
  private:
+  /// The parameters a failed factorisation points to, for its message.
+  std::string conditioningHint() const;
   void updatePriorMean();
   void checkInput(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const;
 
