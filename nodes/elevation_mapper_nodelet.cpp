@@ -68,8 +68,7 @@ class ElevationMapperNode {
     prediction_sub_ = subscribeGuarded(nh_, "force_learner/prediction_updates", 10, guard_,
                                        &ElevationMapperNode::onPrediction, this);
     camera_ = std::make_unique<CameraInput>(
-        nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size,
-        nodeName(pnh_),
+        nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size, name_,
         [this](const CameraFrame& f) { guard_.run("camera frame", [&] { onCameraFrame(f); }); });
     save_srv_ = pnh_.advertiseService("save_map", &ElevationMapperNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load_map", &ElevationMapperNode::onLoad, this);

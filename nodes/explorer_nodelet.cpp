@@ -73,8 +73,7 @@ class ExplorerNode {
         force_diagnostic_("bumper force", config_.diagnostics.min_bumper_rate_Hz,
                           config_.diagnostics.max_stamp_age_s, config_.diagnostics.max_future_s),
         reconfigure_(pnh_) {
-    if (!config_.autostart) explorer_.pause();
-    if (config_.replay) explorer_.setPassive(true);
+    applyStartMode();
     startDiagnostics();
     cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
     status_pub_ = pnh_.advertise<MissionStatus>("status", 10);
@@ -83,8 +82,7 @@ class ExplorerNode {
     candidates_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("candidates", 1, true);
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
     camera_ = std::make_unique<CameraInput>(
-        nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size,
-        nodeName(pnh_),
+        nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size, name_,
         [this](const CameraFrame& f) { guard_.run("camera frame", [&] { onCameraFrame(f); }); });
     force_sub_.subscribe(nh_, "bumper/force", 100);
     force_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>>(
@@ -245,6 +243,12 @@ class ExplorerNode {
     }
   }
 
+  // A new facade waits for ~start unless autostart; a replay's never drives.
+  void applyStartMode() {
+    if (!config_.autostart) explorer_.pause();
+    if (config_.replay) explorer_.setPassive(true);
+  }
+
   void start() { explorer_.resume(); }
   void pause() { explorer_.pause(); }
   void stop() {
@@ -259,8 +263,7 @@ class ExplorerNode {
   void reset() {
     explorer_ = haptic_exploration::Explorer(
         withLearning(config_));  // thresholds changed at run time apply here
-    if (!config_.autostart) explorer_.pause();
-    if (config_.replay) explorer_.setPassive(true);
+    applyStartMode();
     tiles_.reset();
     view_.clear();
     start_stamp_ = ros::Time();

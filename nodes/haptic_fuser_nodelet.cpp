@@ -129,14 +129,14 @@ class HapticFuserNode {
                          kMaxEffortOverCalibration, calibration_.maxTorqueNm());
       return;
     }
-    const std::optional<double> force = forceOf(*msg);
-    if (!force) return;
+    // A torque pulling the plate forward is no push: the force is then 0.
+    const double force = calibration_.force(std::max(0.0, effort));
     geometry_msgs::WrenchStamped wrench;
     wrench.header.stamp = msg->header.stamp;
     wrench.header.frame_id = config_.robot.bumper_frame;
-    wrench.wrench.force.x = *force;  // the force needed to push on, along the bumper's x
+    wrench.wrench.force.x = force;  // the force needed to push on, along the bumper's x
     force_pub_.publish(wrench);
-    if (*force >= config_.min_contact_force_N) pending_.push_back({msg->header.stamp, *force});
+    if (force >= config_.min_contact_force_N) pending_.push_back({msg->header.stamp, force});
     fusePending();
   }
 
@@ -158,15 +158,6 @@ class HapticFuserNode {
       }
       pending_.pop_front();
     }
-  }
-
-  std::optional<double> forceOf(const sensor_msgs::JointState& msg) {
-    const auto it = std::find(msg.name.begin(), msg.name.end(), config_.robot.bumper_joint);
-    if (it == msg.name.end()) return std::nullopt;
-    const auto i = static_cast<std::size_t>(it - msg.name.begin());
-    if (i >= msg.effort.size() || !std::isfinite(msg.effort[i])) return std::nullopt;
-    // A torque pulling the plate forward is no push: the force is then 0.
-    return calibration_.force(std::max(0.0, msg.effort[i]));
   }
 
   void publishUpdate() {

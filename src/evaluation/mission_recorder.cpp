@@ -75,9 +75,7 @@ MissionRecorder::MissionRecorder(world::WorldDescription world,
 }
 
 MissionRecorder MissionRecorder::withoutGroundTruth(MissionRecorderParams params) {
-  world::WorldDescription none;
-  none.name = "";
-  MissionRecorder recorder(std::move(none), Eigen::Isometry3d::Identity(), params);
+  MissionRecorder recorder(world::WorldDescription{}, Eigen::Isometry3d::Identity(), params);
   recorder.ground_truth_ = false;
   return recorder;
 }

@@ -316,6 +316,10 @@ void Explorer::loadState(const std::string& path) {
   status_.has_goal = false;
   if (status_.state == ExplorerState::kFinished) status_.state = ExplorerState::kRunning;
   terrain_.refresh();
+  updateModelCounts();
+}
+
+void Explorer::updateModelCounts() {
   status_.observed_area_m2 = terrain_.observedAreaM2();
   status_.haptic_cells = terrain_.haptics().size();
   status_.training_samples = terrain_.predictor().trainingSize();
@@ -443,9 +447,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     if (now_s - last_passive_refresh_s_ >= params_.replan_period_s) {
       last_passive_refresh_s_ = now_s;
       terrain_.refresh();
-      status_.observed_area_m2 = terrain_.observedAreaM2();
-      status_.haptic_cells = terrain_.haptics().size();
-      status_.training_samples = terrain_.predictor().trainingSize();
+      updateModelCounts();
     }
     has_force_ = false;
     return {};
@@ -542,9 +544,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
       decide(robot_xy, now_s);
     }
   }
-  status_.observed_area_m2 = terrain_.observedAreaM2();
-  status_.haptic_cells = terrain_.haptics().size();
-  status_.training_samples = terrain_.predictor().trainingSize();
+  updateModelCounts();
   if (status_.state != ExplorerState::kRunning) return {};
 
   if (reflex_active) return reflex.command;

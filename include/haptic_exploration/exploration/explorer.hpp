@@ -256,6 +256,8 @@ class Explorer {
   void startLookAround(double now_s, bool at_goal);
   bool replanToGoal(const Eigen::Vector2d& robot_xy, double now_s);
   void restartMission();
+  /// The status' observed area, haptic cells and training samples from the terrain model.
+  void updateModelCounts();
   void holdTimers(double held_s);
   VelocityCommand driveToOperatorGoal(const Eigen::Vector3d& pose, bool replan, double now_s);
   void endOperatorGoal(const std::string& why);
