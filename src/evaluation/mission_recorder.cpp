@@ -174,6 +174,7 @@ MissionSample MissionRecorder::sample(const Explorer& explorer, double sim_time_
   s.reflex = status.looking_around ? "look_around" : toString(status.reflex);
   s.detail = status.detail;
   s.haptic_readings = status.haptic_readings;
+  s.path_length_m = status.path_length_m;
   s.predictions = explorer.terrain().predictionSummary();
   s.entropy_histogram.assign(kEntropyBins, 0.0);
   for (float e : explorer.terrain().predictionEntropies()) {
@@ -184,6 +185,10 @@ MissionSample MissionRecorder::sample(const Explorer& explorer, double sim_time_
   MissionResult areas;
   exploredAreas(explorer, areas);
   s.explored_area_m2 = areas.explored_area_m2;
+  s.section_explored_m2.reserve(areas.sections.size());
+  for (const SectionResult& section : areas.sections) {
+    s.section_explored_m2.push_back(section.explored_area_m2);
+  }
   return s;
 }
 
@@ -211,6 +216,7 @@ MissionResult MissionRecorder::finish(const Explorer& explorer, double sim_time_
   result.haptic_cells = status.haptic_cells;
   result.samplings = status.samplings;
   result.decisions = status.decisions;
+  result.path_length_m = status.path_length_m;
   result.finished_detail = explorer.lastDecision().detail;
   const UnresolvedObstacles unresolved = unresolvedObstacles(explorer);
   result.unresolved_obstacle_cells = unresolved.cells;

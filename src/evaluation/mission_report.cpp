@@ -105,6 +105,7 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   report["haptic_cells"] = result.haptic_cells;
   report["samplings"] = result.samplings;
   report["decisions"] = result.decisions;
+  report["path_length_m"] = result.path_length_m;
   report["camera_frames"] = result.camera_frames;
   report["bumper_readings"] = result.bumper_readings;
   report["sim_time_s"] = result.sim_time_s;
@@ -143,6 +144,8 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
                       {"reason", s.reason},
                       {"reflex", s.reflex},
                       {"haptic_readings", s.haptic_readings},
+                      {"path_length_m", s.path_length_m},
+                      {"section_explored_m2", s.section_explored_m2},
                       {"predictions", summaryJson(s.predictions)}});
   }
   report["series"] = series;

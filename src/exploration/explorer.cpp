@@ -484,6 +484,8 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   status_.reflex = reflex.mode;
 
   const bool reflex_active = reflex.override_velocity;
+  if (started_) status_.path_length_m += (robot_xy - last_xy_).norm();
+  last_xy_ = robot_xy;
   if (!started_) {
     started_ = true;
     start_xy_ = robot_xy;

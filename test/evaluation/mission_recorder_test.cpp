@@ -112,6 +112,31 @@ TEST(MissionRecorder, AnEmptyMapExploresNothingOfTheWorldsReachableFloor) {
   EXPECT_EQ(r.explored_fraction, 0.0);
 }
 
+// Each sample splits its explored floor by section (coverage vs time per section) and carries
+// the explorer's path length.
+TEST(MissionRecorder, SamplesSplitTheExploredFloorBySectionAndCarryThePathLength) {
+  MissionRecorder recorder = arenaRecorder();
+  ExplorerParams p = sceneParams(ExplorationMode::kProposed);
+  p.min_information_gain = 0.0;
+  Explorer explorer(p);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  explorer.update(at(0.5, 0.0), 0.0);
+  explorer.update(at(0.5, 0.25), 0.5);
+  const MissionSample* s = recorder.record(explorer, 1.0);
+  ASSERT_NE(s, nullptr);
+  ASSERT_EQ(s->section_explored_m2.size(), recorder.world().sections.size());
+  double sum = 0.0;
+  for (double a : s->section_explored_m2) sum += a;
+  EXPECT_GT(s->explored_area_m2, 0.0);
+  EXPECT_NEAR(sum, s->explored_area_m2, 1e-9);
+  EXPECT_DOUBLE_EQ(s->path_length_m, 0.25);
+  const MissionResult r = recorder.finish(explorer, 1.5, "max_sim_time", 0.1);
+  EXPECT_DOUBLE_EQ(r.path_length_m, 0.25);
+  for (std::size_t i = 0; i < r.sections.size(); ++i) {
+    EXPECT_NEAR(r.series.back().section_explored_m2[i], r.sections[i].explored_area_m2, 1e-9);
+  }
+}
+
 TEST(MissionRecorder, StartPoseIsTheWorldsRobotStart) {
   const world::WorldDescription world = world::loadWorld("arena_indoor");
   const Eigen::Isometry3d T = MissionRecorder::startPose(world);

@@ -151,6 +151,26 @@ TEST(Explorer, DeadCameraStandsStillUntilCloudsComeBack) {
   EXPECT_TRUE(moves(explorer.update(at(0.5, 0.0), 3.0)));
 }
 
+// Path length sums the planar steps between running updates: 0.5 -> (3.5, 4) is a 3-4-5 step
+// (5 m), then 1 m back along x; a paused update and a step up in z add nothing.
+TEST(Explorer, PathLengthSumsThePlanarStepsWhileRunning) {
+  Explorer explorer(quietParams());
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorAndWall(kWood), 0.0);
+  explorer.update(at(0.5, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(explorer.status().path_length_m, 0.0);
+  explorer.update(at(3.5, 4.0), 0.1);
+  EXPECT_DOUBLE_EQ(explorer.status().path_length_m, 5.0);
+  Eigen::Isometry3d raised = at(2.5, 4.0);
+  raised.translation().z() = 0.3;
+  explorer.update(raised, 0.2);
+  EXPECT_DOUBLE_EQ(explorer.status().path_length_m, 6.0);
+  explorer.pause();
+  explorer.update(at(2.5, 4.0), 0.3);
+  EXPECT_DOUBLE_EQ(explorer.status().path_length_m, 6.0);
+  explorer.reset();
+  EXPECT_DOUBLE_EQ(explorer.status().path_length_m, 0.0);
+}
+
 // A camera outage longer than the progress timeout: the robot stood still on command, so its
 // goal is not blacklisted for it when the camera is back; standing still afterwards still is.
 TEST(Explorer, ACameraOutageDoesNotCountAgainstTheGoal) {

@@ -20,7 +20,8 @@ import rostest
 # has the same schema plus "driver".
 TOOL_KEYS = {"world", "mode", "seed", "explored_fraction", "explored_area_m2", "reachable_area_m2",
              "sections_explored", "sections", "haptic_samples", "haptic_cells", "samplings",
-             "decisions", "camera_frames", "bumper_readings", "sim_time_s", "wall_time_s",
+             "decisions", "path_length_m", "camera_frames", "bumper_readings", "sim_time_s",
+             "wall_time_s",
              "real_time_factor", "finished_reason", "final_predictions", "series"}
 FIGURES = ["traversability.png", "color_features.png", "elevation.png", "haptic_force.png",
            "predicted_force.png", "prediction_entropy.png", "information_gain.png",

@@ -26,6 +26,10 @@ struct MissionSample {
   std::string reflex;
   std::string detail;  ///< the latest decision's explanation
   std::size_t haptic_readings = 0;
+  double path_length_m = 0.0;  ///< ExplorerStatus::path_length_m
+  /// Explored floor per ground-truth section [m^2], in the world's section order (empty
+  /// without ground truth): coverage vs time per section.
+  std::vector<double> section_explored_m2;
   PredictionSummary predictions;
   std::vector<double> entropy_histogram;  ///< counts per bin over [kEntropyMin, kEntropyMax]
 };
@@ -87,6 +91,7 @@ struct MissionResult {
   std::size_t haptic_cells = 0;
   std::size_t samplings = 0;  ///< sampling reflexes triggered
   std::size_t decisions = 0;
+  double path_length_m = 0.0;  ///< distance the base travelled (ExplorerStatus::path_length_m)
   std::size_t camera_frames = 0;
   std::size_t bumper_readings = 0;
   std::vector<MissionSample> series;

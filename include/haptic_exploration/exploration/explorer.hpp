@@ -162,10 +162,13 @@ struct ExplorerStatus {
   std::size_t training_samples = 0;  ///< GP training set size
   std::size_t decisions = 0;         ///< goal decisions taken
   std::size_t samplings = 0;         ///< times the sampling reflex triggered
-  bool looking_around = false;       ///< turning on the spot at a reached goal
-  bool operator_goal = false;        ///< driving to goTo()'s goal, not exploring
-  bool camera_alive = true;          ///< see SensorHealth
-  bool bumper_alive = true;          ///< see SensorHealth
+  /// Distance the base travelled in the plane while the mission ran [m]: the sum of the steps
+  /// between consecutive update() positions (the Explore-Bench path length).
+  double path_length_m = 0.0;
+  bool looking_around = false;  ///< turning on the spot at a reached goal
+  bool operator_goal = false;   ///< driving to goTo()'s goal, not exploring
+  bool camera_alive = true;     ///< see SensorHealth
+  bool bumper_alive = true;     ///< see SensorHealth
   double last_update_s = 0.0;
 };
 
@@ -281,6 +284,7 @@ class Explorer {
   bool passive_ = false;
   double last_passive_refresh_s_ = -1e18;
   Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();  // robot position when started_ was set
+  Eigen::Vector2d last_xy_ = Eigen::Vector2d::Zero();   // previous running update()'s position
   bool redecide_ = false;  // thresholds or sensor health changed: choose the goal afresh
   bool has_clock_ = false;
   double last_now_s_ = 0.0;
