@@ -63,6 +63,11 @@ void Simulator::Impl::build() {
     dynamics = std::move(world_rigid);
   }
   dynamics->setGravity(btVector3(0, 0, -kGravity));
+  // Bullet recomputes every object's AABB each step by default. Here only active objects move:
+  // static ones are never teleported and sleeping stalks hold still until a contact wakes them,
+  // so their AABBs stay valid. Outdoors the sleeping stalk segments are most of the world's
+  // bodies and their AABB refresh a quarter of a mission's CPU time.
+  dynamics->setForceUpdateAllAabbs(false);
   btSoftBodyWorldInfo& info = softInfo();
   info.m_gravity = btVector3(0, 0, -kGravity);
   info.air_density = 1.2;
