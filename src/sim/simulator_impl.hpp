@@ -92,7 +92,12 @@ struct Cloth {
 
 /// One stalk of a patch (stalks.cpp).
 struct Stalk {
-  std::vector<btRigidBody*> segments;  // root first
+  std::vector<btRigidBody*> segments;      // root first
+  std::vector<btTypedConstraint*> joints;  // joints[i] holds segments[i] to what is below it
+  Eigen::Vector2d root_xy = Eigen::Vector2d::Zero();  // [m] in the world
+  // Out of the dynamics world (Simulator::Impl::updateStalkDormancy): at rest and far from
+  // the robot.
+  bool dormant = false;
   double segment_length_m = 0.0;
   double diameter_m = 0.0;
   Rgb8 color;
@@ -212,6 +217,9 @@ struct Simulator::Impl {
   // ---- cloth.cpp
   void buildCloth(const world::WorldObject& o);
   void updateClothSleep();
+  // stalks.cpp: takes stalks at rest far from the robot out of the dynamics world and puts them
+  // back before the robot can reach them.
+  void updateStalkDormancy();
   void appendCloths(std::vector<ColoredMesh>& out) const;
 
   // ---- stalks.cpp

@@ -28,6 +28,11 @@ namespace {
 
 constexpr double kStalkSegmentMass_kg = 0.003;
 constexpr double kStalkSpringDamping = 0.0005;  // [N m s/rad]
+// Robot centre to a stalk's root [m]: within the first the stalk is simulated, beyond the second
+// a stalk at rest leaves the dynamics world (the cloth's distances: the plate reaches 0.45 m
+// ahead of the centre, and the robot moves < 1 cm between two checks).
+constexpr double kStalkWakeDistance_m = 0.7;
+constexpr double kStalkDormantDistance_m = 1.0;
 
 }  // namespace
 
@@ -63,6 +68,7 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
       stalk.diameter_m = o.stalk_diameter_m;
       stalk.color = colour_index == 0 ? o.color : o.extra_colors[colour_index - 1];
       const Eigen::Vector3d root = T * Eigen::Vector3d(lx, ly, 0.0);
+      stalk.root_xy = root.head<2>();
       btRigidBody* below = ground;
       btVector3 joint_in_below = toBt(root) - ground->getWorldTransform().getOrigin();
       for (int s = 0; s < o.stalk_segments; ++s) {
@@ -95,6 +101,7 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
           joint->setEquilibriumPoint(axis, 0.0);
         }
         dynamics->addConstraint(joint.get(), true);
+        stalk.joints.push_back(joint.get());
         constraints.push_back(std::move(joint));
         // At rest until the robot touches them (Bullet wakes them on contact).
         seg->setActivationState(ISLAND_SLEEPING);
@@ -103,6 +110,34 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
         joint_in_below = btVector3(0, 0, 0.5 * seg_len);
       }
       stalks.push_back(std::move(stalk));
+    }
+  }
+}
+
+void Simulator::Impl::updateStalkDormancy() {
+  // Bullet integrates, damps and sorts into islands every rigid body of its world each step,
+  // sleeping or not; outdoors the stalk segments are nearly all of them. A stalk the robot
+  // cannot reach and that Bullet found at rest (every segment asleep) holds still, so taking it
+  // out of the world changes nothing until the robot comes near, when it goes back as it was.
+  const Eigen::Vector2d robot = toEigen(baseTransform().getOrigin()).head<2>();
+  for (Stalk& s : stalks) {
+    const double d2 = (s.root_xy - robot).squaredNorm();
+    if (s.dormant && d2 < kStalkWakeDistance_m * kStalkWakeDistance_m) {
+      for (std::size_t i = 0; i < s.segments.size(); ++i) {
+        dynamics->addRigidBody(s.segments[i], kGroupStalk, kGroupRobot);
+        dynamics->addConstraint(s.joints[i], true);
+      }
+      s.dormant = false;
+    } else if (!s.dormant && d2 > kStalkDormantDistance_m * kStalkDormantDistance_m) {
+      const bool at_rest = std::all_of(s.segments.begin(), s.segments.end(), [](btRigidBody* b) {
+        return b->getActivationState() == ISLAND_SLEEPING;
+      });
+      if (!at_rest) continue;
+      for (std::size_t i = s.segments.size(); i-- > 0;) {
+        dynamics->removeConstraint(s.joints[i]);
+        dynamics->removeRigidBody(s.segments[i]);
+      }
+      s.dormant = true;
     }
   }
 }
