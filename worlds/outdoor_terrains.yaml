@@ -4,6 +4,9 @@
 # with hay ~2.5 N, tree trunk ~13.9 N, rocks ~12.3 N). The grass patches are compliant stalks
 # calibrated to push_force_N; the trunk and the rocks are rigid, and their push_force_N is what
 # the bumper reads when the robot's traction limit (about 13.7 N) is reached against them.
+# A white board fence, 1 m high (above the camera, so the ground beyond is never seen), closes
+# the 8 x 8 m meadow: what the robot can see and reach bounds the exploration, as the arena's
+# walls do indoors.
 # Format: see the header of arena_indoor.yaml.
 name: outdoor_terrains
 ground: {size_m: 20.0, color_rgb: [105, 90, 60]}
@@ -22,6 +25,14 @@ objects:
      color_rgb: [120, 120, 115], push_force_N: 12.3}
   - {name: rock_2, kind: rigid, position_m: [1.1, -2.9, 0.12], yaw_deg: -10, size_m: [0.4, 0.4, 0.24],
      color_rgb: [135, 132, 125], push_force_N: 12.3}
+  - {name: fence_north, kind: rigid, position_m: [0.0, 4.05, 0.5], size_m: [8.2, 0.1, 1.0],
+     color_rgb: &boards [215, 215, 205]}
+  - {name: fence_south, kind: rigid, position_m: [0.0, -4.05, 0.5], size_m: [8.2, 0.1, 1.0],
+     color_rgb: *boards}
+  - {name: fence_east, kind: rigid, position_m: [4.05, 0.0, 0.5], size_m: [0.1, 8.0, 1.0],
+     color_rgb: *boards}
+  - {name: fence_west, kind: rigid, position_m: [-4.05, 0.0, 0.5], size_m: [0.1, 8.0, 1.0],
+     color_rgb: *boards}
 
 sections:
   - {name: meadow, boxes: [{min_m: [-4.0, -4.0], max_m: [4.0, 4.0]}]}

@@ -43,8 +43,8 @@ TEST(MissionRunner, AShortMissionMapsTheStartRoomAndWritesTheReport) {
   EXPECT_TRUE(named("curtain_room_exit"));
   EXPECT_FALSE(named("room_wall_west"));
   EXPECT_FALSE(named("divider_north"));
-  // Exploration is bounded by the sections' farthest corner from the start (13.04 m here).
-  EXPECT_NEAR(runner.explorer().params().max_explore_distance_m, std::hypot(13.0, 1.0), 1e-9);
+  // Exploration is bounded by what the robot can see and reach, not by the sections.
+  EXPECT_EQ(runner.explorer().params().max_explore_distance_m, 0.0);
 
   // Per process: several checkouts may run their tests at once.
   const std::string out =

@@ -59,19 +59,6 @@ MissionRunner::MissionRunner(MissionParams params)
   params_.simulator.seed = params_.seed;
   params_.explorer.mode = params_.mode;
   params_.explorer.terrain.learning_enabled = params_.mode == ExplorationMode::kProposed;
-  // The report measures the world's sections; in an open world (the outdoor meadow on a 20 m
-  // ground) exploring beyond them would never end, so goals stay within reach of them.
-  if (params_.explorer.max_explore_distance_m == 0.0 && !world_.sections.empty()) {
-    double farthest = 0.0;
-    for (const world::Section& section : world_.sections) {
-      for (const world::FloorPolygon& polygon : section.polygons_m) {
-        for (const Eigen::Vector2d& corner : polygon) {
-          farthest = std::max(farthest, (corner - world_.robot_start_position_m).norm());
-        }
-      }
-    }
-    params_.explorer.max_explore_distance_m = farthest;
-  }
   simulator_ = std::make_unique<sim::Simulator>(world_, params_.simulator);
   explorer_ = std::make_unique<Explorer>(params_.explorer);
   evaluation::MissionRecorderParams recorder;
