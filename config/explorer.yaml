@@ -89,6 +89,8 @@ explorer:
     sampling_duration_s: 2.0
     backoff_duration_s: 8.0
     push_speed_mps: 0.05
+    push_stall_timeout_s: 20.0
+    push_stall_distance_m: 0.1
     sampling_speed_mps: 0.05
     backoff_speed_mps: 0.05
   follower:

@@ -464,9 +464,12 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     held_since_s_ = -1.0;
   }
   const Eigen::Vector2d robot_xy = T_map_base.translation().head<2>();
+  if (started_) status_.path_length_m += (robot_xy - last_xy_).norm();
+  last_xy_ = robot_xy;
 
   ReflexInputs reflex_in;
   reflex_in.now_s = now_s;
+  reflex_in.travelled_m = status_.path_length_m;
   reflex_in.bumper_force_N = has_force_ && health_.bumper_alive
                                  ? latest_force_N_
                                  : std::numeric_limits<double>::quiet_NaN();
@@ -481,11 +484,11 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   const ReflexMode before = reflexes_.mode();
   const ReflexOutput reflex = reflexes_.update(reflex_in);
   if (reflex.mode == ReflexMode::kSampling && before != ReflexMode::kSampling) ++status_.samplings;
+  // A stalled push leads nowhere: the goal behind it is given up like an unreachable one.
+  if (reflex.push_stalled && decision_.hasGoal()) strategy_.reportFailure(decision_.goal, now_s);
   status_.reflex = reflex.mode;
 
   const bool reflex_active = reflex.override_velocity;
-  if (started_) status_.path_length_m += (robot_xy - last_xy_).norm();
-  last_xy_ = robot_xy;
   if (!started_) {
     started_ = true;
     start_xy_ = robot_xy;

@@ -24,6 +24,12 @@ std::string ReflexParams::validate() const {
   }
   if (!nonNegativeFinite(backoff_duration_s)) return "ReflexParams.backoff_duration_s must be >= 0";
   if (!nonNegativeFinite(push_speed_mps)) return "ReflexParams.push_speed_mps must be >= 0";
+  if (!(std::isfinite(push_stall_timeout_s) && push_stall_timeout_s > 0.0)) {
+    return "ReflexParams.push_stall_timeout_s must be finite and > 0";
+  }
+  if (!nonNegativeFinite(push_stall_distance_m)) {
+    return "ReflexParams.push_stall_distance_m must be finite and >= 0";
+  }
   if (!nonNegativeFinite(sampling_speed_mps)) return "ReflexParams.sampling_speed_mps must be >= 0";
   if (!nonNegativeFinite(backoff_speed_mps)) return "ReflexParams.backoff_speed_mps must be >= 0";
   return {};
@@ -75,12 +81,14 @@ void Reflexes::reset() {
   mode_ = ReflexMode::kFollowPath;
   has_time_ = false;
   last_now_s_ = mode_since_s_ = last_near_s_ = 0.0;
+  stall_check_s_ = stall_check_travelled_m_ = 0.0;
 }
 
 void Reflexes::holdTimers(double held_s) {
   if (!(held_s > 0.0) || !std::isfinite(held_s)) return;
   mode_since_s_ += held_s;
   last_near_s_ += held_s;
+  stall_check_s_ += held_s;
 }
 
 ReflexOutput Reflexes::output(bool replan) const {
@@ -124,6 +132,7 @@ ReflexOutput Reflexes::update(const ReflexInputs& in) {
   const bool near = in.obstacle_distance_m <= params_.obstacle_approach_distance_m;
   const bool pushed_hard = in.bumper_force_N > params_.traversable_force_N;
   bool replan = clock_reset;
+  bool stalled = false;
 
   switch (mode_) {
     case ReflexMode::kFollowPath:
@@ -131,7 +140,22 @@ ReflexOutput Reflexes::update(const ReflexInputs& in) {
       if (pushed_hard) {  // reflex 2 pre-empts reflex 1
         mode_ = ReflexMode::kSampling;
         mode_since_s_ = now;
+      } else if (mode_ == ReflexMode::kPushThrough && std::isfinite(in.travelled_m) &&
+                 now - stall_check_s_ >= params_.push_stall_timeout_s) {
+        stalled = in.travelled_m - stall_check_travelled_m_ < params_.push_stall_distance_m;
+        stall_check_s_ = now;
+        stall_check_travelled_m_ = in.travelled_m;
+        if (stalled) {
+          mode_ = ReflexMode::kBackingOff;
+          mode_since_s_ = now;
+        } else if (near) {
+          last_near_s_ = now;
+        }
       } else if (near) {
+        if (mode_ == ReflexMode::kFollowPath) {
+          stall_check_s_ = now;
+          stall_check_travelled_m_ = std::isfinite(in.travelled_m) ? in.travelled_m : 0.0;
+        }
         mode_ = ReflexMode::kPushThrough;
         last_near_s_ = now;
       } else if (mode_ == ReflexMode::kPushThrough &&
@@ -155,6 +179,7 @@ ReflexOutput Reflexes::update(const ReflexInputs& in) {
   }
   ReflexOutput out = output(replan);
   out.clock_reset = clock_reset;
+  out.push_stalled = stalled;
   return out;
 }
 

@@ -61,6 +61,43 @@ TEST(Reflexes, ForceAboveFtravSamplesTwoSecondsThenBacksOffEight) {
   EXPECT_TRUE(done.request_replan);
 }
 
+ReflexOutput stepTravelled(Reflexes& r, double t, double distance, double travelled_m) {
+  ReflexInputs in;
+  in.now_s = t;
+  in.obstacle_distance_m = distance;
+  in.bumper_force_N = 0.5;  // in contact, below F_trav
+  in.travelled_m = travelled_m;
+  return r.update(in);
+}
+
+// A push that moves the robot less than 0.1 m in 20 s (no force above F_trav: the body stalled
+// beside the plate) backs off as after sampling and says so once; a push that moves goes on.
+TEST(Reflexes, APushWithoutHeadwayForTwentySecondsBacksOffAndReportsTheStall) {
+  Reflexes r;
+  EXPECT_EQ(stepTravelled(r, 0.0, 0.2, 5.0).mode, ReflexMode::kPushThrough);
+  for (double t = 1.0; t < 20.0; t += 1.0) {
+    const ReflexOutput o = stepTravelled(r, t, 0.1, 5.0 + 0.004 * t);
+    EXPECT_EQ(o.mode, ReflexMode::kPushThrough) << t;
+    EXPECT_FALSE(o.push_stalled) << t;
+  }
+  const ReflexOutput stall = stepTravelled(r, 20.0, 0.1, 5.08);  // 0.08 m in 20 s
+  EXPECT_EQ(stall.mode, ReflexMode::kBackingOff);
+  EXPECT_TRUE(stall.push_stalled);
+  EXPECT_LT(stall.command.vx_mps, 0.0);
+  EXPECT_FALSE(stepTravelled(r, 20.1, 0.1, 5.08).push_stalled);  // one-shot
+  EXPECT_EQ(stepTravelled(r, 28.0, 0.1, 5.5).mode, ReflexMode::kFollowPath);
+
+  Reflexes moving;  // 0.05 m/s: 1 m per 20 s, no stall in 60 s
+  for (double t = 0.0; t <= 60.0; t += 1.0) {
+    const ReflexOutput o = stepTravelled(moving, t, 0.1, 0.05 * t);
+    EXPECT_EQ(o.mode, ReflexMode::kPushThrough) << t;
+  }
+  Reflexes unknown;  // no odometry: no stall check (the Section 5.1 reflex alone)
+  for (double t = 0.0; t <= 60.0; t += 1.0) {
+    EXPECT_EQ(step(unknown, t, 0.1, 0.5).mode, ReflexMode::kPushThrough) << t;
+  }
+}
+
 TEST(Reflexes, AHoldResumesTheBackOffWhereItStopped) {
   Reflexes r;
   step(r, 0.0, 0.1, 3.0);                                      // sampling from t = 0
@@ -122,6 +159,12 @@ TEST(ReflexParams, ValidationNamesTheField) {
   p = ReflexParams{};
   p.backoff_duration_s = -1.0;
   EXPECT_NE(p.validate().find("backoff_duration_s"), std::string::npos);
+  p = ReflexParams{};
+  p.push_stall_timeout_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(p.validate().find("push_stall_timeout_s"), std::string::npos);
+  p = ReflexParams{};
+  p.push_stall_distance_m = -0.1;
+  EXPECT_NE(p.validate().find("push_stall_distance_m"), std::string::npos);
 }
 
 TEST(Reflexes, RaisingFtravAtRunTimeMovesTheSamplingTrigger) {

@@ -5,6 +5,9 @@
 //     10 s after leaving the obstacle's vicinity;
 //  2. when the bumper force exceeds F_trav = 2 N, sample the obstacle for 2 s (the readings go to
 //     the haptic model), then walk backwards for 8 s to clear it, then replan.
+// A push that makes no headway without the bumper reading F_trav (the body stalled on something
+// below or beside the plate: a low rock, a corner) backs off as after sampling and reports the
+// stall, so the explorer gives up that goal instead of pushing forever.
 
 #include <cstdint>
 #include <limits>
@@ -31,6 +34,10 @@ struct ReflexParams {
   double backoff_duration_s = 8.0;
   /// Forward speed while pushing through [m/s].
   double push_speed_mps = 0.05;
+  /// A push that moved the robot less than push_stall_distance_m in push_stall_timeout_s has
+  /// stalled [s, m]: at push_speed_mps a free push covers 1 m in 20 s.
+  double push_stall_timeout_s = 20.0;
+  double push_stall_distance_m = 0.1;
   /// Forward speed while sampling [m/s]: keeps the bumper loaded, so a reading is not an
   /// outlier of the bumper swinging back.
   double sampling_speed_mps = 0.05;
@@ -50,6 +57,8 @@ void visitFields(V& v, ReflexParams& p) {
   v("sampling_duration_s", p.sampling_duration_s);
   v("backoff_duration_s", p.backoff_duration_s);
   v("push_speed_mps", p.push_speed_mps);
+  v("push_stall_timeout_s", p.push_stall_timeout_s);
+  v("push_stall_distance_m", p.push_stall_distance_m);
   v("sampling_speed_mps", p.sampling_speed_mps);
   v("backoff_speed_mps", p.backoff_speed_mps);
 }
@@ -66,6 +75,9 @@ struct ReflexInputs {
   double obstacle_distance_m = std::numeric_limits<double>::infinity();
   /// Calibrated bumper force [N]; NaN when there is no reading this step.
   double bumper_force_N = 0.0;
+  /// Distance the robot has travelled so far (any origin, non-decreasing) [m], for the stall
+  /// check of a push; NaN: unknown, no stall check.
+  double travelled_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ReflexOutput {
@@ -79,6 +91,8 @@ struct ReflexOutput {
   bool request_replan = false;
   /// The clock went backwards (e.g. a simulation reset): the state machine was reset.
   bool clock_reset = false;
+  /// One-shot: a push just stalled (see ReflexParams::push_stall_timeout_s); backing off now.
+  bool push_stalled = false;
 };
 
 /// ReflexInputs::obstacle_distance_m for a planned path: the Euclidean distance [m] from the
@@ -117,6 +131,9 @@ class Reflexes {
   double last_now_s_ = 0.0;
   double mode_since_s_ = 0.0;  // entry time of sampling / backing off
   double last_near_s_ = 0.0;   // last time within the obstacle vicinity while pushing
+  // Stall check of a push: travelled_m and the time at the start of the current window.
+  double stall_check_s_ = 0.0;
+  double stall_check_travelled_m_ = 0.0;
 };
 
 }  // namespace haptic_exploration
