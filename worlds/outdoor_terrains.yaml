@@ -1,9 +1,14 @@
 # Outdoor terrains of Section 5.3 (Fig. 14, Table 5): patches of sparse grass, dense grass with
 # hay, a tree trunk and rocks on a meadow, each with its colours and the force the robot needs to
 # push through it (Table 5's ground truth as the design target: sparse grass ~1.1 N, dense grass
-# with hay ~2.5 N, tree trunk ~13.9 N, rocks ~12.3 N). The grass patches are compliant stalks
-# calibrated to push_force_N; the trunk and the rocks are rigid, and their push_force_N is what
-# the bumper reads when the robot's traction limit (about 13.7 N) is reached against them.
+# with hay ~2.5 N, tree trunk ~13.9 N, rocks ~12.3 N). The grass patches are compliant stalks:
+# each stalk_segments segments of stalk_diameter_m on angular springs (root and joints), roots
+# stalk_spacing_m apart on a jittered grid, size_m z tall; the simulator sets the spring
+# stiffness from push_force_N so that the bumper reads it while the push reflex walks into the
+# patch at its 0.05 m/s (src/sim/stalks.hpp, test/sim/outdoor_push_test.cpp): the stalks bend
+# elastically about their roots under the plate's bottom edge and slip under it, so the robot
+# walks through. The trunk and the rocks are rigid and stall the robot; their push_force_N is
+# what the bumper reads when the robot's traction limit (about 13.7 N) is reached against them.
 # Format: see the header of arena_indoor.yaml.
 name: outdoor_terrains
 ground: {size_m: 20.0, color_rgb: [105, 90, 60]}

@@ -31,7 +31,10 @@
 //   large box as the ground (a btStaticPlaneShape breaks the cloth contacts).
 // - Stalks: each stalk is a chain of capsule segments joined to the ground and to each other by
 //   6-DoF spring constraints (angular springs about the horizontal axes), colliding only with the
-//   robot. Their stiffness is set from the patch's push_force_N (see stalkRootStiffness()).
+//   bumper plate: the plate sweeps the trunk's path and the legs step over the grass it has bent.
+//   (A stalk springing back up behind the plate would otherwise wedge into the 3 cm gap between
+//   plate and trunk and jam the hinge.) Their stiffness is set from the patch's push_force_N
+//   (see stalkRootStiffness()).
 
 #include <BulletDynamics/Featherstone/btMultiBodySliderConstraint.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
@@ -58,6 +61,8 @@ constexpr int kGroupStatic = 1 << 0;
 constexpr int kGroupRobot = 1 << 1;
 constexpr int kGroupStalk = 1 << 2;
 constexpr int kGroupCloth = 1 << 3;
+// The bumper plate is also in kGroupRobot; the stalks collide with it alone (stalks.cpp).
+constexpr int kGroupBumper = 1 << 4;
 // Hash buckets of the cloth's sparse SDF (a prime; see Simulator::Impl::build).
 constexpr int kSdfHashBuckets = 65537;
 

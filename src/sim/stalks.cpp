@@ -13,7 +13,7 @@
 namespace haptic_exploration::sim {
 
 using detail::kDegToRad;
-using detail::kGroupRobot;
+using detail::kGroupBumper;
 using detail::kGroupStalk;
 using detail::kPlateSize;
 using detail::kStalkForceFactor;
@@ -70,7 +70,7 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
         auto shape = std::make_unique<btCapsuleShapeZ>(radius, std::max(0.0, seg_len - 2 * radius));
         btRigidBody* seg =
             addBody(std::move(shape), kStalkSegmentMass_kg,
-                    planarPose(centre.x(), centre.y(), centre.z(), 0.0), kGroupStalk, kGroupRobot);
+                    planarPose(centre.x(), centre.y(), centre.z(), 0.0), kGroupStalk, kGroupBumper);
         // Stalks stand by their own stiffness; gravity would only turn them into inverted
         // pendulums and couple the calibration to their mass.
         seg->setFlags(seg->getFlags() | BT_DISABLE_WORLD_GRAVITY);

@@ -15,6 +15,7 @@ namespace haptic_exploration::sim {
 using detail::kDegToRad;
 using detail::kGravity;
 using detail::kGroundFriction;
+using detail::kGroupBumper;
 using detail::kGroupCloth;
 using detail::kGroupRobot;
 using detail::kGroupStalk;
@@ -164,7 +165,7 @@ void Simulator::Impl::buildRobot() {
 void Simulator::Impl::buildPlate(const Eigen::Isometry3d& T_world_base, int robot_mask) {
   const Eigen::Isometry3d T_base_plate = nominalBasePlate();
   plate = addBody(std::make_unique<btBoxShape>(toBt(0.5 * kPlateSize)), kPlateMass_kg,
-                  T_world_base * T_base_plate, kGroupRobot, robot_mask);
+                  T_world_base * T_base_plate, kGroupRobot | kGroupBumper, robot_mask);
   plate->setFriction(0.2);
   plate->setActivationState(DISABLE_DEACTIVATION);
 
