@@ -64,6 +64,9 @@ void Simulator::Impl::build() {
     dynamics = std::move(world_rigid);
   }
   dynamics->setGravity(btVector3(0, 0, -kGravity));
+  // Bounding boxes of the active bodies only: the ground and rigid objects never move, and a
+  // sleeping stalk or cloth does not move until it is woken (hundreds of stalks in a meadow).
+  dynamics->setForceUpdateAllAabbs(false);
   btSoftBodyWorldInfo& info = softInfo();
   info.m_gravity = btVector3(0, 0, -kGravity);
   info.air_density = 1.2;
