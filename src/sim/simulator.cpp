@@ -143,7 +143,10 @@ void Simulator::Impl::applyBaseForce(const btVector3& f) {
 }
 
 void Simulator::Impl::step() {
-  if ((step_index & 7) == 0) updateClothSleep();
+  if ((step_index & 7) == 0) {
+    updateClothSleep();
+    updateStalkParking();
+  }
   applyControl();
   dynamics->stepSimulation(static_cast<btScalar>(dt()), 0, static_cast<btScalar>(dt()));
   ++step_index;

@@ -34,7 +34,9 @@
 //   bumper plate: the plate sweeps the trunk's path and the legs step over the grass it has bent.
 //   (A stalk springing back up behind the plate would otherwise wedge into the 3 cm gap between
 //   plate and trunk and jam the hinge.) Their stiffness is set from the patch's push_force_N
-//   (see stalkRootStiffness()).
+//   (see stalkRootStiffness()). A stalk asleep and more than 0.9 m from the robot is taken out
+//   of the Bullet world (Bullet integrates sleeping bodies every step) until it comes within
+//   0.7 m, out of the plate's reach.
 
 #include <BulletDynamics/Featherstone/btMultiBodySliderConstraint.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
@@ -97,10 +99,13 @@ struct Cloth {
 
 /// One stalk of a patch (stalks.cpp).
 struct Stalk {
-  std::vector<btRigidBody*> segments;  // root first
+  std::vector<btRigidBody*> segments;      // root first
+  std::vector<btTypedConstraint*> joints;  // joints[i] holds segments[i] to what is below it
+  Eigen::Vector2d root_xy = Eigen::Vector2d::Zero();  // [m, world]
   double segment_length_m = 0.0;
   double diameter_m = 0.0;
   Rgb8 color;
+  bool parked = false;  // asleep and far from the robot: out of the Bullet world
 };
 
 }  // namespace detail
@@ -221,6 +226,9 @@ struct Simulator::Impl {
 
   // ---- stalks.cpp
   void buildStalks(const world::WorldObject& o);
+  /// Takes sleeping stalks far from the robot out of the Bullet world and puts them back when it
+  /// comes near (Bullet integrates and sorts sleeping bodies and joints every step).
+  void updateStalkParking();
   void appendStalks(std::vector<ColoredMesh>& out) const;
 
   // ---- sensor_models.cpp

@@ -28,6 +28,11 @@ namespace {
 
 constexpr double kStalkSegmentMass_kg = 0.003;
 constexpr double kStalkSpringDamping = 0.0005;  // [N m s/rad]
+// Robot centre to a stalk's root [m]. The plate's far corner is 0.25 m from the centre and the
+// check runs every 8 steps (27 ms, 8 mm at the 0.3 m/s top speed): a stalk is back in the world
+// long before the plate can reach it.
+constexpr double kStalkWakeDistance_m = 0.7;
+constexpr double kStalkParkDistance_m = 0.9;
 
 }  // namespace
 
@@ -63,6 +68,7 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
       stalk.diameter_m = o.stalk_diameter_m;
       stalk.color = colour_index == 0 ? o.color : o.extra_colors[colour_index - 1];
       const Eigen::Vector3d root = T * Eigen::Vector3d(lx, ly, 0.0);
+      stalk.root_xy = root.head<2>();
       btRigidBody* below = ground;
       btVector3 joint_in_below = toBt(root) - ground->getWorldTransform().getOrigin();
       for (int s = 0; s < o.stalk_segments; ++s) {
@@ -95,6 +101,7 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
           joint->setEquilibriumPoint(axis, 0.0);
         }
         dynamics->addConstraint(joint.get(), true);
+        stalk.joints.push_back(joint.get());
         constraints.push_back(std::move(joint));
         // At rest until the robot touches them (Bullet wakes them on contact).
         seg->setActivationState(ISLAND_SLEEPING);
@@ -103,6 +110,30 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
         joint_in_below = btVector3(0, 0, 0.5 * seg_len);
       }
       stalks.push_back(std::move(stalk));
+    }
+  }
+}
+
+void Simulator::Impl::updateStalkParking() {
+  const Eigen::Vector2d robot = toEigen(baseTransform().getOrigin()).head<2>();
+  for (Stalk& stalk : stalks) {
+    const double distance = (stalk.root_xy - robot).norm();
+    if (stalk.parked && distance < kStalkWakeDistance_m) {
+      for (btRigidBody* seg : stalk.segments) {
+        dynamics->addRigidBody(seg, kGroupStalk, kGroupBumper);
+        seg->setActivationState(ISLAND_SLEEPING);
+      }
+      for (btTypedConstraint* joint : stalk.joints) dynamics->addConstraint(joint, true);
+      stalk.parked = false;
+    } else if (!stalk.parked && distance > kStalkParkDistance_m) {
+      // Only a stalk Bullet has put to sleep (at rest for 2 s) is parked: it is where its
+      // springs hold it, so leaving the world changes nothing until the robot returns.
+      const bool asleep = std::none_of(stalk.segments.begin(), stalk.segments.end(),
+                                       [](const btRigidBody* seg) { return seg->isActive(); });
+      if (!asleep) continue;
+      for (btTypedConstraint* joint : stalk.joints) dynamics->removeConstraint(joint);
+      for (btRigidBody* seg : stalk.segments) dynamics->removeRigidBody(seg);
+      stalk.parked = true;
     }
   }
 }
