@@ -5,9 +5,9 @@
 # each stalk_segments segments of stalk_diameter_m on angular springs (root and joints), roots
 # stalk_spacing_m apart on a jittered grid, size_m z tall; the simulator sets the spring
 # stiffness from push_force_N so that the bumper reads it while the push reflex walks into the
-# patch at its 0.05 m/s (src/sim/stalks.hpp, test/sim/outdoor_push_test.cpp): the stalks bend
-# elastically about their roots under the plate's bottom edge and slip under it, so the robot
-# walks through. The trunk and the rocks are rigid and stall the robot; their push_force_N is
+# patch at its 0.05 m/s, from any heading (src/sim/stalks.hpp, test/sim/outdoor_push_test.cpp;
+# calibrated with 0.01 m stalks, thinner ones read less): the stalks bend elastically about their
+# roots under the plate's bottom edge and slip under it, so the robot walks through. The trunk and the rocks are rigid and stall the robot; their push_force_N is
 # what the bumper reads when the robot's traction limit (about 13.7 N) is reached against them.
 # Format: see the header of arena_indoor.yaml.
 name: outdoor_terrains
@@ -16,7 +16,7 @@ robot_start: {position_m: [0.0, 0.0], yaw_deg: 0.0}
 
 objects:
   - {name: sparse_grass, kind: stalks, position_m: [2.0, 0.0, 0.0], size_m: [1.2, 1.4, 0.30],
-     color_rgb: [95, 160, 60], push_force_N: 1.1, stalk_spacing_m: 0.09, stalk_diameter_m: 0.008,
+     color_rgb: [95, 160, 60], push_force_N: 1.1, stalk_spacing_m: 0.09, stalk_diameter_m: 0.01,
      stalk_segments: 2}
   - {name: dense_grass_with_hay, kind: stalks, position_m: [0.0, 2.5, 0.0], size_m: [1.4, 1.2, 0.35],
      color_rgb: [70, 120, 40], extra_colors_rgb: [[200, 180, 100], [180, 160, 90]], push_force_N: 2.5,

@@ -92,8 +92,11 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
             std::make_unique<btGeneric6DofSpring2Constraint>(*below, *seg, frame_below, frame_seg);
         joint->setLinearLowerLimit(btVector3(0, 0, 0));
         joint->setLinearUpperLimit(btVector3(0, 0, 0));
-        joint->setAngularLowerLimit(btVector3(-1.4, -1.4, 0));
-        joint->setAngularUpperLimit(btVector3(1.4, 1.4, 0));
+        // Bending about x and y up to 80 deg; the twist about the stalk's own axis is free (lower
+        // above upper): a locked twist couples into the bending of the x-y-z Euler decomposition
+        // and makes a stalk pushed at 40 deg to the x axis read a third of one pushed along it.
+        joint->setAngularLowerLimit(btVector3(-1.4, -1.4, 1));
+        joint->setAngularUpperLimit(btVector3(1.4, 1.4, -1));
         for (int axis = 3; axis <= 4; ++axis) {
           joint->enableSpring(axis, true);
           joint->setStiffness(axis, k);

@@ -8,10 +8,11 @@ namespace haptic_exploration::sim::detail {
 
 /// The geometric factor c of stalkRootStiffness(), measured with the push reflex's command
 /// (ReflexParams::push_speed_mps = 0.05 m/s, Sec. 5.1) on the shipped patches of
-/// worlds/outdoor_terrains.yaml at the shipped step (1/300 s): the bumper then reads the design
-/// force within a few per cent (test/sim/outdoor_push_test.cpp, docs/performance.md). At the
-/// 0.2 m/s of walking the reading is 20-30 % higher (the stalks' inertia, their sliding).
-constexpr double kStalkForceFactor = 0.8;
+/// worlds/outdoor_terrains.yaml (stalk_diameter_m 0.01) at the shipped step (1/300 s): the bumper
+/// then reads the design force within ~10 % whatever the heading the robot pushes in
+/// (test/sim/outdoor_push_test.cpp, docs/performance.md). Thinner stalks slip past the plate's
+/// edge sooner: at 0.008 m the same patch reads ~27 % less.
+constexpr double kStalkForceFactor = 0.64;
 
 /// Root (and inter-segment) spring stiffness [N m/rad] that makes the bumper read the patch's
 /// push_force_N. Quasi-statically every stalk the plate bends pushes back in proportion to its

@@ -105,19 +105,22 @@ Push push(hs::Simulator& sim, const hs::BaseVelocity& command, double from_m, do
   return r;
 }
 
-/// Pushes a shipped stalk patch from 0.2 m to 0.65 m deep (the first 0.2 m engage its rows).
-void expectGrassReadsItsDesignForce(const std::string& name) {
-  const hw::WorldObject grass = shippedObject("outdoor_terrains", name);
+/// Pushes a shipped stalk patch, turned by yaw_deg, from 0.2 m to 0.65 m deep (the first 0.2 m
+/// engage its rows).
+void expectGrassReadsItsDesignForce(const std::string& name, double yaw_deg = 0.0) {
+  hw::WorldObject grass = shippedObject("outdoor_terrains", name);
   ASSERT_EQ(grass.kind, hw::ObjectKind::kStalks);
+  grass.yaw_deg = yaw_deg;
   hs::Simulator sim(worldAhead(grass));
   const hs::BaseVelocity command = pushCommand();
   const Push r = push(sim, command, 0.2, 0.65, 30.0);
   ASSERT_GT(r.samples, 1000);  // > 3.3 s of readings at 300 Hz
-  EXPECT_NEAR(r.mean_force_N, grass.push_force_N, 0.2 * grass.push_force_N) << name;
+  EXPECT_NEAR(r.mean_force_N, grass.push_force_N, 0.2 * grass.push_force_N) << name << yaw_deg;
   // The stalks yield: the robot walks on at about the commanded speed.
   EXPECT_GT(r.end_x_m - r.start_x_m, 0.8 * command.vx_mps * r.window_s) << name;
-  std::printf("%s: %.3f N (design %.2f N, %d readings), %.3f m in %.1f s\n", name.c_str(),
-              r.mean_force_N, grass.push_force_N, r.samples, r.end_x_m - r.start_x_m, r.window_s);
+  std::printf("%s at %.1f deg: %.3f N (design %.2f N, %d readings), %.3f m in %.1f s\n",
+              name.c_str(), yaw_deg, r.mean_force_N, grass.push_force_N, r.samples,
+              r.end_x_m - r.start_x_m, r.window_s);
 }
 
 /// Pushes a shipped rigid object for 4 s after contact: the robot stalls at its traction limit.
@@ -160,6 +163,12 @@ TEST(OutdoorPush, SparseGrassReadsAbout1p1NAndLetsTheRobotThrough) {
 
 TEST(OutdoorPush, DenseGrassReadsAbout2p5NAndLetsTheRobotThrough) {
   expectGrassReadsItsDesignForce("dense_grass_with_hay");
+}
+
+TEST(OutdoorPush, SparseGrassReadsTheSameWhenPushedAcrossItsRows) {
+  // The stalks bend alike whichever way they are pushed: 37.7 deg is the heading at which the
+  // seed-1 mission probes the sparse grass.
+  expectGrassReadsItsDesignForce("sparse_grass", 37.7);
 }
 
 TEST(OutdoorPush, TreeTrunkStallsTheRobot) { expectRigidStallsTheRobot("tree_trunk"); }
