@@ -145,7 +145,7 @@ void Simulator::Impl::applyBaseForce(const btVector3& f) {
 void Simulator::Impl::step() {
   if ((step_index & 7) == 0) {
     updateClothSleep();
-    updateStalkDormancy();
+    updateStalkParking();
   }
   applyControl();
   dynamics->stepSimulation(static_cast<btScalar>(dt()), 0, static_cast<btScalar>(dt()));

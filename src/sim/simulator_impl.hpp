@@ -31,7 +31,12 @@
 //   large box as the ground (a btStaticPlaneShape breaks the cloth contacts).
 // - Stalks: each stalk is a chain of capsule segments joined to the ground and to each other by
 //   6-DoF spring constraints (angular springs about the horizontal axes), colliding only with the
-//   robot. Their stiffness is set from the patch's push_force_N (see stalkRootStiffness()).
+//   bumper plate: the plate sweeps the trunk's path and the legs step over the grass it has bent.
+//   (A stalk springing back up behind the plate would otherwise wedge into the 3 cm gap between
+//   plate and trunk and jam the hinge.) Their stiffness is set from the patch's push_force_N
+//   (see stalkRootStiffness()). A stalk asleep and more than 0.9 m from the robot is taken out
+//   of the Bullet world (Bullet integrates sleeping bodies every step) until it comes within
+//   0.7 m, out of the plate's reach.
 
 #include <BulletDynamics/Featherstone/btMultiBodySliderConstraint.h>
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
@@ -58,6 +63,8 @@ constexpr int kGroupStatic = 1 << 0;
 constexpr int kGroupRobot = 1 << 1;
 constexpr int kGroupStalk = 1 << 2;
 constexpr int kGroupCloth = 1 << 3;
+// The bumper plate is also in kGroupRobot; the stalks collide with it alone (stalks.cpp).
+constexpr int kGroupBumper = 1 << 4;
 // Hash buckets of the cloth's sparse SDF (a prime; see Simulator::Impl::build).
 constexpr int kSdfHashBuckets = 65537;
 
@@ -94,13 +101,11 @@ struct Cloth {
 struct Stalk {
   std::vector<btRigidBody*> segments;      // root first
   std::vector<btTypedConstraint*> joints;  // joints[i] holds segments[i] to what is below it
-  Eigen::Vector2d root_xy = Eigen::Vector2d::Zero();  // [m] in the world
-  // Out of the dynamics world (Simulator::Impl::updateStalkDormancy): at rest and far from
-  // the robot.
-  bool dormant = false;
+  Eigen::Vector2d root_xy = Eigen::Vector2d::Zero();  // [m, world]
   double segment_length_m = 0.0;
   double diameter_m = 0.0;
   Rgb8 color;
+  bool parked = false;  // asleep and far from the robot: out of the Bullet world
 };
 
 }  // namespace detail
@@ -217,13 +222,13 @@ struct Simulator::Impl {
   // ---- cloth.cpp
   void buildCloth(const world::WorldObject& o);
   void updateClothSleep();
-  // stalks.cpp: takes stalks at rest far from the robot out of the dynamics world and puts them
-  // back before the robot can reach them.
-  void updateStalkDormancy();
   void appendCloths(std::vector<ColoredMesh>& out) const;
 
   // ---- stalks.cpp
   void buildStalks(const world::WorldObject& o);
+  /// Takes sleeping stalks far from the robot out of the Bullet world and puts them back when it
+  /// comes near (Bullet integrates and sorts sleeping bodies and joints every step).
+  void updateStalkParking();
   void appendStalks(std::vector<ColoredMesh>& out) const;
 
   // ---- sensor_models.cpp

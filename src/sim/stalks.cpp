@@ -13,7 +13,7 @@
 namespace haptic_exploration::sim {
 
 using detail::kDegToRad;
-using detail::kGroupRobot;
+using detail::kGroupBumper;
 using detail::kGroupStalk;
 using detail::kPlateSize;
 using detail::kStalkForceFactor;
@@ -28,11 +28,11 @@ namespace {
 
 constexpr double kStalkSegmentMass_kg = 0.003;
 constexpr double kStalkSpringDamping = 0.0005;  // [N m s/rad]
-// Robot centre to a stalk's root [m]: within the first the stalk is simulated, beyond the second
-// a stalk at rest leaves the dynamics world (the cloth's distances: the plate reaches 0.45 m
-// ahead of the centre, and the robot moves < 1 cm between two checks).
+// Robot centre to a stalk's root [m]. The plate's far corner is 0.25 m from the centre and the
+// check runs every 8 steps (27 ms, 8 mm at the 0.3 m/s top speed): a stalk is back in the world
+// long before the plate can reach it.
 constexpr double kStalkWakeDistance_m = 0.7;
-constexpr double kStalkDormantDistance_m = 1.0;
+constexpr double kStalkParkDistance_m = 0.9;
 
 }  // namespace
 
@@ -76,7 +76,7 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
         auto shape = std::make_unique<btCapsuleShapeZ>(radius, std::max(0.0, seg_len - 2 * radius));
         btRigidBody* seg =
             addBody(std::move(shape), kStalkSegmentMass_kg,
-                    planarPose(centre.x(), centre.y(), centre.z(), 0.0), kGroupStalk, kGroupRobot);
+                    planarPose(centre.x(), centre.y(), centre.z(), 0.0), kGroupStalk, kGroupBumper);
         // Stalks stand by their own stiffness; gravity would only turn them into inverted
         // pendulums and couple the calibration to their mass.
         seg->setFlags(seg->getFlags() | BT_DISABLE_WORLD_GRAVITY);
@@ -92,8 +92,11 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
             std::make_unique<btGeneric6DofSpring2Constraint>(*below, *seg, frame_below, frame_seg);
         joint->setLinearLowerLimit(btVector3(0, 0, 0));
         joint->setLinearUpperLimit(btVector3(0, 0, 0));
-        joint->setAngularLowerLimit(btVector3(-1.4, -1.4, 0));
-        joint->setAngularUpperLimit(btVector3(1.4, 1.4, 0));
+        // Bending about x and y up to 80 deg; the twist about the stalk's own axis is free (lower
+        // above upper): a locked twist couples into the bending of the x-y-z Euler decomposition
+        // and makes a stalk pushed at 40 deg to the x axis read a third of one pushed along it.
+        joint->setAngularLowerLimit(btVector3(-1.4, -1.4, 1));
+        joint->setAngularUpperLimit(btVector3(1.4, 1.4, -1));
         for (int axis = 3; axis <= 4; ++axis) {
           joint->enableSpring(axis, true);
           joint->setStiffness(axis, k);
@@ -114,30 +117,26 @@ void Simulator::Impl::buildStalks(const WorldObject& o) {
   }
 }
 
-void Simulator::Impl::updateStalkDormancy() {
-  // Bullet integrates, damps and sorts into islands every rigid body of its world each step,
-  // sleeping or not; outdoors the stalk segments are nearly all of them. A stalk the robot
-  // cannot reach and that Bullet found at rest (every segment asleep) holds still, so taking it
-  // out of the world changes nothing until the robot comes near, when it goes back as it was.
+void Simulator::Impl::updateStalkParking() {
   const Eigen::Vector2d robot = toEigen(baseTransform().getOrigin()).head<2>();
-  for (Stalk& s : stalks) {
-    const double d2 = (s.root_xy - robot).squaredNorm();
-    if (s.dormant && d2 < kStalkWakeDistance_m * kStalkWakeDistance_m) {
-      for (std::size_t i = 0; i < s.segments.size(); ++i) {
-        dynamics->addRigidBody(s.segments[i], kGroupStalk, kGroupRobot);
-        dynamics->addConstraint(s.joints[i], true);
+  for (Stalk& stalk : stalks) {
+    const double distance = (stalk.root_xy - robot).norm();
+    if (stalk.parked && distance < kStalkWakeDistance_m) {
+      for (btRigidBody* seg : stalk.segments) {
+        dynamics->addRigidBody(seg, kGroupStalk, kGroupBumper);
+        seg->setActivationState(ISLAND_SLEEPING);
       }
-      s.dormant = false;
-    } else if (!s.dormant && d2 > kStalkDormantDistance_m * kStalkDormantDistance_m) {
-      const bool at_rest = std::all_of(s.segments.begin(), s.segments.end(), [](btRigidBody* b) {
-        return b->getActivationState() == ISLAND_SLEEPING;
-      });
-      if (!at_rest) continue;
-      for (std::size_t i = s.segments.size(); i-- > 0;) {
-        dynamics->removeConstraint(s.joints[i]);
-        dynamics->removeRigidBody(s.segments[i]);
-      }
-      s.dormant = true;
+      for (btTypedConstraint* joint : stalk.joints) dynamics->addConstraint(joint, true);
+      stalk.parked = false;
+    } else if (!stalk.parked && distance > kStalkParkDistance_m) {
+      // Only a stalk Bullet has put to sleep (at rest for 2 s) is parked: it is where its
+      // springs hold it, so leaving the world changes nothing until the robot returns.
+      const bool asleep = std::none_of(stalk.segments.begin(), stalk.segments.end(),
+                                       [](const btRigidBody* seg) { return seg->isActive(); });
+      if (!asleep) continue;
+      for (btTypedConstraint* joint : stalk.joints) dynamics->removeConstraint(joint);
+      for (btRigidBody* seg : stalk.segments) dynamics->removeRigidBody(seg);
+      stalk.parked = true;
     }
   }
 }

@@ -15,6 +15,7 @@ namespace haptic_exploration::sim {
 using detail::kDegToRad;
 using detail::kGravity;
 using detail::kGroundFriction;
+using detail::kGroupBumper;
 using detail::kGroupCloth;
 using detail::kGroupRobot;
 using detail::kGroupStalk;
@@ -63,10 +64,8 @@ void Simulator::Impl::build() {
     dynamics = std::move(world_rigid);
   }
   dynamics->setGravity(btVector3(0, 0, -kGravity));
-  // Bullet recomputes every object's AABB each step by default. Here only active objects move:
-  // static ones are never teleported and sleeping stalks hold still until a contact wakes them,
-  // so their AABBs stay valid. Outdoors the sleeping stalk segments are most of the world's
-  // bodies and their AABB refresh a quarter of a mission's CPU time.
+  // Bounding boxes of the active bodies only: the ground and rigid objects never move, and a
+  // sleeping stalk or cloth does not move until it is woken (hundreds of stalks in a meadow).
   dynamics->setForceUpdateAllAabbs(false);
   btSoftBodyWorldInfo& info = softInfo();
   info.m_gravity = btVector3(0, 0, -kGravity);
@@ -169,7 +168,7 @@ void Simulator::Impl::buildRobot() {
 void Simulator::Impl::buildPlate(const Eigen::Isometry3d& T_world_base, int robot_mask) {
   const Eigen::Isometry3d T_base_plate = nominalBasePlate();
   plate = addBody(std::make_unique<btBoxShape>(toBt(0.5 * kPlateSize)), kPlateMass_kg,
-                  T_world_base * T_base_plate, kGroupRobot, robot_mask);
+                  T_world_base * T_base_plate, kGroupRobot | kGroupBumper, robot_mask);
   plate->setFriction(0.2);
   plate->setActivationState(DISABLE_DEACTIVATION);
 
