@@ -201,6 +201,7 @@ if(HAPTIC_EXPLORATION_BUILD_SIM)
   add_library(haptic_exploration_sim
       src/sim/bumper_servo.cpp
       src/sim/cloth.cpp
+      src/sim/d435_noise.cpp
       src/sim/locomotion.cpp
       src/sim/mesh_primitives.cpp
       src/sim/multibody_hexapod.cpp
@@ -288,10 +289,14 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
   set_target_properties(save_kill_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                         ${CMAKE_BINARY_DIR}/test)
   haptic_exploration_unit_test(map
-      SOURCES test/map/elevation_map_test.cpp test/map/elevation_map_fusion_test.cpp
-              test/map/geometric_traversability_test.cpp
+      SOURCES test/map/elevation_map_test.cpp test/map/geometric_traversability_test.cpp
               test/map/obstacle_distance_test.cpp test/map/quadtree_test.cpp
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
+  # Its noisy frames are the simulated camera's D435 model (test_support/d435_noise.hpp).
+  if(HAPTIC_EXPLORATION_BUILD_SIM)
+    target_sources(test_map PRIVATE test/map/elevation_map_fusion_test.cpp)
+    target_link_libraries(test_map PRIVATE haptic_exploration_sim)
+  endif()
   haptic_exploration_unit_test(haptic
       SOURCES test/haptic/bumper_calibration_test.cpp test/haptic/haptic_map_test.cpp
               test/haptic/kalman_force_fuser_test.cpp
@@ -375,10 +380,11 @@ if(HAPTIC_EXPLORATION_BUILD_BENCH AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
   haptic_exploration_bench(haptic_fusion haptic_exploration_core)
   haptic_exploration_bench(information_gain_bench haptic_exploration_core
                            haptic_exploration_test_support)
-  haptic_exploration_bench(map_bench haptic_exploration_core haptic_exploration_test_support
-                           ${OCTOMAP_LIBRARIES})
-  target_include_directories(map_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
   if(HAPTIC_EXPLORATION_BUILD_SIM)
+    # Its noisy frames are the simulated camera's D435 model.
+    haptic_exploration_bench(map_bench haptic_exploration_core haptic_exploration_test_support
+                             haptic_exploration_sim ${OCTOMAP_LIBRARIES})
+    target_include_directories(map_bench SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
     haptic_exploration_bench(camera_bench haptic_exploration_sim ${BULLET_LIBRARIES})
     target_include_directories(camera_bench SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
     haptic_exploration_bench(sim_bench haptic_exploration_sim)

@@ -228,7 +228,7 @@ RgbdCameraParams paramsFor(int width, int height, bool noise) {
   RgbdCameraParams p;
   p.width = width;
   p.height = height;
-  if (!noise) p.depth_noise_coeff_per_m = 0.0;
+  p.noise.enabled = noise;
   return p;
 }
 

@@ -38,8 +38,21 @@ camera:
   min_range_m: 0.2
   max_range_m: 4.0
   rate_Hz: 5.0
-  depth_noise_coeff_per_m: 0.0036
   near_clip_m: 0.01
   lighting_enabled: true
   ambient: 0.85
   diffuse: 0.15
+  noise:
+    enabled: true
+    sigma_base_m: 0.001
+    sigma_range2_per_m: 0.005
+    mismatch_fraction: 0.01
+    mismatch_max_px: 1.75
+    focal_baseline_px_m: 16.85
+    edge_relative_jump: 0.1
+    edge_flying_fraction: 0.6
+    edge_hole_fraction: 0.3
+    hole_blobs: 60
+    hole_max_radius_width_fraction: 0.0125
+    dark_luminance_max: 25
+    dark_invalid_fraction: 0.9

@@ -1,6 +1,5 @@
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -11,46 +10,6 @@ namespace haptic_exploration::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// The noise draws each pixel's deviate from a table of 2^16 standard-normal samples with a fast
-// uniform index: an exact N(0, 1) per pixel would cost more than the whole rasterisation
-// (~25 ns x 76800 pixels). The table is normalised to mean 0 and variance 1 exactly, so the
-// noise is unbiased and has the documented sigma; 2^16 distinct values are plenty for a sensor
-// whose depth is quantised to 1 mm anyway.
-constexpr int kNormalTableBits = 16;
-
-// SplitMix64 (Steele, Lea, Flood 2014): a tiny, well-mixed, fully specified generator, so the
-// noise is the same on every platform (std::normal_distribution is implementation-defined).
-std::uint64_t splitMix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-std::vector<float> makeNormalTable(std::uint32_t seed) {
-  const std::size_t n = std::size_t{1} << kNormalTableBits;
-  std::vector<double> samples(n);
-  std::uint64_t state = seed;
-  for (std::size_t i = 0; i < n; i += 2) {
-    // Box-Muller on uniforms in (0, 1].
-    const double u1 = (static_cast<double>(splitMix64(state) >> 11) + 1.0) * 0x1.0p-53;
-    const double u2 = static_cast<double>(splitMix64(state) >> 11) * 0x1.0p-53;
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    samples[i] = r * std::cos(2.0 * kPi * u2);
-    samples[i + 1] = r * std::sin(2.0 * kPi * u2);
-  }
-  double mean = 0.0;
-  for (const double s : samples) mean += s;
-  mean /= static_cast<double>(n);
-  double var = 0.0;
-  for (const double s : samples) var += (s - mean) * (s - mean);
-  var /= static_cast<double>(n);
-  const double scale = 1.0 / std::sqrt(var);
-  std::vector<float> table(n);
-  for (std::size_t i = 0; i < n; ++i) table[i] = static_cast<float>((samples[i] - mean) * scale);
-  return table;
-}
-
 const RgbdCameraParams& validated(const RgbdCameraParams& params) {
   const std::string error = params.validate();
   if (!error.empty()) throw std::invalid_argument("RgbdCameraParams: " + error);
@@ -88,9 +47,6 @@ std::string RgbdCameraParams::validate() const {
         << " must be finite and greater than min_range_m = " << min_range_m;
   } else if (!(rate_Hz > 0.0) || !finite(rate_Hz)) {
     msg << "rate_Hz = " << rate_Hz << " must be positive and finite";
-  } else if (!(depth_noise_coeff_per_m >= 0.0) || !finite(depth_noise_coeff_per_m)) {
-    msg << "depth_noise_coeff_per_m = " << depth_noise_coeff_per_m
-        << " must be non-negative and finite";
   } else if (!(near_clip_m >= Rasterizer::kMinNearClipM && near_clip_m <= min_range_m)) {
     msg << "near_clip_m = " << near_clip_m << " must be in [" << Rasterizer::kMinNearClipM
         << ", min_range_m = " << min_range_m << "]";
@@ -100,6 +56,8 @@ std::string RgbdCameraParams::validate() const {
     msg << "ambient = " << ambient << " must be in [0, 1]";
   } else if (!(diffuse >= 0.0 && diffuse <= 1.0)) {
     msg << "diffuse = " << diffuse << " must be in [0, 1]";
+  } else if (const std::string m = noise.validate(); !m.empty()) {
+    msg << "noise/" << m;
   }
   return msg.str();
 }
@@ -108,8 +66,9 @@ RgbdCamera::RgbdCamera(RgbdCameraParams params)
     : params_(validated(params)),
       intrinsics_(makeIntrinsics(params_)),
       rasterizer_(intrinsics_, static_cast<float>(params_.near_clip_m)),
-      normal_table_(params_.depth_noise_coeff_per_m > 0.0 ? makeNormalTable(params_.seed)
-                                                          : std::vector<float>{}) {}
+      noise_(params_.noise),
+      range_per_depth_(params_.noise.enabled ? D435Noise::rangePerDepth(intrinsics_)
+                                             : std::vector<float>{}) {}
 
 RgbdFrame RgbdCamera::render(const std::vector<ColoredMesh>& scene_world,
                              const Eigen::Isometry3d& T_world_optical, double stamp_s) {
@@ -143,39 +102,21 @@ void RgbdCamera::render(const std::vector<ColoredMesh>& scene_world,
   out.T_world_optical = T_world_optical;
   out.color = rasterizer_.color();  // copy-assignment keeps the capacity
 
-  // Depth: z of the nearest surface, range-limited, then the noise (issue 5: "range limits
-  // applied; noise added after").
+  // Depth: z of the nearest surface, range-limited, then the D435's errors (issue 5: "range
+  // limits applied; noise added after").
   const std::vector<float>& inverse_depth = rasterizer_.inverseDepth();
   const std::size_t n = inverse_depth.size();
   out.depth_m.resize(n);
   const float min_z = static_cast<float>(params_.min_range_m);
   const float max_z = static_cast<float>(params_.max_range_m);
-  const float noise_coeff = static_cast<float>(params_.depth_noise_coeff_per_m);
-  const bool noisy = noise_coeff > 0.0f;
-  std::uint64_t rng = (static_cast<std::uint64_t>(params_.seed) << 32) ^ frame_count_;
-  splitMix64(rng);
-  std::uint64_t bits = 0;
-  int bits_left = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    float depth = 0.0f;
     const float iz = inverse_depth[i];
-    if (iz > 0.0f) {
-      const float z = 1.0f / iz;
-      if (z >= min_z && z <= max_z) {
-        depth = z;
-        if (noisy) {
-          if (bits_left == 0) {
-            bits = splitMix64(rng);
-            bits_left = 64 / kNormalTableBits;
-          }
-          const float deviate = normal_table_[bits & ((1u << kNormalTableBits) - 1u)];
-          bits >>= kNormalTableBits;
-          --bits_left;
-          depth = std::max(0.0f, z + noise_coeff * z * z * deviate);
-        }
-      }
-    }
-    out.depth_m[i] = depth;
+    const float z = iz > 0.0f ? 1.0f / iz : 0.0f;
+    out.depth_m[i] = z >= min_z && z <= max_z ? z : 0.0f;
+  }
+  if (params_.noise.enabled) {
+    noise_.apply(out.depth_m, params_.width, params_.height, range_per_depth_, out.color,
+                 (static_cast<std::uint64_t>(params_.seed) << 32) ^ frame_count_);
   }
   ++frame_count_;
 

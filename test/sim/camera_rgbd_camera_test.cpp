@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "haptic_exploration/sim/rgbd_camera.hpp"
@@ -46,7 +49,7 @@ ColoredMesh frontWall(float distance, Rgb8 color) {
 
 RgbdCameraParams noiseless() {
   RgbdCameraParams p;
-  p.depth_noise_coeff_per_m = 0.0;
+  p.noise.enabled = false;
   p.lighting_enabled = false;
   return p;
 }
@@ -144,45 +147,138 @@ TEST(RgbdCamera, CameraPoseInTheWorldIsRespected) {
   EXPECT_TRUE(frame.T_world_optical.isApprox(T_world_optical));
 }
 
-TEST(RgbdCamera, NoisyPlaneDepthIsUnbiasedWithTheD435Sigma) {
-  RgbdCameraParams params;
-  params.lighting_enabled = false;
-  RgbdCamera camera(params);
-  const float z = 2.0f;
-  const RgbdFrame frame =
-      camera.render({frontWall(z, Rgb8{200, 200, 200})}, Eigen::Isometry3d::Identity(), 0.0);
-  const double sigma = 0.0036 * z * z;  // 14.4 mm
-  double sum = 0.0, sum_sq = 0.0;
-  for (const float d : frame.depth_m) {
-    ASSERT_GT(d, 0.0f);
-    ASSERT_LT(std::abs(d - z), 6.0 * sigma);
-    sum += d - z;
-    sum_sq += (d - z) * (d - z);
+// The range error of each valid pixel of a noisy frame of the wall z = distance over its own
+// sigma(r) = a + b r^2 (r the exact range of the pixel): N(0, 1) for the axial noise.
+std::vector<double> normalisedRangeErrors(const RgbdFrame& frame, const D435NoiseParams& noise,
+                                          float distance) {
+  const std::vector<float> ratio = D435Noise::rangePerDepth(frame.intrinsics);
+  std::vector<double> errors;
+  for (std::size_t i = 0; i < frame.depth_m.size(); ++i) {
+    if (frame.depth_m[i] == 0.0f) continue;
+    const double r = static_cast<double>(distance) * ratio[i];
+    const double sigma = noise.sigma_base_m + noise.sigma_range2_per_m * r * r;
+    errors.push_back((static_cast<double>(frame.depth_m[i]) - distance) * ratio[i] / sigma);
   }
-  const double n = static_cast<double>(frame.depth_m.size());
-  const double mean = sum / n;
-  const double stddev = std::sqrt(sum_sq / n - mean * mean);
-  EXPECT_LT(std::abs(mean), 5.0 * sigma / std::sqrt(n));  // 0.26 mm
-  EXPECT_NEAR(stddev, sigma, 0.03 * sigma);
-  // The cloud carries the noisy depth along each pixel's ray.
-  ASSERT_EQ(frame.cloud_optical.size(), static_cast<Eigen::Index>(n));
-  EXPECT_FLOAT_EQ(frame.cloud_optical.points(2, 0), frame.depth_m[0]);
+  return errors;
 }
 
-TEST(RgbdCamera, NoiseGrowsWithTheSquareOfTheDepth) {
+TEST(RgbdCamera, AxialNoiseIsUnbiasedWithSigmaAPlusBRangeSquared) {
+  // The axial noise alone: no mismatch, edge or hole.
+  RgbdCameraParams params;
+  params.lighting_enabled = false;
+  params.noise.mismatch_fraction = 0.0;
+  params.noise.hole_blobs = 0;
+  RgbdCamera camera(params);
+  for (const float z : {0.5f, 2.0f, 3.5f}) {
+    const RgbdFrame frame =
+        camera.render({frontWall(z, Rgb8{200, 200, 200})}, Eigen::Isometry3d::Identity(), 0.0);
+    const std::vector<double> e = normalisedRangeErrors(frame, params.noise, z);
+    ASSERT_EQ(e.size(), frame.depth_m.size()) << "z = " << z;  // every pixel returns
+    double sum = 0.0, sum_sq = 0.0, worst = 0.0;
+    for (const double x : e) {
+      sum += x;
+      sum_sq += x * x;
+      worst = std::max(worst, std::abs(x));
+    }
+    const double n = static_cast<double>(e.size());
+    EXPECT_LT(std::abs(sum / n), 5.0 / std::sqrt(n)) << "z = " << z;  // unbiased
+    EXPECT_NEAR(std::sqrt(sum_sq / n), 1.0, 0.02) << "z = " << z;
+    EXPECT_LT(worst, 6.0) << "z = " << z;
+    // The cloud carries the noisy depth along each pixel's ray.
+    ASSERT_EQ(frame.cloud_optical.size(), static_cast<Eigen::Index>(n));
+    EXPECT_FLOAT_EQ(frame.cloud_optical.points(2, 0), frame.depth_m[0]);
+  }
+}
+
+TEST(RgbdCamera, DefaultNoiseOnAWallHasTheMapsSigmaAndAFewHoles) {
+  // Everything on, as in a mission: the bulk of the error (median absolute deviation, robust to
+  // the mismatches' tail) follows a + b r^2, ElevationMapParams' model; the holes cost ~1.6%.
   RgbdCameraParams params;
   params.lighting_enabled = false;
   RgbdCamera camera(params);
-  double stddev[2];
-  const float zs[2] = {1.0f, 3.0f};
-  for (int i = 0; i < 2; ++i) {
+  for (const float z : {1.0f, 3.0f}) {
     const RgbdFrame frame =
-        camera.render({frontWall(zs[i], Rgb8{1, 1, 1})}, Eigen::Isometry3d::Identity(), 0.0);
-    double sum_sq = 0.0;
-    for (const float d : frame.depth_m) sum_sq += (d - zs[i]) * (d - zs[i]);
-    stddev[i] = std::sqrt(sum_sq / static_cast<double>(frame.depth_m.size()));
+        camera.render({frontWall(z, Rgb8{200, 200, 200})}, Eigen::Isometry3d::Identity(), 0.0);
+    std::vector<double> e = normalisedRangeErrors(frame, params.noise, z);
+    for (double& x : e) x = std::abs(x);
+    std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+    EXPECT_NEAR(1.4826 * e[e.size() / 2], 1.0, 0.05) << "z = " << z;
+    const double invalid = 1.0 - static_cast<double>(e.size()) / frame.depth_m.size();
+    EXPECT_GT(invalid, 0.002) << "z = " << z;
+    EXPECT_LT(invalid, 0.05) << "z = " << z;
+    EXPECT_EQ(frame.cloud_optical.size(), static_cast<Eigen::Index>(e.size())) << "z = " << z;
   }
-  EXPECT_NEAR(stddev[1] / stddev[0], 9.0, 0.5);
+}
+
+TEST(RgbdCamera, PixelsAtADepthDiscontinuityAreInvalidOrBetweenForegroundAndBackground) {
+  // A box face at z = 1.5 m in front of a wall at z = 2.5 m. An edge pixel is a wall pixel next
+  // to a box pixel (the farther of a jumping pair): 30% give no return, 60% fly anywhere between
+  // the two depths, the rest keep the wall's.
+  const float fg = 1.5f, bg = 2.5f;
+  const std::vector<ColoredMesh> scene = {
+      frontWall(bg, Rgb8{200, 200, 200}),
+      boxMesh({-0.5f, -0.4f, fg}, {0.5f, 0.4f, 2.0f}, Rgb8{180, 180, 180})};
+  RgbdCameraParams params = noiseless();
+  const RgbdFrame exact = RgbdCamera(params).render(scene, Eigen::Isometry3d::Identity(), 0.0);
+  params.noise.enabled = true;
+  params.noise.hole_blobs = 0;
+  params.noise.mismatch_fraction = 0.0;
+  const RgbdFrame noisy = RgbdCamera(params).render(scene, Eigen::Isometry3d::Identity(), 0.0);
+  const CameraIntrinsics& k = exact.intrinsics;
+  const float sigma_fg = 0.001f + 0.005f * 4.0f * fg * fg;  // 4: r < 2 z in the image corners
+  const float sigma_bg = 0.001f + 0.005f * 4.0f * bg * bg;
+  std::size_t edge = 0, invalid = 0, between = 0, elsewhere_invalid = 0;
+  for (int v = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u) {
+      const std::size_t i = pixel(k, u, v);
+      bool at_edge = false;
+      for (const auto& [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int nu = u + du, nv = v + dv;
+        if (nu < 0 || nv < 0 || nu >= k.width || nv >= k.height) continue;
+        at_edge |= exact.depth_m[i] > 2.4f && exact.depth_m[pixel(k, nu, nv)] < 1.6f;
+      }
+      const float d = noisy.depth_m[i];
+      if (!at_edge) {
+        elsewhere_invalid += d == 0.0f ? 1 : 0;
+        continue;
+      }
+      ++edge;
+      if (d == 0.0f) {
+        ++invalid;
+        continue;
+      }
+      ASSERT_GE(d, fg - 5.0f * sigma_fg) << u << ", " << v;
+      ASSERT_LE(d, bg + 5.0f * sigma_bg) << u << ", " << v;
+      between += d > fg + 0.1f && d < bg - 0.2f ? 1 : 0;  // clear of both surfaces' noise
+    }
+  }
+  ASSERT_GT(edge, 300u);  // the box's outline, ~4 x 90 px
+  EXPECT_EQ(elsewhere_invalid, 0u);
+  EXPECT_NEAR(static_cast<double>(invalid) / edge, 0.3, 0.07);
+  EXPECT_GT(static_cast<double>(between) / edge, 0.25);
+  // Invalid pixels are no point in the cloud.
+  std::size_t valid = 0;
+  for (const float d : noisy.depth_m) valid += d > 0.0f ? 1 : 0;
+  EXPECT_EQ(noisy.cloud_optical.size(), static_cast<Eigen::Index>(valid));
+}
+
+TEST(RgbdCamera, ADarkSurfaceGivesMostlyNoReturn) {
+  RgbdCameraParams params;
+  params.noise.hole_blobs = 0;
+  params.lighting_enabled = false;
+  RgbdCamera camera(params);
+  const auto invalidShare = [&](Rgb8 color) {
+    const RgbdFrame frame =
+        camera.render({frontWall(1.5f, color)}, Eigen::Isometry3d::Identity(), 0.0);
+    std::size_t invalid = 0;
+    for (const float d : frame.depth_m) invalid += d == 0.0f ? 1 : 0;
+    return static_cast<double>(invalid) / frame.depth_m.size();
+  };
+  EXPECT_NEAR(invalidShare(Rgb8{20, 20, 20}), params.noise.dark_invalid_fraction, 0.01);
+  EXPECT_EQ(invalidShare(Rgb8{110, 40, 140}), 0.0);  // the worlds' purple curtain is not dark
+  params.noise.dark_luminance_max = -1;
+  camera = RgbdCamera(params);
+  EXPECT_EQ(invalidShare(Rgb8{20, 20, 20}), 0.0);
 }
 
 TEST(RgbdCamera, ObliquePlaneDepthMatchesTheRayPlaneIntersection) {
@@ -473,7 +569,8 @@ TEST(RgbdCamera, InvalidParamsThrowNamingTheField) {
       {"min_range_m", [](RgbdCameraParams& p) { p.min_range_m = -0.1; }},
       {"max_range_m", [](RgbdCameraParams& p) { p.max_range_m = 0.1; }},
       {"rate_Hz", [](RgbdCameraParams& p) { p.rate_Hz = 0.0; }},
-      {"depth_noise_coeff_per_m", [](RgbdCameraParams& p) { p.depth_noise_coeff_per_m = -1e-3; }},
+      {"noise/sigma_base_m", [](RgbdCameraParams& p) { p.noise.sigma_base_m = -1e-3; }},
+      {"noise/edge_hole_fraction", [](RgbdCameraParams& p) { p.noise.edge_hole_fraction = 0.5; }},
       {"near_clip_m", [](RgbdCameraParams& p) { p.near_clip_m = 0.5; }},
       {"light_direction_world", [](RgbdCameraParams& p) { p.light_direction_world.setZero(); }},
       {"ambient", [](RgbdCameraParams& p) { p.ambient = 1.5; }},
@@ -522,7 +619,7 @@ TEST(RgbdCamera, SameSeedGivesTheSameFramesAndOtherSeedsDiffer) {
 }
 
 TEST(RgbdCamera, RenderIntoAFrameReusesItsStorage) {
-  RgbdCamera camera;
+  RgbdCamera camera(noiseless());  // the same valid-pixel count every frame
   RgbdFrame frame;
   const std::vector<ColoredMesh> scene = {frontWall(2.0f, Rgb8{1, 1, 1})};
   camera.render(scene, Eigen::Isometry3d::Identity(), 0.0, frame);

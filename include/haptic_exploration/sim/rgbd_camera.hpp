@@ -1,8 +1,10 @@
 #pragma once
 // Simulated forward RGB-D camera like an Intel RealSense D435 (issue 5, "Camera"): a CPU z-buffer
 // rasteriser of the scene's triangles (see rasterizer.hpp) gives the colour image and the depth
-// aligned to it; range limits and a range-dependent depth noise follow; the coloured point cloud
-// is the back-projection of the valid depth pixels in the optical frame.
+// aligned to it; range limits and the D435's errors follow (d435_noise.hpp: range-dependent
+// noise, invalid and flying pixels at depth edges, holes, no return on dark surfaces); the coloured
+// point cloud is the back-projection of the valid depth pixels in the optical frame, so a pixel
+// without a return reads depth 0 and gives no point, as realsense2_camera's.
 //
 // Use with the simulator, every camera.period_s() of sim time:
 //   RgbdCamera camera(params);
@@ -21,6 +23,7 @@
 #include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/common/rgb8.hpp"
 #include "haptic_exploration/common/rgbd_frame.hpp"
+#include "haptic_exploration/sim/d435_noise.hpp"
 #include "haptic_exploration/sim/rasterizer.hpp"
 #include "haptic_exploration/sim/scene_mesh.hpp"
 
@@ -37,13 +40,10 @@ struct RgbdCameraParams {
   double min_range_m = 0.2;
   double max_range_m = 4.0;
   double rate_Hz = 5.0;  ///< [Hz] frame rate; the simulator decides when to render
-  /// Depth noise: z_noisy = z + N(0, sigma_z^2), sigma_z = depth_noise_coeff_per_m * z^2 [m],
-  /// i.i.d. per pixel. Intel's white paper "Tuning depth cameras for best performance"
-  /// (Grunnet-Jepsen et al., D400 series) gives the stereo RMS error as z^2 * subpixel / (f_px *
-  /// baseline); for the D435 (baseline 50 mm, f_px = 424 / tan(43.5 deg) = 446.8 px at 848 x 480,
-  /// subpixel 0.08) that is 0.0036 z^2: 3.6 mm at 1 m, 14 mm at 2 m, 57 mm at 4 m. 0 disables the
-  /// noise.
-  double depth_noise_coeff_per_m = 0.0036;
+  /// What a D435 does to the exact depth (sim/d435_noise.hpp): axial noise sigma(r) = a + b r^2
+  /// as the map models it, stereo mismatches, no return and flying pixels at depth edges, hole
+  /// blobs, no return on dark surfaces. On by default; noise.enabled = false gives exact frames.
+  D435NoiseParams noise{};
   /// Geometry nearer than this plane is clipped away (not drawn at all) [m]; must be in
   /// [1e-4, min_range_m]. Triangles crossing it are clipped, never dropped.
   double near_clip_m = 0.01;
@@ -57,7 +57,7 @@ struct RgbdCameraParams {
   double ambient = 0.75;                                                    ///< [0, 1]
   double diffuse = 0.25;                                                    ///< [0, 1]
   Rgb8 background_color{0, 0, 0};  ///< colour of pixels that see no triangle
-  std::uint32_t seed = 1;          ///< depth-noise seed: same seed, same frames
+  std::uint32_t seed = 1;          ///< noise seed: same seed, same frames
 
   /// Empty if valid, else a message naming the first bad field.
   std::string validate() const;
@@ -73,12 +73,12 @@ void visitFields(V& v, RgbdCameraParams& p) {
   v("min_range_m", p.min_range_m);
   v("max_range_m", p.max_range_m);
   v("rate_Hz", p.rate_Hz);
-  v("depth_noise_coeff_per_m", p.depth_noise_coeff_per_m);
   v("near_clip_m", p.near_clip_m);
   v("lighting_enabled", p.lighting_enabled);
   v("ambient", p.ambient);
   v("diffuse", p.diffuse);
   v("seed", p.seed);
+  visitNamespace(v, "noise", p.noise);
 }
 
 /// Renders RGB-D frames of a triangle scene. Not thread-safe (holds reused buffers); one camera per
@@ -114,7 +114,8 @@ class RgbdCamera {
   RgbdCameraParams params_;
   CameraIntrinsics intrinsics_;
   Rasterizer rasterizer_;
-  std::vector<float> normal_table_;  ///< standard-normal deviates, mean 0 and variance 1 exactly
+  D435Noise noise_;
+  std::vector<float> range_per_depth_;  ///< r / z of each pixel, for the noise
   std::uint64_t frame_count_ = 0;
 };
 
