@@ -223,10 +223,15 @@ TEST(RgbdCamera, PixelsAtADepthDiscontinuityAreInvalidOrBetweenForegroundAndBack
   params.noise.enabled = true;
   params.noise.hole_blobs = 0;
   params.noise.mismatch_fraction = 0.0;
+  params.noise.edge_flying_fraction = 0.6;
+  params.noise.edge_hole_fraction = 0.3;
   const RgbdFrame noisy = RgbdCamera(params).render(scene, Eigen::Isometry3d::Identity(), 0.0);
   const CameraIntrinsics& k = exact.intrinsics;
-  const float sigma_fg = 0.001f + 0.005f * 4.0f * fg * fg;  // 4: r < 2 z in the image corners
-  const float sigma_bg = 0.001f + 0.005f * 4.0f * bg * bg;
+  const auto sigma = [&](float z) {  // 4: r^2 < 4 z^2 in the image corners
+    return static_cast<float>(params.noise.sigma_base_m +
+                              params.noise.sigma_range2_per_m * 4 * z * z);
+  };
+  const float sigma_fg = sigma(fg), sigma_bg = sigma(bg);
   std::size_t edge = 0, invalid = 0, between = 0, elsewhere_invalid = 0;
   for (int v = 0; v < k.height; ++v) {
     for (int u = 0; u < k.width; ++u) {
@@ -279,6 +284,48 @@ TEST(RgbdCamera, ADarkSurfaceGivesMostlyNoReturn) {
   params.noise.dark_luminance_max = -1;
   camera = RgbdCamera(params);
   EXPECT_EQ(invalidShare(Rgb8{20, 20, 20}), 0.0);
+}
+
+TEST(D435Noise, AnOrganisedCloudGetsTheSameErrorsAsItsDepthImage) {
+  // Every error on, mismatches included: the cloud's points move along their rays by exactly the
+  // depth image's change, and its invalid points are NaN.
+  D435NoiseParams p;
+  p.mismatch_fraction = 0.05;
+  p.edge_flying_fraction = 0.6;
+  RgbdCameraParams params = noiseless();
+  const std::vector<ColoredMesh> scene = {
+      frontWall(3.0f, Rgb8{200, 200, 200}),
+      boxMesh({-0.5f, -0.4f, 1.5f}, {0.5f, 0.4f, 2.0f}, Rgb8{15, 15, 15})};
+  const RgbdFrame exact = RgbdCamera(params).render(scene, Eigen::Isometry3d::Identity(), 0.0);
+  const CameraIntrinsics& k = exact.intrinsics;
+  ColoredPointCloud organised;
+  organised.resize(k.width * k.height);
+  organised.colors = exact.color;
+  for (int v = 0, i = 0; v < k.height; ++v) {
+    for (int u = 0; u < k.width; ++u, ++i) {
+      const float z = exact.depth_m[static_cast<std::size_t>(i)];
+      organised.points.col(i) = Eigen::Vector3f((u - k.cx) / k.fx * z, (v - k.cy) / k.fy * z, z);
+    }
+  }
+  D435Noise noise(p);
+  const ColoredPointCloud noisy = noise.apply(organised, k.width, k.height, 7);
+  std::vector<float> depth = exact.depth_m;
+  noise.apply(depth, k.width, k.height, D435Noise::rangePerDepth(k), exact.color, 7);
+  std::size_t invalid = 0, moved = 0;
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    const Eigen::Vector3f q = noisy.points.col(static_cast<Eigen::Index>(i));
+    if (depth[i] == 0.0f) {
+      ASSERT_TRUE(q.array().isNaN().all()) << i;
+      ++invalid;
+      continue;
+    }
+    ASSERT_NEAR(q.z(), depth[i], 1e-5f * depth[i]) << i;
+    const Eigen::Vector3f p0 = organised.points.col(static_cast<Eigen::Index>(i));
+    ASSERT_NEAR((q / q.z() - p0 / p0.z()).norm(), 0.0f, 1e-6f) << i;  // along its ray
+    moved += std::abs(depth[i] - exact.depth_m[i]) > 0.2f ? 1 : 0;    // mismatches, flying
+  }
+  EXPECT_GT(invalid, depth.size() / 20);  // the dark box, holes, edges
+  EXPECT_GT(moved, depth.size() / 100);
 }
 
 TEST(RgbdCamera, ObliquePlaneDepthMatchesTheRayPlaneIntersection) {
@@ -570,7 +617,7 @@ TEST(RgbdCamera, InvalidParamsThrowNamingTheField) {
       {"max_range_m", [](RgbdCameraParams& p) { p.max_range_m = 0.1; }},
       {"rate_Hz", [](RgbdCameraParams& p) { p.rate_Hz = 0.0; }},
       {"noise/sigma_base_m", [](RgbdCameraParams& p) { p.noise.sigma_base_m = -1e-3; }},
-      {"noise/edge_hole_fraction", [](RgbdCameraParams& p) { p.noise.edge_hole_fraction = 0.5; }},
+      {"noise/edge_hole_fraction", [](RgbdCameraParams& p) { p.noise.edge_hole_fraction = 1.5; }},
       {"near_clip_m", [](RgbdCameraParams& p) { p.near_clip_m = 0.5; }},
       {"light_direction_world", [](RgbdCameraParams& p) { p.light_direction_world.setZero(); }},
       {"ambient", [](RgbdCameraParams& p) { p.ambient = 1.5; }},

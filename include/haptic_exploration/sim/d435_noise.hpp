@@ -14,7 +14,8 @@
 //     plastic, rubber and dark fabric absorb the projector's pattern and show no texture to
 //     match. The scene meshes carry a colour and no material, so specular surfaces are not
 //     modelled apart from what the mismatches and holes stand for.
-// With the defaults about a quarter of a frame's points go through ElevationMap's rejection paths
+// With test_support's values (test_support/d435_noise.hpp: b = 0.005, 1 % mismatches, 60 % flying
+// edge pixels) about a quarter of a frame's points go through ElevationMap's rejection paths
 // (outlier gate and top band, IntegrationStats::points_gated) on bench/map_bench's scene.
 //
 // Invalid pixels come out as depth 0 in a depth image and NaN in an organised cloud, as
@@ -34,17 +35,28 @@ namespace haptic_exploration::sim {
 struct D435NoiseParams {
   /// false: frames stay exact (the tests of exact geometry switch it off).
   bool enabled = true;
-  double sigma_base_m = 0.001;         ///< a of sigma(r) = a + b r^2 [m] (ElevationMapParams)
-  double sigma_range2_per_m = 0.005;   ///< b [1/m]: 6 mm at 1 m, 21 mm at 2 m, 81 mm at 4 m
-  double mismatch_fraction = 0.01;     ///< share of valid pixels with a disparity mismatch
+  /// a of sigma(r) = a + b r^2 [m], as ElevationMapParams::noise_sigma_base_m.
+  double sigma_base_m = 0.001;
+  /// b [1/m]. Intel's stereo RMS error z^2 subpixel / (f B) (Grunnet-Jepsen et al., "Tuning
+  /// depth cameras for best performance", D400 series) with subpixel 0.08, B = 50 mm and the
+  /// f = 446.8 px of realsense2_camera's default 848 x 480 depth stream: 0.0036, so 4.6 mm at 1 m,
+  /// 15 mm at 2 m, 59 mm at 4 m. ElevationMapParams' 0.005 is the same formula at 640 x 480, the
+  /// bound the map fuses with (test_support's frames use it).
+  double sigma_range2_per_m = 0.0036;
+  /// Share of valid pixels with a disparity mismatch. 0 in the simulated camera: the map turns
+  /// isolated wrong depths of the walls into phantom obstacles (docs/architecture.md, "Simulated
+  /// camera"); test_support's frames use 0.01.
+  double mismatch_fraction = 0.0;
   double mismatch_max_px = 1.75;       ///< mismatch disparity error, uniform in +-[0.5, max] px
   double focal_baseline_px_m = 16.85;  ///< f B: 337 px x 0.050 m (D435 depth imager at 640x480)
   /// Two neighbouring pixels whose depths differ by more than this share of the nearer one form a
   /// depth edge; its farther pixel is an edge pixel.
   double edge_relative_jump = 0.10;
-  double edge_flying_fraction = 0.6;  ///< of the edge pixels: depth mixed across the edge
-  double edge_hole_fraction = 0.3;    ///< of the edge pixels: no return
-  int hole_blobs = 60;                ///< round blobs of missing depth per frame
+  /// Of the edge pixels: depth anywhere between the foreground and the background. 0 in the
+  /// simulated camera, for the same reason as mismatch_fraction; test_support's frames use 0.6.
+  double edge_flying_fraction = 0.0;
+  double edge_hole_fraction = 0.3;  ///< of the edge pixels: no return
+  int hole_blobs = 60;              ///< round blobs of missing depth per frame
   /// Blob radius, uniform in [1, max] px with max = this x the image width (8 px at 640 px wide),
   /// so the holes cover the same share of the view at any resolution (~1.6%).
   double hole_max_radius_width_fraction = 0.0125;

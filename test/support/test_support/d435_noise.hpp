@@ -11,7 +11,17 @@
 
 namespace haptic_exploration::synthetic {
 
-using D435NoiseOptions = sim::D435NoiseParams;
+/// The model with every error at full strength, heavier than the simulated camera's defaults: the
+/// map's own noise bound b = 0.005 /m, 1 % stereo mismatches, 60 % of the edge pixels flying, so
+/// that about a quarter of bench/map_bench's points go through the map's rejection paths.
+struct D435NoiseOptions : sim::D435NoiseParams {
+  D435NoiseOptions() {
+    sigma_range2_per_m = 0.005;
+    mismatch_fraction = 0.01;
+    edge_flying_fraction = 0.6;
+    edge_hole_fraction = 0.3;
+  }
+};
 
 /// The organised cloud `exact` (width x height pixels, optical frame) as a D435 would return it;
 /// draws the frame's seed from `rng`, so successive calls give independent frames.
