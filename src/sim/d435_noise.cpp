@@ -188,6 +188,8 @@ void D435Noise::apply(std::vector<float>& depth_m, int width, int height,
   std::uint64_t rng = seed;
   splitMix64(rng);
 
+  // The per-pixel draws; the axial noise's deviate is kept for the branch-free pass below.
+  deviate_.assign(n, 0.0f);
   for (std::size_t i = 0; i < n; ++i) {
     const float z = depth_m[i];
     if (z == 0.0f) continue;
@@ -197,7 +199,7 @@ void D435Noise::apply(std::vector<float>& depth_m, int width, int height,
       depth_m[i] = 0.0f;
       continue;
     }
-    float scale = 1.0f;  // the point moves along its ray: depth * scale
+    float moved = z;  // the pixel moves along its ray
     if (across_[i] > 0.0f) {
       const std::uint64_t edge_draw = bits >> 48;
       if (edge_draw < hole_threshold) {
@@ -206,20 +208,25 @@ void D435Noise::apply(std::vector<float>& depth_m, int width, int height,
       }
       if (edge_draw < flying_threshold) {
         const float near = across_[i];
-        const float t = static_cast<float>(splitMix64(rng) & kLow16) * kPer16;
-        scale = (near + t * (z - near)) / z;
+        moved = near + static_cast<float>(splitMix64(rng) & kLow16) * kPer16 * (z - near);
       }
     }
     if (((bits >> 16) & kLow16) < mismatch_threshold) {
       const std::uint64_t m = splitMix64(rng);
       const float magnitude = 0.5f + static_cast<float>(m & kLow16) * kPer16 * mismatch_span;
       const float dd = (m & 0x10000u) != 0 ? magnitude : -magnitude;
-      scale *= std::max(0.05f, 1.0f + z * dd * inv_fb);  // (z + z^2 dd / (f B)) / z
+      moved *= std::max(0.05f, 1.0f + z * dd * inv_fb);  // (z + z^2 dd / (f B)) / z
     }
-    const float r = scale * z * range_per_depth[i];
-    const float sigma = sigma_a + sigma_b * r * r;
-    scale *= 1.0f + sigma * table[bits & kLow16] / r;
-    depth_m[i] = std::max(0.0f, z * scale);
+    depth_m[i] = moved;
+    deviate_[i] = table[bits & kLow16];
+  }
+  // Axial noise along the ray: range r = z q with q = r / z, r + sigma(r) n, so z + sigma(r) n / q.
+  // Branch-free so that it vectorises; a pixel without a return has z = 0 and n = 0 and stays 0.
+  for (std::size_t i = 0; i < n; ++i) {
+    const float z = depth_m[i];
+    const float q = range_per_depth[i];
+    const float r = z * q;
+    depth_m[i] = std::max(0.0f, z + deviate_[i] * (sigma_a + sigma_b * r * r) / q);
   }
 
   // Holes.

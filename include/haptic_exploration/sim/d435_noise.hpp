@@ -118,6 +118,7 @@ class D435Noise {
   D435NoiseParams params_;
   std::vector<float> across_;       ///< per pixel: the nearer depth across an edge, 0 if none
   std::vector<std::uint8_t> grey_;  ///< luminance of the colour image
+  std::vector<float> deviate_;      ///< per pixel: the axial noise's N(0, 1) deviate
   std::vector<float> cloud_depth_;  ///< apply(cloud): z of each point
   std::vector<float> cloud_ratio_;  ///< apply(cloud): r / z of each point
 };
