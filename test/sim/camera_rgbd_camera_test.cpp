@@ -190,9 +190,10 @@ TEST(RgbdCamera, AxialNoiseIsUnbiasedWithSigmaAPlusBRangeSquared) {
   }
 }
 
-TEST(RgbdCamera, DefaultNoiseOnAWallHasTheMapsSigmaAndAFewHoles) {
+TEST(RgbdCamera, DefaultNoiseOnAWallHasItsSigmaAndAFewHoles) {
   // Everything on, as in a mission: the bulk of the error (median absolute deviation, robust to
-  // the mismatches' tail) follows a + b r^2, ElevationMapParams' model; the holes cost ~1.6%.
+  // the mismatches' tail) follows a + b r^2 (the form ElevationMapParams fuses with); the holes
+  // cost ~1.6%.
   RgbdCameraParams params;
   params.lighting_enabled = false;
   RgbdCamera camera(params);
