@@ -14,6 +14,8 @@
 //     BM_ForcePredictorNewHapticCell  the same through ForcePredictor with 100k obstacle cells
 //                         that share ~2k distinct A^AB descriptors (the realistic map case), at
 //                         n = 200 and n = 1000 training cells
+//     BM_ForcePredictorHapticBurst    one haptic burst of 7 new cells (one bumper reading) through
+//                         the batch addOrUpdateTraining, as TrainingSet::train feeds it
 //     BM_ForcePredictorReadAllCells   reading all 100k cells' predictions afterwards
 //
 // Data: d = 2 mimics A^AB (uniform in [-5, 5]^2, l_exp = 1); d = 8 mimics A^hist (normalised
@@ -186,6 +188,41 @@ void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
   state.counters["final_n"] = static_cast<double>(predictor.trainingSize());
 }
 
+// One bumper reading's cells at once, as TrainingSet::train hands a haptic burst to the
+// predictor (HapticMap updates 7 cells under the bumper's front edge per reading at defaults).
+constexpr int kBurstCells = 7;
+constexpr int kBurstIterations = 15;
+
+void BM_ForcePredictorHapticBurst(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> ab(-30, 30);
+  he::ForcePredictor predictor;
+  predictor.reserve(4000, static_cast<std::size_t>(n + kBurstCells * kBurstIterations + 1));
+  std::vector<Eigen::VectorXd> palette;
+  for (int i = 0; i < 3000; ++i) {
+    palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+  }
+  std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
+  for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
+  std::uniform_real_distribution<double> f(0.0, 14.0);
+  for (int i = 0; i < n; ++i) {
+    predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
+  }
+  int next = n;
+  std::vector<he::ForcePredictor::TrainingUpdate> burst(kBurstCells);
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (auto& u : burst) u = {{-1 - next++, 0}, palette[pick(rng)], f(rng)};
+    state.ResumeTiming();
+    // kBurstCells new haptic cells: one refresh of the shared predictions of all 100k cells
+    predictor.addOrUpdateTraining(burst);
+    benchmark::DoNotOptimize(predictor.prediction({0, 0}));
+  }
+  state.counters["cells_per_burst"] = kBurstCells;
+  state.counters["final_n"] = static_cast<double>(predictor.trainingSize());
+}
+
 void configs(benchmark::internal::Benchmark* b) {
   for (int n : {50, 200, 1000})
     for (int d : {2, 8})
@@ -207,6 +244,14 @@ BENCHMARK(BM_ForcePredictorNewHapticCell)
     ->Arg(1000)
     ->ArgName("n")
     ->Iterations(kNewCellIterations)
+    ->Unit(benchmark::kMillisecond);
+
+// Fixed iterations: n runs from 1000 to 1105 (200 to 305), as the one-cell benchmark's.
+BENCHMARK(BM_ForcePredictorHapticBurst)
+    ->Arg(200)
+    ->Arg(1000)
+    ->ArgName("n")
+    ->Iterations(kBurstIterations)
     ->Unit(benchmark::kMillisecond);
 
 // Reading every obstacle cell's prediction (what a planner or a publisher does after a change).

@@ -102,6 +102,65 @@ bool ForcePredictor::addOrUpdateTraining(CellIndex cell,
   return true;
 }
 
+std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate>& updates) {
+  // Validate and sort the burst first, so that nothing changes on a caller mistake: new cells
+  // (the first descriptor of a cell counts, its last force) and target changes of learnt ones.
+  const int d = params_.descriptorDim();
+  std::unordered_map<CellIndex, std::size_t, CellIndexHash> fresh;  // cell -> row of X / y
+  std::vector<CellIndex> fresh_cells;
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(updates.size()), d);
+  std::vector<double> y;
+  std::unordered_map<CellIndex, double, CellIndexHash> changed;  // learnt cell -> new force
+  Eigen::VectorXd snapped;
+  for (const TrainingUpdate& u : updates) {
+    if (!std::isfinite(u.force_N)) {
+      throw std::invalid_argument("ForcePredictor::addOrUpdateTraining: force_N is not finite");
+    }
+    if (training_.count(u.cell) != 0) {
+      changed[u.cell] = u.force_N;
+      continue;
+    }
+    const auto f = fresh.find(u.cell);
+    if (f != fresh.end()) {
+      y[f->second] = u.force_N;
+      continue;
+    }
+    quantise(u.descriptor, snapped, "addOrUpdateTraining");
+    X.row(static_cast<Eigen::Index>(y.size())) = snapped.transpose();
+    fresh.emplace(u.cell, y.size());
+    fresh_cells.push_back(u.cell);
+    y.push_back(u.force_N);
+  }
+  std::vector<std::size_t> indices;
+  std::vector<double> targets;
+  for (const auto& [cell, force_N] : changed) {
+    const TrainingEntry& e = training_.at(cell);
+    if (e.force_N == force_N) continue;
+    indices.push_back(e.index);
+    targets.push_back(force_N);
+  }
+  if (y.empty() && indices.empty()) return 0;
+  if (!y.empty()) {
+    const auto k = static_cast<Eigen::Index>(y.size());
+    // Throws with the predictor unchanged. A single new cell takes the rank-one path.
+    if (k == 1) {
+      posterior_.addSample(X.row(0).transpose(), y[0]);
+    } else {
+      posterior_.addSamples(X.topRows(k), Eigen::Map<const Eigen::VectorXd>(y.data(), k));
+    }
+    const std::size_t first = posterior_.gp().size() - y.size();
+    for (std::size_t j = 0; j < fresh_cells.size(); ++j) {
+      training_.emplace(fresh_cells[j], TrainingEntry{first + j, y[j]});
+    }
+  }
+  if (!indices.empty()) {
+    posterior_.setTargets(indices, targets);
+    for (const auto& [cell, force_N] : changed) training_.at(cell).force_N = force_N;
+  }
+  refreshAllSlots();
+  return y.size();
+}
+
 void ForcePredictor::release(GroupMap::value_type* group) {
   if (--group->second.cells == 0) {
     posterior_.removeQuery(group->second.slot);
@@ -189,11 +248,26 @@ void ForcePredictor::refreshSlot(std::size_t slot) {
 }
 
 void ForcePredictor::refreshAllSlots() {
-  // In slot order (a sequential sweep, not a walk over the hash map's nodes).
+  // In slot order (a sequential sweep, not a walk over the hash map's nodes); the means,
+  // variances and the logs of eq. (13) as whole vectors (Eigen's packet log).
   const std::size_t slots = posterior_.slotCount();
   slot_cache_.resize(slots);
+  posterior_.predictions(slot_mean_, slot_variance_);
+  const auto S = static_cast<Eigen::Index>(slots);
+  slot_entropy_.resize(S);
+  slot_entropy_ = 0.5 * (kTwoPiE * slot_variance_.array()).log();
+  const bool learnt = learned();
+  constexpr double kMinusInf = -std::numeric_limits<double>::infinity();
   for (std::size_t slot = 0; slot < slots; ++slot) {
-    if (posterior_.inUse(slot)) slot_cache_[slot] = fromPosterior(posterior_.prediction(slot));
+    if (!posterior_.inUse(slot)) continue;
+    const auto s = static_cast<Eigen::Index>(slot);
+    ForcePrediction& p = slot_cache_[slot];
+    p.mean_N = slot_mean_[s];
+    p.variance = slot_variance_[s];
+    p.entropy_nat = p.variance > 0.0 ? slot_entropy_[s] : kMinusInf;
+    // Not learned yet: every apparent obstacle is untraversable (Sec. 4.3).
+    p.traversable = learnt && p.mean_N <= params_.traversable_force_N;
+    p.from_haptics = false;
   }
 }
 

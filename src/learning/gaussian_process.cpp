@@ -46,46 +46,53 @@ void checkTarget(double y, const char* what) {
 // columns, 16 rows at a time (8 independent FMA chains). All in double: only the order of the
 // additions differs from Eigen's blocked solve. Each new training sample needs one such solve
 // (the new Cholesky row), which streams the whole triangle (4 MB at n = 1000).
+// With several right-hand sides (nrhs columns of b, leading dimension ldb) each 8-column strip
+// of L is read from memory once and from the cache for the other columns.
 __attribute__((target("avx2,fma"))) void forwardSubstituteAvx2(const double* L, Eigen::Index ld,
-                                                               Eigen::Index k, double* b) {
+                                                               Eigen::Index k, double* b0,
+                                                               Eigen::Index nrhs = 1,
+                                                               Eigen::Index ldb = 0) {
   constexpr Eigen::Index kCols = 8;
   for (Eigen::Index j0 = 0; j0 < k; j0 += kCols) {
-    const Eigen::Index jb = std::min(kCols, k - j0);
-    for (Eigen::Index j = j0; j < j0 + jb; ++j) {
-      const double* col = L + j * ld;
-      b[j] /= col[j];
-      for (Eigen::Index i = j + 1; i < j0 + jb; ++i) b[i] -= col[i] * b[j];
-    }
-    Eigen::Index i = j0 + jb;
-    if (jb == kCols) {
-      const double* c[kCols];
-      __m256d x[kCols];
-      for (Eigen::Index t = 0; t < kCols; ++t) {
-        c[t] = L + (j0 + t) * ld;
-        x[t] = _mm256_set1_pd(b[j0 + t]);
+    for (Eigen::Index r = 0; r < nrhs; ++r) {
+      double* const b = b0 + r * ldb;
+      const Eigen::Index jb = std::min(kCols, k - j0);
+      for (Eigen::Index j = j0; j < j0 + jb; ++j) {
+        const double* col = L + j * ld;
+        b[j] /= col[j];
+        for (Eigen::Index i = j + 1; i < j0 + jb; ++i) b[i] -= col[i] * b[j];
       }
-      for (; i + 16 <= k; i += 16) {
-        __m256d a[4], e[4];
-        for (int r = 0; r < 4; ++r) {
-          a[r] = _mm256_mul_pd(_mm256_loadu_pd(c[0] + i + 4 * r), x[0]);
-          e[r] = _mm256_mul_pd(_mm256_loadu_pd(c[4] + i + 4 * r), x[4]);
+      Eigen::Index i = j0 + jb;
+      if (jb == kCols) {
+        const double* c[kCols];
+        __m256d x[kCols];
+        for (Eigen::Index t = 0; t < kCols; ++t) {
+          c[t] = L + (j0 + t) * ld;
+          x[t] = _mm256_set1_pd(b[j0 + t]);
         }
-        for (int t = 1; t < 4; ++t) {
+        for (; i + 16 <= k; i += 16) {
+          __m256d a[4], e[4];
           for (int r = 0; r < 4; ++r) {
-            a[r] = _mm256_fmadd_pd(_mm256_loadu_pd(c[t] + i + 4 * r), x[t], a[r]);
-            e[r] = _mm256_fmadd_pd(_mm256_loadu_pd(c[t + 4] + i + 4 * r), x[t + 4], e[r]);
+            a[r] = _mm256_mul_pd(_mm256_loadu_pd(c[0] + i + 4 * r), x[0]);
+            e[r] = _mm256_mul_pd(_mm256_loadu_pd(c[4] + i + 4 * r), x[4]);
+          }
+          for (int t = 1; t < 4; ++t) {
+            for (int r = 0; r < 4; ++r) {
+              a[r] = _mm256_fmadd_pd(_mm256_loadu_pd(c[t] + i + 4 * r), x[t], a[r]);
+              e[r] = _mm256_fmadd_pd(_mm256_loadu_pd(c[t + 4] + i + 4 * r), x[t + 4], e[r]);
+            }
+          }
+          for (int r = 0; r < 4; ++r) {
+            double* out = b + i + 4 * r;
+            _mm256_storeu_pd(out, _mm256_sub_pd(_mm256_loadu_pd(out), _mm256_add_pd(a[r], e[r])));
           }
         }
-        for (int r = 0; r < 4; ++r) {
-          double* out = b + i + 4 * r;
-          _mm256_storeu_pd(out, _mm256_sub_pd(_mm256_loadu_pd(out), _mm256_add_pd(a[r], e[r])));
-        }
       }
-    }
-    for (; i < k; ++i) {
-      double sum = 0.0;
-      for (Eigen::Index t = 0; t < jb; ++t) sum += L[i + (j0 + t) * ld] * b[j0 + t];
-      b[i] -= sum;
+      for (; i < k; ++i) {
+        double sum = 0.0;
+        for (Eigen::Index t = 0; t < jb; ++t) sum += L[i + (j0 + t) * ld] * b[j0 + t];
+        b[i] -= sum;
+      }
     }
   }
 }
@@ -149,6 +156,19 @@ std::string formatValue(double v) {
 }
 
 }  // namespace
+
+void GaussianProcess::solveLowerColumns(Eigen::Ref<Eigen::MatrixXd> B) const {
+  const auto k = static_cast<Eigen::Index>(n_);
+  assert(B.rows() == k);
+  if (k == 0 || B.cols() == 0) return;
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+  if (kAvx2) {
+    forwardSubstituteAvx2(L_.data(), L_.outerStride(), k, B.data(), B.cols(), B.outerStride());
+    return;
+  }
+#endif
+  L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(B);
+}
 
 void GaussianProcess::solveLower(Eigen::Ref<Eigen::VectorXd> b) const {
   const auto k = static_cast<Eigen::Index>(n_);
@@ -326,6 +346,58 @@ void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) 
   updatePriorMean();
 }
 
+void GaussianProcess::addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                               const Eigen::Ref<const Eigen::VectorXd>& y) {
+  if (X.cols() != input_dim_ || X.rows() != y.size()) {
+    throw std::invalid_argument("GaussianProcess: addBatch: X is " + std::to_string(X.rows()) +
+                                " x " + std::to_string(X.cols()) + " and y has " +
+                                std::to_string(y.size()) + " entries, expected k x " +
+                                std::to_string(input_dim_) + " and k");
+  }
+  const Eigen::Index kb = X.rows();
+  for (Eigen::Index j = 0; j < kb; ++j) {
+    checkInput(X.row(j).transpose(), "addBatch: x");
+    if (!std::isfinite(y[j]))
+      throw std::invalid_argument("GaussianProcess: addBatch: y is not finite");
+    checkTarget(y[j], "addBatch: y");
+  }
+  if (kb == 0) return;
+  const auto k = static_cast<Eigen::Index>(n_);
+  reserve(n_ + static_cast<std::size_t>(kb));
+  // [L 0; B^T S] is the factor of the extended matrix: B = L^-1 K(X_old, X) and S S^T the
+  // Schur complement K(X, X) + sigma_n^2 I - B^T B.
+  Eigen::MatrixXd B(k, kb);
+  kernelMatrix(X_.topRows(k), X, B);
+  solveLowerColumns(B);
+  Eigen::MatrixXd schur(kb, kb);
+  kernelMatrix(X, X, schur);
+  schur.diagonal().array() += params_.noise_variance;
+  if (k > 0) schur.noalias() -= B.transpose() * B;
+  Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(schur);
+  if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {
+    throw std::runtime_error(
+        "GaussianProcess: addBatch: Cholesky extension failed at samples " + std::to_string(n_) +
+        ".." + std::to_string(n_ + kb - 1) +
+        "; K + sigma_n^2 I is not numerically positive definite: " + conditioningHint());
+  }
+  X_.middleRows(k, kb) = X;
+  y_.segment(k, kb) = y;
+  L_.block(k, 0, kb, k) = B.transpose();
+  L_.block(k, k, kb, kb).triangularView<Eigen::Lower>() = llt.matrixL();
+  // The leading entries of L^-1 y and L^-1 1 do not change; the k new ones solve with S.
+  Eigen::VectorXd zy = y, z1 = Eigen::VectorXd::Ones(kb);
+  if (k > 0) {
+    zy.noalias() -= B.transpose() * zy_.head(k);
+    z1.noalias() -= B.transpose() * z1_.head(k);
+  }
+  llt.matrixL().solveInPlace(zy);
+  llt.matrixL().solveInPlace(z1);
+  zy_.segment(k, kb) = zy;
+  z1_.segment(k, kb) = z1;
+  n_ += static_cast<std::size_t>(kb);
+  updatePriorMean();
+}
+
 void GaussianProcess::removeLast() {
   if (n_ == 0) throw std::logic_error("GaussianProcess: removeLast on an empty model");
   --n_;
@@ -343,6 +415,31 @@ void GaussianProcess::setTarget(std::size_t i, double y) {
   checkTarget(y, "setTarget: y");
   const auto k = static_cast<Eigen::Index>(n_);
   y_[static_cast<Eigen::Index>(i)] = y;
+  zy_.head(k) = y_.head(k);
+  L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(zy_.head(k));
+  updatePriorMean();
+}
+
+void GaussianProcess::setTargets(const std::vector<std::size_t>& indices,
+                                 const std::vector<double>& y) {
+  if (indices.size() != y.size()) {
+    throw std::invalid_argument("GaussianProcess: setTargets: " + std::to_string(indices.size()) +
+                                " indices but " + std::to_string(y.size()) + " targets");
+  }
+  for (std::size_t j = 0; j < indices.size(); ++j) {
+    if (indices[j] >= n_) {
+      throw std::invalid_argument("GaussianProcess: setTargets: index " +
+                                  std::to_string(indices[j]) + " out of range (size " +
+                                  std::to_string(n_) + ")");
+    }
+    if (!std::isfinite(y[j])) {
+      throw std::invalid_argument("GaussianProcess: setTargets: y is not finite");
+    }
+    checkTarget(y[j], "setTargets: y");
+  }
+  if (indices.empty()) return;
+  const auto k = static_cast<Eigen::Index>(n_);
+  for (std::size_t j = 0; j < indices.size(); ++j) y_[static_cast<Eigen::Index>(indices[j])] = y[j];
   zy_.head(k) = y_.head(k);
   L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(zy_.head(k));
   updatePriorMean();

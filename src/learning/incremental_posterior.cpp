@@ -65,6 +65,70 @@ __attribute__((target("avx2,fma"))) void panelProductsAvx2(const float* row, std
 }
 #endif
 
+// acc[q * 4 * groups + j] += sum_i double(row_q[i]) * w[j * 16 + i] for `rows` rows of one
+// panel and 4 * groups weight vectors (a rank-k refresh): each row is converted once and
+// multiplied by every weight vector while it is in registers.
+using MultiPanelKernel = void (*)(const float* row, std::size_t rows, const double* w,
+                                  std::size_t groups, double* acc);
+
+void multiPanelProductsPortable(const float* row, std::size_t rows, const double* w,
+                                std::size_t groups, double* acc) {
+  const std::size_t k = 4 * groups;
+  for (std::size_t q = 0; q < rows; ++q, row += kWidth, acc += k) {
+    for (std::size_t j = 0; j < k; ++j) {
+      double s[4] = {0.0, 0.0, 0.0, 0.0};
+      for (std::size_t i = 0; i < kWidth; i += 4) {
+        for (std::size_t t = 0; t < 4; ++t) {
+          s[t] += static_cast<double>(row[i + t]) * w[j * kWidth + i + t];
+        }
+      }
+      acc[j] += (s[0] + s[1]) + (s[2] + s[3]);
+    }
+  }
+}
+
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+__attribute__((target("avx2,fma"))) void multiPanelProductsAvx2(const float* row, std::size_t rows,
+                                                                const double* w, std::size_t groups,
+                                                                double* acc) {
+  const std::size_t k = 4 * groups;
+  for (std::size_t q = 0; q < rows; ++q, row += kWidth, acc += k) {
+    const __m256d r0 = _mm256_cvtps_pd(_mm_loadu_ps(row));
+    const __m256d r1 = _mm256_cvtps_pd(_mm_loadu_ps(row + 4));
+    const __m256d r2 = _mm256_cvtps_pd(_mm_loadu_ps(row + 8));
+    const __m256d r3 = _mm256_cvtps_pd(_mm_loadu_ps(row + 12));
+    for (std::size_t g = 0; g < groups; ++g) {
+      __m256d sum[4];
+      for (std::size_t t = 0; t < 4; ++t) {
+        const double* wj = w + (4 * g + t) * kWidth;
+        __m256d u = _mm256_mul_pd(r0, _mm256_loadu_pd(wj));
+        u = _mm256_fmadd_pd(r1, _mm256_loadu_pd(wj + 4), u);
+        u = _mm256_fmadd_pd(r2, _mm256_loadu_pd(wj + 8), u);
+        sum[t] = _mm256_fmadd_pd(r3, _mm256_loadu_pd(wj + 12), u);
+      }
+      const __m256d h01 = _mm256_hadd_pd(sum[0], sum[1]);
+      const __m256d h23 = _mm256_hadd_pd(sum[2], sum[3]);
+      const __m256d sums = _mm256_add_pd(_mm256_permute2f128_pd(h01, h23, 0x20),
+                                         _mm256_permute2f128_pd(h01, h23, 0x31));
+      double* out = acc + 4 * g;
+      _mm256_storeu_pd(out, _mm256_add_pd(_mm256_loadu_pd(out), sums));
+    }
+  }
+}
+#endif
+
+MultiPanelKernel chooseMultiPanelKernel() {
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+    return multiPanelProductsAvx2;
+  }
+#endif
+  return multiPanelProductsPortable;
+}
+
+const MultiPanelKernel kMultiPanelProducts = chooseMultiPanelKernel();
+
 PanelKernel choosePanelKernel() {
 #if defined(HAPTIC_EXPLORATION_X86_KERNELS)
   __builtin_cpu_init();
@@ -154,12 +218,82 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
   }
 }
 
-void IncrementalPosterior::setTarget(std::size_t i, double y) {
-  const Eigen::VectorXd zy_old = gp_.whitenedTargets();
-  gp_.setTarget(i, y);
-  const std::size_t n = gp_.size();
+void IncrementalPosterior::addSamples(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                      const Eigen::Ref<const Eigen::VectorXd>& y) {
+  const std::size_t n0 = gp_.size();
+  const auto kb = static_cast<std::size_t>(X.rows());
+  growCols(n0 + kb);   // before the GP changes, so a bad_alloc leaves both consistent
+  gp_.addBatch(X, y);  // throws (unchanged) on bad input or a failed factorisation
+  if (kb == 0) return;
+  last_column_valid_ = true;
   const std::size_t S = used_.size();
   if (S == 0) return;
+  const auto L = gp_.choleskyLower();
+  const auto e0 = static_cast<Eigen::Index>(n0);
+  const auto ek = static_cast<Eigen::Index>(kb);
+  // The new factor rows [B^T S]: B^T as zero-padded weights over V's old columns, S (k x k
+  // lower) solves the new entries of every v_q from each other.
+  const std::size_t old_panels = panelsFor(n0);
+  const std::size_t groups = (kb + 3) / 4;
+  const std::size_t kp = 4 * groups;  // weight vectors padded to whole groups of four
+  // w[(p * kp + j) * 16 + i] = L(n0 + j, 16 p + i): each panel's weights side by side.
+  std::vector<double> w(old_panels * kp * kWidth, 0.0);
+  for (std::size_t j = 0; j < kb; ++j) {
+    for (std::size_t i = 0; i < n0; ++i) {
+      w[((i / kWidth) * kp + j) * kWidth + i % kWidth] =
+          L(e0 + static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i));
+    }
+  }
+  const Eigen::MatrixXd Sf = L.block(e0, e0, ek, ek);
+  const auto zy = gp_.whitenedTargets().segment(e0, ek);
+  const auto z1 = gp_.whitenedOnes().segment(e0, ek);
+  // Rows in blocks small enough that a block's slice of one panel (rows x 64 bytes) and its
+  // products stay in L1/L2 while the panels pass: V is read from memory once.
+  constexpr std::size_t kBurstRows = 256;
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::MatrixXd K(static_cast<Eigen::Index>(std::min(kBurstRows, S)), ek);
+  RowMajor acc(K.rows(), static_cast<Eigen::Index>(kp));
+  for (std::size_t start = 0; start < S; start += kBurstRows) {
+    const std::size_t b = std::min(kBurstRows, S - start);
+    const auto eb = static_cast<Eigen::Index>(b);
+    auto Kb = K.topRows(eb);
+    gp_.kernelMatrix(Q_.middleRows(static_cast<Eigen::Index>(start), eb), X, Kb);
+    acc.setZero();
+    for (std::size_t p = 0; p < old_panels; ++p) {
+      kMultiPanelProducts(V_.panel(p) + start * kWidth, b, w.data() + p * kp * kWidth, groups,
+                          acc.data());
+    }
+    // Row q becomes (k_q - B^T v_q) S^-T: the k new entries of v_q.
+    Eigen::MatrixXd C = Kb - acc.topLeftCorner(eb, ek);
+    Sf.transpose().triangularView<Eigen::Upper>().solveInPlace<Eigen::OnTheRight>(C);
+    for (std::size_t j = 0; j < kb; ++j) {
+      const std::size_t col = n0 + j;
+      float* const out = V_.panel(col / kWidth) + col % kWidth;
+      const auto c = C.col(static_cast<Eigen::Index>(j));
+      for (std::size_t q = 0; q < b; ++q) {
+        out[(start + q) * kWidth] = static_cast<float>(c[static_cast<Eigen::Index>(q)]);
+      }
+    }
+    const auto seg = [&](Eigen::VectorXd& v) {
+      return v.segment(static_cast<Eigen::Index>(start), eb);
+    };
+    seg(last_column_) = C.col(ek - 1);
+    seg(var_) -= C.rowwise().squaredNorm();
+    seg(ay_) += C * zy;
+    seg(a1_) += C * z1;
+  }
+}
+
+void IncrementalPosterior::setTarget(std::size_t i, double y) { setTargets({i}, {y}); }
+
+void IncrementalPosterior::setTargets(const std::vector<std::size_t>& indices,
+                                      const std::vector<double>& y) {
+  const Eigen::VectorXd zy_old = gp_.whitenedTargets();
+  gp_.setTargets(indices, y);
+  const std::size_t n = gp_.size();
+  const std::size_t S = used_.size();
+  if (S == 0 || indices.empty()) return;
+  const std::size_t i = *std::min_element(indices.begin(), indices.end());
   // L^-1 e_i is zero above row i, so only columns i..n-1 of V see a change of L^-1 y.
   std::vector<double> dz(panelsFor(n) * kWidth, 0.0);
   const auto zy = gp_.whitenedTargets();
@@ -299,6 +433,13 @@ double IncrementalPosterior::mean(std::size_t slot) const {
 double IncrementalPosterior::variance(std::size_t slot) const {
   assert(inUse(slot));
   return std::max(0.0, var_[static_cast<Eigen::Index>(slot)]);
+}
+
+void IncrementalPosterior::predictions(Eigen::VectorXd& mean, Eigen::VectorXd& variance) const {
+  const auto S = static_cast<Eigen::Index>(used_.size());
+  const double m = gp_.priorMean();
+  mean = (m + ay_.head(S).array() - m * a1_.head(S).array()).matrix();
+  variance = var_.head(S).cwiseMax(0.0);
 }
 
 Prediction IncrementalPosterior::prediction(std::size_t slot) const {

@@ -167,19 +167,30 @@ std::size_t TrainingSet::train(const TrainingMapView& map,
     }
     throw std::invalid_argument(where + " appears twice");
   }
-  std::size_t used = 0;
+  // The whole burst goes in as one batch (one refresh of the predictions for all its cells).
+  std::vector<ForcePredictor::TrainingUpdate> burst;
   for (const HapticSample& s : cells) {
     const double y = target(s.force_N);
     const auto learnt = learnt_.find(s.cell);
     if (learnt != learnt_.end() && learnt->second == y) continue;
     if (!apparentObstacle(map, s.cell)) continue;
-    const std::optional<Eigen::VectorXd> d = descriptorOf(map, s.cell);
+    std::optional<Eigen::VectorXd> d = descriptorOf(map, s.cell);
     if (!d) continue;
-    predictor.addOrUpdateTraining(s.cell, *d, y);
-    learnt_[s.cell] = y;
-    ++used;
+    burst.push_back(ForcePredictor::TrainingUpdate{s.cell, std::move(*d), y});
   }
-  return used;
+  if (burst.empty()) return 0;
+  try {
+    predictor.addOrUpdateTraining(burst);
+    for (const ForcePredictor::TrainingUpdate& u : burst) learnt_[u.cell] = u.force_N;
+  } catch (const std::runtime_error&) {
+    // The batch's factorisation failed and left the predictor unchanged: one by one, so the
+    // samples before the failing one are kept (here and in the predictor) and it throws.
+    for (const ForcePredictor::TrainingUpdate& u : burst) {
+      predictor.addOrUpdateTraining(u.cell, u.descriptor, u.force_N);
+      learnt_[u.cell] = u.force_N;
+    }
+  }
+  return burst.size();
 }
 
 std::vector<std::pair<CellIndex, Eigen::VectorXd>> TrainingSet::obstacleCells(

@@ -110,6 +110,57 @@ TEST(ForcePredictor, IncrementalPredictionsEqualAFreshGpAfterEveryChange) {
   EXPECT_EQ(p.obstacleCount(), obstacles.size());
 }
 
+// A haptic burst through the batch call equals the same cells one call each: new cells, a cell
+// twice in the burst (its last force counts), re-fused forces of learnt cells and an unchanged
+// one, within the float path's bound; the entropies follow eq. (13) of the kept variance.
+TEST(ForcePredictor, HapticBurstEqualsOneCallPerCell) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-4.0, 4.0), force(0.5, 14.0);
+  ForcePredictor burst, one;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::VectorXd d = ab(std::round(u(rng)), std::round(u(rng)));
+    burst.setObstacle({i % 20, i / 20}, d);
+    one.setObstacle({i % 20, i / 20}, d);
+  }
+  int next = 0;
+  for (const int k : {1, 7, 3, 12}) {
+    std::vector<ForcePredictor::TrainingUpdate> updates;
+    for (int j = 0; j < k; ++j)
+      updates.push_back({{100 + next++, 0}, ab(u(rng), u(rng)), force(rng)});
+    if (next > 8) {
+      updates.push_back({{100, 0}, ab(0.0, 0.0), force(rng)});  // re-fused: a target change
+      updates.push_back({{101, 0}, ab(0.0, 0.0), 1e9});         // overridden below
+      updates.push_back({{101, 0}, ab(0.0, 0.0), force(rng)});
+      updates.push_back({updates[0].cell, ab(0.0, 0.0), 3.0});  // new in this burst, twice
+    }
+    std::size_t added = 0;
+    for (const auto& up : updates)
+      added += one.addOrUpdateTraining(up.cell, up.descriptor, up.force_N);
+    EXPECT_EQ(burst.addOrUpdateTraining(updates), added);
+    ASSERT_EQ(burst.trainingSize(), one.trainingSize());
+    for (int i = 0; i < 300; ++i) {
+      const auto a = burst.prediction({i % 20, i / 20});
+      const auto b = one.prediction({i % 20, i / 20});
+      ASSERT_TRUE(a && b);
+      EXPECT_NEAR(a->mean_N, b->mean_N, 1e-5);
+      EXPECT_NEAR(a->variance, b->variance, 1e-6);
+      EXPECT_NEAR(a->entropy_nat, (Prediction{a->mean_N, a->variance}.entropy()), 1e-12);
+      EXPECT_EQ(a->traversable, a->mean_N <= 2.0);
+    }
+    for (const auto& up : updates) {
+      EXPECT_EQ(burst.prediction(up.cell)->mean_N, one.prediction(up.cell)->mean_N);
+    }
+  }
+  // A caller mistake anywhere in the burst changes nothing.
+  const std::size_t n = burst.trainingSize();
+  EXPECT_THROW(burst.addOrUpdateTraining({{{900, 0}, ab(1.0, 1.0), 2.0},
+                                          {{901, 0}, Eigen::Vector3d(1.0, 1.0, 1.0), 2.0}}),
+               std::invalid_argument);
+  EXPECT_THROW(burst.addOrUpdateTraining({{{902, 0}, ab(1.0, 1.0), NAN}}), std::invalid_argument);
+  EXPECT_EQ(burst.trainingSize(), n);
+  EXPECT_FALSE(burst.prediction({900, 0}));
+}
+
 // The regime of the ForcePredictor benchmark: ~2,000 distinct A^AB descriptors (a 61 x 61 grid
 // of step 2/11) and 1,100 training cells drawn from them, every shared prediction refreshed
 // 1,100 times; all of them stay within the float path's stated bound of a fresh GP predict.

@@ -7,6 +7,8 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "haptic_exploration/learning/incremental_posterior.hpp"
 
@@ -456,6 +458,114 @@ TEST(IncrementalPosterior, FailedSampleLeavesThePosteriorUnchanged) {
   EXPECT_EQ(post.mean(slot), before.mean);
   EXPECT_EQ(post.variance(slot), before.variance);
   EXPECT_THROW(post.removeQuery(slot + 1), std::invalid_argument);
+}
+
+// A haptic burst as one batch: the same model as one add per sample (factor, L^-1 y, L^-1 1,
+// predictions to 1e-12), for batch sizes across the AVX2 solve's 8-column strips, into an empty
+// and a non-empty model; several targets in one setTargets equal one setTarget each.
+TEST(GaussianProcess, AddBatchAndSetTargetsEqualOneCallPerSample) {
+  std::mt19937 rng(42);
+  for (const int dim : {2, 8}) {
+    for (const int k : {1, 3, 7, 9, 20}) {
+      for (const int n0 : {0, 37}) {
+        const Eigen::MatrixXd X = randomMatrix(rng, n0 + k, dim);
+        const Eigen::VectorXd y = randomMatrix(rng, n0 + k, 1, 0.0, 14.0);
+        GaussianProcess one(dim), batch(dim);
+        for (int i = 0; i < n0 + k; ++i) one.add(X.row(i).transpose(), y[i]);
+        for (int i = 0; i < n0; ++i) batch.add(X.row(i).transpose(), y[i]);
+        batch.addBatch(X.bottomRows(k), y.tail(k));
+        ASSERT_EQ(batch.size(), one.size());
+        const auto lower = [](const GaussianProcess& gp) {
+          return Eigen::MatrixXd(gp.choleskyLower().triangularView<Eigen::Lower>());
+        };
+        EXPECT_LT((lower(batch) - lower(one)).cwiseAbs().maxCoeff(), 1e-12) << k << " " << n0;
+        EXPECT_LT((batch.whitenedTargets() - one.whitenedTargets()).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_LT((batch.whitenedOnes() - one.whitenedOnes()).cwiseAbs().maxCoeff(), 1e-12);
+        EXPECT_NEAR(batch.priorMean(), one.priorMean(), 1e-12);
+        const std::vector<std::size_t> indices = {0, static_cast<std::size_t>(n0 + k - 1), 0};
+        const std::vector<double> targets = {3.0, 11.0, 5.0};  // index 0 twice: 5.0 wins
+        batch.setTargets(indices, targets);
+        for (std::size_t j = 0; j < indices.size(); ++j) one.setTarget(indices[j], targets[j]);
+        const Eigen::MatrixXd Xq = randomMatrix(rng, 50, dim, -1.5, 1.5);
+        Eigen::VectorXd m1, v1, m2, v2;
+        one.predict(Xq, m1, v1);
+        batch.predict(Xq, m2, v2);
+        EXPECT_LT((m1 - m2).cwiseAbs().maxCoeff(), 1e-12) << k << " " << n0;
+        EXPECT_LT((v1 - v2).cwiseAbs().maxCoeff(), 1e-12) << k << " " << n0;
+      }
+    }
+  }
+}
+
+TEST(GaussianProcess, FailedAddBatchLeavesTheModelUnchanged) {
+  GaussianProcessParams params;
+  params.noise_variance = 1e-300;  // duplicates become numerically singular
+  GaussianProcess gp(1, params);
+  gp.add(Eigen::VectorXd::Constant(1, 0.0), 1.0);
+  const Prediction before = gp.predict(Eigen::VectorXd::Constant(1, 0.5));
+  Eigen::MatrixXd X(2, 1);
+  X << 0.7, 0.0;
+  EXPECT_THROW(gp.addBatch(X, Eigen::Vector2d(2.0, 3.0)), std::runtime_error);
+  X(1, 0) = NAN;
+  EXPECT_THROW(gp.addBatch(X, Eigen::Vector2d(2.0, 3.0)), std::invalid_argument);
+  EXPECT_THROW(gp.addBatch(X, Eigen::Vector3d(2.0, 3.0, 4.0)), std::invalid_argument);
+  EXPECT_THROW(gp.setTargets({0, 1}, {1.0, 2.0}), std::invalid_argument);  // index 1 of 1
+  EXPECT_EQ(gp.size(), 1u);
+  EXPECT_EQ(gp.targets()[0], 1.0);
+  const Prediction after = gp.predict(Eigen::VectorXd::Constant(1, 0.5));
+  EXPECT_EQ(after.mean, before.mean);
+  EXPECT_EQ(after.variance, before.variance);
+}
+
+// The rank-k refresh against the all-double predict, within the float bound: bursts of several
+// sizes (a group of four weight vectors and a partial one), more queries than one block of
+// 256 rows, samples across panels (n0 = 21 ends inside the second panel), then a batch of target
+// changes; and one burst against the same samples added one by one.
+TEST(IncrementalPosterior, RankKRefreshEqualsFreshPredictAndOneByOne) {
+  std::mt19937 rng(42);
+  for (const int dim : {2, 8}) {
+    GaussianProcessParams params;
+    params.lengthscale = dim == 2 ? 1.0 : 0.4;
+    IncrementalPosterior burst(dim, params), one(dim, params);
+    const Eigen::MatrixXd Xq = randomMatrix(rng, 700, dim, -1.5, 1.5);
+    const Eigen::MatrixXd X = randomMatrix(rng, 60, dim);
+    const Eigen::VectorXd y = randomMatrix(rng, 60, 1, 0.0, 14.0);
+    for (IncrementalPosterior* p : {&burst, &one}) {
+      p->setQueries(Xq);
+      for (Eigen::Index i = 0; i < 21; ++i) p->addSample(X.row(i).transpose(), y[i]);
+    }
+    Eigen::Index at = 21;
+    for (const Eigen::Index k : {7, 4, 1, 11, 16}) {
+      burst.addSamples(X.middleRows(at, k), y.segment(at, k));
+      for (Eigen::Index i = at; i < at + k; ++i) one.addSample(X.row(i).transpose(), y[i]);
+      at += k;
+    }
+    ASSERT_EQ(at, 60);
+    burst.setTargets({3, 40, 59}, {9.0, 0.5, 2.0});
+    for (const auto& [i, t] : {std::pair<std::size_t, double>{3, 9.0}, {40, 0.5}, {59, 2.0}}) {
+      one.setTarget(i, t);
+    }
+    Eigen::VectorXd mean, var;
+    burst.gp().predict(Xq, mean, var);
+    double max_mean = 0.0, max_var = 0.0, max_mean_one = 0.0, max_var_one = 0.0;
+    for (std::size_t s = 0; s < burst.slotCount(); ++s) {
+      const auto e = static_cast<Eigen::Index>(s);
+      max_mean = std::max(max_mean, std::abs(burst.mean(s) - mean[e]));
+      max_var = std::max(max_var, std::abs(burst.variance(s) - var[e]));
+      max_mean_one = std::max(max_mean_one, std::abs(burst.mean(s) - one.mean(s)));
+      max_var_one = std::max(max_var_one, std::abs(burst.variance(s) - one.variance(s)));
+    }
+    EXPECT_LT(max_mean, kFloatMeanBound) << "dim " << dim;
+    EXPECT_LT(max_var, kFloatVarianceBound) << "dim " << dim;
+    EXPECT_LT(max_mean_one, kFloatMeanBound) << "dim " << dim;
+    EXPECT_LT(max_var_one, kFloatVarianceBound) << "dim " << dim;
+    // Undo of the last sample of a burst restores the posterior of the burst's first k - 1.
+    const Prediction before = burst.prediction(3);
+    burst.addSamples(randomMatrix(rng, 3, dim), Eigen::Vector3d(1.0, 2.0, 3.0));
+    for (int i = 0; i < 3; ++i) burst.removeLastSample();
+    EXPECT_NEAR(burst.mean(3), before.mean, 1e-5);
+    EXPECT_NEAR(burst.variance(3), before.variance, 1e-6);
+  }
 }
 
 TEST(IncrementalPosterior, SetQueriesEqualsAddQuery) {

@@ -93,6 +93,21 @@ class ForcePredictor {
   bool addOrUpdateTraining(CellIndex cell, const Eigen::Ref<const Eigen::VectorXd>& descriptor,
                            double force_N);
 
+  /// One cell of a haptic burst for the batch addOrUpdateTraining.
+  struct TrainingUpdate {
+    CellIndex cell{};
+    Eigen::VectorXd descriptor;
+    double force_N = 0.0;
+  };
+  /// Batch form (the cells of one haptic burst): the same predictor as addOrUpdateTraining on
+  /// each update in order, to rounding, with one refresh of the kept predictions for the whole
+  /// burst: the new samples go in as one rank-k update (IncrementalPosterior::addSamples, one
+  /// pass over the posterior for all of them), the changed targets as one re-solve. Returns the
+  /// number of new samples. @throw std::invalid_argument on a wrong dimension / non-finite
+  /// value, std::runtime_error if the GP factorisation fails; in both cases the predictor is
+  /// unchanged.
+  std::size_t addOrUpdateTraining(const std::vector<TrainingUpdate>& updates);
+
   /// Feeds haptic cells (e.g. HapticMap::takeChangedCells()) into the training set:
   /// for each cell with is_obstacle(cell) (p_geom = 0) and a descriptor (descriptor_of(cell) ->
   /// std::optional<Eigen::VectorXd>), addOrUpdateTraining with force_of(cell) (the fused force).
@@ -208,6 +223,8 @@ class ForcePredictor {
   // mu, sigma^2, entropy and p_predict per query slot, refreshed eagerly after every training
   // change (O(distinct descriptors) logs), so reading 100k cells is pure lookups.
   std::vector<ForcePrediction> slot_cache_;
+  Eigen::VectorXd slot_mean_, slot_variance_;  // refreshAllSlots' scratch
+  Eigen::ArrayXd slot_entropy_;
 };
 
 }  // namespace haptic_exploration

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "haptic_exploration/common/field_list.hpp"
 
@@ -55,11 +56,25 @@ class GaussianProcess {
   ///        left unchanged).
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
 
+  /// Appends the k samples (rows of X, y) at once: the same model as k calls of add, to
+  /// rounding: B = L^-1 K(X_old, X) (solveLowerColumns: the factor read once) and an LLT of the
+  /// k x k Schur complement K(X, X) + sigma_n^2 I - B^T B, O(k n^2 + k^3).
+  /// @throw std::invalid_argument as add (any row), or on a dimension mismatch;
+  ///        std::runtime_error if the LLT fails. In both cases the model is left unchanged.
+  void addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                const Eigen::Ref<const Eigen::VectorXd>& y);
+
   /// Replaces the target of sample i (its cell's fused force changed); the factor is kept, the
   /// prior mean and L^-1 y are re-solved, O(n^2).
   /// @throw std::invalid_argument if i >= size(), y is not finite or |y| > 1e150 (the
   ///        model is left unchanged).
   void setTarget(std::size_t i, double y);
+
+  /// Replaces the targets of samples indices[j] by y[j] (an index twice: the last value wins)
+  /// with one re-solve of L^-1 y, O(n^2 + k).
+  /// @throw std::invalid_argument as setTarget or on a size mismatch (the model is left
+  ///        unchanged).
+  void setTargets(const std::vector<std::size_t>& indices, const std::vector<double>& y);
 
   /// Replaces the training set with X (n x d, one sample a row) and y; factorises with LLT.
   /// @throw std::invalid_argument on a dimension mismatch, non-finite values or a target
@@ -106,6 +121,10 @@ class GaussianProcess {
   /// Solves L z = b in place (b: n entries), O(n^2): z = L^-1 b, e.g. v = L^-1 k_x. Uses an
   /// AVX2 + FMA forward substitution when the CPU has it (chosen at run time), else Eigen's.
   void solveLower(Eigen::Ref<Eigen::VectorXd> b) const;
+  /// The same for every column of B (n x k), reading the factor once for all of them (the
+  /// AVX2 path walks it in 8-column strips and solves every column against a strip while the
+  /// strip is in the cache); the same results as solveLower on each column.
+  void solveLowerColumns(Eigen::Ref<Eigen::MatrixXd> B) const;
   /// Weights alpha = (K + sigma_n^2 I)^-1 (y - m 1) (n), solved on each call, O(n^2).
   Eigen::VectorXd weights() const;
 

@@ -45,8 +45,19 @@ class IncrementalPosterior {
   /// gp().add(x, y) and the rank-one refresh of every query, O(n^2 + m n).
   /// @throw as GaussianProcess::add (the posterior is left unchanged).
   void addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
+  /// The k samples (rows of X, y) at once, e.g. the new cells of one haptic burst:
+  /// gp().addBatch(X, y) and a rank-k refresh of every query that reads V once for all k
+  /// samples, O(k n^2 + k m n) arithmetic but one pass over V (the single-sample refresh's cost
+  /// is that pass). The same posterior as k addSample calls, to rounding (the new entries of V
+  /// are solved in double from each other, not from their float copies).
+  /// @throw as GaussianProcess::addBatch (the posterior is left unchanged).
+  void addSamples(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                  const Eigen::Ref<const Eigen::VectorXd>& y);
   /// gp().setTarget(i, y) and the refresh of every mean, O(n^2 + m n); variances do not change.
   void setTarget(std::size_t i, double y);
+  /// gp().setTargets(indices, y) and one refresh of every mean for all of them, O(n^2 + m n).
+  /// @throw as GaussianProcess::setTargets (the posterior is left unchanged).
+  void setTargets(const std::vector<std::size_t>& indices, const std::vector<double>& y);
   /// Undo the last addSample, O(m + n^2) (used by benchmarks and what-if queries).
   void removeLastSample();
 
@@ -71,6 +82,9 @@ class IncrementalPosterior {
   Prediction prediction(std::size_t slot) const;
   double mean(std::size_t slot) const;
   double variance(std::size_t slot) const;
+  /// mean(slot) and variance(slot) of every slot [0, slotCount()) at once, vectorised (entries of
+  /// free slots are meaningless); mean and variance are resized to slotCount().
+  void predictions(Eigen::VectorXd& mean, Eigen::VectorXd& variance) const;
   Eigen::VectorXd queryInput(std::size_t slot) const {
     return Q_.row(static_cast<Eigen::Index>(slot)).transpose();
   }
