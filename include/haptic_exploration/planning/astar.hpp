@@ -157,12 +157,16 @@ class GridAStar {
   // Cells are evaluated a tile at a time, the first time the search reaches next to the tile:
   // the functors are then asked in a short sequential sweep, and an expansion checks the stamps
   // of the (at most four) tiles its neighbourhood spans instead of one stamp per neighbour.
-  // 32 x 4: the sweep of a tile reads 32 cells in a row (which streams better than 8 x 8, measured
-  // 5-10 % faster on the 1000 x 1000 benchmark grid) and a rim of 4 rows beyond what is searched.
-  static constexpr int kTileShiftX = 5;
+  // 32 x 4 on large windows: the sweep of a tile reads 32 cells in a row (which streams better
+  // than 8 x 8, measured 5-10 % faster on the 1000 x 1000 benchmark grid) and a rim of 4 rows
+  // beyond what is searched. 8 x 4 on windows of up to kSmallWindowCells cells, where a query
+  // expands a few hundred cells and the rim of wide tiles would be most of what it evaluates.
+  static constexpr int kWideTileShiftX = 5;
+  static constexpr int kNarrowTileShiftX = 3;
   static constexpr int kTileShiftY = 2;
-  static constexpr int kTileW = 1 << kTileShiftX;
   static constexpr int kTileH = 1 << kTileShiftY;
+  static constexpr std::int64_t kSmallWindowCells = std::int64_t{1} << 15;
+  int tile_shift_x_ = kWideTileShiftX;  // of the current search
   template <class Passable, class Penalty>
   void evaluateTile(std::size_t tile, const Padded& pad, Passable& passable, Penalty& penalty);
 
@@ -316,8 +320,11 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
     expansions += result.expansions;
     result.expansions = expansions;
     if (result.status == PlanStatus::kOk) {
-      const double bound = resolution_m * detail::ringLowerBoundCells(start, goal, window);
-      if (!touched_outside || result.cost <= bound || at_cap) return result;
+      // The ring bound (a sweep of the window's perimeter) only when a path may leave it.
+      if (!touched_outside || at_cap) return result;
+      if (result.cost <= resolution_m * detail::ringLowerBoundCells(start, goal, window)) {
+        return result;
+      }
     } else if (!touched_outside || at_cap) {
       return result;  // kNoPath: the reachable set is enclosed, or the cap is reached
     }
@@ -330,11 +337,12 @@ void GridAStar::evaluateTile(std::size_t tile, const Padded& pad, Passable& pass
                              Penalty& penalty) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   tile_stamp_[tile] = generation_;
-  const int px0 = static_cast<int>(tile % tiles_per_row_) * kTileW;
+  const int tile_w = 1 << tile_shift_x_;
+  const int px0 = static_cast<int>(tile % tiles_per_row_) * tile_w;
   const int py0 = static_cast<int>(tile / tiles_per_row_) * kTileH;
   const int wp = static_cast<int>(pad.wp);
   const int hp = pad.h + 2;
-  const int px1 = std::min(px0 + kTileW, wp);
+  const int px1 = std::min(px0 + tile_w, wp);
   const int py1 = std::min(py0 + kTileH, hp);
   for (int py = py0; py < py1; ++py) {
     const int ly = py - 1;
@@ -405,7 +413,11 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     cells_.resize(n);
     flags_.resize(n);
   }
-  tiles_per_row_ = (wp + kTileW - 1) / kTileW;
+  // A small window's queries expand a few hundred cells: narrow tiles, less rim.
+  const bool small = window.cellCount() <= kSmallWindowCells;
+  tile_shift_x_ = small ? kNarrowTileShiftX : kWideTileShiftX;
+  const unsigned shift_x = static_cast<unsigned>(tile_shift_x_);
+  tiles_per_row_ = (wp + (std::size_t{1} << shift_x) - 1) >> shift_x;
   const std::size_t tile_rows = (static_cast<std::size_t>(pad.h) + 2 + kTileH - 1) / kTileH;
   if (tile_stamp_.size() < tiles_per_row_ * tile_rows) {
     tile_stamp_.resize(tiles_per_row_ * tile_rows, 0);
@@ -418,8 +430,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const std::size_t tpr = tiles_per_row_;
   std::uint32_t* const tile_stamp = tile_stamp_.data();
   // The tile of padded cell (px, py).
-  const auto tileOf = [tpr](unsigned px, unsigned py) {
-    return (py >> kTileShiftY) * tpr + (px >> kTileShiftX);
+  const auto tileOf = [tpr, shift_x](unsigned px, unsigned py) {
+    return (py >> kTileShiftY) * tpr + (px >> shift_x);
   };
 
   const auto index = [wp](int lx, int ly) {
@@ -562,23 +574,28 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   result.cost = cell[gp].g;
   // Walk back along the moves that last improved each cell. A walk back by costs alone fails
   // once g + resolution_m == g in double (costs >= 2^53 cells).
-  int cx = gx;
-  int cy = gy;
-  std::size_t cp = gp;
-  for (;;) {
-    result.cells.push_back(CellIndex{ox + cx, oy + cy});
-    if (cp == sp) break;
-    if (result.cells.size() > n) {
+  // Two walks: one counts the cells, the second fills the path from its end (one allocation).
+  std::size_t count = 1;
+  for (std::size_t cp = gp; cp != sp; ++count) {
+    if (count > n) {
       // Unreachable by construction (every improvement records its move); a clear error beats
       // walking forever if that ever breaks.
       throw std::logic_error("GridAStar: the path back from the goal does not reach the start");
     }
+    cp -= static_cast<std::size_t>(step[flags[cp] >> kParentShift]);
+  }
+  result.cells.resize(count);
+  int cx = gx;
+  int cy = gy;
+  std::size_t cp = gp;
+  for (std::size_t i = count; i-- > 0;) {
+    result.cells[i] = CellIndex{ox + cx, oy + cy};
+    if (i == 0) break;
     const int d = flags[cp] >> kParentShift;
     cp -= static_cast<std::size_t>(step[d]);
     cx -= kDx[d];
     cy -= kDy[d];
   }
-  std::reverse(result.cells.begin(), result.cells.end());
   return result;
 }
 

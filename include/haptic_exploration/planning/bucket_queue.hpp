@@ -64,8 +64,11 @@ class BucketQueue {
       spill_.resize(static_cast<std::size_t>(kBuckets));
     } else {
       std::fill(count_.begin(), count_.end(), 0u);
-      for (auto& s : spill_) s.clear();
+      if (spilled_) {
+        for (auto& s : spill_) s.clear();
+      }
     }
+    spilled_ = false;
     overflow_.clear();
     far_mode_ = false;
     width_ = std::min(span / static_cast<double>(kBuckets - kSlack), max_width);
@@ -148,6 +151,19 @@ class BucketQueue {
   // Doubles the width until `key` falls inside the window (or the next doubling would pass
   // max_width), then pushes it. Out of line: it runs a few times per search at most.
   [[gnu::noinline]] void pushWidening(double key, const Value& value) {
+    if (size_ == 1) {
+      // Nothing is stored (the first push of a search): doubling only rescales the window, as
+      // doubleWidth would with every bucket empty, without its sweep of the buckets.
+      const std::size_t done = slot(current_);
+      if (count_[done] > kSlots) spill_[done].clear();
+      count_[done] = 0;
+      cursor_ = 0;
+      while (2.0 * width_ <= max_width_ && bucketIndex(key) - current_ >= kBuckets) {
+        width_ *= 2.0;
+        inv_width_ = 1.0 / width_;
+        current_ /= 2;
+      }
+    }
     while (2.0 * width_ <= max_width_ && bucketIndex(key) - current_ >= kBuckets) doubleWidth();
     const std::int64_t index = bucketIndex(key);
     if (index <= current_) {
@@ -203,6 +219,7 @@ class BucketQueue {
       slots_[b * kSlots + c] = e;
     } else {
       spill_[b].push_back(e);
+      spilled_ = true;
     }
     count_[b] = c + 1;
   }
@@ -259,6 +276,7 @@ class BucketQueue {
   };
   std::vector<Regrouped> regroup_;  // doubleWidth's scratch
   bool far_mode_ = false;           // only keys without a bucket index are left
+  bool spilled_ = false;            // a bucket spilled since reset()
   double width_ = 1.0;
   double inv_width_ = 1.0;
   double max_width_ = std::numeric_limits<double>::infinity();
