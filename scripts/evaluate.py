@@ -11,7 +11,7 @@ Each run goes to DIR/<world>/<mode>_seed<N>/ (report.json, figures, mission.log)
 report.json is already there is not run again, so an interrupted evaluation resumes. Up to
 --jobs missions run at once (default: the number of cores); their real-time factors are then
 those of a shared machine. Writes DIR/evaluation.md (per world and mode: mean, min and max over
-the seeds of the explored fraction, sections, unresolved cells, sim time, time to 90 % and 99 %
+the seeds (mean [min, max]) of the explored fraction, sections, unresolved cells, sim time, time to 90 % and 99 %
 of the reachable floor, path length, haptic samples and real-time factor; the finish reasons;
 the first section's time to 90 %), DIR/runs.csv (one row per run) and DIR/coverage.png
 (explored fraction of the reachable floor vs sim time, every run and each mode's mean: the
@@ -155,12 +155,12 @@ def run_row(world, report):
 
 
 def stats(values, fmt):
-    """'mean (min-max)' over the values that are not None, with 'k/N' when some are None."""
+    """'mean [min, max]' over the values that are not None, with 'k/N' when some are None."""
     present = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
     if not present:
         return "never"
     mean = sum(present) / len(present)
-    text = f"{fmt(mean)} ({fmt(min(present))}-{fmt(max(present))})"
+    text = f"{fmt(mean)} [{fmt(min(present))}, {fmt(max(present))}]"
     if len(present) < len(values):
         text += f", {len(present)}/{len(values)} runs"
     return text
@@ -194,6 +194,32 @@ def summary_table(rows, worlds, modes):
                 f"| {stats([r['path_length_m'] for r in rs], lambda v: f'{v:.0f}')} "
                 f"| {stats([r['haptic_samples'] for r in rs], lambda v: f'{v:.0f}')} "
                 f"| {stats([r['real_time_factor'] for r in rs], lambda v: f'{v:.1f}')} |")
+    return "\n".join(lines) + "\n"
+
+
+def objects_table(reports, worlds):
+    """Per world and object, over the proposed runs: what the learned model says at the end."""
+    header = ("| world | object | kind | design force [N] | runs probing it | measured force [N] "
+              "| predicted force [N] | predicted passable [%] | entropy [nat] |")
+    lines = [header, "|" + "---|" * (header.count("|") - 1)]
+    for world in worlds:
+        runs = [r for w, r in reports if w == world and r["mode"] == "proposed"]
+        names = []
+        for r in runs:
+            for o in r.get("objects") or []:
+                if o["name"] not in names:
+                    names.append(o["name"])
+        for name in names:
+            objs = [o for r in runs for o in r.get("objects") or [] if o["name"] == name]
+            probed = [o for o in objs if o.get("haptic_cells")]
+            design = objs[0].get("push_force_N")
+            lines.append(
+                f"| {world} | {name} | {objs[0]['kind']} "
+                f"| {'-' if design is None else f'{design:g}'} | {len(probed)} of {len(objs)} "
+                f"| {stats([o.get('mean_haptic_force_N') for o in probed], lambda v: f'{v:.2f}')} "
+                f"| {stats([o.get('mean_predicted_force_N') for o in objs], lambda v: f'{v:.2f}')} "
+                f"| {stats([100 * o['traversable_fraction'] for o in objs if o.get('predicted_cells')], lambda v: f'{v:.0f}')} "
+                f"| {stats([o.get('mean_entropy_nat') for o in objs], lambda v: f'{v:.2f}')} |")
     return "\n".join(lines) + "\n"
 
 
@@ -281,10 +307,12 @@ def main():
         writer.writeheader()
         writer.writerows(rows)
     table = summary_table(rows, worlds, modes)
-    text = ("Mean (min-max) over the seeds; a time is over the runs that reached it (k/N runs "
+    text = ("Mean [min, max] over the seeds; a time is over the runs that reached it (k/N runs "
             "when not all did). t(90 %), t(99 %): first sim time with that share of the "
             "reachable floor explored; first section: the world's first section alone.\n\n" +
-            table)
+            table + "\nProposed mode, per world object at the end (mean (min-max) over the runs; "
+            "measured: the haptic cells' fused force, over the runs that probed the object):\n\n" +
+            objects_table(reports, worlds))
     with open(os.path.join(args.out, "evaluation.md"), "w") as f:
         f.write(text)
     print(table)
