@@ -10,8 +10,8 @@ usage: scripts/evaluate.py --mission build/core/bin/haptic_exploration_mission -
 Each run goes to DIR/<world>/<mode>_seed<N>/ (report.json, figures, mission.log); a run whose
 report.json is already there is not run again, so an interrupted evaluation resumes. Up to
 --jobs missions run at once (default: the number of cores); their real-time factors are then
-those of a shared machine. Writes DIR/evaluation.md (per world and mode: mean, min and max over
-the seeds (mean [min, max]) of the explored fraction, sections, unresolved cells, sim time, time to 90 % and 99 %
+those of a shared machine. Writes DIR/evaluation.md (per world and mode: mean [min, max] over
+the seeds of the explored fraction, sections, unresolved cells, sim time, time to 90 % and 99 %
 of the reachable floor, path length, haptic samples and real-time factor; the finish reasons;
 the first section's time to 90 %), DIR/runs.csv (one row per run) and DIR/coverage.png
 (explored fraction of the reachable floor vs sim time, every run and each mode's mean: the
@@ -310,7 +310,7 @@ def main():
     text = ("Mean [min, max] over the seeds; a time is over the runs that reached it (k/N runs "
             "when not all did). t(90 %), t(99 %): first sim time with that share of the "
             "reachable floor explored; first section: the world's first section alone.\n\n" +
-            table + "\nProposed mode, per world object at the end (mean (min-max) over the runs; "
+            table + "\nProposed mode, per world object at the end (mean [min, max] over the runs; "
             "measured: the haptic cells' fused force, over the runs that probed the object):\n\n" +
             objects_table(reports, worlds))
     with open(os.path.join(args.out, "evaluation.md"), "w") as f:
