@@ -8,7 +8,8 @@ usage: scripts/evaluate.py --mission build/core/bin/haptic_exploration_mission -
        scripts/evaluate.py --tabulate --out DIR     (tables and plot of the runs in DIR only)
 
 Each run goes to DIR/<world>/<mode>_seed<N>/ (report.json, figures, mission.log); a run whose
-report.json is already there is not run again, so an interrupted evaluation resumes. Up to
+report.json is already there is not run again, so an interrupted evaluation resumes, and several
+evaluate.py processes may share one DIR (each run is claimed by one of them). Up to
 --jobs missions run at once (default: the number of cores); their real-time factors are then
 those of a shared machine. Writes DIR/evaluation.md (per world and mode: mean [min, max] over
 the seeds of the explored fraction, sections, unresolved cells, sim time, time to 90 % and 99 %
@@ -92,12 +93,38 @@ def read_report(directory):
         return None
 
 
+def claim(directory):
+    """True if this process may run the mission in directory: it created the claim file, or the
+    process that had claimed it is gone. Several evaluate.py runs can then share one --out."""
+    path = os.path.join(directory, "claimed_by_pid")
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                with open(path) as f:
+                    os.kill(int(f.read().strip() or 0), 0)
+                return False  # its owner still runs
+            except (ProcessLookupError, ValueError):
+                os.remove(path)  # a stale claim of an interrupted run
+                continue
+            except PermissionError:
+                return False
+        with os.fdopen(fd, "w") as f:
+            f.write(str(os.getpid()))
+        return True
+    return False
+
+
 def run_one(args, world, mode, seed):
-    """Runs one mission unless its report exists; returns (directory, error or None)."""
+    """Runs one mission unless its report exists or another evaluate.py runs it; returns
+    (directory, error or None)."""
     directory = run_dir(args.out, world, mode, seed)
     if read_report(directory) is not None:
         return directory, None
     os.makedirs(directory, exist_ok=True)
+    if not claim(directory):
+        return directory, None
     max_sim = args.max_sim_time_s.get(world, FALLBACK_MAX_SIM_TIME_S)
     cmd = [args.mission, "--world", world, "--mode", mode, "--seed", str(seed),
            "--max-sim-time", f"{max_sim:g}", "--out", directory, "--progress", "300"]
@@ -108,6 +135,7 @@ def run_one(args, world, mode, seed):
     log_path = os.path.join(directory, "mission.log")
     with open(log_path, "w") as log:
         rc = subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT).returncode
+    os.remove(os.path.join(directory, "claimed_by_pid"))
     if rc != 0 or read_report(directory) is None:
         return directory, f"exit status {rc}, see {log_path}"
     return directory, None
