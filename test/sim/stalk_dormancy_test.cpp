@@ -1,5 +1,5 @@
 // Stalks at rest far from the robot leave the dynamics world and come back before the robot
-// reaches them (Simulator::Impl::updateStalkDormancy): a patch the robot walks to from afar
+// reaches them (Simulator::Impl::updateStalkParking): a patch the robot walks to from afar
 // pushes back as one it starts beside.
 
 #include <gtest/gtest.h>
