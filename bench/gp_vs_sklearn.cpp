@@ -156,32 +156,43 @@ void BM_FullPredict(benchmark::State& state) {
 
 constexpr int kNewCellIterations = 100;
 
+// The explorer's predictor at scale: 100k obstacle cells whose colours come from ~3000 distinct
+// A^AB values, n haptic cells trained, room for `extra` more samples so that no timed iteration
+// pays for the factor's doubling (which copies it once per doubling of n, i.e. once in 1000
+// samples at n = 1000, but would fall into the timed iterations at n = 1000 -> 1100 if the
+// capacity were 1024).
+struct PredictorScene {
+  std::mt19937 rng{42};
+  he::ForcePredictor predictor;
+  std::vector<Eigen::VectorXd> palette;
+  std::uniform_int_distribution<std::size_t> pick;
+  std::uniform_real_distribution<double> force{0.0, 14.0};
+
+  PredictorScene(int n, int extra) {
+    std::uniform_int_distribution<int> ab(-30, 30);
+    predictor.reserve(4000, static_cast<std::size_t>(n + extra + 1));
+    for (int i = 0; i < 3000; ++i) {
+      palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+    }
+    pick = std::uniform_int_distribution<std::size_t>(0, palette.size() - 1);
+    for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, randomColour());
+    for (int i = 0; i < n; ++i) {
+      predictor.addOrUpdateTraining({-1 - i, 0}, randomColour(), force(rng));
+    }
+  }
+  const Eigen::VectorXd& randomColour() { return palette[pick(rng)]; }
+};
+
 void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  // 100k obstacle cells whose colours come from ~3000 distinct A^AB values.
-  std::mt19937 rng(42);
-  std::uniform_int_distribution<int> ab(-30, 30);
-  he::ForcePredictor predictor;
-  // Room for the timed samples too, so no iteration pays for the factor's doubling (which
-  // copies it once per doubling of n, i.e. once in 1000 samples at n = 1000, but would fall
-  // into these 100 iterations at n = 1000 -> 1100 if the capacity were 1024).
-  predictor.reserve(4000, static_cast<std::size_t>(n + kNewCellIterations + 1));
-  std::vector<Eigen::VectorXd> palette;
-  for (int i = 0; i < 3000; ++i) {
-    palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
-  }
-  std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
-  for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
-  std::uniform_real_distribution<double> f(0.0, 14.0);
-  for (int i = 0; i < n; ++i) {
-    predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
-  }
+  PredictorScene scene(n, kNewCellIterations);
+  he::ForcePredictor& predictor = scene.predictor;
   state.counters["distinct_descriptors"] = static_cast<double>(predictor.distinctDescriptorCount());
   state.counters["obstacle_cells"] = static_cast<double>(predictor.obstacleCount());
   int next = n;
   for (auto _ : state) {
     // one new haptic cell: the shared predictions of all 100k cells are refreshed
-    predictor.addOrUpdateTraining({-1 - next, 0}, palette[pick(rng)], f(rng));
+    predictor.addOrUpdateTraining({-1 - next, 0}, scene.randomColour(), scene.force(scene.rng));
     ++next;
     benchmark::DoNotOptimize(predictor.prediction({0, 0}));
   }
@@ -195,25 +206,13 @@ constexpr int kBurstIterations = 15;
 
 void BM_ForcePredictorHapticBurst(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  std::mt19937 rng(42);
-  std::uniform_int_distribution<int> ab(-30, 30);
-  he::ForcePredictor predictor;
-  predictor.reserve(4000, static_cast<std::size_t>(n + kBurstCells * kBurstIterations + 1));
-  std::vector<Eigen::VectorXd> palette;
-  for (int i = 0; i < 3000; ++i) {
-    palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
-  }
-  std::uniform_int_distribution<std::size_t> pick(0, palette.size() - 1);
-  for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
-  std::uniform_real_distribution<double> f(0.0, 14.0);
-  for (int i = 0; i < n; ++i) {
-    predictor.addOrUpdateTraining({-1 - i, 0}, palette[pick(rng)], f(rng));
-  }
+  PredictorScene scene(n, kBurstCells * kBurstIterations);
+  he::ForcePredictor& predictor = scene.predictor;
   int next = n;
   std::vector<he::ForcePredictor::TrainingUpdate> burst(kBurstCells);
   for (auto _ : state) {
     state.PauseTiming();
-    for (auto& u : burst) u = {{-1 - next++, 0}, palette[pick(rng)], f(rng)};
+    for (auto& u : burst) u = {{-1 - next++, 0}, scene.randomColour(), scene.force(scene.rng)};
     state.ResumeTiming();
     // kBurstCells new haptic cells: one refresh of the shared predictions of all 100k cells
     predictor.addOrUpdateTraining(burst);
