@@ -353,6 +353,12 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
         HAPTIC_EXPLORATION_REPLAY_TOOL="$<TARGET_FILE:haptic_exploration_replay>"
         HAPTIC_EXPLORATION_MAP_DEMO_TOOL="$<TARGET_FILE:haptic_exploration_map_demo>")
   endif()
+  # scripts/evaluate.py's metrics and tables (standard library only).
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME haptic_exploration_evaluate_script
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/scripts/evaluate_test.py)
+  endif()
 endif()
 
 # ---- fuzz harnesses: corpus replays with the unit tests, libFuzzer programs (test/fuzz) -------
