@@ -245,8 +245,9 @@ void IncrementalPosterior::addSamples(const Eigen::Ref<const Eigen::MatrixXd>& X
     }
   }
   const Eigen::MatrixXd Sf = L.block(e0, e0, ek, ek);
-  const auto zy = gp_.whitenedTargets().segment(e0, ek);
-  const auto z1 = gp_.whitenedOnes().segment(e0, ek);
+  // Copies: a segment of the temporary Ref these accessors return would outlive it.
+  const Eigen::VectorXd zy = gp_.whitenedTargets().segment(e0, ek);
+  const Eigen::VectorXd z1 = gp_.whitenedOnes().segment(e0, ek);
   // Rows in blocks small enough that a block's slice of one panel (rows x 64 bytes) and its
   // products stay in L1/L2 while the panels pass: V is read from memory once.
   constexpr std::size_t kBurstRows = 256;
