@@ -44,7 +44,7 @@ Walk walkInto(double edge_m) {
 
 }  // namespace
 
-TEST(StalkDormancy, APatchReachedFromAfarPushesBackAsOneStartedBeside) {
+TEST(StalkParking, APatchReachedFromAfarPushesBackAsOneStartedBeside) {
   const Walk beside = walkInto(0.6);  // the nearest stalks are simulated from the start
   const Walk afar = walkInto(2.6);    // every stalk starts out of the dynamics world
   ASSERT_GT(beside.mean_torque_Nm, 0.05);
