@@ -124,6 +124,9 @@ TEST_F(Robustness, BadJointStatesAreDroppedCountedAndFusionGoesOn) {
   const std::string status = "haptic_fuser: bumper joint states";
   ASSERT_TRUE(spinUntil([&] { return diagnostic(status, "dropped: bad content") >= 0.0; }, 60.0))
       << "no diagnostics from the haptic fuser";
+  // A message published before the fuser's subscriber has connected to this publisher is lost.
+  ASSERT_TRUE(spinUntil([&] { return joint_pub_.getNumSubscribers() > 0; }, 30.0))
+      << "the haptic fuser never subscribed to the joint states";
   const double future0 = diagnostic(status, "dropped: stamped in the future");
   const double bad0 = diagnostic(status, "dropped: bad content");
   sensor_msgs::JointState js;
