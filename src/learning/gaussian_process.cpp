@@ -404,21 +404,7 @@ void GaussianProcess::removeLast() {
   updatePriorMean();
 }
 
-void GaussianProcess::setTarget(std::size_t i, double y) {
-  if (i >= n_) {
-    throw std::invalid_argument("GaussianProcess: setTarget: index " + std::to_string(i) +
-                                " out of range (size " + std::to_string(n_) + ")");
-  }
-  if (!std::isfinite(y)) {
-    throw std::invalid_argument("GaussianProcess: setTarget: y is not finite");
-  }
-  checkTarget(y, "setTarget: y");
-  const auto k = static_cast<Eigen::Index>(n_);
-  y_[static_cast<Eigen::Index>(i)] = y;
-  zy_.head(k) = y_.head(k);
-  L_.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(zy_.head(k));
-  updatePriorMean();
-}
+void GaussianProcess::setTarget(std::size_t i, double y) { setTargets({i}, {y}); }
 
 void GaussianProcess::setTargets(const std::vector<std::size_t>& indices,
                                  const std::vector<double>& y) {
