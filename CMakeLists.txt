@@ -303,7 +303,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
       LIBRARIES haptic_exploration_core)
   haptic_exploration_unit_test(learning
       SOURCES test/learning/appearance_descriptor_test.cpp test/learning/force_predictor_test.cpp
-              test/learning/gaussian_process_test.cpp test/learning/sequential_replay_test.cpp
+              test/learning/gaussian_process_test.cpp test/learning/repeated_inputs_test.cpp
+              test/learning/sequential_replay_test.cpp
               test/learning/training_set_test.cpp test/learning/traversability_test.cpp
       LIBRARIES haptic_exploration_core ${OpenCV_LIBS})
   haptic_exploration_unit_test(planning

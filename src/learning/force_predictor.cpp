@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
+#include <optional>
 #include <stdexcept>
 
 namespace haptic_exploration {
@@ -82,83 +84,128 @@ ForcePredictor::Key ForcePredictor::quantise(const Eigen::Ref<const Eigen::Vecto
 bool ForcePredictor::addOrUpdateTraining(CellIndex cell,
                                          const Eigen::Ref<const Eigen::VectorXd>& descriptor,
                                          double force_N) {
-  if (!std::isfinite(force_N)) {
-    throw std::invalid_argument("ForcePredictor::addOrUpdateTraining: force_N is not finite");
-  }
-  const auto it = training_.find(cell);
-  if (it != training_.end()) {
-    if (it->second.force_N != force_N) {
-      posterior_.setTarget(it->second.index, force_N);
-      it->second.force_N = force_N;
-      refreshAllSlots();
-    }
-    return false;
-  }
-  Eigen::VectorXd snapped;
-  quantise(descriptor, snapped, "addOrUpdateTraining");
-  posterior_.addSample(snapped, force_N);  // throws with the predictor unchanged
-  training_.emplace(cell, TrainingEntry{posterior_.gp().size() - 1, force_N});
-  refreshAllSlots();
-  return true;
+  return addOrUpdateTraining(std::vector<TrainingUpdate>{{cell, descriptor, force_N}}) == 1;
 }
 
 std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate>& updates) {
-  // Validate and sort the burst first, so that nothing changes on a caller mistake: new cells
-  // (the first descriptor of a cell counts, its last force) and target changes of learnt ones.
+  // Validate and sort the burst first, so that nothing changes on a caller mistake. A cell's
+  // first descriptor counts, its last force.
   const int d = params_.descriptorDim();
-  std::unordered_map<CellIndex, std::size_t, CellIndexHash> fresh;  // cell -> row of X / y
-  std::vector<CellIndex> fresh_cells;
+  std::unordered_map<CellIndex, double, CellIndexHash> force_of;  // every cell of the burst
+  std::vector<std::pair<CellIndex, std::size_t>> joining;         // new cell, trained sample
+  std::unordered_map<Key, std::size_t, KeyHash> fresh_of_key;     // key -> row of X
+  std::vector<std::vector<CellIndex>> fresh_cells;                // per new sample
+  std::vector<Key> fresh_keys;
   Eigen::MatrixXd X(static_cast<Eigen::Index>(updates.size()), d);
-  std::vector<double> y;
-  std::unordered_map<CellIndex, double, CellIndexHash> changed;  // learnt cell -> new force
   Eigen::VectorXd snapped;
+  std::size_t new_cells = 0;
   for (const TrainingUpdate& u : updates) {
     if (!std::isfinite(u.force_N)) {
       throw std::invalid_argument("ForcePredictor::addOrUpdateTraining: force_N is not finite");
     }
-    if (training_.count(u.cell) != 0) {
-      changed[u.cell] = u.force_N;
+    const bool seen = training_.count(u.cell) != 0 || force_of.count(u.cell) != 0;
+    force_of[u.cell] = u.force_N;
+    if (seen) continue;
+    ++new_cells;
+    const Key key = quantise(u.descriptor, snapped, "addOrUpdateTraining");
+    if (const auto trained = sample_of_key_.find(key); trained != sample_of_key_.end()) {
+      joining.emplace_back(u.cell, trained->second);
       continue;
     }
-    const auto f = fresh.find(u.cell);
-    if (f != fresh.end()) {
-      y[f->second] = u.force_N;
-      continue;
+    const auto [row, inserted] = fresh_of_key.emplace(key, fresh_cells.size());
+    if (inserted) {
+      X.row(static_cast<Eigen::Index>(fresh_cells.size())) = snapped.transpose();
+      fresh_cells.emplace_back();
+      fresh_keys.push_back(key);
     }
-    quantise(u.descriptor, snapped, "addOrUpdateTraining");
-    X.row(static_cast<Eigen::Index>(y.size())) = snapped.transpose();
-    fresh.emplace(u.cell, y.size());
-    fresh_cells.push_back(u.cell);
-    y.push_back(u.force_N);
+    fresh_cells[row->second].push_back(u.cell);
   }
-  std::vector<std::size_t> indices;
-  std::vector<double> targets;
-  for (const auto& [cell, force_N] : changed) {
-    const TrainingEntry& e = training_.at(cell);
-    if (e.force_N == force_N) continue;
-    indices.push_back(e.index);
-    targets.push_back(force_N);
+  const auto forceOf = [&](CellIndex c) {
+    const auto f = force_of.find(c);
+    return f != force_of.end() ? f->second : training_.at(c).force_N;
+  };
+  const auto meanForce = [&](const std::vector<CellIndex>& cells) {
+    double sum = 0.0;
+    for (const CellIndex c : cells) sum += forceOf(c);
+    return sum / static_cast<double>(cells.size());
+  };
+
+  // The trained samples the burst changes: the cells joining them, re-fused forces.
+  std::map<std::size_t, std::vector<CellIndex>> joined;  // sample -> its new cells, in order
+  for (const auto& [cell, sample] : joining) joined[sample].push_back(cell);
+  std::map<std::size_t, bool> affected;  // sample -> its count changes
+  for (const auto& [sample, cells] : joined) affected[sample] = true;
+  for (const auto& [cell, force_N] : force_of) {
+    const auto t = training_.find(cell);
+    if (t != training_.end() && t->second.force_N != force_N)
+      affected.emplace(t->second.sample, false);
   }
-  if (y.empty() && indices.empty()) return 0;
-  if (!y.empty()) {
-    const auto k = static_cast<Eigen::Index>(y.size());
-    // Throws with the predictor unchanged. A single new cell takes the rank-one path.
-    if (k == 1) {
-      posterior_.addSample(X.row(0).transpose(), y[0]);
-    } else {
-      posterior_.addSamples(X.topRows(k), Eigen::Map<const Eigen::VectorXd>(y.data(), k));
+  std::vector<std::size_t> count_indices, counts, target_indices;
+  std::vector<double> count_targets, targets;
+  const auto gp_targets = posterior_.gp().targets();
+  for (const auto& [sample, count_changes] : affected) {
+    std::vector<CellIndex> cells = sample_cells_[sample];
+    if (const auto j = joined.find(sample); j != joined.end()) {
+      cells.insert(cells.end(), j->second.begin(), j->second.end());
     }
-    const std::size_t first = posterior_.gp().size() - y.size();
-    for (std::size_t j = 0; j < fresh_cells.size(); ++j) {
-      training_.emplace(fresh_cells[j], TrainingEntry{first + j, y[j]});
+    const double target = meanForce(cells);
+    if (count_changes) {
+      count_indices.push_back(sample);
+      counts.push_back(cells.size());
+      count_targets.push_back(target);
+    } else if (target != gp_targets[static_cast<Eigen::Index>(sample)]) {
+      target_indices.push_back(sample);
+      targets.push_back(target);
     }
   }
-  if (!indices.empty()) {
-    posterior_.setTargets(indices, targets);
-    for (const auto& [cell, force_N] : changed) training_.at(cell).force_N = force_N;
+  std::vector<double> fresh_y;
+  std::vector<std::size_t> fresh_counts;
+  for (const std::vector<CellIndex>& cells : fresh_cells) {
+    fresh_y.push_back(meanForce(cells));
+    fresh_counts.push_back(cells.size());
   }
-  refreshAllSlots();
-  return y.size();
+
+  const int steps = static_cast<int>(!target_indices.empty()) +
+                    static_cast<int>(!count_indices.empty()) + static_cast<int>(!fresh_y.empty());
+  if (steps > 0) {
+    // Each step leaves the posterior unchanged when it throws; a burst of several steps keeps
+    // a copy to return to, so the predictor as a whole stays unchanged.
+    std::optional<IncrementalPosterior> before;
+    if (steps > 1) before.emplace(posterior_);
+    try {
+      if (!target_indices.empty()) posterior_.setTargets(target_indices, targets);
+      if (!count_indices.empty()) posterior_.setReadings(count_indices, counts, count_targets);
+      const auto k = static_cast<Eigen::Index>(fresh_y.size());
+      if (k == 1) {  // the rank-one path
+        posterior_.addSample(X.row(0).transpose(), fresh_y[0], fresh_counts[0]);
+      } else if (k > 1) {
+        posterior_.addSamples(X.topRows(k), Eigen::Map<const Eigen::VectorXd>(fresh_y.data(), k),
+                              fresh_counts);
+      }
+    } catch (...) {
+      if (before) posterior_ = std::move(*before);
+      throw;
+    }
+  }
+
+  // The bookkeeping, now that the GP holds the burst.
+  for (const auto& [cell, force_N] : force_of) {
+    if (const auto t = training_.find(cell); t != training_.end()) t->second.force_N = force_N;
+  }
+  for (const auto& [cell, sample] : joining) {
+    training_.emplace(cell, TrainingEntry{sample, force_of.at(cell)});
+    sample_cells_[sample].push_back(cell);
+  }
+  for (std::size_t r = 0; r < fresh_cells.size(); ++r) {
+    const std::size_t sample = sample_cells_.size();
+    sample_of_key_.emplace(fresh_keys[r], sample);
+    for (const CellIndex c : fresh_cells[r]) {
+      training_.emplace(c, TrainingEntry{sample, force_of.at(c)});
+    }
+    sample_cells_.push_back(std::move(fresh_cells[r]));
+  }
+  if (steps > 0) refreshAllSlots();
+  return new_cells;
 }
 
 void ForcePredictor::release(GroupMap::value_type* group) {
@@ -291,13 +338,14 @@ void ForcePredictor::setThresholds(double traversable_force_N, double entropy_th
 }
 
 std::vector<ForcePredictor::TrainingSample> ForcePredictor::trainingSet() const {
-  std::vector<TrainingSample> out(training_.size());
+  std::vector<TrainingSample> out;
+  out.reserve(training_.size());
   const auto inputs = posterior_.gp().inputs();
-  for (const auto& [cell, entry] : training_) {
-    TrainingSample& s = out[entry.index];
-    s.cell = cell;
-    s.descriptor = inputs.row(static_cast<Eigen::Index>(entry.index)).transpose();
-    s.force_N = entry.force_N;
+  for (std::size_t sample = 0; sample < sample_cells_.size(); ++sample) {
+    const Eigen::VectorXd descriptor = inputs.row(static_cast<Eigen::Index>(sample)).transpose();
+    for (const CellIndex c : sample_cells_[sample]) {
+      out.push_back(TrainingSample{c, descriptor, training_.at(c).force_N});
+    }
   }
   return out;
 }

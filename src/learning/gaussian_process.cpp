@@ -303,8 +303,14 @@ void GaussianProcess::reserve(std::size_t n) {
 }
 
 void GaussianProcess::updatePriorMean() {
-  const auto k = static_cast<Eigen::Index>(n_);
-  prior_mean_ = k > 0 ? y_.head(k).mean() : 0.0;
+  // The mean of all readings: sample i stands for readings_[i] of them.
+  double sum = 0.0, count = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const auto r = static_cast<double>(readings_[i]);
+    sum += r * y_[static_cast<Eigen::Index>(i)];
+    count += r;
+  }
+  prior_mean_ = n_ > 0 ? sum / count : 0.0;
 }
 
 Eigen::VectorXd GaussianProcess::weights() const {
@@ -316,8 +322,12 @@ Eigen::VectorXd GaussianProcess::weights() const {
   return alpha;
 }
 
-void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
+void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) { add(x, y, 1); }
+
+void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y,
+                          std::size_t readings) {
   checkInput(x, "add: x");
+  if (readings == 0) throw std::invalid_argument("GaussianProcess: add: readings must be >= 1");
   if (!std::isfinite(y)) throw std::invalid_argument("GaussianProcess: add: y is not finite");
   checkTarget(y, "add: y");
   const auto k = static_cast<Eigen::Index>(n_);
@@ -327,7 +337,7 @@ void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) 
   Eigen::VectorXd l(k);
   kernelMatrix(X_.topRows(k), x.transpose(), l);
   solveLower(l);
-  const double pivot2 = signal_var_ + params_.noise_variance - l.squaredNorm();
+  const double pivot2 = signal_var_ + noiseOf(readings) - l.squaredNorm();
   if (!(pivot2 > 0.0) || !std::isfinite(pivot2)) {
     throw std::runtime_error(
         "GaussianProcess: add: Cholesky extension failed (pivot^2 = " + formatValue(pivot2) +
@@ -342,12 +352,21 @@ void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) 
   // The leading entries of L^-1 y and L^-1 1 do not change; only the new one is solved.
   zy_[k] = (y - l.dot(zy_.head(k))) / pivot;
   z1_[k] = (1.0 - l.dot(z1_.head(k))) / pivot;
+  readings_.push_back(readings);
   ++n_;
   updatePriorMean();
 }
 
 void GaussianProcess::addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
                                const Eigen::Ref<const Eigen::VectorXd>& y) {
+  addBatch(
+      X, y,
+      std::vector<std::size_t>(static_cast<std::size_t>(std::max<Eigen::Index>(0, y.size())), 1));
+}
+
+void GaussianProcess::addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                               const Eigen::Ref<const Eigen::VectorXd>& y,
+                               const std::vector<std::size_t>& readings) {
   if (X.cols() != input_dim_ || X.rows() != y.size()) {
     throw std::invalid_argument("GaussianProcess: addBatch: X is " + std::to_string(X.rows()) +
                                 " x " + std::to_string(X.cols()) + " and y has " +
@@ -355,7 +374,14 @@ void GaussianProcess::addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
                                 std::to_string(input_dim_) + " and k");
   }
   const Eigen::Index kb = X.rows();
+  if (readings.size() != static_cast<std::size_t>(kb)) {
+    throw std::invalid_argument("GaussianProcess: addBatch: " + std::to_string(readings.size()) +
+                                " reading counts for " + std::to_string(kb) + " samples");
+  }
   for (Eigen::Index j = 0; j < kb; ++j) {
+    if (readings[static_cast<std::size_t>(j)] == 0) {
+      throw std::invalid_argument("GaussianProcess: addBatch: readings must be >= 1");
+    }
     checkInput(X.row(j).transpose(), "addBatch: x");
     if (!std::isfinite(y[j]))
       throw std::invalid_argument("GaussianProcess: addBatch: y is not finite");
@@ -371,7 +397,8 @@ void GaussianProcess::addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
   solveLowerColumns(B);
   Eigen::MatrixXd schur(kb, kb);
   kernelMatrix(X, X, schur);
-  schur.diagonal().array() += params_.noise_variance;
+  for (Eigen::Index j = 0; j < kb; ++j)
+    schur(j, j) += noiseOf(readings[static_cast<std::size_t>(j)]);
   if (k > 0) schur.noalias() -= B.transpose() * B;
   Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(schur);
   if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {
@@ -394,6 +421,7 @@ void GaussianProcess::addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
   llt.matrixL().solveInPlace(z1);
   zy_.segment(k, kb) = zy;
   z1_.segment(k, kb) = z1;
+  readings_.insert(readings_.end(), readings.begin(), readings.end());
   n_ += static_cast<std::size_t>(kb);
   updatePriorMean();
 }
@@ -401,6 +429,7 @@ void GaussianProcess::addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
 void GaussianProcess::removeLast() {
   if (n_ == 0) throw std::logic_error("GaussianProcess: removeLast on an empty model");
   --n_;
+  readings_.pop_back();
   updatePriorMean();
 }
 
@@ -431,6 +460,101 @@ void GaussianProcess::setTargets(const std::vector<std::size_t>& indices,
   updatePriorMean();
 }
 
+void GaussianProcess::setReadings(const std::vector<std::size_t>& indices,
+                                  const std::vector<std::size_t>& readings,
+                                  const std::vector<double>& y,
+                                  std::vector<FactorRotation>* rotations) {
+  if (indices.size() != readings.size() || indices.size() != y.size()) {
+    throw std::invalid_argument("GaussianProcess: setReadings: " + std::to_string(indices.size()) +
+                                " indices, " + std::to_string(readings.size()) +
+                                " reading counts and " + std::to_string(y.size()) + " targets");
+  }
+  for (std::size_t j = 0; j < indices.size(); ++j) {
+    if (indices[j] >= n_) {
+      throw std::invalid_argument("GaussianProcess: setReadings: index " +
+                                  std::to_string(indices[j]) + " out of range (size " +
+                                  std::to_string(n_) + ")");
+    }
+    if (readings[j] == 0) {
+      throw std::invalid_argument("GaussianProcess: setReadings: readings must be >= 1");
+    }
+    if (!std::isfinite(y[j])) {
+      throw std::invalid_argument("GaussianProcess: setReadings: y is not finite");
+    }
+    checkTarget(y[j], "setReadings: y");
+  }
+  if (indices.empty()) return;
+  // The last values of an index win; the modifications go in in index order.
+  std::vector<std::pair<std::size_t, std::size_t>> changes;  // (index, new count)
+  {
+    std::vector<std::size_t> final_count(n_, 0);
+    for (std::size_t j = 0; j < indices.size(); ++j) final_count[indices[j]] = readings[j];
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (final_count[i] != 0 && final_count[i] != readings_[i]) {
+        changes.emplace_back(i, final_count[i]);
+      }
+    }
+  }
+  const auto n = static_cast<Eigen::Index>(n_);
+  std::vector<FactorRotation> done;
+  if (!changes.empty()) {
+    // The modified trailing block is built aside (columns before the first change do not
+    // move), so a failed pivot leaves the model as it was. Hand-written rather than Eigen's
+    // LLT::rankUpdate: that one works on a factor it owns and does not give the rotations,
+    // which V must follow.
+    const auto first = static_cast<Eigen::Index>(changes.front().first);
+    Eigen::MatrixXd T = L_.block(first, first, n - first, n - first);
+    Eigen::VectorXd x(n - first);
+    for (const auto& [index, count] : changes) {
+      const double delta = noiseOf(count) - noiseOf(readings_[index]);
+      FactorRotation r;
+      r.first = index;
+      r.sign = delta > 0.0 ? 1.0 : -1.0;
+      const auto i0 = static_cast<Eigen::Index>(index) - first;
+      x.setZero();
+      x[i0] = std::sqrt(std::abs(delta));
+      for (Eigen::Index k = i0; k < n - first; ++k) {
+        const double lkk = T(k, k);
+        const double r2 = lkk * lkk + r.sign * x[k] * x[k];
+        if (!(r2 > 0.0) || !std::isfinite(r2)) {
+          throw std::runtime_error(
+              "GaussianProcess: setReadings: the factor's pivot^2 = " + formatValue(r2) +
+              " at sample " + std::to_string(first + k) + " after sample " + std::to_string(index) +
+              "'s readings became " + std::to_string(count) +
+              "; K + sigma_n^2 / readings is not numerically positive definite: " +
+              conditioningHint());
+        }
+        const double rkk = std::sqrt(r2);
+        const double c = rkk / lkk, sn = x[k] / lkk;
+        T(k, k) = rkk;
+        const Eigen::Index below = n - first - k - 1;
+        if (below > 0) {
+          auto col = T.col(k).tail(below);
+          auto xs = x.tail(below);
+          col = (col + r.sign * sn * xs) / c;
+          xs = c * xs - sn * col;
+        }
+        r.c.push_back(c);
+        r.s.push_back(sn);
+      }
+      done.push_back(std::move(r));
+    }
+    L_.block(first, first, n - first, n - first).triangularView<Eigen::Lower>() =
+        T.triangularView<Eigen::Lower>();
+    for (const auto& [index, count] : changes) readings_[index] = count;
+  }
+  for (std::size_t j = 0; j < indices.size(); ++j) y_[static_cast<Eigen::Index>(indices[j])] = y[j];
+  // The factor (from the first change on) and the targets changed: re-solve both.
+  zy_.head(n) = y_.head(n);
+  z1_.head(n).setOnes();
+  L_.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(zy_.head(n));
+  L_.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(z1_.head(n));
+  updatePriorMean();
+  if (rotations != nullptr) {
+    for (FactorRotation& r : done) rotations->push_back(std::move(r));
+  }
+}
+
 void GaussianProcess::fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
                           const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (X.cols() != input_dim_) {
@@ -457,6 +581,7 @@ void GaussianProcess::fit(const Eigen::Ref<const Eigen::MatrixXd>& X,
   n_ = 0;
   reserve(static_cast<std::size_t>(k));
   n_ = static_cast<std::size_t>(k);
+  readings_.assign(n_, 1);
   X_.topRows(k) = X;
   y_.head(k) = y;
   L_.topLeftCorner(k, k).triangularView<Eigen::Lower>() = llt.matrixL();

@@ -178,8 +178,13 @@ void IncrementalPosterior::accumulateProducts(const std::vector<double>& weights
 }
 
 void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
+  addSample(x, y, 1);
+}
+
+void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y,
+                                     std::size_t readings) {
   growCols(gp_.size() + 1);   // before the GP changes, so a bad_alloc leaves both consistent
-  gp_.add(x, y);              // throws (unchanged) on bad input or a failed pivot
+  gp_.add(x, y, readings);    // throws (unchanged) on bad input or a failed pivot
   last_column_valid_ = true;  // every slot's exact new entry is kept below (or by computeSlot)
   const std::size_t n = gp_.size();
   const std::size_t S = used_.size();
@@ -220,10 +225,16 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
 
 void IncrementalPosterior::addSamples(const Eigen::Ref<const Eigen::MatrixXd>& X,
                                       const Eigen::Ref<const Eigen::VectorXd>& y) {
+  addSamples(X, y, std::vector<std::size_t>(static_cast<std::size_t>(X.rows()), 1));
+}
+
+void IncrementalPosterior::addSamples(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                      const Eigen::Ref<const Eigen::VectorXd>& y,
+                                      const std::vector<std::size_t>& readings) {
   const std::size_t n0 = gp_.size();
   const auto kb = static_cast<std::size_t>(X.rows());
-  growCols(n0 + kb);   // before the GP changes, so a bad_alloc leaves both consistent
-  gp_.addBatch(X, y);  // throws (unchanged) on bad input or a failed factorisation
+  growCols(n0 + kb);             // before the GP changes, so a bad_alloc leaves both consistent
+  gp_.addBatch(X, y, readings);  // throws (unchanged) on bad input or a failed factorisation
   if (kb == 0) return;
   last_column_valid_ = true;
   const std::size_t S = used_.size();
@@ -308,6 +319,59 @@ void IncrementalPosterior::setTargets(const std::vector<std::size_t>& indices,
     std::fill(acc, acc + b, 0.0);
     accumulateProducts(dz, i / kWidth, start, b, acc);
     for (std::size_t q = 0; q < b; ++q) ay_[static_cast<Eigen::Index>(start + q)] += acc[q];
+  }
+}
+
+void IncrementalPosterior::setReadings(const std::vector<std::size_t>& indices,
+                                       const std::vector<std::size_t>& readings,
+                                       const std::vector<double>& y) {
+  std::vector<GaussianProcess::FactorRotation> rotations;
+  gp_.setReadings(indices, readings, y, &rotations);  // throws (unchanged)
+  const std::size_t n = gp_.size();
+  const std::size_t S = used_.size();
+  if (S == 0 || indices.empty()) return;
+  // Each rotation set moves V's rows like the factor's (GaussianProcess::FactorRotation): one
+  // pass over the columns from its first sample on, a panel at a time, with one running state
+  // per row; |v_q|^2 changes by what those columns lose.
+  std::vector<double> state(S);
+  for (const GaussianProcess::FactorRotation& r : rotations) {
+    std::fill(state.begin(), state.end(), 0.0);
+    for (std::size_t p = r.first / kWidth; p < panelsFor(n); ++p) {
+      const std::size_t begin = std::max(r.first, p * kWidth), end = std::min(n, (p + 1) * kWidth);
+      float* const panel = V_.panel(p);
+      for (std::size_t q = 0; q < S; ++q) {
+        float* const row = panel + q * kWidth;
+        double t = state[q], lost = 0.0;
+        for (std::size_t col = begin; col < end; ++col) {
+          const double c = r.c[col - r.first], sn = r.s[col - r.first];
+          const double old_v = row[col % kWidth];
+          const double new_v = (old_v + r.sign * sn * t) / c;
+          t = c * t - sn * new_v;
+          row[col % kWidth] = static_cast<float>(new_v);
+          lost += old_v * old_v - new_v * new_v;
+        }
+        state[q] = t;
+        var_[static_cast<Eigen::Index>(q)] += lost;
+      }
+    }
+  }
+  last_column_valid_ = false;
+  // The means: v_q . L^-1 y and v_q . L^-1 1 with the new factor and targets.
+  std::vector<double> zy(panelsFor(n) * kWidth, 0.0), z1(zy.size(), 0.0);
+  const auto wy = gp_.whitenedTargets();
+  const auto w1 = gp_.whitenedOnes();
+  for (std::size_t j = 0; j < n; ++j) {
+    zy[j] = wy[static_cast<Eigen::Index>(j)];
+    z1[j] = w1[static_cast<Eigen::Index>(j)];
+  }
+  for (std::size_t start = 0; start < S; start += kRowBlock) {
+    const std::size_t b = std::min(kRowBlock, S - start);
+    double* const ay = ay_.data() + start;
+    double* const a1 = a1_.data() + start;
+    std::fill(ay, ay + b, 0.0);
+    std::fill(a1, a1 + b, 0.0);
+    accumulateProducts(zy, 0, start, b, ay);
+    accumulateProducts(z1, 0, start, b, a1);
   }
 }
 

@@ -211,11 +211,18 @@ TEST(ForcePredictor, TrainingFollowsTheHapticMapForObstacleCellsOnly) {
   for (int x = 8; x <= 12; ++x) map.addCellReading({x, 0}, 1.2, 0.0);
   EXPECT_EQ(p.updateTraining(map.takeChangedCells(), is_obstacle, descriptor, force), 3u);
   EXPECT_EQ(p.trainingSize(), 3u);
-  map.addCellReading({11, 0}, 3.0, 0.1);  // re-fused: target changes, no new sample
+  // One descriptor: the three cells are one GP sample of three readings.
+  ASSERT_EQ(p.gp().size(), 1u);
+  EXPECT_EQ(p.trainingSampleCount(), 1u);
+  EXPECT_EQ(p.gp().readings(0), 3u);
+  map.addCellReading({11, 0}, 3.0, 0.1);  // re-fused: the sample's mean changes, no new sample
   p.updateTraining(map.takeChangedCells(), is_obstacle, descriptor, force);
   EXPECT_EQ(p.trainingSize(), 3u);
-  EXPECT_DOUBLE_EQ(p.gp().targets()[1], map.find({11, 0})->force_N);
-  EXPECT_EQ(p.prediction({11, 0})->mean_N, map.find({11, 0})->force_N);
+  ASSERT_EQ(p.gp().size(), 1u);
+  const double mean =
+      (map.find({10, 0})->force_N + map.find({11, 0})->force_N + map.find({12, 0})->force_N) / 3.0;
+  EXPECT_DOUBLE_EQ(p.gp().targets()[0], mean);
+  EXPECT_EQ(p.prediction({11, 0})->mean_N, map.find({11, 0})->force_N);  // its own haptic truth
 }
 
 TEST(ForcePredictor, HistogramDefaultsAndBadInput) {

@@ -9,6 +9,14 @@
 // by IncrementalPosterior: one new haptic cell costs O(m n) for all m queries (a rank-one
 // refresh), a re-fused force O(m n) too, a new obstacle descriptor O(n^2).
 //
+// Training cells whose descriptors snap to the same point are one GP sample: the mean of their
+// forces with noise sigma_n^2 / k for k cells (GaussianProcess: exactly the posterior of k
+// separate samples at that input). So n counts distinct trained descriptors, not touched
+// cells: a long mission that keeps pushing the same grass adds readings, not samples, and the
+// GP's memory (the n x n factor, the m x n posterior cache) stops growing when the map's
+// appearance does. A cell joining a sample costs one rank-one modification of the factor and
+// one pass over the cache, O(n^2 + m n), like a new sample.
+//
 // Typical wiring (one map update / one haptic burst):
 //   predictor.updateObstacles(new_or_recoloured_obstacles, cells_no_longer_obstacles);
 //   predictor.updateTraining(haptic_map.takeChangedCells(),
@@ -84,10 +92,11 @@ class ForcePredictor {
   /// @throw std::invalid_argument if params.validate() fails.
   explicit ForcePredictor(ForcePredictorParams params = {});
 
-  // ---- training: one sample per haptic cell with p_geom = 0 (eq. 11) -------------------------
-  /// Adds the cell as a training sample (descriptor, force) or, if it already is one, updates
-  /// its target to the new fused force (the descriptor of a training cell is kept from its first
-  /// call: a GP sample cannot move). Returns true if a new sample was added.
+  // ---- training: the haptic cells with p_geom = 0 (eq. 11) -----------------------------------
+  /// Adds the cell to the training set (descriptor, force) or, if it already is a training cell,
+  /// updates its force to the new fused force (the descriptor of a training cell is kept from
+  /// its first call: a GP sample cannot move). A cell whose snapped descriptor is already
+  /// trained joins that GP sample. Returns true if the cell is new.
   /// @throw std::invalid_argument on a wrong dimension / non-finite value;
   ///        std::runtime_error if the GP factorisation fails (the predictor is unchanged).
   bool addOrUpdateTraining(CellIndex cell, const Eigen::Ref<const Eigen::VectorXd>& descriptor,
@@ -102,8 +111,9 @@ class ForcePredictor {
   /// Batch form (the cells of one haptic burst): the same predictor as addOrUpdateTraining on
   /// each update in order, to rounding, with one refresh of the kept predictions for the whole
   /// burst: the new samples go in as one rank-k update (IncrementalPosterior::addSamples, one
-  /// pass over the posterior for all of them), the changed targets as one re-solve. Returns the
-  /// number of new samples. @throw std::invalid_argument on a wrong dimension / non-finite
+  /// pass over the posterior for all of them), the changed targets as one re-solve, the cells
+  /// joining a trained descriptor as one rank-one modification per sample they join. Returns
+  /// the number of new cells. @throw std::invalid_argument on a wrong dimension / non-finite
   /// value, std::runtime_error if the GP factorisation fails; in both cases the predictor is
   /// unchanged.
   std::size_t addOrUpdateTraining(const std::vector<TrainingUpdate>& updates);
@@ -167,17 +177,21 @@ class ForcePredictor {
   /// unchanged) if the values fail ForcePredictorParams::validate().
   void setThresholds(double traversable_force_N, double entropy_threshold_nat);
 
-  /// One training sample as the GP holds it.
+  /// One training cell.
   struct TrainingSample {
     CellIndex cell{};
     Eigen::VectorXd descriptor;  ///< snapped to descriptor_quantum, as the GP input
-    double force_N = 0.0;        ///< GP target [N]
+    double force_N = 0.0;        ///< the cell's force [N]; its GP sample's target is the mean
   };
-  /// The training set in GP sample order. Feeding it back through addOrUpdateTraining in this
-  /// order rebuilds the same GP (the snapped descriptors snap to themselves).
+  /// The training cells, grouped by GP sample in sample order, each sample's cells in the order
+  /// they joined it. Feeding them back through addOrUpdateTraining in this order rebuilds the
+  /// same GP (the snapped descriptors snap to themselves).
   std::vector<TrainingSample> trainingSet() const;
 
+  /// Number of training cells.
   std::size_t trainingSize() const { return training_.size(); }
+  /// Number of GP samples: the distinct snapped descriptors of the training cells.
+  std::size_t trainingSampleCount() const { return sample_cells_.size(); }
   std::size_t obstacleCount() const { return obstacles_.size(); }
   /// Number of distinct snapped descriptors among the obstacle cells (= GP queries kept).
   std::size_t distinctDescriptorCount() const { return groups_.size(); }
@@ -202,8 +216,8 @@ class ForcePredictor {
   };
   using GroupMap = std::unordered_map<Key, Group, KeyHash>;
   struct TrainingEntry {
-    std::size_t index = 0;  // GP sample index
-    double force_N = 0.0;
+    std::size_t sample = 0;  // GP sample index
+    double force_N = 0.0;    // the cell's own force
   };
 
   Key quantise(const Eigen::Ref<const Eigen::VectorXd>& descriptor, Eigen::VectorXd& snapped,
@@ -220,6 +234,8 @@ class ForcePredictor {
   GroupMap groups_;  // node-based: element pointers stay valid across rehashes
   std::unordered_map<CellIndex, GroupMap::value_type*, CellIndexHash> obstacles_;
   std::unordered_map<CellIndex, TrainingEntry, CellIndexHash> training_;
+  std::unordered_map<Key, std::size_t, KeyHash> sample_of_key_;  // snapped descriptor -> sample
+  std::vector<std::vector<CellIndex>> sample_cells_;  // per GP sample, in the order they joined
   // mu, sigma^2, entropy and p_predict per query slot, refreshed eagerly after every training
   // change (O(distinct descriptors) logs), so reading 100k cells is pure lookups.
   std::vector<ForcePrediction> slot_cache_;

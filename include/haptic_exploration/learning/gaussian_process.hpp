@@ -7,6 +7,14 @@
 // (a triangular solve, O(n^2)); `setTarget` re-solves L^-1 y with the existing factor
 // (O(n^2)); `fit` factorises from scratch with Eigen's LLT. All three give the same model to
 // rounding (tests check 1e-9).
+//
+// Repeated inputs: a sample may stand for r readings at one input, with the mean of their
+// targets as its target. Its noise is then sigma_n^2 / r on the diagonal, and it weighs r in
+// the prior mean. That is exact: as a function of the latent f(x), the product of r Gaussian
+// likelihoods N(y_j | f(x), sigma_n^2) is proportional to N(mean y | f(x), sigma_n^2 / r), so
+// the posterior everywhere is the one of the r separate samples, in O(1) storage instead of
+// O(r^2). A reading joining a sample changes one diagonal entry: a rank-one modification of
+// the factor (`setReadings`), O(n (n - i)) for sample i.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -55,6 +63,10 @@ class GaussianProcess {
   /// @throw std::runtime_error if the extended factor has a non-positive pivot (the model is
   ///        left unchanged).
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
+  /// The same for a sample that is the mean y of `readings` readings at x (noise
+  /// sigma_n^2 / readings, weight `readings` in the prior mean).
+  /// @throw std::invalid_argument as add, or if readings == 0; std::runtime_error as add.
+  void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y, std::size_t readings);
 
   /// Appends the k samples (rows of X, y) at once: the same model as k calls of add, to
   /// rounding: B = L^-1 K(X_old, X) (solveLowerColumns: the factor read once) and an LLT of the
@@ -63,6 +75,12 @@ class GaussianProcess {
   ///        std::runtime_error if the LLT fails. In both cases the model is left unchanged.
   void addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
                 const Eigen::Ref<const Eigen::VectorXd>& y);
+  /// The same with readings[j] readings behind row j (see add).
+  /// @throw std::invalid_argument as addBatch, if readings.size() != y.size() or a count is 0;
+  ///        std::runtime_error as addBatch.
+  void addBatch(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                const Eigen::Ref<const Eigen::VectorXd>& y,
+                const std::vector<std::size_t>& readings);
 
   /// Replaces the target of sample i (its cell's fused force changed); the factor is kept, the
   /// prior mean and L^-1 y are re-solved, O(n^2).
@@ -75,6 +93,30 @@ class GaussianProcess {
   /// @throw std::invalid_argument as setTarget or on a size mismatch (the model is left
   ///        unchanged).
   void setTargets(const std::vector<std::size_t>& indices, const std::vector<double>& y);
+
+  /// One rank-one modification of the factor, L' L'^T = L L^T + sign x x^T with x zero above
+  /// row `first`, as the rotations of the standard update / downdate recurrence: for column
+  /// k = first + j, c[j] = L'(k, k) / L(k, k) and s[j] = x_k / L(k, k). The rows of any matrix
+  /// B that extends the factor ([L; B] the factor of [A, C; C^T, D]) follow with their own
+  /// state t (0 at k = first): B'(q, k) = (B(q, k) + sign s[j] t) / c[j], then
+  /// t = c[j] t - s[j] B'(q, k). IncrementalPosterior applies them to its V = (L^-1 K_q)^T.
+  struct FactorRotation {
+    std::size_t first = 0;
+    double sign = 1.0;
+    std::vector<double> c, s;
+  };
+  /// Sets the reading counts and targets of samples indices[j] (a reading joined a sample of
+  /// repeated inputs: its count and mean changed). Each changed count changes the sample's
+  /// noise sigma_n^2 / readings, one rank-one modification of the factor, O(n (n - i)); its
+  /// rotations are appended to `rotations` if given. An index twice: the last values win.
+  /// @throw std::invalid_argument as setTargets, on a size mismatch or a count of 0;
+  ///        std::runtime_error if a modified pivot is not positive. In both cases the model is
+  ///        left unchanged and nothing is appended.
+  void setReadings(const std::vector<std::size_t>& indices,
+                   const std::vector<std::size_t>& readings, const std::vector<double>& y,
+                   std::vector<FactorRotation>* rotations = nullptr);
+  /// Readings behind sample i (1 unless given to add / addBatch / setReadings).
+  std::size_t readings(std::size_t i) const { return readings_[i]; }
 
   /// Replaces the training set with X (n x d, one sample a row) and y; factorises with LLT.
   /// @throw std::invalid_argument on a dimension mismatch, non-finite values or a target
@@ -98,7 +140,8 @@ class GaussianProcess {
   // ---- read-only internals, for IncrementalPosterior and tests --------------------------------
   int inputDim() const { return input_dim_; }
   const GaussianProcessParams& params() const { return params_; }
-  /// Prior mean m = mean of the training targets (0 with no data) [N].
+  /// Prior mean m = mean of the training targets, each weighted by its readings (the mean of
+  /// all readings; 0 with no data) [N].
   double priorMean() const { return prior_mean_; }
   /// Kernel eq. (19) between two inputs (no checks).
   double kernel(const Eigen::Ref<const Eigen::VectorXd>& a,
@@ -142,6 +185,9 @@ class GaussianProcess {
   std::string conditioningHint() const;
   void updatePriorMean();
   void checkInput(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const;
+  double noiseOf(std::size_t readings) const {
+    return params_.noise_variance / static_cast<double>(readings);
+  }
 
   int input_dim_;
   GaussianProcessParams params_;
@@ -151,7 +197,8 @@ class GaussianProcess {
   // Storage with capacity (amortised doubling); only the leading n rows / columns are valid.
   Eigen::MatrixXd X_;  // capacity x d
   Eigen::VectorXd y_;
-  Eigen::MatrixXd L_;  // capacity x capacity, lower triangle
+  std::vector<std::size_t> readings_;  // n entries
+  Eigen::MatrixXd L_;                  // capacity x capacity, lower triangle
   Eigen::VectorXd zy_, z1_;
   double prior_mean_ = 0.0;
 };

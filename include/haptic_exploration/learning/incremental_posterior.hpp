@@ -45,6 +45,8 @@ class IncrementalPosterior {
   /// gp().add(x, y) and the rank-one refresh of every query, O(n^2 + m n).
   /// @throw as GaussianProcess::add (the posterior is left unchanged).
   void addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
+  /// The same for a sample that is the mean of `readings` readings at x (GaussianProcess::add).
+  void addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y, std::size_t readings);
   /// The k samples (rows of X, y) at once, e.g. the new cells of one haptic burst:
   /// gp().addBatch(X, y) and a rank-k refresh of every query that reads V once for all k
   /// samples, O(k n^2 + k m n) arithmetic but one pass over V (the single-sample refresh's cost
@@ -53,11 +55,23 @@ class IncrementalPosterior {
   /// @throw as GaussianProcess::addBatch (the posterior is left unchanged).
   void addSamples(const Eigen::Ref<const Eigen::MatrixXd>& X,
                   const Eigen::Ref<const Eigen::VectorXd>& y);
+  /// The same with readings[j] readings behind row j (GaussianProcess::addBatch).
+  void addSamples(const Eigen::Ref<const Eigen::MatrixXd>& X,
+                  const Eigen::Ref<const Eigen::VectorXd>& y,
+                  const std::vector<std::size_t>& readings);
   /// gp().setTarget(i, y) and the refresh of every mean, O(n^2 + m n); variances do not change.
   void setTarget(std::size_t i, double y);
   /// gp().setTargets(indices, y) and one refresh of every mean for all of them, O(n^2 + m n).
   /// @throw as GaussianProcess::setTargets (the posterior is left unchanged).
   void setTargets(const std::vector<std::size_t>& indices, const std::vector<double>& y);
+  /// gp().setReadings(indices, readings, y) and the refresh of every query: each changed count
+  /// is a rank-one modification of the factor, whose rotations V's rows follow in one pass over
+  /// its columns from that sample on (O(m (n - i))); the variances follow from the same pass,
+  /// the means from one product with the new L^-1 y and L^-1 1. The same posterior as a fresh
+  /// computation, to V's float rounding.
+  /// @throw as GaussianProcess::setReadings (the posterior is left unchanged).
+  void setReadings(const std::vector<std::size_t>& indices,
+                   const std::vector<std::size_t>& readings, const std::vector<double>& y);
   /// Undo the last addSample, O(m + n^2) (used by benchmarks and what-if queries).
   void removeLastSample();
 
