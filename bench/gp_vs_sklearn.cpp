@@ -13,7 +13,10 @@
 //                         the same work as sklearn's predict(return_std=True)
 //     BM_ForcePredictorNewHapticCell  the same through ForcePredictor with 100k obstacle cells
 //                         that share ~2k distinct A^AB descriptors (the realistic map case), at
-//                         n = 200 and n = 1000 training cells
+//                         n = 200 and n = 1000 GP samples (trained descriptors); the new cell's
+//                         descriptor is not trained yet, so it is a new sample
+//     BM_ForcePredictorCellJoinsSample  a new haptic cell whose descriptor is trained: it joins
+//                         that GP sample (one more reading: GaussianProcess::setReadings)
 //     BM_ForcePredictorHapticBurst    one haptic burst of 7 new cells (one bumper reading) through
 //                         the batch addOrUpdateTraining, as TrainingSet::train feeds it
 //     BM_ForcePredictorReadAllCells   reading all 100k cells' predictions afterwards
@@ -25,6 +28,7 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -33,8 +37,10 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "haptic_exploration/learning/force_predictor.hpp"
@@ -156,31 +162,47 @@ void BM_FullPredict(benchmark::State& state) {
 
 constexpr int kNewCellIterations = 100;
 
-// The explorer's predictor at scale: 100k obstacle cells whose colours come from ~3000 distinct
-// A^AB values, n haptic cells trained, room for `extra` more samples so that no timed iteration
-// pays for the factor's doubling (which copies it once per doubling of n, i.e. once in 1000
-// samples at n = 1000, but would fall into the timed iterations at n = 1000 -> 1100 if the
-// capacity were 1024).
+// The explorer's predictor at scale: 100k obstacle cells whose colours are drawn from 3000
+// A^AB values (2,059 distinct), n haptic cells trained on n distinct ones of them (n GP
+// samples), room for `extra` more samples so that no timed iteration pays for the factor's
+// doubling (which copies it once per doubling of n, i.e. once in 1000 samples at n = 1000, but
+// would fall into the timed iterations at n = 1000 -> 1100 if the capacity were 1024).
 struct PredictorScene {
   std::mt19937 rng{42};
   he::ForcePredictor predictor;
   std::vector<Eigen::VectorXd> palette;
+  std::vector<Eigen::VectorXd> distinct;  // the palette's distinct values, shuffled
+  std::size_t trained = 0;                // distinct[0, trained) are trained
   std::uniform_int_distribution<std::size_t> pick;
   std::uniform_real_distribution<double> force{0.0, 14.0};
 
   PredictorScene(int n, int extra) {
     std::uniform_int_distribution<int> ab(-30, 30);
     predictor.reserve(4000, static_cast<std::size_t>(n + extra + 1));
+    std::map<std::pair<int, int>, bool> seen;
     for (int i = 0; i < 3000; ++i) {
-      palette.push_back(Eigen::Vector2d(ab(rng) / 11.0 * 2, ab(rng) / 11.0 * 2));
+      const int a = ab(rng), b = ab(rng);
+      palette.push_back(Eigen::Vector2d(a / 11.0 * 2, b / 11.0 * 2));
+      if (seen.emplace(std::make_pair(a, b), true).second) distinct.push_back(palette.back());
     }
+    std::shuffle(distinct.begin(), distinct.end(), rng);
     pick = std::uniform_int_distribution<std::size_t>(0, palette.size() - 1);
-    for (int i = 0; i < 100000; ++i) predictor.setObstacle({i % 400, i / 400}, randomColour());
+    for (int i = 0; i < 100000; ++i) {
+      predictor.setObstacle({i % 400, i / 400}, palette[pick(rng)]);
+    }
     for (int i = 0; i < n; ++i) {
-      predictor.addOrUpdateTraining({-1 - i, 0}, randomColour(), force(rng));
+      predictor.addOrUpdateTraining({-1 - i, 0}, untrainedColour(), force(rng));
     }
   }
-  const Eigen::VectorXd& randomColour() { return palette[pick(rng)]; }
+  // A colour no training cell has yet (a new GP sample).
+  const Eigen::VectorXd& untrainedColour() {
+    if (trained == distinct.size()) throw std::runtime_error("PredictorScene: palette used up");
+    return distinct[trained++];
+  }
+  // A colour of a training cell (the new cell joins its sample).
+  const Eigen::VectorXd& trainedColour() {
+    return distinct[std::uniform_int_distribution<std::size_t>(0, trained - 1)(rng)];
+  }
 };
 
 void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
@@ -192,11 +214,26 @@ void BM_ForcePredictorNewHapticCell(benchmark::State& state) {
   int next = n;
   for (auto _ : state) {
     // one new haptic cell: the shared predictions of all 100k cells are refreshed
-    predictor.addOrUpdateTraining({-1 - next, 0}, scene.randomColour(), scene.force(scene.rng));
+    predictor.addOrUpdateTraining({-1 - next, 0}, scene.untrainedColour(), scene.force(scene.rng));
     ++next;
     benchmark::DoNotOptimize(predictor.prediction({0, 0}));
   }
-  state.counters["final_n"] = static_cast<double>(predictor.trainingSize());
+  state.counters["final_n"] = static_cast<double>(predictor.gp().size());
+}
+
+void BM_ForcePredictorCellJoinsSample(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  PredictorScene scene(n, 0);
+  he::ForcePredictor& predictor = scene.predictor;
+  int next = n;
+  for (auto _ : state) {
+    // one new haptic cell of a trained colour: one more reading of that sample
+    predictor.addOrUpdateTraining({-1 - next, 0}, scene.trainedColour(), scene.force(scene.rng));
+    ++next;
+    benchmark::DoNotOptimize(predictor.prediction({0, 0}));
+  }
+  state.counters["final_n"] = static_cast<double>(predictor.gp().size());
+  state.counters["training_cells"] = static_cast<double>(predictor.trainingSize());
 }
 
 // One bumper reading's cells at once, as TrainingSet::train hands a haptic burst to the
@@ -212,14 +249,14 @@ void BM_ForcePredictorHapticBurst(benchmark::State& state) {
   std::vector<he::ForcePredictor::TrainingUpdate> burst(kBurstCells);
   for (auto _ : state) {
     state.PauseTiming();
-    for (auto& u : burst) u = {{-1 - next++, 0}, scene.randomColour(), scene.force(scene.rng)};
+    for (auto& u : burst) u = {{-1 - next++, 0}, scene.untrainedColour(), scene.force(scene.rng)};
     state.ResumeTiming();
     // kBurstCells new haptic cells: one refresh of the shared predictions of all 100k cells
     predictor.addOrUpdateTraining(burst);
     benchmark::DoNotOptimize(predictor.prediction({0, 0}));
   }
   state.counters["cells_per_burst"] = kBurstCells;
-  state.counters["final_n"] = static_cast<double>(predictor.trainingSize());
+  state.counters["final_n"] = static_cast<double>(predictor.gp().size());
 }
 
 void configs(benchmark::internal::Benchmark* b) {
@@ -239,6 +276,14 @@ BENCHMARK(BM_RefreshPosterior)->Apply(configs)->Args({1000, 2, 2059});
 BENCHMARK(BM_FullPredict)->Apply(configs);
 // Fixed iterations: every iteration adds a sample, so n runs from 200 to 300 (1000 to 1100).
 BENCHMARK(BM_ForcePredictorNewHapticCell)
+    ->Arg(200)
+    ->Arg(1000)
+    ->ArgName("n")
+    ->Iterations(kNewCellIterations)
+    ->Unit(benchmark::kMillisecond);
+
+// Fixed iterations: n stays (the cells join trained samples).
+BENCHMARK(BM_ForcePredictorCellJoinsSample)
     ->Arg(200)
     ->Arg(1000)
     ->ArgName("n")

@@ -460,6 +460,15 @@ void GaussianProcess::setTargets(const std::vector<std::size_t>& indices,
   updatePriorMean();
 }
 
+void GaussianProcess::refactorise() {
+  const auto n = static_cast<Eigen::Index>(n_);
+  Eigen::MatrixXd K(n, n);
+  kernelMatrix(X_.topRows(n), X_.topRows(n), K);
+  for (Eigen::Index i = 0; i < n; ++i) K(i, i) += noiseOf(readings_[static_cast<std::size_t>(i)]);
+  Eigen::LLT<Eigen::MatrixXd, Eigen::Lower> llt(K);
+  L_.topLeftCorner(n, n).triangularView<Eigen::Lower>() = llt.matrixL();
+}
+
 void GaussianProcess::setReadings(const std::vector<std::size_t>& indices,
                                   const std::vector<std::size_t>& readings,
                                   const std::vector<double>& y,
@@ -498,38 +507,42 @@ void GaussianProcess::setReadings(const std::vector<std::size_t>& indices,
   const auto n = static_cast<Eigen::Index>(n_);
   std::vector<FactorRotation> done;
   if (!changes.empty()) {
-    // The modified trailing block is built aside (columns before the first change do not
-    // move), so a failed pivot leaves the model as it was. Hand-written rather than Eigen's
-    // LLT::rankUpdate: that one works on a factor it owns and does not give the rotations,
-    // which V must follow.
-    const auto first = static_cast<Eigen::Index>(changes.front().first);
-    Eigen::MatrixXd T = L_.block(first, first, n - first, n - first);
-    Eigen::VectorXd x(n - first);
+    // In place: a pivot can only fail when K + sigma_n^2 / readings is not numerically positive
+    // definite, and then the factor of the unchanged samples is computed afresh (refactorise),
+    // which leaves the model as it was to rounding without copying the factor on every call.
+    // Hand-written rather than Eigen's LLT::rankUpdate: that one works on a factor it owns and
+    // does not give the rotations, which V must follow.
+    Eigen::VectorXd x(n);
+    const std::vector<std::size_t> readings_before = readings_;
     for (const auto& [index, count] : changes) {
       const double delta = noiseOf(count) - noiseOf(readings_[index]);
       FactorRotation r;
       r.first = index;
       r.sign = delta > 0.0 ? 1.0 : -1.0;
-      const auto i0 = static_cast<Eigen::Index>(index) - first;
-      x.setZero();
+      const auto i0 = static_cast<Eigen::Index>(index);
+      x.tail(n - i0).setZero();
       x[i0] = std::sqrt(std::abs(delta));
-      for (Eigen::Index k = i0; k < n - first; ++k) {
-        const double lkk = T(k, k);
+      r.c.reserve(static_cast<std::size_t>(n - i0));
+      r.s.reserve(static_cast<std::size_t>(n - i0));
+      for (Eigen::Index k = i0; k < n; ++k) {
+        const double lkk = L_(k, k);
         const double r2 = lkk * lkk + r.sign * x[k] * x[k];
         if (!(r2 > 0.0) || !std::isfinite(r2)) {
+          readings_ = readings_before;
+          refactorise();
           throw std::runtime_error(
               "GaussianProcess: setReadings: the factor's pivot^2 = " + formatValue(r2) +
-              " at sample " + std::to_string(first + k) + " after sample " + std::to_string(index) +
+              " at sample " + std::to_string(k) + " after sample " + std::to_string(index) +
               "'s readings became " + std::to_string(count) +
               "; K + sigma_n^2 / readings is not numerically positive definite: " +
               conditioningHint());
         }
         const double rkk = std::sqrt(r2);
         const double c = rkk / lkk, sn = x[k] / lkk;
-        T(k, k) = rkk;
-        const Eigen::Index below = n - first - k - 1;
+        L_(k, k) = rkk;
+        const Eigen::Index below = n - k - 1;
         if (below > 0) {
-          auto col = T.col(k).tail(below);
+          auto col = L_.col(k).segment(k + 1, below);
           auto xs = x.tail(below);
           col = (col + r.sign * sn * xs) / c;
           xs = c * xs - sn * col;
@@ -537,18 +550,16 @@ void GaussianProcess::setReadings(const std::vector<std::size_t>& indices,
         r.c.push_back(c);
         r.s.push_back(sn);
       }
+      readings_[index] = count;
       done.push_back(std::move(r));
     }
-    L_.block(first, first, n - first, n - first).triangularView<Eigen::Lower>() =
-        T.triangularView<Eigen::Lower>();
-    for (const auto& [index, count] : changes) readings_[index] = count;
   }
   for (std::size_t j = 0; j < indices.size(); ++j) y_[static_cast<Eigen::Index>(indices[j])] = y[j];
   // The factor (from the first change on) and the targets changed: re-solve both.
   zy_.head(n) = y_.head(n);
   z1_.head(n).setOnes();
-  L_.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(zy_.head(n));
-  L_.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(z1_.head(n));
+  solveLower(zy_.head(n));
+  solveLower(z1_.head(n));
   updatePriorMean();
   if (rotations != nullptr) {
     for (FactorRotation& r : done) rotations->push_back(std::move(r));

@@ -138,6 +138,110 @@ PanelKernel choosePanelKernel() {
 }
 
 const PanelKernel kPanelProducts = choosePanelKernel();
+
+// One rank-one modification of the factor applied to the rows of one panel (GaussianProcess::
+// FactorRotation), for all 16 columns: with per-column coefficients a = 1 / c, b = sign s / c,
+// v' = a v + b t, t' = c t - s v', and lost += v^2 - v'^2 (the change of |v_q|^2). Columns
+// the rotation does not reach carry a = 1, b = 0, c = 1, s = 0 and stay exactly as they are.
+// The two mean terms follow in the same pass: dy += v' wy - v uy and d1 += v' w1 - v u1 (the
+// weights are 0 outside the rotation's columns). t, lost, dy and d1: one entry per row.
+struct PanelRotation {
+  const double* a;
+  const double* b;
+  const double* c;
+  const double* s;
+  const double* uy;
+  const double* u1;
+  const double* wy;
+  const double* w1;
+};
+struct RowSums {
+  double* t;
+  double* lost;
+  double* dy;
+  double* d1;
+};
+using RotationKernel = void (*)(float* panel, std::size_t rows, const PanelRotation& r,
+                                const RowSums& sums);
+
+void rotatePanelPortable(float* panel, std::size_t rows, const PanelRotation& r,
+                         const RowSums& sums) {
+  for (std::size_t q = 0; q < rows; ++q) {
+    float* const row = panel + q * kWidth;
+    double tq = sums.t[q], lq = 0.0, dy = 0.0, d1 = 0.0;
+    for (std::size_t j = 0; j < kWidth; ++j) {
+      const double v = row[j];
+      const double nv = r.a[j] * v + r.b[j] * tq;
+      tq = r.c[j] * tq - r.s[j] * nv;
+      row[j] = static_cast<float>(nv);
+      lq += v * v - nv * nv;
+      dy += nv * r.wy[j] - v * r.uy[j];
+      d1 += nv * r.w1[j] - v * r.u1[j];
+    }
+    sums.t[q] = tq;
+    sums.lost[q] += lq;
+    sums.dy[q] += dy;
+    sums.d1[q] += d1;
+  }
+}
+
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+// The same four rows at a time: each 4 x 4 block of floats is transposed so that one vector
+// holds one column of the four rows, whose recurrences then run side by side in double.
+__attribute__((target("avx2,fma"))) void rotatePanelAvx2(float* panel, std::size_t rows,
+                                                         const PanelRotation& r,
+                                                         const RowSums& sums) {
+  std::size_t q = 0;
+  for (; q + 4 <= rows; q += 4) {
+    float* const row = panel + q * kWidth;
+    __m256d tq = _mm256_loadu_pd(sums.t + q);
+    __m256d lq = _mm256_setzero_pd(), dy = _mm256_setzero_pd(), d1 = _mm256_setzero_pd();
+    for (std::size_t k = 0; k < kWidth; k += 4) {
+      __m128 c0 = _mm_loadu_ps(row + k), c1 = _mm_loadu_ps(row + kWidth + k);
+      __m128 c2 = _mm_loadu_ps(row + 2 * kWidth + k), c3 = _mm_loadu_ps(row + 3 * kWidth + k);
+      _MM_TRANSPOSE4_PS(c0, c1, c2, c3);
+      __m128* const cols[4] = {&c0, &c1, &c2, &c3};
+      for (std::size_t j = 0; j < 4; ++j) {
+        const std::size_t col = k + j;
+        const __m256d v = _mm256_cvtps_pd(*cols[j]);
+        const __m256d nv = _mm256_fmadd_pd(_mm256_broadcast_sd(r.a + col), v,
+                                           _mm256_mul_pd(_mm256_broadcast_sd(r.b + col), tq));
+        tq = _mm256_fnmadd_pd(_mm256_broadcast_sd(r.s + col), nv,
+                              _mm256_mul_pd(_mm256_broadcast_sd(r.c + col), tq));
+        lq = _mm256_add_pd(lq, _mm256_fnmadd_pd(nv, nv, _mm256_mul_pd(v, v)));
+        dy = _mm256_fmadd_pd(nv, _mm256_broadcast_sd(r.wy + col),
+                             _mm256_fnmadd_pd(v, _mm256_broadcast_sd(r.uy + col), dy));
+        d1 = _mm256_fmadd_pd(nv, _mm256_broadcast_sd(r.w1 + col),
+                             _mm256_fnmadd_pd(v, _mm256_broadcast_sd(r.u1 + col), d1));
+        *cols[j] = _mm256_cvtpd_ps(nv);
+      }
+      _MM_TRANSPOSE4_PS(c0, c1, c2, c3);
+      _mm_storeu_ps(row + k, c0);
+      _mm_storeu_ps(row + kWidth + k, c1);
+      _mm_storeu_ps(row + 2 * kWidth + k, c2);
+      _mm_storeu_ps(row + 3 * kWidth + k, c3);
+    }
+    _mm256_storeu_pd(sums.t + q, tq);
+    _mm256_storeu_pd(sums.lost + q, _mm256_add_pd(_mm256_loadu_pd(sums.lost + q), lq));
+    _mm256_storeu_pd(sums.dy + q, _mm256_add_pd(_mm256_loadu_pd(sums.dy + q), dy));
+    _mm256_storeu_pd(sums.d1 + q, _mm256_add_pd(_mm256_loadu_pd(sums.d1 + q), d1));
+  }
+  if (q < rows) {
+    rotatePanelPortable(panel + q * kWidth, rows - q, r,
+                        RowSums{sums.t + q, sums.lost + q, sums.dy + q, sums.d1 + q});
+  }
+}
+#endif
+
+RotationKernel chooseRotationKernel() {
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return rotatePanelAvx2;
+#endif
+  return rotatePanelPortable;
+}
+
+const RotationKernel kRotatePanel = chooseRotationKernel();
 }  // namespace
 
 IncrementalPosterior::IncrementalPosterior(int input_dim, GaussianProcessParams params)
@@ -325,53 +429,80 @@ void IncrementalPosterior::setTargets(const std::vector<std::size_t>& indices,
 void IncrementalPosterior::setReadings(const std::vector<std::size_t>& indices,
                                        const std::vector<std::size_t>& readings,
                                        const std::vector<double>& y) {
+  const Eigen::VectorXd zy_old = gp_.whitenedTargets(), z1_old = gp_.whitenedOnes();
   std::vector<GaussianProcess::FactorRotation> rotations;
   gp_.setReadings(indices, readings, y, &rotations);  // throws (unchanged)
   const std::size_t n = gp_.size();
   const std::size_t S = used_.size();
   if (S == 0 || indices.empty()) return;
-  // Each rotation set moves V's rows like the factor's (GaussianProcess::FactorRotation): one
-  // pass over the columns from its first sample on, a panel at a time, with one running state
-  // per row; |v_q|^2 changes by what those columns lose.
-  std::vector<double> state(S);
-  for (const GaussianProcess::FactorRotation& r : rotations) {
-    std::fill(state.begin(), state.end(), 0.0);
-    for (std::size_t p = r.first / kWidth; p < panelsFor(n); ++p) {
-      const std::size_t begin = std::max(r.first, p * kWidth), end = std::min(n, (p + 1) * kWidth);
-      float* const panel = V_.panel(p);
-      for (std::size_t q = 0; q < S; ++q) {
-        float* const row = panel + q * kWidth;
-        double t = state[q], lost = 0.0;
-        for (std::size_t col = begin; col < end; ++col) {
-          const double c = r.c[col - r.first], sn = r.s[col - r.first];
-          const double old_v = row[col % kWidth];
-          const double new_v = (old_v + r.sign * sn * t) / c;
-          t = c * t - sn * new_v;
-          row[col % kWidth] = static_cast<float>(new_v);
-          lost += old_v * old_v - new_v * new_v;
-        }
-        state[q] = t;
-        var_[static_cast<Eigen::Index>(q)] += lost;
+  last_column_valid_ = false;
+  const std::size_t panels = panelsFor(n);
+  const auto zy_new = gp_.whitenedTargets();
+  const auto z1_new = gp_.whitenedOnes();
+  // L^-1 y and L^-1 1 change from the first changed sample on. Before the first rotation's
+  // columns, V stays: the mean terms there change by v . (new - old), as in setTargets.
+  const std::size_t first_target = *std::min_element(indices.begin(), indices.end());
+  const std::size_t first_rotation = rotations.empty() ? n : rotations.front().first;
+  if (first_target < first_rotation) {
+    std::vector<double> dy(panels * kWidth, 0.0), d1(panels * kWidth, 0.0);
+    for (std::size_t j = first_target; j < first_rotation; ++j) {
+      const auto e = static_cast<Eigen::Index>(j);
+      dy[j] = zy_new[e] - zy_old[e];
+      d1[j] = z1_new[e] - z1_old[e];
+    }
+    double acc[kRowBlock];
+    for (Eigen::VectorXd* terms : {&ay_, &a1_}) {
+      const std::vector<double>& w = terms == &ay_ ? dy : d1;
+      for (std::size_t start = 0; start < S; start += kRowBlock) {
+        const std::size_t b = std::min(kRowBlock, S - start);
+        std::fill(acc, acc + b, 0.0);
+        accumulateProducts(w, first_target / kWidth, start, b, acc);
+        for (std::size_t q = 0; q < b; ++q)
+          (*terms)[static_cast<Eigen::Index>(start + q)] += acc[q];
       }
     }
   }
-  last_column_valid_ = false;
-  // The means: v_q . L^-1 y and v_q . L^-1 1 with the new factor and targets.
-  std::vector<double> zy(panelsFor(n) * kWidth, 0.0), z1(zy.size(), 0.0);
-  const auto wy = gp_.whitenedTargets();
-  const auto w1 = gp_.whitenedOnes();
-  for (std::size_t j = 0; j < n; ++j) {
-    zy[j] = wy[static_cast<Eigen::Index>(j)];
-    z1[j] = w1[static_cast<Eigen::Index>(j)];
+  // Each rotation set moves V's rows like the factor's (GaussianProcess::FactorRotation), a
+  // panel at a time (its rows stay in L2 across its 16 columns), four rows side by side;
+  // |v_q|^2 and the mean terms follow in the same pass. The first rotation takes the old
+  // L^-1 y off its columns' old values, and every rotation adds the new one on its new values
+  // and takes it off its old ones: the sum is v_final . new - v_0 . old on those columns.
+  std::vector<double> state(S), lost(S, 0.0), dsum_y(S, 0.0), dsum_1(S, 0.0);
+  std::vector<double> a, b, c, sn, uy, u1, wy, w1;
+  for (std::size_t k = 0; k < rotations.size(); ++k) {
+    const GaussianProcess::FactorRotation& r = rotations[k];
+    // Coefficients over whole panels; columns outside [first, n) keep their values.
+    a.assign(panels * kWidth, 1.0);
+    b.assign(panels * kWidth, 0.0);
+    c.assign(panels * kWidth, 1.0);
+    sn.assign(panels * kWidth, 0.0);
+    for (std::vector<double>* w : {&uy, &u1, &wy, &w1}) w->assign(panels * kWidth, 0.0);
+    for (std::size_t j = 0; j < r.c.size(); ++j) {
+      const std::size_t col = r.first + j;
+      const auto e = static_cast<Eigen::Index>(col);
+      a[col] = 1.0 / r.c[j];
+      b[col] = r.sign * r.s[j] / r.c[j];
+      c[col] = r.c[j];
+      sn[col] = r.s[j];
+      uy[col] = k == 0 ? zy_old[e] : zy_new[e];
+      u1[col] = k == 0 ? z1_old[e] : z1_new[e];
+      wy[col] = zy_new[e];
+      w1[col] = z1_new[e];
+    }
+    std::fill(state.begin(), state.end(), 0.0);
+    const RowSums sums{state.data(), lost.data(), dsum_y.data(), dsum_1.data()};
+    for (std::size_t p = r.first / kWidth; p < panels; ++p) {
+      const std::size_t o = p * kWidth;
+      kRotatePanel(V_.panel(p), S,
+                   PanelRotation{&a[o], &b[o], &c[o], &sn[o], &uy[o], &u1[o], &wy[o], &w1[o]},
+                   sums);
+    }
   }
-  for (std::size_t start = 0; start < S; start += kRowBlock) {
-    const std::size_t b = std::min(kRowBlock, S - start);
-    double* const ay = ay_.data() + start;
-    double* const a1 = a1_.data() + start;
-    std::fill(ay, ay + b, 0.0);
-    std::fill(a1, a1 + b, 0.0);
-    accumulateProducts(zy, 0, start, b, ay);
-    accumulateProducts(z1, 0, start, b, a1);
+  for (std::size_t q = 0; q < S; ++q) {
+    const auto e = static_cast<Eigen::Index>(q);
+    var_[e] += lost[q];
+    ay_[e] += dsum_y[q];
+    a1_[e] += dsum_1[q];
   }
 }
 

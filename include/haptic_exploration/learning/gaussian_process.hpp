@@ -109,9 +109,10 @@ class GaussianProcess {
   /// repeated inputs: its count and mean changed). Each changed count changes the sample's
   /// noise sigma_n^2 / readings, one rank-one modification of the factor, O(n (n - i)); its
   /// rotations are appended to `rotations` if given. An index twice: the last values win.
-  /// @throw std::invalid_argument as setTargets, on a size mismatch or a count of 0;
-  ///        std::runtime_error if a modified pivot is not positive. In both cases the model is
-  ///        left unchanged and nothing is appended.
+  /// @throw std::invalid_argument as setTargets, on a size mismatch or a count of 0 (the model
+  ///        is left unchanged); std::runtime_error if a modified pivot is not positive (the
+  ///        factor of the unchanged samples is computed afresh: the model is left as it was, to
+  ///        rounding). In both cases nothing is appended.
   void setReadings(const std::vector<std::size_t>& indices,
                    const std::vector<std::size_t>& readings, const std::vector<double>& y,
                    std::vector<FactorRotation>* rotations = nullptr);
@@ -184,6 +185,8 @@ class GaussianProcess {
   /// The parameters a failed factorisation points to, for its message.
   std::string conditioningHint() const;
   void updatePriorMean();
+  /// The factor of the current samples from scratch (Eigen's LLT).
+  void refactorise();
   void checkInput(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const;
   double noiseOf(std::size_t readings) const {
     return params_.noise_variance / static_cast<double>(readings);
