@@ -10,6 +10,7 @@ namespace haptic_exploration::evaluation {
 std::string MissionRecorderParams::validate() const {
   if (!(record_period_s > 0.0) || !std::isfinite(record_period_s))
     return "record_period_s must be > 0";
+  if (max_series_samples == 1) return "max_series_samples must be 0 (no limit) or >= 2";
   if (!(section_explored_fraction > 0.0 && section_explored_fraction <= 1.0)) {
     return "section_explored_fraction must be in (0, 1]";
   }
@@ -67,6 +68,8 @@ MissionRecorder::MissionRecorder(world::WorldDescription world,
   if (const std::string m = params_.validate(); !m.empty()) {
     throw std::invalid_argument("MissionRecorderParams: " + m);
   }
+  period_s_ = params_.record_period_s;
+  if (params_.max_series_samples != 0) series_.reserve(params_.max_series_samples);
   for (const world::Section& s : world_.sections) {
     world::WorldDescription one = world_;
     one.sections = {s};
@@ -91,6 +94,7 @@ Eigen::Isometry3d MissionRecorder::startPose(const world::WorldDescription& worl
 void MissionRecorder::reset() {
   series_.clear();
   next_record_s_ = 0.0;
+  period_s_ = params_.record_period_s;
 }
 
 void MissionRecorder::exploredAreas(const Explorer& explorer, MissionResult& result) const {
@@ -194,10 +198,19 @@ MissionSample MissionRecorder::sample(const Explorer& explorer, double sim_time_
 
 const MissionSample* MissionRecorder::record(const Explorer& explorer, double sim_time_s) {
   if (sim_time_s + 1e-9 < next_record_s_) return nullptr;
-  next_record_s_ += params_.record_period_s;
+  if (params_.max_series_samples != 0 && series_.size() >= params_.max_series_samples) {
+    // Full: every other sample goes, the grid becomes twice as coarse.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < series_.size(); i += 2) series_[kept++] = std::move(series_[i]);
+    series_.resize(kept);
+    period_s_ *= 2.0;
+    next_record_s_ = series_.back().sim_time_s + period_s_;
+    if (sim_time_s + 1e-9 < next_record_s_) return nullptr;  // off the coarser grid
+  }
+  next_record_s_ += period_s_;
   // A caller that skipped periods (a ROS node that started late or lags) records once and
   // resumes one period later, rather than once per missed period.
-  if (next_record_s_ <= sim_time_s) next_record_s_ = sim_time_s + params_.record_period_s;
+  if (next_record_s_ <= sim_time_s) next_record_s_ = sim_time_s + period_s_;
   series_.push_back(sample(explorer, sim_time_s));
   return &series_.back();
 }

@@ -89,6 +89,29 @@ TEST(MissionRecorder, RecordsOnTheRecordPeriodGridAndOnceAfterAGap) {
   EXPECT_NE(recorder.record(explorer, 0.05), nullptr);
 }
 
+// A full series drops every other sample and records on a grid twice as coarse: 4 samples at
+// most, period 1 s: t = 0..3, then {0, 2} + 4, 6, then {0, 4} + 8, 12, ...
+TEST(MissionRecorder, AFullSeriesHalvesItselfAndDoublesThePeriod) {
+  MissionRecorderParams params;
+  params.max_series_samples = 4;
+  MissionRecorder recorder = arenaRecorder(params);
+  const Explorer explorer;
+  std::vector<double> recorded;
+  for (int t = 0; t <= 13; ++t) {
+    if (recorder.record(explorer, t) != nullptr) recorded.push_back(t);
+    EXPECT_LE(recorder.series().size(), 4u);
+  }
+  EXPECT_EQ(recorded, (std::vector<double>{0, 1, 2, 3, 4, 6, 8, 12}));
+  std::vector<double> kept;
+  for (const MissionSample& s : recorder.series()) kept.push_back(s.sim_time_s);
+  EXPECT_EQ(kept, (std::vector<double>{0, 4, 8, 12}));
+  EXPECT_DOUBLE_EQ(recorder.recordPeriod(), 4.0);
+  recorder.reset();
+  EXPECT_DOUBLE_EQ(recorder.recordPeriod(), 1.0);
+  params.max_series_samples = 1;
+  EXPECT_NE(params.validate().find("max_series_samples"), std::string::npos);
+}
+
 TEST(MissionRecorder, AnEmptyMapExploresNothingOfTheWorldsReachableFloor) {
   MissionRecorder recorder = arenaRecorder();
   Explorer explorer;

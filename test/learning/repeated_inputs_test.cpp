@@ -5,8 +5,11 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "haptic_exploration/learning/force_predictor.hpp"
@@ -185,6 +188,37 @@ TEST(RepeatedInputs, PosteriorCacheFollowsSetReadings) {
   post.addSample(Eigen::Vector2d(0.3, -0.2), 5.0, 3);  // V still extends the new factor
   post.setTargets({1}, {13.0});
   EXPECT_EQ(post.gp().readings(69), 7u);
+  double worst_mean = 0.0, worst_var = 0.0;
+  for (std::size_t slot = 0; slot < post.slotCount(); ++slot) {
+    const Prediction want = post.gp().predict(post.queryInput(slot));
+    worst_mean = std::max(worst_mean, std::abs(post.mean(slot) - want.mean));
+    worst_var = std::max(worst_var, std::abs(post.variance(slot) - want.variance));
+  }
+  EXPECT_LT(worst_mean, kFloatMeanBound);
+  EXPECT_LT(worst_var, kFloatVarianceBound);
+}
+
+// Repeated rotations accumulate V's float rounding: 400 joins spread over 300 samples stay
+// within the stated bounds of a fresh double predict.
+TEST(RepeatedInputs, ManyJoinsStayWithinTheFloatBound) {
+  std::mt19937 rng(17);
+  GaussianProcessParams params;
+  params.lengthscale = 1.0;
+  const Readings r = randomReadings(rng, 300, 2, 1);
+  IncrementalPosterior post(2, params);
+  Eigen::MatrixXd queries = 5.0 * Eigen::MatrixXd::Random(2000, 2);
+  post.setQueries(queries);
+  for (std::size_t i = 0; i < r.values.size(); ++i) {
+    post.addSample(5.0 * r.inputs.row(static_cast<Eigen::Index>(i)).transpose(), r.values[i][0]);
+  }
+  std::vector<std::vector<double>> values = r.values;
+  std::uniform_int_distribution<std::size_t> sample(0, 299);
+  std::uniform_real_distribution<double> force(0.0, 14.0);
+  for (int join = 0; join < 400; ++join) {
+    const std::size_t i = sample(rng);
+    values[i].push_back(force(rng));
+    post.setReadings({i}, {values[i].size()}, {mean(values[i])});
+  }
   double worst_mean = 0.0, worst_var = 0.0;
   for (std::size_t slot = 0; slot < post.slotCount(); ++slot) {
     const Prediction want = post.gp().predict(post.queryInput(slot));

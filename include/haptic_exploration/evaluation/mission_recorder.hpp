@@ -105,6 +105,11 @@ constexpr int kEntropyBins = 30;
 
 struct MissionRecorderParams {
   double record_period_s = 1.0;  ///< time series resolution of the report [s of sim time]
+  /// The time series keeps at most this many samples (0: no limit). When it is full, every
+  /// other sample is dropped and the period doubles: a long mission keeps its whole history at
+  /// a coarser resolution in bounded memory (~0.6 kB a sample). 2048 keeps an 1800 s mission at
+  /// 1 s.
+  std::size_t max_series_samples = 2048;
   /// A section counts as explored when this fraction of its reachable floor was observed.
   double section_explored_fraction = 0.5;
   std::string validate() const;
@@ -145,7 +150,7 @@ class MissionRecorder {
   static Eigen::Isometry3d startPose(const world::WorldDescription& world);
 
   /// Appends a sample of `explorer` at `sim_time_s` on the record grid (t = 0, 1, 2, ... x
-  /// record_period_s; the first call always records). Returns the appended sample or nullptr.
+  /// recordPeriod(); the first call always records). Returns the appended sample or nullptr.
   const MissionSample* record(const Explorer& explorer, double sim_time_s);
 
   /// The result at the end: a last sample, explored areas per section, the explorer's counts.
@@ -153,8 +158,11 @@ class MissionRecorder {
   MissionResult finish(const Explorer& explorer, double sim_time_s, const std::string& reason,
                        double wall_time_s) const;
 
-  /// Forgets the time series (a mission that starts over).
+  /// Forgets the time series (a mission that starts over); the period is record_period_s again.
   void reset();
+  /// The current period of the time series: record_period_s, doubled each time the series
+  /// reached max_series_samples.
+  double recordPeriod() const { return period_s_; }
 
   const world::WorldDescription& world() const { return world_; }
   const std::vector<MissionSample>& series() const { return series_; }
@@ -181,6 +189,7 @@ class MissionRecorder {
   std::vector<double> section_reachable_m2_;
   std::vector<MissionSample> series_;
   double next_record_s_ = 0.0;
+  double period_s_ = 1.0;  // record_period_s x 2^(times the series was halved)
   // cellSection()'s cache: section + 2 per cell (0 = not classified yet), over a window that
   // grows with the map; valid for the map geometry (cell size, centre of cell 0) it was made for.
   mutable GridLayer<std::int16_t> section_cache_;
