@@ -1,5 +1,6 @@
 #include "haptic_exploration/learning/force_predictor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -59,7 +60,7 @@ std::size_t ForcePredictor::KeyHash::operator()(const Key& k) const noexcept {
 }
 
 ForcePredictor::Key ForcePredictor::quantise(const Eigen::Ref<const Eigen::VectorXd>& descriptor,
-                                             Eigen::VectorXd& snapped, const char* who) const {
+                                             Snapped& snapped, const char* who) const {
   const int d = params_.descriptorDim();
   if (descriptor.size() != d) {
     throw std::invalid_argument(std::string("ForcePredictor::") + who + ": descriptor has " +
@@ -97,7 +98,7 @@ std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate
   std::vector<std::vector<CellIndex>> fresh_cells;                // per new sample
   std::vector<Key> fresh_keys;
   Eigen::MatrixXd X(static_cast<Eigen::Index>(updates.size()), d);
-  Eigen::VectorXd snapped;
+  Snapped snapped;
   std::size_t new_cells = 0;
   for (const TrainingUpdate& u : updates) {
     if (!std::isfinite(u.force_N)) {
@@ -217,7 +218,7 @@ void ForcePredictor::release(GroupMap::value_type* group) {
 
 void ForcePredictor::setObstacle(CellIndex cell,
                                  const Eigen::Ref<const Eigen::VectorXd>& descriptor) {
-  Eigen::VectorXd snapped;
+  Snapped snapped;
   const Key key = quantise(descriptor, snapped, "setObstacle");
   const auto existing = obstacles_.find(cell);
   if (existing != obstacles_.end() && existing->second->first == key) return;
@@ -257,13 +258,15 @@ void ForcePredictor::setObstacleCells(
   all.reserve(obstacles_.size());
   for (const auto& kv : obstacles_) all.push_back(kv.first);
   // Add first so shared descriptors keep their query (no re-solve), then drop the rest.
-  std::unordered_map<CellIndex, bool, CellIndexHash> keep;
+  std::vector<CellIndex> keep;
+  keep.reserve(cells.size());
   for (const auto& [c, d] : cells) {
     setObstacle(c, d);
-    keep[c] = true;
+    keep.push_back(c);
   }
+  std::sort(keep.begin(), keep.end());
   for (const CellIndex c : all) {
-    if (keep.count(c) == 0) removeObstacle(c);
+    if (!std::binary_search(keep.begin(), keep.end(), c)) removeObstacle(c);
   }
 }
 
@@ -351,7 +354,7 @@ std::vector<ForcePredictor::TrainingSample> ForcePredictor::trainingSet() const 
 }
 
 ForcePrediction ForcePredictor::predict(const Eigen::Ref<const Eigen::VectorXd>& descriptor) const {
-  Eigen::VectorXd snapped;
+  Snapped snapped;
   quantise(descriptor, snapped, "predict");
   return fromPosterior(posterior_.gp().predict(snapped));
 }

@@ -21,9 +21,14 @@ void addTriangle(ColoredMesh& mesh, int a, int b, int c, Rgb8 color) {
 
 void appendBox(ColoredMesh& mesh, const Eigen::Isometry3d& T_world_box,
                const Eigen::Vector3d& size_m, Rgb8 color) {
-  const Eigen::Vector3d h = 0.5 * size_m;
   const int base = static_cast<int>(mesh.vertices_world.cols());
   mesh.vertices_world.conservativeResize(3, base + 8);
+  writeBox(mesh, base, T_world_box, size_m, color);
+}
+
+void writeBox(ColoredMesh& mesh, int base, const Eigen::Isometry3d& T_world_box,
+              const Eigen::Vector3d& size_m, Rgb8 color) {
+  const Eigen::Vector3d h = 0.5 * size_m;
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3d corner((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
                                  (i & 4) ? h.z() : -h.z());
@@ -84,16 +89,36 @@ void appendFloor(ColoredMesh& mesh, double size_m, double tile_m, Rgb8 color) {
   }
 }
 
-void appendSegmentBox(ColoredMesh& mesh, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                      double width_m, Rgb8 color) {
+namespace {
+// The pose of the box spanning a-b (local z along the segment), false if a = b.
+bool segmentPose(const Eigen::Vector3d& a, const Eigen::Vector3d& b, Eigen::Isometry3d& T,
+                 double& length) {
   const Eigen::Vector3d d = b - a;
-  const double length = d.norm();
-  if (length < 1e-9) return;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  length = d.norm();
+  if (length < 1e-9) return false;
+  T = Eigen::Isometry3d::Identity();
   T.linear() =
       Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / length).toRotationMatrix();
   T.translation() = 0.5 * (a + b);
+  return true;
+}
+}  // namespace
+
+void appendSegmentBox(ColoredMesh& mesh, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      double width_m, Rgb8 color) {
+  Eigen::Isometry3d T;
+  double length = 0.0;
+  if (!segmentPose(a, b, T, length)) return;
   appendBox(mesh, T, Eigen::Vector3d(width_m, width_m, length), color);
+}
+
+int writeSegmentBox(ColoredMesh& mesh, int base, const Eigen::Vector3d& a,
+                    const Eigen::Vector3d& b, double width_m, Rgb8 color) {
+  Eigen::Isometry3d T;
+  double length = 0.0;
+  if (!segmentPose(a, b, T, length)) return 0;
+  writeBox(mesh, base, T, Eigen::Vector3d(width_m, width_m, length), color);
+  return 8;
 }
 
 }  // namespace haptic_exploration::sim::detail

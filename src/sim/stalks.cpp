@@ -143,15 +143,24 @@ void Simulator::Impl::updateStalkParking() {
 
 void Simulator::Impl::appendStalks(std::vector<ColoredMesh>& out) const {
   if (stalks.empty()) return;
+  // Sized once for every segment (a few thousand boxes each frame).
+  std::size_t segments = 0;
+  for (const Stalk& s : stalks) segments += s.segments.size();
   ColoredMesh mesh;
+  mesh.vertices_world.resize(3, static_cast<Eigen::Index>(8 * segments));
+  mesh.triangles.reserve(36 * segments);
+  mesh.triangle_colors.reserve(12 * segments);
+  int vertices = 0;
   for (const Stalk& s : stalks) {
     for (const btRigidBody* seg : s.segments) {
       const btTransform& t = seg->getWorldTransform();
       const btVector3 half = t.getBasis().getColumn(2) * (0.5 * s.segment_length_m);
-      detail::appendSegmentBox(mesh, toEigen(t.getOrigin() - half), toEigen(t.getOrigin() + half),
-                               std::max(0.01, s.diameter_m), s.color);
+      vertices += detail::writeSegmentBox(mesh, vertices, toEigen(t.getOrigin() - half),
+                                          toEigen(t.getOrigin() + half),
+                                          std::max(0.01, s.diameter_m), s.color);
     }
   }
+  if (vertices < mesh.vertices_world.cols()) mesh.vertices_world.conservativeResize(3, vertices);
   out.push_back(std::move(mesh));
 }
 

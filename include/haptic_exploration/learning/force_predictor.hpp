@@ -220,7 +220,10 @@ class ForcePredictor {
     double force_N = 0.0;    // the cell's own force
   };
 
-  Key quantise(const Eigen::Ref<const Eigen::VectorXd>& descriptor, Eigen::VectorXd& snapped,
+  // A snapped descriptor, stored inline (no allocation per cell: setObstacleCells snaps every
+  // obstacle cell of every map update).
+  using Snapped = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
+  Key quantise(const Eigen::Ref<const Eigen::VectorXd>& descriptor, Snapped& snapped,
                const char* who) const;
   void release(GroupMap::value_type* group);
   ForcePrediction hapticPrediction(double force_N) const;
