@@ -12,7 +12,7 @@ float64 mission_time_s    # since the node started or was reset (sim or wall tim
 float64 explored_area_m2  # observed floor area
 uint32 haptic_samples     # bumper readings fused into the haptic model
 uint32 haptic_cells       # cells with haptic ground truth
-uint32 training_samples   # GP training set size
+uint32 training_samples   # training cells (eq. 11); the GP holds one sample per distinct descriptor
 uint32 decisions          # goal decisions taken
 uint32 samplings          # times the sampling reflex triggered
 uint32 candidate_goals    # candidates of the last decision

@@ -166,16 +166,26 @@ std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate
     fresh_counts.push_back(cells.size());
   }
 
-  const int steps = static_cast<int>(!target_indices.empty()) +
-                    static_cast<int>(!count_indices.empty()) + static_cast<int>(!fresh_y.empty());
-  if (steps > 0) {
-    // Each step leaves the posterior unchanged when it throws; a burst of several steps keeps
-    // a copy to return to, so the predictor as a whole stays unchanged.
+  // Means of finite forces can still overflow (two forces of 1e308): refused here, before
+  // anything changes, with the GP's own bound, so that the target step below cannot throw.
+  for (const std::vector<double>* values : {&targets, &count_targets, &fresh_y}) {
+    for (const double y : *values) {
+      if (!(std::abs(y) <= GaussianProcess::kMaxAbsTarget)) {
+        throw std::invalid_argument(
+            "ForcePredictor::addOrUpdateTraining: the mean force of a descriptor's cells is " +
+            std::to_string(y) + ", beyond +-1e150 (GaussianProcess::kMaxAbsTarget)");
+      }
+    }
+  }
+  const bool joins = !count_indices.empty(), fresh = !fresh_y.empty();
+  if (joins || fresh || !target_indices.empty()) {
+    // Each step leaves the posterior unchanged when it throws; when both steps that can throw
+    // (a numerically failing factor) are in one burst, a copy is kept to return to, so the
+    // predictor as a whole stays unchanged.
     std::optional<IncrementalPosterior> before;
-    if (steps > 1) before.emplace(posterior_);
+    if (joins && fresh) before.emplace(posterior_);
     try {
-      if (!target_indices.empty()) posterior_.setTargets(target_indices, targets);
-      if (!count_indices.empty()) posterior_.setReadings(count_indices, counts, count_targets);
+      if (joins) posterior_.setReadings(count_indices, counts, count_targets);
       const auto k = static_cast<Eigen::Index>(fresh_y.size());
       if (k == 1) {  // the rank-one path
         posterior_.addSample(X.row(0).transpose(), fresh_y[0], fresh_counts[0]);
@@ -187,6 +197,7 @@ std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate
       if (before) posterior_ = std::move(*before);
       throw;
     }
+    if (!target_indices.empty()) posterior_.setTargets(target_indices, targets);
   }
 
   // The bookkeeping, now that the GP holds the burst.
@@ -205,7 +216,8 @@ std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate
     }
     sample_cells_.push_back(std::move(fresh_cells[r]));
   }
-  if (steps > 0) refreshAllSlots();
+  if (!joins && !fresh && target_indices.empty()) return new_cells;
+  refreshAllSlots();
   return new_cells;
 }
 

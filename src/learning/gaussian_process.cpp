@@ -23,11 +23,7 @@ constexpr Eigen::Index kPredictBlock = 512;
 
 bool positiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
 
-// Largest |target|: a finite target near the double range (1e308) overflows L^-1 y (y / pivot),
-// the sum behind the prior mean and the sums of eq. (12) to Inf, and the predictions to NaN. At
-// 1e150 every such sum, and the square of any of its terms, stays finite for any sample count
-// that fits in memory; forces are tens of newtons.
-constexpr double kMaxAbsTarget = 1e150;
+constexpr double kMaxAbsTarget = GaussianProcess::kMaxAbsTarget;
 
 void checkTarget(double y, const char* what) {
   if (!(std::abs(y) <= kMaxAbsTarget)) {

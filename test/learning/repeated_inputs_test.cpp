@@ -301,5 +301,19 @@ TEST(RepeatedInputs, ForcePredictorTrainsOneSamplePerDescriptorWithTheCellsPoste
   }
 }
 
+// Finite forces whose mean overflows are refused before anything changes.
+TEST(RepeatedInputs, AMeanForceBeyondTheGpBoundIsRefusedAndChangesNothing) {
+  ForcePredictor p;
+  p.setObstacle({5, 5}, ab(1.0, 1.0));
+  p.addOrUpdateTraining({0, 0}, ab(1.0, 1.0), 3.0);
+  const double before = p.prediction({5, 5})->mean_N;
+  EXPECT_THROW(
+      p.addOrUpdateTraining({{{1, 0}, ab(1.0, 1.0), 1e308}, {{2, 0}, ab(1.0, 1.0), 1e308}}),
+      std::invalid_argument);
+  EXPECT_EQ(p.trainingSize(), 1u);
+  EXPECT_EQ(p.gp().readings(0), 1u);
+  EXPECT_EQ(p.prediction({5, 5})->mean_N, before);
+}
+
 }  // namespace
 }  // namespace haptic_exploration

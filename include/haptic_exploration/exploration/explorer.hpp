@@ -159,7 +159,7 @@ struct ExplorerStatus {
   double observed_area_m2 = 0.0;
   std::size_t haptic_readings = 0;   ///< bumper readings fused into the haptic model
   std::size_t haptic_cells = 0;      ///< cells with haptic ground truth
-  std::size_t training_samples = 0;  ///< GP training set size
+  std::size_t training_samples = 0;  ///< training cells (eq. 11; ForcePredictor::trainingSize)
   std::size_t decisions = 0;         ///< goal decisions taken
   std::size_t samplings = 0;         ///< times the sampling reflex triggered
   /// Distance the base travelled in the plane while the mission ran [m]: the sum of the steps

@@ -93,7 +93,7 @@ struct TerrainLayers {
 struct PredictionSummary {
   std::size_t obstacle_cells = 0;    ///< p_geom = 0 cells without haptic ground truth
   std::size_t haptic_cells = 0;      ///< cells with haptic ground truth
-  std::size_t training_samples = 0;  ///< GP training set size
+  std::size_t training_samples = 0;  ///< training cells (eq. 11; ForcePredictor::trainingSize)
   std::size_t sure = 0;              ///< entropy below I_thr
   std::size_t unsure = 0;
   std::size_t traversable = 0;  ///< mu_F <= F_trav

@@ -53,6 +53,12 @@ struct Prediction {
 
 class GaussianProcess {
  public:
+  /// Largest |target| accepted: a finite target near the double range (1e308) overflows
+  /// L^-1 y, the prior mean's sum and eq. (12)'s sums to Inf and the predictions to NaN; at
+  /// 1e150 each such sum, and the square of any of its terms, stays finite for any sample
+  /// count that fits in memory (forces are tens of newtons).
+  static constexpr double kMaxAbsTarget = 1e150;
+
   /// @throw std::invalid_argument if input_dim < 1 or params.validate() fails.
   explicit GaussianProcess(int input_dim, GaussianProcessParams params = {});
 
