@@ -76,6 +76,18 @@ void expectSamePosterior(const GaussianProcess& got, const GaussianProcess& want
   EXPECT_LT((gv - wv).cwiseAbs().maxCoeff(), tolerance);
 }
 
+// Every kept query against a fresh double predict, within the float bounds.
+void expectWithinTheFloatBound(const IncrementalPosterior& post) {
+  double worst_mean = 0.0, worst_var = 0.0;
+  for (std::size_t slot = 0; slot < post.slotCount(); ++slot) {
+    const Prediction want = post.gp().predict(post.queryInput(slot));
+    worst_mean = std::max(worst_mean, std::abs(post.mean(slot) - want.mean));
+    worst_var = std::max(worst_var, std::abs(post.variance(slot) - want.variance));
+  }
+  EXPECT_LT(worst_mean, kFloatMeanBound);
+  EXPECT_LT(worst_var, kFloatVarianceBound);
+}
+
 TEST(RepeatedInputs, OneSampleOfRReadingsIsTheirSeparateSamplesPosterior) {
   std::mt19937 rng(3);
   GaussianProcessParams params;
@@ -188,14 +200,7 @@ TEST(RepeatedInputs, PosteriorCacheFollowsSetReadings) {
   post.addSample(Eigen::Vector2d(0.3, -0.2), 5.0, 3);  // V still extends the new factor
   post.setTargets({1}, {13.0});
   EXPECT_EQ(post.gp().readings(69), 7u);
-  double worst_mean = 0.0, worst_var = 0.0;
-  for (std::size_t slot = 0; slot < post.slotCount(); ++slot) {
-    const Prediction want = post.gp().predict(post.queryInput(slot));
-    worst_mean = std::max(worst_mean, std::abs(post.mean(slot) - want.mean));
-    worst_var = std::max(worst_var, std::abs(post.variance(slot) - want.variance));
-  }
-  EXPECT_LT(worst_mean, kFloatMeanBound);
-  EXPECT_LT(worst_var, kFloatVarianceBound);
+  expectWithinTheFloatBound(post);
 }
 
 // Repeated rotations accumulate V's float rounding: 400 joins spread over 300 samples stay
@@ -219,14 +224,7 @@ TEST(RepeatedInputs, ManyJoinsStayWithinTheFloatBound) {
     values[i].push_back(force(rng));
     post.setReadings({i}, {values[i].size()}, {mean(values[i])});
   }
-  double worst_mean = 0.0, worst_var = 0.0;
-  for (std::size_t slot = 0; slot < post.slotCount(); ++slot) {
-    const Prediction want = post.gp().predict(post.queryInput(slot));
-    worst_mean = std::max(worst_mean, std::abs(post.mean(slot) - want.mean));
-    worst_var = std::max(worst_var, std::abs(post.variance(slot) - want.variance));
-  }
-  EXPECT_LT(worst_mean, kFloatMeanBound);
-  EXPECT_LT(worst_var, kFloatVarianceBound);
+  expectWithinTheFloatBound(post);
 }
 
 Eigen::VectorXd ab(double a, double b) { return Eigen::Vector2d(a, b); }
