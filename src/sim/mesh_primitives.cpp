@@ -112,8 +112,8 @@ void appendSegmentBox(ColoredMesh& mesh, const Eigen::Vector3d& a, const Eigen::
   appendBox(mesh, T, Eigen::Vector3d(width_m, width_m, length), color);
 }
 
-int writeSegmentBox(ColoredMesh& mesh, int base, const Eigen::Vector3d& a,
-                    const Eigen::Vector3d& b, double width_m, Rgb8 color) {
+int writeSegmentBox(ColoredMesh& mesh, int base, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                    double width_m, Rgb8 color) {
   Eigen::Isometry3d T;
   double length = 0.0;
   if (!segmentPose(a, b, T, length)) return 0;

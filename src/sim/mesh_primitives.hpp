@@ -29,7 +29,7 @@ void appendSegmentBox(ColoredMesh& mesh, const Eigen::Vector3d& a, const Eigen::
                       double width_m, Rgb8 color);
 /// appendSegmentBox into storage sized beforehand (see writeBox). Returns the vertices written:
 /// 8, or 0 for a segment of zero length (nothing is written).
-int writeSegmentBox(ColoredMesh& mesh, int base, const Eigen::Vector3d& a,
-                    const Eigen::Vector3d& b, double width_m, Rgb8 color);
+int writeSegmentBox(ColoredMesh& mesh, int base, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                    double width_m, Rgb8 color);
 
 }  // namespace haptic_exploration::sim::detail
