@@ -125,11 +125,15 @@ std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate
     const auto f = force_of.find(c);
     return f != force_of.end() ? f->second : training_.at(c).force_N;
   };
-  const auto meanForce = [&](const std::vector<CellIndex>& cells) {
+  // The mean force of a sample's cells and the ones joining it, in the order they joined.
+  const auto meanForce = [&](const std::vector<CellIndex>& cells,
+                             const std::vector<CellIndex>& joining_cells) {
     double sum = 0.0;
     for (const CellIndex c : cells) sum += forceOf(c);
-    return sum / static_cast<double>(cells.size());
+    for (const CellIndex c : joining_cells) sum += forceOf(c);
+    return sum / static_cast<double>(cells.size() + joining_cells.size());
   };
+  const std::vector<CellIndex> none;
 
   // The trained samples the burst changes: the cells joining them, re-fused forces.
   std::map<std::size_t, std::vector<CellIndex>> joined;  // sample -> its new cells, in order
@@ -145,14 +149,12 @@ std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate
   std::vector<double> count_targets, targets;
   const auto gp_targets = posterior_.gp().targets();
   for (const auto& [sample, count_changes] : affected) {
-    std::vector<CellIndex> cells = sample_cells_[sample];
-    if (const auto j = joined.find(sample); j != joined.end()) {
-      cells.insert(cells.end(), j->second.begin(), j->second.end());
-    }
-    const double target = meanForce(cells);
+    const auto j = joined.find(sample);
+    const std::vector<CellIndex>& joining_cells = j != joined.end() ? j->second : none;
+    const double target = meanForce(sample_cells_[sample], joining_cells);
     if (count_changes) {
       count_indices.push_back(sample);
-      counts.push_back(cells.size());
+      counts.push_back(sample_cells_[sample].size() + joining_cells.size());
       count_targets.push_back(target);
     } else if (target != gp_targets[static_cast<Eigen::Index>(sample)]) {
       target_indices.push_back(sample);
@@ -162,7 +164,7 @@ std::size_t ForcePredictor::addOrUpdateTraining(const std::vector<TrainingUpdate
   std::vector<double> fresh_y;
   std::vector<std::size_t> fresh_counts;
   for (const std::vector<CellIndex>& cells : fresh_cells) {
-    fresh_y.push_back(meanForce(cells));
+    fresh_y.push_back(meanForce(cells, none));
     fresh_counts.push_back(cells.size());
   }
 

@@ -429,6 +429,21 @@ void GaussianProcess::removeLast() {
   updatePriorMean();
 }
 
+void GaussianProcess::checkIndexedTargets(const std::vector<std::size_t>& indices,
+                                          const std::vector<double>& y, const char* what) const {
+  for (std::size_t j = 0; j < indices.size(); ++j) {
+    if (indices[j] >= n_) {
+      throw std::invalid_argument(std::string("GaussianProcess: ") + what + ": index " +
+                                  std::to_string(indices[j]) + " out of range (size " +
+                                  std::to_string(n_) + ")");
+    }
+    if (!std::isfinite(y[j])) {
+      throw std::invalid_argument(std::string("GaussianProcess: ") + what + ": y is not finite");
+    }
+    checkTarget(y[j], (std::string(what) + ": y").c_str());
+  }
+}
+
 void GaussianProcess::setTarget(std::size_t i, double y) { setTargets({i}, {y}); }
 
 void GaussianProcess::setTargets(const std::vector<std::size_t>& indices,
@@ -437,17 +452,7 @@ void GaussianProcess::setTargets(const std::vector<std::size_t>& indices,
     throw std::invalid_argument("GaussianProcess: setTargets: " + std::to_string(indices.size()) +
                                 " indices but " + std::to_string(y.size()) + " targets");
   }
-  for (std::size_t j = 0; j < indices.size(); ++j) {
-    if (indices[j] >= n_) {
-      throw std::invalid_argument("GaussianProcess: setTargets: index " +
-                                  std::to_string(indices[j]) + " out of range (size " +
-                                  std::to_string(n_) + ")");
-    }
-    if (!std::isfinite(y[j])) {
-      throw std::invalid_argument("GaussianProcess: setTargets: y is not finite");
-    }
-    checkTarget(y[j], "setTargets: y");
-  }
+  checkIndexedTargets(indices, y, "setTargets");
   if (indices.empty()) return;
   const auto k = static_cast<Eigen::Index>(n_);
   for (std::size_t j = 0; j < indices.size(); ++j) y_[static_cast<Eigen::Index>(indices[j])] = y[j];
@@ -474,19 +479,9 @@ void GaussianProcess::setReadings(const std::vector<std::size_t>& indices,
                                 " indices, " + std::to_string(readings.size()) +
                                 " reading counts and " + std::to_string(y.size()) + " targets");
   }
-  for (std::size_t j = 0; j < indices.size(); ++j) {
-    if (indices[j] >= n_) {
-      throw std::invalid_argument("GaussianProcess: setReadings: index " +
-                                  std::to_string(indices[j]) + " out of range (size " +
-                                  std::to_string(n_) + ")");
-    }
-    if (readings[j] == 0) {
-      throw std::invalid_argument("GaussianProcess: setReadings: readings must be >= 1");
-    }
-    if (!std::isfinite(y[j])) {
-      throw std::invalid_argument("GaussianProcess: setReadings: y is not finite");
-    }
-    checkTarget(y[j], "setReadings: y");
+  checkIndexedTargets(indices, y, "setReadings");
+  for (const std::size_t r : readings) {
+    if (r == 0) throw std::invalid_argument("GaussianProcess: setReadings: readings must be >= 1");
   }
   if (indices.empty()) return;
   // The last values of an index win; the modifications go in in index order.

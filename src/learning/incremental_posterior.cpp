@@ -281,6 +281,18 @@ void IncrementalPosterior::accumulateProducts(const std::vector<double>& weights
   }
 }
 
+void IncrementalPosterior::addProducts(const std::vector<double>& weights, std::size_t first_panel,
+                                       Eigen::VectorXd& terms) const {
+  const std::size_t S = used_.size();
+  double acc[kRowBlock];
+  for (std::size_t start = 0; start < S; start += kRowBlock) {
+    const std::size_t b = std::min(kRowBlock, S - start);
+    std::fill(acc, acc + b, 0.0);
+    accumulateProducts(weights, first_panel, start, b, acc);
+    for (std::size_t q = 0; q < b; ++q) terms[static_cast<Eigen::Index>(start + q)] += acc[q];
+  }
+}
+
 void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
   addSample(x, y, 1);
 }
@@ -417,13 +429,7 @@ void IncrementalPosterior::setTargets(const std::vector<std::size_t>& indices,
     const auto e = static_cast<Eigen::Index>(j);
     dz[j] = zy[e] - zy_old[e];
   }
-  double acc[kRowBlock];
-  for (std::size_t start = 0; start < S; start += kRowBlock) {
-    const std::size_t b = std::min(kRowBlock, S - start);
-    std::fill(acc, acc + b, 0.0);
-    accumulateProducts(dz, i / kWidth, start, b, acc);
-    for (std::size_t q = 0; q < b; ++q) ay_[static_cast<Eigen::Index>(start + q)] += acc[q];
-  }
+  addProducts(dz, i / kWidth, ay_);
 }
 
 void IncrementalPosterior::setReadings(const std::vector<std::size_t>& indices,
@@ -450,17 +456,8 @@ void IncrementalPosterior::setReadings(const std::vector<std::size_t>& indices,
       dy[j] = zy_new[e] - zy_old[e];
       d1[j] = z1_new[e] - z1_old[e];
     }
-    double acc[kRowBlock];
-    for (Eigen::VectorXd* terms : {&ay_, &a1_}) {
-      const std::vector<double>& w = terms == &ay_ ? dy : d1;
-      for (std::size_t start = 0; start < S; start += kRowBlock) {
-        const std::size_t b = std::min(kRowBlock, S - start);
-        std::fill(acc, acc + b, 0.0);
-        accumulateProducts(w, first_target / kWidth, start, b, acc);
-        for (std::size_t q = 0; q < b; ++q)
-          (*terms)[static_cast<Eigen::Index>(start + q)] += acc[q];
-      }
-    }
+    addProducts(dy, first_target / kWidth, ay_);
+    addProducts(d1, first_target / kWidth, a1_);
   }
   // Each rotation set moves V's rows like the factor's (GaussianProcess::FactorRotation), a
   // panel at a time (its rows stay in L2 across its 16 columns), four rows side by side;

@@ -194,6 +194,10 @@ class GaussianProcess {
   /// The factor of the current samples from scratch (Eigen's LLT).
   void refactorise();
   void checkInput(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const;
+  /// The checks setTargets and setReadings share: indices in range, targets finite and within
+  /// kMaxAbsTarget; `what` names the caller in the message.
+  void checkIndexedTargets(const std::vector<std::size_t>& indices, const std::vector<double>& y,
+                           const char* what) const;
   double noiseOf(std::size_t readings) const {
     return params_.noise_variance / static_cast<double>(readings);
   }

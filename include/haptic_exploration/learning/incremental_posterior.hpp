@@ -111,6 +111,9 @@ class IncrementalPosterior {
   // [first_panel, weights.size() / 16), in double.
   void accumulateProducts(const std::vector<double>& weights, std::size_t first_panel,
                           std::size_t first_row, std::size_t rows, double* acc) const;
+  // terms[q] += sum_j V(q, j) * weights[j] for every slot q, over the panels from first_panel.
+  void addProducts(const std::vector<double>& weights, std::size_t first_panel,
+                   Eigen::VectorXd& terms) const;
 
   GaussianProcess gp_;
   // V: row q = v_q^T (slot capacity x sample capacity).
