@@ -121,6 +121,16 @@ void ExplorationStrategy::reportFailure(CellIndex goal, double now_s) {
   if (tracking_ && tracked_goal_ == goal) tracking_ = false;
 }
 
+void ExplorationStrategy::reportProbed(CellIndex goal, double now_s) {
+  if (!std::isfinite(now_s)) {
+    throw std::invalid_argument("ExplorationStrategy::reportProbed: now_s must be finite");
+  }
+  observeClock(now_s);
+  blacklist_.push_back(
+      BlacklistEntry{goal, std::numeric_limits<double>::infinity(), GoalKind::kProbe});
+  if (tracking_ && tracked_goal_ == goal) tracking_ = false;
+}
+
 void ExplorationStrategy::reportReached() { tracking_ = false; }
 
 void ExplorationStrategy::reportVisited(CellIndex goal, double now_s) {

@@ -335,6 +335,7 @@ void Explorer::restartMission() {
   status_.looking_around = false;
   commitment_.restart();
   redecide_ = false;
+  probe_sampled_ = false;
   held_since_s_ = -1.0;
   status_.operator_goal = false;
   operator_goal_planned_ = false;
@@ -377,6 +378,7 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
 
 void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
   last_decision_s_ = now_s;
+  probe_sampled_ = false;
   ++status_.decisions;
   CellIndex robot_cell;
   if (terrain_.layers().traversable.empty() || !terrain_.map().tryToIndex(robot_xy, robot_cell)) {
@@ -483,7 +485,11 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   has_force_ = false;
   const ReflexMode before = reflexes_.mode();
   const ReflexOutput reflex = reflexes_.update(reflex_in);
-  if (reflex.mode == ReflexMode::kSampling && before != ReflexMode::kSampling) ++status_.samplings;
+  if (reflex.mode == ReflexMode::kSampling && before != ReflexMode::kSampling) {
+    ++status_.samplings;
+    probe_sampled_ = decision_.reason == DecisionReason::kProbeInit ||
+                     decision_.reason == DecisionReason::kProbeEntropy;
+  }
   // A stalled push leads nowhere: the goal behind it is given up like an unreachable one.
   if (reflex.push_stalled && decision_.hasGoal()) strategy_.reportFailure(decision_.goal, now_s);
   status_.reflex = reflex.mode;
@@ -525,18 +531,25 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     // explore_lite chooses afresh at every planning period (its progress timer lives in
     // FrontierStrategy::decide); Algorithm 2's goals are kept while worth it.
     // Keeping a goal reads I_model at the goal alone: the field waits for the next decision.
-    bool keep = mode_ != ExplorationMode::kFrontier && !redecide_ && !reflex.request_replan &&
-                !follower_.done();
-    if (keep) {
-      const float goal_gain = decision_.hasGoal() && decision_.reason == DecisionReason::kExplore
+    const bool may_keep = mode_ != ExplorationMode::kFrontier && !redecide_ &&
+                          !reflex.request_replan && !follower_.done();
+    // A probe that sampled and backed off has measured the front the bumper reaches there; if
+    // its patch is still above I_thr, probing again would measure the same cells, so the goal
+    // counts as tried (eq. 25's apparent obstacles "probed without their entropy falling").
+    const bool probe_done = reflex.request_replan && probe_sampled_;
+    bool worth_it = false;
+    if ((may_keep || probe_done) && decision_.hasGoal()) {
+      const float goal_gain = decision_.reason == DecisionReason::kExplore
                                   ? terrain_.informationGainAt(decision_.goal)
                                   : 0.f;
-      keep = detail::goalStillWorthIt(decision_, terrain_.layersWithoutInformationGain(), goal_gain,
-                                      terrain_.predictor().learned(), health_.bumper_alive,
-                                      params_.min_information_gain,
-                                      params_.strategy.prediction_entropy_threshold_nat) &&
-             commitment_.withinCommitment(now_s);
+      worth_it = detail::goalStillWorthIt(
+          decision_, terrain_.layersWithoutInformationGain(), goal_gain,
+          terrain_.predictor().learned(), health_.bumper_alive, params_.min_information_gain,
+          params_.strategy.prediction_entropy_threshold_nat,
+          params_.strategy.prediction_goal_clearance_m / terrain_.map().resolution());
     }
+    if (probe_done && worth_it) strategy_.reportProbed(decision_.goal, now_s);
+    const bool keep = may_keep && worth_it && commitment_.withinCommitment(now_s);
     redecide_ = false;
     if (!keep || !replanToGoal(robot_xy, now_s)) {
       if (keep) strategy_.reportFailure(decision_.goal, now_s);  // no longer reachable

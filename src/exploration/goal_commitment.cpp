@@ -39,15 +39,36 @@ void GoalCommitment::hold(double held_s) {
 
 bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& layers,
                       bool predictor_learned, bool bumper_alive, double min_information_gain,
-                      double entropy_threshold_nat) {
+                      double entropy_threshold_nat, double probe_vicinity_cells) {
   return goalStillWorthIt(decision, layers, layers.information_gain.valueOr(decision.goal, 0.f),
                           predictor_learned, bumper_alive, min_information_gain,
-                          entropy_threshold_nat);
+                          entropy_threshold_nat, probe_vicinity_cells);
 }
+
+namespace {
+
+/// Whether an apparent obstacle cell within `radius_cells` of `goal` satisfies `wanted`.
+template <class Wanted>
+bool anyObstacleNear(const TerrainLayers& layers, CellIndex goal, double radius_cells,
+                     Wanted wanted) {
+  const double r = std::max(0.0, radius_cells);
+  const int rc = static_cast<int>(std::floor(r));
+  for (int dy = -rc; dy <= rc; ++dy) {
+    for (int dx = -rc; dx <= rc; ++dx) {
+      if (dx * dx + dy * dy > r * r) continue;
+      const CellIndex c{goal.x + dx, goal.y + dy};
+      if (layers.geometric.valueOr(c, kGeomUnknown) == kGeomObstacle && wanted(c)) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
 
 bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& layers,
                       float goal_information_gain, bool predictor_learned, bool bumper_alive,
-                      double min_information_gain, double entropy_threshold_nat) {
+                      double min_information_gain, double entropy_threshold_nat,
+                      double probe_vicinity_cells) {
   if (!decision.hasGoal()) return false;
   if (!bumper_alive && decision.reason != DecisionReason::kExplore) return false;
   const CellIndex g = decision.goal;
@@ -57,10 +78,14 @@ bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& 
       return goal_information_gain > std::max(0.0, min_information_gain) &&
              layers.traversable.valueOr(g, 0) == 1;
     case DecisionReason::kProbeInit:
-      return !predictor_learned && layers.geometric.valueOr(g, kGeomUnknown) == kGeomObstacle &&
-             !std::isfinite(layers.haptic_force.valueOr(g, kNaN));
+      return !predictor_learned &&
+             anyObstacleNear(layers, g, probe_vicinity_cells, [&](CellIndex c) {
+               return !std::isfinite(layers.haptic_force.valueOr(c, kNaN));
+             });
     case DecisionReason::kProbeEntropy:
-      return layers.predicted_entropy.valueOr(g, kNaN) > entropy_threshold_nat;
+      return anyObstacleNear(layers, g, probe_vicinity_cells, [&](CellIndex c) {
+        return layers.predicted_entropy.valueOr(c, kNaN) > entropy_threshold_nat;
+      });
     default:
       return false;
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace haptic_exploration {
 namespace {
@@ -224,6 +225,37 @@ TEST(ExplorationStrategy, FailedGoalsAreBlacklistedForAWhile) {
   EXPECT_NE(none.detail.find("blacklisted"), std::string::npos);
   in.now_s = 160.0;  // blacklist expired
   EXPECT_EQ(strategy.decide(in).goal, (CellIndex{22, 20}));
+}
+
+// A probe goal sampled without its entropy falling stays tried for the mission: the blacklist's
+// expiry would send the robot to push the same front again, and the mission could never end by
+// the I_thr rule while such cells remain.
+TEST(ExplorationStrategy, AProbedGoalStaysTriedAfterTheBlacklistExpires) {
+  StrategyInputs in = room();
+  in.predictor_learned = true;
+  obstacle(in, 45, 15, 50, 25);
+  fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.10f);
+  in.predicted_entropy[CellIndex{47, 20}] = 0.55f;
+  in.predicted_entropy[CellIndex{47, 24}] = 0.50f;  // 4 cells away: inside the 10-cell radius
+  ExplorationStrategyParams params;
+  params.blacklist_duration_s = 60.0;
+  ExplorationStrategy strategy(params);
+  const ExplorationDecision probe = strategy.decide(in);
+  ASSERT_EQ(probe.goal, (CellIndex{47, 20}));
+  strategy.reportProbed(probe.goal, in.now_s);
+  EXPECT_THROW(strategy.reportProbed(probe.goal, std::nan("")), std::invalid_argument);
+  in.now_s = 100.0 + 1e6;  // far beyond blacklist_duration_s
+  const ExplorationDecision done = strategy.decide(in);
+  EXPECT_EQ(done.reason, DecisionReason::kFinished) << done.detail;
+  EXPECT_EQ(done.unresolved_obstacles, 2u);
+  EXPECT_EQ(done.blacklisted_goals, 2u);
+  // Probe goals only: exploring the free cells beside the probed front goes on.
+  fillBox(in.information_gain, 40, 18, 44, 22, 1.f);
+  EXPECT_EQ(strategy.decide(in).reason, DecisionReason::kExplore);
+  // A restarted mission (or a clock reset) forgets it.
+  strategy.clearBlacklist();
+  fillBox(in.information_gain, 40, 18, 44, 22, 0.f);
+  EXPECT_EQ(strategy.decide(in).goal, (CellIndex{47, 20}));
 }
 
 TEST(ExplorationStrategy, NoProgressWithinTimeoutBlacklistsTheGoal) {

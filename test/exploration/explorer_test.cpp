@@ -281,6 +281,68 @@ TEST(Explorer, GoalsWithoutProgressAreBlacklistedTheNextTakenAndTheMissionEnds) 
   EXPECT_LT(t, 600.0);
 }
 
+// A probe goal that the reflex sampled and backed off from, with its vicinity still above I_thr
+// (the bumper's readings landed on a front the GP already knew), is not chosen again: the
+// robot would push the same front and learn nothing, and the mission could never end.
+TEST(Explorer, AProbeSampledWithoutItsEntropyFallingIsNotChosenAgain) {
+  ExplorerParams p = quietParams();
+  p.min_information_gain = 1e12;  // nothing to explore: only probing is left (Alg. 2)
+  Explorer explorer(p);
+  // The wall is wood for y < 0.3 and purple above.
+  ColoredPointCloud cloud = floorAndWall(kWood);
+  for (Eigen::Index i = 0; i < cloud.size(); ++i) {
+    if (cloud.points(2, i) > 0.25f && cloud.points(1, i) >= 0.3f) {
+      cloud.colors[static_cast<std::size_t>(i)] = kPurple;
+    }
+  }
+  explorer.addCloud(Eigen::Isometry3d::Identity(), cloud, 0.0);
+  // The first probe learns the wood (eq. 26): the purple stays above I_thr.
+  double t = 0.0;
+  explorer.update(at(1.3, -0.5), t);
+  ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
+  const auto step = [&](Eigen::Isometry3d base, Eigen::Vector2d bumper_xy, double force_N) {
+    t += 0.1;
+    explorer.addBumperForce(bumperAt(bumper_xy.x(), bumper_xy.y()), force_N, t);
+    explorer.update(base, t);
+  };
+  for (int i = 0; i < 150 && explorer.status().reason == DecisionReason::kProbeInit; ++i) {
+    step(at(1.3, -0.5), {1.52, -0.5}, 6.0);
+  }
+  ASSERT_TRUE(explorer.terrain().predictor().learned());
+  ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeEntropy) << explorer.status().detail;
+  const CellIndex probed = explorer.lastDecision().goal;
+  const Eigen::Vector2d goal_xy = explorer.terrain().map().cellCenter(probed);
+  ASSERT_GT(goal_xy.y(), 0.3) << "the probe goal is on the purple part";
+  // The robot stands in front of the purple goal and pushes; the readings land on the wood.
+  const Eigen::Isometry3d front = at(goal_xy.x() - 0.2, goal_xy.y());
+  std::size_t samplings = explorer.status().samplings;
+  bool sampled = false;
+  for (int i = 0; i < 200 && explorer.status().state == ExplorerState::kRunning; ++i) {
+    step(front, {1.52, -0.5}, 6.0);
+    sampled = sampled || explorer.status().samplings > samplings;
+    if (sampled && explorer.status().reflex == ReflexMode::kFollowPath) break;
+  }
+  ASSERT_TRUE(sampled);
+  ASSERT_EQ(explorer.status().reflex, ReflexMode::kFollowPath);
+  const float h = explorer.terrain().layers().predicted_entropy.valueOr(probed, 0.f);
+  ASSERT_GT(h, p.strategy.prediction_entropy_threshold_nat) << "the probed cell stays unsure";
+  // Chosen afresh after the back-off: not the probed front (a goal 0.5 m away at least) or,
+  // once only such fronts are left, the mission ends by the I_thr rule with them unresolved.
+  samplings = explorer.status().samplings;
+  for (int i = 0; i < 20; ++i) {
+    step(front, {1.52, -0.5}, 0.0);
+    if (explorer.status().has_goal) {
+      const CellIndex g = explorer.lastDecision().goal;
+      const double d = (explorer.terrain().map().cellCenter(g) - goal_xy).norm();
+      EXPECT_GT(d, p.strategy.blacklist_radius_m) << "the probed front was chosen again";
+    }
+  }
+  if (explorer.status().state == ExplorerState::kFinished) {
+    EXPECT_EQ(explorer.status().reason, DecisionReason::kFinished);
+    EXPECT_GT(explorer.lastDecision().unresolved_obstacles, 0u);
+  }
+}
+
 TEST(Explorer, AReloadedExplorerPredictsTheSameAndResumes) {
   Explorer explorer = touchedExplorer(kPurple, 1.0);
   const std::string path =

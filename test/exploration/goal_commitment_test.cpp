@@ -82,40 +82,42 @@ TEST(GoalStillWorthIt, AnExplorationGoalWhileInformativeAndTraversable) {
   TerrainLayers l = rowLayers();
   const ExplorationDecision d = goalAt(DecisionReason::kExplore, {1, 0});
   l.information_gain[{1, 0}] = 12.f;
-  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 10.0, 0.26));
-  EXPECT_TRUE(goalStillWorthIt(d, l, false, false, 10.0, 0.26));  // no bumper needed
-  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 12.0, 0.26));  // not above the minimum
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 10.0, 0.26, 0.0));
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, false, 10.0, 0.26, 0.0));  // no bumper needed
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 12.0, 0.26, 0.0));  // not above the minimum
   l.information_gain[{1, 0}] = 0.5f;
-  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 0.0, 0.26));   // Alg. 2: I_model > 0
-  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, -1.0, 0.26));  // (never below 0)
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 0.0, 0.26, 0.0));   // Alg. 2: I_model > 0
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, -1.0, 0.26, 0.0));  // (never below 0)
   l.traversable[{1, 0}] = 0;
-  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 0.0, 0.26));
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 0.0, 0.26, 0.0));
   // Outside the layers: nothing known there any more.
   EXPECT_FALSE(
-      goalStillWorthIt(goalAt(DecisionReason::kExplore, {5, 0}), l, false, true, 0.0, 0.26));
+      goalStillWorthIt(goalAt(DecisionReason::kExplore, {5, 0}), l, false, true, 0.0, 0.26, 0.0));
 }
 
 TEST(GoalStillWorthIt, AProbeInitGoalWhileUnprobedAndThePredictorUnlearned) {
   TerrainLayers l = rowLayers();
   l.geometric[{2, 0}] = kGeomObstacle;
   const ExplorationDecision d = goalAt(DecisionReason::kProbeInit, {2, 0});
-  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 10.0, 0.26));
-  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.26));    // learned: eq. 26 is over
-  EXPECT_FALSE(goalStillWorthIt(d, l, false, false, 10.0, 0.26));  // probing needs the bumper
-  l.haptic_force[{2, 0}] = 1.5f;                                   // probed
-  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 10.0, 0.26));
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 10.0, 0.26, 0.0));
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 0.0));    // learned: eq. 26 is over
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, false, 10.0, 0.26, 0.0));  // probing needs the bumper
+  l.haptic_force[{2, 0}] = 1.5f;                                        // probed
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 10.0, 0.26, 0.0));
 }
 
 TEST(GoalStillWorthIt, AProbeEntropyGoalWhileAboveIthrAndNoGoalNever) {
   TerrainLayers l = rowLayers();
   const ExplorationDecision d = goalAt(DecisionReason::kProbeEntropy, {0, 0});
+  l.geometric[{0, 0}] = kGeomObstacle;
   l.predicted_entropy[{0, 0}] = 0.3f;
-  EXPECT_TRUE(goalStillWorthIt(d, l, true, true, 10.0, 0.26));
-  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.35));
-  EXPECT_FALSE(goalStillWorthIt(d, l, true, false, 10.0, 0.26));
+  EXPECT_TRUE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 0.0));
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.35, 0.0));
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, false, 10.0, 0.26, 0.0));
   EXPECT_FALSE(
-      goalStillWorthIt(goalAt(DecisionReason::kFinished, {0, 0}), l, true, true, 0.0, 0.0));
-  EXPECT_FALSE(goalStillWorthIt(goalAt(DecisionReason::kBlocked, {0, 0}), l, true, true, 0.0, 0.0));
+      goalStillWorthIt(goalAt(DecisionReason::kFinished, {0, 0}), l, true, true, 0.0, 0.0, 0.0));
+  EXPECT_FALSE(
+      goalStillWorthIt(goalAt(DecisionReason::kBlocked, {0, 0}), l, true, true, 0.0, 0.0, 0.0));
 }
 
 /// 10 x 1 corridor at 5 cm: free cells 0..6, an apparent obstacle 7..9.
@@ -152,6 +154,54 @@ TEST(PlanToGoal, ARobotInsideAnApparentObstacleMayLeaveThroughIt) {
   EXPECT_EQ(out.cells.front(), (CellIndex{9, 0}));
   EXPECT_EQ(out.cells.back(), (CellIndex{2, 0}));
   EXPECT_NE(planToGoal(in, {9, 0}, {2, 0}, false, 0.05).status, PlanStatus::kOk);
+}
+
+/// 7 x 7 layers of traversable cells around (3, 3).
+TerrainLayers squareLayers() {
+  TerrainLayers l;
+  l.traversable = GridLayer<std::uint8_t>({0, 0}, 7, 7, 1);
+  l.geometric = GridLayer<std::int8_t>({0, 0}, 7, 7, kGeomTraversable);
+  l.information_gain = GridLayer<float>({0, 0}, 7, 7, 0.f);
+  l.haptic_force = GridLayer<float>({0, 0}, 7, 7, kNaN);
+  l.predicted_entropy = GridLayer<float>({0, 0}, 7, 7, kNaN);
+  return l;
+}
+
+TEST(GoalStillWorthIt, AProbeGoalWhoseCellFlickersIsKeptWhileItsVicinityIsAboveIthr) {
+  TerrainLayers l = squareLayers();
+  const ExplorationDecision d = goalAt(DecisionReason::kProbeEntropy, {3, 3});
+  // The goal cell turned traversable (an edge cell of the fence in one noisy frame); an
+  // apparent obstacle two cells away is still above I_thr.
+  l.geometric[{3, 5}] = kGeomObstacle;
+  l.predicted_entropy[{3, 5}] = 0.9f;
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 0.0));  // the goal cell alone
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 1.9));  // 2 cells: outside
+  EXPECT_TRUE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 2.0));   // on the disc's rim
+  // (2, 5) lies sqrt(5) = 2.24 cells away: inside a 2.3-cell disc, not inside a 2.2-cell one.
+  l.geometric[{3, 5}] = kGeomTraversable;
+  l.geometric[{2, 5}] = kGeomObstacle;
+  l.predicted_entropy[{2, 5}] = 0.9f;
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 2.2));
+  EXPECT_TRUE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 2.3));
+  // Below I_thr, or no longer an apparent obstacle: the patch is done.
+  l.predicted_entropy[{2, 5}] = 0.2f;
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 3.0));
+  l.predicted_entropy[{2, 5}] = 0.9f;
+  l.geometric[{2, 5}] = kGeomTraversable;
+  EXPECT_FALSE(goalStillWorthIt(d, l, true, true, 10.0, 0.26, 3.0));
+  // Cells beyond the layers count as unknown, never as obstacles.
+  EXPECT_FALSE(goalStillWorthIt(goalAt(DecisionReason::kProbeEntropy, {0, 0}), l, true, true, 10.0,
+                                0.26, 3.0));
+}
+
+TEST(GoalStillWorthIt, AProbeInitGoalIsKeptWhileAnUnprobedObstacleIsInItsVicinity) {
+  TerrainLayers l = squareLayers();
+  const ExplorationDecision d = goalAt(DecisionReason::kProbeInit, {3, 3});
+  l.geometric[{4, 3}] = kGeomObstacle;
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 10.0, 0.26, 0.0));
+  EXPECT_TRUE(goalStillWorthIt(d, l, false, true, 10.0, 0.26, 1.0));
+  l.haptic_force[{4, 3}] = 0.8f;  // probed
+  EXPECT_FALSE(goalStillWorthIt(d, l, false, true, 10.0, 0.26, 1.0));
 }
 
 }  // namespace

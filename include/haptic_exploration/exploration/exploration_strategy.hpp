@@ -14,7 +14,8 @@
 // cells within that radius around it.
 // Beyond the paper (as explore_lite does): goals that prove unreachable (reportFailure) or make no
 // progress within a timeout (reportProgress) are blacklisted for a while and the next goal is
-// taken; every decision carries a reason for logs and topics.
+// taken; probe goals sampled without their entropy falling (reportProbed) stay blacklisted for the
+// mission; every decision carries a reason for logs and topics.
 
 #include <cstdint>
 #include <limits>
@@ -180,6 +181,11 @@ class ExplorationStrategy {
   /// The goal could not be reached (planner or controller failure): blacklist it, for goals of
   /// its kind when it is the tracked goal of the last decision, else for every kind.
   void reportFailure(CellIndex goal, double now_s);
+  /// The probe goal was sampled by the reflex and its vicinity is still above I_thr: blacklist
+  /// it for probe goals until clearBlacklist() or a clock reset, not for blacklist_duration_s.
+  /// Probing there again would push the same front and measure the same cells, so the cells
+  /// count as tried for Algorithm 2's end (ExplorationDecision::unresolved_obstacles).
+  void reportProbed(CellIndex goal, double now_s);
   /// The goal was reached: stop tracking it.
   void reportReached();
   /// The goal was reached and its surroundings seen: blacklist it as done (see

@@ -285,7 +285,8 @@ class Explorer {
   double last_passive_refresh_s_ = -1e18;
   Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();  // robot position when started_ was set
   Eigen::Vector2d last_xy_ = Eigen::Vector2d::Zero();   // previous running update()'s position
-  bool redecide_ = false;  // thresholds or sensor health changed: choose the goal afresh
+  bool redecide_ = false;       // thresholds or sensor health changed: choose the goal afresh
+  bool probe_sampled_ = false;  // the reflex sampled since the current probe goal was chosen
   bool has_clock_ = false;
   double last_now_s_ = 0.0;
   double held_since_s_ = -1.0;          // first update of the current hold (< 0: not held)

@@ -45,17 +45,22 @@ class GoalCommitment {
 /// Whether the goal of `decision` is still worth going to on the refreshed `layers`:
 /// an exploration goal while it is traversable and its I_model (eq. 8) exceeds
 /// max(0, min_information_gain); a probe-init goal (eq. 26) while the predictor is not learned
-/// and the cell is an apparent obstacle without haptic truth; a probe-entropy goal (eq. 25)
-/// while its I_predict exceeds entropy_threshold_nat. Probe goals need a live bumper; a
+/// and an apparent obstacle without haptic truth lies within `probe_vicinity_cells` of it; a
+/// probe-entropy goal (eq. 25) while an apparent obstacle within `probe_vicinity_cells` of it
+/// has I_predict above entropy_threshold_nat. The vicinity is the disc Sec. 4.5 clears for the
+/// approach: the robot probes that patch, so a goal cell whose own reading flickers (an edge
+/// cell turning traversable, a colour update moving its descriptor) does not end the probe
+/// while the patch still holds what was worth probing. Probe goals need a live bumper; a
 /// decision without a goal is never worth keeping.
 bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& layers,
                       bool predictor_learned, bool bumper_alive, double min_information_gain,
-                      double entropy_threshold_nat);
+                      double entropy_threshold_nat, double probe_vicinity_cells);
 /// The same with the goal's I_model given (TerrainModel::informationGainAt): `layers` need not
 /// hold the information gain.
 bool goalStillWorthIt(const ExplorationDecision& decision, const TerrainLayers& layers,
                       float goal_information_gain, bool predictor_learned, bool bumper_alive,
-                      double min_information_gain, double entropy_threshold_nat);
+                      double min_information_gain, double entropy_threshold_nat,
+                      double probe_vicinity_cells);
 
 /// A fresh path from `robot` to the kept `goal` on the strategy's layers (eq. 20-21): through
 /// traversable cells and the robot's own cell; for a probe goal also through the cells within
