@@ -533,12 +533,11 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     // Keeping a goal reads I_model at the goal alone: the field waits for the next decision.
     const bool may_keep = mode_ != ExplorationMode::kFrontier && !redecide_ &&
                           !reflex.request_replan && !follower_.done();
-    // A probe that sampled and backed off has measured the front the bumper reaches there; if
-    // its patch is still above I_thr, probing again would measure the same cells, so the goal
-    // counts as tried (eq. 25's apparent obstacles "probed without their entropy falling").
-    const bool probe_done = reflex.request_replan && probe_sampled_;
+    const bool probe_goal =
+        mode_ != ExplorationMode::kFrontier && (decision_.reason == DecisionReason::kProbeInit ||
+                                                decision_.reason == DecisionReason::kProbeEntropy);
     bool worth_it = false;
-    if ((may_keep || probe_done) && decision_.hasGoal()) {
+    if ((may_keep || probe_goal) && decision_.hasGoal()) {
       const float goal_gain = decision_.reason == DecisionReason::kExplore
                                   ? terrain_.informationGainAt(decision_.goal)
                                   : 0.f;
@@ -548,7 +547,19 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
           params_.strategy.prediction_entropy_threshold_nat,
           params_.strategy.prediction_goal_clearance_m / terrain_.map().resolution());
     }
-    if (probe_done && worth_it) strategy_.reportProbed(decision_.goal, now_s);
+    if (probe_goal && decision_.hasGoal()) {
+      if ((reflex.request_replan && probe_sampled_) || follower_.done()) {
+        // The probe is over: the reflex sampled and backed off, or the robot reached the goal
+        // (pushed through, or found nothing there to push). Probing the same place again would
+        // push the same front and measure the same cells, so it counts as tried for the mission
+        // (eq. 25's apparent obstacles "probed without their entropy falling").
+        strategy_.reportProbed(decision_.goal, now_s);
+      } else if (!worth_it) {
+        // Resolved before the robot got there: learned from another probe, or an apparent
+        // obstacle of far, noisy views that a closer view removed. Not again for a while.
+        strategy_.reportFailure(decision_.goal, now_s);
+      }
+    }
     const bool keep = may_keep && worth_it && commitment_.withinCommitment(now_s);
     redecide_ = false;
     if (!keep || !replanToGoal(robot_xy, now_s)) {

@@ -181,10 +181,11 @@ class ExplorationStrategy {
   /// The goal could not be reached (planner or controller failure): blacklist it, for goals of
   /// its kind when it is the tracked goal of the last decision, else for every kind.
   void reportFailure(CellIndex goal, double now_s);
-  /// The probe goal was sampled by the reflex and its vicinity is still above I_thr: blacklist
-  /// it for probe goals until clearBlacklist() or a clock reset, not for blacklist_duration_s.
-  /// Probing there again would push the same front and measure the same cells, so the cells
-  /// count as tried for Algorithm 2's end (ExplorationDecision::unresolved_obstacles).
+  /// The probe at the goal is over (the reflex sampled and backed off, or the robot reached the
+  /// goal): blacklist it for probe goals until clearBlacklist() or a clock reset, not for
+  /// blacklist_duration_s. Probing there again would push the same front and measure the same
+  /// cells, so cells around it still above I_thr count as tried for Algorithm 2's end
+  /// (ExplorationDecision::unresolved_obstacles).
   void reportProbed(CellIndex goal, double now_s);
   /// The goal was reached: stop tracking it.
   void reportReached();
