@@ -537,7 +537,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
         mode_ != ExplorationMode::kFrontier && (decision_.reason == DecisionReason::kProbeInit ||
                                                 decision_.reason == DecisionReason::kProbeEntropy);
     bool worth_it = false;
-    if ((may_keep || probe_goal) && decision_.hasGoal()) {
+    if (may_keep && decision_.hasGoal()) {
       const float goal_gain = decision_.reason == DecisionReason::kExplore
                                   ? terrain_.informationGainAt(decision_.goal)
                                   : 0.f;
@@ -547,18 +547,13 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
           params_.strategy.prediction_entropy_threshold_nat,
           params_.strategy.prediction_goal_clearance_m / terrain_.map().resolution());
     }
-    if (probe_goal && decision_.hasGoal()) {
-      if ((reflex.request_replan && probe_sampled_) || follower_.done()) {
-        // The probe is over: the reflex sampled and backed off, or the robot reached the goal
-        // (pushed through, or found nothing there to push). Probing the same place again would
-        // push the same front and measure the same cells, so it counts as tried for the mission
-        // (eq. 25's apparent obstacles "probed without their entropy falling").
-        strategy_.reportProbed(decision_.goal, now_s);
-      } else if (!worth_it) {
-        // Resolved before the robot got there: learned from another probe, or an apparent
-        // obstacle of far, noisy views that a closer view removed. Not again for a while.
-        strategy_.reportFailure(decision_.goal, now_s);
-      }
+    if (probe_goal && decision_.hasGoal() &&
+        ((reflex.request_replan && probe_sampled_) || follower_.done())) {
+      // The probe is over: the reflex sampled and backed off, or the robot reached the goal
+      // (pushed through, or found nothing there to push). Probing the same place again would
+      // push the same front and measure the same cells, so it counts as tried for the mission
+      // (eq. 25's apparent obstacles "probed without their entropy falling").
+      strategy_.reportProbed(decision_.goal, now_s);
     }
     const bool keep = may_keep && worth_it && commitment_.withinCommitment(now_s);
     redecide_ = false;
