@@ -60,16 +60,19 @@ TEST(GoalCommitment, ZeroFinishTimeNeverEndsTheMissionAndBadTimesThrow) {
   EXPECT_THROW(GoalCommitment(std::nan(""), 1.0), std::invalid_argument);
 }
 
-/// 3 x 1 layers over cells (0, 0), (1, 0), (2, 0).
-TerrainLayers rowLayers() {
+/// w x h layers of traversable cells from (0, 0), nothing probed or predicted.
+TerrainLayers layersOf(int w, int h) {
   TerrainLayers l;
-  l.traversable = GridLayer<std::uint8_t>({0, 0}, 3, 1, 1);
-  l.geometric = GridLayer<std::int8_t>({0, 0}, 3, 1, kGeomTraversable);
-  l.information_gain = GridLayer<float>({0, 0}, 3, 1, 0.f);
-  l.haptic_force = GridLayer<float>({0, 0}, 3, 1, kNaN);
-  l.predicted_entropy = GridLayer<float>({0, 0}, 3, 1, kNaN);
+  l.traversable = GridLayer<std::uint8_t>({0, 0}, w, h, 1);
+  l.geometric = GridLayer<std::int8_t>({0, 0}, w, h, kGeomTraversable);
+  l.information_gain = GridLayer<float>({0, 0}, w, h, 0.f);
+  l.haptic_force = GridLayer<float>({0, 0}, w, h, kNaN);
+  l.predicted_entropy = GridLayer<float>({0, 0}, w, h, kNaN);
   return l;
 }
+
+/// 3 x 1 layers over cells (0, 0), (1, 0), (2, 0).
+TerrainLayers rowLayers() { return layersOf(3, 1); }
 
 ExplorationDecision goalAt(DecisionReason reason, CellIndex goal) {
   ExplorationDecision d;
@@ -157,15 +160,7 @@ TEST(PlanToGoal, ARobotInsideAnApparentObstacleMayLeaveThroughIt) {
 }
 
 /// 7 x 7 layers of traversable cells around (3, 3).
-TerrainLayers squareLayers() {
-  TerrainLayers l;
-  l.traversable = GridLayer<std::uint8_t>({0, 0}, 7, 7, 1);
-  l.geometric = GridLayer<std::int8_t>({0, 0}, 7, 7, kGeomTraversable);
-  l.information_gain = GridLayer<float>({0, 0}, 7, 7, 0.f);
-  l.haptic_force = GridLayer<float>({0, 0}, 7, 7, kNaN);
-  l.predicted_entropy = GridLayer<float>({0, 0}, 7, 7, kNaN);
-  return l;
-}
+TerrainLayers squareLayers() { return layersOf(7, 7); }
 
 TEST(GoalStillWorthIt, AProbeGoalWhoseCellFlickersIsKeptWhileItsVicinityIsAboveIthr) {
   TerrainLayers l = squareLayers();
