@@ -9,10 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-#include <immintrin.h>
-#define HAPTIC_EXPLORATION_X86_KERNELS 1
-#endif
+#include "x86_kernels.hpp"
 
 namespace haptic_exploration {
 namespace {
@@ -133,16 +130,7 @@ __attribute__((target("avx2,fma"))) void kernelColumnAvx2(const double* A, Eigen
 }
 #endif
 
-bool useAvx2() {
-#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#else
-  return false;
-#endif
-}
-
-const bool kAvx2 = useAvx2();
+const bool kAvx2 = detail::cpuHasAvx2Fma();
 
 // %g keeps tiny and huge values readable (std::to_string prints 1e-200 as 0.000000).
 std::string formatValue(double v) {

@@ -7,10 +7,7 @@
 #include <string>
 #include <vector>
 
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-#include <immintrin.h>
-#define HAPTIC_EXPLORATION_X86_KERNELS 1
-#endif
+#include "x86_kernels.hpp"
 
 namespace haptic_exploration {
 namespace {
@@ -117,28 +114,6 @@ __attribute__((target("avx2,fma"))) void multiPanelProductsAvx2(const float* row
 }
 #endif
 
-MultiPanelKernel chooseMultiPanelKernel() {
-#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
-    return multiPanelProductsAvx2;
-  }
-#endif
-  return multiPanelProductsPortable;
-}
-
-const MultiPanelKernel kMultiPanelProducts = chooseMultiPanelKernel();
-
-PanelKernel choosePanelKernel() {
-#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return panelProductsAvx2;
-#endif
-  return panelProductsPortable;
-}
-
-const PanelKernel kPanelProducts = choosePanelKernel();
-
 // One rank-one modification of the factor applied to the rows of one panel (GaussianProcess::
 // FactorRotation), for all 16 columns: with per-column coefficients a = 1 / c, b = sign s / c,
 // v' = a v + b t, t' = c t - s v', and lost += v^2 - v'^2 (the change of |v_q|^2). Columns
@@ -233,15 +208,18 @@ __attribute__((target("avx2,fma"))) void rotatePanelAvx2(float* panel, std::size
 }
 #endif
 
-RotationKernel chooseRotationKernel() {
+// The kernels the refreshes call: AVX2 + FMA where the CPU has them, chosen once at load.
 #if defined(HAPTIC_EXPLORATION_X86_KERNELS)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return rotatePanelAvx2;
+const bool kAvx2 = detail::cpuHasAvx2Fma();
+const MultiPanelKernel kMultiPanelProducts =
+    kAvx2 ? multiPanelProductsAvx2 : multiPanelProductsPortable;
+const PanelKernel kPanelProducts = kAvx2 ? panelProductsAvx2 : panelProductsPortable;
+const RotationKernel kRotatePanel = kAvx2 ? rotatePanelAvx2 : rotatePanelPortable;
+#else
+const MultiPanelKernel kMultiPanelProducts = multiPanelProductsPortable;
+const PanelKernel kPanelProducts = panelProductsPortable;
+const RotationKernel kRotatePanel = rotatePanelPortable;
 #endif
-  return rotatePanelPortable;
-}
-
-const RotationKernel kRotatePanel = chooseRotationKernel();
 }  // namespace
 
 IncrementalPosterior::IncrementalPosterior(int input_dim, GaussianProcessParams params)
