@@ -487,8 +487,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
   const ReflexOutput reflex = reflexes_.update(reflex_in);
   if (reflex.mode == ReflexMode::kSampling && before != ReflexMode::kSampling) {
     ++status_.samplings;
-    probe_sampled_ = decision_.reason == DecisionReason::kProbeInit ||
-                     decision_.reason == DecisionReason::kProbeEntropy;
+    probe_sampled_ = decision_.hasGoal() && decision_.reason != DecisionReason::kExplore;
   }
   // A stalled push leads nowhere: the goal behind it is given up like an unreachable one.
   if (reflex.push_stalled && decision_.hasGoal()) strategy_.reportFailure(decision_.goal, now_s);
@@ -533,9 +532,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     // Keeping a goal reads I_model at the goal alone: the field waits for the next decision.
     const bool may_keep = mode_ != ExplorationMode::kFrontier && !redecide_ &&
                           !reflex.request_replan && !follower_.done();
-    const bool probe_goal =
-        mode_ != ExplorationMode::kFrontier && (decision_.reason == DecisionReason::kProbeInit ||
-                                                decision_.reason == DecisionReason::kProbeEntropy);
+    const bool probe_goal = decision_.hasGoal() && decision_.reason != DecisionReason::kExplore;
     bool worth_it = false;
     if (may_keep && decision_.hasGoal()) {
       const float goal_gain = decision_.reason == DecisionReason::kExplore
@@ -547,8 +544,7 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
           params_.strategy.prediction_entropy_threshold_nat,
           params_.strategy.prediction_goal_clearance_m / terrain_.map().resolution());
     }
-    if (probe_goal && decision_.hasGoal() &&
-        ((reflex.request_replan && probe_sampled_) || follower_.done())) {
+    if (probe_goal && ((reflex.request_replan && probe_sampled_) || follower_.done())) {
       // The probe is over: the reflex sampled and backed off, or the robot reached the goal
       // (pushed through, or found nothing there to push). Probing the same place again would
       // push the same front and measure the same cells, so it counts as tried for the mission
