@@ -124,6 +124,7 @@ add_library(haptic_exploration_core
     src/common/atomic_file.cpp
     src/common/depth_projection.cpp
     src/common/yaml_config.cpp
+    src/map/depth_edge_filter.cpp
     src/map/elevation_map.cpp
     src/map/elevation_map_carving.cpp
     src/map/elevation_map_fusion.cpp
@@ -290,11 +291,13 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
                         ${CMAKE_BINARY_DIR}/test)
   haptic_exploration_unit_test(map
       SOURCES test/map/elevation_map_test.cpp test/map/geometric_traversability_test.cpp
+              test/map/depth_edge_filter_test.cpp
               test/map/obstacle_distance_test.cpp test/map/quadtree_test.cpp
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   # Its noisy frames are the simulated camera's D435 model (test_support/d435_noise.hpp).
   if(HAPTIC_EXPLORATION_BUILD_SIM)
-    target_sources(test_map PRIVATE test/map/elevation_map_fusion_test.cpp)
+    target_sources(test_map PRIVATE test/map/elevation_map_fusion_test.cpp
+                                    test/map/depth_edge_filter_noise_test.cpp)
     target_link_libraries(test_map PRIVATE haptic_exploration_sim)
   endif()
   haptic_exploration_unit_test(haptic

@@ -21,6 +21,7 @@ map:
   max_extent_m: 100.0
   noise_sigma_base_m: 0.001
   noise_sigma_range2_per_m: 0.005
+  depth_edge_sigmas: 4.0
   min_variance_m2: 1.0e-06
   outlier_gate_sigmas: 3.0
   rejection_variance_growth: 10.0

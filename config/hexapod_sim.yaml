@@ -46,11 +46,11 @@ camera:
     enabled: true
     sigma_base_m: 0.001
     sigma_range2_per_m: 0.0036
-    mismatch_fraction: 0.0
+    mismatch_fraction: 0.01
     mismatch_max_px: 1.75
     focal_baseline_px_m: 16.85
     edge_relative_jump: 0.1
-    edge_flying_fraction: 0.0
+    edge_flying_fraction: 0.6
     edge_hole_fraction: 0.3
     hole_blobs: 60
     hole_max_radius_width_fraction: 0.0125

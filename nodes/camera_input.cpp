@@ -32,8 +32,12 @@ bool anyFinitePoint(const ColoredPointCloud& cloud) {
 
 CameraInput::CameraInput(ros::NodeHandle nh, tf2_ros::Buffer& tf, const std::string& map_frame,
                          const std::string& mode, int queue_size, std::string node,
-                         FrameCallback on_frame)
-    : tf_(tf), map_frame_(map_frame), node_(std::move(node)), on_frame_(std::move(on_frame)) {
+                         const ElevationMapParams& sensor_model, FrameCallback on_frame)
+    : tf_(tf),
+      map_frame_(map_frame),
+      node_(std::move(node)),
+      on_frame_(std::move(on_frame)),
+      depth_edges_(sensor_model) {
   const auto failure = [this](const std::string& frame,
                               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
     ++dropped_;
@@ -92,6 +96,16 @@ void CameraInput::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
               "colour (realsense2_camera: filters:=pointcloud with the colour stream on)",
               cloud_sub_.getTopic().c_str());
   }
+  if (msg->height > 1) {
+    depth_edges_.apply(cloud_, static_cast<int>(msg->width), static_cast<int>(msg->height));
+  } else if (depth_edges_.enabled() && !warned_unorganised_ && cloud_.size() > 0) {
+    warned_unorganised_ = true;
+    NODE_WARN(node_,
+              "the cloud on %s is unorganised (height 1): its depth edges (flying pixels, stereo "
+              "mismatches) cannot be found and are mapped as they come (realsense2_camera: "
+              "pointcloud.ordered_pc:=true, or camera_input:=depth)",
+              cloud_sub_.getTopic().c_str());
+  }
   deliver(msg->header.frame_id, msg->header.stamp);
 }
 
@@ -109,7 +123,9 @@ void CameraInput::onDepth(const sensor_msgs::ImageConstPtr& depth,
           ", camera_info " + std::to_string(intrinsics.width) + " x " +
           std::to_string(intrinsics.height) + ": the depth must be aligned to colour");
     }
-    projectDepthImage(intrinsics, fromDepthImage(*depth), fromColorImage(*color), cloud_);
+    depth_m_ = fromDepthImage(*depth);
+    depth_edges_.apply(depth_m_, intrinsics);
+    projectDepthImage(intrinsics, depth_m_, fromColorImage(*color), cloud_);
   } catch (const std::exception& e) {
     drop("depth frame on " + depth_sub_.getTopic() + " dropped: " + e.what());
     return;

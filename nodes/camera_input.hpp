@@ -6,7 +6,10 @@
 //          filter), camera/color/image_raw and camera/aligned_depth_to_color/camera_info,
 //          matched by message_filters' ApproximateTime policy and back-projected with the
 //          camera_info intrinsics (projectDepthImage): no pointcloud filter on the camera host.
-// Either way the node gets one coloured cloud in the sensor frame and its pose in the map.
+// Either way the node gets one coloured cloud in the sensor frame and its pose in the map, with
+// the depth edges out (DepthEdgeFilter: flying pixels, stereo mismatches): always on the depth
+// path, on the cloud path when the cloud is organised (realsense2_camera's
+// pointcloud.ordered_pc:=true); an unorganised cloud is mapped as it comes, with one warning.
 
 #include <message_filters/subscriber.h>
 #include <message_filters/sync_policies/approximate_time.h>
@@ -24,6 +27,7 @@
 #include <string>
 
 #include "haptic_exploration/map/colored_point_cloud.hpp"
+#include "haptic_exploration/map/depth_edge_filter.hpp"
 
 namespace haptic_exploration::nodes {
 
@@ -41,8 +45,10 @@ class CameraInput {
 
   /// @param mode "cloud" or "depth" (@throw std::invalid_argument otherwise)
   /// @param node the node's name for log lines
+  /// @param sensor_model the map's noise model and depth_edge_sigmas, for the depth edges
   CameraInput(ros::NodeHandle nh, tf2_ros::Buffer& tf, const std::string& map_frame,
-              const std::string& mode, int queue_size, std::string node, FrameCallback on_frame);
+              const std::string& mode, int queue_size, std::string node,
+              const ElevationMapParams& sensor_model, FrameCallback on_frame);
   CameraInput(const CameraInput&) = delete;
   CameraInput& operator=(const CameraInput&) = delete;
 
@@ -67,6 +73,8 @@ class CameraInput {
   std::string node_;
   FrameCallback on_frame_;
   ColoredPointCloud cloud_;  // reused: no allocation per frame once sized
+  DepthEdgeFilter depth_edges_;
+  std::vector<float> depth_m_;  // the depth image being filtered
 
   message_filters::Subscriber<sensor_msgs::PointCloud2> cloud_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::PointCloud2>> cloud_filter_;
@@ -76,6 +84,7 @@ class CameraInput {
   std::unique_ptr<message_filters::Synchronizer<SyncPolicy>> sync_;
 
   bool warned_colourless_ = false;
+  bool warned_unorganised_ = false;
   std::size_t frames_ = 0;
   std::size_t dropped_ = 0;
 };

@@ -69,6 +69,7 @@ class ElevationMapperNode {
                                        &ElevationMapperNode::onPrediction, this);
     camera_ = std::make_unique<CameraInput>(
         nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size, name_,
+        config_.map,
         [this](const CameraFrame& f) { guard_.run("camera frame", [&] { onCameraFrame(f); }); });
     save_srv_ = pnh_.advertiseService("save_map", &ElevationMapperNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load_map", &ElevationMapperNode::onLoad, this);

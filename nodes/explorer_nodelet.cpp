@@ -83,6 +83,7 @@ class ExplorerNode {
     cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("map_cloud", 1);
     camera_ = std::make_unique<CameraInput>(
         nh_, tf_buffer_, config_.map_frame, config_.camera_input, config_.cloud_queue_size, name_,
+        config_.explorer.terrain.map,
         [this](const CameraFrame& f) { guard_.run("camera frame", [&] { onCameraFrame(f); }); });
     force_sub_.subscribe(nh_, "bumper/force", 100);
     force_filter_ = std::make_unique<tf2_ros::MessageFilter<geometry_msgs::WrenchStamped>>(

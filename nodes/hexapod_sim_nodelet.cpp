@@ -26,6 +26,7 @@
 #include <thread>
 
 #include "conversions.hpp"
+#include "haptic_exploration/common/depth_projection.hpp"
 #include "haptic_exploration/world/world_loader.hpp"
 #include "image_conversions.hpp"
 #include "node_settings.hpp"
@@ -274,9 +275,13 @@ class HexapodSimNode {
       depth_pub_.publish(toDepthImage(frame_.depth_m, K.width, K.height, header));
     }
     if (points_pub_.getNumSubscribers() > 0) {
-      // Shared pointer: subscribers in the same nodelet manager get it without a copy.
+      // Organised, NaN where there is no return (realsense2_camera with pointcloud.ordered_pc),
+      // so that the stack can find the depth edges in it. Shared pointer: subscribers in the
+      // same nodelet manager get it without a copy.
+      projectDepthImageOrganized(K, frame_.depth_m, frame_.color, organized_cloud_);
       points_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(
-          toPointCloud2(frame_.cloud_optical, header)));
+          toPointCloud2(organized_cloud_, header, static_cast<std::uint32_t>(K.width),
+                        static_cast<std::uint32_t>(K.height))));
     }
   }
 
@@ -287,6 +292,7 @@ class HexapodSimNode {
   std::unique_ptr<sim::Simulator> sim_;
   sim::RgbdCamera camera_;
   RgbdFrame frame_;
+  ColoredPointCloud organized_cloud_;
   std::vector<sim::ColoredMesh> meshes_;
   ros::Publisher clock_pub_, tf_pub_, odom_pub_, joint_pub_, color_pub_, color_info_pub_,
       depth_pub_, depth_info_pub_, points_pub_, markers_pub_;

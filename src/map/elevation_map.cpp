@@ -42,6 +42,8 @@ std::string ElevationMapParams::validate() const {
   if (noise_sigma_base_m + noise_sigma_range2_per_m * min_range_m * min_range_m <= 0.0)
     return bad("noise_sigma_base_m", noise_sigma_base_m,
                "> 0 (or min_range_m > 0 with noise_sigma_range2_per_m > 0): zero noise");
+  if (!(std::isfinite(depth_edge_sigmas) && depth_edge_sigmas >= 0.0))
+    return bad("depth_edge_sigmas", depth_edge_sigmas, "finite and >= 0");
   if (!finitePositive(min_variance_m2))
     return bad("min_variance_m2", min_variance_m2, "finite and > 0");
   if (!(top_band_sigmas >= 0.0) || !std::isfinite(top_band_sigmas))

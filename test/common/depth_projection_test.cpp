@@ -69,3 +69,32 @@ TEST(DepthProjection, MismatchedSizesAndBadFocalLengthsAreRefused) {
     EXPECT_NE(std::string(e.what()).find("fx"), std::string::npos);
   }
 }
+
+TEST(DepthProjection, TheOrganisedCloudKeepsEveryPixelInPlace) {
+  const he::CameraIntrinsics k = intrinsics3x2();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> depth{2.0f, 0.0f, 1.0f, nan, 4.0f, 3.0f};
+  std::vector<he::Rgb8> color(6);
+  for (std::size_t i = 0; i < color.size(); ++i) color[i] = he::Rgb8{std::uint8_t(10 * i), 0, 0};
+  he::ColoredPointCloud cloud;
+  he::projectDepthImageOrganized(k, depth, color, cloud);
+  ASSERT_EQ(cloud.size(), 6);
+  EXPECT_TRUE(std::isnan(cloud.points(2, 1)));
+  EXPECT_TRUE(std::isnan(cloud.points(0, 3)));
+  // (u, v) = (1, 1), z = 4: x = (1 - 1) 4 / 2 = 0, y = (1 - 0.5) 4 / 4 = 0.5.
+  EXPECT_FLOAT_EQ(cloud.points(0, 4), 0.0f);
+  EXPECT_FLOAT_EQ(cloud.points(1, 4), 0.5f);
+  EXPECT_FLOAT_EQ(cloud.points(2, 4), 4.0f);
+  EXPECT_EQ(cloud.colors[4].r, 40);
+  // The valid points are those of the valid-pixel cloud, in the same order.
+  he::ColoredPointCloud valid;
+  he::projectDepthImage(k, depth, color, valid);
+  Eigen::Index j = 0;
+  for (Eigen::Index i = 0; i < cloud.size(); ++i) {
+    if (std::isnan(cloud.points(2, i))) continue;
+    EXPECT_EQ(cloud.points.col(i), valid.points.col(j++)) << "pixel " << i;
+  }
+  EXPECT_EQ(j, valid.size());
+  EXPECT_THROW(he::projectDepthImageOrganized(k, std::vector<float>(5, 1.0f), color, cloud),
+               std::invalid_argument);
+}

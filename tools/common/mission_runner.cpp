@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "haptic_exploration/common/depth_projection.hpp"
 #include "haptic_exploration/evaluation/mission_report.hpp"
 #include "haptic_exploration/world/world_loader.hpp"
 
@@ -55,6 +56,7 @@ MissionRunner::MissionRunner(MissionParams params)
         c.seed = params_.seed;
         return c;
       }()),
+      depth_edges_(params_.explorer.terrain.map),
       calibration_(BumperCalibration::table4()) {
   params_.simulator.seed = params_.seed;
   params_.explorer.mode = params_.mode;
@@ -100,6 +102,9 @@ evaluation::MissionResult MissionRunner::run(
       meshes.clear();
       simulator_->collectSceneMeshes(meshes);
       camera_.render(meshes, simulator_->cameraPose(), now, frame);
+      if (depth_edges_.apply(frame.depth_m, frame.intrinsics) > 0) {
+        projectDepthImage(frame.intrinsics, frame.depth_m, frame.color, frame.cloud_optical);
+      }
       // The map frame is odom (the paper localises with the T265 alone).
       explorer_->addCloud(T_odom_base * simulator_->T_base_camera_optical(), frame.cloud_optical,
                           now);

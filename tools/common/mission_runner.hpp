@@ -13,6 +13,7 @@
 #include "haptic_exploration/evaluation/mission_recorder.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
+#include "haptic_exploration/map/depth_edge_filter.hpp"
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
 #include "haptic_exploration/world/world_description.hpp"
@@ -64,6 +65,8 @@ class MissionRunner {
   world::WorldDescription world_;
   std::unique_ptr<sim::Simulator> simulator_;
   sim::RgbdCamera camera_;
+  /// The robot's side of the camera, as camera_input's depth path: the map's depth edges out.
+  DepthEdgeFilter depth_edges_;
   std::unique_ptr<Explorer> explorer_;
   BumperCalibration calibration_;
   std::unique_ptr<evaluation::MissionRecorder> recorder_;

@@ -20,4 +20,11 @@ namespace haptic_exploration {
 void projectDepthImage(const CameraIntrinsics& intrinsics, const std::vector<float>& depth_m,
                        const std::vector<Rgb8>& color, ColoredPointCloud& out);
 
+/// The same back-projection as an organised cloud: width x height points in row-major pixel
+/// order, NaN where there is no return (realsense2_camera's pointcloud with ordered_pc), so that
+/// a consumer can still find a point's pixel neighbours (DepthEdgeFilter). Same throws.
+void projectDepthImageOrganized(const CameraIntrinsics& intrinsics,
+                                const std::vector<float>& depth_m, const std::vector<Rgb8>& color,
+                                ColoredPointCloud& out);
+
 }  // namespace haptic_exploration

@@ -48,6 +48,12 @@ struct ElevationMapParams {
   /// for a D435 at 640x480 (87 deg HFOV); rounded up to 0.005 and given a 1 mm floor.
   double noise_sigma_base_m = 0.001;
   double noise_sigma_range2_per_m = 0.005;
+  /// Depth edges (DepthEdgeFilter, map/depth_edge_filter.hpp): a pixel of a depth image or an
+  /// organised cloud that jumps or bends by more than this many of its own noise sigmas against
+  /// its neighbours is removed before integrate (flying pixels, stereo mismatches). The
+  /// depth-image inputs apply it (camera_input, the mission tool); integrate itself receives
+  /// unorganised points and does not. 0 disables.
+  double depth_edge_sigmas = 4.0;
   /// Floor of a cell's fused variance [m^2], so a long-observed cell can still follow change.
   double min_variance_m2 = 1e-6;
   /// Outlier gate: a measurement z is fused only if (z - h)^2 <= gate^2 * (var_cell + var_z).
@@ -100,6 +106,7 @@ void visitFields(V& v, ElevationMapParams& p) {
   v("max_extent_m", p.max_extent_m);
   v("noise_sigma_base_m", p.noise_sigma_base_m);
   v("noise_sigma_range2_per_m", p.noise_sigma_range2_per_m);
+  v("depth_edge_sigmas", p.depth_edge_sigmas);
   v("min_variance_m2", p.min_variance_m2);
   v("outlier_gate_sigmas", p.outlier_gate_sigmas);
   v("rejection_variance_growth", p.rejection_variance_growth);

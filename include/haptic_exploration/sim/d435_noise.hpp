@@ -43,18 +43,18 @@ struct D435NoiseParams {
   /// 15 mm at 2 m, 59 mm at 4 m. ElevationMapParams' 0.005 is the same formula at 640 x 480, the
   /// bound the map fuses with (test_support's frames use it).
   double sigma_range2_per_m = 0.0036;
-  /// Share of valid pixels with a disparity mismatch. 0 in the simulated camera: the map turns
-  /// isolated wrong depths of the walls into phantom obstacles (docs/architecture.md, "Simulated
-  /// camera"); test_support's frames use 0.01.
-  double mismatch_fraction = 0.0;
+  /// Share of valid pixels with a disparity mismatch. The robot's side removes them before the
+  /// map (DepthEdgeFilter, map/depth_edge_filter.hpp); without that the map turns wrong depths
+  /// of the walls into phantom obstacles (docs/architecture.md, "Simulated camera").
+  double mismatch_fraction = 0.01;
   double mismatch_max_px = 1.75;       ///< mismatch disparity error, uniform in +-[0.5, max] px
   double focal_baseline_px_m = 16.85;  ///< f B: 337 px x 0.050 m (D435 depth imager at 640x480)
   /// Two neighbouring pixels whose depths differ by more than this share of the nearer one form a
   /// depth edge; its farther pixel is an edge pixel.
   double edge_relative_jump = 0.10;
-  /// Of the edge pixels: depth anywhere between the foreground and the background. 0 in the
-  /// simulated camera, for the same reason as mismatch_fraction; test_support's frames use 0.6.
-  double edge_flying_fraction = 0.0;
+  /// Of the edge pixels: depth anywhere between the foreground and the background (removed
+  /// before the map as the mismatches are).
+  double edge_flying_fraction = 0.6;
   double edge_hole_fraction = 0.3;  ///< of the edge pixels: no return
   int hole_blobs = 60;              ///< round blobs of missing depth per frame
   /// Blob radius, uniform in [1, max] px with max = this x the image width (8 px at 640 px wide),
