@@ -11,7 +11,9 @@
 //       lazy_eval, the colour integrated on the returned node with integrateNodeColor's own rule)
 //       and one updateInnerOccupancy per frame. The speed anchor: ratios are against this one;
 //   (c) into octomap::ColorOcTree with insertPointCloud (free-space ray casting), what a full 3D
-//       map costs: as is, and tuned (discretize = true, lazy_eval, one updateInnerOccupancy).
+//       map costs: as is, and tuned (discretize = true, lazy_eval, one updateInnerOccupancy);
+//   (d) DepthEdgeFilter on the noisy frames (what the robot's side does before the map), and
+//       ElevationMap integrating the filtered frames.
 // Run pinned: taskset -c 1 ./build/bench/map_bench --benchmark_counters_tabular=true
 //             --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
@@ -24,6 +26,7 @@
 #include <utility>
 #include <vector>
 
+#include "haptic_exploration/map/depth_edge_filter.hpp"
 #include "haptic_exploration/map/elevation_map.hpp"
 #include "haptic_exploration/map/geometric_traversability.hpp"
 #include "haptic_exploration/map/obstacle_distance.hpp"
@@ -148,6 +151,55 @@ void BM_ElevationMap_IntegrateVgaFrameNoisy(benchmark::State& state) {
   state.counters["cells"] = static_cast<double>(map.observedCells());
 }
 BENCHMARK(BM_ElevationMap_IntegrateVgaFrameNoisy)->Unit(benchmark::kMillisecond);
+
+// The robot's side before the map: DepthEdgeFilter on a noisy frame (a fresh copy each
+// iteration, outside the timing), and the map integrating the filtered frames.
+void BM_DepthEdgeFilter_NoisyVgaFrame(benchmark::State& state) {
+  const std::vector<Frame>& frames = noisyVgaFrames();
+  DepthEdgeFilter filter(mapParams(false));
+  ColoredPointCloud cloud;
+  std::size_t k = 0, removed = 0, valid = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const Frame& f = frames[k++ % frames.size()];
+    cloud = f.cloud;
+    valid += f.valid;
+    state.ResumeTiming();
+    removed += filter.apply(cloud, 640, 480);
+  }
+  state.counters["removed_share"] = static_cast<double>(removed) / static_cast<double>(valid);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 640 * 480);
+}
+BENCHMARK(BM_DepthEdgeFilter_NoisyVgaFrame)->Unit(benchmark::kMillisecond);
+
+void BM_ElevationMap_IntegrateVgaFrameNoisyFiltered(benchmark::State& state) {
+  static const std::vector<Frame> frames = [] {
+    std::vector<Frame> out = noisyVgaFrames();
+    DepthEdgeFilter filter(mapParams(false));
+    for (Frame& f : out) {
+      filter.apply(f.cloud, 640, 480);
+      f.valid = countValid(f.cloud);
+    }
+    return out;
+  }();
+  ElevationMap map(mapParams(false));
+  double stamp = 0.0;
+  for (const Frame& f : frames) map.integrate(f.T_map_sensor, f.cloud, stamp += 0.5);
+  std::size_t k = 0, used = 0, gated = 0, valid = 0;
+  for (auto _ : state) {
+    const Frame& f = frames[k++ % frames.size()];
+    auto stats = map.integrate(f.T_map_sensor, f.cloud, stamp += 0.5);
+    benchmark::DoNotOptimize(stats);
+    used += stats.points_used;
+    gated += stats.points_gated;
+    valid += f.valid;
+  }
+  state.counters["points"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
+  state.SetItemsProcessed(static_cast<std::int64_t>(valid));
+  state.counters["gated_share"] = static_cast<double>(gated) / static_cast<double>(used);
+  state.counters["cells"] = static_cast<double>(map.observedCells());
+}
+BENCHMARK(BM_ElevationMap_IntegrateVgaFrameNoisyFiltered)->Unit(benchmark::kMillisecond);
 
 // (a') first sight: every cell and tile is allocated during the call.
 void BM_ElevationMap_IntegrateVgaFrameIntoEmptyMap(benchmark::State& state) {

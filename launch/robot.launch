@@ -1,7 +1,8 @@
 <?xml version="1.0"?>
 <!-- The stack alone for the real hexapod (Jetson): the drivers run beside it.
-       realsense2_camera rs_camera.launch align_depth:=true filters:=pointcloud
-         -> /camera/depth/color/points (camera_input:=cloud), or without the filter
+       realsense2_camera rs_camera.launch align_depth:=true filters:=pointcloud ordered_pc:=true
+         -> /camera/depth/color/points (camera_input:=cloud; organised, so that the stack can
+            take the depth edges out of it), or without the filter
          -> /camera/aligned_depth_to_color/image_raw + /camera/color/image_raw + camera_info
             (camera_input:=depth, cheaper on the Jetson)
        odometry (legged odometry, a T265, ...) -> tf odom -> base_link (and /odom)

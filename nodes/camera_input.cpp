@@ -103,7 +103,7 @@ void CameraInput::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
     NODE_WARN(node_,
               "the cloud on %s is unorganised (height 1): its depth edges (flying pixels, stereo "
               "mismatches) cannot be found and are mapped as they come (realsense2_camera: "
-              "pointcloud.ordered_pc:=true, or camera_input:=depth)",
+              "ordered_pc:=true, or camera_input:=depth)",
               cloud_sub_.getTopic().c_str());
   }
   deliver(msg->header.frame_id, msg->header.stamp);

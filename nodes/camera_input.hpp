@@ -9,7 +9,7 @@
 // Either way the node gets one coloured cloud in the sensor frame and its pose in the map, with
 // the depth edges out (DepthEdgeFilter: flying pixels, stereo mismatches): always on the depth
 // path, on the cloud path when the cloud is organised (realsense2_camera's
-// pointcloud.ordered_pc:=true); an unorganised cloud is mapped as it comes, with one warning.
+// ordered_pc:=true); an unorganised cloud is mapped as it comes, with one warning.
 
 #include <message_filters/subscriber.h>
 #include <message_filters/sync_policies/approximate_time.h>

@@ -275,7 +275,7 @@ class HexapodSimNode {
       depth_pub_.publish(toDepthImage(frame_.depth_m, K.width, K.height, header));
     }
     if (points_pub_.getNumSubscribers() > 0) {
-      // Organised, NaN where there is no return (realsense2_camera with pointcloud.ordered_pc),
+      // Organised, NaN where there is no return (realsense2_camera with ordered_pc:=true),
       // so that the stack can find the depth edges in it. Shared pointer: subscribers in the
       // same nodelet manager get it without a copy.
       projectDepthImageOrganized(K, frame_.depth_m, frame_.color, organized_cloud_);
