@@ -121,7 +121,11 @@ void RgbdCamera::render(const std::vector<ColoredMesh>& scene_world,
   ++frame_count_;
 
   // Back-projection with the same intrinsics the consumer receives, as a depth-input node does.
-  projectDepthImage(intrinsics_, out.depth_m, out.color, out.cloud_optical);
+  if (params_.project_cloud) {
+    projectDepthImage(intrinsics_, out.depth_m, out.color, out.cloud_optical);
+  } else {
+    out.cloud_optical.resize(0);
+  }
 }
 
 }  // namespace haptic_exploration::sim

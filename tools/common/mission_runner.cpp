@@ -54,6 +54,7 @@ MissionRunner::MissionRunner(MissionParams params)
         }
         sim::RgbdCameraParams c = params_.camera;
         c.seed = params_.seed;
+        c.project_cloud = false;  // the robot's side projects the filtered depth (run())
         return c;
       }()),
       depth_edges_(params_.explorer.terrain.map),
@@ -80,6 +81,7 @@ evaluation::MissionResult MissionRunner::run(
   std::string reason = "max_sim_time";
   std::vector<sim::ColoredMesh> meshes;
   RgbdFrame frame;
+  ColoredPointCloud cloud;
   const double frame_period = 1.0 / params_.camera.rate_Hz;
   double next_frame_s = simulator_->time();
   double next_progress_s = simulator_->time() + progress_period_s;
@@ -102,12 +104,12 @@ evaluation::MissionResult MissionRunner::run(
       meshes.clear();
       simulator_->collectSceneMeshes(meshes);
       camera_.render(meshes, simulator_->cameraPose(), now, frame);
-      if (depth_edges_.apply(frame.depth_m, frame.intrinsics) > 0) {
-        projectDepthImage(frame.intrinsics, frame.depth_m, frame.color, frame.cloud_optical);
-      }
+      // The robot's side, as camera_input's depth path: depth edges out, then the cloud, organised
+      // (its size is the image's: no allocation per frame; the map skips the NaN points).
+      depth_edges_.apply(frame.depth_m, frame.intrinsics);
+      projectDepthImageOrganized(frame.intrinsics, frame.depth_m, frame.color, cloud);
       // The map frame is odom (the paper localises with the T265 alone).
-      explorer_->addCloud(T_odom_base * simulator_->T_base_camera_optical(), frame.cloud_optical,
-                          now);
+      explorer_->addCloud(T_odom_base * simulator_->T_base_camera_optical(), cloud, now);
       ++camera_frames;
     }
     const VelocityCommand cmd = explorer_->update(T_odom_base, now);

@@ -50,16 +50,22 @@ class DepthEdgeFilter {
   std::size_t apply(ColoredPointCloud& organized, int width, int height);
 
  private:
-  /// Marks remove_ from inverse_ and variance_ (width x height); returns the count.
-  std::size_t mark(int width, int height);
+  /// Sizes the padded buffers for width x height (a rim of one pixel with no return).
+  void resize(int width, int height);
+  /// Marks remove_ from inverse_ and variance_; returns the count.
+  std::size_t mark();
 
   float sigmas_ = 0.0f;
   float sigma_base_m_ = 0.0f;
   float sigma_range2_per_m_ = 0.0f;
-  std::vector<float> inverse_;   ///< w = 1 / z per pixel, 0 = no return
-  std::vector<float> variance_;  ///< variance of w per pixel [1/m^2]
-  std::vector<std::uint8_t> remove_;
-  std::vector<std::uint8_t> grown_;  ///< remove_ and its 4-neighbours
+  int width_ = -1, height_ = -1;
+  std::size_t stride_ = 0;                      ///< width + 2: the padded row
+  std::vector<float> inverse_;                  ///< w = 1 / z per padded pixel, 0 = no return
+  std::vector<float> variance_;                 ///< variance of w per padded pixel [1/m^2]
+  std::vector<std::int32_t> bent_, near_side_;  ///< per axis: significant / and negative bend
+  std::vector<std::int32_t> remove_, grown_;    ///< removed, and with its ring
+  std::vector<float> ray_ratio_;                ///< r / z per pixel of the depth image
+  double ray_fx_ = 0.0, ray_fy_ = 0.0, ray_cx_ = 0.0, ray_cy_ = 0.0;
 };
 
 }  // namespace haptic_exploration

@@ -58,6 +58,10 @@ struct RgbdCameraParams {
   double diffuse = 0.25;                                                    ///< [0, 1]
   Rgb8 background_color{0, 0, 0};  ///< colour of pixels that see no triangle
   std::uint32_t seed = 1;          ///< noise seed: same seed, same frames
+  /// render() back-projects the valid pixels into RgbdFrame::cloud_optical. A consumer that
+  /// filters the depth image first and projects it itself (the mission tool, with the map's
+  /// DepthEdgeFilter) turns this off and gets an empty cloud. Not a config key.
+  bool project_cloud = true;
 
   /// Empty if valid, else a message naming the first bad field.
   std::string validate() const;
