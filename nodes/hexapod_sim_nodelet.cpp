@@ -54,13 +54,20 @@ class HexapodSimNode {
   CallbackGuard guard_{name_};  // no exception leaves a callback
 
  public:
+  /// The camera publishes its cloud organised (publishCamera), projected there.
+  static sim::RgbdCameraParams cameraParams(const HexapodSimSettings& config) {
+    sim::RgbdCameraParams p = config.camera;
+    p.project_cloud = false;
+    return p;
+  }
+
   /// @throw std::invalid_argument / std::runtime_error for a bad config or world file.
   HexapodSimNode(ros::NodeHandle nh, ros::NodeHandle pnh, HexapodSimSettings config)
       : name_(nodeName(pnh)),
         nh_(nh),
         pnh_(pnh),
         config_(std::move(config)),
-        camera_(config_.camera) {
+        camera_(cameraParams(config_)) {
     world_ = world::loadWorld(config_.world);
     sim_ = std::make_unique<sim::Simulator>(world_, config_.sim);
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
@@ -175,7 +182,7 @@ class HexapodSimNode {
     while (!stop_ && ros::ok()) {
       if (reset_requested_.exchange(false)) {
         sim_ = std::make_unique<sim::Simulator>(world_, config_.sim);
-        camera_ = sim::RgbdCamera(config_.camera);
+        camera_ = sim::RgbdCamera(cameraParams(config_));
         next_camera_s = 0.0;
         last_command_s = -1e9;
         {

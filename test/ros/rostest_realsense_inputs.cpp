@@ -1,9 +1,10 @@
 // Runs under rostest (realsense_inputs.test): the robot stack's front end fed the messages the
 // real drivers publish, as robot.launch runs it on the hexapod. The probe plays the drivers:
 // realsense2_camera's aligned depth (16UC1, millimetres), rgb8 colour and camera_info of a flat
-// floor seen from the D435 mount, its camera_link -> optical frame, an xyz-only PointCloud2 for
-// a second mapper on cloud input, odometry's odom -> base_link, and the bumper servo's
-// JointState. The stack's robot_frames publishes the mounts; nothing else provides a frame.
+// floor seen from the D435 mount with 1 % stereo mismatches, its camera_link -> optical frame,
+// the same floor as an organised xyz-only PointCloud2 for a second mapper on cloud input,
+// odometry's odom -> base_link, and the bumper servo's JointState. The stack's robot_frames
+// publishes the mounts; nothing else provides a frame.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
@@ -24,6 +25,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -57,7 +59,17 @@ geometry_msgs::TransformStamped stamped(const Eigen::Isometry3d& T, const std::s
   return t;
 }
 
-// The floor (z = 0 in odom) as the mounted camera sees it: depth along the optical axis [mm].
+// A stereo mismatch every kMismatchStepU-th pixel of every kMismatchStepV-th row (1 % of the
+// view, as the D435 model's): depth kMismatchScale of the true one, so the point lies 0.15 m
+// above the floor, above t_trav (0.12 m). Always the same pixels: the probe repeats one frame.
+constexpr int kMismatchStepU = 11;
+constexpr int kMismatchStepV = 9;
+constexpr double kMismatchScale = 0.4;
+
+bool mismatched(int u, int v) { return u % kMismatchStepU == 5 && v % kMismatchStepV == 4; }
+
+// The floor (z = 0 in odom) as the mounted camera sees it: depth along the optical axis [mm],
+// with the mismatches.
 std::vector<std::uint16_t> floorDepthMm(const Eigen::Isometry3d& T_odom_optical) {
   std::vector<std::uint16_t> depth(kWidth * kHeight, 0);
   for (int v = 0; v < kHeight; ++v) {
@@ -67,7 +79,8 @@ std::vector<std::uint16_t> floorDepthMm(const Eigen::Isometry3d& T_odom_optical)
       if (d.z() >= -1e-6) continue;  // above the horizon
       const double z = -T_odom_optical.translation().z() / d.z();
       if (z > 3.5) continue;  // beyond the range the map takes
-      depth[v * kWidth + u] = static_cast<std::uint16_t>(std::lround(z * 1000.0));
+      const double returned = mismatched(u, v) ? kMismatchScale * z : z;
+      depth[v * kWidth + u] = static_cast<std::uint16_t>(std::lround(returned * 1000.0));
     }
   }
   return depth;
@@ -88,6 +101,9 @@ class RealsenseInputs : public testing::Test {
     grid_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
         "/elevation_mapper/traversability", 2,
         [this](const nav_msgs::OccupancyGrid::ConstPtr& m) { grid_ = *m; });
+    cloud_grid_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
+        "/cloud_mapper/traversability", 2,
+        [this](const nav_msgs::OccupancyGrid::ConstPtr& m) { cloud_grid_ = *m; });
     force_sub_ = nh_.subscribe<geometry_msgs::WrenchStamped>(
         "/bumper/force", 100,
         [this](const geometry_msgs::WrenchStamped::ConstPtr& m) { last_force_ = *m; });
@@ -144,18 +160,25 @@ class RealsenseInputs : public testing::Test {
     info_.K = {kFx, 0.0, kCx, 0.0, kFx, kCy, 0.0, 0.0, 1.0};
     info_.P = {kFx, 0.0, kCx, 0.0, 0.0, kFx, kCy, 0.0, 0.0, 0.0, 1.0, 0.0};
     info_.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
-    // The same floor as an xyz-only cloud (realsense without the colour stream).
+    // The same floor as an organised xyz-only cloud (realsense with ordered_pc:=true, without
+    // the colour stream): NaN where there is no return.
     std::vector<Eigen::Vector3f> points;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
     for (int v = 0; v < kHeight; ++v) {
       for (int u = 0; u < kWidth; ++u) {
         const double z = mm[v * kWidth + u] / 1000.0;
-        if (z > 0.0) points.emplace_back((u - kCx) / kFx * z, (v - kCy) / kFx * z, z);
+        points.push_back(z > 0.0 ? Eigen::Vector3f((u - kCx) / kFx * z, (v - kCy) / kFx * z, z)
+                                 : Eigen::Vector3f(nan, nan, nan));
       }
     }
     cloud_.header.frame_id = depth_.header.frame_id;
     sensor_msgs::PointCloud2Modifier modifier(cloud_);
     modifier.setPointCloud2FieldsByString(1, "xyz");
     modifier.resize(points.size());
+    cloud_.width = kWidth;
+    cloud_.height = kHeight;
+    cloud_.row_step = kWidth * cloud_.point_step;
+    cloud_.is_dense = false;
     sensor_msgs::PointCloud2Iterator<float> x(cloud_, "x"), y(cloud_, "y"), z(cloud_, "z");
     for (const Eigen::Vector3f& p : points) {
       *x = p.x();
@@ -165,8 +188,14 @@ class RealsenseInputs : public testing::Test {
     }
   }
 
-  int freeCells() const {
-    return static_cast<int>(std::count(grid_.data.begin(), grid_.data.end(), 0));
+  int freeCells() const { return freeCells(grid_); }
+  static int freeCells(const nav_msgs::OccupancyGrid& grid) {
+    return static_cast<int>(std::count(grid.data.begin(), grid.data.end(), 0));
+  }
+  // Cells more likely untraversable than not (occupancy > 50).
+  static int blockedCells(const nav_msgs::OccupancyGrid& grid) {
+    return static_cast<int>(
+        std::count_if(grid.data.begin(), grid.data.end(), [](std::int8_t o) { return o > 50; }));
   }
   const diagnostic_msgs::DiagnosticStatus* status(const std::string& name) const {
     const auto it = diagnostics_.find(name);
@@ -187,10 +216,10 @@ class RealsenseInputs : public testing::Test {
   sensor_msgs::CameraInfo info_;
   sensor_msgs::PointCloud2 cloud_;
   ros::Publisher depth_pub_, info_pub_, color_pub_, cloud_pub_, joint_pub_;
-  ros::Subscriber diagnostics_sub_, grid_sub_, force_sub_;
+  ros::Subscriber diagnostics_sub_, grid_sub_, cloud_grid_sub_, force_sub_;
   ros::WallTimer camera_timer_, joint_timer_;
   std::map<std::string, diagnostic_msgs::DiagnosticStatus> diagnostics_;
-  nav_msgs::OccupancyGrid grid_;
+  nav_msgs::OccupancyGrid grid_, cloud_grid_;
   geometry_msgs::WrenchStamped last_force_;
 };
 
@@ -253,6 +282,19 @@ TEST_F(RealsenseInputs, AColourlessCloudMapsGeometryAndIsWarnedAboutOnce) {
       << "the cloud-input mapper mapped nothing from an xyz-only cloud";
   spinFast([] { return false; }, 2.0);  // more clouds: still one warning
   EXPECT_EQ(g_colourless_warnings, 1);
+}
+
+TEST_F(RealsenseInputs, StereoMismatchesLeaveNoPhantomObstaclesOnEitherInput) {
+  // Both mappers take the mismatches out (DepthEdgeFilter): the aligned depth always, the
+  // cloud because it is organised. Left in, each is a point 0.15 m above the floor in every
+  // frame, at the same place.
+  ASSERT_TRUE(
+      spinFast([&] { return freeCells(grid_) > 1000 && freeCells(cloud_grid_) > 1000; }, 30.0))
+      << "free cells: depth input " << freeCells(grid_) << ", cloud input "
+      << freeCells(cloud_grid_);
+  spinFast([] { return false; }, 3.0);  // 15 more frames
+  EXPECT_EQ(blockedCells(grid_), 0) << "the depth-input mapper";
+  EXPECT_EQ(blockedCells(cloud_grid_), 0) << "the cloud-input mapper";
 }
 
 TEST_F(RealsenseInputs, TheBumperServosJointStateGivesTable4Forces) {
