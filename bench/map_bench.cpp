@@ -130,9 +130,8 @@ void BM_ElevationMap_IntegrateVgaFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_ElevationMap_IntegrateVgaFrame)->Unit(benchmark::kMillisecond);
 
-// (a) on noisy frames, steady state: the map has seen every noisy frame once.
-void BM_ElevationMap_IntegrateVgaFrameNoisy(benchmark::State& state) {
-  const std::vector<Frame>& frames = noisyVgaFrames();
+// Steady state on a cycle of frames: the map has seen every frame once.
+void integrateCycling(benchmark::State& state, const std::vector<Frame>& frames) {
   ElevationMap map(mapParams(false));
   double stamp = 0.0;
   for (const Frame& f : frames) map.integrate(f.T_map_sensor, f.cloud, stamp += 0.5);
@@ -149,6 +148,11 @@ void BM_ElevationMap_IntegrateVgaFrameNoisy(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(valid));
   state.counters["gated_share"] = static_cast<double>(gated) / static_cast<double>(used);
   state.counters["cells"] = static_cast<double>(map.observedCells());
+}
+
+// (a) on noisy frames.
+void BM_ElevationMap_IntegrateVgaFrameNoisy(benchmark::State& state) {
+  integrateCycling(state, noisyVgaFrames());
 }
 BENCHMARK(BM_ElevationMap_IntegrateVgaFrameNoisy)->Unit(benchmark::kMillisecond);
 
@@ -182,22 +186,7 @@ void BM_ElevationMap_IntegrateVgaFrameNoisyFiltered(benchmark::State& state) {
     }
     return out;
   }();
-  ElevationMap map(mapParams(false));
-  double stamp = 0.0;
-  for (const Frame& f : frames) map.integrate(f.T_map_sensor, f.cloud, stamp += 0.5);
-  std::size_t k = 0, used = 0, gated = 0, valid = 0;
-  for (auto _ : state) {
-    const Frame& f = frames[k++ % frames.size()];
-    auto stats = map.integrate(f.T_map_sensor, f.cloud, stamp += 0.5);
-    benchmark::DoNotOptimize(stats);
-    used += stats.points_used;
-    gated += stats.points_gated;
-    valid += f.valid;
-  }
-  state.counters["points"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
-  state.SetItemsProcessed(static_cast<std::int64_t>(valid));
-  state.counters["gated_share"] = static_cast<double>(gated) / static_cast<double>(used);
-  state.counters["cells"] = static_cast<double>(map.observedCells());
+  integrateCycling(state, frames);
 }
 BENCHMARK(BM_ElevationMap_IntegrateVgaFrameNoisyFiltered)->Unit(benchmark::kMillisecond);
 

@@ -21,15 +21,24 @@ he::CameraIntrinsics intrinsics3x2() {
   return k;
 }
 
+// Row-major 3 x 2: two pixels without a return (0 and NaN); colour i has red 10 i.
+const std::vector<float>& depth3x2() {
+  static const std::vector<float> depth{2.0f, 0.0f, 1.0f, std::numeric_limits<float>::quiet_NaN(),
+                                        4.0f, 3.0f};
+  return depth;
+}
+std::vector<he::Rgb8> color3x2() {
+  std::vector<he::Rgb8> color(6);
+  for (std::size_t i = 0; i < color.size(); ++i) color[i] = he::Rgb8{std::uint8_t(10 * i), 0, 0};
+  return color;
+}
+
 }  // namespace
 
 TEST(DepthProjection, PinholeBackProjectionOfTheValidPixels) {
   const he::CameraIntrinsics k = intrinsics3x2();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  // Row-major 3 x 2: two pixels without a return (0 and NaN).
-  const std::vector<float> depth{2.0f, 0.0f, 1.0f, nan, 4.0f, 3.0f};
-  std::vector<he::Rgb8> color(6);
-  for (std::size_t i = 0; i < color.size(); ++i) color[i] = he::Rgb8{std::uint8_t(10 * i), 0, 0};
+  const std::vector<float>& depth = depth3x2();
+  const std::vector<he::Rgb8> color = color3x2();
   he::ColoredPointCloud cloud;
   he::projectDepthImage(k, depth, color, cloud);
   ASSERT_EQ(cloud.size(), 4);
@@ -72,10 +81,8 @@ TEST(DepthProjection, MismatchedSizesAndBadFocalLengthsAreRefused) {
 
 TEST(DepthProjection, TheOrganisedCloudKeepsEveryPixelInPlace) {
   const he::CameraIntrinsics k = intrinsics3x2();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  const std::vector<float> depth{2.0f, 0.0f, 1.0f, nan, 4.0f, 3.0f};
-  std::vector<he::Rgb8> color(6);
-  for (std::size_t i = 0; i < color.size(); ++i) color[i] = he::Rgb8{std::uint8_t(10 * i), 0, 0};
+  const std::vector<float>& depth = depth3x2();
+  const std::vector<he::Rgb8> color = color3x2();
   he::ColoredPointCloud cloud;
   he::projectDepthImageOrganized(k, depth, color, cloud);
   ASSERT_EQ(cloud.size(), 6);
