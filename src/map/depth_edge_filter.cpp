@@ -57,9 +57,10 @@ std::size_t DepthEdgeFilter::apply(std::vector<float>& depth_m,
   if (width != width_ || height != height_) resize(width, height);
   // r / z of every pixel's ray, kept while the intrinsics stay the same.
   if (ray_fx_ != intrinsics.fx || ray_fy_ != intrinsics.fy || ray_cx_ != intrinsics.cx ||
-      ray_cy_ != intrinsics.cy || ray_ratio_.size() != depth_m.size()) {
+      ray_cy_ != intrinsics.cy || ray_width_ != width || ray_ratio_.size() != depth_m.size()) {
     ray_fx_ = intrinsics.fx, ray_fy_ = intrinsics.fy;
     ray_cx_ = intrinsics.cx, ray_cy_ = intrinsics.cy;
+    ray_width_ = width;
     ray_ratio_.resize(depth_m.size());
     for (int v = 0; v < height; ++v) {
       const double y = (v - intrinsics.cy) / intrinsics.fy;

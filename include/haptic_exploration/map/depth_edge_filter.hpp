@@ -65,7 +65,8 @@ class DepthEdgeFilter {
   std::vector<std::int32_t> bent_, near_side_;  ///< per axis: significant / and negative bend
   std::vector<std::int32_t> remove_, grown_;    ///< removed, and with its ring
   std::vector<float> ray_ratio_;                ///< r / z per pixel of the depth image
-  double ray_fx_ = 0.0, ray_fy_ = 0.0, ray_cx_ = 0.0, ray_cy_ = 0.0;
+  double ray_fx_ = 0.0, ray_fy_ = 0.0, ray_cx_ = 0.0, ray_cy_ = 0.0;  ///< ray_ratio_'s camera
+  int ray_width_ = -1;
 };
 
 }  // namespace haptic_exploration
