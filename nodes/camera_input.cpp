@@ -125,7 +125,9 @@ void CameraInput::onDepth(const sensor_msgs::ImageConstPtr& depth,
     }
     depth_m_ = fromDepthImage(*depth);
     depth_edges_.apply(depth_m_, intrinsics);
-    projectDepthImage(intrinsics, depth_m_, fromColorImage(*color), cloud_);
+    // Organised: the cloud keeps the image's size, so it is not reallocated frame after frame
+    // (the map skips the NaN points of pixels without a return).
+    projectDepthImageOrganized(intrinsics, depth_m_, fromColorImage(*color), cloud_);
   } catch (const std::exception& e) {
     drop("depth frame on " + depth_sub_.getTopic() + " dropped: " + e.what());
     return;
