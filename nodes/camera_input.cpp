@@ -85,6 +85,9 @@ CameraInput::CameraInput(ros::NodeHandle nh, tf2_ros::Buffer& tf, const std::str
 void CameraInput::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
   try {
     cloud_ = fromPointCloud2(*msg);
+    if (msg->height > 1) {
+      depth_edges_.apply(cloud_, static_cast<int>(msg->width), static_cast<int>(msg->height));
+    }
   } catch (const std::exception& e) {
     drop("cloud on " + cloud_sub_.getTopic() + " dropped: " + e.what());
     return;
@@ -96,9 +99,7 @@ void CameraInput::onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
               "colour (realsense2_camera: filters:=pointcloud with the colour stream on)",
               cloud_sub_.getTopic().c_str());
   }
-  if (msg->height > 1) {
-    depth_edges_.apply(cloud_, static_cast<int>(msg->width), static_cast<int>(msg->height));
-  } else if (depth_edges_.enabled() && !warned_unorganised_ && cloud_.size() > 0) {
+  if (msg->height <= 1 && depth_edges_.enabled() && !warned_unorganised_ && cloud_.size() > 0) {
     warned_unorganised_ = true;
     NODE_WARN(node_,
               "the cloud on %s is unorganised (height 1): its depth edges (flying pixels, stereo "
