@@ -85,9 +85,31 @@ IntegrationStats TerrainModel::addCloud(const Eigen::Isometry3d& T_map_sensor,
 
 std::size_t TerrainModel::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N,
                                          double stamp_s) {
+  if (params_.attribute_stalls_to_known_rigid && force_N > haptics_.params().traversable_force_N) {
+    stall_cells_.clear();
+    for (const CellIndex c : haptics_.bumperCells(T_map_bumper)) {
+      if (knownRigid(c)) stall_cells_.push_back(c);
+    }
+    if (!stall_cells_.empty()) {
+      // addCellReading checks the force and the stamp before it fuses anything.
+      for (const CellIndex c : stall_cells_) haptics_.addCellReading(c, force_N, stamp_s);
+      haptics_changed_ = true;
+      return stall_cells_.size();
+    }
+  }
   const std::size_t cells = haptics_.addReading(T_map_bumper, force_N, stamp_s);
   haptics_changed_ = haptics_changed_ || cells > 0;
   return cells;
+}
+
+bool TerrainModel::knownRigid(CellIndex cell) const {
+  if (const HapticCell* h = haptics_.find(cell);
+      h != nullptr && h->force_N > haptics_.params().traversable_force_N) {
+    return true;
+  }
+  if (!params_.learning_enabled || !predictor_.learned()) return false;
+  const std::optional<ForcePrediction> p = predictor_.appearancePrediction(cell);
+  return p && !p->traversable && p->entropy_nat <= predictor_.params().entropy_threshold_nat;
 }
 
 TrainingMapView TerrainModel::trainingView() const {

@@ -343,6 +343,12 @@ std::optional<ForcePrediction> ForcePredictor::prediction(CellIndex cell) const 
   return slotPrediction(o->second->second.slot);
 }
 
+std::optional<ForcePrediction> ForcePredictor::appearancePrediction(CellIndex cell) const {
+  const auto o = obstacles_.find(cell);
+  if (o == obstacles_.end()) return std::nullopt;
+  return slotPrediction(o->second->second.slot);
+}
+
 void ForcePredictor::setThresholds(double traversable_force_N, double entropy_threshold_nat) {
   ForcePredictorParams next = params_;
   next.traversable_force_N = traversable_force_N;

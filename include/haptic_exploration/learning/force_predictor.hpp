@@ -155,6 +155,11 @@ class ForcePredictor {
   /// Haptic ground truth for training cells, the shared prediction for obstacle cells, nullopt
   /// for any other cell.
   std::optional<ForcePrediction> prediction(CellIndex cell) const;
+  /// What the GP predicts from the cell's appearance (the shared prediction of its snapped
+  /// descriptor) for every obstacle cell, haptic ground truth or not; nullopt for any other
+  /// cell. Tells whether a cell looks like what the robot has learned to be rigid, even where
+  /// the bumper's own readings are in question.
+  std::optional<ForcePrediction> appearancePrediction(CellIndex cell) const;
   /// The prediction at an arbitrary descriptor (snapped like the cells'), O(n^2).
   ForcePrediction predict(const Eigen::Ref<const Eigen::VectorXd>& descriptor) const;
   /// f(CellIndex, const ForcePrediction&) for every obstacle cell and every training cell
