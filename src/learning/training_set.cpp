@@ -60,23 +60,36 @@ GridLayer<std::uint8_t> depressionLayer(const GridLayer<float>& elevation,
                                 std::to_string(max_step_height_m) + " must be finite and > 0");
   }
   const double min_rise_m = 0.5 * max_step_height_m;
+  const auto free_cell = [&](CellIndex q) {
+    return geometric.valueOr(q, kGeomUnknown) == kGeomTraversable;
+  };
+  const auto ground = [&](CellIndex q) {
+    if (!free_cell(q)) return false;
+    int free_neighbours = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx != 0 || dy != 0) && free_cell({q.x + dx, q.y + dy})) ++free_neighbours;
+      }
+    }
+    return free_neighbours >= kMinFreeNeighboursOfGround;
+  };
   GridLayer<std::uint8_t> out(geometric.origin(), geometric.width(), geometric.height(), 0);
   for (std::size_t i = 0; i < geometric.size(); ++i) {
     if (geometric.data()[i] != kGeomObstacle) continue;
     const CellIndex c = geometric.cellAt(i);
     float body = -std::numeric_limits<float>::infinity();
-    float ground = std::numeric_limits<float>::infinity();
+    float ground_m = std::numeric_limits<float>::infinity();
     for (int dy = -2; dy <= 2; ++dy) {
       for (int dx = -2; dx <= 2; ++dx) {
         const CellIndex q{c.x + dx, c.y + dy};
         const float z = elevation.valueOr(q, kNaN);
         if (!std::isfinite(z)) continue;
         if (std::abs(dx) <= 1 && std::abs(dy) <= 1) body = std::max(body, z);
-        if (geometric.valueOr(q, kGeomUnknown) == kGeomTraversable) ground = std::min(ground, z);
+        if (z < ground_m && ground(q)) ground_m = z;
       }
     }
-    // No free cell nearby (inside a thick wall, say): no reference, so not a depression.
-    if (std::isfinite(ground) && std::isfinite(body) && body - ground < min_rise_m) {
+    // No ground nearby (inside a thick wall, say): no reference, so not a depression.
+    if (std::isfinite(ground_m) && std::isfinite(body) && body - ground_m < min_rise_m) {
       out.data()[i] = 1;
     }
   }

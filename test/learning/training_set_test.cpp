@@ -94,6 +94,29 @@ TEST(DepressionLayer, AnObstacleWithoutFreeGroundNearbyIsNotADepression) {
   EXPECT_EQ(d[(CellIndex{2, 2})], 0);
 }
 
+// A 4-cell band 0.5 m tall with an uneven top (0.35 / 0.5 m in a checkerboard, steeper than
+// t_trav) and one flat spot at (5, 3): that spot is geometrically free, but alone on the top,
+// with no free neighbour, it is no ground. Beside it the band's cells, whose bodies rise no
+// higher than the spot, keep the floor as their only reference: none of them is a depression.
+// (Taking the spot as ground made (4, 3) a "hole" whose rise above it is 0 m.)
+TEST(DepressionLayer, AFreeCellAloneOnAnObstaclesTopIsNoGround) {
+  GridLayer<float> elevation(CellIndex{0, 0}, 11, 7, 0.0f);
+  for (int y = 0; y < 7; ++y) {
+    for (int x = 3; x <= 6; ++x) elevation[CellIndex{x, y}] = (x + y) % 2 == 1 ? 0.35f : 0.5f;
+  }
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) elevation[CellIndex{5 + dx, 3 + dy}] = 0.5f;
+  }
+  const GridLayer<std::int8_t> geometric = geometricTraversability(elevation);
+  ASSERT_EQ(geometric[(CellIndex{5, 3})], kGeomTraversable);
+  ASSERT_EQ(geometric[(CellIndex{4, 3})], kGeomObstacle);
+  ASSERT_EQ(geometric[(CellIndex{2, 3})], kGeomObstacle);  // the floor beside the band
+  const GridLayer<std::uint8_t> d = depressionLayer(elevation, geometric, 0.12);
+  for (int y = 0; y < 7; ++y) {
+    for (int x = 2; x <= 7; ++x) EXPECT_EQ(d[(CellIndex{x, y})], 0) << x << ", " << y;
+  }
+}
+
 TEST(DepressionLayer, BadInputNamesTheArgument) {
   const Scene s;
   try {
