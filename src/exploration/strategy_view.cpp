@@ -41,10 +41,15 @@ StrategyInputs strategyInputsFor(const TerrainModel& terrain, const Eigen::Vecto
     }
   }
   // Exploration goals are ground the robot can stand on to look around: not the cells of an
-  // apparent obstacle it would push through (a curtain learned passable). Standing "in" a
+  // apparent obstacle it would push through (a curtain learned passable), nor the free cells of
+  // its flat top, from where the camera would see over everything around. Standing "in" a
   // curtain the robot pushes on, overshoots and comes back, and the goal is never reached.
   for (std::size_t i = 0; i < in.information_gain.size() && i < layers.geometric.size(); ++i) {
-    if (layers.geometric.data()[i] == kGeomObstacle) in.information_gain.data()[i] = 0.f;
+    const std::int8_t g = layers.geometric.data()[i];
+    if (g == kGeomObstacle || (g == kGeomTraversable && i < layers.ground.size() &&
+                               layers.ground.data()[i] == 0)) {
+      in.information_gain.data()[i] = 0.f;
+    }
   }
   if (options.max_explore_distance_m > 0.0 && options.explore_center) {
     const double r2 = options.max_explore_distance_m * options.max_explore_distance_m;

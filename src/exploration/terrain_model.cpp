@@ -128,6 +128,7 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
       layers_.geometric = geometricTraversability(map_, min, max, params_.geometry);
       layers_.depression =
           depressionLayer(layers_.elevation, layers_.geometric, params_.geometry.max_step_height_m);
+      layers_.ground = groundLayer(layers_.geometric);
     } else {
       layers_ = TerrainLayers{};
       layers_.resolution_m = map_.resolution();

@@ -53,26 +53,18 @@ bool apparentObstacle(const TrainingMapView& map, CellIndex c) {
 
 GridLayer<std::uint8_t> depressionLayer(const GridLayer<float>& elevation,
                                         const GridLayer<std::int8_t>& geometric,
-                                        double max_step_height_m) {
+                                        double max_step_height_m, int min_ground_cells) {
   requireSameWindow(elevation, geometric, "depressionLayer: geometric");
   if (!(max_step_height_m > 0.0) || !std::isfinite(max_step_height_m)) {
     throw std::invalid_argument("depressionLayer: max_step_height_m = " +
                                 std::to_string(max_step_height_m) + " must be finite and > 0");
   }
+  if (min_ground_cells < 1) {
+    throw std::invalid_argument("depressionLayer: min_ground_cells = " +
+                                std::to_string(min_ground_cells) + " must be >= 1");
+  }
   const double min_rise_m = 0.5 * max_step_height_m;
-  const auto free_cell = [&](CellIndex q) {
-    return geometric.valueOr(q, kGeomUnknown) == kGeomTraversable;
-  };
-  const auto ground = [&](CellIndex q) {
-    if (!free_cell(q)) return false;
-    int free_neighbours = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if ((dx != 0 || dy != 0) && free_cell({q.x + dx, q.y + dy})) ++free_neighbours;
-      }
-    }
-    return free_neighbours >= kMinFreeNeighboursOfGround;
-  };
+  const GridLayer<std::uint8_t> ground = groundLayer(geometric, min_ground_cells);
   GridLayer<std::uint8_t> out(geometric.origin(), geometric.width(), geometric.height(), 0);
   for (std::size_t i = 0; i < geometric.size(); ++i) {
     if (geometric.data()[i] != kGeomObstacle) continue;
@@ -85,7 +77,7 @@ GridLayer<std::uint8_t> depressionLayer(const GridLayer<float>& elevation,
         const float z = elevation.valueOr(q, kNaN);
         if (!std::isfinite(z)) continue;
         if (std::abs(dx) <= 1 && std::abs(dy) <= 1) body = std::max(body, z);
-        if (z < ground_m && ground(q)) ground_m = z;
+        if (z < ground_m && ground.valueOr(q, 0) != 0) ground_m = z;
       }
     }
     // No ground nearby (inside a thick wall, say): no reference, so not a depression.

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "haptic_exploration/map/elevation_map.hpp"
 
@@ -109,6 +110,40 @@ std::size_t updateGeometricTraversability(const ElevationMap& map, CellIndex cha
       map.elevationLayer({min.x - 1, min.y - 1}, {max.x + 1, max.y + 1});
   computeBox(elevation, min, max, params, layer);
   return static_cast<std::size_t>(max.x - min.x + 1) * static_cast<std::size_t>(max.y - min.y + 1);
+}
+
+GridLayer<std::uint8_t> groundLayer(const GridLayer<std::int8_t>& geometric, int min_cells) {
+  if (min_cells < 1) {
+    throw std::invalid_argument("groundLayer: min_cells = " + std::to_string(min_cells) +
+                                " must be >= 1");
+  }
+  const int w = geometric.width();
+  const int h = geometric.height();
+  GridLayer<std::uint8_t> ground(geometric.origin(), w, h, 0);
+  std::vector<std::uint8_t> seen(geometric.size(), 0);
+  std::vector<int> region;  // the cells of one region, also the flood fill's stack
+  for (std::size_t start = 0; start < geometric.size(); ++start) {
+    if (seen[start] != 0 || geometric.data()[start] != kGeomTraversable) continue;
+    region.assign(1, static_cast<int>(start));
+    seen[start] = 1;
+    for (std::size_t next = 0; next < region.size(); ++next) {
+      const int x = region[next] % w;
+      const int y = region[next] / w;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int qx = x + dx, qy = y + dy;
+          if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+          const int q = qy * w + qx;
+          if (seen[q] != 0 || geometric.data()[q] != kGeomTraversable) continue;
+          seen[q] = 1;
+          region.push_back(q);
+        }
+      }
+    }
+    if (static_cast<int>(region.size()) < min_cells) continue;
+    for (const int q : region) ground.data()[q] = 1;
+  }
+  return ground;
 }
 
 }  // namespace haptic_exploration

@@ -36,6 +36,34 @@ TerrainModel scene(Rgb8 wall, double push_N, TerrainModelParams p = quietTerrain
   return model;
 }
 
+// A 0.5 m block, 0.4 m square, on the floor: the 6 x 6 cells inside its rim are free by eq. (5)
+// and informative (the camera would see far from up there), but they are no ground, so no goal.
+TEST(StrategyView, NoGoalOnTheFlatTopOfAnObstacle) {
+  ColoredPointCloud cloud = floorAndWall(kWood);
+  for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
+    const float x = cloud.points(0, i), y = cloud.points(1, i);
+    if (x > 0.8f && x < 1.2f && y > -0.2f && y < 0.2f) cloud.points(2, i) = 0.5f;
+  }
+  TerrainModel model(quietTerrain());
+  model.addCloud(Eigen::Isometry3d::Identity(), cloud, 0.0);
+  model.refresh();
+  const TerrainLayers& l = model.layers();
+  const CellIndex top = model.map().toIndex({1.025, 0.025});
+  const CellIndex floor = model.map().toIndex({0.325, 0.025});
+  ASSERT_EQ(l.geometric[top], kGeomTraversable);
+  ASSERT_EQ(l.ground[top], 0);
+  ASSERT_EQ(l.ground[floor], 1);
+  ASSERT_GT(l.information_gain[top], 0.f);
+  ASSERT_GT(l.information_gain[floor], 0.f);
+  const StrategyInputs in = strategyInputsFor(model, {0.3, 0.0}, 0.0, StrategyViewOptions{});
+  for (double x = 0.875; x < 1.15; x += 0.05) {
+    for (double y = -0.125; y < 0.15; y += 0.05) {
+      EXPECT_EQ(in.information_gain[model.map().toIndex({x, y})], 0.f) << x << ", " << y;
+    }
+  }
+  EXPECT_EQ(in.information_gain[floor], l.information_gain[floor]);
+}
+
 TEST(StrategyView, CellsTooCloseToAnObstacleArePlannableOnlyNearTheRobot) {
   const TerrainModel model = scene(kWood, 0.0);
   const TerrainLayers& l = model.layers();

@@ -22,9 +22,12 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 //   - a hole at (2, 3), z = -0.25 m (deeper than t_trav = 0.12 m).
 // p_geom by eq. (5-6) with t_trav = 0.12 m: the wall column and the floor columns x = 7 and
 // x = 9 next to it are obstacles (a 0.5 m step), and so are the hole and its eight neighbours
-// (a 0.25 m step). The depression test (rise of the 3x3 body above the lowest free cell of the
+// (a 0.25 m step). The depression test (rise of the 3x3 body above the lowest ground cell of the
 // 5x5 neighbourhood < t_trav / 2 = 0.06 m) then marks the hole and its rim (body at 0 m, ground
 // at 0 m) but not the wall (0.5 m) nor its feet at x = 7 and x = 9 (their body is the wall).
+// The scene's floor regions are 40 cells (left of the wall, around the hole) and 14 (right).
+constexpr int kSceneMinGroundCells = 14;
+
 struct Scene {
   GridLayer<float> elevation{CellIndex{0, 0}, 12, 7, 0.0f};
   GridLayer<Rgb8> color{CellIndex{0, 0}, 12, 7, kFloor};
@@ -42,7 +45,7 @@ struct Scene {
   }
   void refresh() {
     geometric = geometricTraversability(elevation);
-    depression = depressionLayer(elevation, geometric, 0.12);
+    depression = depressionLayer(elevation, geometric, 0.12, kSceneMinGroundCells);
   }
   TrainingMapView view() const { return {elevation, color, geometric, depression}; }
 };
@@ -80,7 +83,7 @@ TEST(DepressionLayer, TheRiseIsComparedStrictlyWithHalfTtrav) {
   geometric[CellIndex{5, 3}] = kGeomObstacle;
   elevation[CellIndex{1, 3}] = 0.125f;   // body of (2, 3)
   elevation[CellIndex{6, 3}] = 0.0625f;  // body of (5, 3)
-  const GridLayer<std::uint8_t> d = depressionLayer(elevation, geometric, 0.25);
+  const GridLayer<std::uint8_t> d = depressionLayer(elevation, geometric, 0.25, 16);
   EXPECT_EQ(d[(CellIndex{2, 3})], 0);
   EXPECT_EQ(d[(CellIndex{5, 3})], 1);
 }
@@ -94,27 +97,27 @@ TEST(DepressionLayer, AnObstacleWithoutFreeGroundNearbyIsNotADepression) {
   EXPECT_EQ(d[(CellIndex{2, 2})], 0);
 }
 
-// A 4-cell band 0.5 m tall with an uneven top (0.35 / 0.5 m in a checkerboard, steeper than
-// t_trav) and one flat spot at (5, 3): that spot is geometrically free, but alone on the top,
-// with no free neighbour, it is no ground. Beside it the band's cells, whose bodies rise no
-// higher than the spot, keep the floor as their only reference: none of them is a depression.
-// (Taking the spot as ground made (4, 3) a "hole" whose rise above it is 0 m.)
-TEST(DepressionLayer, AFreeCellAloneOnAnObstaclesTopIsNoGround) {
-  GridLayer<float> elevation(CellIndex{0, 0}, 11, 7, 0.0f);
+// A 0.5 m block, x in [9, 16], with a 0.2 m dent in its flat top at (12, 3). The dent and its
+// rim are p_geom = 0, their bodies no higher than the top around them, but the top (33 free
+// cells) is no ground at min_ground_cells = 48, and the floor (56 cells each side) is out of
+// their 5x5 reach: no reference, so they stay part of the block, not a hole. With the top
+// taken as ground (min_ground_cells = 1) they would be depressions.
+TEST(DepressionLayer, AnObstaclesFlatTopIsNoGround) {
+  GridLayer<float> elevation(CellIndex{0, 0}, 26, 7, 0.0f);
   for (int y = 0; y < 7; ++y) {
-    for (int x = 3; x <= 6; ++x) elevation[CellIndex{x, y}] = (x + y) % 2 == 1 ? 0.35f : 0.5f;
+    for (int x = 9; x <= 16; ++x) elevation[CellIndex{x, y}] = 0.5f;
   }
-  for (int dy = -1; dy <= 1; ++dy) {
-    for (int dx = -1; dx <= 1; ++dx) elevation[CellIndex{5 + dx, 3 + dy}] = 0.5f;
-  }
+  elevation[CellIndex{12, 3}] = 0.3f;
   const GridLayer<std::int8_t> geometric = geometricTraversability(elevation);
-  ASSERT_EQ(geometric[(CellIndex{5, 3})], kGeomTraversable);
-  ASSERT_EQ(geometric[(CellIndex{4, 3})], kGeomObstacle);
-  ASSERT_EQ(geometric[(CellIndex{2, 3})], kGeomObstacle);  // the floor beside the band
-  const GridLayer<std::uint8_t> d = depressionLayer(elevation, geometric, 0.12);
-  for (int y = 0; y < 7; ++y) {
-    for (int x = 2; x <= 7; ++x) EXPECT_EQ(d[(CellIndex{x, y})], 0) << x << ", " << y;
-  }
+  ASSERT_EQ(geometric[(CellIndex{11, 1})], kGeomTraversable);  // the top
+  ASSERT_EQ(geometric[(CellIndex{12, 3})], kGeomObstacle);     // the dent
+  ASSERT_EQ(geometric[(CellIndex{11, 3})], kGeomObstacle);     // its rim
+  const GridLayer<std::uint8_t> d = depressionLayer(elevation, geometric, 0.12, 48);
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_EQ(d.data()[i], 0) << "cell " << i;
+  const GridLayer<std::uint8_t> top_as_ground = depressionLayer(elevation, geometric, 0.12, 1);
+  EXPECT_EQ(top_as_ground[(CellIndex{12, 3})], 1);
+  EXPECT_EQ(top_as_ground[(CellIndex{11, 3})], 1);
+  EXPECT_EQ(top_as_ground[(CellIndex{9, 3})], 0);  // the block's side: body 0.5 m above the floor
 }
 
 TEST(DepressionLayer, BadInputNamesTheArgument) {
@@ -124,6 +127,12 @@ TEST(DepressionLayer, BadInputNamesTheArgument) {
     FAIL() << "t_trav = 0 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_step_height_m"), std::string::npos) << e.what();
+  }
+  try {
+    depressionLayer(s.elevation, s.geometric, 0.12, 0);
+    FAIL() << "min_ground_cells = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_ground_cells"), std::string::npos) << e.what();
   }
   const GridLayer<std::int8_t> other(CellIndex{1, 0}, 12, 7, kGeomTraversable);
   try {

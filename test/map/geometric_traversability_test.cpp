@@ -171,3 +171,39 @@ TEST(GeometricTraversability, FusedStepsOf10And14cmAreClimbableAndBlockingRespec
 
 }  // namespace
 }  // namespace haptic_exploration
+
+namespace haptic_exploration {
+namespace {
+
+// Three free regions in a 10 x 4 window, by hand: x 0..2 (12 cells); a lone cell at (5, 0); x 7..9
+// less (7, 3) (11 cells) with (6, 3), which touches (7, 2) diagonally (12 cells). Obstacles and
+// unknown cells separate them.
+TEST(GroundLayer, FreeRegionsOfAtLeastMinCellsAreGround) {
+  GridLayer<std::int8_t> geometric({0, 0}, 10, 4, kGeomObstacle);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x <= 2; ++x) geometric[CellIndex{x, y}] = kGeomTraversable;
+    for (int x = 7; x <= 9; ++x) geometric[CellIndex{x, y}] = kGeomTraversable;
+    geometric[CellIndex{4, y}] = kGeomUnknown;
+  }
+  geometric[CellIndex{7, 3}] = kGeomObstacle;
+  geometric[CellIndex{6, 3}] = kGeomTraversable;
+  geometric[CellIndex{5, 0}] = kGeomTraversable;
+  const GridLayer<std::uint8_t> g12 = groundLayer(geometric, 12);
+  EXPECT_EQ(g12[(CellIndex{0, 0})], 1);
+  EXPECT_EQ(g12[(CellIndex{9, 3})], 1);
+  EXPECT_EQ(g12[(CellIndex{6, 3})], 1);  // joined diagonally
+  EXPECT_EQ(g12[(CellIndex{5, 0})], 0);  // alone
+  EXPECT_EQ(g12[(CellIndex{7, 3})], 0);  // not free
+  EXPECT_EQ(g12[(CellIndex{4, 1})], 0);  // unknown
+  const GridLayer<std::uint8_t> g13 = groundLayer(geometric, 13);
+  EXPECT_EQ(g13[(CellIndex{0, 0})], 0);  // 12 cells
+  EXPECT_EQ(g13[(CellIndex{8, 0})], 0);  // 11 + (6, 3)
+  const GridLayer<std::uint8_t> g11 = groundLayer(geometric, 11);
+  EXPECT_EQ(g11[(CellIndex{6, 3})], 1);
+  EXPECT_EQ(groundLayer(geometric, 1)[(CellIndex{5, 0})], 1);
+  EXPECT_THROW(groundLayer(geometric, 0), std::invalid_argument);
+  EXPECT_EQ(kMinGroundCells, 64);  // the 0.4 m robot's footprint in 5 cm cells
+}
+
+}  // namespace
+}  // namespace haptic_exploration

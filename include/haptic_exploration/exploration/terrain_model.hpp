@@ -86,6 +86,9 @@ struct TerrainLayers {
   /// can be pushed, so it stays untraversable and is neither learned nor predicted nor probed
   /// (depressionLayer).
   GridLayer<std::uint8_t> depression;
+  /// 1 = ground: a free cell of a free region at least the robot's footprint (groundLayer); a
+  /// free cell on an obstacle's flat top is 0. Exploration goals lie on ground.
+  GridLayer<std::uint8_t> ground;
   GridLayer<std::uint8_t> traversable;   ///< p_hat of eq. (4): 1 passable, 0 not
   GridLayer<float> haptic_force;         ///< fused force F_k [N] of haptic cells, NaN elsewhere
   GridLayer<float> predicted_force;      ///< mu_F [N] of apparent obstacles, NaN elsewhere

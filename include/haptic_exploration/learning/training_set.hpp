@@ -34,6 +34,7 @@
 #include "haptic_exploration/common/rgb8.hpp"
 #include "haptic_exploration/learning/appearance_descriptor.hpp"
 #include "haptic_exploration/learning/force_predictor.hpp"
+#include "haptic_exploration/map/geometric_traversability.hpp"
 
 namespace haptic_exploration {
 
@@ -62,19 +63,18 @@ struct HapticSample {
 /// The depression layer: 1 for a p_geom = 0 cell whose body (the tallest observed cell of its
 /// 3x3 neighbourhood) rises less than t_trav / 2 above the lowest ground cell of its 5x5
 /// neighbourhood, as at a hole or a drop-off: nothing there can be pushed, so it is neither
-/// learned nor predicted. A ground cell is geometrically free with at least
-/// kMinFreeNeighboursOfGround of its 8 neighbours free: the floor beside a step is, while a free
-/// cell alone on an obstacle's uneven top (a curtain's hem seen from above, say) is not, so the
-/// cells around it are not taken for a hole. A p_geom = 0 cell with no ground cell in its 5x5
-/// neighbourhood (inside a thick wall) has no reference and is not a depression. Cells outside
-/// the window count as unobserved. `max_step_height_m` is the t_trav that `geometric` was
-/// computed with.
-/// @throw std::invalid_argument naming `geometric` if the two layers' windows differ, or
-///        `max_step_height_m` if it is not finite and > 0.
-constexpr int kMinFreeNeighboursOfGround = 4;
+/// learned nor predicted. Ground is groundLayer(geometric, min_ground_cells): the floor the robot
+/// walks on, not the flat top of an obstacle (a curtain's hem seen from above, a box), which
+/// compared with itself would make the cells around it a hole. A p_geom = 0 cell with no ground
+/// cell in its 5x5 neighbourhood (inside a thick wall, on an obstacle's top) has no reference and
+/// is not a depression. Cells outside the window count as unobserved. `max_step_height_m` is the
+/// t_trav that `geometric` was computed with.
+/// @throw std::invalid_argument naming `geometric` if the two layers' windows differ,
+///        `max_step_height_m` if it is not finite and > 0, or `min_ground_cells` if it is < 1.
 GridLayer<std::uint8_t> depressionLayer(const GridLayer<float>& elevation,
                                         const GridLayer<std::int8_t>& geometric,
-                                        double max_step_height_m);
+                                        double max_step_height_m,
+                                        int min_ground_cells = kMinGroundCells);
 
 struct TrainingSetParams {
   DescriptorKind descriptor = DescriptorKind::kAb;  ///< = the predictor's descriptor

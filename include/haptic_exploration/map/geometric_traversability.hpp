@@ -69,4 +69,15 @@ std::size_t updateGeometricTraversability(const ElevationMap& map, CellIndex cha
                                           CellIndex changed_max, GridLayer<std::int8_t>& layer,
                                           const GeometricTraversabilityParams& params = {});
 
+/// Free regions smaller than this are no ground (groundLayer): 64 cells of 5 cm are 0.16 m^2,
+/// the 0.4 m robot's footprint.
+constexpr int kMinGroundCells = 64;
+
+/// Ground: 1 for the geometrically free cells of 8-connected free regions of at least
+/// `min_cells` cells, the floor the robot walks on; 0 elsewhere, including the flat top of an
+/// obstacle (a box, a curtain's hem seen from above), which is free by eq. (5) but no place to
+/// stand. Cells outside the window are not free. @throw std::invalid_argument if min_cells < 1.
+GridLayer<std::uint8_t> groundLayer(const GridLayer<std::int8_t>& geometric,
+                                    int min_cells = kMinGroundCells);
+
 }  // namespace haptic_exploration
