@@ -66,8 +66,8 @@ explorer:
       sensor_range_m: 2.0  # Table 3: delta_sensor
       resolution_m: 0.05
     max_training_force_N: 6.34
-    # a stall beside cells known rigid (by touch, or surely predicted) is fused into them only
-    attribute_stalls_to_known_rigid: true
+    # a stall is not fused into the edge's cells whose appearance is surely passable
+    spare_known_passable_from_stalls: true
     window_margin_m: 2.2
   strategy:
     cluster_radius_m: 1.0  # Table 3: d_cl

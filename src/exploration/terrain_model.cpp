@@ -85,12 +85,14 @@ IntegrationStats TerrainModel::addCloud(const Eigen::Isometry3d& T_map_sensor,
 
 std::size_t TerrainModel::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N,
                                          double stamp_s) {
-  if (params_.attribute_stalls_to_known_rigid && force_N > haptics_.params().traversable_force_N) {
+  if (params_.spare_known_passable_from_stalls && force_N > haptics_.params().traversable_force_N &&
+      predictor_.learned()) {
+    const std::vector<CellIndex> edge = haptics_.bumperCells(T_map_bumper);
     stall_cells_.clear();
-    for (const CellIndex c : haptics_.bumperCells(T_map_bumper)) {
-      if (knownRigid(c)) stall_cells_.push_back(c);
+    for (const CellIndex c : edge) {
+      if (!knownPassable(c)) stall_cells_.push_back(c);
     }
-    if (!stall_cells_.empty()) {
+    if (!stall_cells_.empty() && stall_cells_.size() < edge.size()) {
       // addCellReading checks the force and the stamp before it fuses anything.
       for (const CellIndex c : stall_cells_) haptics_.addCellReading(c, force_N, stamp_s);
       haptics_changed_ = true;
@@ -102,14 +104,9 @@ std::size_t TerrainModel::addBumperForce(const Eigen::Isometry3d& T_map_bumper, 
   return cells;
 }
 
-bool TerrainModel::knownRigid(CellIndex cell) const {
-  if (const HapticCell* h = haptics_.find(cell);
-      h != nullptr && h->force_N > haptics_.params().traversable_force_N) {
-    return true;
-  }
-  if (!params_.learning_enabled || !predictor_.learned()) return false;
+bool TerrainModel::knownPassable(CellIndex cell) const {
   const std::optional<ForcePrediction> p = predictor_.appearancePrediction(cell);
-  return p && !p->traversable && p->entropy_nat <= predictor_.params().entropy_threshold_nat;
+  return p && p->traversable && p->entropy_nat <= predictor_.params().entropy_threshold_nat;
 }
 
 TrainingMapView TerrainModel::trainingView() const {

@@ -136,50 +136,10 @@ TEST(TerrainModel, RigidForcesAreLearnedAtTheLastMeasuredCalibrationForce) {
   EXPECT_NEAR(model.layers().haptic_force[model.map().toIndex({1.52, 0.0})], 5000.0, 1e-3);
 }
 
-// The bumper's front edge (0.30 m along y) at x = 1.52: a stall measured where the edge overlaps
-// cells whose haptic truth is already rigid is theirs; the rest of the edge learns nothing.
-TEST(TerrainModel, AStallOnCellsKnownRigidByTouchIsFusedIntoThoseCellsOnly) {
-  TerrainModel model(noCarving());
-  model.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
-  model.refresh();
-  const HapticMap& haptics = model.haptics();
-  // Nothing is known yet: the first stall goes to the whole edge, y in [-0.14, 0.16].
-  EXPECT_EQ(model.addBumperForce(bumperAt(1.52, 0.01), 10.0, 0.0), 7u);
-  const CellIndex shared = model.map().toIndex({1.52, 0.12});  // under both edges
-  const CellIndex fresh = model.map().toIndex({1.52, 0.30});   // under the second edge only
-  ASSERT_NE(haptics.find(shared), nullptr);
-  ASSERT_EQ(haptics.find(fresh), nullptr);
-  // The edge at y in [0.06, 0.36] stalls again: only its three known-rigid cells take it.
-  EXPECT_EQ(model.addBumperForce(bumperAt(1.52, 0.21), 10.0, 0.1), 3u);
-  EXPECT_EQ(haptics.find(shared)->measurements, 2u);
-  EXPECT_EQ(haptics.find(fresh), nullptr);
-  // A reading below F_trav says every cell of the edge can be passed with it: all of them.
-  EXPECT_EQ(model.addBumperForce(bumperAt(1.52, 0.21), 1.0, 0.2), 7u);
-  ASSERT_NE(haptics.find(fresh), nullptr);
-  EXPECT_NEAR(haptics.find(fresh)->force_N, 1.0, 1e-12);
-  // Bad readings still throw before anything is fused.
-  const std::size_t cells = haptics.size();
-  EXPECT_THROW(model.addBumperForce(bumperAt(1.52, 0.21), 10.0, std::nan("")),
-               std::invalid_argument);
-  EXPECT_THROW(model.addBumperForce(bumperAt(1.52, 0.21), 2e4, 0.3), std::invalid_argument);
-  EXPECT_EQ(haptics.size(), cells);
-  EXPECT_EQ(haptics.find(shared)->measurements, 3u);
-
-  // attribute_stalls_to_known_rigid = false: eq. (9) over the whole edge, as the haptic module.
-  TerrainModelParams p = noCarving();
-  p.attribute_stalls_to_known_rigid = false;
-  TerrainModel plain(p);
-  plain.addCloud(sensorAbove(), floorAndWall(kWood), 0.0);
-  plain.refresh();
-  plain.addBumperForce(bumperAt(1.52, 0.01), 10.0, 0.0);
-  EXPECT_EQ(plain.addBumperForce(bumperAt(1.52, 0.21), 10.0, 0.1), 7u);
-  EXPECT_NE(plain.haptics().find(fresh), nullptr);
-}
-
-// A wood wall the robot has learned to be rigid (y < 0.3) next to an untouched purple one: an
-// edge pressed across both stalls on the wood, so the purple cells get no rigid reading. This
-// is the door post beside a curtain.
-TEST(TerrainModel, AStallBesideAnAppearanceSurelyPredictedRigidLeavesTheOtherCellsUntouched) {
+// A wood wall (y < 0.3) beside a purple one the robot has learned to be passable (1 N pushes at
+// y = 0.61). A plate pressed across both stalls on the wood: the purple cells, surely passable
+// by their appearance, are spared the stall. This is the door post beside a curtain.
+TEST(TerrainModel, AStallIsNotFusedIntoCellsWhoseAppearanceIsSurelyPassable) {
   ColoredPointCloud cloud = floorAndWall(kWood);
   for (Eigen::Index i = 0; i < cloud.points.cols(); ++i) {
     if (cloud.points(2, i) > 0.25f && cloud.points(1, i) > 0.3f) cloud.colors[i] = kPurple;
@@ -187,30 +147,57 @@ TEST(TerrainModel, AStallBesideAnAppearanceSurelyPredictedRigidLeavesTheOtherCel
   TerrainModel model(noCarving());
   model.addCloud(sensorAbove(), cloud, 0.0);
   model.refresh();
-  for (int i = 0; i < 30; ++i) model.addBumperForce(bumperAt(1.52, -0.59), 6.0, 0.01 * i);
+  // Before anything is learned a stall goes to the whole edge (the first touch of a material).
+  EXPECT_EQ(model.addBumperForce(bumperAt(1.52, -0.59), 8.0, 0.0), 7u);
+  for (int i = 0; i < 30; ++i) model.addBumperForce(bumperAt(1.52, 0.61), 1.0, 0.1 + 0.01 * i);
   model.refresh();
   // A^AB is the colour of the tallest cell of the 3 x 3 neighbourhood, the first in row order on
   // this flat top: the first purple row, y in [0.30, 0.35), looks like the wood below it.
   const CellIndex wood = model.map().toIndex({1.52, 0.325});
-  const CellIndex purple = model.map().toIndex({1.52, 0.425});
+  const CellIndex purple = model.map().toIndex({1.52, 0.375});
   const std::optional<ForcePrediction> wood_p = model.predictor().appearancePrediction(wood);
   const std::optional<ForcePrediction> purple_p = model.predictor().appearancePrediction(purple);
   ASSERT_TRUE(wood_p && purple_p);
-  ASSERT_FALSE(wood_p->traversable);
-  ASSERT_LT(wood_p->entropy_nat, 0.26);    // surely rigid
-  ASSERT_GT(purple_p->entropy_nat, 0.26);  // unknown
-  ASSERT_EQ(model.haptics().find(wood), nullptr);
+  ASSERT_TRUE(purple_p->traversable);
+  ASSERT_LT(purple_p->entropy_nat, 0.26);  // surely passable
+  ASSERT_FALSE(wood_p->traversable && wood_p->entropy_nat < 0.26);
+  const HapticMap& haptics = model.haptics();
+  ASSERT_EQ(haptics.find(wood), nullptr);
+  ASSERT_EQ(haptics.find(purple), nullptr);
 
-  // The edge y in [0.21, 0.51]: three cells that look like wood, four purple ones.
+  // The edge y in [0.21, 0.51]: three cells that look like wood take the stall, the four purple
+  // ones (surely passable) do not.
   EXPECT_EQ(model.addBumperForce(bumperAt(1.52, 0.36), 8.0, 1.0), 3u);
-  ASSERT_NE(model.haptics().find(wood), nullptr);
-  EXPECT_EQ(model.haptics().find(purple), nullptr);
-  for (double y = 0.375; y < 0.5; y += 0.05) {
-    EXPECT_EQ(model.haptics().find(model.map().toIndex({1.52, y})), nullptr) << "y = " << y;
-  }
-  // With nothing known rigid on the edge (all purple), the stall is the purple's.
-  EXPECT_EQ(model.addBumperForce(bumperAt(1.52, 0.71), 8.0, 1.1), 7u);
-  EXPECT_NE(model.haptics().find(model.map().toIndex({1.52, 0.7})), nullptr);
+  ASSERT_NE(haptics.find(wood), nullptr);
+  EXPECT_EQ(haptics.find(wood)->measurements, 1u);
+  EXPECT_EQ(haptics.find(purple), nullptr);
+  EXPECT_EQ(haptics.find(model.map().toIndex({1.52, 0.425})), nullptr);
+  const CellIndex pushed = model.map().toIndex({1.52, 0.475});  // under the 1 N pushes too
+  ASSERT_NE(haptics.find(pushed), nullptr);
+  EXPECT_EQ(haptics.find(pushed)->measurements, 30u);
+  // A reading at or below F_trav says the whole edge can be passed with it: all seven cells.
+  EXPECT_EQ(model.addBumperForce(bumperAt(1.52, 0.36), 1.5, 1.1), 7u);
+  EXPECT_EQ(haptics.find(pushed)->measurements, 31u);
+  // An edge that looks passable all along yet stalls: every cell learns it.
+  EXPECT_EQ(model.addBumperForce(bumperAt(1.52, 0.71), 8.0, 1.2), 7u);
+  // Bad readings still throw before anything is fused.
+  const std::size_t cells = haptics.size();
+  EXPECT_THROW(model.addBumperForce(bumperAt(1.52, 0.36), 8.0, std::nan("")),
+               std::invalid_argument);
+  EXPECT_THROW(model.addBumperForce(bumperAt(1.52, 0.36), 2e4, 1.3), std::invalid_argument);
+  EXPECT_EQ(haptics.size(), cells);
+  EXPECT_EQ(haptics.find(wood)->measurements, 2u);
+
+  // spare_known_passable_from_stalls = false: eq. (9) over the whole edge, as the haptic module.
+  TerrainModelParams p = noCarving();
+  p.spare_known_passable_from_stalls = false;
+  TerrainModel plain(p);
+  plain.addCloud(sensorAbove(), cloud, 0.0);
+  plain.refresh();
+  for (int i = 0; i < 30; ++i) plain.addBumperForce(bumperAt(1.52, 0.61), 1.0, 0.01 * i);
+  plain.refresh();
+  EXPECT_EQ(plain.addBumperForce(bumperAt(1.52, 0.36), 8.0, 1.0), 7u);
+  EXPECT_NE(plain.haptics().find(purple), nullptr);
 }
 
 TEST(TerrainModel, BaselineNeverLearnsAndKeepsObstaclesUntraversable) {

@@ -41,14 +41,14 @@ struct TerrainModelParams {
   /// TrainingSet (see kDefaultMaxTrainingForceN for why 6.34 N). The haptic map (eq. 2) keeps
   /// the real fused force.
   double max_training_force_N = kDefaultMaxTrainingForceN;
-  /// A bumper reading above F_trav whose front edge lies on cells already known to be rigid
-  /// (fused haptic force above F_trav, or an appearance the predictor surely predicts
-  /// untraversable: mu_F > F_trav with I_predict <= I_thr) is fused into those cells only: the
-  /// stall is theirs. One force sensor cannot tell which part of its edge pushes back, and a
-  /// bumper pressed against a door post beside a curtain would otherwise teach the curtain's
-  /// appearance as rigid. false: every cell under the front edge gets every reading (eq. 9
-  /// over the edge, as the haptic module alone does).
-  bool attribute_stalls_to_known_rigid = true;
+  /// A bumper reading above F_trav is not fused into the front-edge cells whose appearance the
+  /// predictor surely knows to be passable (mu_F <= F_trav with I_predict <= I_thr), unless the
+  /// whole edge is: the stall comes from the rest of the edge. One force sensor cannot tell
+  /// which part of its 0.30 m edge pushes back, and a plate pressed against a door post beside a
+  /// curtain would otherwise teach the curtain's appearance as rigid. The readings at or below
+  /// F_trav still go to every cell, and so does every reading before anything is learned.
+  /// false: eq. (9) over the whole edge for every reading, as the haptic module alone does.
+  bool spare_known_passable_from_stalls = true;
   /// Unknown cells kept around the observed bounding box in the dense layers [m]. eq. (8) counts
   /// unknown cells within delta_sensor as targets, so this must be >= sensor_range_m to see the
   /// information behind the map border.
@@ -69,7 +69,7 @@ void visitFields(V& v, TerrainModelParams& p) {
   visitNamespace(v, "information_gain", p.information_gain);
   v("learning_enabled", p.learning_enabled);
   v("max_training_force_N", p.max_training_force_N);
-  v("attribute_stalls_to_known_rigid", p.attribute_stalls_to_known_rigid);
+  v("spare_known_passable_from_stalls", p.spare_known_passable_from_stalls);
   v("window_margin_m", p.window_margin_m);
 }
 
@@ -124,7 +124,7 @@ class TerrainModel {
                             const ColoredPointCloud& cloud_sensor, double stamp_s);
 
   /// Fuses one calibrated bumper force into the cells under the bumper's front edge (eq. 9), a
-  /// stall into the edge's known-rigid cells only (attribute_stalls_to_known_rigid).
+  /// stall not into the edge's cells known passable (spare_known_passable_from_stalls).
   /// Returns the number of cells updated. @throw std::invalid_argument on NaN pose or force.
   std::size_t addBumperForce(const Eigen::Isometry3d& T_map_bumper, double force_N, double stamp_s);
 
@@ -206,8 +206,8 @@ class TerrainModel {
   TrainingMapView trainingView() const;
   void updatePredictor();
   void fuseLayers(const Eigen::Vector2d& cleared_center, double cleared_radius_m);
-  // Fused haptic force above F_trav, or an appearance surely predicted untraversable.
-  bool knownRigid(CellIndex cell) const;
+  // An appearance the predictor surely predicts passable.
+  bool knownPassable(CellIndex cell) const;
 
   TerrainModelParams params_;
   ElevationMap map_;
@@ -218,7 +218,7 @@ class TerrainModel {
   mutable InformationGainField information_gain_;
   TrainingSet training_;  // eq. (11): which haptic cells train, with which descriptor and target
   mutable TerrainLayers layers_;
-  std::vector<CellIndex> stall_cells_;  // addBumperForce's known-rigid edge cells (reused)
+  std::vector<CellIndex> stall_cells_;  // addBumperForce's edge cells that take a stall (reused)
   mutable bool gain_pending_ = false;   // layers_.information_gain is empty, to be computed
   bool map_changed_ = true;
   bool haptics_changed_ = true;
