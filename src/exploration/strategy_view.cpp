@@ -46,8 +46,8 @@ StrategyInputs strategyInputsFor(const TerrainModel& terrain, const Eigen::Vecto
   // curtain the robot pushes on, overshoots and comes back, and the goal is never reached.
   for (std::size_t i = 0; i < in.information_gain.size() && i < layers.geometric.size(); ++i) {
     const std::int8_t g = layers.geometric.data()[i];
-    if (g == kGeomObstacle || (g == kGeomTraversable && i < layers.ground.size() &&
-                               layers.ground.data()[i] == 0)) {
+    if (g == kGeomObstacle ||
+        (g == kGeomTraversable && i < layers.ground.size() && layers.ground.data()[i] == 0)) {
       in.information_gain.data()[i] = 0.f;
     }
   }
