@@ -233,6 +233,25 @@ void onLog(const rosgraph_msgs::Log::ConstPtr& m) {
   }
 }
 
+// The warning comes once, with the first cloud: /rosout must be connected to the cloud mapper
+// before a test publishes one, or it is lost. True once the master lists /cloud_mapper among the
+// publishers of /rosout and `sub` has a link to each of them (this node's own included).
+bool logConnectedToCloudMapper(const ros::Subscriber& sub) {
+  XmlRpc::XmlRpcValue request, response, payload;
+  request[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", request, response, payload, false)) return false;
+  XmlRpc::XmlRpcValue& publishers = payload[0];
+  for (int i = 0; i < publishers.size(); ++i) {
+    if (std::string(publishers[i][0]) != "/rosout") continue;
+    XmlRpc::XmlRpcValue& nodes = publishers[i][1];
+    bool listed = false;
+    for (int k = 0; k < nodes.size(); ++k)
+      listed = listed || std::string(nodes[k]) == "/cloud_mapper";
+    return listed && sub.getNumPublishers() >= static_cast<std::uint32_t>(nodes.size());
+  }
+  return false;
+}
+
 TEST_F(RealsenseInputs, TheStackPublishesTheMountsOfTheRobotDescription) {
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
@@ -339,5 +358,11 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "realsense_probe");
   ros::NodeHandle nh;
   const ros::Subscriber log_sub = nh.subscribe("/rosout", 500, &haptic_exploration::onLog);
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(20.0);
+  while (!haptic_exploration::logConnectedToCloudMapper(log_sub) &&
+         ros::WallTime::now() < give_up) {
+    ros::spinOnce();
+    ros::WallDuration(0.05).sleep();
+  }
   return RUN_ALL_TESTS();
 }
