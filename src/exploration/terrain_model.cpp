@@ -123,9 +123,9 @@ void TerrainModel::refresh(const Eigen::Vector2d& cleared_center, double cleared
       layers_.elevation = map_.elevationLayer(min, max);
       layers_.color = map_.colorLayer(min, max);
       layers_.geometric = geometricTraversability(map_, min, max, params_.geometry);
-      layers_.depression =
-          depressionLayer(layers_.elevation, layers_.geometric, params_.geometry.max_step_height_m);
       layers_.ground = groundLayer(layers_.geometric);
+      layers_.depression = depressionLayer(layers_.elevation, layers_.geometric, layers_.ground,
+                                           params_.geometry.max_step_height_m);
     } else {
       layers_ = TerrainLayers{};
       layers_.resolution_m = map_.resolution();

@@ -55,16 +55,25 @@ GridLayer<std::uint8_t> depressionLayer(const GridLayer<float>& elevation,
                                         const GridLayer<std::int8_t>& geometric,
                                         double max_step_height_m, int min_ground_cells) {
   requireSameWindow(elevation, geometric, "depressionLayer: geometric");
-  if (!(max_step_height_m > 0.0) || !std::isfinite(max_step_height_m)) {
-    throw std::invalid_argument("depressionLayer: max_step_height_m = " +
-                                std::to_string(max_step_height_m) + " must be finite and > 0");
-  }
   if (min_ground_cells < 1) {
     throw std::invalid_argument("depressionLayer: min_ground_cells = " +
                                 std::to_string(min_ground_cells) + " must be >= 1");
   }
+  return depressionLayer(elevation, geometric, groundLayer(geometric, min_ground_cells),
+                         max_step_height_m);
+}
+
+GridLayer<std::uint8_t> depressionLayer(const GridLayer<float>& elevation,
+                                        const GridLayer<std::int8_t>& geometric,
+                                        const GridLayer<std::uint8_t>& ground,
+                                        double max_step_height_m) {
+  requireSameWindow(elevation, geometric, "depressionLayer: geometric");
+  requireSameWindow(elevation, ground, "depressionLayer: ground");
+  if (!(max_step_height_m > 0.0) || !std::isfinite(max_step_height_m)) {
+    throw std::invalid_argument("depressionLayer: max_step_height_m = " +
+                                std::to_string(max_step_height_m) + " must be finite and > 0");
+  }
   const double min_rise_m = 0.5 * max_step_height_m;
-  const GridLayer<std::uint8_t> ground = groundLayer(geometric, min_ground_cells);
   GridLayer<std::uint8_t> out(geometric.origin(), geometric.width(), geometric.height(), 0);
   for (std::size_t i = 0; i < geometric.size(); ++i) {
     if (geometric.data()[i] != kGeomObstacle) continue;

@@ -81,9 +81,8 @@ struct TerrainLayers {
   GridLayer<std::int8_t> geometric;  ///< p_geom: -1 unknown, 0 apparent obstacle, 1 free (eq. 5)
   /// 1 = a p_geom = 0 cell that is a depression, not an obstacle: the body of its step (the
   /// tallest cell of its 3x3 neighbourhood) rises less than half of t_trav above the lowest
-  /// ground cell (free, with at least half of its neighbours free) of its 5x5 neighbourhood,
-  /// as at a hole or a drop-off. Nothing there
-  /// can be pushed, so it stays untraversable and is neither learned nor predicted nor probed
+  /// `ground` cell of its 5x5 neighbourhood, as at a hole or a drop-off. Nothing there can be
+  /// pushed, so it stays untraversable and is neither learned nor predicted nor probed
   /// (depressionLayer).
   GridLayer<std::uint8_t> depression;
   /// 1 = ground: a free cell of a free region at least the robot's footprint (groundLayer); a

@@ -75,6 +75,13 @@ GridLayer<std::uint8_t> depressionLayer(const GridLayer<float>& elevation,
                                         const GridLayer<std::int8_t>& geometric,
                                         double max_step_height_m,
                                         int min_ground_cells = kMinGroundCells);
+/// The same with the ground layer given (groundLayer(geometric, ...)), for a caller that keeps
+/// it. @throw std::invalid_argument naming `geometric` or `ground` if the windows differ, or
+///        `max_step_height_m` if it is not finite and > 0.
+GridLayer<std::uint8_t> depressionLayer(const GridLayer<float>& elevation,
+                                        const GridLayer<std::int8_t>& geometric,
+                                        const GridLayer<std::uint8_t>& ground,
+                                        double max_step_height_m);
 
 struct TrainingSetParams {
   DescriptorKind descriptor = DescriptorKind::kAb;  ///< = the predictor's descriptor
