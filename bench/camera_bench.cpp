@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "haptic_exploration/sim/d435_noise.hpp"
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
 #include "haptic_exploration/world/world_loader.hpp"
@@ -333,6 +334,37 @@ BENCHMARK(BM_RasterizeOnly)
     ->Args({320, 240, 1})
     ->Args({640, 480, 1})
     ->Unit(benchmark::kMillisecond);
+
+// The D435 noise pass alone (edges, per-pixel draws, axial noise, holes) on exact frames of the
+// walk, each iteration on a fresh copy of one frame's depth.
+void BM_D435NoiseOnly(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  const Walk& walk = walkFor(static_cast<int>(state.range(2)));
+  RgbdCamera camera(paramsFor(w, h, /*noise=*/false));
+  std::vector<RgbdFrame> exact(walk.frames());
+  for (std::size_t f = 0; f < walk.frames(); ++f) {
+    camera.render(walk.scenes[f], walk.poses[f], 0.0, exact[f]);
+  }
+  const std::vector<float> range_per_depth =
+      haptic_exploration::sim::D435Noise::rangePerDepth(camera.intrinsics());
+  haptic_exploration::sim::D435Noise noise(haptic_exploration::sim::D435NoiseParams{});
+  std::vector<float> depth;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    const RgbdFrame& frame = exact[seed % exact.size()];
+    state.PauseTiming();
+    depth = frame.depth_m;
+    state.ResumeTiming();
+    noise.apply(depth, w, h, range_per_depth, frame.color, seed++);
+    benchmark::DoNotOptimize(depth.data());
+  }
+  state.SetLabel(walk.name);
+}
+BENCHMARK(BM_D435NoiseOnly)
+    ->Args({320, 240, 0})
+    ->Args({640, 480, 0})
+    ->Args({320, 240, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_BulletRayCastFrame(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));

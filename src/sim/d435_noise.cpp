@@ -18,7 +18,9 @@ constexpr double kPi = 3.14159265358979323846;
 // depth is quantised to 1 mm anyway.
 constexpr int kNormalTableBits = 16;
 constexpr std::uint64_t kLow16 = 0xFFFFu;
+constexpr std::uint32_t kZeroDeviate = 1u << kNormalTableBits;  // the table's trailing 0
 constexpr float kPer16 = 1.0f / 65536.0f;  // 16 random bits -> uniform in [0, 1)
+constexpr float kNoEdge = std::numeric_limits<float>::infinity();  // no depth edge at a pixel
 
 // SplitMix64 (Steele, Lea, Flood 2014): a tiny, well-mixed, fully specified generator, so the
 // noise is the same on every platform (std::normal_distribution is implementation-defined).
@@ -48,7 +50,7 @@ std::vector<float> makeNormalTable() {
   for (const double s : samples) var += (s - mean) * (s - mean);
   var /= static_cast<double>(n);
   const double scale = 1.0 / std::sqrt(var);
-  std::vector<float> table(n);
+  std::vector<float> table(n + 1, 0.0f);  // entry n: the zero deviate of a pixel without noise
   for (std::size_t i = 0; i < n; ++i) table[i] = static_cast<float>((samples[i] - mean) * scale);
   return table;
 }
@@ -142,27 +144,35 @@ void D435Noise::apply(std::vector<float>& depth_m, int width, int height,
   const D435NoiseParams& o = params_;
   const auto w = static_cast<std::size_t>(width);
 
-  // Depth edges: the farther pixel of a neighbouring pair whose depths jump, and the nearer depth
-  // across the edge (the nearest of its neighbours across edges).
-  for (float& z : depth_m) {
-    if (!(z > 0.0f && std::isfinite(z))) z = 0.0f;
+  for (float& z : depth_m) {  // NaN, inf and z <= 0 are no return; branch-free, it vectorises
+    const bool valid = (z > 0.0f) & (z <= std::numeric_limits<float>::max());
+    z = valid ? z : 0.0f;
   }
-  across_.assign(n, 0.0f);
+  // Depth edges: across(i) is the nearest depth across an edge from pixel i, the least z_j of its
+  // 4-neighbours with z_i - z_j > jump z_j (both returns valid, so z_j is the nearer), 0 if none.
+  // Gathered per pixel rather than scattered per pair, so that each pass over a row is
+  // branch-free and vectorises.
+  across_.resize(n);
   const float jump = static_cast<float>(o.edge_relative_jump);
-  const auto pair = [&](std::size_t i, std::size_t j) {
-    const float zi = depth_m[i], zj = depth_m[j];
-    if (zi == 0.0f || zj == 0.0f) return;
-    const float near = std::min(zi, zj);
-    if (std::fabs(zi - zj) <= jump * near) return;
-    float& a = across_[zi > zj ? i : j];
-    a = a == 0.0f ? near : std::min(a, near);
-  };
-  for (std::size_t v = 0; v < static_cast<std::size_t>(height); ++v) {
-    const std::size_t row = v * w;
-    for (std::size_t u = 0; u + 1 < w; ++u) pair(row + u, row + u + 1);
-    if (v + 1 < static_cast<std::size_t>(height)) {
-      for (std::size_t u = 0; u < w; ++u) pair(row + u, row + w + u);
-    }
+  const auto h = static_cast<std::size_t>(height);
+  for (std::size_t v = 0; v < h; ++v) {
+    const float* row = depth_m.data() + v * w;
+    float* out = across_.data() + v * w;
+    // out[k] = min(out[k], z_j) over k < count for z_i = far[k], z_j = near[k].
+    const auto gather = [jump](float* out, const float* far, const float* near, std::size_t count) {
+      for (std::size_t k = 0; k < count; ++k) {
+        const float zj = near[k];
+        const bool edge = (zj > 0.0f) & (far[k] - zj > jump * zj);  // no branch: it vectorises
+        const float candidate = edge ? zj : kNoEdge;
+        out[k] = candidate < out[k] ? candidate : out[k];
+      }
+    };
+    std::fill(out, out + w, kNoEdge);
+    gather(out + 1, row + 1, row, w - 1);  // left neighbours
+    gather(out, row, row + 1, w - 1);      // right neighbours
+    if (v > 0) gather(out, row, row - w, w);
+    if (v + 1 < h) gather(out, row, row + w, w);
+    for (std::size_t u = 0; u < w; ++u) out[u] = out[u] == kNoEdge ? 0.0f : out[u];
   }
 
   // Dark pixels: the colour's luminance.
@@ -188,8 +198,8 @@ void D435Noise::apply(std::vector<float>& depth_m, int width, int height,
   std::uint64_t rng = seed;
   splitMix64(rng);
 
-  // The per-pixel draws; the axial noise's deviate is kept for the branch-free pass below.
-  deviate_.assign(n, 0.0f);
+  // The per-pixel draws; the axial noise's deviate, as its table index, is kept for the pass below.
+  deviate_index_.assign(n, kZeroDeviate);
   for (std::size_t i = 0; i < n; ++i) {
     const float z = depth_m[i];
     if (z == 0.0f) continue;
@@ -218,15 +228,17 @@ void D435Noise::apply(std::vector<float>& depth_m, int width, int height,
       moved *= std::max(0.05f, 1.0f + z * dd * inv_fb);  // (z + z^2 dd / (f B)) / z
     }
     depth_m[i] = moved;
-    deviate_[i] = table[bits & kLow16];
+    deviate_index_[i] = static_cast<std::uint32_t>(bits & kLow16);
   }
   // Axial noise along the ray: range r = z q with q = r / z, r + sigma(r) n, so z + sigma(r) n / q.
-  // Branch-free so that it vectorises; a pixel without a return has z = 0 and n = 0 and stays 0.
+  // Branch-free, and the table reads are independent of each other, so their cache misses overlap;
+  // a pixel without a return has z = 0 and n = 0 (kZeroDeviate) and stays 0.
   for (std::size_t i = 0; i < n; ++i) {
     const float z = depth_m[i];
     const float q = range_per_depth[i];
     const float r = z * q;
-    depth_m[i] = std::max(0.0f, z + deviate_[i] * (sigma_a + sigma_b * r * r) / q);
+    const float deviate = table[deviate_index_[i]];
+    depth_m[i] = std::max(0.0f, z + deviate * (sigma_a + sigma_b * r * r) / q);
   }
 
   // Holes.

@@ -118,7 +118,9 @@ class D435Noise {
   D435NoiseParams params_;
   std::vector<float> across_;       ///< per pixel: the nearer depth across an edge, 0 if none
   std::vector<std::uint8_t> grey_;  ///< luminance of the colour image
-  std::vector<float> deviate_;      ///< per pixel: the axial noise's N(0, 1) deviate
+  /// per pixel: the axial noise's N(0, 1) deviate as an index into the normal table, read in a
+  /// pass of its own, where the table's cache misses overlap instead of stalling the draws
+  std::vector<std::uint32_t> deviate_index_;
   std::vector<float> cloud_depth_;  ///< apply(cloud): z of each point
   std::vector<float> cloud_ratio_;  ///< apply(cloud): r / z of each point
 };
