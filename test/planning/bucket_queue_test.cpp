@@ -100,6 +100,35 @@ TEST(BucketQueue, ABucketBeyondItsInlineSlotsPopsInPushOrder) {
   EXPECT_TRUE(queue.empty());
 }
 
+// A long-lived queue (the explorer's A* keeps one for the whole mission) must not keep the sum
+// of every bucket's largest spill: each search below spills 4096 entries into another bucket.
+TEST(BucketQueue, SpillStorageKeptBetweenSearchesIsBounded) {
+  using Queue = BucketQueue<std::int64_t>;
+  constexpr std::size_t kBudgetEntries = Queue::kSpillKeepBytes / sizeof(std::int64_t);
+  Queue queue;
+  std::size_t most_kept = 0;
+  for (int search = 0; search < 64; ++search) {
+    queue.reset(256.0);  // width 1: key k goes to bucket k
+    const double key = static_cast<double>(search * 3 % 200);
+    for (std::int64_t i = 0; i < 4096; ++i) queue.push(key, i);
+    for (std::int64_t i = 0; i < 4096; ++i) ASSERT_EQ(queue.pop(), i);
+    most_kept = std::max(most_kept, queue.spillCapacity());
+  }
+  // Kept: at most the budget plus what one search needed, not 64 searches' worth.
+  EXPECT_LE(most_kept, kBudgetEntries + 2 * 4096);
+  queue.reset(256.0);
+  EXPECT_LE(queue.spillCapacity(), kBudgetEntries);
+  // Small spills are kept (no allocation per search).
+  Queue fresh;
+  fresh.reset(256.0);
+  for (std::int64_t i = 0; i < 100; ++i) fresh.push(5.0, i);
+  for (std::int64_t i = 0; i < 100; ++i) fresh.pop();
+  const std::size_t small = fresh.spillCapacity();
+  EXPECT_GT(small, 0u);
+  fresh.reset(256.0);
+  EXPECT_EQ(fresh.spillCapacity(), small);
+}
+
 TEST(BucketQueue, PeekSeesTheNextPopsOfThisAndTheNextBucket) {
   BucketQueue<int> queue;
   queue.reset(1000.0, 1.0);  // 1.0 wide buckets

@@ -26,7 +26,8 @@
 //
 // Storage: each bucket has kSlots inline slots in one flat array and a count in a small array
 // that stays in L1; a bucket with more entries spills into its own vector. Storage is kept
-// between searches.
+// between searches, the spills up to kSpillKeepBytes together (so a long-lived queue stays
+// bounded by its largest search, not by the sum over its buckets of each one's largest spill).
 
 #include <algorithm>
 #include <cassert>
@@ -45,6 +46,8 @@ class BucketQueue {
   // rarely cross into the next bucket (a branch the predictor loses); 2048 buckets of ~2
   // entries ran 15 % slower, and A* still re-expanded almost no cell.
   static constexpr std::int64_t kBuckets = 256;
+  /// Spill storage kept between searches (see releaseOrClearSpills).
+  static constexpr std::size_t kSpillKeepBytes = std::size_t{256} << 10;
 
   /// Empties the queue for keys >= 0 that stay within `span` (> 0, finite) of the last pop, with
   /// buckets no wider than `max_width` (> 0). With `widen_on_overflow`, `span` is only the first
@@ -64,9 +67,7 @@ class BucketQueue {
       spill_.resize(static_cast<std::size_t>(kBuckets));
     } else {
       std::fill(count_.begin(), count_.end(), 0u);
-      if (spilled_) {
-        for (auto& s : spill_) s.clear();
-      }
+      if (spilled_) releaseOrClearSpills();
     }
     spilled_ = false;
     overflow_.clear();
@@ -83,6 +84,13 @@ class BucketQueue {
   bool empty() const { return size_ == 0; }
   std::size_t size() const { return size_; }
   double bucketWidth() const { return width_; }
+  /// Entries the buckets' spill storage holds room for (kept between searches, bounded: see
+  /// releaseOrClearSpills).
+  std::size_t spillCapacity() const {
+    std::size_t capacity = 0;
+    for (const auto& s : spill_) capacity += s.capacity();
+    return capacity;
+  }
 
   /// Pushes `value` with `key` >= 0. Precondition: reset() was called.
   [[gnu::always_inline]] inline void push(double key, const Value& value) {
@@ -192,6 +200,17 @@ class BucketQueue {
     cursor_ = 0;
     for (const Regrouped& e : regroup_) append(e.value, slot(e.index));
     admitOverflow();
+  }
+  // Each bucket's spill keeps its capacity between searches, so their sum would grow to the sum
+  // of every bucket's largest spill ever (a long mission spills into different buckets over
+  // time). Above kSpillKeepBytes the spills are freed, so what stays between searches is bounded
+  // by that budget, and within a search by that search's own entries.
+  void releaseOrClearSpills() {
+    if (spillCapacity() * sizeof(Value) > kSpillKeepBytes) {
+      for (auto& s : spill_) std::vector<Value>().swap(s);
+    } else {
+      for (auto& s : spill_) s.clear();
+    }
   }
   [[gnu::noinline]] void pushOverflow(double key, const Value& value) {
     overflow_.push_back(Keyed{key, value});
