@@ -95,10 +95,14 @@ int main(int argc, char** argv) {
       if (o.predicted_cells == 0 && o.haptic_cells == 0) continue;
       std::printf(
           "object %-22s %-6s truth %5.1f N: %4zu cells predicted %5.2f N (%3.0f %% passable, "
-          "%.2f nat), %3zu haptic cells %6.2f N\n",
+          "%.2f nat), %3zu haptic cells %6.2f N, %4zu unresolved\n",
           o.name.c_str(), o.kind.c_str(), o.push_force_N, o.predicted_cells,
           o.mean_predicted_force_N, 100.0 * o.traversable_fraction, o.mean_entropy_nat,
-          o.haptic_cells, o.mean_haptic_force_N);
+          o.haptic_cells, o.mean_haptic_force_N, o.unresolved_cells);
+    }
+    if (result.unresolved_obstacle_cells > 0) {
+      std::printf("unresolved cells on walls %zu, outside every object %zu\n",
+                  result.unresolved_on_walls, result.unresolved_elsewhere);
     }
     std::printf("wrote %zu files to %s/\n", files.size(), out.c_str());
     return 0;

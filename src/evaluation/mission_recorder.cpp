@@ -17,26 +17,31 @@ std::string MissionRecorderParams::validate() const {
   return {};
 }
 
+bool isUnresolvedObstacle(const Explorer& explorer, std::size_t i) {
+  const TerrainModel& terrain = explorer.terrain();
+  if (!terrain.params().learning_enabled) return false;
+  const TerrainLayers& layers = terrain.layers();
+  if (i >= layers.geometric.size() || layers.geometric.data()[i] != kGeomObstacle) return false;
+  if (i < layers.depression.size() && layers.depression.data()[i] != 0) return false;
+  if (i < layers.haptic_force.size() && std::isfinite(layers.haptic_force.data()[i])) return false;
+  const float h = i < layers.predicted_entropy.size() ? layers.predicted_entropy.data()[i]
+                                                      : std::numeric_limits<float>::quiet_NaN();
+  // Learned: eq. (25)'s question, I_predict > I_thr (NaN: no prediction, no question).
+  // Not yet learned: eq. (26) asks to touch every apparent obstacle.
+  return !terrain.predictor().learned() || h > terrain.params().predictor.entropy_threshold_nat;
+}
+
 UnresolvedObstacles unresolvedObstacles(const Explorer& explorer) {
   UnresolvedObstacles out;
   out.mean_entropy_nat = std::numeric_limits<double>::quiet_NaN();
-  const TerrainModel& terrain = explorer.terrain();
-  if (!terrain.params().learning_enabled) return out;
-  const TerrainLayers& layers = terrain.layers();
-  const bool learned = terrain.predictor().learned();
-  const double threshold = terrain.params().predictor.entropy_threshold_nat;
+  const TerrainLayers& layers = explorer.terrain().layers();
   double sum = 0.0;
   std::size_t with_entropy = 0;
   for (std::size_t i = 0; i < layers.geometric.size(); ++i) {
-    if (layers.geometric.data()[i] != kGeomObstacle) continue;
-    if (i < layers.depression.size() && layers.depression.data()[i] != 0) continue;
-    if (i < layers.haptic_force.size() && std::isfinite(layers.haptic_force.data()[i])) continue;
+    if (!isUnresolvedObstacle(explorer, i)) continue;
+    ++out.cells;
     const float h = i < layers.predicted_entropy.size() ? layers.predicted_entropy.data()[i]
                                                         : std::numeric_limits<float>::quiet_NaN();
-    // Learned: eq. (25)'s question, I_predict > I_thr (NaN: no prediction, no question).
-    // Not yet learned: eq. (26) asks to touch every apparent obstacle.
-    if (learned && !(h > threshold)) continue;
-    ++out.cells;
     if (std::isfinite(h)) {
       sum += h;
       ++with_entropy;
@@ -245,13 +250,23 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
   const double grow = terrain.map().resolution();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   result.objects.clear();
-  for (const world::WorldObject& o : world_.objects) {
-    // Walls (thin rigid boxes, at least 3x as long as thick) are the arena, not terrain.
+  // Walls (thin rigid boxes, at least 3x as long as thick) are the arena, not terrain.
+  const auto isWall = [](const world::WorldObject& o) {
     const double thin = std::min(o.size_m.x(), o.size_m.y());
     const double along = std::max(o.size_m.x(), o.size_m.y());
-    const bool wall = o.kind == world::ObjectKind::kRigid && o.shape == world::RigidShape::kBox &&
-                      thin <= 0.15 && along >= 3.0 * thin;
-    if (wall) continue;
+    return o.kind == world::ObjectKind::kRigid && o.shape == world::RigidShape::kBox &&
+           thin <= 0.15 && along >= 3.0 * thin;
+  };
+  const auto worldPoint = [&](std::size_t i) {
+    const Eigen::Vector2d center = terrain.map().cellCenter(layers.geometric.cellAt(i));
+    return Eigen::Vector2d((T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0)).head<2>());
+  };
+  // The result row of each world object (-1: a wall).
+  std::vector<int> row_of(world_.objects.size(), -1);
+  for (std::size_t k = 0; k < world_.objects.size(); ++k) {
+    const world::WorldObject& o = world_.objects[k];
+    if (isWall(o)) continue;
+    row_of[k] = static_cast<int>(result.objects.size());
     ObjectResult r;
     r.name = o.name;
     r.kind = o.kind == world::ObjectKind::kRigid   ? "rigid"
@@ -261,10 +276,7 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
     double force_sum = 0.0, entropy_sum = 0.0, haptic_sum = 0.0;
     std::size_t traversable = 0;
     for (std::size_t i = 0; i < layers.geometric.size(); ++i) {
-      const CellIndex c = layers.geometric.cellAt(i);
-      const Eigen::Vector2d center = terrain.map().cellCenter(c);
-      const Eigen::Vector3d p_world = T_world_map_ * Eigen::Vector3d(center.x(), center.y(), 0.0);
-      if (!o.footprintContains(p_world.head<2>(), grow)) continue;
+      if (!o.footprintContains(worldPoint(i), grow)) continue;
       const float haptic = layers.haptic_force.data()[i];
       if (std::isfinite(haptic)) {
         ++r.haptic_cells;
@@ -285,6 +297,23 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
         r.predicted_cells > 0 ? static_cast<double>(traversable) / r.predicted_cells : 0.0;
     r.mean_haptic_force_N = mean(haptic_sum, r.haptic_cells);
     result.objects.push_back(r);
+  }
+  // Where the unresolved cells lie: the first object (in world-file order) whose footprint holds
+  // the cell, else elsewhere.
+  result.unresolved_on_walls = 0;
+  result.unresolved_elsewhere = 0;
+  for (std::size_t i = 0; i < layers.geometric.size(); ++i) {
+    if (!isUnresolvedObstacle(explorer, i)) continue;
+    const Eigen::Vector2d p = worldPoint(i);
+    std::size_t k = 0;
+    while (k < world_.objects.size() && !world_.objects[k].footprintContains(p, grow)) ++k;
+    if (k == world_.objects.size()) {
+      ++result.unresolved_elsewhere;
+    } else if (row_of[k] < 0) {
+      ++result.unresolved_on_walls;
+    } else {
+      ++result.objects[static_cast<std::size_t>(row_of[k])].unresolved_cells;
+    }
   }
 }
 

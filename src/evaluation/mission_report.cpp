@@ -132,9 +132,14 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
                        {"traversable_fraction", o.traversable_fraction},
                        {"mean_entropy_nat", number(o.mean_entropy_nat)},
                        {"haptic_cells", o.haptic_cells},
-                       {"mean_haptic_force_N", number(o.mean_haptic_force_N)}});
+                       {"mean_haptic_force_N", number(o.mean_haptic_force_N)},
+                       {"unresolved_cells", o.unresolved_cells}});
   }
   report["objects"] = objects;
+  if (result.ground_truth) {
+    report["unresolved_on_walls"] = result.unresolved_on_walls;
+    report["unresolved_elsewhere"] = result.unresolved_elsewhere;
+  }
   report["final_predictions"] = summaryJson(explorer.terrain().predictionSummary());
   nlohmann::json series = nlohmann::json::array();
   for (const MissionSample& s : result.series) {

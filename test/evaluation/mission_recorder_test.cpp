@@ -224,6 +224,70 @@ TEST(MissionRecorder, FinishedUnprobeableWhenObstaclesAboveIthrCouldNotBeProbed)
   std::filesystem::remove_all(out);
 }
 
+// Where the unresolved cells lie: the scene's wall (x in [1.5, 1.6], y in [-1, 1]) is covered by
+// a thin wall object on y < 0 and a block on 0 < y < 0.5; the rest of it lies outside every
+// object. Each cell goes to the first object whose footprint (grown by one cell) holds it.
+TEST(MissionRecorder, UnresolvedCellsAreAttributedToTheObjectsTheyLieOn) {
+  ExplorerParams p = sceneParams(ExplorationMode::kProposed);
+  p.thresholds.i_thr_nat = -20.0;  // every wall cell stays unresolved
+  Explorer explorer = touchedExplorer(p, "attributed");
+  runScene(explorer);
+  ASSERT_EQ(endReason(explorer), "finished_unprobeable") << explorer.status().detail;
+
+  world::WorldDescription world = world::loadWorld("arena_indoor");
+  world.objects.clear();
+  world::WorldObject wall;
+  wall.name = "thin_wall";
+  wall.position_m = {1.55, -0.5, 0.25};
+  wall.size_m = {0.12, 1.0, 0.5};  // 0.12 m thin, 1 m long: a wall, left out of `objects`
+  world::WorldObject block = wall;
+  block.name = "block";
+  block.position_m = {1.55, 0.25, 0.25};
+  block.size_m = {0.4, 0.5, 0.5};
+  world.objects = {wall, block};
+  MissionRecorder recorder(world, Eigen::Isometry3d::Identity());
+  const MissionResult r = recorder.finish(explorer, 10.0, endReason(explorer), 1.0);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_EQ(r.objects[0].name, "block");
+
+  // By hand: the footprints grown by 0.05 m, the wall's first.
+  const auto inside = [](const Eigen::Vector2d& c, double x0, double x1, double y0, double y1) {
+    return c.x() >= x0 && c.x() <= x1 && c.y() >= y0 && c.y() <= y1;
+  };
+  std::size_t on_wall = 0, on_block = 0, elsewhere = 0;
+  const TerrainLayers& layers = explorer.terrain().layers();
+  for (std::size_t i = 0; i < layers.geometric.size(); ++i) {
+    if (!isUnresolvedObstacle(explorer, i)) continue;
+    const Eigen::Vector2d c = explorer.terrain().map().cellCenter(layers.geometric.cellAt(i));
+    if (inside(c, 1.44, 1.66, -1.05, 0.05)) {
+      ++on_wall;
+    } else if (inside(c, 1.30, 1.80, -0.05, 0.55)) {
+      ++on_block;
+    } else {
+      ++elsewhere;
+    }
+  }
+  EXPECT_GT(on_wall, 0u);
+  EXPECT_GT(on_block, 0u);
+  EXPECT_GT(elsewhere, 0u);
+  EXPECT_EQ(on_wall + on_block + elsewhere, r.unresolved_obstacle_cells);
+  EXPECT_EQ(r.unresolved_on_walls, on_wall);
+  EXPECT_EQ(r.objects[0].unresolved_cells, on_block);
+  EXPECT_EQ(r.unresolved_elsewhere, elsewhere);
+
+  MissionReportContext context;
+  const std::string out =
+      (std::filesystem::temp_directory_path() / "he_report_attributed_test").string();
+  std::filesystem::remove_all(out);
+  writeMissionReport(context, explorer, r, out);
+  std::ifstream in(out + "/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["unresolved_on_walls"], on_wall);
+  EXPECT_EQ(report["unresolved_elsewhere"], elsewhere);
+  EXPECT_EQ(report["objects"][0]["unresolved_cells"], on_block);
+  std::filesystem::remove_all(out);
+}
+
 // "all_goals_tried": goals the robot gave up on (explore goals without progress) were all that
 // was left for finish_when_only_blacklisted_s; in frontier mode, frontiers without progress.
 TEST(MissionRecorder, AllGoalsTriedWhenOnlyBlacklistedGoalsRemain) {

@@ -54,6 +54,8 @@ struct ObjectResult {
   double mean_entropy_nat = 0.0;        ///< over predicted_cells (NaN if none)
   std::size_t haptic_cells = 0;         ///< cells with haptic ground truth
   double mean_haptic_force_N = 0.0;     ///< over haptic_cells (NaN if none)
+  /// Of MissionResult::unresolved_obstacle_cells, those within this object's footprint.
+  std::size_t unresolved_cells = 0;
 };
 
 struct MissionResult {
@@ -80,6 +82,12 @@ struct MissionResult {
   std::size_t unresolved_obstacle_cells = 0;
   /// Their mean I_predict [nat]; NaN when there are none or none has a prediction.
   double unresolved_mean_entropy_nat = 0.0;
+  /// Where they lie (with a world file as ground truth): the objects' shares are
+  /// ObjectResult::unresolved_cells; these are the rest, on walls (thin rigid boxes, which
+  /// `objects` leaves out) and outside every object's footprint (map artefacts: noise speckle,
+  /// the rims of depressions, cells the camera saw only at grazing angles).
+  std::size_t unresolved_on_walls = 0;
+  std::size_t unresolved_elsewhere = 0;
   /// false: no world file was the ground truth (a replay of recorded sensors): explored_area_m2
   /// is the whole observed floor, and reachable floor, sections and objects are not known.
   bool ground_truth = true;
@@ -125,6 +133,8 @@ struct UnresolvedObstacles {
   double mean_entropy_nat = 0.0;
 };
 UnresolvedObstacles unresolvedObstacles(const Explorer& explorer);
+/// Whether cell i of the explorer's layers is one of unresolvedObstacles()'s cells.
+bool isUnresolvedObstacle(const Explorer& explorer, std::size_t i);
 
 /// The Explorer's end state as a report's finished_reason (see MissionResult): "finished" or
 /// "finished_unprobeable" when the last decision was kFinished (by unresolvedObstacles().cells
