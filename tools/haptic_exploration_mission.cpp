@@ -101,8 +101,11 @@ int main(int argc, char** argv) {
           o.haptic_cells, o.mean_haptic_force_N, o.unresolved_cells);
     }
     if (result.unresolved_obstacle_cells > 0) {
-      std::printf("unresolved cells on walls %zu, outside every object %zu\n",
-                  result.unresolved_on_walls, result.unresolved_elsewhere);
+      std::printf(
+          "unresolved cells on walls %zu, outside every object %zu (%zu of them outside "
+          "every section)\n",
+          result.unresolved_on_walls, result.unresolved_elsewhere,
+          result.unresolved_outside_sections);
     }
     std::printf("wrote %zu files to %s/\n", files.size(), out.c_str());
     return 0;

@@ -302,6 +302,7 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
   // the cell, else elsewhere.
   result.unresolved_on_walls = 0;
   result.unresolved_elsewhere = 0;
+  result.unresolved_outside_sections = 0;
   for (std::size_t i = 0; i < layers.geometric.size(); ++i) {
     if (!isUnresolvedObstacle(explorer, i)) continue;
     const Eigen::Vector2d p = worldPoint(i);
@@ -309,6 +310,9 @@ void MissionRecorder::objectPredictions(const Explorer& explorer, MissionResult&
     while (k < world_.objects.size() && !world_.objects[k].footprintContains(p, grow)) ++k;
     if (k == world_.objects.size()) {
       ++result.unresolved_elsewhere;
+      const bool in_a_section = std::any_of(world_.sections.begin(), world_.sections.end(),
+                                            [&](const world::Section& s) { return s.contains(p); });
+      if (!in_a_section) ++result.unresolved_outside_sections;
     } else if (row_of[k] < 0) {
       ++result.unresolved_on_walls;
     } else {

@@ -139,6 +139,7 @@ std::vector<std::string> writeMissionReport(const MissionReportContext& context,
   if (result.ground_truth) {
     report["unresolved_on_walls"] = result.unresolved_on_walls;
     report["unresolved_elsewhere"] = result.unresolved_elsewhere;
+    report["unresolved_outside_sections"] = result.unresolved_outside_sections;
   }
   report["final_predictions"] = summaryJson(explorer.terrain().predictionSummary());
   nlohmann::json series = nlohmann::json::array();

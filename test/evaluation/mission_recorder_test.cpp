@@ -245,6 +245,10 @@ TEST(MissionRecorder, UnresolvedCellsAreAttributedToTheObjectsTheyLieOn) {
   block.position_m = {1.55, 0.25, 0.25};
   block.size_m = {0.4, 0.5, 0.5};
   world.objects = {wall, block};
+  world::Section floor;  // up to y = 0.8: the wall's cells beyond lie outside every section
+  floor.name = "floor";
+  floor.polygons_m = {{{-1.0, -1.5}, {3.0, -1.5}, {3.0, 0.8}, {-1.0, 0.8}}};
+  world.sections = {floor};
   MissionRecorder recorder(world, Eigen::Isometry3d::Identity());
   const MissionResult r = recorder.finish(explorer, 10.0, endReason(explorer), 1.0);
   ASSERT_EQ(r.objects.size(), 1u);
@@ -254,7 +258,7 @@ TEST(MissionRecorder, UnresolvedCellsAreAttributedToTheObjectsTheyLieOn) {
   const auto inside = [](const Eigen::Vector2d& c, double x0, double x1, double y0, double y1) {
     return c.x() >= x0 && c.x() <= x1 && c.y() >= y0 && c.y() <= y1;
   };
-  std::size_t on_wall = 0, on_block = 0, elsewhere = 0;
+  std::size_t on_wall = 0, on_block = 0, elsewhere = 0, outside = 0;
   const TerrainLayers& layers = explorer.terrain().layers();
   for (std::size_t i = 0; i < layers.geometric.size(); ++i) {
     if (!isUnresolvedObstacle(explorer, i)) continue;
@@ -265,15 +269,18 @@ TEST(MissionRecorder, UnresolvedCellsAreAttributedToTheObjectsTheyLieOn) {
       ++on_block;
     } else {
       ++elsewhere;
+      if (c.y() > 0.8) ++outside;
     }
   }
   EXPECT_GT(on_wall, 0u);
   EXPECT_GT(on_block, 0u);
-  EXPECT_GT(elsewhere, 0u);
+  EXPECT_GT(elsewhere, outside);
+  EXPECT_GT(outside, 0u);
   EXPECT_EQ(on_wall + on_block + elsewhere, r.unresolved_obstacle_cells);
   EXPECT_EQ(r.unresolved_on_walls, on_wall);
   EXPECT_EQ(r.objects[0].unresolved_cells, on_block);
   EXPECT_EQ(r.unresolved_elsewhere, elsewhere);
+  EXPECT_EQ(r.unresolved_outside_sections, outside);
 
   MissionReportContext context;
   const std::string out =
@@ -284,6 +291,7 @@ TEST(MissionRecorder, UnresolvedCellsAreAttributedToTheObjectsTheyLieOn) {
   const nlohmann::json report = nlohmann::json::parse(in);
   EXPECT_EQ(report["unresolved_on_walls"], on_wall);
   EXPECT_EQ(report["unresolved_elsewhere"], elsewhere);
+  EXPECT_EQ(report["unresolved_outside_sections"], outside);
   EXPECT_EQ(report["objects"][0]["unresolved_cells"], on_block);
   std::filesystem::remove_all(out);
 }

@@ -88,6 +88,9 @@ struct MissionResult {
   /// the rims of depressions, cells the camera saw only at grazing angles).
   std::size_t unresolved_on_walls = 0;
   std::size_t unresolved_elsewhere = 0;
+  /// Of unresolved_elsewhere, those outside every section too (beyond the arena's walls, the
+  /// meadow's fence): cells the robot cannot reach by construction.
+  std::size_t unresolved_outside_sections = 0;
   /// false: no world file was the ground truth (a replay of recorded sensors): explored_area_m2
   /// is the whole observed floor, and reachable floor, sections and objects are not known.
   bool ground_truth = true;
