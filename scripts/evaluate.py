@@ -14,7 +14,8 @@ evaluate.py processes may share one DIR (each run is claimed by one of them). Up
 those of a shared machine. Writes DIR/evaluation.md (per world and mode: mean [min, max] over
 the seeds of the explored fraction, sections, unresolved cells, sim time, time to 90 % and 99 %
 of the reachable floor, path length, haptic samples and real-time factor; the finish reasons;
-the first section's time to 90 %), DIR/runs.csv (one row per run) and DIR/coverage.png
+the first section's time to 90 %; per object of the proposed runs, what was learned; where the
+unresolved cells lie), DIR/runs.csv (one row per run) and DIR/coverage.png
 (explored fraction of the reachable floor vs sim time, every run and each mode's mean: the
 Explore-Bench coverage curves). Exit status 1 if a mission failed (its log is named).
 """
@@ -179,6 +180,13 @@ def run_row(world, report):
         "haptic_samples": report.get("haptic_samples"),
         "real_time_factor": report.get("real_time_factor"),
         "wall_time_s": report.get("wall_time_s"),
+        # Where the unresolved cells lie (reports without the split leave these empty).
+        "unresolved_on_objects": sum(o.get("unresolved_cells", 0)
+                                     for o in report.get("objects") or [])
+        if "unresolved_on_walls" in report else None,
+        "unresolved_on_walls": report.get("unresolved_on_walls"),
+        "unresolved_elsewhere": report.get("unresolved_elsewhere"),
+        "unresolved_outside_sections": report.get("unresolved_outside_sections"),
     }
 
 
@@ -228,7 +236,8 @@ def summary_table(rows, worlds, modes):
 def objects_table(reports, worlds):
     """Per world and object, over the proposed runs: what the learned model says at the end."""
     header = ("| world | object | kind | design force [N] | runs probing it | measured force [N] "
-              "| predicted force [N] | predicted passable [%] | entropy [nat] |")
+              "| predicted force [N] | predicted passable [%] | entropy [nat] "
+              "| unresolved cells |")
     lines = [header, "|" + "---|" * (header.count("|") - 1)]
     for world in worlds:
         runs = [r for w, r in reports if w == world and r["mode"] == "proposed"]
@@ -247,8 +256,29 @@ def objects_table(reports, worlds):
                 f"| {stats([o.get('mean_haptic_force_N') for o in probed], lambda v: f'{v:.2f}')} "
                 f"| {stats([o.get('mean_predicted_force_N') for o in objs], lambda v: f'{v:.2f}')} "
                 f"| {stats([100 * o['traversable_fraction'] for o in objs if o.get('predicted_cells')], lambda v: f'{v:.0f}')} "
-                f"| {stats([o.get('mean_entropy_nat') for o in objs], lambda v: f'{v:.2f}')} |")
+                f"| {stats([o.get('mean_entropy_nat') for o in objs], lambda v: f'{v:.2f}')} "
+                f"| {stats([o.get('unresolved_cells') for o in objs], lambda v: f'{v:.0f}')} |")
     return "\n".join(lines) + "\n"
+
+
+def unresolved_table(rows, worlds):
+    """Per world, over the proposed runs: where the unresolved apparent-obstacle cells lie."""
+    header = ("| world | runs | unresolved cells | on objects | on walls "
+              "| elsewhere, inside a section | elsewhere, outside every section |")
+    lines = [header, "|" + "---|" * (header.count("|") - 1)]
+    for world in worlds:
+        rs = [r for r in rows if r["world"] == world and r["mode"] == "proposed"
+              and r["unresolved_outside_sections"] is not None]
+        if not rs:
+            continue
+        fmt = lambda v: f"{v:.0f}"
+        lines.append(
+            f"| {world} | {len(rs)} | {stats([r['unresolved_obstacle_cells'] for r in rs], fmt)} "
+            f"| {stats([r['unresolved_on_objects'] for r in rs], fmt)} "
+            f"| {stats([r['unresolved_on_walls'] for r in rs], fmt)} "
+            f"| {stats([r['unresolved_elsewhere'] - r['unresolved_outside_sections'] for r in rs], fmt)} "
+            f"| {stats([r['unresolved_outside_sections'] for r in rs], fmt)} |")
+    return "\n".join(lines) + "\n" if len(lines) > 2 else ""
 
 
 def coverage_plot(out, reports, worlds, modes):
@@ -341,6 +371,12 @@ def main():
             table + "\nProposed mode, per world object at the end (mean [min, max] over the runs; "
             "measured: the haptic cells' fused force, over the runs that probed the object):\n\n" +
             objects_table(reports, worlds))
+    where = unresolved_table(rows, worlds)
+    if where:
+        text += ("\nProposed mode, where the unresolved cells lie at the end (mean [min, max] over "
+                 "the runs): on an object's footprint (grown by one cell; the objects' own column "
+                 "above), on a wall's (the arena's walls, the meadow's fence), or on neither, "
+                 "inside a section or outside every one:\n\n" + where)
     with open(os.path.join(args.out, "evaluation.md"), "w") as f:
         f.write(text)
     print(table)
