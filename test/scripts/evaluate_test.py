@@ -84,6 +84,28 @@ class Tables(unittest.TestCase):
             with open(os.path.join(out, "runs.csv")) as f:
                 self.assertEqual(len(f.read().strip().splitlines()), 4)  # header + 3 runs
 
+    def test_where_the_unresolved_cells_lie(self):
+        r = report("proposed", 1, SERIES)
+        r["unresolved_obstacle_cells"] = 20
+        r["objects"] = [{"name": "grass", "kind": "stalks", "push_force_N": 2.5,
+                         "unresolved_cells": 4, "haptic_cells": 0, "predicted_cells": 9,
+                         "traversable_fraction": 1.0},
+                        {"name": "rock", "kind": "rigid", "push_force_N": None,
+                         "unresolved_cells": 1, "haptic_cells": 0, "predicted_cells": 3,
+                         "traversable_fraction": 0.0}]
+        r.update({"unresolved_on_walls": 6, "unresolved_elsewhere": 9,
+                  "unresolved_outside_sections": 2})
+        row = evaluate.run_row("w", r)
+        self.assertEqual(row["unresolved_on_objects"], 5)
+        # Reports from before the split: empty columns, no table row.
+        old = evaluate.run_row("w", report("proposed", 2, SERIES))
+        self.assertIsNone(old["unresolved_on_objects"])
+        self.assertIsNone(old["unresolved_outside_sections"])
+        table = evaluate.unresolved_table([row, old], ["w"])
+        # 20 = 5 on objects + 6 on walls + 7 elsewhere inside a section + 2 outside every one.
+        self.assertIn("| w | 1 | 20 [20, 20] | 5 [5, 5] | 6 [6, 6] | 7 [7, 7] | 2 [2, 2] |", table)
+        self.assertEqual(evaluate.unresolved_table([old], ["w"]), "")
+
     def test_bad_arguments_are_named(self):
         for args, word in ((["--tabulate", "--out", "x", "--modes", "random"], "--modes"),
                            (["--tabulate", "--out", "x", "--max-sim-time", "w=-1"],
