@@ -65,6 +65,18 @@ Explorer touchedExplorer(ExplorerParams p, const std::string& name) {
   return explorer;
 }
 
+// report.json as writeMissionReport writes it for `result` (into a temporary folder, removed).
+nlohmann::json writtenReport(const MissionReportContext& context, const Explorer& explorer,
+                             const MissionResult& result, const std::string& name) {
+  const std::string out = (std::filesystem::temp_directory_path() / name).string();
+  std::filesystem::remove_all(out);
+  writeMissionReport(context, explorer, result, out);
+  std::ifstream in(out + "/report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  std::filesystem::remove_all(out);
+  return report;
+}
+
 MissionRecorder arenaRecorder(MissionRecorderParams params = {}) {
   const world::WorldDescription world = world::loadWorld("arena_indoor");
   return MissionRecorder(world, MissionRecorder::startPose(world), params);
@@ -210,18 +222,12 @@ TEST(MissionRecorder, FinishedUnprobeableWhenObstaclesAboveIthrCouldNotBeProbed)
   EXPECT_EQ(r.unresolved_obstacle_cells, left.cells);
   EXPECT_DOUBLE_EQ(r.unresolved_mean_entropy_nat, left.mean_entropy_nat);
   MissionReportContext context;
-  const std::string out =
-      (std::filesystem::temp_directory_path() / "he_report_unprobeable_test").string();
-  std::filesystem::remove_all(out);
-  writeMissionReport(context, explorer, r, out);
-  std::ifstream in(out + "/report.json");
-  const nlohmann::json report = nlohmann::json::parse(in);
+  const nlohmann::json report = writtenReport(context, explorer, r, "he_report_unprobeable_test");
   EXPECT_EQ(report["finished_reason"], "finished_unprobeable");
   EXPECT_EQ(report["unresolved_obstacle_cells"], left.cells);
   EXPECT_NEAR(report["unresolved_mean_entropy_nat"].get<double>(), left.mean_entropy_nat, 1e-9);
   EXPECT_EQ(report["mode"], "proposed");
   EXPECT_EQ(report["descriptor"], "ab");
-  std::filesystem::remove_all(out);
 }
 
 // Where the unresolved cells lie: the scene's wall (x in [1.5, 1.6], y in [-1, 1]) is covered by
@@ -283,17 +289,11 @@ TEST(MissionRecorder, UnresolvedCellsAreAttributedToTheObjectsTheyLieOn) {
   EXPECT_EQ(r.unresolved_outside_sections, outside);
 
   MissionReportContext context;
-  const std::string out =
-      (std::filesystem::temp_directory_path() / "he_report_attributed_test").string();
-  std::filesystem::remove_all(out);
-  writeMissionReport(context, explorer, r, out);
-  std::ifstream in(out + "/report.json");
-  const nlohmann::json report = nlohmann::json::parse(in);
+  const nlohmann::json report = writtenReport(context, explorer, r, "he_report_attributed_test");
   EXPECT_EQ(report["unresolved_on_walls"], on_wall);
   EXPECT_EQ(report["unresolved_elsewhere"], elsewhere);
   EXPECT_EQ(report["unresolved_outside_sections"], outside);
   EXPECT_EQ(report["objects"][0]["unresolved_cells"], on_block);
-  std::filesystem::remove_all(out);
 }
 
 // "all_goals_tried": goals the robot gave up on (explore goals without progress) were all that
@@ -379,12 +379,8 @@ TEST(MissionReport, WithoutGroundTruthTheExploredAreaIsTheObservedFloorAndTheRes
   MissionReportContext context;
   context.world = "replay of run.bag";
   context.driver = "ros";
-  const std::string out =
-      (std::filesystem::temp_directory_path() / "he_report_no_ground_truth_test").string();
-  std::filesystem::remove_all(out);
-  writeMissionReport(context, explorer, result, out);
-  std::ifstream in(out + "/report.json");
-  const nlohmann::json report = nlohmann::json::parse(in);
+  const nlohmann::json report =
+      writtenReport(context, explorer, result, "he_report_no_ground_truth_test");
   EXPECT_EQ(report["ground_truth"], false);
   EXPECT_EQ(report["world"], "replay of run.bag");
   EXPECT_TRUE(report["explored_fraction"].is_null());
@@ -395,7 +391,6 @@ TEST(MissionReport, WithoutGroundTruthTheExploredAreaIsTheObservedFloorAndTheRes
                    explorer.terrain().observedAreaM2());
   EXPECT_TRUE(report["sections"].empty());
   EXPECT_TRUE(report["objects"].empty());
-  std::filesystem::remove_all(out);
 
   // With a world the same flag says so.
   MissionRecorder arena = arenaRecorder();
