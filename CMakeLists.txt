@@ -336,7 +336,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
   if(HAPTIC_EXPLORATION_BUILD_SIM)
     haptic_exploration_unit_test(sim
         SOURCES test/sim/bumper_contact_test.cpp test/sim/camera_rasterizer_test.cpp
-                test/sim/camera_rgbd_camera_test.cpp test/sim/hexapod_simulator_test.cpp
+                test/sim/camera_rgbd_camera_test.cpp test/sim/cloth_sleep_test.cpp
+                test/sim/hexapod_simulator_test.cpp
                 test/sim/outdoor_push_test.cpp test/sim/sensor_models_test.cpp
                 test/sim/stalk_parking_test.cpp test/sim/stalks_test.cpp
                 test/sim/world_builder_test.cpp

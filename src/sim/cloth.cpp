@@ -1,5 +1,5 @@
 // Cloth curtains: btSoftBody patches pinned along their top edge, put to sleep while settled
-// and far from the robot, rendered as their current deformed mesh.
+// and clear of the robot, rendered as their current deformed mesh.
 
 #include <BulletSoftBody/btSoftBodyHelpers.h>
 
@@ -30,12 +30,25 @@ constexpr double kClothDamping = 0.02;
 constexpr double kClothFriction = 0.2;
 constexpr int kClothIterations = 4;
 
-// A settled curtain far from the robot is put to sleep (Bullet then skips its integration,
-// like rigid-body island sleeping); it wakes well before the robot can reach it.
-constexpr double kClothWakeDistance_m = 0.7;  // robot centre to the curtain's rest footprint
-constexpr double kClothSleepDistance_m = 1.0;
+// A settled curtain the robot is not near is put to sleep (Bullet then skips its integration,
+// like rigid-body island sleeping). Near = the gap between the bounding boxes of the robot's
+// parts (trunk or base and feet, bumper plate) and of the curtain. The curtain wakes at a gap
+// the robot needs at least kClothWakeLead_s to close at max_speed_mps (checked every 8 physics
+// steps, 27 ms), and sleeps again once settled with the robot kClothSleepHysteresis_m further.
+constexpr double kClothWakeLead_s = 0.5;
+constexpr double kClothWakeMargin_m = 0.1;
+constexpr double kClothSleepHysteresis_m = 0.15;
 constexpr double kClothSleepSpeed_mps = 0.01;  // every node slower than this to sleep
 // (and never in the first simulated second, in which the freshly built sheet settles)
+
+// Distance between two axis-aligned boxes (0 if they overlap).
+double boxGap(const btVector3& a_lo, const btVector3& a_hi, const btVector3& b_lo,
+              const btVector3& b_hi) {
+  btVector3 separation = (b_lo - a_hi);
+  separation.setMax(a_lo - b_hi);
+  separation.setMax(btVector3(0, 0, 0));
+  return separation.length();
+}
 
 }  // namespace
 
@@ -67,25 +80,26 @@ void Simulator::Impl::buildCloth(const WorldObject& o) {
   cloth.name = o.name;
   cloth.body = sb;
   cloth.color = o.color;
-  cloth.aabb_min = cloth.aabb_max = toEigen(sb->m_nodes[0].m_x).head<2>();
   for (int i = 0; i < sb->m_nodes.size(); ++i) {
     cloth.rest_positions.push_back(toEigen(sb->m_nodes[i].m_x));
-    cloth.aabb_min = cloth.aabb_min.cwiseMin(cloth.rest_positions.back().head<2>());
-    cloth.aabb_max = cloth.aabb_max.cwiseMax(cloth.rest_positions.back().head<2>());
   }
   cloths.push_back(std::move(cloth));
 }
 
 void Simulator::Impl::updateClothSleep() {
-  const Eigen::Vector2d robot = toEigen(baseTransform().getOrigin()).head<2>();
+  if (cloths.empty()) return;
+  const double wake_gap = kClothWakeMargin_m + kClothWakeLead_s * params.max_speed_mps;
+  const double sleep_gap = wake_gap + kClothSleepHysteresis_m;
+  btVector3 robot_lo, robot_hi;
+  robotBounds(robot_lo, robot_hi);
   for (Cloth& cloth : cloths) {
-    const Eigen::Vector2d outside =
-        (cloth.aabb_min - robot).cwiseMax(robot - cloth.aabb_max).cwiseMax(0.0);
-    const double distance = outside.norm();
-    if (cloth.sleeping && distance < kClothWakeDistance_m) {
+    btVector3 cloth_lo, cloth_hi;
+    cloth.body->getAabb(cloth_lo, cloth_hi);
+    const double gap = boxGap(robot_lo, robot_hi, cloth_lo, cloth_hi);
+    if (cloth.sleeping && gap < wake_gap) {
       cloth.sleeping = false;
       cloth.body->forceActivationState(DISABLE_DEACTIVATION);
-    } else if (!cloth.sleeping && distance > kClothSleepDistance_m && time() > 1.0) {
+    } else if (!cloth.sleeping && gap > sleep_gap && time() > 1.0) {
       bool settled = true;
       for (int i = 0; i < cloth.body->m_nodes.size() && settled; ++i) {
         settled =
@@ -128,17 +142,30 @@ void Simulator::Impl::appendCloths(std::vector<ColoredMesh>& out) const {
   }
 }
 
-double Simulator::clothMaxDisplacement_m(const std::string& name) const {
-  for (const Cloth& cloth : impl_->cloths) {
-    if (cloth.name != name) continue;
-    double max_d = 0.0;
-    for (int i = 0; i < cloth.body->m_nodes.size(); ++i) {
-      max_d =
-          std::max(max_d, (toEigen(cloth.body->m_nodes[i].m_x) - cloth.rest_positions[i]).norm());
-    }
-    return max_d;
+namespace {
+
+const Cloth& clothNamed(const std::vector<Cloth>& cloths, const std::string& name,
+                        const char* caller) {
+  for (const Cloth& cloth : cloths) {
+    if (cloth.name == name) return cloth;
   }
-  throw std::invalid_argument("Simulator::clothMaxDisplacement_m: no cloth named '" + name + "'");
+  throw std::invalid_argument(std::string("Simulator::") + caller + ": no cloth named '" + name +
+                              "'");
+}
+
+}  // namespace
+
+bool Simulator::clothAsleep(const std::string& name) const {
+  return clothNamed(impl_->cloths, name, "clothAsleep").sleeping;
+}
+
+double Simulator::clothMaxDisplacement_m(const std::string& name) const {
+  const Cloth& cloth = clothNamed(impl_->cloths, name, "clothMaxDisplacement_m");
+  double max_d = 0.0;
+  for (int i = 0; i < cloth.body->m_nodes.size(); ++i) {
+    max_d = std::max(max_d, (toEigen(cloth.body->m_nodes[i].m_x) - cloth.rest_positions[i]).norm());
+  }
+  return max_d;
 }
 
 }  // namespace haptic_exploration::sim

@@ -131,6 +131,12 @@ MultibodyHexapod::MultibodyHexapod(btMultiBodyDynamicsWorld* world, const btTran
   }
 }
 
+void MultibodyHexapod::appendContactColliders(std::vector<const btCollisionObject*>& out) const {
+  for (const auto& c : colliders_) {
+    if (c->getBroadphaseHandle()->m_collisionFilterMask != 0) out.push_back(c.get());
+  }
+}
+
 MultibodyHexapod::~MultibodyHexapod() {
   for (auto& m : motors_) world_->removeMultiBodyConstraint(m.get());
   for (auto& c : colliders_) world_->removeCollisionObject(c.get());

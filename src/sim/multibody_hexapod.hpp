@@ -46,6 +46,9 @@ class MultibodyHexapod {
   btVector3 baseVelocity() const { return body_->getBaseVel(); }
   btVector3 baseOmega() const { return body_->getBaseOmega(); }
   double gaitPhase() const { return phase_; }
+  /// The colliders that touch the world (the base and the feet; coxa and femur collide with
+  /// nothing), appended to `out`.
+  void appendContactColliders(std::vector<const btCollisionObject*>& out) const;
   /// World positions of hip, knee and foot of every leg (for the scene meshes).
   void legPoints(std::vector<std::array<btVector3, 4>>& out) const;
   /// Desired foot position of leg `leg` in base_link for the current phase (tests).

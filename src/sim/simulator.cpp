@@ -142,6 +142,17 @@ void Simulator::Impl::applyBaseForce(const btVector3& f) {
   }
 }
 
+void Simulator::Impl::robotBounds(btVector3& lo, btVector3& hi) const {
+  lo.setValue(BT_LARGE_FLOAT, BT_LARGE_FLOAT, BT_LARGE_FLOAT);
+  hi = -lo;
+  for (const btCollisionObject* part : robot_colliders) {
+    btVector3 part_lo, part_hi;
+    part->getCollisionShape()->getAabb(part->getWorldTransform(), part_lo, part_hi);
+    lo.setMin(part_lo);
+    hi.setMax(part_hi);
+  }
+}
+
 void Simulator::Impl::step() {
   if ((step_index & 7) == 0) {
     updateClothSleep();

@@ -92,8 +92,6 @@ struct Cloth {
   btSoftBody* body = nullptr;
   Rgb8 color;
   std::vector<Eigen::Vector3d> rest_positions;
-  Eigen::Vector2d aabb_min = Eigen::Vector2d::Zero();  // floor footprint at rest [m]
-  Eigen::Vector2d aabb_max = Eigen::Vector2d::Zero();
   bool sleeping = false;
 };
 
@@ -136,6 +134,7 @@ struct Simulator::Impl {
   btRigidBody* ground = nullptr;
   btRigidBody* trunk = nullptr;
   btRigidBody* plate = nullptr;
+  std::vector<const btCollisionObject*> robot_colliders;  // the robot's parts that touch things
   btGeneric6DofSpring2Constraint* bumper_joint = nullptr;
 
   std::vector<ColoredMesh> static_meshes;  // ground and rigid objects, built once
@@ -188,6 +187,9 @@ struct Simulator::Impl {
   btVector3 baseLinearVelocity() const;
   btVector3 baseAngularVelocity() const;
   void applyBaseForce(const btVector3& f);
+  /// The world-frame AABB of every robot part that touches things (trunk or base and feet,
+  /// bumper plate).
+  void robotBounds(btVector3& lo, btVector3& hi) const;
   Eigen::Isometry3d worldBase() const { return detail::toEigen(baseTransform()); }
   double dt() const { return params.physics_step_s; }
   double time() const { return static_cast<double>(step_index) * dt(); }

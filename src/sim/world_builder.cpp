@@ -145,6 +145,8 @@ void Simulator::Impl::buildRobot() {
     config.collision_mask = robot_mask;
     hexapod = std::make_unique<detail::MultibodyHexapod>(soft_mb_world, toBt(T_world_base), config);
     buildPlate(T_world_base, robot_mask);
+    hexapod->appendContactColliders(robot_colliders);
+    robot_colliders.push_back(plate);
     T_world_odom = T_world_base;
     T_world_base_at_last_odom = T_world_base;
     return;
@@ -161,6 +163,7 @@ void Simulator::Impl::buildRobot() {
   trunk->setActivationState(DISABLE_DEACTIVATION);
 
   buildPlate(T_world_base, robot_mask);
+  robot_colliders = {trunk, plate};
   T_world_odom = T_world_base;
   T_world_base_at_last_odom = T_world_base;
 }

@@ -194,6 +194,9 @@ class Simulator {
   /// Largest displacement of a node of the named cloth from its rest position [m] (diagnostics
   /// for tests). Throws std::invalid_argument if no cloth has that name.
   double clothMaxDisplacement_m(const std::string& name) const;
+  /// True while the named cloth sleeps (settled and clear of the robot: Bullet skips it).
+  /// Throws std::invalid_argument if no cloth has that name.
+  bool clothAsleep(const std::string& name) const;
 
  private:
   struct Impl;
