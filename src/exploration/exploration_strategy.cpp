@@ -33,6 +33,9 @@ std::string ExplorationStrategyParams::validate() const {
   if (!(std::isfinite(prediction_entropy_threshold_nat))) {
     return "ExplorationStrategyParams.prediction_entropy_threshold_nat must be finite";
   }
+  if (!(std::isfinite(probe_entropy_tolerance_nat) && probe_entropy_tolerance_nat >= 0.0)) {
+    return "ExplorationStrategyParams.probe_entropy_tolerance_nat must be finite and >= 0";
+  }
   if (!finitePositive(cluster_radius_m)) {
     return "ExplorationStrategyParams.cluster_radius_m must be finite and > 0";
   }
@@ -393,6 +396,17 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
                        [](const GoalCandidate& a, const GoalCandidate& b) {
                          return a.value > b.value || (a.value == b.value && a.cost < b.cost);
                        });
+      // Within the tolerance of the highest I_predict a goal may take: cheapest first.
+      const auto top = std::find_if(candidates.begin(), candidates.end(),
+                                    [](const GoalCandidate& g) { return !g.blacklisted; });
+      if (top != candidates.end()) {
+        const double floor = top->value - params_.probe_entropy_tolerance_nat;
+        const auto band_end = std::find_if(
+            top, candidates.end(), [floor](const GoalCandidate& g) { return g.value < floor; });
+        std::stable_sort(
+            candidates.begin(), band_end,
+            [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
+      }
     } else {
       std::stable_sort(
           candidates.begin(), candidates.end(),

@@ -96,7 +96,9 @@ TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
   fillBox(in.predicted_entropy, 20, 15, 25, 25, 0.30f);
   fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.50f);
   in.predicted_entropy[CellIndex{47, 20}] = 0.55f;  // the most informative cell, inside a patch
-  ExplorationStrategy strategy;
+  ExplorationStrategyParams strict;
+  strict.probe_entropy_tolerance_nat = 0.0;  // the paper's argmax
+  ExplorationStrategy strategy(strict);
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
   EXPECT_EQ(d.goal, (CellIndex{47, 20}));  // 2 cells inside: reachable through the clearance
@@ -108,6 +110,47 @@ TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
   EXPECT_EQ(done.reason, DecisionReason::kFinished);
   EXPECT_FALSE(done.hasGoal());
   EXPECT_EQ(done.unresolved_obstacles, 0u);  // Algorithm 2's condition holds everywhere
+}
+
+// Within probe_entropy_tolerance_nat of the highest I_predict the cheapest cell is the goal; a
+// cell below that band is not, however close; the band hangs from the best goal still allowed.
+TEST(ExplorationStrategy, TakesTheCheapestGoalWithinTheEntropyTolerance) {
+  StrategyInputs in = room();  // robot at (5, 20)
+  in.predictor_learned = true;
+  obstacle(in, 10, 18, 12, 22);
+  obstacle(in, 30, 18, 32, 22);
+  obstacle(in, 50, 18, 52, 22);
+  fillBox(in.predicted_entropy, 10, 18, 12, 22, 0.42f);  // nearest, 0.13 below the top
+  fillBox(in.predicted_entropy, 30, 18, 32, 22, 0.50f);  // within 0.1 of the top
+  fillBox(in.predicted_entropy, 50, 18, 52, 22, 0.55f);  // the argmax, farthest
+  ExplorationStrategyParams params;
+  params.blacklist_radius_m = 0.0;
+  ASSERT_DOUBLE_EQ(params.probe_entropy_tolerance_nat, 0.1);
+  ExplorationStrategy strategy(params);
+  const ExplorationDecision d = strategy.decide(in);
+  ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
+  // The patch at 0.50 nat, its face towards the robot, 0.25 m inside the cleared disc.
+  EXPECT_EQ(d.goal.x, 30);
+  EXPECT_FLOAT_EQ(static_cast<float>(d.value), 0.50f);
+  // A wider band takes the nearest patch; the strict argmax the farthest.
+  params.probe_entropy_tolerance_nat = 0.2;
+  EXPECT_EQ(ExplorationStrategy(params).decide(in).goal.x, 10);
+  params.probe_entropy_tolerance_nat = 0.0;
+  EXPECT_EQ(ExplorationStrategy(params).decide(in).goal.x, 50);
+  // With the 0.55 nat patch tried, the band hangs from 0.50 and takes in the nearest patch.
+  params.probe_entropy_tolerance_nat = 0.1;
+  ExplorationStrategy tried(params);
+  for (int y = 18; y <= 22; ++y) {
+    for (int x = 50; x <= 52; ++x) tried.reportProbed({x, y}, in.now_s);
+  }
+  const ExplorationDecision next = tried.decide(in);
+  ASSERT_EQ(next.reason, DecisionReason::kProbeEntropy) << next.detail;
+  EXPECT_EQ(next.goal.x, 10);
+  // A negative or non-finite tolerance is refused by name.
+  params.probe_entropy_tolerance_nat = -0.1;
+  EXPECT_NE(params.validate().find("probe_entropy_tolerance_nat"), std::string::npos);
+  params.probe_entropy_tolerance_nat = std::nan("");
+  EXPECT_NE(params.validate().find("probe_entropy_tolerance_nat"), std::string::npos);
 }
 
 // Probe goals that were tried (blacklisted) are left out of eq. (25): once only such cells are

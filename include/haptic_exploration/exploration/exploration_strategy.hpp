@@ -3,7 +3,8 @@
 //   explore  (eq. 23): the closest (by path cost, one Dijkstra) representative of the clusters
 //            (Algorithm 1) of reachable traversable cells with I_model > 0;
 //   probe-init (eq. 26): else, while the predictor is not learned, the closest apparent obstacle;
-//   probe-entropy (eq. 25): else the apparent obstacle of highest I_predict, if above I_thr;
+//   probe-entropy (eq. 25): else the apparent obstacle of highest I_predict, if above I_thr
+//            (of those within probe_entropy_tolerance_nat of the highest, the cheapest to reach);
 //   finished: else.
 // As eq. (22) says, the predictor branch is taken whenever no geometric goal exists, also when
 // informative cells remain but all their clusters are below n_cl^thr (Algorithm 2's line 9 would
@@ -37,6 +38,12 @@ struct ExplorationStrategyParams {
   double cluster_radius_m = 1.0;
   /// n_cl^thr of Algorithm 1: clusters with more members are kept (Table 3: 10).
   int min_cluster_size = 10;
+  /// eq. (25) up to this tolerance [nat]: of the apparent obstacles whose I_predict lies within
+  /// it of the highest, the cheapest to reach is the goal (0: the strict argmax, ties by cost).
+  /// Not in the paper: GP entropies that differ by hundredths of a nat say the same about what a
+  /// touch would teach, and the strict argmax walks the robot across the map between them. 0.1
+  /// nat is a 22 % difference in sigma_F^2 (eq. 13: I = ln(2 pi e sigma^2) / 2).
+  double probe_entropy_tolerance_nat = 0.1;
   /// Cells within this distance of a prediction goal are cleared as traversable for its path
   /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
   double prediction_goal_clearance_m = 0.25;
@@ -69,6 +76,7 @@ struct ExplorationStrategyParams {
 template <class V>
 void visitFields(V& v, ExplorationStrategyParams& p) {
   v("prediction_entropy_threshold_nat", p.prediction_entropy_threshold_nat);
+  v("probe_entropy_tolerance_nat", p.probe_entropy_tolerance_nat);
   v("cluster_radius_m", p.cluster_radius_m);
   v("min_cluster_size", p.min_cluster_size);
   v("prediction_goal_clearance_m", p.prediction_goal_clearance_m);
