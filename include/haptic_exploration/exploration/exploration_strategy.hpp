@@ -4,7 +4,7 @@
 //            (Algorithm 1) of reachable traversable cells with I_model > 0;
 //   probe-init (eq. 26): else, while the predictor is not learned, the closest apparent obstacle;
 //   probe-entropy (eq. 25): else the apparent obstacle of highest I_predict, if above I_thr
-//            (of those within probe_entropy_tolerance_nat of the highest, the cheapest to reach);
+//            (optionally the cheapest within probe_entropy_tolerance_nat of the highest);
 //   finished: else.
 // As eq. (22) says, the predictor branch is taken whenever no geometric goal exists, also when
 // informative cells remain but all their clusters are below n_cl^thr (Algorithm 2's line 9 would
@@ -39,11 +39,14 @@ struct ExplorationStrategyParams {
   /// n_cl^thr of Algorithm 1: clusters with more members are kept (Table 3: 10).
   int min_cluster_size = 10;
   /// eq. (25) up to this tolerance [nat]: of the apparent obstacles whose I_predict lies within
-  /// it of the highest, the cheapest to reach is the goal (0: the strict argmax, ties by cost).
-  /// Not in the paper: GP entropies that differ by hundredths of a nat say the same about what a
-  /// touch would teach, and the strict argmax walks the robot across the map between them. 0.1
-  /// nat is a 22 % difference in sigma_F^2 (eq. 13: I = ln(2 pi e sigma^2) / 2).
-  double probe_entropy_tolerance_nat = 0.1;
+  /// it of the highest, the cheapest to reach is the goal. 0 (default): the paper's argmax, ties
+  /// by cost. Not in the paper: GP entropies that differ by hundredths of a nat say the same about
+  /// what a touch would teach, and the strict argmax walks the robot across the map between
+  /// them; 0.1 nat (a 22 % difference in sigma_F^2, eq. 13) ends 19 of 20 outdoor missions
+  /// within 1800 s instead of 10, but in the arena the robot then learns the second curtain
+  /// before it probes it in 3 of 20 seeds and stops short of the third section
+  /// (docs/evaluation.md, "Probing the nearest of the most informative").
+  double probe_entropy_tolerance_nat = 0.0;
   /// Cells within this distance of a prediction goal are cleared as traversable for its path
   /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
   double prediction_goal_clearance_m = 0.25;
