@@ -70,7 +70,8 @@ explorer:
     spare_known_passable_from_stalls: true
     window_margin_m: 2.2
   strategy:
-    probe_entropy_tolerance_nat: 0.0  # eq. (25) as written; > 0: the cheapest within it of the top
+    probe_entropy_tolerance_nat: 0.1  # eq. (25): the cheapest within this of the top I_predict (0: argmax)
+    explore_through_passable_obstacles: true  # a curtain learned passable leads into unknown space
     cluster_radius_m: 1.0  # Table 3: d_cl
     min_cluster_size: 10  # Table 3: n_cl^thr
     prediction_goal_clearance_m: 0.25

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "haptic_exploration/exploration/goal_clustering.hpp"
+#include "haptic_exploration/map/geometric_traversability.hpp"
 #include "haptic_exploration/planning/astar.hpp"
 #include "haptic_exploration/planning/dijkstra.hpp"
 
@@ -448,6 +449,58 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       }
       decision.detail = learned ? "most informative apparent obstacle (eq. 25)"
                                 : "closest apparent obstacle (eq. 26)";
+      break;
+    }
+  }
+  // ---- passages: an apparent obstacle learned passable that borders unknown space ----
+  // Where Algorithm 2 would finish, a curtain the GP surely predicts passable (p-hat = 1, eq. 4)
+  // may still close off unexplored space: the camera cannot see through it, so no ground cell
+  // carries I_model > 0 towards it, and it is never probed, since its entropy is below I_thr.
+  // The closest of its cells beside an unobserved cell is then an exploration goal: walking
+  // there pushes through it (the push-through reflex), and the space beyond comes into view.
+  if (!decision.hasGoal() && in.predictor_learned && params_.explore_through_passable_obstacles &&
+      !in.geometric.empty()) {
+    const auto bordersUnknown = [&](CellIndex c) {
+      for (const CellIndex n : {CellIndex{c.x + 1, c.y}, CellIndex{c.x - 1, c.y},
+                                CellIndex{c.x, c.y + 1}, CellIndex{c.x, c.y - 1}}) {
+        if (!in.geometric.contains(n) || in.geometric[n] == kGeomUnknown) return true;
+      }
+      return false;
+    };
+    const double min_d = params_.min_goal_distance_m / in.resolution_m;
+    std::vector<GoalCandidate> passages;
+    for (std::size_t i = 0; i < trav.size(); ++i) {
+      if (in.geometric.data()[i] != kGeomObstacle || trav.data()[i] != 1) continue;
+      const CellIndex c = trav.cellAt(i);
+      const double dx = c.x - in.robot.x, dy = c.y - in.robot.y;
+      if (dx * dx + dy * dy < min_d * min_d || !bordersUnknown(c) || !field.reachable(c)) continue;
+      GoalCandidate g;
+      g.cell = c;
+      g.cost = field.costTo(c);
+      g.blacklisted = isBlacklistedFor(c, in.now_s, GoalKind::kExplore, false);
+      passages.push_back(g);
+    }
+    std::stable_sort(
+        passages.begin(), passages.end(),
+        [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
+    for (const GoalCandidate& g : passages) {
+      if (g.blacklisted) {
+        ++skipped_blacklisted;
+        if (isBlacklistedFor(g.cell, in.now_s, GoalKind::kExplore, true)) {
+          ++skipped_explore;
+        } else {
+          ++visited_explore;
+        }
+        continue;
+      }
+      decision.reason = DecisionReason::kExplore;
+      decision.goal = g.cell;
+      decision.path = field.pathTo(g.cell);
+      decision.cost = g.cost;
+      decision.value = 0.0;
+      decision.detail = "closest of " + std::to_string(passages.size()) +
+                        " apparent obstacle cells learned passable beside unexplored space";
+      candidates = std::move(passages);
       break;
     }
   }

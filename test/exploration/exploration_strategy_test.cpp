@@ -96,7 +96,9 @@ TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
   fillBox(in.predicted_entropy, 20, 15, 25, 25, 0.30f);
   fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.50f);
   in.predicted_entropy[CellIndex{47, 20}] = 0.55f;  // the most informative cell, inside a patch
-  ExplorationStrategy strategy;  // probe_entropy_tolerance_nat = 0: the paper's argmax
+  ExplorationStrategyParams strict;
+  strict.probe_entropy_tolerance_nat = 0.0;  // the paper's argmax
+  ExplorationStrategy strategy(strict);
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
   EXPECT_EQ(d.goal, (CellIndex{47, 20}));  // 2 cells inside: reachable through the clearance
@@ -123,8 +125,7 @@ TEST(ExplorationStrategy, TakesTheCheapestGoalWithinTheEntropyTolerance) {
   fillBox(in.predicted_entropy, 50, 18, 52, 22, 0.55f);  // the argmax, farthest
   ExplorationStrategyParams params;
   params.blacklist_radius_m = 0.0;
-  ASSERT_DOUBLE_EQ(params.probe_entropy_tolerance_nat, 0.0);  // the default: eq. (25) as written
-  params.probe_entropy_tolerance_nat = 0.1;
+  ASSERT_DOUBLE_EQ(params.probe_entropy_tolerance_nat, 0.1);
   ExplorationStrategy strategy(params);
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
@@ -150,6 +151,63 @@ TEST(ExplorationStrategy, TakesTheCheapestGoalWithinTheEntropyTolerance) {
   EXPECT_NE(params.validate().find("probe_entropy_tolerance_nat"), std::string::npos);
   params.probe_entropy_tolerance_nat = std::nan("");
   EXPECT_NE(params.validate().find("probe_entropy_tolerance_nat"), std::string::npos);
+}
+
+// A curtain learned passable from its colour with unexplored space behind it: no ground cell
+// sees past it and its entropy is below I_thr, so Algorithm 2 alone would finish; the closest of
+// its cells beside the unknown is an exploration goal instead, until it is visited.
+TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredSpace) {
+  StrategyInputs in = room();  // robot at (5, 20)
+  in.predictor_learned = true;
+  // A curtain across the room at x = 30-31, learned passable (p-hat = 1) and sure.
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 30; x <= 31; ++x) in.geometric[CellIndex{x, y}] = 0;
+  }
+  fillBox(in.predicted_entropy, 30, 0, 31, 39, 0.10f);
+  for (int x = 30; x <= 31; ++x) {  // door posts at the map's edge: rigid
+    in.traversable[CellIndex{x, 0}] = 0;
+    in.traversable[CellIndex{x, 39}] = 0;
+  }
+  // Everything behind it unobserved.
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 32; x < 60; ++x) {
+      in.geometric[CellIndex{x, y}] = -1;
+      in.traversable[CellIndex{x, y}] = 0;
+    }
+  }
+  ExplorationStrategyParams params;
+  ASSERT_TRUE(params.explore_through_passable_obstacles);
+  ExplorationStrategy strategy(params);
+  const ExplorationDecision d = strategy.decide(in);
+  ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
+  EXPECT_EQ(d.goal, (CellIndex{31, 20}));  // its far row, straight ahead of the robot
+  EXPECT_EQ(d.path.back(), d.goal);
+  EXPECT_NE(d.detail.find("learned passable"), std::string::npos) << d.detail;
+  // Visited (walked into, looked around from): done, and the mission ends by Algorithm 2.
+  params.blacklist_radius_m = 5.0;  // the whole curtain
+  ExplorationStrategy visiting(params);
+  const ExplorationDecision first = visiting.decide(in);
+  ASSERT_EQ(first.reason, DecisionReason::kExplore);
+  visiting.reportVisited(first.goal, in.now_s);
+  const ExplorationDecision after = visiting.decide(in);
+  EXPECT_EQ(after.reason, DecisionReason::kFinished) << after.detail;
+  // Without the option, or with the curtain not passable, or nothing unknown behind it: finished.
+  params.explore_through_passable_obstacles = false;
+  EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kFinished);
+  params.explore_through_passable_obstacles = true;
+  StrategyInputs rigid = in;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 30; x <= 31; ++x) rigid.traversable[CellIndex{x, y}] = 0;
+  }
+  EXPECT_EQ(ExplorationStrategy(params).decide(rigid).reason, DecisionReason::kFinished);
+  StrategyInputs seen = in;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 32; x < 60; ++x) {
+      seen.geometric[CellIndex{x, y}] = 1;
+      seen.traversable[CellIndex{x, y}] = 1;
+    }
+  }
+  EXPECT_EQ(ExplorationStrategy(params).decide(seen).reason, DecisionReason::kFinished);
 }
 
 // Probe goals that were tried (blacklisted) are left out of eq. (25): once only such cells are

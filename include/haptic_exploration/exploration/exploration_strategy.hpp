@@ -4,7 +4,8 @@
 //            (Algorithm 1) of reachable traversable cells with I_model > 0;
 //   probe-init (eq. 26): else, while the predictor is not learned, the closest apparent obstacle;
 //   probe-entropy (eq. 25): else the apparent obstacle of highest I_predict, if above I_thr
-//            (optionally the cheapest within probe_entropy_tolerance_nat of the highest);
+//            (of those within probe_entropy_tolerance_nat of the highest, the cheapest to reach);
+//   passage: else the closest apparent obstacle learned passable beside unobserved cells;
 //   finished: else.
 // As eq. (22) says, the predictor branch is taken whenever no geometric goal exists, also when
 // informative cells remain but all their clusters are below n_cl^thr (Algorithm 2's line 9 would
@@ -39,14 +40,16 @@ struct ExplorationStrategyParams {
   /// n_cl^thr of Algorithm 1: clusters with more members are kept (Table 3: 10).
   int min_cluster_size = 10;
   /// eq. (25) up to this tolerance [nat]: of the apparent obstacles whose I_predict lies within
-  /// it of the highest, the cheapest to reach is the goal. 0 (default): the paper's argmax, ties
-  /// by cost. Not in the paper: GP entropies that differ by hundredths of a nat say the same about
-  /// what a touch would teach, and the strict argmax walks the robot across the map between
-  /// them; 0.1 nat (a 22 % difference in sigma_F^2, eq. 13) ends 19 of 20 outdoor missions
-  /// within 1800 s instead of 10, but in the arena the robot then learns the second curtain
-  /// before it probes it in 3 of 20 seeds and stops short of the third section
-  /// (docs/evaluation.md, "Probing the nearest of the most informative").
-  double probe_entropy_tolerance_nat = 0.0;
+  /// it of the highest, the cheapest to reach is the goal (0: the paper's argmax, ties by cost).
+  /// Not in the paper: GP entropies that differ by hundredths of a nat say the same about what a
+  /// touch would teach, and the strict argmax walks the robot across the map between them. 0.1
+  /// nat is a 22 % difference in sigma_F^2 (eq. 13); docs/evaluation.md, "Probing the nearest
+  /// of the most informative", measures both.
+  double probe_entropy_tolerance_nat = 0.1;
+  /// Where Algorithm 2 would finish, walk into the closest apparent obstacle the GP surely
+  /// predicts passable that borders unobserved cells (a curtain learned from its colour, with
+  /// unexplored space behind it): not in the paper, whose I_model (eq. 8) cannot see past it.
+  bool explore_through_passable_obstacles = true;
   /// Cells within this distance of a prediction goal are cleared as traversable for its path
   /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
   double prediction_goal_clearance_m = 0.25;
@@ -80,6 +83,7 @@ template <class V>
 void visitFields(V& v, ExplorationStrategyParams& p) {
   v("prediction_entropy_threshold_nat", p.prediction_entropy_threshold_nat);
   v("probe_entropy_tolerance_nat", p.probe_entropy_tolerance_nat);
+  v("explore_through_passable_obstacles", p.explore_through_passable_obstacles);
   v("cluster_radius_m", p.cluster_radius_m);
   v("min_cluster_size", p.min_cluster_size);
   v("prediction_goal_clearance_m", p.prediction_goal_clearance_m);
