@@ -72,6 +72,7 @@ explorer:
   strategy:
     probe_entropy_tolerance_nat: 0.1  # eq. (25): the cheapest within this of the top I_predict (0: argmax)
     explore_through_passable_obstacles: true  # a curtain learned passable leads into unknown space
+    passage_reach_m: 0.5  # ... when an unobserved cell lies this close to it
     cluster_radius_m: 1.0  # Table 3: d_cl
     min_cluster_size: 10  # Table 3: n_cl^thr
     prediction_goal_clearance_m: 0.25

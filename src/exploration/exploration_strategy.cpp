@@ -37,6 +37,9 @@ std::string ExplorationStrategyParams::validate() const {
   if (!(std::isfinite(probe_entropy_tolerance_nat) && probe_entropy_tolerance_nat >= 0.0)) {
     return "ExplorationStrategyParams.probe_entropy_tolerance_nat must be finite and >= 0";
   }
+  if (!(std::isfinite(passage_reach_m) && passage_reach_m >= 0.0)) {
+    return "ExplorationStrategyParams.passage_reach_m must be finite and >= 0";
+  }
   if (!finitePositive(cluster_radius_m)) {
     return "ExplorationStrategyParams.cluster_radius_m must be finite and > 0";
   }
@@ -456,14 +459,22 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   // Where Algorithm 2 would finish, a curtain the GP surely predicts passable (p-hat = 1, eq. 4)
   // may still close off unexplored space: the camera cannot see through it, so no ground cell
   // carries I_model > 0 towards it, and it is never probed, since its entropy is below I_thr.
-  // The closest of its cells beside an unobserved cell is then an exploration goal: walking
-  // there pushes through it (the push-through reflex), and the space beyond comes into view.
+  // The closest of its cells with an unobserved cell within passage_reach_m is then an
+  // exploration goal: walking there pushes through it (the push-through reflex), and the space
+  // beyond comes into view.
   if (!decision.hasGoal() && in.predictor_learned && params_.explore_through_passable_obstacles &&
       !in.geometric.empty()) {
+    // Within reach rather than adjacent: the camera may have seen a strip of floor behind the
+    // cloth (under its hem, past its edge), too small to be ground, with the unknown beyond it.
+    const double reach = params_.passage_reach_m / in.resolution_m;
+    const int rr = static_cast<int>(std::floor(reach + 1e-9));
     const auto bordersUnknown = [&](CellIndex c) {
-      for (const CellIndex n : {CellIndex{c.x + 1, c.y}, CellIndex{c.x - 1, c.y},
-                                CellIndex{c.x, c.y + 1}, CellIndex{c.x, c.y - 1}}) {
-        if (!in.geometric.contains(n) || in.geometric[n] == kGeomUnknown) return true;
+      for (int dy = -rr; dy <= rr; ++dy) {
+        for (int dx = -rr; dx <= rr; ++dx) {
+          if (dx * dx + dy * dy > reach * reach) continue;
+          const CellIndex n{c.x + dx, c.y + dy};
+          if (!in.geometric.contains(n) || in.geometric[n] == kGeomUnknown) return true;
+        }
       }
       return false;
     };

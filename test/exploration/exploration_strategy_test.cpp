@@ -164,9 +164,9 @@ TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredS
     for (int x = 30; x <= 31; ++x) in.geometric[CellIndex{x, y}] = 0;
   }
   fillBox(in.predicted_entropy, 30, 0, 31, 39, 0.10f);
-  for (int x = 30; x <= 31; ++x) {  // door posts at the map's edge: rigid
-    in.traversable[CellIndex{x, 0}] = 0;
-    in.traversable[CellIndex{x, 39}] = 0;
+  for (int x = 30; x <= 31; ++x) {  // a 0.8 m doorway: rigid posts up to the map's edges
+    for (int y = 0; y < 12; ++y) in.traversable[CellIndex{x, y}] = 0;
+    for (int y = 28; y < 40; ++y) in.traversable[CellIndex{x, y}] = 0;
   }
   // Everything behind it unobserved.
   for (int y = 0; y < 40; ++y) {
@@ -180,7 +180,7 @@ TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredS
   ExplorationStrategy strategy(params);
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;
-  EXPECT_EQ(d.goal, (CellIndex{31, 20}));  // its far row, straight ahead of the robot
+  EXPECT_EQ(d.goal, (CellIndex{30, 20}));  // its near row, straight ahead of the robot
   EXPECT_EQ(d.path.back(), d.goal);
   EXPECT_NE(d.detail.find("learned passable"), std::string::npos) << d.detail;
   // Visited (walked into, looked around from): done, and the mission ends by Algorithm 2.
@@ -191,7 +191,8 @@ TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredS
   visiting.reportVisited(first.goal, in.now_s);
   const ExplorationDecision after = visiting.decide(in);
   EXPECT_EQ(after.reason, DecisionReason::kFinished) << after.detail;
-  // Without the option, or with the curtain not passable, or nothing unknown behind it: finished.
+  // Without the option, or with the curtain not passable, or nothing unknown within 0.5 m of it
+  // (passage_reach_m): finished.
   params.explore_through_passable_obstacles = false;
   EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kFinished);
   params.explore_through_passable_obstacles = true;
@@ -200,14 +201,21 @@ TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredS
     for (int x = 30; x <= 31; ++x) rigid.traversable[CellIndex{x, y}] = 0;
   }
   EXPECT_EQ(ExplorationStrategy(params).decide(rigid).reason, DecisionReason::kFinished);
-  StrategyInputs seen = in;
-  for (int y = 0; y < 40; ++y) {
-    for (int x = 32; x < 60; ++x) {
-      seen.geometric[CellIndex{x, y}] = 1;
-      seen.traversable[CellIndex{x, y}] = 1;
+  // A strip of floor seen behind the cloth (under its hem), too small to be ground: the unknown
+  // 0.45 m from the curtain's far row still makes it a passage, 0.55 m away no longer.
+  const auto seenUpTo = [&](int last_seen_x) {
+    StrategyInputs seen = in;
+    for (int y = 0; y < 40; ++y) {
+      for (int x = 32; x <= last_seen_x; ++x) {
+        seen.geometric[CellIndex{x, y}] = 1;
+        seen.traversable[CellIndex{x, y}] = 1;
+      }
     }
-  }
-  EXPECT_EQ(ExplorationStrategy(params).decide(seen).reason, DecisionReason::kFinished);
+    return ExplorationStrategy(params).decide(seen);
+  };
+  EXPECT_EQ(seenUpTo(39).reason, DecisionReason::kExplore);   // unknown from x = 40: 9 cells
+  EXPECT_EQ(seenUpTo(41).reason, DecisionReason::kFinished);  // unknown from x = 42: 11 cells
+  EXPECT_EQ(seenUpTo(59).reason, DecisionReason::kFinished);
 }
 
 // Probe goals that were tried (blacklisted) are left out of eq. (25): once only such cells are

@@ -5,7 +5,7 @@
 //   probe-init (eq. 26): else, while the predictor is not learned, the closest apparent obstacle;
 //   probe-entropy (eq. 25): else the apparent obstacle of highest I_predict, if above I_thr
 //            (of those within probe_entropy_tolerance_nat of the highest, the cheapest to reach);
-//   passage: else the closest apparent obstacle learned passable beside unobserved cells;
+//   passage: else the closest apparent obstacle learned passable near unobserved cells;
 //   finished: else.
 // As eq. (22) says, the predictor branch is taken whenever no geometric goal exists, also when
 // informative cells remain but all their clusters are below n_cl^thr (Algorithm 2's line 9 would
@@ -50,6 +50,9 @@ struct ExplorationStrategyParams {
   /// predicts passable that borders unobserved cells (a curtain learned from its colour, with
   /// unexplored space behind it): not in the paper, whose I_model (eq. 8) cannot see past it.
   bool explore_through_passable_obstacles = true;
+  /// ... an apparent obstacle with an unobserved cell this close [m]: the robot's length, so
+  /// that standing in it the camera sees past it.
+  double passage_reach_m = 0.5;
   /// Cells within this distance of a prediction goal are cleared as traversable for its path
   /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
   double prediction_goal_clearance_m = 0.25;
@@ -84,6 +87,7 @@ void visitFields(V& v, ExplorationStrategyParams& p) {
   v("prediction_entropy_threshold_nat", p.prediction_entropy_threshold_nat);
   v("probe_entropy_tolerance_nat", p.probe_entropy_tolerance_nat);
   v("explore_through_passable_obstacles", p.explore_through_passable_obstacles);
+  v("passage_reach_m", p.passage_reach_m);
   v("cluster_radius_m", p.cluster_radius_m);
   v("min_cluster_size", p.min_cluster_size);
   v("prediction_goal_clearance_m", p.prediction_goal_clearance_m);
