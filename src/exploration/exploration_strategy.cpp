@@ -505,6 +505,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
         continue;
       }
       decision.reason = DecisionReason::kExplore;
+      decision.passage = true;
       decision.goal = g.cell;
       decision.path = field.pathTo(g.cell);
       decision.cost = g.cost;

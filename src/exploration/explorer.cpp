@@ -551,6 +551,11 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
       // (eq. 25's apparent obstacles "probed without their entropy falling").
       strategy_.reportProbed(decision_.goal, now_s);
     }
+    if (decision_.hasGoal() && decision_.passage && (reflex.request_replan || follower_.done())) {
+      // The robot pushed into the passage (the push-through reflex carries it past the goal)
+      // or reached it: it is done, or the robot would walk back and push through again.
+      strategy_.reportVisited(decision_.goal, now_s);
+    }
     const bool keep = may_keep && worth_it && commitment_.withinCommitment(now_s);
     redecide_ = false;
     if (!keep || !replanToGoal(robot_xy, now_s)) {

@@ -183,6 +183,7 @@ TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredS
   EXPECT_EQ(d.goal, (CellIndex{30, 20}));  // its near row, straight ahead of the robot
   EXPECT_EQ(d.path.back(), d.goal);
   EXPECT_NE(d.detail.find("learned passable"), std::string::npos) << d.detail;
+  EXPECT_TRUE(d.passage);
   // Visited (walked into, looked around from): done, and the mission ends by Algorithm 2.
   params.blacklist_radius_m = 5.0;  // the whole curtain
   ExplorationStrategy visiting(params);

@@ -157,6 +157,10 @@ struct ExplorationDecision {
   /// condition holds on every apparent obstacle; more means it ended on obstacles it could not
   /// probe.
   std::size_t unresolved_obstacles = 0;
+  /// kExplore into an apparent obstacle learned passable (a passage, not eq. 23): the robot
+  /// pushes through it and past the goal, so the caller reports it visited (reportVisited) once
+  /// a reflex has taken over on the way or the goal is reached.
+  bool passage = false;
 
   bool hasGoal() const {
     return reason == DecisionReason::kExplore || reason == DecisionReason::kProbeInit ||
