@@ -96,9 +96,7 @@ TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
   fillBox(in.predicted_entropy, 20, 15, 25, 25, 0.30f);
   fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.50f);
   in.predicted_entropy[CellIndex{47, 20}] = 0.55f;  // the most informative cell, inside a patch
-  ExplorationStrategyParams strict;
-  strict.probe_entropy_tolerance_nat = 0.0;  // the paper's argmax
-  ExplorationStrategy strategy(strict);
+  ExplorationStrategy strategy;  // probe_entropy_tolerance_nat = 0: the paper's argmax
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
   EXPECT_EQ(d.goal, (CellIndex{47, 20}));  // 2 cells inside: reachable through the clearance
@@ -125,7 +123,8 @@ TEST(ExplorationStrategy, TakesTheCheapestGoalWithinTheEntropyTolerance) {
   fillBox(in.predicted_entropy, 50, 18, 52, 22, 0.55f);  // the argmax, farthest
   ExplorationStrategyParams params;
   params.blacklist_radius_m = 0.0;
-  ASSERT_DOUBLE_EQ(params.probe_entropy_tolerance_nat, 0.1);
+  ASSERT_DOUBLE_EQ(params.probe_entropy_tolerance_nat, 0.0);  // the default: eq. (25) as written
+  params.probe_entropy_tolerance_nat = 0.1;
   ExplorationStrategy strategy(params);
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
@@ -176,7 +175,9 @@ TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredS
     }
   }
   ExplorationStrategyParams params;
-  ASSERT_TRUE(params.explore_through_passable_obstacles);
+  ASSERT_FALSE(params.explore_through_passable_obstacles);  // off by default
+  EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kFinished);
+  params.explore_through_passable_obstacles = true;
   ExplorationStrategy strategy(params);
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kExplore) << d.detail;

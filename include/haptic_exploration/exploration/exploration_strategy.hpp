@@ -4,8 +4,9 @@
 //            (Algorithm 1) of reachable traversable cells with I_model > 0;
 //   probe-init (eq. 26): else, while the predictor is not learned, the closest apparent obstacle;
 //   probe-entropy (eq. 25): else the apparent obstacle of highest I_predict, if above I_thr
-//            (of those within probe_entropy_tolerance_nat of the highest, the cheapest to reach);
-//   passage: else the closest apparent obstacle learned passable near unobserved cells;
+//            (optionally the cheapest within probe_entropy_tolerance_nat of the highest);
+//   passage (optional, explore_through_passable_obstacles): else the closest apparent obstacle
+//            learned passable near unobserved cells;
 //   finished: else.
 // As eq. (22) says, the predictor branch is taken whenever no geometric goal exists, also when
 // informative cells remain but all their clusters are below n_cl^thr (Algorithm 2's line 9 would
@@ -40,16 +41,19 @@ struct ExplorationStrategyParams {
   /// n_cl^thr of Algorithm 1: clusters with more members are kept (Table 3: 10).
   int min_cluster_size = 10;
   /// eq. (25) up to this tolerance [nat]: of the apparent obstacles whose I_predict lies within
-  /// it of the highest, the cheapest to reach is the goal (0: the paper's argmax, ties by cost).
-  /// Not in the paper: GP entropies that differ by hundredths of a nat say the same about what a
-  /// touch would teach, and the strict argmax walks the robot across the map between them. 0.1
-  /// nat is a 22 % difference in sigma_F^2 (eq. 13); docs/evaluation.md, "Probing the nearest
-  /// of the most informative", measures both.
-  double probe_entropy_tolerance_nat = 0.1;
+  /// it of the highest, the cheapest to reach is the goal (0, the default: the paper's argmax,
+  /// ties by cost). Not in the paper: GP entropies that differ by hundredths of a nat say the
+  /// same about what a touch would teach, and the strict argmax walks the robot across the map
+  /// between them. 0.1 nat (a 22 % difference in sigma_F^2, eq. 13) ends 19 of 20 outdoor
+  /// missions within 1800 s instead of 10, and 17 of 20 arena missions reach the third section
+  /// instead of 19 (docs/evaluation.md, "Beyond eq. (25)").
+  double probe_entropy_tolerance_nat = 0.0;
   /// Where Algorithm 2 would finish, walk into the closest apparent obstacle the GP surely
-  /// predicts passable that borders unobserved cells (a curtain learned from its colour, with
+  /// predicts passable with unobserved cells near it (a curtain learned from its colour, with
   /// unexplored space behind it): not in the paper, whose I_model (eq. 8) cannot see past it.
-  bool explore_through_passable_obstacles = true;
+  /// Off by default: outdoors it sends the robot into grass beside every unobserved spot, and 12
+  /// of 20 missions reach 1800 s (docs/evaluation.md, "Beyond eq. (25)").
+  bool explore_through_passable_obstacles = false;
   /// ... an apparent obstacle with an unobserved cell this close [m]: the robot's length, so
   /// that standing in it the camera sees past it.
   double passage_reach_m = 0.5;
