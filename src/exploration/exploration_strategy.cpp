@@ -280,6 +280,24 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   std::size_t skipped_explore = 0;  // of which explore goals that failed
   std::size_t visited_explore = 0;  // ... and explore goals that were visited
   bool unreachable_work = false;    // something is left to do, but not from here
+  // Sorts explore goals closest first and returns the first one not blacklisted (nullptr if
+  // none), counting the blacklisted ones it passes as failed or visited.
+  const auto closestAllowedExploreGoal =
+      [&](std::vector<GoalCandidate>& goals) -> const GoalCandidate* {
+    std::stable_sort(
+        goals.begin(), goals.end(),
+        [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
+    for (const GoalCandidate& g : goals) {
+      if (!g.blacklisted) return &g;
+      ++skipped_blacklisted;
+      if (isBlacklistedFor(g.cell, in.now_s, GoalKind::kExplore, true)) {
+        ++skipped_explore;
+      } else {
+        ++visited_explore;
+      }
+    }
+    return nullptr;
+  };
   const auto report = [this](std::vector<GoalCandidate>& all) {
     if (all.size() > static_cast<std::size_t>(params_.max_reported_candidates)) {
       all.resize(static_cast<std::size_t>(params_.max_reported_candidates));
@@ -316,26 +334,13 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
         g.blacklisted = isBlacklistedFor(g.cell, in.now_s, GoalKind::kExplore, false);
         candidates.push_back(g);
       }
-      std::stable_sort(
-          candidates.begin(), candidates.end(),
-          [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
-      for (const GoalCandidate& g : candidates) {
-        if (g.blacklisted) {
-          ++skipped_blacklisted;
-          if (isBlacklistedFor(g.cell, in.now_s, GoalKind::kExplore, true)) {
-            ++skipped_explore;
-          } else {
-            ++visited_explore;
-          }
-          continue;
-        }
+      if (const GoalCandidate* g = closestAllowedExploreGoal(candidates)) {
         decision.reason = DecisionReason::kExplore;
-        decision.goal = g.cell;
-        decision.path = field.pathTo(g.cell);
-        decision.cost = g.cost;
-        decision.value = g.value;
+        decision.goal = g->cell;
+        decision.path = field.pathTo(g->cell);
+        decision.cost = g->cost;
+        decision.value = g->value;
         decision.detail = "closest of " + std::to_string(candidates.size()) + " goal clusters";
-        break;
       }
       if (decision.hasGoal()) {
         report(candidates);
@@ -491,29 +496,16 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       g.blacklisted = isBlacklistedFor(c, in.now_s, GoalKind::kExplore, false);
       passages.push_back(g);
     }
-    std::stable_sort(
-        passages.begin(), passages.end(),
-        [](const GoalCandidate& a, const GoalCandidate& b) { return a.cost < b.cost; });
-    for (const GoalCandidate& g : passages) {
-      if (g.blacklisted) {
-        ++skipped_blacklisted;
-        if (isBlacklistedFor(g.cell, in.now_s, GoalKind::kExplore, true)) {
-          ++skipped_explore;
-        } else {
-          ++visited_explore;
-        }
-        continue;
-      }
+    if (const GoalCandidate* g = closestAllowedExploreGoal(passages)) {
       decision.reason = DecisionReason::kExplore;
       decision.passage = true;
-      decision.goal = g.cell;
-      decision.path = field.pathTo(g.cell);
-      decision.cost = g.cost;
+      decision.goal = g->cell;
+      decision.path = field.pathTo(g->cell);
+      decision.cost = g->cost;
       decision.value = 0.0;
       decision.detail = "closest of " + std::to_string(passages.size()) +
                         " apparent obstacle cells learned passable beside unexplored space";
       candidates = std::move(passages);
-      break;
     }
   }
   decision.blacklisted_goals = skipped_blacklisted;
