@@ -167,6 +167,8 @@ target_compile_features(haptic_exploration_core PUBLIC cxx_std_17)
 target_include_directories(haptic_exploration_core PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The core's private headers shared between its modules (src/common/*.hpp).
+target_include_directories(haptic_exploration_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # OctoMap, OpenCV and yaml-cpp stay behind the core's .cpp files: a consumer of the map and the
 # GP inherits only Eigen.
 target_include_directories(haptic_exploration_core SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "x86_kernels.hpp"
+#include "common/x86_kernels.hpp"
 
 namespace haptic_exploration {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "x86_kernels.hpp"
+#include "common/x86_kernels.hpp"
 
 namespace haptic_exploration {
 namespace {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/x86_kernels.hpp"
 #include "haptic_exploration/map/elevation_map.hpp"
 
 namespace haptic_exploration {
@@ -50,7 +51,8 @@ inline Rgb8 blend(Rgb8 old_value, Rgb8 new_value, int w16) {
 constexpr std::uint32_t kNoReturn = 0;       // NaN/Inf point
 constexpr std::uint32_t kOutOfRange = 1;     // outside [min_range_m, max_range_m] or the index
 constexpr std::uint32_t kOutsideWindow = 2;  // in range, but outside the window (rounding only)
-constexpr std::uint32_t kCodes = 3;
+constexpr std::uint32_t kScratch = 3;        // the top pass's sink for stores within a run
+constexpr std::uint32_t kCodes = 4;
 
 // Points are classified a block at a time into small arrays that stay in L1.
 constexpr int kBlock = 256;
@@ -82,9 +84,12 @@ struct PointValues {
 // The per-point arithmetic of integrate, branch-free so that it vectorises (four or more points
 // an instruction): range, transform, cell, window key, sigma(r) and 1/sigma^2 of the points
 // [i0, i0 + m). Each value is the same IEEE expression the per-point rule evaluates, so the
-// results are identical to computing them one point at a time.
-inline void classifyBlock(const float* __restrict p, Eigen::Index i0, int m,
-                          const FrameConstants& k, Block& __restrict b, const PointValues& out) {
+// results are identical to computing them one point at a time, at any vector width.
+__attribute__((always_inline)) inline void classifyBlockBody(const float* __restrict p,
+                                                             Eigen::Index i0, int m,
+                                                             const FrameConstants& k,
+                                                             Block& __restrict b,
+                                                             const PointValues& out) {
   p += 3 * i0;
   for (int j = 0; j < m; ++j) {
     b.x[j] = p[3 * j];
@@ -125,6 +130,31 @@ inline void classifyBlock(const float* __restrict p, Eigen::Index i0, int m,
     const std::uint32_t ok = u(in_range & in_index & in_window);
     key_out[j] = (key & ok) | (code & ~ok);
   }
+}
+
+using ClassifyBlock = void (*)(const float*, Eigen::Index, int, const FrameConstants&, Block&,
+                               const PointValues&);
+
+void classifyBlockBaseline(const float* p, Eigen::Index i0, int m, const FrameConstants& k,
+                           Block& b, const PointValues& out) {
+  classifyBlockBody(p, i0, m, k, b, out);
+}
+
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+// The same body, eight points an instruction. AVX2 without FMA: no multiply-add is contracted,
+// so every value keeps its rounding and the map is the same as on the baseline path.
+__attribute__((target("avx2"))) void classifyBlockAvx2(const float* p, Eigen::Index i0, int m,
+                                                       const FrameConstants& k, Block& b,
+                                                       const PointValues& out) {
+  classifyBlockBody(p, i0, m, k, b, out);
+}
+#endif
+
+ClassifyBlock selectClassifyBlock() {
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+  if (detail::cpuHasAvx2()) return classifyBlockAvx2;
+#endif
+  return classifyBlockBaseline;
 }
 
 struct FusionConstants {
@@ -301,15 +331,29 @@ IntegrationStats ElevationMap::integrate(const Eigen::Isometry3d& T_map_sensor,
   top_scratch_.assign(k.window + kCodes, -std::numeric_limits<float>::infinity());
   float* const top = top_scratch_.data();
   {
+    static const ClassifyBlock classifyBlock = selectClassifyBlock();
     Block block;  // 3 KiB on the stack, filled before every use
+    // The top of the current run of points in one cell stays in a register and is stored when
+    // the run ends: a store per point would make every point wait for the previous one's store
+    // (consecutive pixels mostly share a cell). Codes land in spare slots, never read.
+    std::uint32_t run_key = k.window + kNoReturn;
+    float run_top = top[run_key];
     for (Eigen::Index i0 = 0; i0 < n; i0 += kBlock) {
       const int m = static_cast<int>(std::min<Eigen::Index>(kBlock, n - i0));
       classifyBlock(points, i0, m, k, block, values);
       if (!top_band) continue;
       const std::uint32_t* key = values.key + i0;
       const float* z = values.z + i0;
-      for (int j = 0; j < m; ++j) top[key[j]] = std::max(top[key[j]], z[j]);  // codes: spare slots
+      for (int j = 0; j < m; ++j) {
+        if (key[j] != run_key) {
+          top[run_key] = run_top;
+          run_key = key[j];
+          run_top = top[run_key];
+        }
+        run_top = std::max(run_top, z[j]);
+      }
     }
+    top[run_key] = run_top;
   }
 
   // Pass 2: the fusion. Consecutive pixels mostly fall into the same cell (at 1 m a 5 cm cell
