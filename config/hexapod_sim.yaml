@@ -8,7 +8,7 @@ step_s: 0.005
 odom_frame: "odom"
 optical_frame: "camera_color_optical_frame"
 lockstep_topic: "explorer/status"
-max_lead_s: 0.1
+max_lead_s: 0.2
 lockstep_timeout_s: 5.0
 sim:
   physics_step_s: 0.0033333333333333335

@@ -57,7 +57,11 @@ struct HexapodSimSettings {
   /// message on this topic (a MissionStatus, stamped with the consumer's ROS time), so a fast
   /// simulation never outruns the stack's control loop. Empty: free-running.
   std::string lockstep_topic = "explorer/status";
-  double max_lead_s = 0.1;  ///< one control period of the explorer (10 Hz)
+  /// Two control periods of the explorer (10 Hz): the simulator computes the next period while
+  /// the stack works on this one. With one period the two take turns (each waits for the
+  /// other's tick). A command reaches the simulated robot at most this much sim time after the
+  /// tick that computed it.
+  double max_lead_s = 0.2;
   /// Wall time to wait for the lockstep topic before running free (consumer absent or dead).
   double lockstep_timeout_s = 5.0;
   std::string validate() const {
