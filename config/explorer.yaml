@@ -73,6 +73,7 @@ explorer:
     probe_entropy_tolerance_nat: 0.0  # eq. (25) as written; > 0: the cheapest within it of the top
     explore_through_passable_obstacles: false  # true: a curtain learned passable leads into unknown space
     passage_reach_m: 0.5  # ... when an unobserved cell lies this close to it
+    passage_min_unknown_m2: 0.0  # ... in an unobserved region this large, or one reaching the map edge
     cluster_radius_m: 1.0  # Table 3: d_cl
     min_cluster_size: 10  # Table 3: n_cl^thr
     prediction_goal_clearance_m: 0.25

@@ -40,6 +40,9 @@ std::string ExplorationStrategyParams::validate() const {
   if (!(std::isfinite(passage_reach_m) && passage_reach_m >= 0.0)) {
     return "ExplorationStrategyParams.passage_reach_m must be finite and >= 0";
   }
+  if (!(std::isfinite(passage_min_unknown_m2) && passage_min_unknown_m2 >= 0.0)) {
+    return "ExplorationStrategyParams.passage_min_unknown_m2 must be finite and >= 0";
+  }
   if (!finitePositive(cluster_radius_m)) {
     return "ExplorationStrategyParams.cluster_radius_m must be finite and > 0";
   }
@@ -473,12 +476,17 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
     // cloth (under its hem, past its edge), too small to be ground, with the unknown beyond it.
     const double reach = params_.passage_reach_m / in.resolution_m;
     const int rr = static_cast<int>(std::floor(reach + 1e-9));
+    const double min_unknown_cells =
+        std::ceil(params_.passage_min_unknown_m2 / (in.resolution_m * in.resolution_m) - 1e-9);
+    const GridLayer<std::uint8_t> wide_unknown =
+        largeRegions(in.geometric, kGeomUnknown,
+                     static_cast<int>(std::clamp(min_unknown_cells, 1.0, 1e9)), true);
     const auto bordersUnknown = [&](CellIndex c) {
       for (int dy = -rr; dy <= rr; ++dy) {
         for (int dx = -rr; dx <= rr; ++dx) {
           if (dx * dx + dy * dy > reach * reach) continue;
           const CellIndex n{c.x + dx, c.y + dy};
-          if (!in.geometric.contains(n) || in.geometric[n] == kGeomUnknown) return true;
+          if (!in.geometric.contains(n) || wide_unknown[n] != 0) return true;
         }
       }
       return false;

@@ -117,33 +117,44 @@ GridLayer<std::uint8_t> groundLayer(const GridLayer<std::int8_t>& geometric, int
     throw std::invalid_argument("groundLayer: min_cells = " + std::to_string(min_cells) +
                                 " must be >= 1");
   }
+  return largeRegions(geometric, kGeomTraversable, min_cells, false);
+}
+
+GridLayer<std::uint8_t> largeRegions(const GridLayer<std::int8_t>& geometric, std::int8_t value,
+                                     int min_cells, bool edge_counts) {
+  if (min_cells < 1) {
+    throw std::invalid_argument("largeRegions: min_cells = " + std::to_string(min_cells) +
+                                " must be >= 1");
+  }
   const int w = geometric.width();
   const int h = geometric.height();
-  GridLayer<std::uint8_t> ground(geometric.origin(), w, h, 0);
+  GridLayer<std::uint8_t> large(geometric.origin(), w, h, 0);
   std::vector<std::uint8_t> seen(geometric.size(), 0);
   std::vector<int> region;  // the cells of one region, also the flood fill's stack
   for (std::size_t start = 0; start < geometric.size(); ++start) {
-    if (seen[start] != 0 || geometric.data()[start] != kGeomTraversable) continue;
+    if (seen[start] != 0 || geometric.data()[start] != value) continue;
     region.assign(1, static_cast<int>(start));
     seen[start] = 1;
+    bool at_edge = false;
     for (std::size_t next = 0; next < region.size(); ++next) {
       const int x = region[next] % w;
       const int y = region[next] / w;
+      at_edge = at_edge || x == 0 || y == 0 || x == w - 1 || y == h - 1;
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const int qx = x + dx, qy = y + dy;
           if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
           const int q = qy * w + qx;
-          if (seen[q] != 0 || geometric.data()[q] != kGeomTraversable) continue;
+          if (seen[q] != 0 || geometric.data()[q] != value) continue;
           seen[q] = 1;
           region.push_back(q);
         }
       }
     }
-    if (static_cast<int>(region.size()) < min_cells) continue;
-    for (const int q : region) ground.data()[q] = 1;
+    if (static_cast<int>(region.size()) < min_cells && !(edge_counts && at_edge)) continue;
+    for (const int q : region) large.data()[q] = 1;
   }
-  return ground;
+  return large;
 }
 
 }  // namespace haptic_exploration

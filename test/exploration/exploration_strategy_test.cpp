@@ -220,6 +220,48 @@ TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredS
   EXPECT_EQ(seenUpTo(59).reason, DecisionReason::kFinished);
 }
 
+// passage_min_unknown_m2: the unobserved space must be a region of that area, or reach the map's
+// edge; the ground hidden in a patch of grass (a small unobserved hole in seen floor) is none.
+TEST(ExplorationStrategy, APassageNeedsALargeOrOpenUnobservedRegion) {
+  StrategyInputs in = room();  // robot at (5, 20), 5 cm cells
+  in.predictor_learned = true;
+  // A patch of grass learned passable, x = 30-39, y = 15-24, with a 6 x 6 unobserved hole in it
+  // (0.09 m^2): the ground between its stalks.
+  for (int y = 15; y <= 24; ++y) {
+    for (int x = 30; x <= 39; ++x) in.geometric[CellIndex{x, y}] = 0;
+  }
+  fillBox(in.predicted_entropy, 30, 15, 39, 24, 0.10f);
+  for (int y = 17; y <= 22; ++y) {
+    for (int x = 32; x <= 37; ++x) {
+      in.geometric[CellIndex{x, y}] = -1;
+      in.traversable[CellIndex{x, y}] = 0;
+    }
+  }
+  ExplorationStrategyParams params;
+  params.explore_through_passable_obstacles = true;
+  ASSERT_EQ(params.passage_min_unknown_m2, 0.0);  // any unobserved cell, the default
+  EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kExplore);
+  params.passage_min_unknown_m2 = 0.09;  // 36 cells: the hole is large enough
+  EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kExplore);
+  params.passage_min_unknown_m2 = 0.1;  // 40 cells
+  const ExplorationDecision small = ExplorationStrategy(params).decide(in);
+  EXPECT_EQ(small.reason, DecisionReason::kFinished) << small.detail;
+  // The hole reaches the map's edge (an unobserved corridor from it to y = 39): open space.
+  StrategyInputs open = in;
+  for (int y = 23; y < 40; ++y) {
+    open.geometric[CellIndex{35, y}] = -1;
+    open.traversable[CellIndex{35, y}] = 0;
+  }
+  params.passage_min_unknown_m2 = 100.0;
+  const ExplorationDecision beyond = ExplorationStrategy(params).decide(open);
+  ASSERT_EQ(beyond.reason, DecisionReason::kExplore) << beyond.detail;
+  EXPECT_TRUE(beyond.passage);
+  params.passage_min_unknown_m2 = -1.0;
+  EXPECT_NE(params.validate().find("passage_min_unknown_m2"), std::string::npos);
+  params.passage_min_unknown_m2 = std::nan("");
+  EXPECT_NE(params.validate().find("passage_min_unknown_m2"), std::string::npos);
+}
+
 // Probe goals that were tried (blacklisted) are left out of eq. (25): once only such cells are
 // above I_thr the mission ends by the I_thr rule (kFinished), not as "blocked"; a blacklisted
 // explore goal still means blocked.

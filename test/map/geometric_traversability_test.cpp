@@ -205,5 +205,34 @@ TEST(GroundLayer, FreeRegionsOfAtLeastMinCellsAreGround) {
   EXPECT_EQ(kMinGroundCells, 64);  // the 0.4 m robot's footprint in 5 cm cells
 }
 
+// Unobserved regions: a 2 x 2 hole inside seen floor, a 3 x 3 one, and a 1 x 2 strip at the
+// window's edge, which counts whatever its size when edge_counts is set.
+TEST(LargeRegions, CountsCellsAndTheWindowEdge) {
+  GridLayer<std::int8_t> geometric({-3, 5}, 12, 8, kGeomTraversable);
+  const auto hole = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) geometric[CellIndex{x, y}] = kGeomUnknown;
+    }
+  };
+  hole(-1, 7, 0, 8);  // 4 cells
+  hole(3, 8, 5, 10);  // 9 cells
+  hole(8, 6, 8, 7);   // 2 cells, on the last column (x = 8)
+  const GridLayer<std::uint8_t> open = largeRegions(geometric, kGeomUnknown, 5, true);
+  EXPECT_EQ(open.origin(), geometric.origin());
+  EXPECT_EQ(open[(CellIndex{-1, 7})], 0);
+  EXPECT_EQ(open[(CellIndex{4, 9})], 1);
+  EXPECT_EQ(open[(CellIndex{8, 6})], 1);  // at the edge
+  EXPECT_EQ(open[(CellIndex{7, 6})], 0);  // seen floor
+  const GridLayer<std::uint8_t> closed = largeRegions(geometric, kGeomUnknown, 5, false);
+  EXPECT_EQ(closed[(CellIndex{8, 6})], 0);
+  EXPECT_EQ(closed[(CellIndex{5, 10})], 1);
+  EXPECT_EQ(largeRegions(geometric, kGeomUnknown, 10, false)[(CellIndex{5, 10})], 0);
+  EXPECT_EQ(largeRegions(geometric, kGeomUnknown, 4, false)[(CellIndex{0, 8})], 1);
+  // Diagonal neighbours join: the 4-cell hole and one more cell at its corner make 5.
+  geometric[CellIndex{1, 9}] = kGeomUnknown;
+  EXPECT_EQ(largeRegions(geometric, kGeomUnknown, 5, false)[(CellIndex{-1, 7})], 1);
+  EXPECT_THROW(largeRegions(geometric, kGeomUnknown, 0, true), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace haptic_exploration

@@ -57,6 +57,11 @@ struct ExplorationStrategyParams {
   /// ... an apparent obstacle with an unobserved cell this close [m]: the robot's length, so
   /// that standing in it the camera sees past it.
   double passage_reach_m = 0.5;
+  /// ... where that unobserved cell belongs to a connected unobserved region of at least this
+  /// area [m^2], or to one that reaches the map's edge (unexplored space goes on there): the
+  /// space behind a closed-off curtain, not the ground hidden between the stalks of a grass patch
+  /// or behind a rock. 0: any unobserved cell.
+  double passage_min_unknown_m2 = 0.0;
   /// Cells within this distance of a prediction goal are cleared as traversable for its path
   /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
   double prediction_goal_clearance_m = 0.25;
@@ -92,6 +97,7 @@ void visitFields(V& v, ExplorationStrategyParams& p) {
   v("probe_entropy_tolerance_nat", p.probe_entropy_tolerance_nat);
   v("explore_through_passable_obstacles", p.explore_through_passable_obstacles);
   v("passage_reach_m", p.passage_reach_m);
+  v("passage_min_unknown_m2", p.passage_min_unknown_m2);
   v("cluster_radius_m", p.cluster_radius_m);
   v("min_cluster_size", p.min_cluster_size);
   v("prediction_goal_clearance_m", p.prediction_goal_clearance_m);

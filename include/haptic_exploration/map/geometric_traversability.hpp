@@ -80,4 +80,13 @@ constexpr int kMinGroundCells = 64;
 GridLayer<std::uint8_t> groundLayer(const GridLayer<std::int8_t>& geometric,
                                     int min_cells = kMinGroundCells);
 
+/// 1 for the cells of `geometric` equal to `value` that lie in 8-connected regions of such cells
+/// with at least `min_cells` cells, 0 elsewhere. With `edge_counts`, a region that reaches the
+/// window's edge counts whatever its size (it goes on beyond what the window holds; for
+/// kGeomUnknown: the unexplored space around the map). groundLayer is
+/// largeRegions(geometric, kGeomTraversable, min_cells, false).
+/// @throw std::invalid_argument if min_cells < 1.
+GridLayer<std::uint8_t> largeRegions(const GridLayer<std::int8_t>& geometric, std::int8_t value,
+                                     int min_cells, bool edge_counts);
+
 }  // namespace haptic_exploration
