@@ -63,13 +63,6 @@ void forEachNodeConfig(F&& f) {
   }
   {
     ExplorerSettings s;
-    // The two goal rules beyond eq. (25): the cheapest of the apparent obstacles within 0.1 nat
-    // of the most informative, and passages into unobserved regions of 1 m^2 or more behind an
-    // obstacle learned passable. The library's defaults are the paper's rule; with these the
-    // outdoor missions end within their time (docs/evaluation.md, "Beyond eq. (25)").
-    s.explorer.strategy.probe_entropy_tolerance_nat = 0.1;
-    s.explorer.strategy.explore_through_passable_obstacles = true;
-    s.explorer.strategy.passage_min_unknown_m2 = 1.0;
     f("explorer", s,
       std::set<std::string>{"learning", "autostart", "replay", "thresholds/t_trav_m",
                             "thresholds/f_trav_N", "thresholds/i_thr_nat", "robot", "camera_input",

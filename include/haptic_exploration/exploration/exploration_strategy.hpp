@@ -44,13 +44,15 @@ struct ExplorationStrategyParams {
   /// it of the highest, the cheapest to reach is the goal (0, the default: the paper's argmax,
   /// ties by cost). Not in the paper: GP entropies that differ by hundredths of a nat say the
   /// same about what a touch would teach, and the strict argmax walks the robot across the map
-  /// between them. The missions' config (config/explorer.yaml) sets 0.1 nat (a 22 % difference
-  /// in sigma_F^2, eq. 13), with passages: docs/evaluation.md, "Beyond eq. (25)".
+  /// between them. 0.1 nat (a 22 % difference in sigma_F^2, eq. 13) ends 19 of 20 outdoor
+  /// missions within 1800 s instead of 10, and 17 of 20 arena missions reach the third section
+  /// instead of 19 (docs/evaluation.md, "Beyond eq. (25)").
   double probe_entropy_tolerance_nat = 0.0;
   /// Where Algorithm 2 would finish, walk into the closest apparent obstacle the GP surely
-  /// predicts passable with unobserved space near it (a curtain learned from its colour, with
+  /// predicts passable with unobserved cells near it (a curtain learned from its colour, with
   /// unexplored space behind it): not in the paper, whose I_model (eq. 8) cannot see past it.
-  /// Off by default; on in the missions' config.
+  /// Off by default: outdoors it sends the robot into grass beside every unobserved spot, and 12
+  /// of 20 missions reach 1800 s (docs/evaluation.md, "Beyond eq. (25)").
   bool explore_through_passable_obstacles = false;
   /// ... an apparent obstacle with an unobserved cell this close [m]: the robot's length, so
   /// that standing in it the camera sees past it.
@@ -58,8 +60,9 @@ struct ExplorationStrategyParams {
   /// ... where that unobserved cell belongs to a connected unobserved region of at least this
   /// area [m^2], or to one that reaches the map's edge (unexplored space goes on there): the
   /// space behind a closed-off curtain, not the ground hidden between the stalks of a grass patch
-  /// or behind a rock. 0: any unobserved cell. The missions' config sets 1 m^2: with 0, 12 of 20
-  /// outdoor missions reach 1800 s; with 1 m^2, 2 of 20 (docs/evaluation.md).
+  /// or behind a rock. 0: any unobserved cell. With 1 m^2 and a 0.1 nat tolerance 18 of 20
+  /// outdoor missions end within 1800 s and 18 of 20 arena missions reach the third section
+  /// (docs/evaluation.md, "Beyond eq. (25)").
   double passage_min_unknown_m2 = 0.0;
   /// Cells within this distance of a prediction goal are cleared as traversable for its path
   /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
