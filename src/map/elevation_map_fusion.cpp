@@ -51,8 +51,7 @@ inline Rgb8 blend(Rgb8 old_value, Rgb8 new_value, int w16) {
 constexpr std::uint32_t kNoReturn = 0;       // NaN/Inf point
 constexpr std::uint32_t kOutOfRange = 1;     // outside [min_range_m, max_range_m] or the index
 constexpr std::uint32_t kOutsideWindow = 2;  // in range, but outside the window (rounding only)
-constexpr std::uint32_t kScratch = 3;        // the top pass's sink for stores within a run
-constexpr std::uint32_t kCodes = 4;
+constexpr std::uint32_t kCodes = 3;
 
 // Points are classified a block at a time into small arrays that stay in L1.
 constexpr int kBlock = 256;
