@@ -46,8 +46,8 @@ inline Rgb8 blend(Rgb8 old_value, Rgb8 new_value, int w16) {
 
 // A point's window key: below FrameConstants::window it is the point's cell in the dense window
 // around the sensor that holds this cloud's per-cell top (ly * 2^stride_log2 + lx); window + one
-// of these codes says why it has none (spare slots of the window, so the top pass never
-// branches).
+// of these codes says why it has none (spare slots of the window, so the top pass indexes with
+// every key without testing it).
 constexpr std::uint32_t kNoReturn = 0;       // NaN/Inf point
 constexpr std::uint32_t kOutOfRange = 1;     // outside [min_range_m, max_range_m] or the index
 constexpr std::uint32_t kOutsideWindow = 2;  // in range, but outside the window (rounding only)
