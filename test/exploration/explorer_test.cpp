@@ -313,6 +313,12 @@ TEST(Explorer, AProbeSampledWithoutItsEntropyFallingIsNotChosenAgain) {
   const CellIndex probed = explorer.lastDecision().goal;
   const Eigen::Vector2d goal_xy = explorer.terrain().map().cellCenter(probed);
   ASSERT_GT(goal_xy.y(), 0.3) << "the probe goal is on the purple part";
+  // The status names the goal and its I_predict (what a log of the mission reads).
+  char where[96];
+  std::snprintf(where, sizeof(where), ": (%.2f, %.2f) m, I_predict %.2f nat", goal_xy.x(),
+                goal_xy.y(), explorer.lastDecision().value);
+  EXPECT_NE(explorer.status().detail.find(where), std::string::npos) << explorer.status().detail;
+  EXPECT_GT(explorer.lastDecision().value, p.thresholds.i_thr_nat);
   // The robot stands in front of the purple goal and pushes; the readings land on the wood.
   const Eigen::Isometry3d front = at(goal_xy.x() - 0.2, goal_xy.y());
   std::size_t samplings = explorer.status().samplings;
