@@ -4,7 +4,7 @@ Header header
 string state              # running, paused, finished, stopped (Explorer state)
 string reason             # last decision (Alg. 2): explore, probe_init, probe_entropy, finished, blocked
 string reflex             # follow_path, push_through, sampling, backing_off (Sec. 5.1 reflexes)
-string detail             # the decision's explanation in words
+string detail             # the decision's explanation in words, with its goal (map x, y [m], I_predict or I_model, path cost)
 bool running
 bool finished
 bool has_goal
