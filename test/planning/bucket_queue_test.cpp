@@ -15,8 +15,10 @@ namespace {
 // Dijkstra/A*-like use, mirrored by a plain vector: every push lies in [last pop, last pop +
 // max_step]. With span >= max_step the window holds everything, and entries of a bucket pop in
 // push order; with a span far too small most keys go through the overflow heap and join their
-// bucket in key order. Either way every pop must come from the lowest occupied bucket.
-void expectBucketOrder(double span, double max_step, int pushes_per_pop, bool push_order) {
+// bucket in key order. Either way every pop must come from the lowest occupied bucket; with
+// `push_order`, the first pushed entry of that bucket (the last pushed one when `lifo`).
+void expectBucketOrder(double span, double max_step, int pushes_per_pop, bool push_order,
+                       bool lifo = false) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> step(0.0, max_step);
   struct Pushed {
@@ -24,7 +26,7 @@ void expectBucketOrder(double span, double max_step, int pushes_per_pop, bool pu
     int id;
   };
   BucketQueue<Pushed> queue;
-  queue.reset(span);
+  queue.reset(span, std::numeric_limits<double>::infinity(), false, lifo);
   const double width = queue.bucketWidth();
   const auto bucket = [&](double key) { return static_cast<long long>(std::floor(key / width)); };
   std::vector<Pushed> reference;  // in push order
@@ -42,10 +44,15 @@ void expectBucketOrder(double span, double max_step, int pushes_per_pop, bool pu
     ASSERT_NE(popped_entry, reference.end());
     ASSERT_EQ(key, popped_entry->key);
     ASSERT_EQ(bucket(key), lowest) << "popped out of bucket order";
-    if (push_order) {  // the first pushed entry of the lowest bucket
+    if (push_order && !lifo) {  // the first pushed entry of the lowest bucket
       const auto first = std::find_if(reference.begin(), reference.end(),
                                       [&](const Pushed& e) { return bucket(e.key) == lowest; });
       ASSERT_EQ(v, first->id) << "popped out of push order within the bucket";
+    }
+    if (push_order && lifo) {  // the last pushed entry of the lowest bucket
+      const auto last = std::find_if(reference.rbegin(), reference.rend(),
+                                     [&](const Pushed& e) { return bucket(e.key) == lowest; });
+      ASSERT_EQ(v, last->id) << "popped out of last-in-first-out order within the bucket";
     }
     reference.erase(popped_entry);
     if (next_id < 3000) {
@@ -62,8 +69,13 @@ void expectBucketOrder(double span, double max_step, int pushes_per_pop, bool pu
 
 TEST(BucketQueue, PopsInBucketOrderWithinTheSpan) { expectBucketOrder(0.2, 0.2, 3, true); }
 
+TEST(BucketQueue, PopsLastInFirstOutWithinABucketWhenAsked) {
+  expectBucketOrder(0.2, 0.2, 3, true, true);
+}
+
 TEST(BucketQueue, KeysBeyondATooSmallSpanStayInBucketOrder) {
   expectBucketOrder(0.001, 0.2, 3, false);
+  expectBucketOrder(0.001, 0.2, 3, false, true);
 }
 
 // Buckets capped far narrower than the span (a few dear cells): the far keys wait in the
@@ -98,6 +110,27 @@ TEST(BucketQueue, ABucketBeyondItsInlineSlotsPopsInPushOrder) {
   EXPECT_EQ(queue.pop(), 200);
   EXPECT_FALSE(queue.currentBucketHasMore());
   EXPECT_TRUE(queue.empty());
+}
+
+TEST(BucketQueue, ABucketBeyondItsInlineSlotsPopsLastInFirstOutWhenAsked) {
+  BucketQueue<int> queue;
+  queue.reset(4.0, std::numeric_limits<double>::infinity(), false, true);
+  queue.push(1.0, 100);
+  for (int i = 0; i < 40; ++i) queue.push(2.0, i);  // one bucket, far more than its slots
+  EXPECT_EQ(queue.pop(), 100);
+  for (int i = 39; i >= 20; --i) EXPECT_EQ(queue.pop(), i);
+  queue.push(2.0, 200);  // joins the bucket being popped and pops next
+  ASSERT_NE(queue.peek(0), nullptr);
+  EXPECT_EQ(*queue.peek(0), 200);
+  EXPECT_EQ(*queue.peek(1), 19);
+  EXPECT_EQ(queue.pop(), 200);
+  for (int i = 19; i >= 0; --i) EXPECT_EQ(queue.pop(), i);
+  EXPECT_FALSE(queue.currentBucketHasMore());
+  EXPECT_TRUE(queue.empty());
+  // Reused: the spill of the first search is gone, the order holds again.
+  queue.reset(4.0, std::numeric_limits<double>::infinity(), false, true);
+  for (int i = 0; i < 40; ++i) queue.push(2.0, i);
+  for (int i = 39; i >= 0; --i) EXPECT_EQ(queue.pop(), i);
 }
 
 // A long-lived queue (the explorer's A* keeps one for the whole mission) must not keep the sum
@@ -192,7 +225,7 @@ TEST(BucketQueue, MaxWidthCapsTheBuckets) {
 // (Dijkstra closes a cell on its first pop), after every ordinary key.
 // Widening on overflow: a key beyond the window doubles the width (never past max_width), and
 // every pop still comes from the lowest occupied bucket at the width of the moment.
-TEST(BucketQueue, WideningOnOverflowKeepsTheBucketOrder) {
+void expectWideningKeepsTheBucketOrder(bool lifo) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   struct Pushed {
@@ -200,7 +233,7 @@ TEST(BucketQueue, WideningOnOverflowKeepsTheBucketOrder) {
     int id;
   };
   BucketQueue<Pushed> queue;
-  queue.reset(0.01, 0.05, true);
+  queue.reset(0.01, 0.05, true, lifo);
   const double first_width = queue.bucketWidth();
   std::vector<Pushed> reference;
   queue.push(1.0, {1.0, 0});
@@ -230,6 +263,14 @@ TEST(BucketQueue, WideningOnOverflowKeepsTheBucketOrder) {
   }
   EXPECT_GT(queue.bucketWidth(), first_width);
   EXPECT_LE(queue.bucketWidth(), 0.05);
+}
+
+TEST(BucketQueue, WideningOnOverflowKeepsTheBucketOrder) {
+  expectWideningKeepsTheBucketOrder(false);
+}
+
+TEST(BucketQueue, WideningOnOverflowKeepsTheBucketOrderLastInFirstOut) {
+  expectWideningKeepsTheBucketOrder(true);
 }
 
 TEST(BucketQueue, KeysBeyondAnyBucketIndexPopInKeyOrder) {

@@ -10,10 +10,12 @@
 // from those of an earlier search, so nothing is cleared between searches. A query therefore
 // costs what it touches (plus a rim of at most one tile), not the size of its window.
 //
-// The search pops cells in bucket order (BucketQueue: buckets in key order, each in push order)
-// and stays exact by re-expanding a cell that improves after its expansion and by emptying the
-// goal's bucket before it stops; see the loop for the details that make it fast (branch-free
-// relaxation, prefetching the cell a few pops ahead, the parent move in the cell's record).
+// The search pops cells in bucket order (BucketQueue: buckets in key order; within a bucket in
+// push order on large windows, last pushed first on small ones) and stays exact by re-expanding
+// a cell that improves after its expansion and by emptying the goal's bucket of the entries that
+// could still lower the goal's cost before it stops; see the loop for the details that make it
+// fast (branch-free relaxation, prefetching the cell a few pops ahead, the parent move in the
+// cell's record).
 // The heuristic is the plain octile distance: a tighter one (least penalty times the step count)
 // would need the least penalty of the whole window, i.e. a sweep of it.
 //
@@ -161,11 +163,19 @@ class GridAStar {
   // than 8 x 8, measured 5-10 % faster on the 1000 x 1000 benchmark grid) and a rim of 4 rows
   // beyond what is searched. 8 x 4 on windows of up to kSmallWindowCells cells, where a query
   // expands a few hundred cells and the rim of wide tiles would be most of what it evaluates.
+  // Small windows also pop each bucket last in, first out: where keys tie (open floor, where
+  // the octile heuristic is exact, gives a whole parallelogram of cells one key) the cell
+  // pushed last is the one nearest the goal, so the search runs ahead to the goal instead of
+  // expanding the tie breadth first. On the MovingAI maps that is 7,677 expansions instead of
+  // 23,375 for the 160 queries of the 49 x 49 `arena` and 2,453 instead of 3,665 on the
+  // 256 x 256 `Berlin_1_256`; on large windows, whose state does not fit in the cache, push
+  // order keeps the prefetch a few pops ahead right (last in, first out ran 4-8 % slower on
+  // the 1000 x 1000 benchmark grid and the 512 x 512 maze, with the same expansions).
   static constexpr int kWideTileShiftX = 5;
   static constexpr int kNarrowTileShiftX = 3;
   static constexpr int kTileShiftY = 2;
   static constexpr int kTileH = 1 << kTileShiftY;
-  static constexpr std::int64_t kSmallWindowCells = std::int64_t{1} << 15;
+  static constexpr std::int64_t kSmallWindowCells = std::int64_t{1} << 16;
   int tile_shift_x_ = kWideTileShiftX;  // of the current search
   template <class Passable, class Penalty>
   void evaluateTile(std::size_t tile, const Padded& pad, Passable& passable, Penalty& penalty);
@@ -413,7 +423,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     cells_.resize(n);
     flags_.resize(n);
   }
-  // A small window's queries expand a few hundred cells: narrow tiles, less rim.
+  // A small window's queries expand a few hundred cells: narrow tiles, less rim, and buckets
+  // last in, first out.
   const bool small = window.cellCount() <= kSmallWindowCells;
   tile_shift_x_ = small ? kNarrowTileShiftX : kWideTileShiftX;
   const unsigned shift_x = static_cast<unsigned>(tile_shift_x_);
@@ -441,11 +452,12 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   const double diag_extra = (std::sqrt(2.0) - 1.0) * resolution_m;
   const int gx = goal.x - ox;
   const int gy = goal.y - oy;
-  // Buckets are at most one straight step wide: within a bucket cells pop in push order, and a
-  // wide bucket (one dear cell inflates the span) would turn the search into a label-correcting
-  // one that re-expands many cells. The span starts at what free cells need (the dearest edge
-  // plus the largest heuristic step, no penalty) and widens when a penalty pushes a key beyond.
-  queue_.reset(diag + resolution_m + diag_extra, resolution_m, true);
+  // Buckets are at most one straight step wide: within a bucket cells pop in push order (or
+  // last pushed first), and a wide bucket (one dear cell inflates the span) would turn the search
+  // into a label-correcting one that re-expands many cells. The span starts at what free cells need
+  // (the dearest edge plus the largest heuristic step, no penalty) and widens when a penalty pushes
+  // a key beyond.
+  queue_.reset(diag + resolution_m + diag_extra, resolution_m, true, small);
   const auto heuristic = [&](std::uint32_t xy) {
     const int dx = std::abs(static_cast<int>(xy & 0xFFFFu) - gx);
     const int dy = std::abs(static_cast<int>(xy >> 16) - gy);
@@ -490,15 +502,22 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     const double g = here->g;
     if (popped.g > g) continue;  // stale: the cell was reached more cheaply after this push
     if (p == gp) {
-      // The goal's bucket pops in push order, so its other entries may still lower the goal's
-      // cost: the search stops once that bucket is empty (every later key is above the cost).
+      // The goal's bucket pops in push (or reverse push) order, so its other entries may still
+      // lower the goal's cost: the search stops once that bucket is empty (every later key is
+      // above the cost).
       found = true;
       continue;
     }
+    // With a consistent heuristic a path through this cell costs at least its key: once that
+    // reaches the goal's cost, the cell cannot lower it. This keeps the goal's bucket from
+    // expanding in full the cells whose key ties with the optimum (on open floor, all of
+    // them), which last-in-first-out buckets would otherwise keep pushing into it.
+    if (found && g + heuristic(xy) >= cell[gp].g) continue;
     ++result.expansions;
-    // Fetch the neighbourhood of the cell that pops a few expansions from now (cells pop in
-    // push order within a bucket, so that guess is nearly always right): on a large grid the
-    // frontier does not fit in the cache, and a distance of 4 hid most of the latency here.
+    // Fetch the neighbourhood of the cell that pops a few expansions from now (on large windows
+    // cells pop in push order within a bucket, so that guess is nearly always right): on a large
+    // grid the frontier does not fit in the cache, and a distance of 4 hid most of the latency
+    // here.
     if (const Queued* next = queue_.peek(4)) {
       const Cell* c = cell + unpack(next->xy);
       __builtin_prefetch(c - sw - 1);

@@ -2,7 +2,8 @@
 // Monotone bucket queue for label-setting and label-correcting grid searches.
 //
 // Keys go to a circular array of kBuckets buckets of equal width; buckets pop in increasing
-// order and, within one bucket, entries pop in push order. That is all the order the searches
+// order and, within one bucket, entries pop in push order (or, when reset() asks for it, last
+// in, first out). That is all the order the searches
 // need, and it is what makes the queue cheap: a push is one count load and one store, a pop one
 // load, nothing is ever sorted, and a bucket stores only values (a key is needed only to place
 // an entry; the caller keeps in the value what it needs to recognise a stale entry).
@@ -51,10 +52,11 @@ class BucketQueue {
 
   /// Empties the queue for keys >= 0 that stay within `span` (> 0, finite) of the last pop, with
   /// buckets no wider than `max_width` (> 0). With `widen_on_overflow`, `span` is only the first
-  /// guess: a key beyond the window doubles the width while it stays <= max_width.
+  /// guess: a key beyond the window doubles the width while it stays <= max_width. With
+  /// `last_in_first_out`, a bucket's entries pop last pushed first.
   /// @throw std::invalid_argument otherwise.
   void reset(double span, double max_width = std::numeric_limits<double>::infinity(),
-             bool widen_on_overflow = false) {
+             bool widen_on_overflow = false, bool last_in_first_out = false) {
     if (!(span > 0.0 && std::isfinite(span))) {
       throw std::invalid_argument("BucketQueue: span must be finite and > 0");
     }
@@ -76,6 +78,7 @@ class BucketQueue {
     inv_width_ = 1.0 / width_;
     max_width_ = max_width;
     widen_on_overflow_ = widen_on_overflow;
+    lifo_ = last_in_first_out;
     current_ = 0;
     cursor_ = 0;
     size_ = 0;
@@ -117,6 +120,10 @@ class BucketQueue {
   Value pop() {
     assert(size_ > 0);
     --size_;
+    if (lifo_) {
+      if (currentBucketHasMore()) return takeLast(slot(current_));
+      return popBeyondTheBucket();
+    }
     if (currentBucketHasMore()) return entry(slot(current_), cursor_++);
     return popBeyondTheBucket();
   }
@@ -127,10 +134,11 @@ class BucketQueue {
   bool currentBucketHasMore() const { return cursor_ < count_[slot(current_)]; }
 
   /// The value that pops `ahead` pops after the next one (0: the next) if nothing is pushed
-  /// before, when it lies in the current or the next bucket; else nullptr. For prefetching what
-  /// the caller will read for it.
+  /// before, when it lies in the current or the next bucket (last in, first out: in the current
+  /// one); else nullptr. For prefetching what the caller will read for it.
   const Value* peek(std::uint32_t ahead) const {
     const std::size_t b = slot(current_);
+    if (lifo_) return ahead < count_[b] ? &entry(b, count_[b] - 1 - ahead) : nullptr;
     const std::uint32_t i = cursor_ + ahead;
     if (i < count_[b]) return &entry(b, i);
     const std::size_t next = slot(current_ + 1);
@@ -220,7 +228,7 @@ class BucketQueue {
   // common case inlines into the search loop.
   [[gnu::noinline]] Value popBeyondTheBucket() {
     if (!far_mode_) advance();
-    if (!far_mode_) return entry(slot(current_), cursor_++);
+    if (!far_mode_) return lifo_ ? takeLast(slot(current_)) : entry(slot(current_), cursor_++);
     std::pop_heap(overflow_.begin(), overflow_.end(), Later{});
     const Value v = overflow_.back().value;
     overflow_.pop_back();
@@ -231,6 +239,14 @@ class BucketQueue {
   }
   const Value& entry(std::size_t b, std::uint32_t i) const {
     return i < kSlots ? slots_[b * kSlots + i] : spill_[b][i - kSlots];
+  }
+  // The last entry of bucket b, removed (last-in-first-out order; cursor_ stays 0).
+  Value takeLast(std::size_t b) {
+    const std::uint32_t i = --count_[b];
+    if (i < kSlots) return slots_[b * kSlots + i];
+    const Value v = spill_[b].back();
+    spill_[b].pop_back();
+    return v;
   }
   void append(const Value& e, std::size_t b) {
     const std::uint32_t c = count_[b];
@@ -300,6 +316,7 @@ class BucketQueue {
   double inv_width_ = 1.0;
   double max_width_ = std::numeric_limits<double>::infinity();
   bool widen_on_overflow_ = false;
+  bool lifo_ = false;         // pop a bucket's entries last in, first out
   std::int64_t current_ = 0;  // index of the bucket being popped
   std::uint32_t cursor_ = 0;  // next entry of the current bucket
   std::size_t size_ = 0;
