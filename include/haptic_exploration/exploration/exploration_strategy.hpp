@@ -46,7 +46,8 @@ struct ExplorationStrategyParams {
   /// same about what a touch would teach, and the strict argmax walks the robot across the map
   /// between them. 0.1 nat (a 22 % difference in sigma_F^2, eq. 13) ends 19 of 20 outdoor
   /// missions within 1800 s instead of 10, and 17 of 20 arena missions reach the third section
-  /// instead of 19 (docs/evaluation.md, "Beyond eq. (25)").
+  /// instead of 19 (measured before f1661b3 changed the planner's order among equal-cost paths;
+  /// docs/evaluation.md, "Beyond eq. (25)").
   double probe_entropy_tolerance_nat = 0.0;
   /// Where Algorithm 2 would finish, walk into the closest apparent obstacle the GP surely
   /// predicts passable with unobserved cells near it (a curtain learned from its colour, with
