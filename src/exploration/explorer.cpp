@@ -405,18 +405,16 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     status_.goal_map = terrain_.map().cellCenter(decision_.goal);
     // Where the goal is and what it is worth, for a log or rviz reading the status: the
     // sequence of goals is what tells one mission from another.
-    char where[128];
+    char worth[48] = "";
     if (decision_.reason == DecisionReason::kProbeEntropy) {
-      std::snprintf(where, sizeof(where), ": (%.2f, %.2f) m, I_predict %.2f nat, path cost %.2f",
-                    status_.goal_map.x(), status_.goal_map.y(), decision_.value, decision_.cost);
+      std::snprintf(worth, sizeof(worth), "I_predict %.2f nat, ", decision_.value);
     } else if (decision_.reason == DecisionReason::kExplore && !decision_.passage &&
                mode_ != ExplorationMode::kFrontier) {
-      std::snprintf(where, sizeof(where), ": (%.2f, %.2f) m, I_model %.3g, path cost %.2f",
-                    status_.goal_map.x(), status_.goal_map.y(), decision_.value, decision_.cost);
-    } else {
-      std::snprintf(where, sizeof(where), ": (%.2f, %.2f) m, path cost %.2f", status_.goal_map.x(),
-                    status_.goal_map.y(), decision_.cost);
+      std::snprintf(worth, sizeof(worth), "I_model %.3g, ", decision_.value);
     }
+    char where[128];
+    std::snprintf(where, sizeof(where), ": (%.2f, %.2f) m, %spath cost %.2f", status_.goal_map.x(),
+                  status_.goal_map.y(), worth, decision_.cost);
     status_.detail += where;
     std::vector<Eigen::Vector2d> path;
     path.reserve(decision_.path.size());

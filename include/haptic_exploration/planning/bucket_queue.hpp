@@ -120,11 +120,9 @@ class BucketQueue {
   Value pop() {
     assert(size_ > 0);
     --size_;
-    if (lifo_) {
-      if (currentBucketHasMore()) return takeLast(slot(current_));
-      return popBeyondTheBucket();
+    if (currentBucketHasMore()) {
+      return lifo_ ? takeLast(slot(current_)) : entry(slot(current_), cursor_++);
     }
-    if (currentBucketHasMore()) return entry(slot(current_), cursor_++);
     return popBeyondTheBucket();
   }
 
