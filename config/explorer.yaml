@@ -79,6 +79,7 @@ explorer:
     prediction_goal_clearance_m: 0.25
     blacklist_duration_s: 600.0
     blacklist_radius_m: 0.5
+    probe_blacklist_radius_m: 0.5
     progress_timeout_s: 30.0
     min_progress_m: 0.1
     min_goal_distance_m: 0.25

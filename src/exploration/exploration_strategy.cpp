@@ -56,6 +56,9 @@ std::string ExplorationStrategyParams::validate() const {
   if (!(std::isfinite(blacklist_radius_m) && blacklist_radius_m >= 0.0)) {
     return "ExplorationStrategyParams.blacklist_radius_m must be finite and >= 0";
   }
+  if (!(std::isfinite(probe_blacklist_radius_m) && probe_blacklist_radius_m >= 0.0)) {
+    return "ExplorationStrategyParams.probe_blacklist_radius_m must be finite and >= 0";
+  }
   if (!finitePositive(progress_timeout_s)) {
     return "ExplorationStrategyParams.progress_timeout_s must be finite and > 0";
   }
@@ -127,7 +130,8 @@ void ExplorationStrategy::reportFailure(CellIndex goal, double now_s) {
   }
   observeClock(now_s);
   const GoalKind kind = tracking_ && tracked_goal_ == goal ? tracked_kind_ : GoalKind::kAny;
-  blacklist_.push_back(BlacklistEntry{goal, now_s + params_.blacklist_duration_s, kind});
+  blacklist_.push_back(BlacklistEntry{goal, now_s + params_.blacklist_duration_s, kind, false,
+                                      params_.blacklist_radius_m});
   if (tracking_ && tracked_goal_ == goal) tracking_ = false;
 }
 
@@ -136,8 +140,8 @@ void ExplorationStrategy::reportProbed(CellIndex goal, double now_s) {
     throw std::invalid_argument("ExplorationStrategy::reportProbed: now_s must be finite");
   }
   observeClock(now_s);
-  blacklist_.push_back(
-      BlacklistEntry{goal, std::numeric_limits<double>::infinity(), GoalKind::kProbe});
+  blacklist_.push_back(BlacklistEntry{goal, std::numeric_limits<double>::infinity(),
+                                      GoalKind::kProbe, false, params_.probe_blacklist_radius_m});
   if (tracking_ && tracked_goal_ == goal) tracking_ = false;
 }
 
@@ -148,17 +152,17 @@ void ExplorationStrategy::reportVisited(CellIndex goal, double now_s) {
     throw std::invalid_argument("ExplorationStrategy::reportVisited: now_s must be finite");
   }
   observeClock(now_s);
-  blacklist_.push_back(
-      BlacklistEntry{goal, now_s + params_.blacklist_duration_s, GoalKind::kExplore, true});
+  blacklist_.push_back(BlacklistEntry{goal, now_s + params_.blacklist_duration_s,
+                                      GoalKind::kExplore, true, params_.blacklist_radius_m});
   if (tracking_ && tracked_goal_ == goal) tracking_ = false;
 }
 
 bool ExplorationStrategy::isBlacklistedFor(CellIndex cell, double now_s, GoalKind kind,
                                            bool failures_only) const {
-  const double r = params_.blacklist_radius_m / resolution_m_;
   for (const BlacklistEntry& e : blacklist_) {
     if (e.until_s <= now_s || (failures_only && e.visited)) continue;
     if (kind != GoalKind::kAny && e.kind != GoalKind::kAny && e.kind != kind) continue;
+    const double r = e.radius_m / resolution_m_;
     const double dx = cell.x - e.cell.x, dy = cell.y - e.cell.y;
     if (dx * dx + dy * dy <= r * r) return true;
   }
@@ -183,8 +187,8 @@ bool ExplorationStrategy::reportProgress(double distance_to_goal_m, double now_s
     return false;
   }
   if (now_s - last_progress_s_ >= params_.progress_timeout_s) {
-    blacklist_.push_back(
-        BlacklistEntry{tracked_goal_, now_s + params_.blacklist_duration_s, tracked_kind_});
+    blacklist_.push_back(BlacklistEntry{tracked_goal_, now_s + params_.blacklist_duration_s,
+                                        tracked_kind_, false, params_.blacklist_radius_m});
     tracking_ = false;
     return true;
   }

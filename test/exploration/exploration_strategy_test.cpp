@@ -410,6 +410,37 @@ TEST(ExplorationStrategy, AProbedGoalStaysTriedAfterTheBlacklistExpires) {
   EXPECT_EQ(strategy.decide(in).goal, (CellIndex{47, 20}));
 }
 
+// A probe is tried within probe_blacklist_radius_m of its goal, what its push measured; a goal
+// that could not be reached keeps the wider blacklist_radius_m disc clear.
+TEST(ExplorationStrategy, AProbeKeepsOnlyItsOwnDiscTried) {
+  StrategyInputs in = room();  // 5 cm cells
+  in.predictor_learned = true;
+  obstacle(in, 45, 10, 50, 30);
+  fillBox(in.predicted_entropy, 45, 10, 50, 30, 0.10f);
+  in.predicted_entropy[CellIndex{47, 20}] = 0.55f;
+  in.predicted_entropy[CellIndex{47, 25}] = 0.50f;  // 0.25 m from the first
+  ExplorationStrategyParams params;
+  params.blacklist_radius_m = 0.5;
+  params.probe_blacklist_radius_m = 0.2;
+  ExplorationStrategy strategy(params);
+  const ExplorationDecision probe = strategy.decide(in);
+  ASSERT_EQ(probe.goal, (CellIndex{47, 20}));
+  strategy.reportProbed(probe.goal, in.now_s);
+  ASSERT_EQ(strategy.blacklist().size(), 1u);
+  EXPECT_EQ(strategy.blacklist()[0].radius_m, 0.2);
+  const ExplorationDecision next = strategy.decide(in);
+  ASSERT_EQ(next.reason, DecisionReason::kProbeEntropy) << next.detail;
+  EXPECT_EQ(next.goal, (CellIndex{47, 25}));
+  // The same neighbour behind a failed goal (0.5 m disc) is kept out.
+  ExplorationStrategy failing(params);
+  ASSERT_EQ(failing.decide(in).goal, (CellIndex{47, 20}));
+  failing.reportFailure(CellIndex{47, 20}, in.now_s);
+  EXPECT_EQ(failing.blacklist()[0].radius_m, 0.5);
+  EXPECT_NE(failing.decide(in).goal, (CellIndex{47, 25}));
+  params.probe_blacklist_radius_m = -0.1;
+  EXPECT_NE(params.validate().find("probe_blacklist_radius_m"), std::string::npos);
+}
+
 TEST(ExplorationStrategy, NoProgressWithinTimeoutBlacklistsTheGoal) {
   StrategyInputs in = room();
   fillBox(in.information_gain, 20, 18, 24, 22, 1.f);

@@ -74,6 +74,10 @@ struct ExplorationStrategyParams {
   /// Candidates this close to a blacklisted goal are skipped too [m] (clusters shift a little
   /// from one map update to the next).
   double blacklist_radius_m = 0.5;
+  /// A probe that is over (reportProbed) keeps probe candidates this close out for good [m].
+  /// It measured the cells under the bumper's front (0.3 m wide), not the whole disc that
+  /// blacklist_radius_m clears around a goal that could not be reached.
+  double probe_blacklist_radius_m = 0.5;
   /// reportProgress() blacklists the goal when the distance to it has not shrunk by
   /// min_progress_m within this time [s].
   double progress_timeout_s = 30.0;
@@ -106,6 +110,7 @@ void visitFields(V& v, ExplorationStrategyParams& p) {
   v("prediction_goal_clearance_m", p.prediction_goal_clearance_m);
   v("blacklist_duration_s", p.blacklist_duration_s);
   v("blacklist_radius_m", p.blacklist_radius_m);
+  v("probe_blacklist_radius_m", p.probe_blacklist_radius_m);
   v("progress_timeout_s", p.progress_timeout_s);
   v("min_progress_m", p.min_progress_m);
   v("min_goal_distance_m", p.min_goal_distance_m);
@@ -192,6 +197,8 @@ struct BlacklistEntry {
   /// true: the goal was reached and looked around from (done, not failed): a blacklisted
   /// explore goal of this kind does not keep the mission from finishing by the I_thr rule.
   bool visited = false;
+  /// Candidates within this distance of `cell` are kept out [m].
+  double radius_m = 0.0;
 };
 
 class ExplorationStrategy {
