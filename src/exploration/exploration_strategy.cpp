@@ -523,6 +523,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
   decision.blacklisted_goals = skipped_blacklisted;
   if (!decision.hasGoal()) {
     decision.unresolved_obstacles = unresolved;
+    decision.unreachable_work = unreachable_work;
     const std::string left = unresolved == 0
                                  ? std::string()
                                  : "; " + std::to_string(unresolved) +

@@ -41,6 +41,7 @@ std::string ExplorerParams::validate() const {
   if (!positive(replan_period_s)) return "replan_period_s must be finite and > 0";
   if (!non_negative(contact_force_N)) return "contact_force_N must be finite and >= 0";
   if (!non_negative(escape_radius_m)) return "escape_radius_m must be finite and >= 0";
+  if (!non_negative(max_escape_radius_m)) return "max_escape_radius_m must be finite and >= 0";
   if (!positive(obstacle_lookahead_m)) return "obstacle_lookahead_m must be finite and > 0";
   if (!non_negative(blocked_turn_rate_radps))
     return "blocked_turn_rate_radps must be finite and >= 0";
@@ -363,7 +364,7 @@ StrategyInputs Explorer::strategyInputs(const Eigen::Vector2d& robot_xy, double 
                                         bool information_gain) const {
   detail::StrategyViewOptions options;
   options.information_gain = information_gain;
-  options.escape_radius_m = params_.escape_radius_m;
+  options.escape_radius_m = std::max(params_.escape_radius_m, escape_radius_m_);
   options.min_information_gain = params_.min_information_gain;
   options.max_explore_distance_m = params_.max_explore_distance_m;
   if (started_) options.explore_center = start_xy_;
@@ -386,9 +387,25 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     decision_.reason = DecisionReason::kBlocked;
     decision_.detail = "no map yet";
   } else {
+    escape_radius_m_ = params_.escape_radius_m;
     decision_ = mode_ == ExplorationMode::kFrontier
                     ? frontier_.decide(strategyInputs(robot_xy, now_s))
                     : strategy_.decide(strategyInputs(robot_xy, now_s));
+    // Work left that no path reaches: the robot may stand in a pocket the map closed around
+    // it. A wider escape disc lets it walk out the way it came; the kept goal's re-plans use
+    // the same disc until the next decision.
+    while (mode_ != ExplorationMode::kFrontier && decision_.reason == DecisionReason::kFinished &&
+           decision_.unreachable_work && escape_radius_m_ > 0.0 &&
+           2.0 * escape_radius_m_ <= params_.max_escape_radius_m) {
+      escape_radius_m_ *= 2.0;
+      decision_ = strategy_.decide(strategyInputs(robot_xy, now_s));
+      if (decision_.hasGoal()) {
+        char widened[64];
+        std::snprintf(widened, sizeof(widened), " (leaving a pocket: escape disc %.2f m)",
+                      escape_radius_m_);
+        decision_.detail += widened;
+      }
+    }
     if (decision_.reason == DecisionReason::kFinished && !health_.bumper_alive &&
         terrain_.params().learning_enabled) {
       // Only probing is left, and that needs the bumper: wait for it instead of ending the

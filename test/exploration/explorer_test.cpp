@@ -486,6 +486,57 @@ TEST(Explorer, NoExplorationGoalOnAnApparentObstacleLearnedPassable) {
   }
 }
 
+/// Floor x in [0, 2.2], y in [-1, 1], and a 0.35 m wide slot of 0.5 m tall walls from x = 1.0
+/// to its closed end at x = 2.0: every cell inside lies within the 0.2 m robot radius of a wall.
+ColoredPointCloud floorWithASlot() {
+  std::vector<Eigen::Vector3f> pts;
+  for (float x = 0.01f; x < 2.2f; x += 0.02f) {
+    for (float y = -0.99f; y < 1.0f; y += 0.02f) {
+      const float ay = std::abs(y);
+      const bool side = x >= 1.0f && x < 2.1f && ay >= 0.175f && ay < 0.275f;
+      const bool end = x >= 2.0f && x < 2.1f && ay < 0.275f;
+      pts.emplace_back(x, y, side || end ? 0.5f : 0.0f);
+    }
+  }
+  ColoredPointCloud cloud;
+  cloud.resize(static_cast<Eigen::Index>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    cloud.points.col(static_cast<Eigen::Index>(i)) = pts[i];
+    cloud.colors[i] = pts[i].z() > 0.f ? kWood : kFloor;
+  }
+  return cloud;
+}
+
+// The map can close a gap around a robot that walked in while its far side was unobserved: the
+// robot then stands in cells too close to obstacles, beyond the escape disc, and no path leaves.
+// The disc is widened (to max_escape_radius_m) before the mission ends.
+TEST(Explorer, ARobotInAPocketTooCloseToObstaclesWalksOutOfIt) {
+  ExplorerParams p = quietParams();
+  p.terrain.learning_enabled = false;  // the baseline: the slot's walls are walls
+  p.max_escape_radius_m = 0.0;
+  Explorer trapped(p);
+  trapped.addCloud(Eigen::Isometry3d::Identity(), floorWithASlot(), 0.0);
+  trapped.update(at(1.8, 0.0), 1.0);
+  EXPECT_EQ(trapped.status().state, ExplorerState::kFinished) << trapped.status().detail;
+  EXPECT_TRUE(trapped.lastDecision().unreachable_work);
+  p.max_escape_radius_m = ExplorerParams{}.max_escape_radius_m;
+  ASSERT_EQ(p.max_escape_radius_m, 1.2);
+  Explorer explorer(p);
+  explorer.addCloud(Eigen::Isometry3d::Identity(), floorWithASlot(), 0.0);
+  explorer.update(at(1.8, 0.0), 1.0);
+  ASSERT_TRUE(explorer.status().has_goal) << explorer.status().detail;
+  EXPECT_EQ(explorer.status().state, ExplorerState::kRunning);
+  EXPECT_NE(explorer.status().detail.find("leaving a pocket: escape disc"), std::string::npos)
+      << explorer.status().detail;
+  EXPECT_FALSE(explorer.lastDecision().path.empty());
+  // The kept goal's re-plans use the same disc: the robot walks on, out of the slot.
+  const VelocityCommand cmd = explorer.update(at(1.8, 0.0), 1.5);
+  EXPECT_TRUE(explorer.status().has_goal) << explorer.status().detail;
+  EXPECT_TRUE(moves(cmd));
+  p.max_escape_radius_m = -1.0;
+  EXPECT_NE(p.validate().find("max_escape_radius_m"), std::string::npos) << p.validate();
+}
+
 TEST(Explorer, ModesNameTheStrategyAndLearningOffMeansTheBaseline) {
   ExplorerParams p;
   EXPECT_EQ(effectiveMode(p), ExplorationMode::kProposed);

@@ -175,6 +175,9 @@ struct ExplorationDecision {
   /// condition holds on every apparent obstacle; more means it ended on obstacles it could not
   /// probe.
   std::size_t unresolved_obstacles = 0;
+  /// Without a goal: something is left to explore or probe, but no path from the robot reaches
+  /// it.
+  bool unreachable_work = false;
   /// kExplore into an apparent obstacle learned passable (a passage, not eq. 23): the robot
   /// pushes through it and past the goal, so the caller reports it visited (reportVisited) once
   /// a reflex has taken over on the way or the goal is reached.

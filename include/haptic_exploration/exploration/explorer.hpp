@@ -63,6 +63,11 @@ struct ExplorerParams {
   /// Cells this close to the robot are plannable even when "too close" to an obstacle, so a
   /// robot that backed off next to a wall can leave [m].
   double escape_radius_m = 0.3;
+  /// Where nothing is reachable from the escape disc, it is doubled up to this radius [m]
+  /// before the mission ends (0 or <= escape_radius_m: never widened). The map can close a gap
+  /// around a robot that walked into it while its far side was still unobserved: the robot
+  /// then stands in a pocket of cells too close to obstacles, wider than escape_radius_m.
+  double max_escape_radius_m = 1.2;
   /// Look-ahead along the path for the push reflex's "apparent obstacle on the path" [m].
   double obstacle_lookahead_m = 1.0;
   /// Exploration goals need at least this I_model (eq. 8). Algorithm 2 asks for I_model > 0;
@@ -117,6 +122,7 @@ void visitFields(V& v, ExplorerParams& p) {
   v("replan_period_s", p.replan_period_s);
   v("contact_force_N", p.contact_force_N);
   v("escape_radius_m", p.escape_radius_m);
+  v("max_escape_radius_m", p.max_escape_radius_m);
   v("obstacle_lookahead_m", p.obstacle_lookahead_m);
   v("min_information_gain", p.min_information_gain);
   v("max_explore_distance_m", p.max_explore_distance_m);
@@ -285,8 +291,9 @@ class Explorer {
   double last_passive_refresh_s_ = -1e18;
   Eigen::Vector2d start_xy_ = Eigen::Vector2d::Zero();  // robot position when started_ was set
   Eigen::Vector2d last_xy_ = Eigen::Vector2d::Zero();   // previous running update()'s position
-  bool redecide_ = false;       // thresholds or sensor health changed: choose the goal afresh
-  bool probe_sampled_ = false;  // the reflex sampled since the current probe goal was chosen
+  double escape_radius_m_ = 0.0;  // of the last decision: params_ or widened (decide())
+  bool redecide_ = false;         // thresholds or sensor health changed: choose the goal afresh
+  bool probe_sampled_ = false;    // the reflex sampled since the current probe goal was chosen
   bool has_clock_ = false;
   double last_now_s_ = 0.0;
   double held_since_s_ = -1.0;          // first update of the current hold (< 0: not held)
