@@ -581,9 +581,12 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
       // (eq. 25's apparent obstacles "probed without their entropy falling").
       strategy_.reportProbed(decision_.goal, now_s);
     }
-    if (decision_.hasGoal() && decision_.passage && (reflex.request_replan || follower_.done())) {
-      // The robot pushed into the passage (the push-through reflex carries it past the goal)
-      // or reached it: it is done, or the robot would walk back and push through again.
+    if (decision_.hasGoal() && decision_.passage &&
+        detail::passageVisited(robot_xy, terrain_.map().cellCenter(decision_.goal),
+                               params_.strategy.passage_reach_m, reflex.request_replan,
+                               follower_.done())) {
+      // The robot pushed into the passage or reached it: it is done, or the robot would walk
+      // back and push through again.
       strategy_.reportVisited(decision_.goal, now_s);
     }
     const bool keep = may_keep && worth_it && commitment_.withinCommitment(now_s);

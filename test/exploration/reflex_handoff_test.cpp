@@ -60,5 +60,16 @@ TEST(HapticGroundTruth, OnlyWhilePushingOrSamplingAndInContact) {
   EXPECT_FALSE(isProbing(ReflexMode::kBackingOff));
 }
 
+// The path to a passage (the second curtain) may cross another apparent obstacle (the first):
+// the push-through reflex there is no visit of the passage.
+TEST(ReflexHandoff, APassageIsVisitedWhereItIsPushedOrReached) {
+  const Eigen::Vector2d goal(7.93, 0.03);
+  EXPECT_TRUE(passageVisited({7.70, 0.0}, goal, 0.5, true, false));    // pushed at the passage
+  EXPECT_FALSE(passageVisited({3.0, 0.0}, goal, 0.5, true, false));    // at another curtain
+  EXPECT_TRUE(passageVisited({3.0, 0.0}, goal, 0.5, false, true));     // reached (the path ended)
+  EXPECT_FALSE(passageVisited({7.70, 0.0}, goal, 0.5, false, false));  // still on the way
+  EXPECT_TRUE(passageVisited({7.45, 0.03}, goal, 0.5, true, false));   // just within reach
+}
+
 }  // namespace
 }  // namespace haptic_exploration::detail

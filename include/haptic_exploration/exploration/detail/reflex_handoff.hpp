@@ -33,4 +33,13 @@ inline bool isHapticGroundTruth(ReflexMode mode, double force_N, double contact_
   return isProbing(mode) && force_N >= contact_force_N;
 }
 
+/// Whether a passage goal is done: the robot reached it, or a reflex took over within reach_m of
+/// it (the push-through reflex carries the robot past the goal). A reflex that takes over farther
+/// away met another apparent obstacle on the way there (a curtain the path crosses), and the
+/// passage is still ahead.
+inline bool passageVisited(const Eigen::Vector2d& robot_xy, const Eigen::Vector2d& goal_xy,
+                           double reach_m, bool reflex_took_over, bool goal_reached) {
+  return goal_reached || (reflex_took_over && (goal_xy - robot_xy).norm() <= reach_m);
+}
+
 }  // namespace haptic_exploration::detail
