@@ -70,10 +70,10 @@ explorer:
     spare_known_passable_from_stalls: true
     window_margin_m: 2.2
   strategy:
-    probe_entropy_tolerance_nat: 0.0  # eq. (25) as written; > 0: the cheapest within it of the top
-    explore_through_passable_obstacles: false  # true: a curtain learned passable leads into unknown space
+    probe_entropy_tolerance_nat: 0.1  # the cheapest within it of the top; 0: eq. (25) as written
+    explore_through_passable_obstacles: true  # a curtain learned passable leads into unknown space
     passage_reach_m: 0.5  # ... when an unobserved cell lies this close to it
-    passage_min_unknown_m2: 0.0  # ... in an unobserved region this large, or one reaching the map edge
+    passage_min_unknown_m2: 1.0  # ... in an unobserved region this large, or one reaching the map edge
     cluster_radius_m: 1.0  # Table 3: d_cl
     min_cluster_size: 10  # Table 3: n_cl^thr
     prediction_goal_clearance_m: 0.25

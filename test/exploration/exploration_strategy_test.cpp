@@ -96,7 +96,9 @@ TEST(ExplorationStrategy, ProbesTheHighestEntropyAboveThresholdAsEq25) {
   fillBox(in.predicted_entropy, 20, 15, 25, 25, 0.30f);
   fillBox(in.predicted_entropy, 45, 15, 50, 25, 0.50f);
   in.predicted_entropy[CellIndex{47, 20}] = 0.55f;  // the most informative cell, inside a patch
-  ExplorationStrategy strategy;  // probe_entropy_tolerance_nat = 0: the paper's argmax
+  ExplorationStrategyParams params;
+  params.probe_entropy_tolerance_nat = 0.0;  // the paper's argmax
+  ExplorationStrategy strategy(params);
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
   EXPECT_EQ(d.goal, (CellIndex{47, 20}));  // 2 cells inside: reachable through the clearance
@@ -123,8 +125,7 @@ TEST(ExplorationStrategy, TakesTheCheapestGoalWithinTheEntropyTolerance) {
   fillBox(in.predicted_entropy, 50, 18, 52, 22, 0.55f);  // the argmax, farthest
   ExplorationStrategyParams params;
   params.blacklist_radius_m = 0.0;
-  ASSERT_DOUBLE_EQ(params.probe_entropy_tolerance_nat, 0.0);  // the default: eq. (25) as written
-  params.probe_entropy_tolerance_nat = 0.1;
+  ASSERT_DOUBLE_EQ(params.probe_entropy_tolerance_nat, 0.1);  // the default
   ExplorationStrategy strategy(params);
   const ExplorationDecision d = strategy.decide(in);
   ASSERT_EQ(d.reason, DecisionReason::kProbeEntropy) << d.detail;
@@ -175,7 +176,9 @@ TEST(ExplorationStrategy, WalksIntoAnObstacleLearnedPassableThatHidesUnexploredS
     }
   }
   ExplorationStrategyParams params;
-  ASSERT_FALSE(params.explore_through_passable_obstacles);  // off by default
+  ASSERT_TRUE(params.explore_through_passable_obstacles);  // on by default
+  params.passage_min_unknown_m2 = 0.0;                     // any unobserved cell
+  params.explore_through_passable_obstacles = false;       // Algorithm 2 alone
   EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kFinished);
   params.explore_through_passable_obstacles = true;
   ExplorationStrategy strategy(params);
@@ -239,7 +242,9 @@ TEST(ExplorationStrategy, APassageNeedsALargeOrOpenUnobservedRegion) {
   }
   ExplorationStrategyParams params;
   params.explore_through_passable_obstacles = true;
-  ASSERT_EQ(params.passage_min_unknown_m2, 0.0);  // any unobserved cell, the default
+  ASSERT_EQ(params.passage_min_unknown_m2, 1.0);  // the default: the hole is too small
+  EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kFinished);
+  params.passage_min_unknown_m2 = 0.0;  // any unobserved cell
   EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kExplore);
   params.passage_min_unknown_m2 = 0.09;  // 36 cells: the hole is large enough
   EXPECT_EQ(ExplorationStrategy(params).decide(in).reason, DecisionReason::kExplore);

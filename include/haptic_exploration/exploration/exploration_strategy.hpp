@@ -41,30 +41,24 @@ struct ExplorationStrategyParams {
   /// n_cl^thr of Algorithm 1: clusters with more members are kept (Table 3: 10).
   int min_cluster_size = 10;
   /// eq. (25) up to this tolerance [nat]: of the apparent obstacles whose I_predict lies within
-  /// it of the highest, the cheapest to reach is the goal (0, the default: the paper's argmax,
-  /// ties by cost). Not in the paper: GP entropies that differ by hundredths of a nat say the
-  /// same about what a touch would teach, and the strict argmax walks the robot across the map
-  /// between them. 0.1 nat (a 22 % difference in sigma_F^2, eq. 13) ends 19 of 20 outdoor
-  /// missions within 1800 s instead of 10, and 17 of 20 arena missions reach the third section
-  /// instead of 19 (measured before f1661b3 changed the planner's order among equal-cost paths;
-  /// docs/evaluation.md, "Beyond eq. (25)").
-  double probe_entropy_tolerance_nat = 0.0;
+  /// it of the highest, the cheapest to reach is the goal (0: the paper's argmax, ties by cost).
+  /// Not in the paper: GP entropies that differ by hundredths of a nat say the same about what
+  /// a touch would teach, and the strict argmax walks the robot across the map between them
+  /// (docs/evaluation.md, "Beyond eq. (25)": with passages below, measured against 0).
+  double probe_entropy_tolerance_nat = 0.1;
   /// Where Algorithm 2 would finish, walk into the closest apparent obstacle the GP surely
   /// predicts passable with unobserved cells near it (a curtain learned from its colour, with
   /// unexplored space behind it): not in the paper, whose I_model (eq. 8) cannot see past it.
-  /// Off by default: outdoors it sends the robot into grass beside every unobserved spot, and 12
-  /// of 20 missions reach 1800 s (docs/evaluation.md, "Beyond eq. (25)").
-  bool explore_through_passable_obstacles = false;
+  bool explore_through_passable_obstacles = true;
   /// ... an apparent obstacle with an unobserved cell this close [m]: the robot's length, so
   /// that standing in it the camera sees past it.
   double passage_reach_m = 0.5;
   /// ... where that unobserved cell belongs to a connected unobserved region of at least this
   /// area [m^2], or to one that reaches the map's edge (unexplored space goes on there): the
   /// space behind a closed-off curtain, not the ground hidden between the stalks of a grass patch
-  /// or behind a rock. 0: any unobserved cell. With 1 m^2 and a 0.1 nat tolerance 18 of 20
-  /// outdoor missions end within 1800 s and 18 of 20 arena missions reach the third section
-  /// (docs/evaluation.md, "Beyond eq. (25)").
-  double passage_min_unknown_m2 = 0.0;
+  /// or behind a rock, which would send the robot into the grass beside every unobserved spot.
+  /// 0: any unobserved cell.
+  double passage_min_unknown_m2 = 1.0;
   /// Cells within this distance of a prediction goal are cleared as traversable for its path
   /// (Section 4.5) [m]; not in Table 3: half the ~0.4 m robot plus a cell.
   double prediction_goal_clearance_m = 0.25;
