@@ -388,17 +388,23 @@ void Explorer::decide(const Eigen::Vector2d& robot_xy, double now_s) {
     decision_.detail = "no map yet";
   } else {
     escape_radius_m_ = params_.escape_radius_m;
-    decision_ = mode_ == ExplorationMode::kFrontier
-                    ? frontier_.decide(strategyInputs(robot_xy, now_s))
-                    : strategy_.decide(strategyInputs(robot_xy, now_s));
-    // Work left that no path reaches: the robot may stand in a pocket the map closed around
-    // it. A wider escape disc lets it walk out the way it came; the kept goal's re-plans use
-    // the same disc until the next decision.
+    StrategyInputs in = strategyInputs(robot_xy, now_s);
+    decision_ = mode_ == ExplorationMode::kFrontier ? frontier_.decide(in) : strategy_.decide(in);
+    // Work left that no path reaches, with the robot boxed in (less floor reachable than a disc
+    // of twice the escape radius): it stands in a pocket the map closed around it. A wider
+    // escape disc lets it walk out the way it came; the kept goal's re-plans use the same disc
+    // until the next decision. A robot that reaches the floor around it and finds the rest
+    // out of reach (the baseline before a curtain) has simply finished.
+    const auto boxed_in = [&](const StrategyInputs& view) {
+      const double r_cells = 2.0 * escape_radius_m_ / view.resolution_m;
+      return detail::boxedIn(view, static_cast<std::size_t>(3.14159 * r_cells * r_cells) + 1);
+    };
     while (mode_ != ExplorationMode::kFrontier && decision_.reason == DecisionReason::kFinished &&
            decision_.unreachable_work && escape_radius_m_ > 0.0 &&
-           2.0 * escape_radius_m_ <= params_.max_escape_radius_m) {
+           2.0 * escape_radius_m_ <= params_.max_escape_radius_m && boxed_in(in)) {
       escape_radius_m_ *= 2.0;
-      decision_ = strategy_.decide(strategyInputs(robot_xy, now_s));
+      in = strategyInputs(robot_xy, now_s);
+      decision_ = strategy_.decide(in);
       if (decision_.hasGoal()) {
         char widened[64];
         std::snprintf(widened, sizeof(widened), " (leaving a pocket: escape disc %.2f m)",

@@ -1,6 +1,7 @@
 #include "haptic_exploration/exploration/detail/strategy_view.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -106,6 +107,31 @@ void maskUnprobedObstacles(const TerrainModel& terrain, const Eigen::Vector2d& r
       }
     }
   }
+}
+
+bool boxedIn(const StrategyInputs& in, std::size_t limit) {
+  const GridLayer<std::uint8_t>& traversable = in.traversable;
+  if (!traversable.contains(in.robot) || traversable[in.robot] == 0) return true;
+  std::vector<std::uint8_t> seen(traversable.size(), 0);
+  std::vector<CellIndex> frontier{in.robot};
+  seen[traversable.offset(in.robot)] = 1;
+  std::size_t reached = 1;
+  while (!frontier.empty()) {
+    const CellIndex c = frontier.back();
+    frontier.pop_back();
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const CellIndex n{c.x + dx, c.y + dy};
+        if (!traversable.contains(n) || traversable[n] == 0) continue;
+        std::uint8_t& s = seen[traversable.offset(n)];
+        if (s != 0) continue;
+        s = 1;
+        if (++reached >= limit) return false;
+        frontier.push_back(n);
+      }
+    }
+  }
+  return true;
 }
 
 }  // namespace haptic_exploration::detail

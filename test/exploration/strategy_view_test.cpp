@@ -161,3 +161,28 @@ TEST(StrategyView, TheBaselineNeverProbes) {
 
 }  // namespace
 }  // namespace haptic_exploration::detail
+
+namespace haptic_exploration::detail {
+namespace {
+
+// A robot that reaches the floor around it is not boxed in; one in a pocket of 3 x 3 cells is.
+TEST(StrategyView, BoxedInCountsTheFloorTheRobotReaches) {
+  StrategyInputs in;
+  in.resolution_m = 0.05;
+  in.traversable = GridLayer<std::uint8_t>({0, 0}, 40, 40, 1);
+  in.robot = {20, 20};
+  EXPECT_FALSE(boxedIn(in, 1600));  // 1600 cells reachable: the limit is reached
+  EXPECT_TRUE(boxedIn(in, 1601));
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 40; ++x) {
+      if (std::abs(x - 20) == 2 || std::abs(y - 20) == 2) in.traversable[CellIndex{x, y}] = 0;
+    }
+  }
+  EXPECT_TRUE(boxedIn(in, 10));  // 9 cells inside the ring
+  EXPECT_FALSE(boxedIn(in, 9));
+  in.traversable[CellIndex{20, 20}] = 0;  // standing on an untraversable cell
+  EXPECT_TRUE(boxedIn(in, 1));
+}
+
+}  // namespace
+}  // namespace haptic_exploration::detail

@@ -4,9 +4,9 @@
 //            (Algorithm 1) of reachable traversable cells with I_model > 0;
 //   probe-init (eq. 26): else, while the predictor is not learned, the closest apparent obstacle;
 //   probe-entropy (eq. 25): else the apparent obstacle of highest I_predict, if above I_thr
-//            (optionally the cheapest within probe_entropy_tolerance_nat of the highest);
-//   passage (optional, explore_through_passable_obstacles): else the closest apparent obstacle
-//            learned passable near unobserved cells;
+//            (by default the cheapest within probe_entropy_tolerance_nat of the highest);
+//   passage (explore_through_passable_obstacles, on by default): else the closest apparent
+//            obstacle learned passable near unobserved cells;
 //   finished: else.
 // As eq. (22) says, the predictor branch is taken whenever no geometric goal exists, also when
 // informative cells remain but all their clusters are below n_cl^thr (Algorithm 2's line 9 would

@@ -48,4 +48,8 @@ StrategyInputs strategyInputsFor(const TerrainModel& terrain, const Eigen::Vecto
 void maskUnprobedObstacles(const TerrainModel& terrain, const Eigen::Vector2d& robot_xy,
                            double escape_radius_m, StrategyInputs& in);
 
+/// Whether the robot is boxed in: fewer than `limit` cells of `in.traversable` are reachable
+/// from `in.robot` (8-connected; the fill stops at `limit`, so it costs at most that many cells).
+bool boxedIn(const StrategyInputs& in, std::size_t limit);
+
 }  // namespace haptic_exploration::detail
