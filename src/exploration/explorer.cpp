@@ -512,12 +512,24 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
                                  ? latest_force_N_
                                  : std::numeric_limits<double>::quiet_NaN();
   // A dead bumper starts no push: there would be no force to stop it at a rigid obstacle.
-  reflex_in.obstacle_distance_m =
-      health_.bumper_alive && mode_ != ExplorationMode::kFrontier
-          ? detail::apparentObstacleAhead(follower_.path(), robot_xy, params_.obstacle_lookahead_m,
-                                          terrain_.layersWithoutInformationGain().geometric,
-                                          terrain_.map())
-          : std::numeric_limits<double>::infinity();
+  reflex_in.obstacle_distance_m = std::numeric_limits<double>::infinity();
+  if (health_.bumper_alive && mode_ != ExplorationMode::kFrontier) {
+    reflex_in.obstacle_distance_m = detail::apparentObstacleAhead(
+        follower_.path(), robot_xy, params_.obstacle_lookahead_m,
+        terrain_.layersWithoutInformationGain().geometric, terrain_.map());
+    // A probe goal is the apparent obstacle the robot goes to touch: the push starts within
+    // reach of it even where the latest map no longer shows it. A curtain the plate has nudged
+    // swings away (its cells turn to floor), and the camera sees nothing closer than its
+    // minimum range; without the push, the robot would reach the goal with no reading taken
+    // and count the probe as done.
+    const bool probe_goal =
+        status_.has_goal && decision_.hasGoal() && decision_.reason != DecisionReason::kExplore;
+    if (probe_goal) {
+      reflex_in.obstacle_distance_m =
+          std::min(reflex_in.obstacle_distance_m,
+                   (terrain_.map().cellCenter(decision_.goal) - robot_xy).norm());
+    }
+  }
   has_force_ = false;
   const ReflexMode before = reflexes_.mode();
   const ReflexOutput reflex = reflexes_.update(reflex_in);

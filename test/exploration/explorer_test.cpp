@@ -349,6 +349,56 @@ TEST(Explorer, AProbeSampledWithoutItsEntropyFallingIsNotChosenAgain) {
   }
 }
 
+// The scene seen from a camera at (0, 0, 0.6) m, in its frame; with `gap_half_width_m` > 0 the
+// wall is gone for |y| below it (floor there), as a curtain nudged aside by the plate.
+ColoredPointCloud fromCameraAbove(Rgb8 wall, double gap_half_width_m) {
+  ColoredPointCloud cloud = floorAndWall(wall);
+  for (Eigen::Index i = 0; i < cloud.size(); ++i) {
+    if (cloud.points(2, i) > 0.25f && std::abs(cloud.points(1, i)) < gap_half_width_m) {
+      cloud.points(2, i) = 0.0f;
+      cloud.colors[static_cast<std::size_t>(i)] = kFloor;
+    }
+    cloud.points(2, i) -= 0.6f;
+  }
+  return cloud;
+}
+
+// A probe goal whose cells the latest map no longer shows as an apparent obstacle (the plate
+// nudged a curtain aside, the camera cannot see closer than its minimum range) is still the
+// obstacle the robot came to touch: within the reflex's 0.25 m of it the push starts, so the
+// readings of the contact are taken, instead of the robot reaching the goal with none.
+TEST(Explorer, APushStartsAtAProbeGoalTheMapNoLongerShows) {
+  ExplorerParams p = quietParams();
+  p.min_information_gain = 1e12;  // nothing to explore: only probing is left (Alg. 2)
+  p.terrain.map.carving_enabled = true;
+  p.terrain.map.carving_every_n_clouds = 1;
+  p.terrain.map.carving_ray_stride = 1;
+  Explorer explorer(p);
+  Eigen::Isometry3d camera = Eigen::Isometry3d::Identity();
+  camera.translation() = Eigen::Vector3d(0.0, 0.0, 0.6);
+  explorer.addCloud(camera, fromCameraAbove(kPurple, 0.0), 0.0);
+  explorer.update(at(1.0, 0.0), 0.0);
+  ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
+  const CellIndex goal = explorer.lastDecision().goal;
+  const Eigen::Vector2d goal_xy = explorer.terrain().map().cellCenter(goal);
+  ASSERT_LT(std::abs(goal_xy.y()), 0.05);
+  // The wall's middle is carved away; the rest of the cleared disc around the goal still holds
+  // apparent obstacles, so the goal is kept at the next decision.
+  for (int i = 1; i <= 3; ++i) explorer.addCloud(camera, fromCameraAbove(kPurple, 0.12), 0.1 * i);
+  explorer.update(at(1.0, 0.0), 1.5);
+  ASSERT_EQ(explorer.lastDecision().goal, goal) << explorer.status().detail;
+  ASSERT_NE(explorer.terrain().layers().geometric.valueOr(goal, kGeomUnknown), kGeomObstacle)
+      << "the goal cell is floor in the latest map";
+  explorer.update(at(goal_xy.x() - 0.4, goal_xy.y()), 1.6);
+  EXPECT_EQ(explorer.status().reflex, ReflexMode::kFollowPath);  // 0.4 m away: not yet
+  explorer.update(at(goal_xy.x() - 0.2, goal_xy.y()), 1.7);
+  EXPECT_EQ(explorer.status().reflex, ReflexMode::kPushThrough);
+  // A contact now is haptic ground truth for the cells under the plate.
+  const std::size_t readings = explorer.status().haptic_readings;
+  explorer.addBumperForce(bumperAt(goal_xy.x(), goal_xy.y()), 0.5, 1.75);
+  EXPECT_GT(explorer.status().haptic_readings, readings);
+}
+
 TEST(Explorer, AReloadedExplorerPredictsTheSameAndResumes) {
   Explorer explorer = touchedExplorer(kPurple, 1.0);
   const std::string path =
