@@ -71,6 +71,7 @@ explorer:
     window_margin_m: 2.2
   strategy:
     probe_entropy_tolerance_nat: 0.1  # the cheapest within it of the top; 0: eq. (25) as written
+    probe_footprint_radius_m: 0.0  # rank by the mean I_predict under the plate within this radius; 0: the cell alone
     explore_through_passable_obstacles: true  # a curtain learned passable leads into unknown space
     passage_reach_m: 0.5  # ... when an unobserved cell lies this close to it
     passage_min_unknown_m2: 1.0  # ... in an unobserved region this large, or one reaching the map edge

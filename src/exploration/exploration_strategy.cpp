@@ -37,6 +37,9 @@ std::string ExplorationStrategyParams::validate() const {
   if (!(std::isfinite(probe_entropy_tolerance_nat) && probe_entropy_tolerance_nat >= 0.0)) {
     return "ExplorationStrategyParams.probe_entropy_tolerance_nat must be finite and >= 0";
   }
+  if (!(std::isfinite(probe_footprint_radius_m) && probe_footprint_radius_m >= 0.0)) {
+    return "ExplorationStrategyParams.probe_footprint_radius_m must be finite and >= 0";
+  }
   if (!(std::isfinite(passage_reach_m) && passage_reach_m >= 0.0)) {
     return "ExplorationStrategyParams.passage_reach_m must be finite and >= 0";
   }
@@ -375,6 +378,30 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
       }
       return best;
     };
+    // eq. (25)'s value of a probe at c: its own I_predict h, or the mean over the apparent
+    // obstacles under the plate (probe_footprint_radius_m).
+    const double footprint = params_.probe_footprint_radius_m / in.resolution_m + 1e-9;
+    const int rf = static_cast<int>(std::floor(footprint));
+    const auto footprintEntropy = [&](CellIndex c, float h) {
+      if (rf == 0) return static_cast<double>(h);
+      double sum = 0.0;
+      int count = 0;
+      for (int dy = -rf; dy <= rf; ++dy) {
+        for (int dx = -rf; dx <= rf; ++dx) {
+          const CellIndex n{c.x + dx, c.y + dy};
+          if (dx * dx + dy * dy > footprint * footprint || !in.geometric.contains(n) ||
+              in.geometric[n] != kGeomObstacle) {
+            continue;
+          }
+          const float e = in.predicted_entropy[n];
+          if (std::isfinite(e)) {
+            sum += e;
+            ++count;
+          }
+        }
+      }
+      return sum / count;  // count >= 1: c itself
+    };
     for (std::size_t i = 0; i < trav.size(); ++i) {
       if (in.geometric.data()[i] != 0) continue;
       const CellIndex c = trav.cellAt(i);
@@ -386,7 +413,7 @@ ExplorationDecision ExplorationStrategy::decide(const StrategyInputs& in) {
         const float h = in.predicted_entropy.data()[i];
         if (!(h > params_.prediction_entropy_threshold_nat)) continue;  // eq. (25) + I_thr
         ++unresolved;
-        g.value = h;
+        g.value = footprintEntropy(c, h);
         g.cost = approachCost(c);
       } else {
         // eq. (26) asks for potentially untraversable cells: skip those already known passable.

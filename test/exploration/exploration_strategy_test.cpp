@@ -153,6 +153,46 @@ TEST(ExplorationStrategy, TakesTheCheapestGoalWithinTheEntropyTolerance) {
   EXPECT_NE(params.validate().find("probe_entropy_tolerance_nat"), std::string::npos);
 }
 
+// A curtain (x = 30, y 12-27, 1.4 nat) ends at a door post (y 28-30, 0.55 nat); the robot stands
+// nearest the end. Its own I_predict ranks the end cell with the middle, and being cheapest it is
+// the goal, where the plate would press the post. Ranked by the mean under the plate
+// (probe_footprint_radius_m 0.15 m, 3 cells), the end cells fall below the band and the goal is
+// the nearest cell whose footprint holds curtain only (y <= 24).
+TEST(ExplorationStrategy, RanksAProbeByTheObstaclesUnderThePlate) {
+  StrategyInputs in = room();
+  in.predictor_learned = true;
+  in.robot = {20, 36};
+  obstacle(in, 30, 12, 30, 27);
+  obstacle(in, 29, 28, 31, 30);
+  fillBox(in.predicted_entropy, 30, 12, 30, 27, 1.4f);
+  fillBox(in.predicted_entropy, 29, 28, 31, 30, 0.55f);
+  ExplorationStrategyParams params;
+  ASSERT_DOUBLE_EQ(params.probe_footprint_radius_m, 0.0);  // the default: the cell alone
+  const ExplorationDecision own = ExplorationStrategy(params).decide(in);
+  ASSERT_EQ(own.reason, DecisionReason::kProbeEntropy) << own.detail;
+  EXPECT_EQ(own.goal, (CellIndex{30, 27}));
+  params.probe_footprint_radius_m = 0.15;
+  const ExplorationDecision plate = ExplorationStrategy(params).decide(in);
+  ASSERT_EQ(plate.reason, DecisionReason::kProbeEntropy) << plate.detail;
+  EXPECT_EQ(plate.goal, (CellIndex{30, 24}));
+  EXPECT_NEAR(plate.value, 1.4, 1e-6);  // seven curtain cells under the plate
+  // A haptic cell (NaN: ground truth, no prediction) under the plate does not count.
+  in.predicted_entropy[CellIndex{30, 23}] = kNaN;
+  EXPECT_NEAR(ExplorationStrategy(params).decide(in).value, 1.4, 1e-6);
+  // A band wide enough for every cell: the nearest, a post cell, whose plate covers the nine
+  // post cells and the curtain's end cell (30, 27).
+  in.robot = {45, 29};
+  params.probe_entropy_tolerance_nat = 10.0;
+  const ExplorationDecision post = ExplorationStrategy(params).decide(in);
+  ASSERT_EQ(post.reason, DecisionReason::kProbeEntropy) << post.detail;
+  ASSERT_EQ(post.goal, (CellIndex{31, 29}));
+  EXPECT_NEAR(post.value, (1.4 + 9 * 0.55) / 10.0, 1e-6);
+  params.probe_footprint_radius_m = -0.1;
+  EXPECT_NE(params.validate().find("probe_footprint_radius_m"), std::string::npos);
+  params.probe_footprint_radius_m = std::nan("");
+  EXPECT_NE(params.validate().find("probe_footprint_radius_m"), std::string::npos);
+}
+
 // A curtain learned passable from its colour with unexplored space behind it: no ground cell
 // sees past it and its entropy is below I_thr, so Algorithm 2 alone would finish; the closest of
 // its cells beside the unknown is an exploration goal instead, until it is visited.

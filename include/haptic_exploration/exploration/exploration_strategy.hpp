@@ -46,6 +46,13 @@ struct ExplorationStrategyParams {
   /// a touch would teach, and the strict argmax walks the robot across the map between them
   /// (docs/evaluation.md, "Beyond eq. (25)": with passages below, measured against 0).
   double probe_entropy_tolerance_nat = 0.1;
+  /// eq. (25) ranks a cell by the mean I_predict of the apparent obstacles within this radius
+  /// of it [m] (those without haptic ground truth), rather than by its own: a reading belongs to
+  /// every cell under the bumper's front edge (0.3 m wide; r_hist of Table 3 is half of it), so
+  /// a curtain's end cell, whose plate would press the door post beside it, is worth less than
+  /// its middle. 0: the cell's own I_predict, as in the paper. Which cells are left above I_thr
+  /// (Algorithm 2's end) does not change.
+  double probe_footprint_radius_m = 0.0;
   /// Where Algorithm 2 would finish, walk into the closest apparent obstacle the GP surely
   /// predicts passable with unobserved cells near it (a curtain learned from its colour, with
   /// unexplored space behind it): not in the paper, whose I_model (eq. 8) cannot see past it.
@@ -96,6 +103,7 @@ template <class V>
 void visitFields(V& v, ExplorationStrategyParams& p) {
   v("prediction_entropy_threshold_nat", p.prediction_entropy_threshold_nat);
   v("probe_entropy_tolerance_nat", p.probe_entropy_tolerance_nat);
+  v("probe_footprint_radius_m", p.probe_footprint_radius_m);
   v("explore_through_passable_obstacles", p.explore_through_passable_obstacles);
   v("passage_reach_m", p.passage_reach_m);
   v("passage_min_unknown_m2", p.passage_min_unknown_m2);
