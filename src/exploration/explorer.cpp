@@ -522,8 +522,8 @@ VelocityCommand Explorer::update(const Eigen::Isometry3d& T_map_base, double now
     // swings away (its cells turn to floor), and the camera sees nothing closer than its
     // minimum range; without the push, the robot would reach the goal with no reading taken
     // and count the probe as done.
-    const bool probe_goal =
-        status_.has_goal && decision_.hasGoal() && decision_.reason != DecisionReason::kExplore;
+    const bool probe_goal = status_.has_goal && !status_.operator_goal && decision_.hasGoal() &&
+                            decision_.reason != DecisionReason::kExplore;
     if (probe_goal) {
       reflex_in.obstacle_distance_m =
           std::min(reflex_in.obstacle_distance_m,

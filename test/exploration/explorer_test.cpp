@@ -399,6 +399,28 @@ TEST(Explorer, APushStartsAtAProbeGoalTheMapNoLongerShows) {
   EXPECT_GT(explorer.status().haptic_readings, readings);
 }
 
+// An operator goal is no probe: passing the last probe goal on the way there starts no push.
+TEST(Explorer, AnOperatorGoalStartsNoPushAtTheLastProbeGoal) {
+  ExplorerParams p = quietParams();
+  p.min_information_gain = 1e12;
+  p.terrain.map.carving_enabled = true;
+  p.terrain.map.carving_every_n_clouds = 1;
+  p.terrain.map.carving_ray_stride = 1;
+  Explorer explorer(p);
+  Eigen::Isometry3d camera = Eigen::Isometry3d::Identity();
+  camera.translation() = Eigen::Vector3d(0.0, 0.0, 0.6);
+  explorer.addCloud(camera, fromCameraAbove(kPurple, 0.0), 0.0);
+  explorer.update(at(1.0, 0.0), 0.0);
+  ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
+  const Eigen::Vector2d goal_xy = explorer.terrain().map().cellCenter(explorer.lastDecision().goal);
+  for (int i = 1; i <= 3; ++i) explorer.addCloud(camera, fromCameraAbove(kPurple, 0.12), 0.1 * i);
+  explorer.goTo(Eigen::Vector2d(0.5, 0.5));
+  explorer.update(at(1.0, 0.0), 1.5);  // plans the way to the operator goal, 0.5 m from the wall
+  ASSERT_TRUE(explorer.status().operator_goal) << explorer.status().detail;
+  explorer.update(at(goal_xy.x() - 0.2, goal_xy.y()), 1.6);
+  EXPECT_EQ(explorer.status().reflex, ReflexMode::kFollowPath);
+}
+
 TEST(Explorer, AReloadedExplorerPredictsTheSameAndResumes) {
   Explorer explorer = touchedExplorer(kPurple, 1.0);
   const std::string path =
