@@ -363,28 +363,49 @@ ColoredPointCloud fromCameraAbove(Rgb8 wall, double gap_half_width_m) {
   return cloud;
 }
 
+// Only probing is left (Alg. 2), and the map carves away what the camera sees through.
+ExplorerParams probingWithCarving() {
+  ExplorerParams p = quietParams();
+  p.min_information_gain = 1e12;
+  p.terrain.map.carving_enabled = true;
+  p.terrain.map.carving_every_n_clouds = 1;
+  p.terrain.map.carving_ray_stride = 1;
+  return p;
+}
+
+Eigen::Isometry3d cameraAbove() {
+  Eigen::Isometry3d camera = Eigen::Isometry3d::Identity();
+  camera.translation() = Eigen::Vector3d(0.0, 0.0, 0.6);
+  return camera;
+}
+
+// The explorer sees the purple wall and, from (1, 0), chooses its first probe goal on it.
+void seeTheWallAndDecide(Explorer& explorer) {
+  explorer.addCloud(cameraAbove(), fromCameraAbove(kPurple, 0.0), 0.0);
+  explorer.update(at(1.0, 0.0), 0.0);
+}
+
+// The wall's middle (|y| < 0.12 m) is carved away, as a curtain the plate nudged aside.
+void carveTheWallsMiddle(Explorer& explorer) {
+  for (int i = 1; i <= 3; ++i) {
+    explorer.addCloud(cameraAbove(), fromCameraAbove(kPurple, 0.12), 0.1 * i);
+  }
+}
+
 // A probe goal whose cells the latest map no longer shows as an apparent obstacle (the plate
 // nudged a curtain aside, the camera cannot see closer than its minimum range) is still the
 // obstacle the robot came to touch: within the reflex's 0.25 m of it the push starts, so the
 // readings of the contact are taken, instead of the robot reaching the goal with none.
 TEST(Explorer, APushStartsAtAProbeGoalTheMapNoLongerShows) {
-  ExplorerParams p = quietParams();
-  p.min_information_gain = 1e12;  // nothing to explore: only probing is left (Alg. 2)
-  p.terrain.map.carving_enabled = true;
-  p.terrain.map.carving_every_n_clouds = 1;
-  p.terrain.map.carving_ray_stride = 1;
-  Explorer explorer(p);
-  Eigen::Isometry3d camera = Eigen::Isometry3d::Identity();
-  camera.translation() = Eigen::Vector3d(0.0, 0.0, 0.6);
-  explorer.addCloud(camera, fromCameraAbove(kPurple, 0.0), 0.0);
-  explorer.update(at(1.0, 0.0), 0.0);
+  Explorer explorer(probingWithCarving());
+  seeTheWallAndDecide(explorer);
   ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
   const CellIndex goal = explorer.lastDecision().goal;
   const Eigen::Vector2d goal_xy = explorer.terrain().map().cellCenter(goal);
   ASSERT_LT(std::abs(goal_xy.y()), 0.05);
-  // The wall's middle is carved away; the rest of the cleared disc around the goal still holds
-  // apparent obstacles, so the goal is kept at the next decision.
-  for (int i = 1; i <= 3; ++i) explorer.addCloud(camera, fromCameraAbove(kPurple, 0.12), 0.1 * i);
+  // The rest of the cleared disc around the goal still holds apparent obstacles, so the goal is
+  // kept at the next decision.
+  carveTheWallsMiddle(explorer);
   explorer.update(at(1.0, 0.0), 1.5);
   ASSERT_EQ(explorer.lastDecision().goal, goal) << explorer.status().detail;
   ASSERT_NE(explorer.terrain().layers().geometric.valueOr(goal, kGeomUnknown), kGeomObstacle)
@@ -401,19 +422,11 @@ TEST(Explorer, APushStartsAtAProbeGoalTheMapNoLongerShows) {
 
 // An operator goal is no probe: passing the last probe goal on the way there starts no push.
 TEST(Explorer, AnOperatorGoalStartsNoPushAtTheLastProbeGoal) {
-  ExplorerParams p = quietParams();
-  p.min_information_gain = 1e12;
-  p.terrain.map.carving_enabled = true;
-  p.terrain.map.carving_every_n_clouds = 1;
-  p.terrain.map.carving_ray_stride = 1;
-  Explorer explorer(p);
-  Eigen::Isometry3d camera = Eigen::Isometry3d::Identity();
-  camera.translation() = Eigen::Vector3d(0.0, 0.0, 0.6);
-  explorer.addCloud(camera, fromCameraAbove(kPurple, 0.0), 0.0);
-  explorer.update(at(1.0, 0.0), 0.0);
+  Explorer explorer(probingWithCarving());
+  seeTheWallAndDecide(explorer);
   ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
   const Eigen::Vector2d goal_xy = explorer.terrain().map().cellCenter(explorer.lastDecision().goal);
-  for (int i = 1; i <= 3; ++i) explorer.addCloud(camera, fromCameraAbove(kPurple, 0.12), 0.1 * i);
+  carveTheWallsMiddle(explorer);
   explorer.goTo(Eigen::Vector2d(0.5, 0.5));
   explorer.update(at(1.0, 0.0), 1.5);  // plans the way to the operator goal, 0.5 m from the wall
   ASSERT_TRUE(explorer.status().operator_goal) << explorer.status().detail;
