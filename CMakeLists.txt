@@ -207,6 +207,7 @@ if(HAPTIC_EXPLORATION_BUILD_SIM)
       src/sim/d435_noise.cpp
       src/sim/locomotion.cpp
       src/sim/mesh_primitives.cpp
+      src/sim/mission_config.cpp
       src/sim/multibody_hexapod.cpp
       src/sim/rasterizer.cpp
       src/sim/rgbd_camera.cpp

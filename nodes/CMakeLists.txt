@@ -120,10 +120,6 @@ if(CATKIN_ENABLE_TESTING)
     set_target_properties(${name} PROPERTIES
         RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   endforeach()
-  # The config test compares the nodes' settings with what haptic_exploration_mission reads from
-  # the same files (its loader, built in here: the catkin build has no tools).
-  target_sources(rostest_config PRIVATE ${PROJECT_SOURCE_DIR}/tools/common/mission_config.cpp)
-  target_include_directories(rostest_config PRIVATE ${PROJECT_SOURCE_DIR}/tools)
   file(GLOB ros_rostest_files CONFIGURE_DEPENDS ${ros_test_dir}/*.test)
   foreach(test_file ${ros_rostest_files})
     add_rostest(${test_file})

@@ -1,14 +1,14 @@
 // Runs under rostest (config.test): every config/<node>.yaml, loaded by roslaunch into /<node>
 // (and config/mission_thresholds.yaml into /<node>/thresholds), reads onto the node's settings
 // with no unread key, passes validate(), and equals config_specs.hpp's settings; and
-// haptic_exploration_mission's loader, reading the same files, builds the simulator, camera and
-// explorer the nodes load, field by field.
+// haptic_exploration_mission's loader (sim::loadMissionConfig), reading the same files, builds the
+// simulator, camera and explorer the nodes load, field by field.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
-#include "common/mission_config.hpp"
 #include "config_specs.hpp"
 #include "config_visitors.hpp"
+#include "haptic_exploration/sim/mission_config.hpp"
 #include "parameters.hpp"
 #include "settings_loader.hpp"
 
@@ -73,9 +73,9 @@ TEST(ConfigFiles, TheMissionToolRunsTheSimulatorCameraRobotAndExplorerTheNodesLo
   const auto explorer = loadSettings<ExplorerSettings>(explorer_reader);
   // What haptic_exploration_mission builds from the same files with the core's YAML reader.
   std::vector<std::string> warnings;
-  const tools::MissionConfig tool =
-      tools::loadMissionConfig(HAPTIC_EXPLORATION_SOURCE_DIR "/config",
-                               [&](const std::string& w) { warnings.push_back(w); });
+  const sim::MissionConfig tool =
+      sim::loadMissionConfig(HAPTIC_EXPLORATION_SOURCE_DIR "/config",
+                             [&](const std::string& w) { warnings.push_back(w); });
   EXPECT_EQ(warnings, std::vector<std::string>{});
   SCOPED_TRACE("simulator and robot");
   expectSameFields(flat(sim.sim), flat(tool.simulator));
