@@ -146,6 +146,7 @@ add_library(haptic_exploration_core
     src/planning/dijkstra.cpp
     src/planning/path_follower.cpp
     src/robot/robot_description.cpp
+    src/exploration/contact_settling.cpp
     src/exploration/exploration_strategy.cpp
     src/exploration/explorer.cpp
     src/exploration/frontier_strategy.cpp
@@ -319,7 +320,8 @@ if(HAPTIC_EXPLORATION_BUILD_TESTS AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
               test/planning/path_follower_test.cpp
       LIBRARIES haptic_exploration_core haptic_exploration_test_support)
   haptic_exploration_unit_test(exploration
-      SOURCES test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
+      SOURCES test/exploration/contact_settling_test.cpp
+              test/exploration/exploration_strategy_test.cpp test/exploration/explorer_test.cpp
               test/exploration/frontier_strategy_test.cpp
               test/exploration/goal_clustering_test.cpp test/exploration/goal_commitment_test.cpp
               test/exploration/information_gain_test.cpp test/exploration/look_around_test.cpp

@@ -112,6 +112,7 @@ explorer:
     slowdown_distance_m: 0.3
   replan_period_s: 1.0
   contact_force_N: 0.2
+  contact_settle_distance_m: 0.0
   escape_radius_m: 0.3
   max_escape_radius_m: 1.2
   obstacle_lookahead_m: 1.0

@@ -40,6 +40,9 @@ std::string ExplorerParams::validate() const {
   auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!positive(replan_period_s)) return "replan_period_s must be finite and > 0";
   if (!non_negative(contact_force_N)) return "contact_force_N must be finite and >= 0";
+  if (!non_negative(contact_settle_distance_m)) {
+    return "contact_settle_distance_m must be finite and >= 0";
+  }
   if (!non_negative(escape_radius_m)) return "escape_radius_m must be finite and >= 0";
   if (!non_negative(max_escape_radius_m)) return "max_escape_radius_m must be finite and >= 0";
   if (!positive(obstacle_lookahead_m)) return "obstacle_lookahead_m must be finite and > 0";
@@ -109,7 +112,8 @@ Explorer::Explorer(ExplorerParams params)
       reflexes_(params_.reflexes),
       follower_(params_.follower),
       look_around_(params_.look_around_rate_radps),
-      commitment_(params_.max_goal_commitment_s, params_.finish_when_only_blacklisted_s) {
+      commitment_(params_.max_goal_commitment_s, params_.finish_when_only_blacklisted_s),
+      contact_settling_(params_.contact_settle_distance_m) {
   // explore_lite ranks frontiers by size and distance: I_model (eq. 8) would be wasted work.
   terrain_.setInformationGainEnabled(mode_ != ExplorationMode::kFrontier);
 }
@@ -131,12 +135,16 @@ void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double forc
   latest_force_N_ = std::max(has_force_ ? latest_force_N_ : 0.0, force_N);
   has_force_ = true;
   // Only contact while pushing into an apparent obstacle, or the 2 s sampling after the force
-  // exceeded F_trav (Sec. 5.1), is haptic ground truth for the cells under the bumper edge.
+  // exceeded F_trav (Sec. 5.1), is haptic ground truth for the cells under the bumper edge, and
+  // while the contact settles only a reading above F_trav (detail/contact_settling.hpp).
   // The frontier peer treats apparent obstacles as walls: a reading teaches it nothing.
-  const bool ground_truth =
+  if (!passive_ && !detail::isProbing(reflexes_.mode())) contact_settling_.end();
+  const bool contact =
       passive_ ? force_N >= params_.contact_force_N
                : detail::isHapticGroundTruth(reflexes_.mode(), force_N, params_.contact_force_N);
-  if (mode_ != ExplorationMode::kFrontier && ground_truth) {
+  if (mode_ != ExplorationMode::kFrontier && contact &&
+      contact_settling_.isGroundTruth(T_map_bumper.translation().head<2>(), force_N,
+                                      params_.thresholds.f_trav_N)) {
     if (terrain_.addBumperForce(T_map_bumper, force_N, stamp_s) > 0) ++status_.haptic_readings;
   }
 }
@@ -144,6 +152,7 @@ void Explorer::addBumperForce(const Eigen::Isometry3d& T_map_bumper, double forc
 void Explorer::setPassive(bool passive) {
   passive_ = passive;
   last_passive_refresh_s_ = -1e18;
+  contact_settling_.end();
   if (passive_) pause();
 }
 
@@ -238,6 +247,7 @@ void Explorer::endOperatorGoal(const std::string& why) {
 
 void Explorer::reset() {
   terrain_.reset();
+  contact_settling_.end();
   strategy_.clearBlacklist();
   frontier_.clearBlacklist();
   reflexes_.reset();
@@ -328,6 +338,7 @@ void Explorer::updateModelCounts() {
 
 void Explorer::restartMission() {
   reflexes_.reset();
+  contact_settling_.end();
   strategy_.clearBlacklist();
   frontier_.clearBlacklist();
   follower_.setPath({});

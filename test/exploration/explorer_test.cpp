@@ -420,6 +420,30 @@ TEST(Explorer, APushStartsAtAProbeGoalTheMapNoLongerShows) {
   EXPECT_GT(explorer.status().haptic_readings, readings);
 }
 
+// With contact_settle_distance_m, a push's readings at or below F_trav are ground truth only once
+// the bumper is that far into the contact; a reading above F_trav is at once.
+TEST(Explorer, ASettleDistanceKeepsTheEntryOfAContactBelowFtravOut) {
+  ExplorerParams params = probingWithCarving();
+  params.contact_settle_distance_m = 0.2;
+  Explorer explorer(params);
+  seeTheWallAndDecide(explorer);
+  ASSERT_EQ(explorer.status().reason, DecisionReason::kProbeInit) << explorer.status().detail;
+  const Eigen::Vector2d goal_xy = explorer.terrain().map().cellCenter(explorer.lastDecision().goal);
+  explorer.update(at(goal_xy.x() - 0.2, goal_xy.y()), 1.0);
+  ASSERT_EQ(explorer.status().reflex, ReflexMode::kPushThrough);
+  const auto fused = [&](double depth_m, double force_N) {
+    const std::size_t before = explorer.status().haptic_readings;
+    explorer.addBumperForce(bumperAt(goal_xy.x() + depth_m, goal_xy.y()), force_N, 1.1);
+    return explorer.status().haptic_readings > before;
+  };
+  EXPECT_FALSE(fused(0.0, 1.0));  // the contact begins
+  EXPECT_FALSE(fused(0.1, 1.9));
+  EXPECT_TRUE(fused(0.12, 2.3));  // above F_trav: untraversable, whatever comes after
+  EXPECT_FALSE(fused(0.15, 1.9));
+  EXPECT_TRUE(fused(0.25, 1.9));  // 0.25 m in: settled
+  EXPECT_TRUE(fused(0.3, 0.5));
+}
+
 // An operator goal is no probe: passing the last probe goal on the way there starts no push.
 TEST(Explorer, AnOperatorGoalStartsNoPushAtTheLastProbeGoal) {
   Explorer explorer(probingWithCarving());

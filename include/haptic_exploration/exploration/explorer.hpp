@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/field_list.hpp"
+#include "haptic_exploration/exploration/detail/contact_settling.hpp"
 #include "haptic_exploration/exploration/detail/goal_commitment.hpp"
 #include "haptic_exploration/exploration/detail/look_around.hpp"
 #include "haptic_exploration/exploration/exploration_strategy.hpp"
@@ -60,6 +61,14 @@ struct ExplorerParams {
   /// Bumper readings at or above this force count as contact while pushing [N]; below it the
   /// plate is free and the reading says nothing about the cells in front of it.
   double contact_force_N = 0.2;
+  /// With a distance > 0, a contact's readings are haptic ground truth once the bumper has moved
+  /// this far from where the contact began; before, only those above F_trav are [m]. Entering
+  /// grass or a cloth, the reading rises with every stalk that bends against the plate and is
+  /// only a lower bound of the force needed to pass through (detail/contact_settling.hpp; the
+  /// simulated grasses take 0.2 m to reach their push force). 0 = every contact reading, as
+  /// eq. (9) is written (docs/evaluation.md measures 0.2 m: the dense grass is learned nearer its
+  /// force, and the outdoor missions take longer).
+  double contact_settle_distance_m = 0.0;
   /// Cells this close to the robot are plannable even when "too close" to an obstacle, so a
   /// robot that backed off next to a wall can leave [m].
   double escape_radius_m = 0.3;
@@ -121,6 +130,7 @@ void visitFields(V& v, ExplorerParams& p) {
   visitNamespace(components, "follower", p.follower);
   v("replan_period_s", p.replan_period_s);
   v("contact_force_N", p.contact_force_N);
+  v("contact_settle_distance_m", p.contact_settle_distance_m);
   v("escape_radius_m", p.escape_radius_m);
   v("max_escape_radius_m", p.max_escape_radius_m);
   v("obstacle_lookahead_m", p.obstacle_lookahead_m);
@@ -280,6 +290,7 @@ class Explorer {
   PathFollower follower_;
   detail::LookAround look_around_;
   detail::GoalCommitment commitment_;
+  detail::ContactSettling contact_settling_;
   ExplorationDecision decision_;
   ExplorerStatus status_;
   SensorHealth health_;

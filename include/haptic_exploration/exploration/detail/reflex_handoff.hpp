@@ -27,8 +27,9 @@ inline bool isProbing(ReflexMode mode) {
   return mode == ReflexMode::kPushThrough || mode == ReflexMode::kSampling;
 }
 
-/// A bumper reading is haptic ground truth for the cells under the bumper edge only while
-/// probing, and only in contact (at or above contact_force_N; below it the plate is free).
+/// A bumper reading can be haptic ground truth for the cells under the bumper edge only while
+/// probing, and only in contact (at or above contact_force_N; below it the plate is free); while
+/// the contact settles, ContactSettling keeps only the readings above F_trav.
 inline bool isHapticGroundTruth(ReflexMode mode, double force_N, double contact_force_N) {
   return isProbing(mode) && force_N >= contact_force_N;
 }
