@@ -15,6 +15,7 @@ ContactSettling::ContactSettling(double settle_distance_m) : settle_distance_m_(
 
 bool ContactSettling::isGroundTruth(const Eigen::Vector2d& bumper_xy, double force_N,
                                     double traversable_force_N) {
+  if (settle_distance_m_ == 0.0) return true;  // eq. (9) as written: no contact to track
   if (!in_contact_ || (bumper_xy - last_xy_).norm() > settle_distance_m_) {
     in_contact_ = true;
     settled_ = false;

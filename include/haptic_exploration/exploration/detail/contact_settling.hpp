@@ -29,8 +29,6 @@ class ContactSettling {
   /// The contact is over (the reflex stopped probing, the mission restarted).
   void end() { in_contact_ = false; }
 
-  double settleDistanceM() const { return settle_distance_m_; }
-
  private:
   double settle_distance_m_ = 0.0;
   bool in_contact_ = false;
