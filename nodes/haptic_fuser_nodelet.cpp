@@ -46,11 +46,7 @@ class HapticFuserNode {
         nh_(nh),
         pnh_(pnh),
         config_(std::move(config)),
-        calibration_(config_.calibration_kind == "spline"
-                         ? BumperCalibration::fromTable(config_.calibration_torques_Nm,
-                                                        config_.calibration_forces_N)
-                         : BumperCalibration::fromPolynomialFit(config_.calibration_torques_Nm,
-                                                                config_.calibration_forces_N)),
+        calibration_(config_.calibration.build()),
         haptic_(config_.haptic),
         tiles_(pnh_, "haptic_updates", config_.map_frame, config_.tile_size,
                config_.full_update_period_s),

@@ -20,7 +20,7 @@
 #include "haptic_exploration/common/field_list.hpp"
 #include "haptic_exploration/exploration/explorer.hpp"
 #include "haptic_exploration/exploration/mission_thresholds.hpp"
-#include "haptic_exploration/haptic/bumper_calibration.hpp"
+#include "haptic_exploration/haptic/bumper_calibration_params.hpp"
 #include "haptic_exploration/robot/robot_description.hpp"
 #include "haptic_exploration/sim/rgbd_camera.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
@@ -145,9 +145,8 @@ void visitFields(V& v, ElevationMapperSettings& c) {
 struct HapticFuserSettings {
   MissionThresholds thresholds;  ///< F_trav for the haptic cells
   HapticMapParams haptic;
-  std::string calibration_kind = "spline";  ///< spline (Table 4, PCHIP) | polynomial (outdoor)
-  std::vector<double> calibration_torques_Nm = BumperCalibration::table4TorquesNm();
-  std::vector<double> calibration_forces_N = BumperCalibration::table4ForcesN();
+  /// calibration_kind, calibration_torques_Nm, calibration_forces_N: Table 4 by default.
+  BumperCalibrationParams calibration;
   /// Readings below this force touch nothing and are not fused [N] (servo noise ~0.03 N).
   double min_contact_force_N = 0.3;
   std::string map_frame = "map";
@@ -160,9 +159,7 @@ struct HapticFuserSettings {
   double bumper_timeout_s = 1.0;      ///< warn when no reading came for this long
   DiagnosticsSettings diagnostics;    ///< the joint states' rate and stamp age in /diagnostics
   std::string validate() const {
-    if (calibration_kind != "spline" && calibration_kind != "polynomial") {
-      return "calibration_kind must be spline or polynomial, got '" + calibration_kind + "'";
-    }
+    if (const std::string error = calibration.validate(); !error.empty()) return error;
     if (!(min_contact_force_N >= 0.0)) return "min_contact_force_N must be >= 0";
     if (tile_size < 1 || tile_size > 256) return "tile_size must be in [1, 256]";
     if (!(update_rate_Hz > 0.0)) return "update_rate_Hz must be > 0";
@@ -178,9 +175,7 @@ struct HapticFuserSettings {
 
 template <class V>
 void visitFields(V& v, HapticFuserSettings& c) {
-  v("calibration_kind", c.calibration_kind);
-  v("calibration_torques_Nm", c.calibration_torques_Nm);
-  v("calibration_forces_N", c.calibration_forces_N);
+  visitFields(v, c.calibration);
   v("min_contact_force_N", c.min_contact_force_N);
   v("map_frame", c.map_frame);
   v("tile_size", c.tile_size);

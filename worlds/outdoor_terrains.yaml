@@ -9,7 +9,9 @@
 # calibrated with 0.01 m stalks, thinner ones read less): the stalks bend elastically about their
 # roots under the plate's bottom edge and slip under it, so the robot walks through. The trunk
 # and the rocks are rigid and stall the robot; their push_force_N is what the bumper reads when
-# the robot's traction limit (about 13.7 N) is reached against them.
+# the robot's traction limit (about 13.7 N) is reached against them, through this experiment's
+# calibration (config/calibration/outdoor_terrains.yaml, the paper's Fig. 13 cubic; Table 4's
+# limit row would turn it into ~2 kN).
 # A white board fence, 1 m high (above the camera, so the ground beyond is never seen), closes
 # the 8 x 8 m meadow: what the robot can see and reach bounds the exploration, as the arena's
 # walls do indoors.

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "haptic_exploration/haptic/bumper_calibration_params.hpp"
+
 namespace haptic_exploration {
 namespace {
 
@@ -231,6 +233,23 @@ BumperCalibration BumperCalibration::fromYaml(const std::string& yaml_text_or_pa
   }
   throw std::invalid_argument(who + ": key 'kind' must be 'spline' or 'polynomial', got '" + kind +
                               "'");
+}
+
+}  // namespace haptic_exploration
+
+namespace haptic_exploration {
+
+std::string BumperCalibrationParams::validate() const {
+  if (kind != "spline" && kind != "polynomial") {
+    return "calibration_kind must be spline or polynomial, got '" + kind + "'";
+  }
+  return {};
+}
+
+BumperCalibration BumperCalibrationParams::build() const {
+  if (const std::string error = validate(); !error.empty()) throw std::invalid_argument(error);
+  return kind == "spline" ? BumperCalibration::fromTable(torques_Nm, forces_N)
+                          : BumperCalibration::fromPolynomialFit(torques_Nm, forces_N);
 }
 
 }  // namespace haptic_exploration

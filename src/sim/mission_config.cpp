@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 
 #include "haptic_exploration/common/yaml_config.hpp"
 
@@ -109,6 +110,22 @@ void readExplorer(YamlConfig& config, const std::string& scope, MissionConfig& o
   requireValid(config, below(scope, "explorer"), out.explorer);
 }
 
+// haptic_fuser.yaml's calibration keys, as the haptic_fuser node reads them; the file's other
+// keys (frames, rates, the haptic map's cells) configure that node alone.
+void readCalibration(YamlConfig& config, const std::string& scope, MissionConfig& out) {
+  {
+    Scope s(config, scope);
+    visitFields(config, out.calibration);
+  }
+  const std::string key = below(scope, "calibration_kind");
+  requireValid(config, key, out.calibration);
+  try {
+    out.calibration.build();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(config.message(below(scope, "calibration_torques_Nm"), e.what()));
+  }
+}
+
 }  // namespace
 
 MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
@@ -120,6 +137,7 @@ MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
     readSimulator(config, "hexapod_sim", out, warn);
     readThresholds(config, "mission_thresholds", out, warn);
     readExplorer(config, "explorer", out, warn);
+    readCalibration(config, "haptic_fuser", out);
     return out;
   }
   bool any = false;
@@ -137,12 +155,20 @@ MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
   } else if (const std::string m = out.explorer.validate(); !m.empty()) {
     throw ConfigError(path + ": explorer: " + m);
   }
+  if (auto fuser = file("haptic_fuser.yaml")) readCalibration(*fuser, "", out);
   if (!any) {
-    throw ConfigError(
-        path +
-        ": holds none of robot.yaml, hexapod_sim.yaml, explorer.yaml, mission_thresholds.yaml");
+    throw ConfigError(path +
+                      ": holds none of robot.yaml, hexapod_sim.yaml, explorer.yaml, "
+                      "mission_thresholds.yaml, haptic_fuser.yaml");
   }
   return out;
+}
+
+BumperCalibrationParams loadBumperCalibration(const std::string& path) {
+  YamlConfig config = YamlConfig::fromFile(path);
+  MissionConfig out;
+  readCalibration(config, "", out);
+  return out.calibration;
 }
 
 }  // namespace haptic_exploration::sim

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "haptic_exploration/haptic/bumper_calibration_params.hpp"
+
 namespace haptic_exploration {
 namespace {
 
@@ -164,6 +166,31 @@ TEST(BumperCalibration, YamlLoadsFromAFilePath) {
     out << "kind: spline\ntorques_Nm: [0, 0.5, 1]\nforces_N: [0, 1, 2]\n";
   }
   EXPECT_NEAR(BumperCalibration::fromYaml(path).force(0.75), 1.5, 1e-12);
+}
+
+TEST(BumperCalibrationParams, TheDefaultIsTable4AndAPolynomialIsTheCubicFit) {
+  const BumperCalibrationParams table4;
+  EXPECT_TRUE(table4.validate().empty());
+  EXPECT_EQ(table4.build().kind(), BumperCalibration::Kind::kSpline);
+  EXPECT_EQ(table4.build().force(0.34), 2.02);  // a knot of Table 4
+  BumperCalibrationParams line;
+  line.kind = "polynomial";
+  line.torques_Nm = {0.0, 1.0, 2.0, 3.0};
+  line.forces_N = {0.0, 6.0, 12.0, 18.0};
+  EXPECT_EQ(line.build().kind(), BumperCalibration::Kind::kPolynomial);
+  EXPECT_NEAR(line.build().force(2.5), 15.0, 1e-9);
+  EXPECT_NE(line, table4);
+}
+
+TEST(BumperCalibrationParams, AnUnknownKindOrABadTableIsAnErrorNamingIt) {
+  BumperCalibrationParams p;
+  p.kind = "cubic";
+  EXPECT_NE(p.validate().find("calibration_kind"), std::string::npos);
+  EXPECT_THROW(p.build(), std::invalid_argument);
+  p = {};
+  p.forces_N.pop_back();  // one force fewer than torques
+  EXPECT_TRUE(p.validate().empty());
+  EXPECT_THROW(p.build(), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 // The push reflex's command (Sec. 5.1) against each shipped outdoor object of Section 5.3
 // (worlds/outdoor_terrains.yaml) and the arena curtain (worlds/arena_indoor.yaml), each alone in a
-// small world ahead of the robot: the grasses read their design forces (Table 5's ground truth)
-// through the bumper servo and Table 4's calibration, as the haptic pipeline measures them, and
-// let the robot through; the tree trunk and the rocks stall it; the curtain stays below F_trav.
+// small world ahead of the robot: through the bumper servo and the outdoor experiment's
+// calibration (config/calibration/outdoor_terrains.yaml, as the mission tool uses it there) the
+// grasses read their design forces (Table 5's ground truth) and let the robot through, and the
+// tree trunk and the rocks stall it at about theirs; the curtain, through Table 4 (the indoor
+// calibration), stays below F_trav.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +15,7 @@
 
 #include "haptic_exploration/exploration/reflexes.hpp"
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
+#include "haptic_exploration/sim/mission_config.hpp"
 #include "haptic_exploration/sim/simulator.hpp"
 #include "haptic_exploration/world/world_loader.hpp"
 
@@ -77,8 +80,8 @@ struct Push {
 /// Drives `command` and averages the calibrated readings taken while the plate front is between
 /// from_m and to_m past the object's near edge (x = kPlateAhead_m + kGap_m).
 Push push(hs::Simulator& sim, const hs::BaseVelocity& command, double from_m, double to_m,
-          double max_time_s) {
-  const he::BumperCalibration calibration = he::BumperCalibration::table4();
+          double max_time_s,
+          const he::BumperCalibration& calibration = he::BumperCalibration::table4()) {
   sim.setCommand(command);
   Push r;
   double t_in = -1.0;
@@ -105,6 +108,13 @@ Push push(hs::Simulator& sim, const hs::BaseVelocity& command, double from_m, do
   return r;
 }
 
+/// The outdoor experiment's calibration (config/calibration/outdoor_terrains.yaml, Fig. 13).
+he::BumperCalibration outdoorCalibration() {
+  return hs::loadBumperCalibration(std::string(HAPTIC_EXPLORATION_SOURCE_DIR) +
+                                   "/config/calibration/outdoor_terrains.yaml")
+      .build();
+}
+
 /// Pushes a shipped stalk patch, turned by yaw_deg, from 0.2 m to 0.65 m deep (the first 0.2 m
 /// engage its rows).
 void expectGrassReadsItsDesignForce(const std::string& name, double yaw_deg = 0.0) {
@@ -113,7 +123,7 @@ void expectGrassReadsItsDesignForce(const std::string& name, double yaw_deg = 0.
   grass.yaw_deg = yaw_deg;
   hs::Simulator sim(worldAhead(grass));
   const hs::BaseVelocity command = pushCommand();
-  const Push r = push(sim, command, 0.2, 0.65, 30.0);
+  const Push r = push(sim, command, 0.2, 0.65, 30.0, outdoorCalibration());
   ASSERT_GT(r.samples, 1000);  // > 3.3 s of readings at 300 Hz
   EXPECT_NEAR(r.mean_force_N, grass.push_force_N, 0.2 * grass.push_force_N) << name << yaw_deg;
   // The stalks yield: the robot walks on at about the commanded speed.
@@ -133,7 +143,7 @@ void expectRigidStallsTheRobot(const std::string& name) {
   sim.advance(kGap_m / command.vx_mps + 2.0);  // contact, the hinge deflects, the feet slip
   const double x_before = sim.T_world_base().translation().x();
   sim.takeBumperSamples();
-  const Push r = push(sim, command, -1.0, 1.0, sim.time() + 2.0);
+  const Push r = push(sim, command, -1.0, 1.0, sim.time() + 2.0, outdoorCalibration());
   const double x_after = sim.T_world_base().translation().x();
   // Stalled: 2 s of commanded walking (0.1 m) move the robot by less than 3 mm ...
   EXPECT_NEAR(x_after, x_before, 0.003) << name;
@@ -141,10 +151,15 @@ void expectRigidStallsTheRobot(const std::string& name) {
   // The plate's front (deflected back on its hinge) is still at the face (contact slop: 2 mm).
   const double plate_front_x = (sim.T_world_base() * sim.T_base_bumper()).translation().x();
   EXPECT_LT(plate_front_x, kPlateAhead_m + kGap_m + 0.002) << name;
-  // ... pushing far above F_trav, so reflex 2 samples it and backs off.
+  // ... pushing far above F_trav, so reflex 2 samples it and backs off. Through the outdoor
+  // calibration the bumper reads the force of the legs' traction limit, Table 5's ground truth
+  // within 20 % (13.9 N for the trunk, 12.3 N for the rocks).
   EXPECT_GT(r.mean_force_N, he::ReflexParams{}.traversable_force_N) << name;
-  std::printf("%s: %.1f N through Table 4 (%d readings), moved %.4f m in 2 s\n", name.c_str(),
-              r.mean_force_N, r.samples, x_after - x_before);
+  EXPECT_NEAR(r.mean_force_N, rigid.push_force_N, 0.2 * rigid.push_force_N) << name;
+  std::printf(
+      "%s: %.2f N through the outdoor calibration (design %.1f N, %d readings), moved "
+      "%.4f m in 2 s\n",
+      name.c_str(), r.mean_force_N, rigid.push_force_N, r.samples, x_after - x_before);
 }
 
 }  // namespace
@@ -169,6 +184,30 @@ TEST(OutdoorPush, SparseGrassReadsTheSameWhenPushedAcrossItsRows) {
   // The stalks bend alike whichever way they are pushed: 37.7 deg is the heading at which the
   // seed-1 mission probes the sparse grass.
   expectGrassReadsItsDesignForce("sparse_grass", 37.7);
+}
+
+TEST(OutdoorPush, TheOutdoorCalibrationIsTheSimulatedBumpersTorqueAndForce) {
+  // The pairs of config/calibration/outdoor_terrains.yaml are the static balance of the
+  // simulated hinge with the package's config: the servo torque tau holds the plate at
+  // theta = tau / k_p and pushes it with F = tau / (L cos theta) (src/sim/bumper_servo.cpp).
+  const hs::MissionConfig config =
+      hs::loadMissionConfig(std::string(HAPTIC_EXPLORATION_SOURCE_DIR) + "/config");
+  const he::BumperCalibrationParams file = hs::loadBumperCalibration(
+      std::string(HAPTIC_EXPLORATION_SOURCE_DIR) + "/config/calibration/outdoor_terrains.yaml");
+  ASSERT_EQ(file.torques_Nm.size(), file.forces_N.size());
+  EXPECT_EQ(file.torques_Nm.back(), config.simulator.bumper_torque_limit_Nm);
+  const double L = config.simulator.robot.bumper_arm_length_m;
+  const double kp = config.simulator.bumper_kp_Nm_per_rad;
+  for (std::size_t i = 0; i < file.torques_Nm.size(); ++i) {
+    const double tau = file.torques_Nm[i];
+    EXPECT_NEAR(file.forces_N[i], tau / (L * std::cos(tau / kp)), 5e-4) << tau;
+  }
+  // The cubic through them is the bumper's force within 0.5 % over the servo's range.
+  const he::BumperCalibration cubic = file.build();
+  for (double tau = 0.25; tau <= 3.0; tau += 0.05) {
+    const double force = tau / (L * std::cos(tau / kp));
+    EXPECT_NEAR(cubic.force(tau), force, 0.005 * force) << tau;
+  }
 }
 
 TEST(OutdoorPush, TreeTrunkStallsTheRobot) { expectRigidStallsTheRobot("tree_trunk"); }

@@ -104,6 +104,30 @@ TEST(MissionCommandLine, TheDescriptorDefaultsToAbAndToHistOutdoors) {
   EXPECT_STREQ(descriptorName(DescriptorKind::kHistogram), "hist");
 }
 
+TEST(MissionCommandLine, TheCalibrationIsTable4IndoorsAndTheOutdoorCubicOutdoors) {
+  const auto calibration = [](const char* world) {
+    return mission({"--world", world, "--out", "d"}).params.calibration;
+  };
+  EXPECT_EQ(calibration("arena_indoor"), BumperCalibrationParams{});  // Table 4
+  const BumperCalibrationParams outdoor = calibration("outdoor_terrains");
+  EXPECT_EQ(outdoor.kind, "polynomial");  // Fig. 13
+  EXPECT_EQ(outdoor,
+            sim::loadBumperCalibration(defaultConfigPath() + "/calibration/outdoor_terrains.yaml"));
+  EXPECT_EQ(calibration("worlds/outdoor_terrains.yaml"), outdoor);
+  EXPECT_EQ(defaultCalibrationFile("arena_indoor", "/pkg/config"), "");
+  EXPECT_EQ(defaultCalibrationFile("outdoor_terrains", "/pkg/config"),
+            "/pkg/config/calibration/outdoor_terrains.yaml");
+  // A config's own calibration is kept in any world.
+  BumperCalibrationParams own;
+  own.forces_N.back() = 50.0;
+  BumperCalibrationParams chosen = own;
+  chooseCalibration(chosen, "outdoor_terrains", defaultConfigPath());
+  EXPECT_EQ(chosen, own);
+  // A world file's calibration that cannot be read is a config error, not Table 4.
+  BumperCalibrationParams table4;
+  EXPECT_THROW(chooseCalibration(table4, "outdoor_terrains", "/nonexistent"), ConfigError);
+}
+
 TEST(MissionCommandLine, AConfigsOwnLengthscaleIsKeptAndItsHistDescriptorChosen) {
   ForcePredictorParams p;  // ab with Table 3's 1: follows the descriptor chosen
   chooseDescriptor(p, DescriptorKind::kHistogram, "arena_indoor");

@@ -147,5 +147,48 @@ TEST_F(ConfigDir, UnknownKeysAreWarnedAboutByName) {
                                   "ignored"}));
 }
 
+TEST_F(ConfigDir, TheHapticFusersCalibrationIsTheMissionsAndItsOtherKeysAreTheNodes) {
+  // The package's haptic_fuser.yaml keeps Table 4.
+  EXPECT_EQ(loadMissionConfig(defaultConfigPath()).calibration, BumperCalibrationParams{});
+  std::vector<std::string> warnings;
+  write("haptic_fuser.yaml",
+        "calibration_kind: polynomial\ncalibration_torques_Nm: [0, 0.5, 1, 1.5, 2]\n"
+        "calibration_forces_N: [0, 3, 6, 9, 12]\nmap_frame: odom\ntile_size: 8\n");
+  const MissionConfig c =
+      loadMissionConfig(dir(), [&](const std::string& w) { warnings.push_back(w); });
+  EXPECT_EQ(warnings, std::vector<std::string>{});  // map_frame, tile_size: the node's
+  EXPECT_EQ(c.calibration.kind, "polynomial");
+  EXPECT_EQ(c.calibration.torques_Nm, (std::vector<double>{0, 0.5, 1, 1.5, 2}));
+  EXPECT_NEAR(c.calibration.build().force(1.25), 7.5, 1e-9);  // the cubic of a line
+}
+
+TEST_F(ConfigDir, ABadCalibrationNamesTheFileAndTheKey) {
+  write("haptic_fuser.yaml", "calibration_kind: cubic\n");
+  const std::string kind = errorOf(dir());
+  EXPECT_NE(kind.find("haptic_fuser.yaml"), std::string::npos) << kind;
+  EXPECT_NE(kind.find("calibration_kind"), std::string::npos) << kind;
+  EXPECT_NE(kind.find("cubic"), std::string::npos) << kind;
+  write("haptic_fuser.yaml",
+        "calibration_torques_Nm: [0, 0.5, 0.4]\ncalibration_forces_N: [0, 1, 2]\n");
+  const std::string table = errorOf(dir());
+  EXPECT_NE(table.find("haptic_fuser.yaml"), std::string::npos) << table;
+  EXPECT_NE(table.find("increasing"), std::string::npos) << table;
+  EXPECT_THROW(sim::loadBumperCalibration((dir_ / "missing.yaml").string()), ConfigError);
+}
+
+TEST_F(ConfigDir, TheOutdoorCalibrationFileIsACubicOverTheServosRange) {
+  const BumperCalibrationParams p =
+      sim::loadBumperCalibration(defaultConfigPath() + "/calibration/outdoor_terrains.yaml");
+  EXPECT_EQ(p.kind, "polynomial");
+  const BumperCalibration c = p.build();
+  EXPECT_EQ(c.maxTorqueNm(), 3.0);  // the servo's torque limit (config/hexapod_sim.yaml)
+  // Where the sim and Table 4 agree (up to 0.51 N m) both read alike within 0.05 N.
+  const BumperCalibration table4 = BumperCalibration::table4();
+  for (double t : {0.17, 0.34, 0.51}) EXPECT_NEAR(c.force(t), table4.force(t), 0.05) << t;
+  // Beyond it the cubic stays the bumper's force; Table 4 heads for its 1e5 N limit row.
+  EXPECT_NEAR(c.force(2.26), 13.76, 0.1);
+  EXPECT_GT(table4.force(2.26), 1000.0);
+}
+
 }  // namespace
 }  // namespace haptic_exploration::tools

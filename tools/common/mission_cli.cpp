@@ -21,9 +21,12 @@ const char* const kMissionUsage =
     "                  l_exp 0.4), Table 3 (default ab; hist in outdoor_terrains, Sec. 5.3, or\n"
     "                  when the config chooses hist); a config lengthscale other than Table 3's\n"
     "                  for the config's descriptor is kept\n"
-    "  --config        the nodes' config: a directory with hexapod_sim.yaml, explorer.yaml and\n"
-    "                  mission_thresholds.yaml, or one YAML file with them under their names\n"
-    "                  (default: the package's config/); an invalid value exits 2\n"
+    "  --config        the nodes' config: a directory with robot.yaml, hexapod_sim.yaml,\n"
+    "                  explorer.yaml, mission_thresholds.yaml and haptic_fuser.yaml (its bumper\n"
+    "                  calibration), or one YAML file with them under their names (default: the\n"
+    "                  package's config/); an invalid value exits 2. A config that keeps Table 4\n"
+    "                  calibrates outdoor_terrains by config/calibration/outdoor_terrains.yaml\n"
+    "                  (Fig. 13's cubic, as the paper calibrated its outdoor experiment)\n"
     "  --max-sim-time  stop after this much simulated time [s] (default 1800)\n"
     "  --out           output folder for report.json and the figures\n"
     "  --progress      progress line period in sim time [s] (default 30)\n"
@@ -44,6 +47,21 @@ DescriptorKind defaultDescriptor(const std::string& world) {
   const std::string stem = std::filesystem::path(world).stem().string();
   return world == "outdoor_terrains" || stem == "outdoor_terrains" ? DescriptorKind::kHistogram
                                                                    : DescriptorKind::kAb;
+}
+
+std::string defaultCalibrationFile(const std::string& world,
+                                   const std::string& package_config_dir) {
+  const std::string stem = std::filesystem::path(world).stem().string();
+  if (world != "outdoor_terrains" && stem != "outdoor_terrains") return {};
+  return (std::filesystem::path(package_config_dir) / "calibration" / "outdoor_terrains.yaml")
+      .string();
+}
+
+void chooseCalibration(BumperCalibrationParams& calibration, const std::string& world,
+                       const std::string& package_config_dir) {
+  if (calibration != BumperCalibrationParams{}) return;
+  const std::string file = defaultCalibrationFile(world, package_config_dir);
+  if (!file.empty()) calibration = sim::loadBumperCalibration(file);
 }
 
 void chooseDescriptor(ForcePredictorParams& predictor, std::optional<DescriptorKind> flag,
@@ -105,6 +123,7 @@ MissionCommand parseMissionCommand(int argc, const char* const* argv,
   command.params.seed = static_cast<std::uint32_t>(seed);
   command.params.max_sim_time_s = max_sim_time_s;
   chooseDescriptor(command.params.explorer.terrain.predictor, descriptor, world);
+  chooseCalibration(command.params.calibration, world, defaultConfigPath());
   return command;
 }
 

@@ -23,6 +23,7 @@ MissionParams missionParams(const MissionConfig& config) {
   p.simulator = config.simulator;
   p.camera = config.camera;
   p.explorer = config.explorer;
+  p.calibration = config.calibration;
   return p;
 }
 
@@ -39,7 +40,8 @@ std::string MissionParams::validate() const {
   }
   for (const std::string& m :
        {prefixed("simulator", simulator.validate()), prefixed("camera", camera.validate()),
-        prefixed("explorer", explorer.validate())}) {
+        prefixed("explorer", explorer.validate()),
+        prefixed("calibration", calibration.validate())}) {
     if (!m.empty()) return m;
   }
   return {};
@@ -58,7 +60,7 @@ MissionRunner::MissionRunner(MissionParams params)
         return c;
       }()),
       depth_edges_(params_.explorer.terrain.map),
-      calibration_(BumperCalibration::table4()) {
+      calibration_(params_.calibration.build()) {
   params_.simulator.seed = params_.seed;
   params_.explorer.mode = params_.mode;
   params_.explorer.terrain.learning_enabled = params_.mode == ExplorationMode::kProposed;

@@ -36,6 +36,8 @@ struct MissionParams {
   sim::SimulatorParams simulator{};
   sim::RgbdCameraParams camera{};
   ExplorerParams explorer{};
+  /// How the servo torque becomes a force: the config's (haptic_fuser.yaml), Table 4 by default.
+  BumperCalibrationParams calibration{};
   std::string validate() const;
 };
 
