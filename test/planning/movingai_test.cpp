@@ -1,5 +1,6 @@
 // planPath against the optimal lengths of MovingAI grid benchmark scenarios
-// (test/data/movingai/, see its README): game (dao arena), city (Berlin) and maze maps,
+// (test/data/movingai/, see its README): game (dao arena, arena2), city (Berlin), maze, room and
+// random maps,
 // 1 m cells, zero penalty, both overloads. A subset of each file (every k-th scenario, at most 20
 // a map) keeps the test short; bench/movingai_bench runs them all.
 
@@ -45,8 +46,10 @@ TEST_P(MovingAiScenarios, BothOverloadsFindTheOptimalOctileLength) {
   EXPECT_GE(checked, std::min<int>(4, static_cast<int>(all.size())));
 }
 
-INSTANTIATE_TEST_SUITE_P(GameCityMaze, MovingAiScenarios,
-                         ::testing::Values("arena.map", "Berlin_1_256.map", "maze512-32-9.map"));
+INSTANTIATE_TEST_SUITE_P(GameCityMazeRoomRandom, MovingAiScenarios,
+                         ::testing::Values("arena.map", "arena2.map", "Berlin_1_256.map",
+                                           "maze512-32-9.map", "8room_000.map",
+                                           "random512-10-0.map"));
 
 }  // namespace
 }  // namespace haptic_exploration
