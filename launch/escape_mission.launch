@@ -13,9 +13,10 @@
      haptic_exploration_mission there and shuts down; it is required, so the launch ends too. -->
 <launch>
   <arg name="world" default="arena_indoor"/>     <!-- worlds/<name>.yaml, or a path -->
-  <!-- The bumper calibration the haptic_fuser loads over config/haptic_fuser.yaml's (Table 4):
-       the experiment's, as haptic_exploration_mission chooses it; the outdoor world's is the
-       Fig. 13 cubic of config/calibration/outdoor_terrains.yaml. Empty: Table 4. -->
+  <!-- The experiment's bumper calibration, loaded at the root over the nodes' config (Table 4):
+       haptic_fuser's table and the explorer's training-force clamp, as haptic_exploration_mission
+       chooses them; the outdoor world's is the Fig. 13 cubic of
+       config/calibration/outdoor_terrains.yaml. Empty: Table 4. -->
   <arg name="calibration" default="$(eval find('haptic_exploration') + '/config/calibration/outdoor_terrains.yaml' if world.split('/')[-1].split('.')[0] == 'outdoor_terrains' else '')"/>
   <arg name="learning" default="true"/>          <!-- false: apparent obstacles stay untraversable -->
   <arg name="mode" default="proposed"/>          <!-- proposed | baseline | frontier -->
@@ -72,8 +73,7 @@
     <arg name="camera_input" value="$(arg camera_input)"/>
   </include>
 
-  <rosparam if="$(eval calibration != '')" command="load" file="$(arg calibration)"
-            ns="haptic_fuser"/>
+  <rosparam if="$(eval calibration != '')" command="load" file="$(arg calibration)"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find haptic_exploration)/rviz/escape_mission.rviz"/>

@@ -126,6 +126,15 @@ void readCalibration(YamlConfig& config, const std::string& scope, MissionConfig
   }
 }
 
+// The one-file form: every file's contents under its name.
+void readOneFile(YamlConfig& config, MissionConfig& out, const Warn& warn) {
+  readRobot(config, "robot", out, warn);
+  readSimulator(config, "hexapod_sim", out, warn);
+  readThresholds(config, "mission_thresholds", out, warn);
+  readExplorer(config, "explorer", out, warn);
+  readCalibration(config, "haptic_fuser", out);
+}
+
 }  // namespace
 
 MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
@@ -133,11 +142,7 @@ MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
   std::error_code ec;
   if (!fs::is_directory(path, ec)) {
     YamlConfig config = YamlConfig::fromFile(path);
-    readRobot(config, "robot", out, warn);
-    readSimulator(config, "hexapod_sim", out, warn);
-    readThresholds(config, "mission_thresholds", out, warn);
-    readExplorer(config, "explorer", out, warn);
-    readCalibration(config, "haptic_fuser", out);
+    readOneFile(config, out, warn);
     return out;
   }
   bool any = false;
@@ -164,11 +169,9 @@ MissionConfig loadMissionConfig(const std::string& path, const Warn& warn) {
   return out;
 }
 
-BumperCalibrationParams loadBumperCalibration(const std::string& path) {
-  YamlConfig config = YamlConfig::fromFile(path);
-  MissionConfig out;
-  readCalibration(config, "", out);
-  return out.calibration;
+void overlayMissionConfig(const std::string& file, MissionConfig& config, const Warn& warn) {
+  YamlConfig yaml = YamlConfig::fromFile(file);
+  readOneFile(yaml, config, warn);
 }
 
 }  // namespace haptic_exploration::sim

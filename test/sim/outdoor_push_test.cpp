@@ -108,12 +108,17 @@ Push push(hs::Simulator& sim, const hs::BaseVelocity& command, double from_m, do
   return r;
 }
 
-/// The outdoor experiment's calibration (config/calibration/outdoor_terrains.yaml, Fig. 13).
-he::BumperCalibration outdoorCalibration() {
-  return hs::loadBumperCalibration(std::string(HAPTIC_EXPLORATION_SOURCE_DIR) +
-                                   "/config/calibration/outdoor_terrains.yaml")
-      .build();
+/// The package's config with the outdoor experiment's calibration laid over it, as the mission
+/// tool runs outdoor_terrains (config/calibration/outdoor_terrains.yaml, Fig. 13).
+hs::MissionConfig outdoorConfig() {
+  const std::string config = std::string(HAPTIC_EXPLORATION_SOURCE_DIR) + "/config";
+  hs::MissionConfig out = hs::loadMissionConfig(config);
+  hs::overlayMissionConfig(config + "/calibration/outdoor_terrains.yaml", out);
+  return out;
 }
+
+/// The outdoor experiment's calibration.
+he::BumperCalibration outdoorCalibration() { return outdoorConfig().calibration.build(); }
 
 /// Pushes a shipped stalk patch, turned by yaw_deg, from 0.2 m to 0.65 m deep (the first 0.2 m
 /// engage its rows).
@@ -190,10 +195,8 @@ TEST(OutdoorPush, TheOutdoorCalibrationIsTheSimulatedBumpersTorqueAndForce) {
   // The pairs of config/calibration/outdoor_terrains.yaml are the static balance of the
   // simulated hinge with the package's config: the servo torque tau holds the plate at
   // theta = tau / k_p and pushes it with F = tau / (L cos theta) (src/sim/bumper_servo.cpp).
-  const hs::MissionConfig config =
-      hs::loadMissionConfig(std::string(HAPTIC_EXPLORATION_SOURCE_DIR) + "/config");
-  const he::BumperCalibrationParams file = hs::loadBumperCalibration(
-      std::string(HAPTIC_EXPLORATION_SOURCE_DIR) + "/config/calibration/outdoor_terrains.yaml");
+  const hs::MissionConfig config = outdoorConfig();
+  const he::BumperCalibrationParams& file = config.calibration;
   ASSERT_EQ(file.torques_Nm.size(), file.forces_N.size());
   EXPECT_EQ(file.torques_Nm.back(), config.simulator.bumper_torque_limit_Nm);
   const double L = config.simulator.robot.bumper_arm_length_m;

@@ -105,26 +105,29 @@ TEST(MissionCommandLine, TheDescriptorDefaultsToAbAndToHistOutdoors) {
 }
 
 TEST(MissionCommandLine, TheCalibrationIsTable4IndoorsAndTheOutdoorCubicOutdoors) {
-  const auto calibration = [](const char* world) {
-    return mission({"--world", world, "--out", "d"}).params.calibration;
+  const auto params = [](const char* world) {
+    return mission({"--world", world, "--out", "d"}).params;
   };
-  EXPECT_EQ(calibration("arena_indoor"), BumperCalibrationParams{});  // Table 4
-  const BumperCalibrationParams outdoor = calibration("outdoor_terrains");
-  EXPECT_EQ(outdoor.kind, "polynomial");  // Fig. 13
-  EXPECT_EQ(outdoor,
-            sim::loadBumperCalibration(defaultConfigPath() + "/calibration/outdoor_terrains.yaml"));
-  EXPECT_EQ(calibration("worlds/outdoor_terrains.yaml"), outdoor);
+  const MissionParams arena = params("arena_indoor");
+  EXPECT_EQ(arena.calibration, BumperCalibrationParams{});  // Table 4
+  EXPECT_EQ(arena.explorer.terrain.max_training_force_N, kDefaultMaxTrainingForceN);
+  const MissionParams outdoor = params("outdoor_terrains");
+  EXPECT_EQ(outdoor.calibration.kind, "polynomial");  // Fig. 13
+  EXPECT_NEAR(outdoor.explorer.terrain.max_training_force_N, outdoor.calibration.forces_N.back(),
+              0.005);  // the cubic's last pair
+  EXPECT_EQ(params("worlds/outdoor_terrains.yaml").calibration, outdoor.calibration);
   EXPECT_EQ(defaultCalibrationFile("arena_indoor", "/pkg/config"), "");
   EXPECT_EQ(defaultCalibrationFile("outdoor_terrains", "/pkg/config"),
             "/pkg/config/calibration/outdoor_terrains.yaml");
-  // A config's own calibration is kept in any world.
-  BumperCalibrationParams own;
-  own.forces_N.back() = 50.0;
-  BumperCalibrationParams chosen = own;
+  // A config's own calibration is kept in any world, with its clamp.
+  MissionConfig own;
+  own.calibration.forces_N.back() = 50.0;
+  MissionConfig chosen = own;
   chooseCalibration(chosen, "outdoor_terrains", defaultConfigPath());
-  EXPECT_EQ(chosen, own);
-  // A world file's calibration that cannot be read is a config error, not Table 4.
-  BumperCalibrationParams table4;
+  EXPECT_EQ(chosen.calibration, own.calibration);
+  EXPECT_EQ(chosen.explorer.terrain.max_training_force_N, kDefaultMaxTrainingForceN);
+  // A world file that cannot be read is a config error, not Table 4.
+  MissionConfig table4;
   EXPECT_THROW(chooseCalibration(table4, "outdoor_terrains", "/nonexistent"), ConfigError);
 }
 

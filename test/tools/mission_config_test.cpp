@@ -173,14 +173,33 @@ TEST_F(ConfigDir, ABadCalibrationNamesTheFileAndTheKey) {
   const std::string table = errorOf(dir());
   EXPECT_NE(table.find("haptic_fuser.yaml"), std::string::npos) << table;
   EXPECT_NE(table.find("increasing"), std::string::npos) << table;
-  EXPECT_THROW(sim::loadBumperCalibration((dir_ / "missing.yaml").string()), ConfigError);
+  MissionConfig c;
+  EXPECT_THROW(sim::overlayMissionConfig((dir_ / "missing.yaml").string(), c), ConfigError);
+}
+
+TEST_F(ConfigDir, AnOverlayReplacesWhatItSetsAndKeepsTheRest) {
+  MissionConfig c = loadMissionConfig(defaultConfigPath());
+  const double cluster_radius = c.explorer.strategy.cluster_radius_m;
+  const std::string path =
+      write("over.yaml",
+            "haptic_fuser:\n  calibration_kind: polynomial\n"
+            "  calibration_torques_Nm: [0, 1, 2, 3]\n  calibration_forces_N: [0, 6, 12, 18]\n"
+            "explorer:\n  explorer:\n    terrain:\n      max_training_force_N: 18.0\n");
+  sim::overlayMissionConfig(path, c);
+  EXPECT_EQ(c.calibration.kind, "polynomial");
+  EXPECT_EQ(c.explorer.terrain.max_training_force_N, 18.0);
+  EXPECT_EQ(c.explorer.strategy.cluster_radius_m, cluster_radius);  // not in the file
+  EXPECT_EQ(c.explorer.thresholds.f_trav_N, 2.0);
 }
 
 TEST_F(ConfigDir, TheOutdoorCalibrationFileIsACubicOverTheServosRange) {
-  const BumperCalibrationParams p =
-      sim::loadBumperCalibration(defaultConfigPath() + "/calibration/outdoor_terrains.yaml");
+  MissionConfig outdoor = loadMissionConfig(defaultConfigPath());
+  sim::overlayMissionConfig(defaultConfigPath() + "/calibration/outdoor_terrains.yaml", outdoor);
+  const BumperCalibrationParams& p = outdoor.calibration;
   EXPECT_EQ(p.kind, "polynomial");
   const BumperCalibration c = p.build();
+  // The GP's clamp is the largest force the cubic calibrates (its last pair).
+  EXPECT_NEAR(outdoor.explorer.terrain.max_training_force_N, p.forces_N.back(), 0.005);
   EXPECT_EQ(c.maxTorqueNm(), 3.0);  // the servo's torque limit (config/hexapod_sim.yaml)
   // Where the sim and Table 4 agree (up to 0.51 N m) both read alike within 0.05 N.
   const BumperCalibration table4 = BumperCalibration::table4();

@@ -57,11 +57,12 @@ std::string defaultCalibrationFile(const std::string& world,
       .string();
 }
 
-void chooseCalibration(BumperCalibrationParams& calibration, const std::string& world,
-                       const std::string& package_config_dir) {
-  if (calibration != BumperCalibrationParams{}) return;
+void chooseCalibration(MissionConfig& config, const std::string& world,
+                       const std::string& package_config_dir,
+                       const std::function<void(const std::string&)>& warn) {
+  if (config.calibration != BumperCalibrationParams{}) return;
   const std::string file = defaultCalibrationFile(world, package_config_dir);
-  if (!file.empty()) calibration = sim::loadBumperCalibration(file);
+  if (!file.empty()) sim::overlayMissionConfig(file, config, warn);
 }
 
 void chooseDescriptor(ForcePredictorParams& predictor, std::optional<DescriptorKind> flag,
@@ -117,13 +118,14 @@ MissionCommand parseMissionCommand(int argc, const char* const* argv,
   command.out = cl.required("out");
   if (command.out.empty()) throw UsageError("--out must name a folder");
 
-  command.params = missionParams(loadMissionConfig(cl.value("config", defaultConfigPath()), warn));
+  MissionConfig config = loadMissionConfig(cl.value("config", defaultConfigPath()), warn);
+  chooseCalibration(config, world, defaultConfigPath(), warn);
+  command.params = missionParams(config);
   command.params.world = world;
   command.params.mode = exploration_mode;
   command.params.seed = static_cast<std::uint32_t>(seed);
   command.params.max_sim_time_s = max_sim_time_s;
   chooseDescriptor(command.params.explorer.terrain.predictor, descriptor, world);
-  chooseCalibration(command.params.calibration, world, defaultConfigPath());
   return command;
 }
 

@@ -38,16 +38,18 @@ DescriptorKind defaultDescriptor(const std::string& world);
 void chooseDescriptor(ForcePredictorParams& predictor, std::optional<DescriptorKind> flag,
                       const std::string& world);
 
-/// The world's own bumper calibration file, empty for none (Table 4): for `outdoor_terrains` (by
-/// name or file stem) config/calibration/outdoor_terrains.yaml of `package_config_dir`, the cubic
-/// of the simulated bumper as the paper calibrated its outdoor experiment (Fig. 13).
+/// The world's own settings file, empty for none: for `outdoor_terrains` (by name or file stem)
+/// config/calibration/outdoor_terrains.yaml of `package_config_dir`, the bumper calibration of the
+/// paper's outdoor experiment (Fig. 13's cubic, of the simulated bumper) and the training-force
+/// clamp that goes with it.
 std::string defaultCalibrationFile(const std::string& world, const std::string& package_config_dir);
 
-/// Sets `calibration` to the world's (defaultCalibrationFile) when the config kept Table 4; a
-/// config that sets a calibration of its own keeps it.
-/// @throw ConfigError naming the file for a calibration file that cannot be read.
-void chooseCalibration(BumperCalibrationParams& calibration, const std::string& world,
-                       const std::string& package_config_dir);
+/// Lays the world's settings file (defaultCalibrationFile) over `config` when the config keeps
+/// Table 4; a config that sets a calibration of its own keeps it and its clamp.
+/// @throw ConfigError naming the file for a settings file that cannot be read.
+void chooseCalibration(MissionConfig& config, const std::string& world,
+                       const std::string& package_config_dir,
+                       const std::function<void(const std::string&)>& warn = {});
 
 /// "ab" or "hist".
 const char* descriptorName(DescriptorKind descriptor);

@@ -42,9 +42,12 @@ struct MissionConfig {
 MissionConfig loadMissionConfig(const std::string& path,
                                 const std::function<void(const std::string&)>& warn = {});
 
-/// Reads a calibration file with haptic_fuser.yaml's calibration keys at its root (the form
-/// `rosparam load` puts into the haptic_fuser node, e.g. config/calibration/outdoor_terrains.yaml).
-/// @throw ConfigError "<file>: <key>: <problem>" for a file that cannot be read or a bad table.
-BumperCalibrationParams loadBumperCalibration(const std::string& path);
+/// Reads a file of the one-file form above on top of `config`: what the file sets replaces
+/// config's values, the rest stays (e.g. config/calibration/outdoor_terrains.yaml, an
+/// experiment's bumper calibration for haptic_fuser: and its training-force clamp for explorer:,
+/// which `rosparam load` puts into those nodes). Unknown keys go to `warn` as above.
+/// @throw ConfigError as loadMissionConfig; `config` may then be partly updated.
+void overlayMissionConfig(const std::string& file, MissionConfig& config,
+                          const std::function<void(const std::string&)>& warn = {});
 
 }  // namespace haptic_exploration::sim
