@@ -17,6 +17,10 @@
        haptic_fuser's table and the explorer's training-force clamp, as haptic_exploration_mission
        chooses them; the outdoor world's is the Fig. 13 cubic of
        config/calibration/outdoor_terrains.yaml. Empty: Table 4. -->
+  <!-- The GP's appearance descriptor with Table 3's l_exp (ab: A^AB, 1; hist: A^hist, 0.4), as
+       haptic_exploration_mission chooses it: A^hist for the outdoor world (Sec. 5.3). Empty: the
+       config's (config/explorer.yaml, config/force_learner.yaml). -->
+  <arg name="descriptor" default="$(eval 'hist' if world.split('/')[-1].split('.')[0] == 'outdoor_terrains' else '')"/>
   <arg name="calibration" default="$(eval find('haptic_exploration') + '/config/calibration/outdoor_terrains.yaml' if world.split('/')[-1].split('.')[0] == 'outdoor_terrains' else '')"/>
   <arg name="learning" default="true"/>          <!-- false: apparent obstacles stay untraversable -->
   <arg name="mode" default="proposed"/>          <!-- proposed | baseline | frontier -->
@@ -74,6 +78,14 @@
   </include>
 
   <rosparam if="$(eval calibration != '')" command="load" file="$(arg calibration)"/>
+  <group if="$(eval descriptor != '')">
+    <param name="explorer/explorer/terrain/predictor/descriptor" value="$(arg descriptor)"/>
+    <param name="explorer/explorer/terrain/predictor/gp/lengthscale"
+           value="$(eval 0.4 if descriptor == 'hist' else 1.0)"/>
+    <param name="force_learner/predictor/descriptor" value="$(arg descriptor)"/>
+    <param name="force_learner/predictor/gp/lengthscale"
+           value="$(eval 0.4 if descriptor == 'hist' else 1.0)"/>
+  </group>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find haptic_exploration)/rviz/escape_mission.rviz"/>
