@@ -13,15 +13,16 @@
      haptic_exploration_mission there and shuts down; it is required, so the launch ends too. -->
 <launch>
   <arg name="world" default="arena_indoor"/>     <!-- worlds/<name>.yaml, or a path -->
+  <arg name="outdoor" value="$(eval world.split('/')[-1].split('.')[0] == 'outdoor_terrains')"/>
   <!-- The GP's appearance descriptor with Table 3's l_exp (ab: A^AB, 1; hist: A^hist, 0.4), as
        haptic_exploration_mission chooses it: A^hist for the outdoor world (Sec. 5.3). Empty: the
        config's (config/explorer.yaml, config/force_learner.yaml). -->
-  <arg name="descriptor" default="$(eval 'hist' if world.split('/')[-1].split('.')[0] == 'outdoor_terrains' else '')"/>
+  <arg name="descriptor" default="$(eval 'hist' if outdoor else '')"/>
   <!-- The experiment's bumper calibration, loaded at the root over the nodes' config (Table 4):
        haptic_fuser's table and the explorer's training-force clamp, as haptic_exploration_mission
        chooses them; the outdoor world's is the Fig. 13 cubic of
        config/calibration/outdoor_terrains.yaml. Empty: Table 4. -->
-  <arg name="calibration" default="$(eval find('haptic_exploration') + '/config/calibration/outdoor_terrains.yaml' if world.split('/')[-1].split('.')[0] == 'outdoor_terrains' else '')"/>
+  <arg name="calibration" default="$(eval find('haptic_exploration') + '/config/calibration/outdoor_terrains.yaml' if outdoor else '')"/>
   <arg name="learning" default="true"/>          <!-- false: apparent obstacles stay untraversable -->
   <arg name="mode" default="proposed"/>          <!-- proposed | baseline | frontier -->
   <arg name="seed" default="1"/>

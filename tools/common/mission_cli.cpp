@@ -44,16 +44,21 @@ const char* descriptorName(DescriptorKind descriptor) {
   return descriptor == DescriptorKind::kAb ? "ab" : "hist";
 }
 
+namespace {
+// The paper's outdoor experiment (Sec. 5.3), named or given as a file.
+bool isOutdoorTerrains(const std::string& world) {
+  return world == "outdoor_terrains" ||
+         std::filesystem::path(world).stem().string() == "outdoor_terrains";
+}
+}  // namespace
+
 DescriptorKind defaultDescriptor(const std::string& world) {
-  const std::string stem = std::filesystem::path(world).stem().string();
-  return world == "outdoor_terrains" || stem == "outdoor_terrains" ? DescriptorKind::kHistogram
-                                                                   : DescriptorKind::kAb;
+  return isOutdoorTerrains(world) ? DescriptorKind::kHistogram : DescriptorKind::kAb;
 }
 
 std::string defaultCalibrationFile(const std::string& world,
                                    const std::string& package_config_dir) {
-  const std::string stem = std::filesystem::path(world).stem().string();
-  if (world != "outdoor_terrains" && stem != "outdoor_terrains") return {};
+  if (!isOutdoorTerrains(world)) return {};
   return (std::filesystem::path(package_config_dir) / "calibration" / "outdoor_terrains.yaml")
       .string();
 }
