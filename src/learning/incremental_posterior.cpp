@@ -62,6 +62,79 @@ __attribute__((target("avx2,fma"))) void panelProductsAvx2(const float* row, std
 }
 #endif
 
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+// acc[q] += sum_g sum_j row_g,q[j] * w[16 g + j] over G panels (panels[g]: `rows` consecutive
+// 16-float rows), for the new factor row's weights (|w| <= sigma_exp). In double the pass above
+// is bound by the float -> double conversions (four per row, at most one per cycle), not by
+// the bytes it reads. Here the weights are rounded to float and the products of G panels are
+// summed in float, eight lanes per row, before one conversion per row; the rows' sums are
+// added in double. The rounding this adds is bounded by a few float ulps of sum |w_j v_qj| <=
+// |w| |v_q| <= sigma_exp^2, the order of V's own storage error (incremental_posterior.hpp).
+template <std::size_t G>
+__attribute__((target("avx2,fma"))) void panelGroupFloatAvx2(const float* const* panels,
+                                                             std::size_t rows, const double* w,
+                                                             double* acc) {
+  __m256 lo[G], hi[G];
+  for (std::size_t g = 0; g < G; ++g) {
+    const double* wg = w + g * kWidth;
+    lo[g] = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_loadu_pd(wg + 4)),
+                            _mm256_cvtpd_ps(_mm256_loadu_pd(wg)));
+    hi[g] = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_loadu_pd(wg + 12)),
+                            _mm256_cvtpd_ps(_mm256_loadu_pd(wg + 8)));
+  }
+  std::size_t q = 0;
+  for (; q + 4 <= rows; q += 4) {
+    __m256 s[4];
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::size_t off = (q + i) * kWidth;
+      __m256 u = _mm256_mul_ps(_mm256_load_ps(panels[0] + off), lo[0]);
+      u = _mm256_fmadd_ps(_mm256_load_ps(panels[0] + off + 8), hi[0], u);
+      for (std::size_t g = 1; g < G; ++g) {
+        u = _mm256_fmadd_ps(_mm256_load_ps(panels[g] + off), lo[g], u);
+        u = _mm256_fmadd_ps(_mm256_load_ps(panels[g] + off + 8), hi[g], u);
+      }
+      s[i] = u;
+    }
+    // Each 128-bit half of h holds the four rows' sums over four of the eight lanes.
+    const __m256 h = _mm256_hadd_ps(_mm256_hadd_ps(s[0], s[1]), _mm256_hadd_ps(s[2], s[3]));
+    const __m256d sums = _mm256_add_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(h)),
+                                       _mm256_cvtps_pd(_mm256_extractf128_ps(h, 1)));
+    _mm256_storeu_pd(acc + q, _mm256_add_pd(_mm256_loadu_pd(acc + q), sums));
+  }
+  for (; q < rows; ++q) {
+    double sum = 0.0;
+    for (std::size_t g = 0; g < G; ++g) {
+      for (std::size_t j = 0; j < kWidth; ++j) {
+        sum += static_cast<double>(panels[g][q * kWidth + j]) * w[g * kWidth + j];
+      }
+    }
+    acc[q] += sum;
+  }
+}
+
+// The pass of a new factor row over `count` panels, four at a time.
+__attribute__((target("avx2,fma"))) void factorRowProductsAvx2(const float* const* panels,
+                                                               std::size_t count, std::size_t rows,
+                                                               const double* w, double* acc) {
+  std::size_t g = 0;
+  for (; g + 4 <= count; g += 4) panelGroupFloatAvx2<4>(panels + g, rows, w + g * kWidth, acc);
+  const double* const rest = w + g * kWidth;
+  switch (count - g) {
+    case 3:
+      panelGroupFloatAvx2<3>(panels + g, rows, rest, acc);
+      break;
+    case 2:
+      panelGroupFloatAvx2<2>(panels + g, rows, rest, acc);
+      break;
+    case 1:
+      panelGroupFloatAvx2<1>(panels + g, rows, rest, acc);
+      break;
+    default:
+      break;
+  }
+}
+#endif
+
 // acc[q * 4 * groups + j] += sum_i double(row_q[i]) * w[j * 16 + i] for `rows` rows of one
 // panel and 4 * groups weight vectors (a rank-k refresh): each row is converted once and
 // multiplied by every weight vector while it is in registers.
@@ -259,6 +332,22 @@ void IncrementalPosterior::accumulateProducts(const std::vector<double>& weights
   }
 }
 
+void IncrementalPosterior::accumulateFactorRowProducts(const std::vector<double>& l,
+                                                       std::size_t first_row, std::size_t rows,
+                                                       double* acc) const {
+#if defined(HAPTIC_EXPLORATION_X86_KERNELS)
+  if (kAvx2) {
+    assert(l.size() % kWidth == 0 && l.size() / kWidth <= V_.panelCount());
+    const std::size_t count = l.size() / kWidth;
+    std::vector<const float*> panels(count);
+    for (std::size_t p = 0; p < count; ++p) panels[p] = V_.panel(p) + first_row * kWidth;
+    factorRowProductsAvx2(panels.data(), count, rows, l.data(), acc);
+    return;
+  }
+#endif
+  accumulateProducts(l, 0, first_row, rows, acc);
+}
+
 void IncrementalPosterior::addProducts(const std::vector<double>& weights, std::size_t first_panel,
                                        Eigen::VectorXd& terms) const {
   const std::size_t S = used_.size();
@@ -303,7 +392,7 @@ void IncrementalPosterior::addSample(const Eigen::Ref<const Eigen::VectorXd>& x,
     gp_.kernelMatrix(Q_.middleRows(static_cast<Eigen::Index>(start), static_cast<Eigen::Index>(b)),
                      x.transpose(), kb);
     std::fill(acc, acc + b, 0.0);
-    accumulateProducts(l, 0, start, b, acc);
+    accumulateFactorRowProducts(l, start, b, acc);
     for (std::size_t q = 0; q < b; ++q) {
       const std::size_t slot = start + q;
       const auto s = static_cast<Eigen::Index>(slot);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "haptic_exploration/haptic/haptic_map.hpp"
+#include "haptic_exploration/learning/incremental_posterior.hpp"
 
 namespace haptic_exploration {
 namespace {
@@ -104,8 +105,8 @@ TEST(ForcePredictor, IncrementalPredictionsEqualAFreshGpAfterEveryChange) {
       EXPECT_EQ(got->traversable, want.mean <= 2.0);
     }
     // The posterior keeps V in float (incremental_posterior.hpp): its stated bounds.
-    ASSERT_LT(worst_mean, 1e-5) << "step " << step;
-    ASSERT_LT(worst_var, 1e-6) << "step " << step;
+    ASSERT_LT(worst_mean, IncrementalPosterior::kMeanErrorBound_N) << "step " << step;
+    ASSERT_LT(worst_var, IncrementalPosterior::kVarianceErrorBound_N2) << "step " << step;
   }
   EXPECT_EQ(p.obstacleCount(), obstacles.size());
 }
@@ -142,8 +143,8 @@ TEST(ForcePredictor, HapticBurstEqualsOneCallPerCell) {
       const auto a = burst.prediction({i % 20, i / 20});
       const auto b = one.prediction({i % 20, i / 20});
       ASSERT_TRUE(a && b);
-      EXPECT_NEAR(a->mean_N, b->mean_N, 1e-5);
-      EXPECT_NEAR(a->variance, b->variance, 1e-6);
+      EXPECT_NEAR(a->mean_N, b->mean_N, IncrementalPosterior::kMeanErrorBound_N);
+      EXPECT_NEAR(a->variance, b->variance, IncrementalPosterior::kVarianceErrorBound_N2);
       EXPECT_NEAR(a->entropy_nat, (Prediction{a->mean_N, a->variance}.entropy()), 1e-12);
       EXPECT_EQ(a->traversable, a->mean_N <= 2.0);
     }
@@ -186,8 +187,8 @@ TEST(ForcePredictor, PredictionsStayWithinTheFloatBoundAtElevenHundredTrainingCe
     worst_mean = std::max(worst_mean, std::abs(got->mean_N - want.mean_N));
     worst_var = std::max(worst_var, std::abs(got->variance - want.variance));
   }
-  EXPECT_LT(worst_mean, 1e-5);  // incremental_posterior.hpp: the float path's stated bounds
-  EXPECT_LT(worst_var, 1e-6);
+  EXPECT_LT(worst_mean, IncrementalPosterior::kMeanErrorBound_N);  // the float path's bounds
+  EXPECT_LT(worst_var, IncrementalPosterior::kVarianceErrorBound_N2);
 }
 
 TEST(ForcePredictor, CellsSharingADescriptorShareOneQuery) {

@@ -26,8 +26,8 @@ Eigen::MatrixXd randomMatrix(std::mt19937& rng, Eigen::Index rows, Eigen::Index 
 // IncrementalPosterior keeps V in float (incremental_posterior.hpp): its refreshed posterior is
 // held to these bounds against the all-double GaussianProcess::predict (sigma_exp = 1, targets
 // within [0, 14] N). Queries computed from scratch (addQuery, setQueries) are exact to 1e-9.
-constexpr double kFloatMeanBound = 1e-5;      // [N]
-constexpr double kFloatVarianceBound = 1e-6;  // [N^2]
+constexpr double kFloatMeanBound = IncrementalPosterior::kMeanErrorBound_N;
+constexpr double kFloatVarianceBound = IncrementalPosterior::kVarianceErrorBound_N2;
 
 double kernel(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const GaussianProcessParams& p) {
   return p.signal_stddev * p.signal_stddev *

@@ -20,8 +20,8 @@ namespace haptic_exploration {
 namespace {
 
 // The float bounds of incremental_posterior.hpp (sigma_exp = 1, targets within [0, 14] N).
-constexpr double kFloatMeanBound = 1e-5;      // [N]
-constexpr double kFloatVarianceBound = 1e-6;  // [N^2]
+constexpr double kFloatMeanBound = IncrementalPosterior::kMeanErrorBound_N;
+constexpr double kFloatVarianceBound = IncrementalPosterior::kVarianceErrorBound_N2;
 
 struct Readings {
   Eigen::MatrixXd inputs;                   // one row per distinct input

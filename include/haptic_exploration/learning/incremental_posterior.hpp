@@ -11,15 +11,19 @@
 // L^-1 y, by delta * L^-1 e_i: again one V u product.
 //
 // Precision: V is stored in float, everything else (the factor, L^-1 y, L^-1 1, the variance
-// and mean terms, every product and sum of the refresh) in double. The refresh reads all of V
-// once per sample and is bound by memory bandwidth, so float halves its time. The price is the
-// rounding of V's entries (relative 2^-24, |v_q| <= sigma_exp), which the next columns inherit
-// through l.v_q. Stated bound, asserted by the tests against the all-double
-// GaussianProcess::predict (sigma_exp = 1, targets within [0, 14] N, up to 600 samples):
-// |mean error| <= 1e-5 N and |variance error| <= 1e-6 N^2; measured against sklearn on the
-// benchmark data (n <= 200): <= 2.6e-7 N and <= 2.5e-8 N^2 (docs/performance.md). Queries
-// computed from scratch (addQuery, setQueries) and the undo of the last sample are exact.
-// GaussianProcess::predict itself stays all-double (1e-9 against sklearn).
+// and mean terms) in double. The refresh reads all of V once per sample and is bound by memory
+// bandwidth, so float halves its time. The price is the rounding of V's entries (relative
+// 2^-24, |v_q| <= sigma_exp), which the next columns inherit through l.v_q. The products of V
+// with weights are summed in double, but for one: with AVX2, a new sample's l.v_q (|l| <=
+// sigma_exp) is summed in float within each row and group of four panels (64 products), then
+// in double, since in double that pass is bound by the float -> double conversions rather
+// than by its bytes; this rounding is a few float ulps of |l| |v_q| <= sigma_exp^2.
+// Stated bounds, kMeanErrorBound_N and kVarianceErrorBound_N2 below, asserted by the tests
+// against the all-double GaussianProcess::predict (sigma_exp = 1, targets within [0, 14] N, up
+// to 1100 samples; worst measured 1.2e-5 N and 1.8e-7 N^2, on 70 clustered samples with
+// repeated readings; 5e-6 N at 1100 samples). Queries computed from scratch (addQuery,
+// setQueries) and the undo of the last sample are exact. GaussianProcess::predict itself stays
+// all-double (1e-9 against sklearn).
 //
 // Memory: V is m x n floats (100k queries x 200 samples = 80 MB), kept in 16-column panels
 // (detail/column_panels.hpp) so the one pass over it reads whole cache lines; queries are meant
@@ -36,6 +40,11 @@ namespace haptic_exploration {
 
 class IncrementalPosterior {
  public:
+  /// The stated error bounds of the kept posterior against a fresh all-double predict (the
+  /// precision note above): mean [N] and variance [N^2].
+  static constexpr double kMeanErrorBound_N = 5e-5;
+  static constexpr double kVarianceErrorBound_N2 = 1e-6;
+
   /// @throw std::invalid_argument as GaussianProcess's constructor.
   explicit IncrementalPosterior(int input_dim, GaussianProcessParams params = {});
 
@@ -111,6 +120,11 @@ class IncrementalPosterior {
   // [first_panel, weights.size() / 16), in double.
   void accumulateProducts(const std::vector<double>& weights, std::size_t first_panel,
                           std::size_t first_row, std::size_t rows, double* acc) const;
+  // acc[q] += l . v_(first_row + q) for a new factor row l (|l| <= sigma_exp): with AVX2 the
+  // products are summed in float within each row and group of four panels (the precision note
+  // above), else as accumulateProducts.
+  void accumulateFactorRowProducts(const std::vector<double>& l, std::size_t first_row,
+                                   std::size_t rows, double* acc) const;
   // terms[q] += sum_j V(q, j) * weights[j] for every slot q, over the panels from first_panel.
   void addProducts(const std::vector<double>& weights, std::size_t first_panel,
                    Eigen::VectorXd& terms) const;

@@ -4,8 +4,8 @@
 // panel(c / 16)[r * 16 + c % 16].
 //
 // Why float: IncrementalPosterior's hot loop is one matrix-vector product over all rows, which is
-// memory-bound, so the bytes per entry set its speed; the products and sums stay in double
-// (incremental_posterior.hpp states the resulting error bound).
+// memory-bound, so the bytes per entry set its speed; the products and sums are in double but
+// for a new sample's pass (incremental_posterior.hpp states the resulting error bounds).
 // Why not a plain Eigen matrix: column-major streams the output vector once per column
 // (the m-vector does not stay in L2 at m = 100k); row-major with a padded row stride reads
 // partial rows, which this machine's prefetchers serve at a third of the bandwidth whenever the
