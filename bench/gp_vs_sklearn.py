@@ -19,7 +19,7 @@ Table 1, batch predict: C++ GaussianProcess::predict of all m queries on a fitte
 sklearn predict(return_std=True) on a fitted model. Agreement bar 1e-9.
 Table 2, one new sample: C++ IncrementalPosterior::addSample (new sample + refreshed mean and
 variance of all m queries) vs sklearn fit on the n + 1 rows + predict of all m (sklearn has no
-incremental update). Agreement bar: the float path's stated bound (1e-5 N mean, 1e-6 N^2
+incremental update). Agreement bar: the float path's stated bound (5e-5 N mean, 1e-6 N^2
 variance; incremental_posterior.hpp).
 Everything runs on one core (pin the driver with taskset; OPENBLAS_NUM_THREADS=1 is forced).
 Times are medians of repetitions, CPU time (Google Benchmark cpu_time / Python process_time)
@@ -40,7 +40,8 @@ from sklearn.gaussian_process import GaussianProcessRegressor  # noqa: E402
 from sklearn.gaussian_process.kernels import ConstantKernel, Matern  # noqa: E402
 
 BATCH_BAR = 1e-9
-FLOAT_MEAN_BAR, FLOAT_VAR_BAR = 1e-5, 1e-6
+# IncrementalPosterior::kMeanErrorBound_N and kVarianceErrorBound_N2
+FLOAT_MEAN_BAR, FLOAT_VAR_BAR = 5e-5, 1e-6
 
 
 def sklearn_gp(X, y, lengthscale):
