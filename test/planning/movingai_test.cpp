@@ -1,6 +1,6 @@
 // planPath against the optimal lengths of MovingAI grid benchmark scenarios
-// (test/data/movingai/, see its README): game (dao arena, arena2), city (Berlin), maze, room and
-// random maps,
+// (test/data/movingai/, see its README): game (dao arena, arena2), city (Berlin_1_256,
+// Berlin_0_512), maze (corridors 32 and 1 cell wide), room and random maps,
 // 1 m cells, zero penalty, both overloads. A subset of each file (every k-th scenario, at most 20
 // a map) keeps the test short; bench/movingai_bench runs them all.
 
@@ -48,7 +48,8 @@ TEST_P(MovingAiScenarios, BothOverloadsFindTheOptimalOctileLength) {
 
 INSTANTIATE_TEST_SUITE_P(GameCityMazeRoomRandom, MovingAiScenarios,
                          ::testing::Values("arena.map", "arena2.map", "Berlin_1_256.map",
-                                           "maze512-32-9.map", "8room_000.map",
+                                           "Berlin_0_512.map", "maze512-32-9.map",
+                                           "maze512-1-0.map", "8room_000.map",
                                            "random512-10-0.map"));
 
 }  // namespace

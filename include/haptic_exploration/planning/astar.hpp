@@ -24,11 +24,11 @@
 // iterative window growth: it searches a window around start and goal, and accepts the result
 // only when it is provably globally optimal (its cost does not exceed a lower bound of every path
 // that leaves the window); otherwise, and when no path exists inside but a passable cell just
-// outside was touched, it doubles the margin. The growth stops at AStarLimits::max_window_cells,
-// so the search never hangs on an unbounded passable grid: at the cap it answers kNoPath (no path
-// inside the largest window) or returns the cheapest path inside that window (optimal among
-// paths that stay inside it). Each window is searched lazily too, so a growth costs the cells
-// the larger search touches, not the larger window.
+// outside was touched, it widens the margin (two to four times, see the loop). The growth stops at
+// AStarLimits::max_window_cells, so the search never hangs on an unbounded passable grid: at the
+// cap it answers kNoPath (no path inside the largest window) or returns the cheapest path inside
+// that window (optimal among paths that stay inside it). Each window is searched lazily too, so a
+// growth costs the cells the larger search touches, not the larger window.
 
 #include <algorithm>
 #include <cmath>
@@ -329,16 +329,31 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
         search(start, goal, resolution_m, passable, penalty, window, touched_outside);
     expansions += result.expansions;
     result.expansions = expansions;
+    // The next margin. A path that may leave the window bounds every better one: a cell x on a
+    // path of cost C (in cells) has |x - s| + |x - t| <= C along each axis (octile >=
+    // Chebyshev, penalties >= 0), so a margin of (C - the shorter span) / 2 holds them all and
+    // makes the next search the last. It grows to that margin, at least twice and at most four
+    // times the current one (a window is searched lazily, so a larger one costs only what the
+    // search touches, but it is allocated in full). With no path but a passable cell outside,
+    // the search flooded what it reaches in the window: four times the margin, since fewer,
+    // larger floods cost less than many doublings (a winding maze's growths re-expand 34 %
+    // of the window overload's cells instead of 63 %).
+    std::int64_t next = 4 * margin;
     if (result.status == PlanStatus::kOk) {
       // The ring bound (a sweep of the window's perimeter) only when a path may leave it.
       if (!touched_outside || at_cap) return result;
       if (result.cost <= resolution_m * detail::ringLowerBoundCells(start, goal, window)) {
         return result;
       }
+      const double path_margin =
+          (result.cost / resolution_m - static_cast<double>(std::min(span_x, span_y))) / 2;
+      next = std::clamp(static_cast<std::int64_t>(
+                            std::min(std::ceil(path_margin) + 1, static_cast<double>(next))),
+                        2 * margin, next);
     } else if (!touched_outside || at_cap) {
       return result;  // kNoPath: the reachable set is enclosed, or the cap is reached
     }
-    margin *= 2;
+    margin = next;
   }
 }
 
