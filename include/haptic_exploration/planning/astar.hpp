@@ -473,7 +473,8 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   // (the dearest edge plus the largest heuristic step, no penalty) and widens when a penalty pushes
   // a key beyond.
   queue_.reset(diag + resolution_m + diag_extra, resolution_m, true, small);
-  const auto heuristic = [&](std::uint32_t xy) {
+  // Inlined by force: GCC kept it a call at every push (measured under perf on the MovingAI maps).
+  const auto heuristic = [&](std::uint32_t xy) __attribute__((always_inline)) {
     const int dx = std::abs(static_cast<int>(xy & 0xFFFFu) - gx);
     const int dy = std::abs(static_cast<int>(xy >> 16) - gy);
     return resolution_m * std::max(dx, dy) + diag_extra * std::min(dx, dy);
