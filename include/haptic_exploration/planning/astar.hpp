@@ -345,11 +345,12 @@ PlanResult GridAStar::plan(CellIndex start, CellIndex goal, double resolution_m,
       if (result.cost <= resolution_m * detail::ringLowerBoundCells(start, goal, window)) {
         return result;
       }
-      const double path_margin =
-          (result.cost / resolution_m - static_cast<double>(std::min(span_x, span_y))) / 2;
-      next = std::clamp(static_cast<std::int64_t>(
-                            std::min(std::ceil(path_margin) + 1, static_cast<double>(next))),
-                        2 * margin, next);
+      const double cost_cells = result.cost / resolution_m;
+      const double shorter_span = static_cast<double>(std::min(span_x, span_y));
+      const double path_margin = std::ceil((cost_cells - shorter_span) / 2) + 1;
+      if (path_margin < static_cast<double>(next)) {
+        next = std::max(2 * margin, static_cast<std::int64_t>(path_margin));
+      }
     } else if (!touched_outside || at_cap) {
       return result;  // kNoPath: the reachable set is enclosed, or the cap is reached
     }
