@@ -495,8 +495,6 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
   // The packed coordinates change by this much per move (x in the low 16 bits, wrapping).
   static constexpr std::uint32_t kPackedStep[8] = {1u,       0xFFFFFFFFu, 0x10000u,    0xFFFF0000u,
                                                    0x10001u, 0x0FFFFu,    0xFFFF0001u, 0xFFFEFFFFu};
-  static constexpr double kIllegal[2] = {std::numeric_limits<double>::infinity(),
-                                         0.0};  // added to an illegal diagonal's cost
 
   const std::size_t sp = index(start.x - ox, start.y - oy);
   const std::size_t gp = index(gx, gy);
@@ -572,30 +570,30 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
           (out(f[sw + 1]) && side_e && side_n) || (out(f[sw - 1]) && side_w && side_n) ||
           (out(f[-sw + 1]) && side_e && side_s) || (out(f[-sw - 1]) && side_w && side_s);
     }
-    // All eight neighbours are relaxed without branches (the padding makes reading them safe):
+    // The eight neighbours are compared without branches (the padding makes reading them safe):
     // whether a neighbour improves is a coin toss on a cluttered grid, which a branch predictor
-    // loses. A cell that cannot be entered has enter = +inf and never improves; an illegal
-    // diagonal adds +inf.
+    // loses. A cell that cannot be entered has enter = +inf and never improves; a diagonal
+    // without both side cells passable is masked out. Only the improved cells are written, in
+    // the loop over the mask: a store to all eight and +inf added to the illegal diagonals from
+    // a table took 10-25 % more time on the MovingAI maps (docs/performance.md).
     const double g_straight = g + resolution_m;
     const double g_diagonal = g + diag;
-    const double candidate[8] = {g_straight + here[1].enter,
-                                 g_straight + here[-1].enter,
-                                 g_straight + up[0].enter,
-                                 g_straight + down[0].enter,
-                                 g_diagonal + up[1].enter + kIllegal[side_e & side_n],
-                                 g_diagonal + up[-1].enter + kIllegal[side_w & side_n],
-                                 g_diagonal + down[1].enter + kIllegal[side_e & side_s],
-                                 g_diagonal + down[-1].enter + kIllegal[side_w & side_s]};
+    const double candidate[8] = {g_straight + here[1].enter, g_straight + here[-1].enter,
+                                 g_straight + up[0].enter,   g_straight + down[0].enter,
+                                 g_diagonal + up[1].enter,   g_diagonal + up[-1].enter,
+                                 g_diagonal + down[1].enter, g_diagonal + down[-1].enter};
+    const unsigned legal = 0x0Fu | (side_e & side_n) << 4 | (side_w & side_n) << 5 |
+                           (side_e & side_s) << 6 | (side_w & side_s) << 7;
     unsigned improved = 0;
+#pragma GCC unroll 8
     for (int d = 0; d < 8; ++d) {
-      Cell& q = here[step[d]];
-      improved |= static_cast<unsigned>(candidate[d] < q.g) << d;
-      q.g = std::min(q.g, candidate[d]);
+      improved |= static_cast<unsigned>(candidate[d] < here[step[d]].g) << d;
     }
-    for (; improved != 0; improved &= improved - 1) {
+    for (improved &= legal; improved != 0; improved &= improved - 1) {
       const int d = __builtin_ctz(improved);
       const std::uint32_t nxy = xy + kPackedStep[d];
-      const double ng = here[step[d]].g;
+      const double ng = candidate[d];
+      here[step[d]].g = ng;
       queue_.push(ng + heuristic(nxy), Queued{ng, nxy});
       std::uint8_t& bits_q = flags[p + static_cast<std::size_t>(step[d])];
       bits_q =
