@@ -235,6 +235,44 @@ TEST(PlanPath, NeverCutsCorners) {
   EXPECT_EQ(planPath({0, 0}, {1, 1}, 1.0, squeeze, zero).status, PlanStatus::kNoPath);
 }
 
+TEST(PlanPath, NeverCutsCornersInAnyOfTheFourDiagonals) {
+  // A 2 x 2 block, start and goal on opposite corners, one diagonal step each way. With both
+  // side cells open the step costs sqrt(2); with either side cell blocked it is illegal and the
+  // path goes round through the other one (cost 2), in each of the four diagonal directions.
+  const auto zero = [](CellIndex) { return 0.0; };
+  for (const CellIndex step :
+       {CellIndex{1, 1}, CellIndex{-1, 1}, CellIndex{1, -1}, CellIndex{-1, -1}}) {
+    const CellIndex start{0, 0};
+    const CellIndex goal{step.x, step.y};
+    const CellIndex side_x{step.x, 0};
+    const CellIndex side_y{0, step.y};
+    const auto inBlock = [&](CellIndex c) {
+      return (c.x == 0 || c.x == step.x) && (c.y == 0 || c.y == step.y);
+    };
+    const auto open = [&](CellIndex c) { return inBlock(c); };
+    const PlanResult free_step = planPath(start, goal, 1.0, open, zero);
+    ASSERT_EQ(free_step.status, PlanStatus::kOk);
+    EXPECT_DOUBLE_EQ(free_step.cost, std::sqrt(2.0)) << step.x << ", " << step.y;
+    for (const CellIndex blocked : {side_x, side_y}) {
+      const CellIndex other = blocked == side_x ? side_y : side_x;
+      const auto passable = [&](CellIndex c) { return inBlock(c) && !(c == blocked); };
+      const PlanResult r = planPath(start, goal, 1.0, passable, zero);
+      ASSERT_EQ(r.status, PlanStatus::kOk);
+      EXPECT_DOUBLE_EQ(r.cost, 2.0) << step.x << ", " << step.y;
+      ASSERT_EQ(r.cells.size(), 3u);
+      EXPECT_EQ(r.cells[1], other);
+      // A side cell blocked by an infinite penalty instead of the passable functor.
+      const auto infinite = [&](CellIndex c) {
+        return c == blocked ? std::numeric_limits<double>::infinity() : 0.0;
+      };
+      const PlanResult by_penalty =
+          planPath(start, goal, 1.0, open, infinite, SearchWindow{{-1, -1}, 3, 3});
+      ASSERT_EQ(by_penalty.status, PlanStatus::kOk);
+      EXPECT_DOUBLE_EQ(by_penalty.cost, 2.0) << step.x << ", " << step.y;
+    }
+  }
+}
+
 TEST(PlanPath, FreeSpaceCostIsOctileDistanceAsEq20) {
   const auto open = [](CellIndex) { return true; };
   const auto zero = [](CellIndex) { return 0.0; };
