@@ -3,10 +3,13 @@
 // heuristic (planPath's: the plain octile distance), its property maps allocated once outside
 // the timing as planPath's workspace is, measured in the same run. Both report the path cost; the
 // program fails the benchmark if they differ. Two penalty fields on the same obstacles: a mild
-// linear one (0.05 at an obstacle, 0 beyond 0.25 m: the session-1 benchmark) and the c_d the robot
-// plans with (computeObstacleDistance, default ObstacleDistanceParams: (1 - d / 0.6 m)^2).
+// linear one (0.05 at an obstacle, 0 beyond 0.25 m) and the c_d the robot plans with
+// (computeObstacleDistance, default ObstacleDistanceParams: (1 - d / 0.6 m)^2).
 //
-//   ./build/bench/astar_bench --benchmark_min_time=2
+//   taskset -c 1 ./build/bench/astar_bench --benchmark_repetitions=5
+//       --benchmark_enable_random_interleaving=true    (one line)
+// Interleaved repetitions let ours and BGL sample the same phases of a machine whose speed
+// varies over seconds (docs/performance.md, "This machine's two speeds").
 
 #include <benchmark/benchmark.h>
 

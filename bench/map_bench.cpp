@@ -15,7 +15,9 @@
 //   (d) DepthEdgeFilter on the noisy frames (what the robot's side does before the map), and
 //       ElevationMap integrating the filtered frames.
 // Run pinned: taskset -c 1 ./build/bench/map_bench --benchmark_counters_tabular=true
-//             --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//             --benchmark_repetitions=10 --benchmark_enable_random_interleaving=true
+// Interleaved repetitions let the map and its anchors sample the same phases of a machine whose
+// speed varies over seconds (docs/performance.md, "This machine's two speeds").
 
 #include <benchmark/benchmark.h>
 #include <octomap/ColorOcTree.h>

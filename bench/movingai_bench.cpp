@@ -6,7 +6,9 @@
 // exits 1 on any mismatch. One benchmark iteration = all scenarios of one map.
 //
 //   taskset -c 1 ./build/bench/movingai_bench --benchmark_repetitions=5
-//       --benchmark_report_aggregates_only=true    (one line)
+//       --benchmark_enable_random_interleaving=true    (one line)
+// Interleaved repetitions let ours and BGL sample the same phases of a machine whose speed
+// varies over seconds (docs/performance.md, "This machine's two speeds").
 // The data folder defaults to the source tree's; the first argument that is not a
 // --benchmark flag replaces it.
 
