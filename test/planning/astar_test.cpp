@@ -249,8 +249,7 @@ TEST(PlanPath, NeverCutsCornersInAnyOfTheFourDiagonals) {
     const auto inBlock = [&](CellIndex c) {
       return (c.x == 0 || c.x == step.x) && (c.y == 0 || c.y == step.y);
     };
-    const auto open = [&](CellIndex c) { return inBlock(c); };
-    const PlanResult free_step = planPath(start, goal, 1.0, open, zero);
+    const PlanResult free_step = planPath(start, goal, 1.0, inBlock, zero);
     ASSERT_EQ(free_step.status, PlanStatus::kOk);
     EXPECT_DOUBLE_EQ(free_step.cost, std::sqrt(2.0)) << step.x << ", " << step.y;
     for (const CellIndex blocked : {side_x, side_y}) {
@@ -266,7 +265,7 @@ TEST(PlanPath, NeverCutsCornersInAnyOfTheFourDiagonals) {
         return c == blocked ? std::numeric_limits<double>::infinity() : 0.0;
       };
       const PlanResult by_penalty =
-          planPath(start, goal, 1.0, open, infinite, SearchWindow{{-1, -1}, 3, 3});
+          planPath(start, goal, 1.0, inBlock, infinite, SearchWindow{{-1, -1}, 3, 3});
       ASSERT_EQ(by_penalty.status, PlanStatus::kOk);
       EXPECT_DOUBLE_EQ(by_penalty.cost, 2.0) << step.x << ", " << step.y;
     }
