@@ -133,6 +133,41 @@ TEST(BucketQueue, ABucketBeyondItsInlineSlotsPopsLastInFirstOutWhenAsked) {
   for (int i = 39; i >= 0; --i) EXPECT_EQ(queue.pop(), i);
 }
 
+// Last in, first out, the entry pushed last into the bucket being popped is held outside the
+// bucket's storage: pushes into that bucket, into later ones and a widening around it keep the
+// order, and peek sees the held entry first.
+TEST(BucketQueue, TheHeldEntryOfTheCurrentBucketPopsFirstAndSurvivesAWidening) {
+  BucketQueue<int> queue;
+  queue.reset(1.0, std::numeric_limits<double>::infinity(), true, true);
+  const double width = queue.bucketWidth();
+  queue.push(0.0, 1);
+  EXPECT_TRUE(queue.currentBucketHasMore());  // only the held entry
+  EXPECT_EQ(queue.pop(), 1);
+  EXPECT_FALSE(queue.currentBucketHasMore());
+  queue.push(0.25 * width, 2);  // the current bucket, three times
+  queue.push(0.5 * width, 3);
+  queue.push(100.0 * width, 4);  // a later bucket
+  queue.push(0.75 * width, 5);
+  ASSERT_NE(queue.peek(0), nullptr);
+  EXPECT_EQ(*queue.peek(0), 5);
+  EXPECT_EQ(*queue.peek(1), 3);
+  EXPECT_EQ(*queue.peek(2), 2);
+  EXPECT_EQ(queue.peek(3), nullptr);
+  EXPECT_EQ(queue.pop(), 5);
+  queue.push(0.5 * width, 6);
+  queue.push(1e4 * width, 7);  // beyond the window: the width doubles until it fits
+  EXPECT_GT(queue.bucketWidth(), width);
+  queue.push(0.5 * width, 8);
+  EXPECT_EQ(queue.size(), 6u);
+  for (const int expected : {8, 6, 3, 2, 4, 7}) EXPECT_EQ(queue.pop(), expected);
+  EXPECT_TRUE(queue.empty());
+  queue.reset(1.0, std::numeric_limits<double>::infinity(), true, true);  // nothing held over
+  queue.push(0.5, 9);
+  EXPECT_EQ(queue.size(), 1u);
+  EXPECT_EQ(queue.pop(), 9);
+  EXPECT_TRUE(queue.empty());
+}
+
 // A long-lived queue (the explorer's A* keeps one for the whole mission) must not keep the sum
 // of every bucket's largest spill: each search below spills 4096 entries into another bucket.
 TEST(BucketQueue, SpillStorageKeptBetweenSearchesIsBounded) {

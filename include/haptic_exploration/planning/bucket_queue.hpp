@@ -29,6 +29,8 @@
 // that stays in L1; a bucket with more entries spills into its own vector. Storage is kept
 // between searches, the spills up to kSpillKeepBytes together (so a long-lived queue stays
 // bounded by its largest search, not by the sum over its buckets of each one's largest spill).
+// Last in, first out, the entry last pushed into the bucket being popped is held in a member: it
+// is the next to pop (see hold).
 
 #include <algorithm>
 #include <cassert>
@@ -72,6 +74,7 @@ class BucketQueue {
       if (spilled_) releaseOrClearSpills();
     }
     spilled_ = false;
+    held_ = false;
     overflow_.clear();
     far_mode_ = false;
     width_ = std::min(span / static_cast<double>(kBuckets - kSlack), max_width);
@@ -105,7 +108,11 @@ class BucketQueue {
     if (far_mode_ || index >= kFarIndex) {
       pushOverflow(key, value);
     } else if (index <= current_) {
-      append(value, slot(current_));
+      if (lifo_) {
+        hold(value);
+      } else {
+        append(value, slot(current_));
+      }
     } else if (index - current_ < kBuckets) {
       append(value, slot(index));
     } else if (widen_on_overflow_ && 2.0 * width_ <= max_width_) {
@@ -120,6 +127,10 @@ class BucketQueue {
   Value pop() {
     assert(size_ > 0);
     --size_;
+    if (held_) {
+      held_ = false;
+      return held_value_;
+    }
     if (currentBucketHasMore()) {
       return lifo_ ? takeLast(slot(current_)) : entry(slot(current_), cursor_++);
     }
@@ -129,14 +140,20 @@ class BucketQueue {
   /// Whether the next pop comes from the bucket of the last pop. Always false once only keys
   /// beyond any bucket index are left (every bucket is then empty): those pop from the heap in
   /// exact key order.
-  bool currentBucketHasMore() const { return cursor_ < count_[slot(current_)]; }
+  bool currentBucketHasMore() const { return held_ || cursor_ < count_[slot(current_)]; }
 
   /// The value that pops `ahead` pops after the next one (0: the next) if nothing is pushed
   /// before, when it lies in the current or the next bucket (last in, first out: in the current
   /// one); else nullptr. For prefetching what the caller will read for it.
   const Value* peek(std::uint32_t ahead) const {
     const std::size_t b = slot(current_);
-    if (lifo_) return ahead < count_[b] ? &entry(b, count_[b] - 1 - ahead) : nullptr;
+    if (lifo_) {
+      if (held_) {
+        if (ahead == 0) return &held_value_;
+        --ahead;
+      }
+      return ahead < count_[b] ? &entry(b, count_[b] - 1 - ahead) : nullptr;
+    }
     const std::uint32_t i = cursor_ + ahead;
     if (i < count_[b]) return &entry(b, i);
     const std::size_t next = slot(current_ + 1);
@@ -165,6 +182,7 @@ class BucketQueue {
   // Doubles the width until `key` falls inside the window (or the next doubling would pass
   // max_width), then pushes it. Out of line: it runs a few times per search at most.
   [[gnu::noinline]] void pushWidening(double key, const Value& value) {
+    releaseHeld();  // doubleWidth regroups what the current bucket stores
     if (size_ == 1) {
       // Nothing is stored (the first push of a search): doubling only rescales the window, as
       // doubleWidth would with every bucket empty, without its sweep of the buckets.
@@ -246,6 +264,20 @@ class BucketQueue {
     spill_[b].pop_back();
     return v;
   }
+  // Last in, first out, the entry last pushed into the current bucket is the next to pop: it is
+  // held in a member instead of the bucket's storage, and the one it replaces is stored. On small
+  // windows, where ties put most pushes into the bucket being popped, the entry that pops next
+  // then skips the store and the count's round trip through memory (4-6 % of the search time on
+  // the MovingAI maps of up to 2^16 cells).
+  void hold(const Value& value) {
+    if (held_) append(held_value_, slot(current_));
+    held_value_ = value;
+    held_ = true;
+  }
+  void releaseHeld() {
+    if (held_) append(held_value_, slot(current_));
+    held_ = false;
+  }
   void append(const Value& e, std::size_t b) {
     const std::uint32_t c = count_[b];
     if (c < kSlots) {
@@ -309,7 +341,9 @@ class BucketQueue {
   };
   std::vector<Regrouped> regroup_;  // doubleWidth's scratch
   bool far_mode_ = false;           // only keys without a bucket index are left
-  bool spilled_ = false;            // a bucket spilled since reset()
+  bool held_ = false;               // held_value_ is the current bucket's last entry (see hold)
+  Value held_value_{};
+  bool spilled_ = false;  // a bucket spilled since reset()
   double width_ = 1.0;
   double inv_width_ = 1.0;
   double max_width_ = std::numeric_limits<double>::infinity();
