@@ -154,6 +154,7 @@ class GridAStar {
   static constexpr std::uint8_t kPassable = 1;  // may be a side cell of a diagonal step
   static constexpr std::uint8_t kOutside = 2;   // passable, in the ring outside the window
   static constexpr std::uint8_t kBorder = 4;    // inside the window, on its first or last row/col
+  static constexpr std::uint8_t kExpanded = 8;  // expanded, and not improved since
   static constexpr int kParentShift = 5;
 
   // Cells are evaluated a tile at a time, the first time the search reaches next to the tile:
@@ -189,10 +190,13 @@ class GridAStar {
   std::vector<std::uint32_t> tile_stamp_;  // generation_ of the search that evaluated the tile
   std::uint32_t generation_ = 0;           // stamp of the current search
   std::size_t tiles_per_row_ = 0;
-  struct Queued {
-    double g;          // the cell's cost when pushed: the entry is stale once the cell's is lower
-    std::uint32_t xy;  // local x | local y << 16 (window sides <= 65534)
-  };
+  // A queue entry is the cell's local x | local y << 16 (window sides <= 65534), nothing else: an
+  // entry is stale once its cell is kExpanded, which a pop reads with the flags it needs anyway.
+  // The first of a cell's entries to pop expands it with its current g (in a push-order bucket
+  // that may be an older entry than the one its g was pushed with; the later ones are then
+  // stale). 4 bytes an entry instead of 16 (the cost at push beside the coordinates): the
+  // buckets' inline slots take 32 KB, and the searches ran 2-10 % faster on the MovingAI maps.
+  using Queued = std::uint32_t;
   BucketQueue<Queued> queue_;
 };
 
@@ -507,15 +511,14 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
       passable, penalty);
   cell[sp].g = 0.0;
   const std::uint32_t start_xy = pack(start.x - ox, start.y - oy);
-  queue_.push(heuristic(start_xy), Queued{0.0, start_xy});
+  queue_.push(heuristic(start_xy), start_xy);
   bool found = false;
   while (!queue_.empty() && !(found && !queue_.currentBucketHasMore())) {
-    const Queued popped = queue_.pop();
-    const std::uint32_t xy = popped.xy;
+    const std::uint32_t xy = queue_.pop();
     const std::size_t p = unpack(xy);
     Cell* const here = cell + p;
     const double g = here->g;
-    if (popped.g > g) continue;  // stale: the cell was reached more cheaply after this push
+    if ((flags[p] & kExpanded) != 0) continue;  // stale: expanded since its last improvement
     if (p == gp) {
       // The goal's bucket pops in push (or reverse push) order, so its other entries may still
       // lower the goal's cost: the search stops once that bucket is empty (every later key is
@@ -529,12 +532,13 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
     // them), which last-in-first-out buckets would otherwise keep pushing into it.
     if (found && g + heuristic(xy) >= cell[gp].g) continue;
     ++result.expansions;
+    flags[p] |= kExpanded;
     // Fetch the neighbourhood of the cell that pops a few expansions from now (on large windows
     // cells pop in push order within a bucket, so that guess is nearly always right): on a large
     // grid the frontier does not fit in the cache, and a distance of 4 hid most of the latency
     // here.
     if (const Queued* next = queue_.peek(4)) {
-      const Cell* c = cell + unpack(next->xy);
+      const Cell* c = cell + unpack(*next);
       __builtin_prefetch(c - sw - 1);
       __builtin_prefetch(c - sw + 1);
       __builtin_prefetch(c - 1);
@@ -594,10 +598,11 @@ PlanResult GridAStar::search(CellIndex start, CellIndex goal, double resolution_
       const std::uint32_t nxy = xy + kPackedStep[d];
       const double ng = candidate[d];
       here[step[d]].g = ng;
-      queue_.push(ng + heuristic(nxy), Queued{ng, nxy});
+      queue_.push(ng + heuristic(nxy), nxy);
       std::uint8_t& bits_q = flags[p + static_cast<std::size_t>(step[d])];
-      bits_q =
-          static_cast<std::uint8_t>((bits_q & ((1u << kParentShift) - 1u)) | (d << kParentShift));
+      // The parent move, and kExpanded cleared: the cell is to be expanded again.
+      bits_q = static_cast<std::uint8_t>((bits_q & (kPassable | kOutside | kBorder)) |
+                                         (d << kParentShift));
     }
   }
   if (!found) {

@@ -6,7 +6,7 @@
 // in, first out). That is all the order the searches
 // need, and it is what makes the queue cheap: a push is one count load and one store, a pop one
 // load, nothing is ever sorted, and a bucket stores only values (a key is needed only to place
-// an entry; the caller keeps in the value what it needs to recognise a stale entry).
+// an entry; the caller tells a stale entry from its value or from its own state).
 //  - Dijkstra is exact when the width is at most the least edge cost: nothing popped from a
 //    bucket can improve an entry of the same bucket (reset's `max_width`).
 //  - A* with a consistent heuristic re-expands a cell that improves after its expansion and,
