@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "haptic_exploration/common/grid_layer.hpp"
+#include "haptic_exploration/planning/dijkstra.hpp"
 
 namespace haptic_exploration {
 namespace {
@@ -155,6 +156,40 @@ TEST(PlanPath, StaysOptimalWhenCoarseBucketsPopOutOfKeyOrder) {
     if (expectBruteForceOptimum(g, start, goal, 1.0, trial)) ++compared;
   }
   EXPECT_GT(compared, 25);
+}
+
+// The same on windows of more than 2^16 cells, where a bucket pops in push order (small windows
+// pop last in, first out): coarse buckets (the dear cell again) pop out of key order, so a cell
+// is often expanded from an older queue entry than its cost's, improved after its expansion,
+// and expanded again. The reference is the one-to-many Dijkstra (dijkstra.hpp), whose buckets
+// are no wider than the least edge: the brute force above is too slow at this size.
+TEST(PlanPath, StaysOptimalOnLargeWindowsWhoseBucketsPopInPushOrder) {
+  std::mt19937 rng(23);
+  int compared = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    constexpr int kSide = 320;  // 102,400 cells
+    RandomGrid g = makeRandomGrid(rng, kSide, kSide, 0.2);
+    for (float& v : g.penalty.data()) v /= 6.f;  // [0, 0.05]
+    const CellIndex start{static_cast<int>(rng() % kSide), static_cast<int>(rng() % kSide)};
+    const CellIndex dear{0, kSide - 1};
+    g.free[start] = 1;
+    g.free[dear] = 1;
+    g.penalty[dear] = 1e4f;
+    const CostField reference = costToAllFrom(start, g.free, g.penalty, 1.0);
+    const auto passable = [&](CellIndex c) { return g.free.valueOr(c, 0) != 0; };
+    const auto penalty = [&](CellIndex c) { return static_cast<double>(g.penalty[c]); };
+    GridAStar astar;
+    for (int query = 0; query < 6; ++query) {
+      const CellIndex goal{static_cast<int>(rng() % kSide), static_cast<int>(rng() % kSide)};
+      if (!passable(goal) || !reference.reachable(goal)) continue;
+      const PlanResult r = astar.plan(start, goal, 1.0, passable, penalty, windowOf(g.free));
+      ASSERT_EQ(r.status, PlanStatus::kOk) << "trial " << trial << " query " << query;
+      EXPECT_NEAR(r.cost, reference.costTo(goal), 1e-9) << "trial " << trial << " query " << query;
+      EXPECT_NEAR(pathCost(r.cells, g.penalty, 1.0), r.cost, 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 8);
 }
 
 // A third of the cells cost 50-100 to enter, far beyond the queue's window of buckets (capped
