@@ -270,7 +270,7 @@ class BucketQueue {
   // then skips the store and the count's round trip through memory (4-6 % of the search time on
   // the MovingAI maps of up to 2^16 cells).
   void hold(const Value& value) {
-    if (held_) append(held_value_, slot(current_));
+    releaseHeld();
     held_value_ = value;
     held_ = true;
   }
