@@ -27,6 +27,7 @@
 #include "node_settings.hpp"
 #include "nodelet_base.hpp"
 #include "occupancy_grid_publisher.hpp"
+#include "ros_time_timer.hpp"
 #include "sensor_diagnostics.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
@@ -74,13 +75,11 @@ class ElevationMapperNode {
     save_srv_ = pnh_.advertiseService("save_map", &ElevationMapperNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load_map", &ElevationMapperNode::onLoad, this);
     reset_srv_ = pnh_.advertiseService("reset_map", &ElevationMapperNode::onReset, this);
-    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
-                                    [this](const ros::TimerEvent&) {
-                                      guard_.run("publishUpdate", [this] { publishUpdate(); });
-                                    });
-    view_timer_ = nh_.createTimer(
-        ros::Duration(1.0 / config_.view_rate_Hz),
-        [this](const ros::TimerEvent&) { guard_.run("publishView", [this] { publishView(); }); });
+    update_timer_.start(nh_, ros::Duration(1.0 / config_.update_rate_Hz), [this](ros::Time now) {
+      guard_.run("publishUpdate", [&] { publishUpdate(now); });
+    });
+    view_timer_.start(nh_, ros::Duration(1.0 / config_.view_rate_Hz),
+                      [this](ros::Time) { guard_.run("publishView", [this] { publishView(); }); });
     reconfigure_.start(config_, tunables(), [this](DynamicConfig& c) {
       config_.thresholds.t_trav_m = c.t_trav_m;
       config_.thresholds.f_trav_N = c.f_trav_N;
@@ -117,11 +116,11 @@ class ElevationMapperNode {
     }
   }
 
-  void publishUpdate() {
+  void publishUpdate(ros::Time now) {
     diagnostics_.update();  // at its ~diagnostic_period (1 s)
     // A simulator restart sends the ROS clock back: start over with an empty map.
-    if (time_jump_.jumpedBack(ros::Time::now())) {
-      NODE_WARN(name_, "time jumped back to %.3f s, clearing the map", ros::Time::now().toSec());
+    if (time_jump_.jumpedBack(now)) {
+      NODE_WARN(name_, "time jumped back to %.3f s, clearing the map", now.toSec());
       clearMap();
     }
     const int n = tiles_.tileSize();
@@ -218,7 +217,7 @@ class ElevationMapperNode {
   ros::Publisher cloud_pub_;
   ros::Subscriber haptic_sub_, prediction_sub_;
   ros::ServiceServer save_srv_, load_srv_, reset_srv_;
-  ros::Timer update_timer_, view_timer_;
+  RosTimeTimer update_timer_, view_timer_;
   TimeJumpDetector time_jump_;
   ros::Time last_stamp_;
 };

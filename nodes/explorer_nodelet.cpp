@@ -45,6 +45,7 @@
 #include "node_settings.hpp"
 #include "nodelet_base.hpp"
 #include "occupancy_grid_publisher.hpp"
+#include "ros_time_timer.hpp"
 #include "sensor_diagnostics.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
@@ -114,12 +115,10 @@ class ExplorerNode {
                  pnh_.advertiseService("load_map", &ExplorerNode::onLoad, this),
                  pnh_.advertiseService("save_state", &ExplorerNode::onSaveState, this),
                  pnh_.advertiseService("load_state", &ExplorerNode::onLoadState, this)};
-    control_timer_ = nh_.createTimer(
-        ros::Duration(1.0 / config_.control_rate_Hz),
-        [this](const ros::TimerEvent&) { guard_.run("control", [this] { control(); }); });
-    map_timer_ = nh_.createTimer(
-        ros::Duration(1.0 / config_.map_rate_Hz),
-        [this](const ros::TimerEvent&) { guard_.run("publishMap", [this] { publishMap(); }); });
+    control_timer_.start(nh_, ros::Duration(1.0 / config_.control_rate_Hz),
+                         [this](ros::Time now) { guard_.run("control", [&] { control(now); }); });
+    map_timer_.start(nh_, ros::Duration(1.0 / config_.map_rate_Hz),
+                     [this](ros::Time now) { guard_.run("publishMap", [&] { publishMap(now); }); });
     startReconfigure();
   }
 
@@ -345,8 +344,7 @@ class ExplorerNode {
     }
   }
 
-  void control() {
-    const ros::Time now = ros::Time::now();
+  void control(ros::Time now) {
     if (now.isZero()) return;  // no /clock yet
     checkTime(now);
     if (start_stamp_.isZero()) start_stamp_ = now;
@@ -433,7 +431,7 @@ class ExplorerNode {
   }
 
   // Tiles are cut from the facade's dense layers; the publisher sends those that changed.
-  void publishMap() {
+  void publishMap(ros::Time now) {
     // The tiles carry no information-gain layer: reading the layers without it spares the
     // field's computation after every map change (the explorer computes it when it decides).
     const TerrainLayers& L = explorer_.terrain().layersWithoutInformationGain();
@@ -473,10 +471,10 @@ class ExplorerNode {
       for (const auto& kv : tiles) origins.push_back(kv.first);
       return origins;
     };
-    const auto update = tiles_.publish(ros::Time::now(), L.resolution_m, encode, all_tiles);
+    const auto update = tiles_.publish(now, L.resolution_m, encode, all_tiles);
     if (update) view_.geometry.apply(*update);
     std_msgs::Header header;
-    header.stamp = ros::Time::now();
+    header.stamp = now;
     header.frame_id = config_.map_frame;
     if (cloud_pub_.getNumSubscribers() > 0) {
       cloud_pub_.publish(boost::make_shared<sensor_msgs::PointCloud2>(view_.toCloud(header)));
@@ -532,7 +530,7 @@ class ExplorerNode {
   CommandGate command_gate_;
   ros::Publisher cmd_pub_, status_pub_, path_pub_, goal_pub_, candidates_pub_, cloud_pub_;
   std::vector<ros::ServiceServer> services_;
-  ros::Timer control_timer_, map_timer_;
+  RosTimeTimer control_timer_, map_timer_;
   TimeJumpDetector time_jump_;
   ros::Time start_stamp_;
   ros::WallTime last_cloud_wall_ = ros::WallTime::now();

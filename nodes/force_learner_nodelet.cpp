@@ -22,6 +22,7 @@
 #include "haptic_exploration/map/geometric_traversability.hpp"
 #include "node_settings.hpp"
 #include "nodelet_base.hpp"
+#include "ros_time_timer.hpp"
 #include "tile_publisher.hpp"
 #include "time_jump.hpp"
 
@@ -94,9 +95,8 @@ class ForceLearnerNode {
                                 &ForceLearnerNode::onMap, this);
     haptic_sub_ = subscribeGuarded(nh_, "haptic_fuser/haptic_updates", 10, guard_,
                                    &ForceLearnerNode::onHaptic, this);
-    timer_ = nh_.createTimer(
-        ros::Duration(1.0 / config_.update_rate_Hz),
-        [this](const ros::TimerEvent&) { guard_.run("publish", [this] { publish(); }); });
+    timer_.start(nh_, ros::Duration(1.0 / config_.update_rate_Hz),
+                 [this](ros::Time now) { guard_.run("publish", [&] { publish(now); }); });
   }
 
  private:
@@ -165,9 +165,9 @@ class ForceLearnerNode {
     }
   }
 
-  void publish() {
+  void publish(ros::Time now) {
     // A simulator restart sends the ROS clock back: forget the training set.
-    if (time_jump_.jumpedBack(ros::Time::now())) {
+    if (time_jump_.jumpedBack(now)) {
       NODE_WARN(name_, "time jumped back, forgetting the training set");
       predictor_ = ForcePredictor(config_.predictor);
       training_.clear();
@@ -195,7 +195,7 @@ class ForceLearnerNode {
     auto all_tiles = [&] {
       return std::vector<CellIndex>(prediction_tiles_.begin(), prediction_tiles_.end());
     };
-    tiles_.publish(ros::Time::now(), geometry_.resolution(), encode, all_tiles);
+    tiles_.publish(now, geometry_.resolution(), encode, all_tiles);
   }
 
   struct Less {
@@ -212,7 +212,7 @@ class ForceLearnerNode {
   std::set<CellIndex, Less> prediction_tiles_;  ///< tiles holding an obstacle or training cell
   TileUpdatePublisher tiles_;
   ros::Subscriber map_sub_, haptic_sub_;
-  ros::Timer timer_;
+  RosTimeTimer timer_;
   TimeJumpDetector time_jump_;
 };
 

@@ -28,6 +28,7 @@
 #include "haptic_exploration/haptic/bumper_calibration.hpp"
 #include "node_settings.hpp"
 #include "nodelet_base.hpp"
+#include "ros_time_timer.hpp"
 #include "sensor_diagnostics.hpp"
 #include "service_reply.hpp"
 #include "tile_publisher.hpp"
@@ -76,13 +77,14 @@ class HapticFuserNode {
     save_srv_ = pnh_.advertiseService("save", &HapticFuserNode::onSave, this);
     load_srv_ = pnh_.advertiseService("load", &HapticFuserNode::onLoad, this);
     reset_srv_ = pnh_.advertiseService("reset", &HapticFuserNode::onReset, this);
-    update_timer_ = nh_.createTimer(ros::Duration(1.0 / config_.update_rate_Hz),
-                                    [this](const ros::TimerEvent&) {
-                                      guard_.run("publishUpdate", [this] { publishUpdate(); });
+    update_timer_.start(nh_, ros::Duration(1.0 / config_.update_rate_Hz), [this](ros::Time now) {
+      guard_.run("publishUpdate", [&] { publishUpdate(now); });
+    });
+    // Bumper silence is a wall-clock matter: a stopped simulator stops sim time too.
+    watchdog_ = nh_.createWallTimer(ros::WallDuration(config_.bumper_timeout_s),
+                                    [this](const ros::WallTimerEvent&) {
+                                      guard_.run("checkBumper", [this] { checkBumper(); });
                                     });
-    watchdog_ = nh_.createTimer(
-        ros::Duration(config_.bumper_timeout_s),
-        [this](const ros::TimerEvent&) { guard_.run("checkBumper", [this] { checkBumper(); }); });
   }
 
  private:
@@ -156,12 +158,11 @@ class HapticFuserNode {
     }
   }
 
-  void publishUpdate() {
+  void publishUpdate(ros::Time now) {
     diagnostics_.update();  // at its ~diagnostic_period (1 s)
     // A simulator restart sends the ROS clock back: start over with an empty haptic map.
-    if (time_jump_.jumpedBack(ros::Time::now())) {
-      NODE_WARN(name_, "time jumped back to %.3f s, clearing the haptic map",
-                ros::Time::now().toSec());
+    if (time_jump_.jumpedBack(now)) {
+      NODE_WARN(name_, "time jumped back to %.3f s, clearing the haptic map", now.toSec());
       haptic_.clear();
       tiles_.reset();
       pending_.clear();
@@ -194,7 +195,7 @@ class HapticFuserNode {
       for (const auto& [y, x] : origins) out.push_back(CellIndex{x, y});
       return out;
     };
-    tiles_.publish(ros::Time::now(), config_.haptic.cell_size_m, encode, all_tiles);
+    tiles_.publish(now, config_.haptic.cell_size_m, encode, all_tiles);
   }
 
   void checkBumper() {
@@ -249,7 +250,8 @@ class HapticFuserNode {
   std::deque<std::pair<ros::Time, double>> pending_;
   ros::Publisher force_pub_;
   ros::ServiceServer save_srv_, load_srv_, reset_srv_;
-  ros::Timer update_timer_, watchdog_;
+  RosTimeTimer update_timer_;
+  ros::WallTimer watchdog_;
   ros::WallTime last_reading_wall_ = ros::WallTime::now();
   TimeJumpDetector time_jump_;
 };
