@@ -5,7 +5,7 @@
 set(HAPTIC_EXPLORATION_ROS_DEPS ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 set(ros_sources camera_input.cpp conversions.cpp image_conversions.cpp occupancy_grid_publisher.cpp
-                parameters.cpp map_tiles.cpp
+                parameters.cpp map_tiles.cpp ros_time_timer.cpp
                 tile_publisher.cpp map_view.cpp)
 add_library(haptic_exploration_ros ${ros_sources})
 target_include_directories(haptic_exploration_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

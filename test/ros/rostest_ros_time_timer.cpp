@@ -56,7 +56,7 @@ TEST_F(RosTimeTimerTest, FiresOnTheFirstClockAtOrPastItsDueTimeWithThatClocksTim
   EXPECT_EQ(clockAt(1.15), Ticks{});
   EXPECT_EQ(clockAt(1.23), Ticks{at(1.23)});  // late, but the next is due at 1.3 all the same
   EXPECT_EQ(clockAt(1.3), Ticks{at(1.3)});
-  // Two ticks due at once (the queue was busy): both fire, back to back.
+  // A clock that passes two due times (it skipped a period): two ticks, back to back.
   EXPECT_EQ(clockAt(1.5), Ticks({at(1.5), at(1.5)}));
   EXPECT_EQ(clockAt(1.55), Ticks{});
   EXPECT_EQ(clockAt(1.6), Ticks{at(1.6)});
