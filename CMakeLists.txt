@@ -388,7 +388,14 @@ if(HAPTIC_EXPLORATION_BUILD_BENCH AND (CATKIN_ENABLE_TESTING OR NOT catkin_FOUND
     haptic_exploration_set_warnings(${name})
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   endmacro()
-  haptic_exploration_bench(astar_bench haptic_exploration_core Boost::headers ${OpenCV_LIBS})
+  # The planner instantiated inside a shared library as well (a nodelet's case).
+  add_library(astar_bench_plugin SHARED bench/astar_bench_plugin.cpp)
+  target_link_libraries(astar_bench_plugin PRIVATE haptic_exploration_core)
+  haptic_exploration_set_warnings(astar_bench_plugin)
+  set_target_properties(astar_bench_plugin PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                                                      ${CMAKE_BINARY_DIR}/bench)
+  haptic_exploration_bench(astar_bench haptic_exploration_core astar_bench_plugin Boost::headers
+                           ${OpenCV_LIBS})
   haptic_exploration_bench(movingai_bench haptic_exploration_core haptic_exploration_test_support
                            Boost::headers)
   target_compile_definitions(movingai_bench PRIVATE

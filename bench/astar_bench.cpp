@@ -21,6 +21,7 @@
 #include <random>
 #include <vector>
 
+#include "astar_bench_plugin.hpp"
 #include "haptic_exploration/common/grid_layer.hpp"
 #include "haptic_exploration/map/obstacle_distance.hpp"
 #include "haptic_exploration/planning/astar.hpp"
@@ -224,6 +225,28 @@ void BM_AStar_Ours(benchmark::State& state, Penalty kind) {
 }
 BENCHMARK_CAPTURE(BM_AStar_Ours, mild_penalty, Penalty::kMild)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_AStar_Ours, robot_penalty, Penalty::kRobot)->Unit(benchmark::kMillisecond);
+
+// The same query, planPath instantiated in a shared library (bench/astar_bench_plugin.hpp).
+void BM_AStar_OursInSharedLibrary(benchmark::State& state, Penalty kind) {
+  const double reference = boostReferenceCost(kind);
+  const World& w = world(kind);
+  double cost = 0.0;
+  std::size_t expansions = 0;
+  for (auto _ : state) {
+    cost = haptic_exploration_bench::planInSharedLibrary(w.free, w.penalty, w.start, w.goal,
+                                                         kResolution, &expansions);
+    benchmark::DoNotOptimize(cost);
+  }
+  if (std::abs(cost - reference) > 1e-9 * reference) {
+    state.SkipWithError("path cost differs from Boost astar_search");
+  }
+  state.counters["cost"] = cost;
+  state.counters["expansions"] = static_cast<double>(expansions);
+}
+BENCHMARK_CAPTURE(BM_AStar_OursInSharedLibrary, mild_penalty, Penalty::kMild)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_AStar_OursInSharedLibrary, robot_penalty, Penalty::kRobot)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_AStar_Boost(benchmark::State& state, Penalty kind) {
   boostGraph(kind);  // built once, outside the timing, as are its property maps

@@ -16,4 +16,13 @@ const char* toString(PlanStatus status) {
   return "unknown";
 }
 
+namespace detail {
+
+GridAStar& threadLocalAStar() {
+  thread_local GridAStar workspace;
+  return workspace;
+}
+
+}  // namespace detail
+
 }  // namespace haptic_exploration

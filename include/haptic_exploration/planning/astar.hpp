@@ -231,10 +231,11 @@ inline bool strictlyInsideIntRange(CellIndex c) {
   return leavesRoomForTheRing(c.x, 1) && leavesRoomForTheRing(c.y, 1);
 }
 
-inline GridAStar& threadLocalAStar() {
-  thread_local GridAStar workspace;
-  return workspace;
-}
+// The calling thread's workspace. Defined out of line on purpose: inlined into a caller in a
+// shared library, the thread-local's address is a __tls_get_addr call, which GCC repeated
+// inside the search loop instead of keeping the pointer (20 calls in planPath's body, 17 % of
+// the 1000 x 1000 benchmark grid's time); returned from a call it is an ordinary pointer.
+GridAStar& threadLocalAStar();
 
 // Lower bound [cells] of octile(start, x) + octile(x, goal) over the ring of cells just outside
 // `w`: every path that leaves the window visits one of them.

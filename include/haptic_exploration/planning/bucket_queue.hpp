@@ -278,7 +278,10 @@ class BucketQueue {
     if (held_) append(held_value_, slot(current_));
     held_ = false;
   }
-  void append(const Value& e, std::size_t b) {
+  // Hidden: a search instantiated in a shared library (a nodelet, the core library) would
+  // otherwise call it through the PLT at every push, as it does any function of default
+  // visibility that might be interposed.
+  [[gnu::visibility("hidden")]] void append(const Value& e, std::size_t b) {
     const std::uint32_t c = count_[b];
     if (c < kSlots) {
       slots_[b * kSlots + c] = e;
