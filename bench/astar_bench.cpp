@@ -5,6 +5,8 @@
 // program fails the benchmark if they differ. Two penalty fields on the same obstacles: a mild
 // linear one (0.05 at an obstacle, 0 beyond 0.25 m) and the c_d the robot plans with
 // (computeObstacleDistance, default ObstacleDistanceParams: (1 - d / 0.6 m)^2).
+// BM_AStar_OursInSharedLibrary runs the same query with planPath instantiated in a shared library
+// (bench/astar_bench_plugin.hpp), as a nodelet that plans would.
 //
 //   taskset -c 1 ./build/bench/astar_bench --benchmark_repetitions=5
 //       --benchmark_enable_random_interleaving=true    (one line)
