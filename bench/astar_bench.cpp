@@ -192,14 +192,8 @@ double boostAStarCost(Penalty kind) {
 
 double ourAStarCost(Penalty kind, std::size_t* expansions = nullptr) {
   const World& w = world(kind);
-  const auto passable = [&](CellIndex c) { return w.free.valueOr(c, 0) != 0; };
-  const auto penalty = [&](CellIndex c) { return static_cast<double>(w.penalty[c]); };
-  const haptic_exploration::PlanResult r =
-      haptic_exploration::planPath(w.start, w.goal, kResolution, passable, penalty,
-                                   haptic_exploration::SearchWindow{{0, 0}, kSide, kSide});
-  if (expansions) *expansions = r.expansions;
-  return r.status == haptic_exploration::PlanStatus::kOk ? r.cost
-                                                         : std::numeric_limits<double>::infinity();
+  return haptic_exploration_bench::planBenchmarkQuery(w.free, w.penalty, w.start, w.goal,
+                                                      kResolution, expansions);
 }
 
 // BGL's path cost, computed once per penalty field: a BGL search right before the timed loop
